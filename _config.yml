@@ -1,0 +1,51 @@
+# Jupyter Book 1 configuration. `make book` builds it with warnings as errors.
+title: "Depth Control of ROVs by Feedback Linearization"
+author: "The rovlib authors"
+copyright: "2026"
+only_build_toc_files: true
+exclude_patterns: [_build, .venv, node_modules, README.md, bench, tests, "**/.ipynb_checkpoints"]
+
+execute:
+  execute_notebooks: force
+  timeout: 300
+  allow_errors: false
+  stderr_output: error
+
+parse:
+  myst_enable_extensions: [amsmath, colon_fence, deflist, dollarmath, html_image, substitution]
+
+bibtex_bibfiles:
+  - book/references.bib
+
+repository:
+  url: https://github.com/rov-depth-control/rov-depth-book
+  path_to_book: .
+  branch: main
+
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: https://mybinder.org
+  jupyterhub_url: https://hub.example.edu
+  colab_url: https://colab.research.google.com
+
+html:
+  use_repository_button: true
+  use_issues_button: true
+  use_edit_page_button: false
+
+sphinx:
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
+    - sphinx_exercise
+  config:
+    nb_execution_raise_on_error: true
+    nb_merge_streams: true
+    bibtex_reference_style: author_year
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true
+    napoleon_use_ivar: true
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    add_module_names: false
+    html_show_sourcelink: false

@@ -1,0 +1,307 @@
+"""Linear designs on the feedback-linearized plant: Ziegler-Nichols PID, pole placement and LQR.
+
+With the FLC in place and the model exact, the error state ``x = [z - r, z' - r']`` obeys (see `rovlib.symbolic`)::
+
+    x' = [[0, 1], [-lam**2, -2 lam]] x + [0, 1/m] v,    y = [1, 0] x
+
+where ``v`` [N] is the outer-loop thrust. `error_model` returns this system, `augment` appends the integral state
+``int(r - z) dt`` (paper Eq. 8), and the design functions return gains for the outer loops in `rovlib.laws`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from ._validate import finite_array, positive
+from .laws import PID, StateFeedback
+from .vehicles import Vehicle, get_vehicle
+
+__all__ = ["error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr"]
+
+
+def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
+    """Error dynamics of the feedback-linearized heave loop (paper Eq. 6, corrected).
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle; only its mass enters.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+
+    Returns
+    -------
+    control.StateSpace
+        States ``[z - r, z' - r']`` [m, m/s], input the outer-loop thrust ``v`` [N], output ``z - r`` [m].
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not > 0 or the vehicle is unknown.
+
+    Notes
+    -----
+    The paper prints the states as ``[z_d - z, (z_d - z)']`` with ``B = [0, 1/m]``: with that sign of the state,
+    ``B`` must be ``[0, -1/m]``. Here the states are ``z - r`` so that ``B = [0, 1/m]``.
+    """
+    vehicle = get_vehicle(vehicle)
+    lam = positive("lam", lam, "1/s")
+    A = [[0.0, 1.0], [-lam**2, -2.0 * lam]]
+    B = [[0.0], [1.0 / vehicle.mass]]
+    return control.ss(A, B, [[1.0, 0.0]], [[0.0]], inputs=["v"], outputs=["z_err"],
+                      states=["z_err", "w_err"], name=f"{vehicle.name} error model")
+
+
+def augment(sys: control.StateSpace) -> control.StateSpace:
+    """Append the integral of ``-y`` as a state (paper Eq. 8).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A single-output system ``x' = A x + B v``, ``y = C x``.
+
+    Returns
+    -------
+    control.StateSpace
+        ``Aa = [[A, 0], [-C, 0]]``, ``Ba = [[B], [0]]``, ``Ca = [C, 0]``. For `error_model` the new state is
+        ``int(r - z) dt`` [m s].
+
+    Raises
+    ------
+    ValueError
+        If `sys` is not a single-output state-space system.
+    """
+    if not isinstance(sys, control.StateSpace) or sys.noutputs != 1:
+        raise ValueError("sys must be a single-output control.StateSpace")
+    n = sys.nstates
+    A = np.block([[sys.A, np.zeros((n, 1))], [-sys.C, np.zeros((1, 1))]])
+    B = np.vstack([sys.B, np.zeros((1, sys.ninputs))])
+    C = np.hstack([sys.C, np.zeros((1, 1))])
+    states = [*sys.state_labels, "integral"]
+    return control.ss(A, B, C, sys.D, inputs=sys.input_labels, outputs=sys.output_labels, states=states,
+                      name=f"{sys.name} augmented")
+
+
+@dataclass(frozen=True)
+class ZieglerNichols:
+    """Result of the Ziegler-Nichols step-response (first) method.
+
+    Attributes
+    ----------
+    L : float
+        Apparent dead time: where the inflection tangent crosses zero [s].
+    T : float
+        Apparent time constant: from L to where the tangent reaches the final value [s].
+    K : float
+        Process gain: final value of the unit step response [m/N].
+    t_inflection, y_inflection, slope : float
+        The inflection point [s, m] and the tangent's slope there [m/(N s)].
+    time, output : ndarray
+        The unit step response the method read [s, m/N].
+    pid : PID
+        The classic table: ``Kp = 1.2 T / (K L)``, ``Ti = 2 L``, ``Td = L / 2``.
+    pid_as_printed : PID
+        **The paper's printed variant, kept for its erratum**: ``Kp = 1.2 T / L`` (no process gain) and
+        ``Ti = 1 / (2 L)``, ``Td = L / 2``.
+    """
+
+    L: float
+    T: float
+    K: float
+    t_inflection: float
+    y_inflection: float
+    slope: float
+    time: np.ndarray
+    output: np.ndarray
+    pid: PID
+    pid_as_printed: PID
+
+
+def _pid_from_table(kp: float, integral_time: float, derivative_time: float) -> PID:
+    return PID(kp=kp, ki=kp / integral_time, kd=kp * derivative_time)
+
+
+def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -> ZieglerNichols:
+    """Tune a PID outer loop by the Ziegler-Nichols step-response method.
+
+    The unit step response of `error_model` (input v [N], output depth [m]) is read numerically: the inflection
+    point is where the slope (the impulse response) peaks, and its tangent gives L and T.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+    points : int, optional
+        Samples of the step response over ``[0, 12/lam]``; default 4001.
+
+    Returns
+    -------
+    ZieglerNichols
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not > 0, `points` < 100, or the vehicle is unknown.
+
+    Notes
+    -----
+    For this plant, ``(1/m)/(s + lam)**2``, the exact values are ``L = (3 - e)/lam``, ``T = e/lam`` and
+    ``K = 1/(m lam**2)``; the tests check the numerical reading against them.
+    """
+    sys = error_model(vehicle, lam)
+    if int(points) < 100:
+        raise ValueError(f"points must be an integer >= 100; got {points!r}")
+    time = np.linspace(0.0, 12.0 / float(lam), int(points))
+    output = control.step_response(sys, time).outputs
+    slopes = control.impulse_response(sys, time).outputs
+    i = int(np.argmax(slopes))
+    # A parabola through the three samples around the peak slope locates the inflection between samples.
+    s0, s1, s2 = slopes[i - 1], slopes[i], slopes[i + 1]
+    shift = 0.5 * (s0 - s2) / (s0 - 2 * s1 + s2)
+    dt = time[1] - time[0]
+    t_inflection = float(time[i] + shift * dt)
+    slope = float(s1 - 0.25 * (s0 - s2) * shift)
+    y_inflection = float(np.interp(t_inflection, time, output))
+    gain = float(control.dcgain(sys))
+    L = t_inflection - y_inflection / slope
+    T = gain / slope
+    pid = _pid_from_table(1.2 * T / (gain * L), 2.0 * L, 0.5 * L)
+    pid_as_printed = _pid_from_table(1.2 * T / L, 1.0 / (2.0 * L), 0.5 * L)
+    return ZieglerNichols(L=L, T=T, K=gain, t_inflection=t_inflection, y_inflection=y_inflection, slope=slope,
+                          time=time, output=output, pid=pid, pid_as_printed=pid_as_printed)
+
+
+def _check_poles(poles) -> np.ndarray:
+    poles = finite_array("poles", np.ravel(np.asarray(poles, dtype=complex)), dtype=complex)
+    if poles.shape != (3,):
+        raise ValueError(f"poles must hold 3 closed-loop poles (one per augmented state); got {poles.size}")
+    if np.any(poles.real >= 0):
+        raise ValueError(f"poles must all have a negative real part (Re < 0); got {poles.tolist()}")
+    complex_poles = poles[np.abs(poles.imag) > 1e-12]
+    for p in complex_poles:
+        if not np.any(np.isclose(complex_poles, np.conj(p))):
+            raise ValueError(f"poles: a complex pole needs its conjugate; {p} has none in {poles.tolist()}")
+    return poles
+
+
+def pole_placement(vehicle: Vehicle | str, lam: float, poles) -> StateFeedback:
+    """Place the poles of the integrator-augmented error system.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+    poles : array_like, shape (3,)
+        Desired closed-loop poles of ``Aa - Ba K`` [1/s]. Each must have Re < 0, and complex poles come in
+        conjugate pairs.
+
+    Returns
+    -------
+    StateFeedback
+        Gains ``K`` for ``v = -K x_a``.
+
+    Raises
+    ------
+    ValueError
+        For the wrong number of poles, a pole with Re >= 0, or a complex pole without its conjugate.
+
+    Notes
+    -----
+    Uses `control.place`, or `control.acker` when a pole is repeated (place cannot assign a pole more often than
+    the number of inputs).
+    """
+    sys = augment(error_model(vehicle, lam))
+    poles = _check_poles(poles)
+    repeated = any(np.sum(np.isclose(poles, p, rtol=1e-9, atol=1e-12)) > 1 for p in poles)
+    gains = control.acker(sys.A, sys.B, poles) if repeated else control.place(sys.A, sys.B, poles)
+    return StateFeedback(np.real(np.ravel(gains)))
+
+
+@dataclass(frozen=True)
+class LQRDesign(StateFeedback):
+    """LQR state feedback with its Riccati solution.
+
+    Attributes
+    ----------
+    K : ndarray, shape (3,)
+        Optimal gains, ``K = R^-1 B^T P``.
+    P : ndarray, shape (3, 3)
+        Stabilizing solution of ``A^T P + P A - P B R^-1 B^T P + Q = 0``.
+    poles : ndarray, shape (3,)
+        Closed-loop poles, the eigenvalues of ``A - B K`` [1/s].
+    Q : ndarray, shape (3, 3)
+        State weight.
+    R : float
+        Input weight [1/N^2].
+    """
+
+    P: np.ndarray = None
+    poles: np.ndarray = None
+    Q: np.ndarray = None
+    R: float = 1.0
+
+
+def _check_weights(Q, R) -> tuple[np.ndarray, float]:
+    Q = np.asarray(Q, dtype=float) if np.ndim(Q) else Q
+    if np.ndim(Q) == 1:
+        Q = np.diag(finite_array("Q", Q, shape=(3,)))
+    Q = finite_array("Q", Q, shape=(3, 3))
+    if not np.allclose(Q, Q.T):
+        raise ValueError("Q must be symmetric positive semidefinite (3x3, or a length-3 diagonal >= 0)")
+    if np.min(np.linalg.eigvalsh(Q)) < -1e-12 * max(1.0, np.abs(Q).max()):
+        raise ValueError(f"Q must be positive semidefinite (eigenvalues >= 0); got eigenvalues "
+                         f"{np.linalg.eigvalsh(Q).round(6).tolist()}")
+    R = positive("R", R, "1/N^2")
+    return Q, R
+
+
+def lqr(vehicle: Vehicle | str, lam: float, Q, R: float) -> LQRDesign:
+    """Linear-quadratic regulator on the integrator-augmented error system.
+
+    Minimizes ``J = int(x_a^T Q x_a + R v^2) dt`` for ``x_a' = Aa x_a + Ba v``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+    Q : array_like, shape (3, 3) or (3,)
+        State weight, symmetric positive semidefinite, or its diagonal. Weights depth error [1/m^2], speed error
+        [s^2/m^2] and the integral state [1/(m s)^2].
+    R : float
+        Weight on the outer-loop thrust, > 0 [1/N^2].
+
+    Returns
+    -------
+    LQRDesign
+
+    Raises
+    ------
+    ValueError
+        If `Q` is not PSD, `R` is not > 0, or no stabilizing solution exists (the integral state must be weighted:
+        an unweighted integrator is a pole at 0 the cost does not see).
+
+    Notes
+    -----
+    Uses `control.lqr`, which solves the algebraic Riccati equation with `control.care`.
+    """
+    sys = augment(error_model(vehicle, lam))
+    Q, R = _check_weights(Q, R)
+    try:
+        gains, P, poles = control.lqr(sys.A, sys.B, Q, R)
+    except (ValueError, np.linalg.LinAlgError, control.ControlArgument) as err:
+        raise ValueError(f"Q, R: no stabilizing LQR solution for Q = {Q.tolist()}, R = {R} (is the integral state "
+                         f"weighted, Q[2, 2] > 0?): {err}") from None
+    if not np.all(np.isfinite(gains)) or np.any(np.real(poles) > -1e-9):
+        raise ValueError(f"Q, R: no stabilizing LQR solution for Q = {Q.tolist()}, R = {R}; weight the integral "
+                         "state (Q[2, 2] > 0)")
+    return LQRDesign(K=np.ravel(gains), P=np.asarray(P), poles=np.asarray(poles), Q=Q, R=R)

@@ -1,0 +1,119 @@
+"""Step-response metrics checked against the paper's specifications.
+
+The paper asks for at most 1 % overshoot, zero steady-state error and a vertical speed below each vehicle's limit,
+with the shortest settling time. `step_metrics` measures all of these on a `Response`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from ._validate import positive
+from .simulation import Response
+
+__all__ = ["StepMetrics", "step_metrics"]
+
+
+@dataclass(frozen=True)
+class StepMetrics:
+    """Metrics of one step response.
+
+    Attributes
+    ----------
+    overshoot_pct : float
+        Peak beyond the target, in percent of the step size.
+    settling_time : float or None
+        Time after which the depth stays within the band around the target [s]; None if it has not settled by
+        the end of the run.
+    rise_time : float or None
+        Time from 10 % to 90 % of the step [s]; None if the depth never reaches 90 %.
+    steady_state_error : float
+        Target minus the final depth [m].
+    peak_speed : float
+        Largest ``|z'|`` [m/s].
+    speed_limit_exceeded : bool
+        Whether `peak_speed` exceeds the vehicle's `speed_max`.
+    peak_thrust : float
+        Largest applied ``|u|`` [N].
+    saturated_fraction : float
+        Fraction of the run during which the commanded thrust exceeds `thrust_max`, in [0, 1].
+    band : float
+        Settling band used, as a fraction of the step size.
+    """
+
+    overshoot_pct: float
+    settling_time: float | None
+    rise_time: float | None
+    steady_state_error: float
+    peak_speed: float
+    speed_limit_exceeded: bool
+    peak_thrust: float
+    saturated_fraction: float
+    band: float
+
+    def meets_specification(self, overshoot_max_pct: float = 1.0, error_max: float = 1e-2) -> bool:
+        """Whether the response meets the paper's specification.
+
+        Overshoot at most `overshoot_max_pct` [%], settled, ``|steady-state error|`` at most `error_max` [m], and the
+        speed limit respected.
+        """
+        return (self.overshoot_pct <= overshoot_max_pct and self.settling_time is not None
+                and abs(self.steady_state_error) <= error_max and not self.speed_limit_exceeded)
+
+
+def step_metrics(response: Response, target: float | None = None, band: float = 0.02) -> StepMetrics:
+    """Measure a step response.
+
+    Parameters
+    ----------
+    response : Response
+        A simulated step response starting from the surface.
+    target : float, optional
+        Depth the step goes to [m]; default the final reference value.
+    band : float, optional
+        Settling band as a fraction of the step size, 0 < band < 1; default 0.02 (the 2 % settling time).
+
+    Returns
+    -------
+    StepMetrics
+
+    Raises
+    ------
+    ValueError
+        If `band` is not in (0, 1), or the step size (target minus initial depth) is zero.
+
+    Notes
+    -----
+    Overshoot, settling and rise time come from `control.step_info` on the depth relative to its initial value.
+    The saturated fraction weights each sample by its share of the time grid.
+    """
+    band = positive("band", band, "fraction of the step")
+    if band >= 1:
+        raise ValueError(f"band must be in (0, 1), a fraction of the step size; got {band!r}")
+    target = float(response.r[-1] if target is None else target)
+    z0 = float(response.z[0])
+    size = target - z0
+    if size == 0:
+        raise ValueError("target: the step size (target minus initial depth) must be nonzero")
+    y = response.z - z0
+    reached = np.any(np.sign(size) * (y - 0.9 * size) >= 0)
+    if reached:
+        info = control.step_info(y, response.t, yfinal=size, SettlingTimeThreshold=band)
+        overshoot = float(info["Overshoot"])
+        settling = None if math.isnan(info["SettlingTime"]) else float(info["SettlingTime"])
+        rise = float(info["RiseTime"])
+    else:
+        overshoot, settling, rise = 0.0, None, None
+    weights = np.gradient(response.t)
+    saturated = np.abs(response.u_cmd) > response.vehicle.thrust_max
+    peak_speed = float(np.max(np.abs(response.w)))
+    return StepMetrics(
+        overshoot_pct=overshoot, settling_time=settling, rise_time=rise,
+        steady_state_error=target - float(response.z[-1]), peak_speed=peak_speed,
+        speed_limit_exceeded=peak_speed > response.vehicle.speed_max,
+        peak_thrust=float(np.max(np.abs(response.u))),
+        saturated_fraction=float(np.sum(weights * saturated) / np.sum(weights)), band=band)

@@ -1,0 +1,309 @@
+"""Figures for the book: responses with their limits, the Ziegler-Nichols tangent, poles and the block diagram.
+
+Colours follow the Okabe-Ito palette, which colour-blind readers can tell apart, and every limit is drawn with a
+line style as well as a colour. Depth axes point down, as depth does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import FancyBboxPatch
+
+from .designs import ZieglerNichols
+from .simulation import Response
+
+__all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
+           "plot_poles", "plot_block_diagram"]
+
+COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
+"""Okabe-Ito colours, blue first."""
+
+LINESTYLES = ("-", "--", "-.", ":")
+
+STYLE = {
+    "figure.dpi": 80, "savefig.dpi": 80, "figure.figsize": (7.5, 4.5), "font.size": 10,
+    "axes.prop_cycle": plt.cycler(color=COLORS[:6]), "axes.grid": True, "grid.alpha": 0.3,
+    "legend.fontsize": 8.5, "legend.framealpha": 0.9,
+}
+"""Matplotlib settings of the book's figures: modest dpi, colour-blind-safe cycle."""
+
+LIMIT = {"color": "#555555", "linestyle": (0, (5, 3)), "linewidth": 1.0}
+SATURATION = {"color": COLORS[1], "alpha": 0.15, "linewidth": 0}
+
+
+@dataclass
+class ResponseFigure:
+    """A three-panel response figure (depth, speed, thrust) whose lines can be updated in place.
+
+    Attributes
+    ----------
+    fig : matplotlib.figure.Figure
+    axes : ndarray of Axes
+        Depth, vertical speed and thrust axes.
+    lines : dict
+        Line artists by name, for `update`.
+    """
+
+    fig: plt.Figure
+    axes: np.ndarray
+    lines: dict = field(default_factory=dict)
+
+    def update(self, response: Response) -> None:
+        """Redraw with a new response of the same vehicle: line data, limits, shading and axis ranges."""
+        _fill_response(self, response, label=None, color=COLORS[0], first=False)
+
+
+def _new_response_figure(title: str | None) -> ResponseFigure:
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7.5, 6.0), layout="constrained")
+    axes[0].set_ylabel("depth z [m]\n(positive down)")
+    axes[0].invert_yaxis()
+    axes[1].set_ylabel("speed z' [m/s]")
+    axes[2].set_ylabel("thrust u [N]")
+    axes[2].set_xlabel("time t [s]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    if title:
+        fig.suptitle(title, fontsize=11)
+    return ResponseFigure(fig=fig, axes=axes)
+
+
+def _fill_response(figure: ResponseFigure, response: Response, label, color, first: bool, linestyle="-") -> None:
+    ax_z, ax_w, ax_u = figure.axes
+    t, vehicle = response.t, response.vehicle
+    lines = figure.lines
+    if "r" not in lines:
+        lines["r"], = ax_z.plot(t, response.r, color=COLORS[6], linestyle=(0, (2, 2)), linewidth=1.0,
+                                label="reference r")
+        for sign, key in ((1, "w+"), (-1, "w-")):
+            lines[key] = ax_w.axhline(sign * vehicle.speed_max, **LIMIT, label="speed limit" if sign > 0 else None)
+        for sign, key in ((1, "u+"), (-1, "u-")):
+            lines[key] = ax_u.axhline(sign * vehicle.thrust_max, color=COLORS[1], linestyle="-.", linewidth=1.0,
+                                      label="thrust limit" if sign > 0 else None)
+    if first or "z" not in lines:
+        if response.sample_time is not None and np.any(response.z_measured != response.z):
+            ax_z.plot(t, response.z_measured, ".", color=COLORS[5], markersize=1.5, alpha=0.5,
+                      label="measured depth", zorder=1)
+        lines["z"], = ax_z.plot(t, response.z, color=color, linestyle=linestyle, linewidth=1.6,
+                                label=label or "depth z", zorder=3)
+        lines["w"], = ax_w.plot(t, response.w, color=color, linestyle=linestyle, linewidth=1.4, label=label)
+        lines["u"], = ax_u.plot(t, response.u, color=color, linestyle=linestyle, linewidth=1.4,
+                                label=label or "applied thrust")
+    else:
+        lines["r"].set_data(t, response.r)
+        lines["z"].set_data(t, response.z)
+        lines["w"].set_data(t, response.w)
+        lines["u"].set_data(t, response.u)
+        for key, value in (("w+", vehicle.speed_max), ("w-", -vehicle.speed_max),
+                           ("u+", vehicle.thrust_max), ("u-", -vehicle.thrust_max)):
+            lines[key].set_ydata([value, value])
+    if "shade" in lines:
+        lines.pop("shade").remove()
+    saturated = np.abs(response.u_cmd) > vehicle.thrust_max
+    lines["shade"] = ax_u.fill_between(t, -vehicle.thrust_max, vehicle.thrust_max, where=saturated, **SATURATION,
+                                       label="saturated" if saturated.any() else None, step="mid")
+    ax_z.set_xlim(t[0], t[-1])
+    _autoscale(ax_z, [response.z, response.r], invert=True)
+    _autoscale(ax_w, [response.w, [vehicle.speed_max, -vehicle.speed_max]])
+    _autoscale(ax_u, [response.u, [vehicle.thrust_max, -vehicle.thrust_max]])
+
+
+def _autoscale(ax, series, invert: bool = False) -> None:
+    values = np.concatenate([np.ravel(s) for s in series])
+    low, high = float(np.min(values)), float(np.max(values))
+    pad = 0.08 * (high - low or 1.0)
+    ax.set_ylim((high + pad, low - pad) if invert else (low - pad, high + pad))
+
+
+def _legends(figure: ResponseFigure) -> None:
+    for ax in figure.axes:
+        handles, labels = ax.get_legend_handles_labels()
+        if handles:
+            ax.legend(loc="best")
+
+
+def plot_response(response: Response, *, label: str | None = None, title: str | None = None) -> ResponseFigure:
+    """Plot depth, vertical speed and thrust of one response against the vehicle's limits.
+
+    The speed panel draws ``+-speed_max`` dashed; the thrust panel draws ``+-thrust_max`` dash-dotted and shades
+    the times when the command exceeds it (the thrust is saturated).
+
+    Parameters
+    ----------
+    response : Response
+        A simulated response.
+    label : str, optional
+        Legend label of the response.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    ResponseFigure
+    """
+    figure = _new_response_figure(title)
+    _fill_response(figure, response, label=label, color=COLORS[0], first=True)
+    _legends(figure)
+    return figure
+
+
+def plot_responses(responses: Sequence[Response], labels: Sequence[str], *,
+                   title: str | None = None) -> ResponseFigure:
+    """Overlay several responses of the same vehicle, each with its own colour and line style.
+
+    Parameters
+    ----------
+    responses : sequence of Response
+        Responses on the same vehicle.
+    labels : sequence of str
+        One legend label per response.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    ResponseFigure
+
+    Raises
+    ------
+    ValueError
+        If `responses` and `labels` differ in length, or `responses` is empty.
+    """
+    if len(responses) != len(labels) or not responses:
+        raise ValueError("responses and labels must be non-empty and of the same length")
+    figure = _new_response_figure(title)
+    ax_z, ax_w, ax_u = figure.axes
+    for k, (response, label) in enumerate(zip(responses, labels)):
+        style = {"color": COLORS[k % 6], "linestyle": LINESTYLES[k % 4]}
+        if k == 0:
+            _fill_response(figure, response, label=label, color=style["color"], first=True)
+            continue
+        ax_z.plot(response.t, response.z, linewidth=1.6, label=label, **style)
+        ax_w.plot(response.t, response.w, linewidth=1.4, label=label, **style)
+        ax_u.plot(response.t, response.u, linewidth=1.4, label=label, **style)
+    _autoscale(ax_z, [r.z for r in responses] + [responses[0].r], invert=True)
+    _autoscale(ax_w, [r.w for r in responses] + [[responses[0].vehicle.speed_max, -responses[0].vehicle.speed_max]])
+    _autoscale(ax_u, [r.u for r in responses])
+    _legends(figure)
+    return figure
+
+
+def plot_zn_tangent(zn: ZieglerNichols, *, title: str | None = None):
+    """Plot the step response read by Ziegler-Nichols with its inflection tangent, L and T marked.
+
+    Parameters
+    ----------
+    zn : ZieglerNichols
+        Result of `rovlib.ziegler_nichols`.
+    title : str, optional
+        Axes title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.5, 4.0), layout="constrained")
+    ax.plot(zn.time, zn.output, color=COLORS[0], linewidth=1.8, label="unit step response")
+    tangent_t = np.array([zn.L, zn.L + zn.T])
+    ax.plot(tangent_t, zn.slope * (tangent_t - zn.t_inflection) + zn.y_inflection, color=COLORS[1],
+            linestyle="--", linewidth=1.4, label="tangent at the inflection")
+    ax.plot([zn.t_inflection], [zn.y_inflection], "o", color=COLORS[1], label="inflection point")
+    ax.axhline(zn.K, **LIMIT, label=f"process gain K = {zn.K:.3g} m/N")
+    ax.annotate("", xy=(zn.L, 0.08 * zn.K), xytext=(0, 0.08 * zn.K), arrowprops={"arrowstyle": "<->"})
+    ax.text(zn.L / 2, 0.11 * zn.K, "L", ha="center")
+    ax.annotate("", xy=(zn.L + zn.T, 0.92 * zn.K), xytext=(zn.L, 0.92 * zn.K), arrowprops={"arrowstyle": "<->"})
+    ax.text(zn.L + zn.T / 2, 0.95 * zn.K, "T", ha="center")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("depth per newton [m/N]")
+    ax.set_ylim(0, 1.1 * zn.K)
+    ax.set_xlim(0, zn.time[-1])
+    ax.legend(loc="lower right")
+    if title:
+        ax.set_title(title)
+    return fig
+
+
+def plot_poles(poles: dict, *, title: str | None = None):
+    """Plot sets of poles in the complex plane, one marker per set.
+
+    Parameters
+    ----------
+    poles : dict of str to array_like
+        Label to poles [1/s].
+    title : str, optional
+        Axes title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    markers = ("x", "o", "s", "^", "D")
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(6.5, 3.5), layout="constrained")
+    for k, (label, values) in enumerate(poles.items()):
+        values = np.atleast_1d(np.asarray(values, dtype=complex))
+        ax.plot(values.real, values.imag, markers[k % 5], color=COLORS[k % 6], markersize=8, label=label,
+                markerfacecolor="none" if markers[k % 5] != "x" else None, markeredgewidth=1.6)
+    ax.axvline(0, color="black", linewidth=0.8)
+    ax.axhline(0, color="black", linewidth=0.8)
+    ax.set_xlabel("real part [1/s]")
+    ax.set_ylabel("imaginary part [1/s]")
+    ax.legend(loc="best")
+    if title:
+        ax.set_title(title)
+    return fig
+
+
+def plot_block_diagram():
+    """Draw the control architecture (the paper's Figure 1, signs corrected).
+
+    The reference r and the measured depth and speed feed both the FLC and the outer loop; their thrusts add,
+    the sum saturates at ``+-thrust_max`` and drives the heave dynamics.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(8.0, 3.2), layout="constrained")
+    ax.set_xlim(0, 10.4)
+    ax.set_ylim(0, 4)
+    ax.axis("off")
+
+    def box(x, y, width, text):
+        ax.add_patch(FancyBboxPatch((x - width / 2, y - 0.45), width, 0.9, boxstyle="round,pad=0.05",
+                                    facecolor="#E8F1F8", edgecolor=COLORS[0]))
+        ax.text(x, y, text, ha="center", va="center", fontsize=8)
+
+    def arrow(start, end, text=None, offset=(0.0, 0.12)):
+        ax.annotate("", xy=end, xytext=start, arrowprops={"arrowstyle": "->", "color": "black"})
+        if text:
+            ax.text((start[0] + end[0]) / 2 + offset[0], (start[1] + end[1]) / 2 + offset[1], text,
+                    ha="center", fontsize=9)
+
+    box(2.6, 3.0, 2.4, "outer loop\nPID or state feedback")
+    box(2.6, 1.4, 2.4, "FLC\n$\\hat c z'|z'| + \\hat m(\\ddot r + 2\\lambda\\dot e + \\lambda^2 e)$")
+    box(6.3, 2.2, 1.5, "saturation\n$\\pm$thrust_max")
+    box(8.55, 2.2, 2.2, "ROV heave\n$m\\ddot z + c\\dot z|\\dot z| + d = u$")
+    ax.add_patch(plt.Circle((4.75, 2.2), 0.18, facecolor="white", edgecolor="black"))
+    ax.text(4.75, 2.2, "+", ha="center", va="center", fontsize=10)
+    ax.text(0.15, 2.2, "r", fontsize=11, va="center")
+    ax.plot([0.35, 0.8], [2.2, 2.2], color="black", linewidth=1)
+    ax.plot([0.8, 0.8], [1.55, 3.15], color="black", linewidth=1)
+    arrow((0.8, 3.15), (1.38, 3.15))
+    arrow((0.8, 1.55), (1.38, 1.55))
+    arrow((3.82, 3.0), (4.62, 2.33), "v", offset=(0.05, 0.2))
+    arrow((3.82, 1.4), (4.62, 2.07), "$u_{FL}$", offset=(0.1, -0.35))
+    arrow((4.93, 2.2), (5.53, 2.2))
+    arrow((7.07, 2.2), (7.43, 2.2), "u", offset=(0.0, 0.15))
+    arrow((9.67, 2.2), (10.35, 2.2), "z", offset=(0.0, 0.15))
+    ax.plot([10.0, 10.0, 1.1, 1.1], [2.2, 0.35, 0.35, 2.85], color="black", linewidth=1)
+    arrow((1.1, 2.85), (1.38, 2.85))
+    arrow((1.1, 1.25), (1.38, 1.25))
+    ax.text(5.5, 0.5, "measured $z$, $\\dot z$;   $e = r - z$", fontsize=8.5, ha="center")
+    return fig

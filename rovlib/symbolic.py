@@ -1,0 +1,219 @@
+"""Symbolic derivations with sympy: the closed-loop error dynamics, the augmented system and the Riccati solution.
+
+The book derives every law rather than copying it from the paper. Each function here starts from the heave model
+``m z'' + c z'|z'| = u`` and the control law, and returns sympy objects that the chapters display.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+__all__ = [
+    "SYMBOLS", "ErrorDynamics", "flc_error_dynamics", "StateSpaceDerivation", "error_state_space",
+    "AugmentedDerivation", "augmented_system", "RiccatiSolution", "riccati_error_model",
+]
+
+t, p, s = sp.symbols("t p s")
+m, c, lam, v = sp.symbols("m c lambda v", positive=True)
+SYMBOLS = {"t": t, "p": p, "s": s, "m": m, "c": c, "lam": lam, "v": v}
+"""The sympy symbols used throughout: time t, characteristic variable p, Laplace variable s, mass m, drag c,
+FLC gain lambda and outer-loop thrust v."""
+
+
+@dataclass(frozen=True)
+class ErrorDynamics:
+    """Closed-loop error dynamics of the FLC substituted into the plant.
+
+    Attributes
+    ----------
+    law : sympy.Expr
+        The thrust u as a function of z(t), r(t) and their derivatives.
+    ode : sympy.Eq
+        The resulting ODE in the error e(t) = r(t) - z(t), as ``e'' = ...``.
+    characteristic : sympy.Expr
+        Its characteristic polynomial in p.
+    roots : list of sympy.Expr
+        Roots of the characteristic polynomial (with multiplicity).
+    """
+
+    law: sp.Expr
+    ode: sp.Eq
+    characteristic: sp.Expr
+    roots: list
+
+
+def flc_error_dynamics(sign: str = "corrected") -> ErrorDynamics:
+    """Substitute the FLC into ``m z'' + c z'|z'| = u`` and derive the error ODE.
+
+    Parameters
+    ----------
+    sign : {"corrected", "printed"}
+        ``"corrected"``: ``u = c z'|z'| + m (r'' + 2 lam e' + lam**2 e)``. ``"printed"``: the paper's Eq. 5,
+        ``u = c z'|z'| + m (r'' - 2 lam e' - lam**2 e)``, with its own definition ``e = r - z``.
+
+    Returns
+    -------
+    ErrorDynamics
+
+    Raises
+    ------
+    ValueError
+        If `sign` is neither ``"corrected"`` nor ``"printed"``.
+    """
+    if sign not in ("corrected", "printed"):
+        raise ValueError(f"sign must be 'corrected' or 'printed'; got {sign!r}")
+    z, r, e = sp.Function("z")(t), sp.Function("r")(t), sp.Function("e")(t)
+    error = r - z
+    k = 1 if sign == "corrected" else -1
+    law = c * z.diff(t) * sp.Abs(z.diff(t)) + m * (r.diff(t, 2) + k * (2 * lam * error.diff(t) + lam**2 * error))
+    z_ddot = sp.solve(sp.Eq(m * sp.Symbol("zdd") + c * z.diff(t) * sp.Abs(z.diff(t)), law), sp.Symbol("zdd"))[0]
+    e_ddot = sp.simplify((r.diff(t, 2) - z_ddot).subs(z, r - e).doit())
+    characteristic = sp.expand(p**2 - e_ddot.subs({e.diff(t, 2): p**2, e.diff(t): p, e: 1}))
+    roots = [root for root, count in sp.roots(characteristic, p).items() for _ in range(count)]
+    return ErrorDynamics(law=law, ode=sp.Eq(e.diff(t, 2), e_ddot), characteristic=characteristic, roots=roots)
+
+
+@dataclass(frozen=True)
+class StateSpaceDerivation:
+    """The error model derived symbolically: ``x' = A x + B v``, ``y = C x``.
+
+    Attributes
+    ----------
+    A, B, C : sympy.Matrix
+        Matrices in the states `states`.
+    states : tuple of sympy.Symbol
+        ``(z - r, z' - r')``, written ``x1, x2``.
+    rates : sympy.Matrix
+        The derived ``[x1', x2']`` before reading off A and B.
+    """
+
+    A: sp.Matrix
+    B: sp.Matrix
+    C: sp.Matrix
+    states: tuple
+    rates: sp.Matrix
+
+
+def error_state_space() -> StateSpaceDerivation:
+    """Derive the error model (paper Eq. 6) from the plant and the corrected FLC plus an outer thrust v.
+
+    Returns
+    -------
+    StateSpaceDerivation
+        With ``x1 = z - r`` and ``x2 = z' - r'``: ``A = [[0, 1], [-lam**2, -2 lam]]``, ``B = [0, 1/m]``.
+    """
+    z, w, r, r_dot, r_ddot = sp.symbols("z w r rdot rddot", real=True)
+    x1, x2 = sp.symbols("x1 x2", real=True)
+    u_fl = c * w * sp.Abs(w) + m * (r_ddot + 2 * lam * (r_dot - w) + lam**2 * (r - z))
+    z_ddot = (u_fl + v - c * w * sp.Abs(w)) / m
+    rates = sp.Matrix([w - r_dot, z_ddot - r_ddot]).subs({z: x1 + r, w: x2 + r_dot})
+    rates = sp.simplify(rates)
+    A = rates.jacobian([x1, x2])
+    B = rates.jacobian([v])
+    return StateSpaceDerivation(A=A, B=B, C=sp.Matrix([[1, 0]]), states=(x1, x2), rates=rates)
+
+
+@dataclass(frozen=True)
+class AugmentedDerivation:
+    """The integrator-augmented system under state feedback ``v = -K x_a``.
+
+    Attributes
+    ----------
+    A, B : sympy.Matrix
+        ``Aa = [[A, 0], [-C, 0]]`` and ``Ba = [B; 0]``.
+    gains : tuple of sympy.Symbol
+        ``(k1, k2, k3)``.
+    controllability : sympy.Matrix
+        ``[Ba, Aa Ba, Aa^2 Ba]``.
+    characteristic : sympy.Expr
+        ``det(s I - (Aa - Ba K))``, expanded in s.
+    pole_gains : dict
+        Gains that give the characteristic polynomial ``(s - p1)(s - p2)(s - p3)``, in the symbols `poles`.
+    poles : tuple of sympy.Symbol
+        ``(p1, p2, p3)``.
+    """
+
+    A: sp.Matrix
+    B: sp.Matrix
+    gains: tuple
+    controllability: sp.Matrix
+    characteristic: sp.Expr
+    pole_gains: dict
+    poles: tuple
+
+
+def augmented_system() -> AugmentedDerivation:
+    """Augment the derived error model with ``int(r - z) dt`` and derive its closed-loop polynomial (Eq. 8).
+
+    Returns
+    -------
+    AugmentedDerivation
+    """
+    model = error_state_space()
+    A = sp.Matrix(sp.BlockMatrix([[model.A, sp.zeros(2, 1)], [-model.C, sp.zeros(1, 1)]]))
+    B = sp.Matrix.vstack(model.B, sp.zeros(1, 1))
+    gains = sp.symbols("k1 k2 k3", real=True)
+    K = sp.Matrix([gains])
+    controllability = sp.Matrix.hstack(B, A * B, A * A * B)
+    characteristic = sp.expand((s * sp.eye(3) - (A - B * K)).det())
+    poles = sp.symbols("p1 p2 p3")
+    desired = sp.expand((s - poles[0]) * (s - poles[1]) * (s - poles[2]))
+    equations = [sp.Eq(characteristic.coeff(s, n), desired.coeff(s, n)) for n in range(3)]
+    pole_gains = sp.solve(equations, gains, dict=True)[0]
+    return AugmentedDerivation(A=A, B=B, gains=gains, controllability=controllability,
+                               characteristic=characteristic, pole_gains=pole_gains, poles=poles)
+
+
+@dataclass(frozen=True)
+class RiccatiSolution:
+    """Symbolic LQR solution of the two-state error model with ``Q = diag(q1, q2)`` and scalar R.
+
+    Attributes
+    ----------
+    P : sympy.Matrix
+        The stabilizing (positive definite) solution of ``A^T P + P A - P B R^-1 B^T P + Q = 0``.
+    K : sympy.Matrix
+        ``R^-1 B^T P``.
+    equations : list of sympy.Expr
+        The three independent entries of the Riccati equation, each = 0.
+    weights : tuple of sympy.Symbol
+        ``(q1, q2, R)``.
+    """
+
+    P: sp.Matrix
+    K: sp.Matrix
+    equations: list
+    weights: tuple
+
+
+def riccati_error_model() -> RiccatiSolution:
+    """Solve the algebraic Riccati equation of the error model in closed form.
+
+    The paper's Eq. 10 prints ``P B^-1 B' P``; the term is ``P B R^-1 B^T P`` (B is not square). Entry (1, 1) gives
+    p12, then (2, 2) gives p22 and (1, 2) gives p11; at each step the root that makes P positive definite is kept.
+
+    Returns
+    -------
+    RiccatiSolution
+    """
+    model = error_state_space()
+    q1, q2, R = sp.symbols("q1 q2 R", positive=True)
+    p11, p12, p22 = sp.symbols("p11 p12 p22", real=True)
+    P = sp.Matrix([[p11, p12], [p12, p22]])
+    A, B = model.A, model.B
+    residual = A.T * P + P * A - P * B * B.T * P / R + sp.diag(q1, q2)
+    equations = [sp.expand(residual[0, 0]), sp.expand(residual[0, 1]), sp.expand(residual[1, 1])]
+    probe = {q1: 1, q2: 1, R: 1, m: 1, lam: sp.Rational(1, 10)}
+
+    def positive_root(equation, unknown, known):
+        roots = sp.solve(equation.subs(known), unknown)
+        return next(root for root in roots if root.subs(probe).evalf() > 0)
+
+    known = {}
+    known[p12] = positive_root(equations[0], p12, known)
+    known[p22] = positive_root(equations[2], p22, known)
+    known[p11] = sp.solve(equations[1].subs(known), p11)[0]
+    P = P.subs(known)
+    return RiccatiSolution(P=P, K=sp.simplify(B.T * P / R), equations=equations, weights=(q1, q2, R))

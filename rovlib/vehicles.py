@@ -1,0 +1,103 @@
+"""ROV heave parameters: the three vehicles of the paper.
+
+A `Vehicle` holds what the heave model ``m z'' + c z'|z'| + d = u`` and its limits need, in SI units. The paper gives
+thrust limits in kilogram-force; they are converted to newtons here, once, with `KGF`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ._validate import positive
+
+__all__ = ["KGF", "Vehicle", "SIRI", "RRC", "NEROV", "VEHICLES", "get_vehicle"]
+
+KGF = 9.80665
+"""Newtons per kilogram-force (standard gravity) [N/kgf]."""
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Heave-axis parameters of a remotely operated vehicle.
+
+    Parameters
+    ----------
+    name : str
+        Short name, used in tables and legends.
+    mass : float
+        Rigid-body mass plus hydrodynamic added mass in heave, m [kg].
+    drag : float
+        Quadratic damping coefficient c in ``c z'|z'|`` [kg/m].
+    thrust_max : float
+        Largest vertical thrust the thrusters give, in either direction [N].
+    speed_max : float
+        Largest allowed vertical speed, a design specification [m/s].
+    source : str
+        Where the numbers come from.
+
+    Raises
+    ------
+    ValueError
+        If `mass`, `drag`, `thrust_max` or `speed_max` is not a finite number > 0.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> round(rl.SIRI.thrust_max, 2)
+    96.11
+    """
+
+    name: str
+    mass: float
+    drag: float
+    thrust_max: float
+    speed_max: float
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        for field, unit in (("mass", "kg"), ("drag", "kg/m"), ("thrust_max", "N"), ("speed_max", "m/s")):
+            object.__setattr__(self, field, positive(field, getattr(self, field), unit))
+
+    @property
+    def terminal_speed(self) -> float:
+        """Steady vertical speed under full thrust, ``sqrt(thrust_max / drag)`` [m/s]."""
+        return math.sqrt(self.thrust_max / self.drag)
+
+
+_PAPER = "Feedback Linearization Controllers for ROV Depth Control, Sec. 2"
+
+SIRI = Vehicle("SIRI", mass=123.275, drag=72.5, thrust_max=9.8 * KGF, speed_max=0.5,
+               source=f"{_PAPER}; SIRI, ARMTEC Tecnologia em Robótica")
+RRC = Vehicle("RRC", mass=115.0, drag=104.4, thrust_max=4.5 * KGF, speed_max=0.2,
+              source=f"{_PAPER}; RRC ROV, the paper's ref. [7]")
+NEROV = Vehicle("NEROV", mass=180.0, drag=150.0, thrust_max=3.0 * KGF, speed_max=0.6,
+                source=f"{_PAPER}; NEROV, the paper's ref. [8]")
+
+VEHICLES: dict[str, Vehicle] = {v.name: v for v in (SIRI, RRC, NEROV)}
+"""The paper's three vehicles by name."""
+
+
+def get_vehicle(vehicle: str | Vehicle) -> Vehicle:
+    """Return a `Vehicle`, looking a name up in `VEHICLES`.
+
+    Parameters
+    ----------
+    vehicle : str or Vehicle
+        A vehicle, or one of the names ``"SIRI"``, ``"RRC"``, ``"NEROV"`` (any case).
+
+    Returns
+    -------
+    Vehicle
+
+    Raises
+    ------
+    ValueError
+        If the name is not one of the known vehicles.
+    """
+    if isinstance(vehicle, Vehicle):
+        return vehicle
+    key = str(vehicle).upper()
+    if key not in VEHICLES:
+        raise ValueError(f"vehicle must be one of {sorted(VEHICLES)} or a Vehicle; got {vehicle!r}")
+    return VEHICLES[key]

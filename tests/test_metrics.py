@@ -1,0 +1,71 @@
+"""Step metrics against analytic second-order responses."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+import rovlib as rl
+
+
+def response_from(t, z, vehicle=rl.SIRI, u_cmd=None):
+    z = np.asarray(z, dtype=float)
+    u_cmd = np.zeros_like(t) if u_cmd is None else np.asarray(u_cmd, dtype=float)
+    return rl.Response(t=t, z=z, w=np.gradient(z, t), u=np.clip(u_cmd, -vehicle.thrust_max, vehicle.thrust_max),
+                       u_cmd=u_cmd, r=np.ones_like(t), z_measured=z, integral=np.zeros_like(t), vehicle=vehicle)
+
+
+@pytest.mark.parametrize("zeta", [0.3, 0.5, 0.7])
+def test_overshoot_of_underdamped_second_order(zeta):
+    omega = 1.0
+    t = np.linspace(0, 40, 40001)
+    wd = omega * math.sqrt(1 - zeta**2)
+    z = 1 - np.exp(-zeta * omega * t) * (np.cos(wd * t) + zeta / math.sqrt(1 - zeta**2) * np.sin(wd * t))
+    metrics = rl.step_metrics(response_from(t, z))
+    assert metrics.overshoot_pct == pytest.approx(100 * math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2)),
+                                                  rel=1e-4)
+
+
+@pytest.mark.parametrize("band", [0.02, 0.05])
+@pytest.mark.parametrize("lam", [0.1, 0.3])
+def test_settling_time_of_critically_damped_flc(lam, band):
+    response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, lam), rl.step(2.0), 10.0 / lam * 1.5, dt=0.01)
+    x = brentq(lambda x: (1 + x) * math.exp(-x) - band, 1.0, 20.0)
+    metrics = rl.step_metrics(response, band=band)
+    assert metrics.settling_time == pytest.approx(x / lam, abs=0.011)
+    assert metrics.overshoot_pct == pytest.approx(0.0, abs=1e-6)
+    # Speed peaks at t = 1/lam with R lam / e.
+    assert metrics.peak_speed == pytest.approx(2.0 * lam / math.e, rel=1e-5)
+    assert metrics.peak_thrust == pytest.approx(rl.SIRI.mass * lam**2 * 2.0, rel=1e-6)
+    assert metrics.saturated_fraction == 0.0
+
+
+def test_not_settled_and_not_risen_give_none():
+    t = np.linspace(0, 10, 101)
+    metrics = rl.step_metrics(response_from(t, 0.5 * t / 10))
+    assert metrics.settling_time is None and metrics.rise_time is None
+    assert metrics.steady_state_error == pytest.approx(0.5)
+    assert not metrics.meets_specification()
+
+
+def test_saturated_fraction_and_speed_limit():
+    t = np.linspace(0, 10, 1001)
+    u_cmd = np.where(t < 5, 2 * rl.SIRI.thrust_max, 0.0)
+    metrics = rl.step_metrics(response_from(t, 1 - np.exp(-t), u_cmd=u_cmd))
+    assert metrics.saturated_fraction == pytest.approx(0.5, abs=0.002)
+    assert metrics.peak_thrust == pytest.approx(rl.SIRI.thrust_max)
+    assert metrics.speed_limit_exceeded  # z' = e^-t peaks at 1 m/s > 0.5 m/s
+
+
+@pytest.mark.parametrize("band", [0.0, 1.0, -0.1, math.nan])
+def test_bad_band(band):
+    t = np.linspace(0, 10, 11)
+    with pytest.raises(ValueError, match="band must be"):
+        rl.step_metrics(response_from(t, 1 - np.exp(-t)), band=band)
+
+
+def test_zero_step_rejected():
+    t = np.linspace(0, 10, 11)
+    with pytest.raises(ValueError, match="step size"):
+        rl.step_metrics(response_from(t, np.zeros_like(t)), target=0.0)
