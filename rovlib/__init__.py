@@ -13,7 +13,7 @@ The companion library of the book. Data flows one way::
 
 from .designs import LQRDesign, ZieglerNichols, augment, error_model, lqr, pole_placement, ziegler_nichols
 from .laws import PID, Controller, OpenLoop, StateFeedback
-from .metrics import StepMetrics, step_metrics
+from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
 from .references import Reference, staircase, step
 from .simulation import Response, simulate
 from .vehicles import KGF, NEROV, RRC, SIRI, VEHICLES, Vehicle, get_vehicle
@@ -24,5 +24,5 @@ __all__ = [
     "PID", "StateFeedback", "Controller", "OpenLoop",
     "error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
     "Response", "simulate",
-    "StepMetrics", "step_metrics",
+    "StepMetrics", "step_metrics", "critically_damped_settling_time",
 ]

@@ -133,11 +133,14 @@ class Controller:
         If True, the integrator uses back-calculation while the thrust saturates:
         ``d/dt int = e + (u - u_cmd) / (k_i T_t)`` with ``T_t = sqrt(Ti Td)`` (``Ti`` when there is no derivative
         action). Default False, as in the paper.
+    sign : {"corrected", "printed"}, optional
+        ``"corrected"`` (default) is the law above. ``"printed"`` is the paper's Eq. 5 as printed,
+        ``u_FL = c_hat z'|z'| + m_hat (r'' - 2 lam (r' - z') - lam**2 (r - z))``, kept to show that it diverges.
 
     Raises
     ------
     ValueError
-        If `lam` is not > 0, `outer` is of an unknown type, or a vehicle name is unknown.
+        If `lam` is not > 0, `outer` is of an unknown type, `sign` is unknown, or a vehicle name is unknown.
 
     Notes
     -----
@@ -151,12 +154,15 @@ class Controller:
     outer: PID | StateFeedback | None = None
     model: Vehicle | None = None
     anti_windup: bool = False
+    sign: str = "corrected"
     gains: tuple[float, float, float] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "vehicle", get_vehicle(self.vehicle))
         object.__setattr__(self, "model", get_vehicle(self.model) if self.model is not None else self.vehicle)
         object.__setattr__(self, "lam", positive("lam", self.lam, "1/s"))
+        if self.sign not in ("corrected", "printed"):
+            raise ValueError(f"sign must be 'corrected' or 'printed'; got {self.sign!r}")
         outer = self.outer
         if outer is None:
             gains = (0.0, 0.0, 0.0)
@@ -167,6 +173,12 @@ class Controller:
         else:
             raise ValueError(f"outer must be None, a PID or a StateFeedback; got {type(outer).__name__}")
         object.__setattr__(self, "gains", gains)
+
+    @property
+    def flc_gains(self) -> tuple[float, float]:
+        """FLC feedback on ``r - z`` and on ``-z'``: ``(m_hat lam**2, 2 m_hat lam)``, negated for the printed sign."""
+        k = 1.0 if self.sign == "corrected" else -1.0
+        return k * self.model.mass * self.lam**2, k * 2.0 * self.model.mass * self.lam
 
     @property
     def tracking_time(self) -> float:
@@ -195,7 +207,6 @@ class Controller:
             ``u_FL + v`` [N].
         """
         kp, kd, ki = self.gains
-        m_hat, c_hat, lam = self.model.mass, self.model.drag, self.lam
-        w = np.asarray(w, dtype=float) if not np.isscalar(w) else w
-        return (c_hat * w * abs(w) + (m_hat * lam**2 + kp) * (r - z) - (2 * m_hat * lam + kd) * w
-                + ki * integral)
+        k_e, k_w = self.flc_gains
+        w = np.asarray(w, dtype=float)
+        return self.model.drag * w * np.abs(w) + (k_e + kp) * (r - z) - (k_w + kd) * w + ki * integral

@@ -11,11 +11,12 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+from scipy.optimize import brentq
 
 from ._validate import positive
 from .simulation import Response
 
-__all__ = ["StepMetrics", "step_metrics"]
+__all__ = ["StepMetrics", "step_metrics", "critically_damped_settling_time"]
 
 
 @dataclass(frozen=True)
@@ -117,3 +118,38 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
         speed_limit_exceeded=peak_speed > response.vehicle.speed_max,
         peak_thrust=float(np.max(np.abs(response.u))),
         saturated_fraction=float(np.sum(weights * saturated) / np.sum(weights)), band=band)
+
+
+def critically_damped_settling_time(lam: float, band: float = 0.02) -> float:
+    """Settling time of the critically damped FLC loop, ``e'' + 2 lam e' + lam**2 e = 0``, after a step.
+
+    The step response ``1 - (1 + lam t) exp(-lam t)`` rises monotonically, so it settles when
+    ``(1 + x) exp(-x) = band`` with ``x = lam t``.
+
+    Parameters
+    ----------
+    lam : float
+        FLC gain lambda > 0 [1/s].
+    band : float, optional
+        Settling band as a fraction of the step, 0 < band < 1; default 0.02.
+
+    Returns
+    -------
+    float
+        Settling time [s].
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not > 0 or `band` is not in (0, 1).
+
+    Examples
+    --------
+    >>> round(critically_damped_settling_time(0.1), 1)
+    58.3
+    """
+    lam = positive("lam", lam, "1/s")
+    band = positive("band", band, "fraction of the step")
+    if band >= 1:
+        raise ValueError(f"band must be in (0, 1), a fraction of the step size; got {band!r}")
+    return brentq(lambda x: (1.0 + x) * np.exp(-x) - band, 0.0, 1e3) / lam

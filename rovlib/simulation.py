@@ -152,11 +152,11 @@ class _Law:
             self.constant, self.c_hat, self.k_e, self.k_w, self.ki, self.k_aw = controller.thrust, 0, 0, 0, 0, 0
             return
         kp, kd, ki = controller.gains
-        model, lam = controller.model, controller.lam
+        flc_e, flc_w = controller.flc_gains
         self.constant = 0.0
-        self.c_hat = model.drag
-        self.k_e = model.mass * lam**2 + kp
-        self.k_w = 2.0 * model.mass * lam + kd
+        self.c_hat = controller.model.drag
+        self.k_e = flc_e + kp
+        self.k_w = flc_w + kd
         self.ki = ki
         self.k_aw = 1.0 / (ki * controller.tracking_time) if controller.anti_windup and ki > 0 else 0.0
 

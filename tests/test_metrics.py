@@ -69,3 +69,11 @@ def test_zero_step_rejected():
     t = np.linspace(0, 10, 11)
     with pytest.raises(ValueError, match="step size"):
         rl.step_metrics(response_from(t, np.zeros_like(t)), target=0.0)
+
+
+@pytest.mark.parametrize("lam", [0.05, 0.1, 0.5])
+def test_analytic_settling_time_matches_simulation(lam):
+    response = rl.simulate(rl.NEROV, rl.Controller(rl.NEROV, lam), rl.step(0.1), 15.0 / lam, dt=0.005 / lam)
+    assert response.u_cmd.max() < rl.NEROV.thrust_max
+    assert rl.critically_damped_settling_time(lam) == pytest.approx(rl.step_metrics(response).settling_time,
+                                                                    abs=0.006 / lam)

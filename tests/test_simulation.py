@@ -183,3 +183,19 @@ def test_bad_references():
         rl.staircase([(0.0, 1.0), (0.0, 2.0)])
     with pytest.raises(ValueError, match="non-empty sequence of \\(time, depth\\) pairs"):
         rl.staircase([])
+
+
+def test_printed_flc_sign_diverges():
+    # The paper's Eq. 5 as printed: e'' - 2 lam e' - lam^2 e = 0, roots p = lam (1 +- sqrt 2). From e(0) = R,
+    # e'(0) = 0: e = R (p1 exp(p2 t) - p2 exp(p1 t)) / (p1 - p2), while the thrust stays unsaturated.
+    depth = 0.1
+    response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM, sign="printed"), rl.step(depth), 40.0)
+    p1, p2 = LAM * (1 + math.sqrt(2)), LAM * (1 - math.sqrt(2))
+    unsaturated = np.cumprod(np.abs(response.u_cmd) < rl.SIRI.thrust_max).astype(bool)
+    assert response.t[unsaturated][-1] > 15.0
+    t = response.t[unsaturated]
+    e = depth * (p1 * np.exp(p2 * t) - p2 * np.exp(p1 * t)) / (p1 - p2)
+    np.testing.assert_allclose(depth - response.z[unsaturated], e, atol=1e-6)
+    assert abs(response.z[-1]) > 10 * depth
+    with pytest.raises(ValueError, match="sign must be 'corrected' or 'printed'"):
+        rl.Controller(rl.SIRI, LAM, sign="minus")
