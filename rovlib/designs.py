@@ -20,7 +20,8 @@ from ._validate import finite_array, positive
 from .laws import PID, StateFeedback
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr"]
+__all__ = ["error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
+           "FLCStepLimits", "flc_step_limits"]
 
 
 def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
@@ -305,3 +306,113 @@ def lqr(vehicle: Vehicle | str, lam: float, Q, R: float) -> LQRDesign:
         raise ValueError(f"Q, R: no stabilizing LQR solution for Q = {Q.tolist()}, R = {R}; weight the integral "
                          "state (Q[2, 2] > 0)")
     return LQRDesign(K=np.ravel(gains), P=np.asarray(P), poles=np.asarray(poles), Q=Q, R=R)
+
+
+@dataclass(frozen=True)
+class FLCStepLimits:
+    """The largest depth steps the FLC alone takes within the vehicle's limits.
+
+    Attributes
+    ----------
+    vehicle : str
+        Vehicle name.
+    lam : float
+        FLC gain lambda [1/s].
+    speed_limited_depth : float
+        Largest step whose peak speed ``R lam / e`` stays within `speed_max` [m].
+    thrust_limited_depth : float
+        Largest step whose ideal thrust ``|m z'' + c z'|z'||`` stays within `thrust_max` [m].
+    largest_depth : float
+        The smaller of the two: the largest step with neither limit broken [m].
+    binding : str
+        Which limit binds first, ``"speed"`` or ``"thrust"``.
+    thrust_peak_time : float
+        Time at which the thrust reaches `thrust_max` for the step `thrust_limited_depth` [s].
+    """
+
+    vehicle: str
+    lam: float
+    speed_limited_depth: float
+    thrust_limited_depth: float
+    largest_depth: float
+    binding: str
+    thrust_peak_time: float
+
+
+def _first_root(a: float, b: float, thrust_max: float) -> float:
+    """Smallest R > 0 with ``|a R**2 + b R| = thrust_max`` (a >= 0), or inf."""
+    roots = []
+    for target in (thrust_max, -thrust_max):
+        if a == 0.0:
+            if b != 0.0 and target / b > 0:
+                roots.append(target / b)
+            continue
+        discriminant = b * b + 4.0 * a * target
+        if discriminant >= 0.0:
+            roots += [R for R in ((-b + sign * math.sqrt(discriminant)) / (2.0 * a) for sign in (1.0, -1.0)) if R > 0]
+    return min(roots, default=math.inf)
+
+
+def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
+    """Largest depth step the FLC alone (no outer loop) takes without saturating or breaking the speed limit.
+
+    With an exact model and no saturation, a step of R [m] from rest gives the critically damped response
+    ``z = R (1 - (1 + lam t) exp(-lam t))``, whose speed ``z' = R lam**2 t exp(-lam t)`` peaks at ``t = 1/lam``
+    with ``R lam / e``. The thrust along it, with ``x = lam t``, is::
+
+        u = m z'' + c z'|z'| = m lam**2 (1 - x) exp(-x) R + c lam**2 x**2 exp(-2 x) R**2
+
+    At each x, ``|u| = thrust_max`` is a quadratic in R; its smallest positive root, minimized over x, is the
+    thrust-limited step.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+
+    Returns
+    -------
+    FLCStepLimits
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not > 0 or the vehicle is unknown.
+
+    Notes
+    -----
+    The heave model is odd in (z, u), so the limits hold for ascents as well as dives. The minimum over x is
+    bracketed on a grid of ``x`` in [0, 30] and refined with `scipy.optimize.minimize_scalar`.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> round(rl.flc_step_limits(rl.RRC, 0.1).speed_limited_depth, 2)
+    5.44
+    """
+    from scipy.optimize import minimize_scalar
+
+    vehicle = get_vehicle(vehicle)
+    lam = positive("lam", lam, "1/s")
+    m, c, thrust_max = vehicle.mass, vehicle.drag, vehicle.thrust_max
+
+    def depth_at(x: float) -> float:
+        return _first_root(c * lam**2 * x * x * math.exp(-2.0 * x), m * lam**2 * (1.0 - x) * math.exp(-x),
+                           thrust_max)
+
+    grid = np.linspace(0.0, 30.0, 3001)
+    depths = np.array([depth_at(x) for x in grid])
+    i = int(np.argmin(depths))
+    x_best, thrust_depth = float(grid[i]), float(depths[i])
+    if 0 < i < len(grid) - 1:
+        refined = minimize_scalar(depth_at, bounds=(grid[i - 1], grid[i + 1]), method="bounded",
+                                  options={"xatol": 1e-10})
+        if refined.fun < thrust_depth:
+            x_best, thrust_depth = float(refined.x), float(refined.fun)
+    speed_depth = vehicle.speed_max * math.e / lam
+    binding = "speed" if speed_depth <= thrust_depth else "thrust"
+    return FLCStepLimits(vehicle=vehicle.name, lam=lam, speed_limited_depth=speed_depth,
+                         thrust_limited_depth=thrust_depth, largest_depth=min(speed_depth, thrust_depth),
+                         binding=binding, thrust_peak_time=x_best / lam)

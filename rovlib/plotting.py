@@ -17,7 +17,7 @@ from .designs import ZieglerNichols
 from .simulation import Response
 
 __all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
-           "plot_poles", "plot_block_diagram"]
+           "plot_poles", "plot_block_diagram", "plot_open_loop"]
 
 COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
 """Okabe-Ito colours, blue first."""
@@ -306,4 +306,49 @@ def plot_block_diagram():
     arrow((1.1, 2.85), (1.38, 2.85))
     arrow((1.1, 1.25), (1.38, 1.25))
     ax.text(5.5, 0.5, "measured $z$, $\\dot z$;   $e = r - z$", fontsize=8.5, ha="center")
+    return fig
+
+
+def plot_open_loop(responses: Sequence[Response], *, title: str | None = None):
+    """Plot open-loop speed responses of several vehicles with their terminal speeds and speed limits.
+
+    Each vehicle gets one colour. Its speed is a solid line; its terminal speed ``sqrt(|u|/c)`` (from the final
+    applied thrust) is dotted and its speed limit dashed, so the three can be told apart without colour.
+
+    Parameters
+    ----------
+    responses : sequence of Response
+        Open-loop responses (e.g. `rovlib.OpenLoop` at full thrust), one per vehicle.
+    title : str, optional
+        Axes title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        If `responses` is empty.
+    """
+    if not responses:
+        raise ValueError("responses must hold at least one Response")
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.5, 4.2), layout="constrained")
+    t_end = max(float(r.t[-1]) for r in responses)
+    for k, response in enumerate(responses):
+        vehicle, color = response.vehicle, COLORS[k % 6]
+        terminal = float(np.sqrt(abs(response.u[-1]) / vehicle.drag))
+        ax.plot(response.t, response.w, color=color, linestyle="-", linewidth=1.8, label=f"{vehicle.name} speed")
+        ax.axhline(terminal, color=color, linestyle=":", linewidth=1.4,
+                   label=f"{vehicle.name} terminal speed {terminal:.2f} m/s")
+        ax.axhline(vehicle.speed_max, color=color, linestyle=(0, (6, 3)), linewidth=1.2,
+                   label=f"{vehicle.name} speed limit {vehicle.speed_max:.2f} m/s")
+    ax.set_xlim(0.0, t_end)
+    ax.set_ylim(0.0, 1.1 * max(max(r.vehicle.speed_max, float(np.max(r.w))) for r in responses))
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("speed z' [m/s] (positive down)")
+    ax.legend(loc="lower right", ncols=len(responses), fontsize=7.5)
+    if title:
+        ax.set_title(title)
     return fig

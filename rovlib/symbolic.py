@@ -13,6 +13,7 @@ import sympy as sp
 __all__ = [
     "SYMBOLS", "ErrorDynamics", "flc_error_dynamics", "StateSpaceDerivation", "error_state_space",
     "AugmentedDerivation", "augmented_system", "RiccatiSolution", "riccati_error_model",
+    "RestoringForces", "restoring_forces",
 ]
 
 t, p, s = sp.symbols("t p s")
@@ -217,3 +218,60 @@ def riccati_error_model() -> RiccatiSolution:
     known[p11] = sp.solve(equations[1].subs(known), p11)[0]
     P = P.subs(known)
     return RiccatiSolution(P=P, K=sp.simplify(B.T * P / R), equations=equations, weights=(q1, q2, R))
+
+
+@dataclass(frozen=True)
+class RestoringForces:
+    """Fossen's restoring forces and moments ``g(eta)`` of a submerged vehicle, in body axes.
+
+    Attributes
+    ----------
+    g : sympy.Matrix, shape (6, 1)
+        ``[X, Y, Z, K, M, N]``: forces [N] and moments [N m] that appear as ``+ g`` on the left of paper Eq. 1.
+    weight, buoyancy : sympy.Symbol
+        W and B [N].
+    r_g, r_b : tuple of sympy.Symbol
+        Centres of gravity and buoyancy ``(x, y, z)`` in body axes [m] (z down).
+    angles : tuple of sympy.Symbol
+        Roll, pitch and yaw ``(phi, theta, psi)`` [rad].
+    coincident_centres : dict
+        Substitution ``r_b = r_g = 0``: both centres at the body origin (the paper's second and third assumptions).
+    neutral_buoyancy : dict
+        Substitution ``B = W``.
+    """
+
+    g: sp.Matrix
+    weight: sp.Symbol
+    buoyancy: sp.Symbol
+    r_g: tuple
+    r_b: tuple
+    angles: tuple
+    coincident_centres: dict
+    neutral_buoyancy: dict
+
+
+def restoring_forces() -> RestoringForces:
+    """Derive the restoring vector ``g(eta)`` from the weight W at r_g and the buoyancy B at r_b.
+
+    The weight points down and the buoyancy up in the inertial frame (z down); rotated into body axes by the
+    roll-pitch-yaw matrix they give ``g = -[f_g + f_b; r_g x f_g + r_b x f_b]`` (Fossen 2011, Sec. 4.1).
+
+    Returns
+    -------
+    RestoringForces
+        In heave, ``g[2] = -(W - B) cos(theta) cos(phi)``: the paper's ``g = -(W - B)`` at zero attitude.
+    """
+    W, B = sp.symbols("W B", positive=True)
+    phi, theta, psi = sp.symbols("phi theta psi", real=True)
+    r_g = sp.symbols("x_g y_g z_g", real=True)
+    r_b = sp.symbols("x_b y_b z_b", real=True)
+    rx = sp.Matrix([[1, 0, 0], [0, sp.cos(phi), -sp.sin(phi)], [0, sp.sin(phi), sp.cos(phi)]])
+    ry = sp.Matrix([[sp.cos(theta), 0, sp.sin(theta)], [0, 1, 0], [-sp.sin(theta), 0, sp.cos(theta)]])
+    rz = sp.Matrix([[sp.cos(psi), -sp.sin(psi), 0], [sp.sin(psi), sp.cos(psi), 0], [0, 0, 1]])
+    to_body = (rz * ry * rx).T
+    f_g, f_b = to_body * sp.Matrix([0, 0, W]), to_body * sp.Matrix([0, 0, -B])
+    moments = sp.Matrix(r_g).cross(f_g) + sp.Matrix(r_b).cross(f_b)
+    g = sp.simplify(-sp.Matrix.vstack(f_g + f_b, moments))
+    coincident = {**{q: 0 for q in r_b}, **{q: 0 for q in r_g}}
+    return RestoringForces(g=g, weight=W, buoyancy=B, r_g=tuple(r_g), r_b=tuple(r_b), angles=(phi, theta, psi),
+                           coincident_centres=coincident, neutral_buoyancy={B: W})
