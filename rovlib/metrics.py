@@ -44,6 +44,8 @@ class StepMetrics:
         Fraction of the run during which the commanded thrust exceeds `thrust_max`, in [0, 1].
     band : float
         Settling band used, as a fraction of the step size.
+    step_size : float
+        Target minus initial depth [m].
     """
 
     overshoot_pct: float
@@ -55,6 +57,7 @@ class StepMetrics:
     peak_thrust: float
     saturated_fraction: float
     band: float
+    step_size: float
 
     def meets_specification(self, overshoot_max_pct: float = 1.0, error_max: float = 1e-2) -> bool:
         """Whether the response meets the paper's specification.
@@ -117,7 +120,7 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
         steady_state_error=target - float(response.z[-1]), peak_speed=peak_speed,
         speed_limit_exceeded=peak_speed > response.vehicle.speed_max,
         peak_thrust=float(np.max(np.abs(response.u))),
-        saturated_fraction=float(np.sum(weights * saturated) / np.sum(weights)), band=band)
+        saturated_fraction=float(np.sum(weights * saturated) / np.sum(weights)), band=band, step_size=size)
 
 
 def critically_damped_settling_time(lam: float, band: float = 0.02) -> float:
