@@ -62,13 +62,26 @@ class Response:
     sample_time: float | None = None
 
 
+class _ConstantForce:
+    """A constant disturbance; the right-hand side reads `constant` instead of calling it."""
+
+    def __init__(self, value: float) -> None:
+        self.constant = value
+
+    def __call__(self, t: float) -> float:
+        return self.constant
+
+
 def _disturbance_function(disturbance) -> Callable[[float], float]:
     if callable(disturbance):
         return disturbance
-    value = float(disturbance)
+    try:
+        value = float(disturbance)
+    except (TypeError, ValueError):
+        value = math.nan
     if not math.isfinite(value):
         raise ValueError(f"disturbance must be a finite force [N] or a function of t; got {disturbance!r}")
-    return lambda t: value
+    return _ConstantForce(value)
 
 
 def simulate(vehicle: Vehicle | str, controller: Controller | OpenLoop, reference: Reference | float,
@@ -115,6 +128,8 @@ def simulate(vehicle: Vehicle | str, controller: Controller | OpenLoop, referenc
     Notes
     -----
     The integration restarts at every jump of the reference, so the solver never steps across a discontinuity.
+    With `sample_time` and a constant disturbance, each hold interval is advanced exactly: under constant thrust the
+    heave equation has closed-form ``tanh``, ``coth`` and ``tan`` solutions; a time-varying disturbance uses odeint.
     In continuous time with an exact model and no saturation, the depth error is exactly critically damped; the
     tests compare the result with the analytic response and with a tight `scipy.integrate.solve_ivp` reference.
     """
@@ -168,12 +183,15 @@ def _continuous(vehicle, law, reference, t_final, dt, force, rtol, atol) -> Resp
     m, c, umax = vehicle.mass, vehicle.drag, law.thrust_max
     constant, c_hat, k_e, k_w, ki, k_aw = law.constant, law.c_hat, law.k_e, law.k_w, law.ki, law.k_aw
 
+    constant_force = getattr(force, "constant", None)
+
     def rhs(y, t, r):
-        z, w, integral = y
+        z, w, integral = y.tolist()
         drag = w * (w if w >= 0.0 else -w)
         u_cmd = constant + c_hat * drag + k_e * (r - z) - k_w * w + ki * integral
         u = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
-        return (w, (u - c * drag - force(t)) / m, (r - z) + k_aw * (u - u_cmd))
+        d = constant_force if constant_force is not None else force(t)
+        return (w, (u - c * drag - d) / m, (r - z) + k_aw * (u - u_cmd))
 
     n = int(round(t_final / dt))
     grid = np.linspace(0.0, t_final, n + 1) if abs(n * dt - t_final) < 1e-9 * t_final else \
@@ -193,28 +211,79 @@ def _continuous(vehicle, law, reference, t_final, dt, force, rtol, atol) -> Resp
     return _response(grid, z, w, u_cmd, r, z, integral, vehicle, None)
 
 
+def _log_cosh(x: float) -> float:
+    x = abs(x)
+    return x + math.log1p(math.exp(-2.0 * x)) - math.log(2.0)
+
+
+def _log_sinh(x: float) -> float:
+    return x + math.log1p(-math.exp(-2.0 * x)) - math.log(2.0)
+
+
+def _heave_step(w0: float, force: float, mass: float, drag: float, h: float) -> tuple[float, float]:
+    """Exact solution of ``m w' = F - c w|w|`` over a hold interval of length h with F constant.
+
+    Returns the depth change and the final speed. With F > 0 and ``v = sqrt(F/c)``, ``a = c v/m``: moving up
+    (w < 0) the speed follows ``v tan(atan(w0/v) + a t)`` until it reaches 0; moving down it follows
+    ``v tanh(atanh(w0/v) + a t)`` below v and ``v coth(acoth(w0/v) + a t)`` above it. F < 0 mirrors F > 0.
+    """
+    if force < 0.0:
+        dz, w = _heave_step(-w0, -force, mass, drag, h)
+        return -dz, -w
+    if force == 0.0:
+        if w0 == 0.0:
+            return 0.0, 0.0
+        k = drag * abs(w0) / mass
+        return math.copysign(mass / drag * math.log1p(k * h), w0), w0 / (1.0 + k * h)
+    v = math.sqrt(force / drag)
+    a = drag * v / mass
+    dz = 0.0
+    if w0 < 0.0:
+        theta = math.atan(w0 / v)
+        t_stop = -theta / a
+        if h <= t_stop:
+            return v / a * math.log(math.cos(theta) / math.cos(theta + a * h)), v * math.tan(theta + a * h)
+        dz, h, w0 = v / a * math.log(math.cos(theta)), h - t_stop, 0.0
+    if w0 < v:
+        phi = math.atanh(w0 / v)
+        return dz + v / a * (_log_cosh(phi + a * h) - _log_cosh(phi)), v * math.tanh(phi + a * h)
+    if w0 > v:
+        phi = math.atanh(v / w0)
+        return dz + v / a * (_log_sinh(phi + a * h) - _log_sinh(phi)), v / math.tanh(phi + a * h)
+    return dz + v * h, v
+
+
 def _sampled(vehicle, law, reference, t_final, sample_time, noise_std, seed, force, rtol, atol) -> Response:
     m, c, umax = vehicle.mass, vehicle.drag, law.thrust_max
+    constant_force = getattr(force, "constant", None)
 
     def plant(y, t, u):
-        w = y[1]
-        return (w, (u - c * w * abs(w) - force(t)) / m)
+        w = y[1].item()
+        return (w, (u - c * w * (w if w >= 0.0 else -w) - force(t)) / m)
 
     grid = np.arange(0.0, t_final + 0.5 * sample_time, sample_time)
     noise = np.random.default_rng(seed).normal(0.0, noise_std, len(grid)) if noise_std > 0 else np.zeros(len(grid))
+    measured = np.zeros(len(grid))
     r = reference(grid)
     z, w, integral, u_cmd = (np.zeros(len(grid)) for _ in range(4))
-    state, integral_k = np.zeros(2), 0.0
-    for k, t in enumerate(grid):
-        z[k], w[k] = state
-        integral[k] = integral_k
-        measured = state[0] + noise[k]
-        u_cmd[k] = law.command(measured, state[1], integral_k, r[k])
-        u = min(max(u_cmd[k], -umax), umax)
-        if k + 1 < len(grid):
-            state = odeint(plant, state, (t, grid[k + 1]), args=(u,), rtol=rtol, atol=atol, mxstep=50000)[-1]
-            integral_k += sample_time * ((r[k] - measured) + law.k_aw * (u - u_cmd[k]))
-    return _response(grid, z, w, u_cmd, r, z + noise, integral, vehicle, sample_time)
+    z_k, w_k, integral_k = 0.0, 0.0, 0.0
+    constant, c_hat, k_e, k_w, ki, k_aw = law.constant, law.c_hat, law.k_e, law.k_w, law.ki, law.k_aw
+    for k in range(len(grid)):
+        z[k], w[k], integral[k] = z_k, w_k, integral_k
+        measured[k] = z_k + noise[k]
+        command = constant + c_hat * w_k * abs(w_k) + k_e * (r[k] - measured[k]) - k_w * w_k + ki * integral_k
+        u_cmd[k] = command
+        u = min(max(command, -umax), umax)
+        if k + 1 == len(grid):
+            break
+        if constant_force is not None:
+            dz, w_k = _heave_step(w_k, u - constant_force, m, c, sample_time)
+            z_k += dz
+        else:
+            z_k, w_k = odeint(plant, [z_k, w_k], (grid[k], grid[k + 1]), args=(u,), rtol=rtol, atol=atol,
+                              mxstep=50000)[-1].tolist()
+        integral_k += sample_time * ((r[k] - measured[k]) + k_aw * (u - command))
+    return _response(grid, z, w, u_cmd, r, measured, integral, vehicle, sample_time)
 
 
 def _response(t, z, w, u_cmd, r, z_measured, integral, vehicle, sample_time) -> Response:

@@ -199,3 +199,29 @@ def test_printed_flc_sign_diverges():
     assert abs(response.z[-1]) > 10 * depth
     with pytest.raises(ValueError, match="sign must be 'corrected' or 'printed'"):
         rl.Controller(rl.SIRI, LAM, sign="minus")
+
+
+def test_exact_hold_step_matches_tight_solve_ivp():
+    # The sampled simulator advances m w' = F - c w|w| over each hold interval in closed form; the oracle integrates
+    # the same ODE numerically, through sign changes of w and F, and F = 0.
+    from rovlib.simulation import _heave_step
+
+    rng = np.random.default_rng(0)
+    m, c = rl.SIRI.mass, rl.SIRI.drag
+    for k in range(200):
+        w0, force, h = rng.normal(0, 1), (0.0 if k % 9 == 0 else rng.normal(0, 60)), rng.uniform(0.01, 3)
+        sol = solve_ivp(lambda t, y: [y[1], (force - c * y[1] * abs(y[1])) / m], (0, h), [0.0, w0],
+                        method="DOP853", rtol=1e-12, atol=1e-13)
+        dz, w = _heave_step(w0, force, m, c, h)
+        assert dz == pytest.approx(sol.y[0, -1], abs=1e-9)
+        assert w == pytest.approx(sol.y[1, -1], abs=1e-9)
+
+
+def test_sampled_constant_and_callable_disturbance_agree():
+    # A callable disturbance takes the odeint path; a constant one the closed-form path.
+    controller = rl.Controller(rl.NEROV, LAM, rl.ziegler_nichols(rl.NEROV, LAM).pid, anti_windup=True)
+    kwargs = {"sample_time": 0.2, "noise_std": 0.5, "seed": 3}
+    exact = rl.simulate(rl.NEROV, controller, 8.0, 150.0, disturbance=4.0, **kwargs)
+    numeric = rl.simulate(rl.NEROV, controller, 8.0, 150.0, disturbance=lambda t: 4.0, **kwargs)
+    assert np.any(np.abs(exact.u_cmd) > rl.NEROV.thrust_max)
+    np.testing.assert_allclose(exact.z, numeric.z, atol=1e-6)
