@@ -30,7 +30,7 @@ PUBLIC = [(module.__name__, name, getattr(module, name)) for module in MODULES f
 def test_public_docstring_parses_as_numpydoc(module_name, name, obj):
     assert obj.__doc__ and obj.__doc__.strip(), f"{module_name}.{name} has no docstring"
     with warnings.catch_warnings():
-        warnings.simplefilter("error")
+        warnings.simplefilter("error", UserWarning)  # numpydoc reports malformed sections as UserWarning
         doc = ClassDoc(obj) if inspect.isclass(obj) else FunctionDoc(obj)
     if inspect.isfunction(obj):
         documented = {p.name.split(":")[0].strip() for p in doc["Parameters"]}
