@@ -52,9 +52,19 @@ class ResponseFigure:
     axes: np.ndarray
     lines: dict = field(default_factory=dict)
 
-    def update(self, response: Response) -> None:
-        """Redraw with a new response of the same vehicle: line data, limits, shading and axis ranges."""
-        _fill_response(self, response, label=None, color=COLORS[0], first=False)
+    def update(self, response: Response, limits: tuple | None = None) -> None:
+        """Redraw with a new response: line data, limit lines, shading and axis ranges.
+
+        Parameters
+        ----------
+        response : Response
+            The new response; its vehicle's limits replace the old ones.
+        limits : tuple, optional
+            ``(xlim, zlim, wlim, ulim)``, each a ``(low, high)`` pair passed to ``set_xlim`` / ``set_ylim``
+            (``zlim`` as ``(bottom, top)``, so a depth axis pointing down has ``bottom > top``). Default: fit the
+            data and the vehicle's limits.
+        """
+        _fill_response(self, response, label=None, color=COLORS[0], first=False, limits=limits)
 
 
 def _new_response_figure(title: str | None) -> ResponseFigure:
@@ -72,7 +82,8 @@ def _new_response_figure(title: str | None) -> ResponseFigure:
     return ResponseFigure(fig=fig, axes=axes)
 
 
-def _fill_response(figure: ResponseFigure, response: Response, label, color, first: bool, linestyle="-") -> None:
+def _fill_response(figure: ResponseFigure, response: Response, label, color, first: bool, linestyle="-",
+                   limits: tuple | None = None) -> None:
     ax_z, ax_w, ax_u = figure.axes
     t, vehicle = response.t, response.vehicle
     lines = figure.lines
@@ -106,6 +117,14 @@ def _fill_response(figure: ResponseFigure, response: Response, label, color, fir
     saturated = np.abs(response.u_cmd) > vehicle.thrust_max
     lines["shade"] = ax_u.fill_between(t, -vehicle.thrust_max, vehicle.thrust_max, where=saturated, **SATURATION,
                                        label="saturated" if saturated.any() else None, step="mid")
+    if limits is not None:
+        xlim, *ylims = limits
+        if tuple(ax_z.get_xlim()) != tuple(xlim):
+            ax_z.set_xlim(*xlim)
+        for ax, ylim in zip(figure.axes, ylims):
+            if tuple(ax.get_ylim()) != tuple(ylim):
+                ax.set_ylim(*ylim)
+        return
     ax_z.set_xlim(t[0], t[-1])
     _autoscale(ax_z, [response.z, response.r], invert=True)
     _autoscale(ax_w, [response.w, [vehicle.speed_max, -vehicle.speed_max]])
