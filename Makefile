@@ -1,14 +1,24 @@
 # Two commands do all the set-up on a fresh machine: `make book` and `make test`.
-# Both create .venv from environment.txt when it is missing or older than environment.txt.
+# Both create .venv from environment.txt when it is missing or older than environment.txt, and install the
+# book's pinned JavaScript (package-lock.json) with npm into node_modules/, copying the files the pages use into
+# _vendor/, so that the built book works offline. Without npm the book loads those from public CDNs instead.
 
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+VENDOR := _vendor
+VENDOR_STAMP := $(VENDOR)/.installed
 HTML := _build/html/index.html
-BOOK_SOURCES := _config.yml _toc.yml $(wildcard book/*) $(wildcard notebooks/*.ipynb) $(wildcard rovlib/*.py)
+BOOK_SOURCES := _config.yml _toc.yml $(filter-out book/_ext,$(wildcard book/*)) $(wildcard book/_ext/*.*) \
+	$(wildcard notebooks/*.ipynb) $(wildcard rovlib/*.py) package-lock.json
+JB_BUILD = $(BIN)/jupyter-book build . --warningiserror --keep-going && touch $(HTML)
+MJ := node_modules/mathjax/es5
+WM := node_modules/@jupyter-widgets/html-manager
+# Without npm there is nothing to vendor: the build falls back to the CDN defaults and says so in one line.
+VENDOR_DEP := $(if $(shell command -v npm),$(VENDOR_STAMP))
 
-.PHONY: book test lab bench clean
+.PHONY: book test test-browser lab bench clean
 
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -16,13 +26,39 @@ $(STAMP): environment.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet -r environment.txt
 	touch $(STAMP)
 
-## make book: build the HTML book into _build/html, warnings as errors
-book: $(STAMP)
-	$(BIN)/jupyter-book build . --warningiserror --keep-going
+# Only the files the pages load: MathJax's TeX-to-CHTML component, its fonts and the TeX extensions it autoloads;
+# the widget manager's AMD bundle, its icon fonts and a shim (book/_ext/widgets-offline.js); require.js.
+# book/_ext/offline_assets.py checks they are there.
+$(VENDOR_STAMP): package.json package-lock.json book/_ext/widgets-offline.js
+	@set -e; \
+	  npm ci --no-audit --no-fund --ignore-scripts --loglevel=error; \
+	  rm -rf $(VENDOR); \
+	  mkdir -p $(VENDOR)/mathjax/output/chtml/fonts $(VENDOR)/mathjax/input/tex $(VENDOR)/html-manager \
+	    $(VENDOR)/requirejs; \
+	  cp $(MJ)/tex-chtml.js node_modules/mathjax/LICENSE $(VENDOR)/mathjax/; \
+	  cp -r $(MJ)/output/chtml/fonts/woff-v2 $(VENDOR)/mathjax/output/chtml/fonts/; \
+	  cp -r $(MJ)/input/tex/extensions $(VENDOR)/mathjax/input/tex/; \
+	  cp $(WM)/dist/embed-amd.js $(WM)/dist/*.woff2 $(WM)/dist/*.woff $(VENDOR)/html-manager/; \
+	  cp book/_ext/widgets-offline.js $(VENDOR)/html-manager/widgets-offline.js; \
+	  cp node_modules/requirejs/require.js $(VENDOR)/requirejs/; \
+	  touch $(VENDOR_STAMP)
 
-## make test: unit tests, doctests and every notebook (strict nbval)
-test: $(STAMP)
+## make book: build the HTML book into _build/html, warnings as errors (always rebuilds)
+book: $(STAMP) $(VENDOR_DEP)
+	$(JB_BUILD)
+
+# The built book, rebuilt by `make test` only when a source is newer than it.
+$(HTML): $(STAMP) $(VENDOR_DEP) $(BOOK_SOURCES)
+	$(JB_BUILD)
+
+## make test: build the book if it is missing or stale, then unit tests, doctests, every notebook (strict nbval)
+## and the headless-Chromium tests of the built book (tests/browser)
+test: $(STAMP) $(HTML)
 	$(BIN)/pytest --nbval
+
+## make test-browser: only the browser tests of the built book (rebuilt first if stale)
+test-browser: $(STAMP) $(HTML)
+	$(BIN)/pytest tests/browser
 
 ## make lab: open the notebooks live in Jupyter Lab
 lab: $(STAMP)
@@ -33,5 +69,5 @@ bench: $(STAMP)
 	$(BIN)/python bench/simulate.py
 
 clean:
-	rm -rf _build .pytest_cache
-	find . -name __pycache__ -not -path './$(VENV)/*' -exec rm -rf {} +
+	rm -rf _build .pytest_cache $(VENDOR)
+	find . -name __pycache__ -not -path './$(VENV)/*' -not -path './node_modules/*' -exec rm -rf {} +

@@ -3,7 +3,7 @@ title: "Depth Control of ROVs by Feedback Linearization"
 author: "The rovlib authors"
 copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, node_modules, README.md, bench, tests, "**/.ipynb_checkpoints"]
+exclude_patterns: [_build, .venv, node_modules, _vendor, README.md, bench, tests, "**/.ipynb_checkpoints"]
 
 execute:
   execute_notebooks: force
@@ -34,11 +34,25 @@ html:
   use_edit_page_button: false
 
 sphinx:
+  # Offline: `make book` copies MathJax, require.js and the widget manager from the pinned npm packages into
+  # _vendor/ (see the Makefile); the paths below are relative to _static/ in the built HTML. If _vendor/ is
+  # incomplete (no npm), book/_ext/offline_assets.py restores the CDN defaults and says so in one line.
+  local_extensions:
+    offline_assets: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
     - sphinx_exercise
   config:
+    html_static_path: [_vendor]
+    mathjax_path: mathjax/tex-chtml.js
+    # the theme starts in light mode (no console error about an empty mode); readers can still switch
+    html_context:
+      default_mode: light
+    nb_ipywidgets_js:
+      requirejs/require.js: {}
+      html-manager/widgets-offline.js: {}
+      html-manager/embed-amd.js: {}
     nb_execution_raise_on_error: true
     nb_merge_streams: true
     bibtex_reference_style: author_year
