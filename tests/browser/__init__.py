@@ -1,0 +1,1 @@
+"""Headless-browser tests of the built book (see conftest.py)."""
