@@ -673,7 +673,7 @@ def _scrubber(frames: Sequence[tuple[str, _Setting]], title: str, dpi: int) -> H
     return HTML(html)
 
 
-def flc_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
+def flc_scrubber(vehicle: str = "SIRI", *, dpi: int = 60) -> HTML:
     """Static lab for the FLC alone: frames over lambda (0.05 to 1 1/s), an 8 m step.
 
     Parameters
@@ -681,7 +681,7 @@ def flc_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
     vehicle : str, optional
         Vehicle; default SIRI.
     dpi : int, optional
-        Resolution of the frames; default 65.
+        Resolution of the frames; default 60.
 
     Returns
     -------
@@ -693,7 +693,7 @@ def flc_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
                      "FLC alone", dpi)
 
 
-def pid_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
+def pid_scrubber(vehicle: str = "SIRI", *, dpi: int = 60) -> HTML:
     """Static lab for the Ziegler-Nichols PID: frames over a scale of all three gains (Ti and Td kept).
 
     Scale 0.1 to 2 of the Ziegler-Nichols gains at lambda = 0.1, an 8 m step, no anti-windup.
@@ -703,7 +703,7 @@ def pid_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
     vehicle : str, optional
         Vehicle; default SIRI.
     dpi : int, optional
-        Resolution of the frames; default 65.
+        Resolution of the frames; default 60.
 
     Returns
     -------
@@ -720,7 +720,7 @@ def pid_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
     return _scrubber(frames, "FLC + PID", dpi)
 
 
-def pole_placement_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
+def pole_placement_scrubber(vehicle: str = "SIRI", *, dpi: int = 60) -> HTML:
     """Static lab for pole placement: frames over a pole-speed scale s, all three poles at ``-0.1 s`` (triple).
 
     Scale 0.25 to 4, so the triple pole moves from -0.025 to -0.4 1/s; an 8 m step.
@@ -730,7 +730,7 @@ def pole_placement_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
     vehicle : str, optional
         Vehicle; default SIRI.
     dpi : int, optional
-        Resolution of the frames; default 65.
+        Resolution of the frames; default 60.
 
     Returns
     -------
@@ -743,7 +743,7 @@ def pole_placement_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
                        _pp_setting(0.1, 1.0, 0.1, 8.0, name, scale=s)) for s in scales], "FLC + pole placement", dpi)
 
 
-def lqr_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
+def lqr_scrubber(vehicle: str = "SIRI", *, dpi: int = 60) -> HTML:
     """Static lab for LQR: frames over log10(q/r), with ``Q = (q/r) diag(1, 1, 0.01)`` and ``R = 1``.
 
     log10(q/r) from 0 to 5 in steps of 0.5; an 8 m step.
@@ -753,7 +753,7 @@ def lqr_scrubber(vehicle: str = "SIRI", *, dpi: int = 65) -> HTML:
     vehicle : str, optional
         Vehicle; default SIRI.
     dpi : int, optional
-        Resolution of the frames; default 65.
+        Resolution of the frames; default 60.
 
     Returns
     -------
