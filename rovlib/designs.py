@@ -223,7 +223,19 @@ def pole_placement(vehicle: Vehicle | str, lam: float, poles) -> StateFeedback:
     poles = _check_poles(poles)
     repeated = any(np.sum(np.isclose(poles, p, rtol=1e-9, atol=1e-12)) > 1 for p in poles)
     gains = control.acker(sys.A, sys.B, poles) if repeated else control.place(sys.A, sys.B, poles)
+    if not _placed(sys, gains, poles):
+        # place's robust assignment can miss nearly repeated poles; Ackermann's formula is exact for one input.
+        gains = control.acker(sys.A, sys.B, poles)
+    if not _placed(sys, gains, poles):
+        raise ValueError(f"poles: could not place {poles.tolist()} accurately; separate nearly repeated poles")
     return StateFeedback(np.real(np.ravel(gains)))
+
+
+def _placed(sys: control.StateSpace, gains, poles: np.ndarray) -> bool:
+    """Whether the characteristic polynomial of A - B K matches the one of the requested poles."""
+    achieved = np.poly(sys.A - sys.B @ np.atleast_2d(np.real(gains)))
+    requested = np.real(np.poly(poles))
+    return bool(np.allclose(achieved, requested, rtol=1e-6, atol=1e-9 * np.max(np.abs(requested))))
 
 
 @dataclass(frozen=True)

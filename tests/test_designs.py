@@ -174,3 +174,12 @@ def test_symbolic_augmented_characteristic_polynomial():
     expected = s**3 + (2 * lam + k2 / m) * s**2 + (lam**2 + k1 / m) * s - k3 / m
     assert sp.expand(derived.characteristic - expected) == 0
     assert derived.controllability.rank() == 3
+
+
+def test_nearly_repeated_poles_are_placed_exactly():
+    # A near-double pole from a critically damped quadratic: control.place alone can miss it.
+    poles = [*np.roots([1.0, 0.2, 0.01 - 1e-12]), -0.1]
+    sys = rl.augment(rl.error_model(rl.SIRI, LAM))
+    K = rl.pole_placement(rl.SIRI, LAM, poles).K
+    np.testing.assert_allclose(np.poly(sys.A - sys.B @ K[np.newaxis, :]), np.real(np.poly(poles)), rtol=1e-6,
+                               atol=1e-12)
