@@ -16,6 +16,11 @@ from matplotlib.patches import FancyBboxPatch
 from .designs import ZieglerNichols
 from .simulation import Response
 
+# Load the backend now, outside any rc_context. In Jupyter, loading the inline backend switches interactive mode on;
+# if that happened inside the rc_context of the first figure, leaving the context would switch it off again and no
+# later figure of the session would be shown.
+plt._get_backend_mod()
+
 __all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
            "plot_poles", "plot_block_diagram", "plot_open_loop"]
 
@@ -367,7 +372,7 @@ def plot_open_loop(responses: Sequence[Response], *, title: str | None = None):
     ax.set_ylim(0.0, 1.1 * max(max(r.vehicle.speed_max, float(np.max(r.w))) for r in responses))
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("speed z' [m/s] (positive down)")
-    ax.legend(loc="lower right", ncols=len(responses), fontsize=7.5)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncols=len(responses), fontsize=7.5)
     if title:
         ax.set_title(title)
     return fig
