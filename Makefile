@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 VENDOR := _vendor
 VENDOR_STAMP := $(VENDOR)/.installed
 HTML := _build/html/index.html
-BOOK_SOURCES := _config.yml _toc.yml $(filter-out book/_ext,$(wildcard book/*)) $(wildcard book/_ext/*.*) \
+BOOK_SOURCES := _config.yml _toc.yml $(filter-out book/_ext,$(wildcard book/*)) $(wildcard book/_ext/*.*) $(wildcard book/_ext/static/*) \
 	$(wildcard notebooks/*.ipynb) $(wildcard rovlib/*.py) package-lock.json
 JB_BUILD = $(BIN)/jupyter-book build . --warningiserror --keep-going && touch $(HTML)
 MJ := node_modules/mathjax/es5

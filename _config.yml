@@ -44,7 +44,10 @@ sphinx:
     - sphinx.ext.napoleon
     - sphinx_exercise
   config:
-    html_static_path: [_vendor]
+    html_static_path: [_vendor, book/_ext/static]
+    html_css_files: [rov-book.css]
+    # MathJax also typesets $$...$$ in HTML outputs (python-control's transfer functions), as Jupyter does
+    myst_mathjax_classes: "tex2jax_process|mathjax_process|math|output_area|text_html"
     mathjax_path: mathjax/tex-chtml.js
     # the theme starts in light mode (no console error about an empty mode); readers can still switch
     html_context:
