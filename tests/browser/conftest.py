@@ -5,8 +5,9 @@ missing or older than its sources). They skip with a one-line reason when the bo
 ``playwright`` package is missing, or when Chromium is not installed; with ``BROWSER_TESTS_REQUIRED=1`` (set by
 ``.ci/run``) each of these is a failure instead.
 
-Environment variables: ``BOOK_DIR`` (the book's root, default: this repository), ``CHROMIUM`` (the browser, default
-``chromium`` on the PATH, else ``/usr/bin/chromium``), ``BROWSER_TESTS_REQUIRED``.
+Environment variables: ``BOOK_DIR`` (the book's root, default: this repository), ``BOOK_HTML`` (the built HTML,
+default ``$BOOK_DIR/_build/html``; screenshots go beside it), ``CHROMIUM`` (the browser, default ``chromium`` on the
+PATH, else ``/usr/bin/chromium``), ``BROWSER_TESTS_REQUIRED``.
 """
 
 from __future__ import annotations
@@ -24,8 +25,8 @@ import pytest
 from .visit import Visit, visit_page
 
 BOOK_DIR = Path(os.environ.get("BOOK_DIR", Path(__file__).resolve().parents[2])).resolve()
-HTML_DIR = BOOK_DIR / "_build" / "html"
-SCREENSHOTS = BOOK_DIR / "_build" / "screenshots"
+HTML_DIR = Path(os.environ.get("BOOK_HTML", BOOK_DIR / "_build" / "html")).resolve()
+SCREENSHOTS = HTML_DIR.parent / "screenshots"
 REQUIRED = os.environ.get("BROWSER_TESTS_REQUIRED", "").strip().lower() not in ("", "0", "false", "no")
 
 # Without the background-networking flags Chromium's own connections are refused by a closed network.
@@ -33,7 +34,7 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
 # What the built book is made from: the same list as BOOK_SOURCES in the Makefile.
-SOURCE_GLOBS = ["_config.yml", "_toc.yml", "book/*.*", "book/_ext/*.py", "notebooks/*.ipynb", "rovlib/*.py",
+SOURCE_GLOBS = ["_config.yml", "_toc.yml", "book/*.*", "book/_ext/*.*", "book/_ext/static/*", "notebooks/*.ipynb", "rovlib/*.py",
                 "package-lock.json"]
 
 

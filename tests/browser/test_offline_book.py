@@ -82,7 +82,11 @@ def test_images_load(page: Visit) -> None:
 
 
 def test_images_have_alt_text(page: Visit) -> None:
-    content = [i for i in page.images if i["content"]]
+    """Figures and scrubber frames (alt from cell metadata ``mystnb.image.alt``; see book/_ext/offline_assets.py).
+
+    Images drawn by a widget snapshot are not checked: ipywidgets' ``Image`` has no alt attribute to set.
+    """
+    content = [i for i in page.images if i["content"] and not i["widget"]]
     missing = [i["src"] for i in content
                if not i["alt"] or len(i["alt"].split()) < 3 or _PLACEHOLDER_ALT.search(i["alt"].strip())]
     assert not missing, (f"figures on {page.docname} without alt text that says what they show (set cell metadata "
@@ -101,6 +105,9 @@ def test_no_horizontal_overflow(page: Visit) -> None:
     assert layout["page_width"] <= layout["viewport"], (
         f"{page.docname} is {layout['page_width']} px wide in a {layout['viewport']} px window")
     assert not layout["wide"], f"content wider than the text column on {page.docname}: {layout['wide']}"
+    assert not layout["scrolled"], (
+        f"equations cut off at the column's edge (they scroll sideways) on {page.docname}: "
+        f"{layout['scrolled']}")
 
 
 def test_widgets_render(page: Visit) -> None:

@@ -49,6 +49,7 @@ async () => {
     alt: i.getAttribute('alt'),
     content: !!i.closest('article, .bd-article'),
     animation: !!i.closest('.animation'),
+    widget: !!i.closest('.jupyter-widgets'),
     width: i.getBoundingClientRect().width,
     natural_width: i.naturalWidth,
   }));
@@ -75,7 +76,12 @@ _LAYOUT_JS = r"""
     .filter(e => e.getBoundingClientRect().right > limit && e.getBoundingClientRect().width > 0)
     .map(e => e.tagName.toLowerCase() + (typeof e.className === 'string' && e.className
                 ? '.' + e.className.split(' ')[0] : ''));
-  return {page_width: document.documentElement.scrollWidth, viewport: window.innerWidth, wide: wide};
+  // Wide tables scroll inside the column by design (rov-book.css); an equation that scrolls is cut off.
+  const scrolled = [...article.querySelectorAll('div.math, mjx-container[display="true"]')]
+    .filter(e => e.scrollWidth > e.clientWidth + 4 && getComputedStyle(e).overflowX !== 'visible')
+    .map(e => e.tagName.toLowerCase() + ': ' + e.textContent.trim().slice(0, 40));
+  return {page_width: document.documentElement.scrollWidth, viewport: window.innerWidth, wide: wide,
+          scrolled: scrolled};
 }
 """
 
