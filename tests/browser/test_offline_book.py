@@ -17,7 +17,10 @@ import yaml
 from .conftest import BOOK_DIR
 from .visit import Visit
 
-# Console errors that come from the toolchain, not from the book, each with its cause: (pattern, cause).
+# Console errors that come from the toolchain, not from the book, each with its cause: (pattern, cause). Empty: the
+# three seen so far are fixed at their source instead: sphinx-thebe's doubled inline script ("THEBE_JS_URL has
+# already been declared", deduplicated by book/_ext/offline_assets.py), the theme's "invalid theme mode" (html_context
+# default_mode in _config.yml) and the widgets' MathJax 2 call "reading 'Queue'" (book/_ext/widgets-offline.js).
 TOOLCHAIN_CONSOLE_ERRORS: list[tuple[str, str]] = []
 
 
