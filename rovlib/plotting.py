@@ -22,7 +22,7 @@ from .simulation import Response
 plt._get_backend_mod()
 
 __all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
-           "plot_poles", "plot_block_diagram", "plot_open_loop"]
+           "plot_poles", "plot_block_diagram", "plot_open_loop", "plot_metric_sweep", "plot_tracking"]
 
 COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
 """Okabe-Ito colours, blue first."""
@@ -375,4 +375,102 @@ def plot_open_loop(responses: Sequence[Response], *, title: str | None = None):
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncols=len(responses), fontsize=7.5)
     if title:
         ax.set_title(title)
+    return fig
+
+
+def plot_metric_sweep(parameters, metrics: Sequence, *, xlabel: str, thrust_max: float | None = None,
+                      title: str | None = None):
+    """Plot step metrics against a design parameter: settling time, overshoot, peak thrust, saturated time.
+
+    Parameters
+    ----------
+    parameters : array_like
+        The scanned parameter, one value per entry of `metrics`.
+    metrics : sequence of StepMetrics
+        Metrics of each scanned design (e.g. ``[c.metrics for c in tuning.candidates]``).
+    xlabel : str
+        Label of the parameter axis.
+    thrust_max : float, optional
+        The vehicle's thrust limit [N], drawn in the peak-thrust panel.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Four panels sharing the parameter axis; unsettled runs leave gaps in the settling-time panel.
+
+    Raises
+    ------
+    ValueError
+        If `parameters` and `metrics` differ in length or are empty.
+    """
+    x = np.ravel(np.asarray(parameters, dtype=float))
+    if len(x) != len(metrics) or len(x) == 0:
+        raise ValueError("parameters and metrics must be non-empty and of the same length")
+    settling = [np.nan if m.settling_time is None else m.settling_time for m in metrics]
+    panels = (("settling time [s]", settling), ("overshoot [%]", [m.overshoot_pct for m in metrics]),
+              ("peak thrust [N]", [m.peak_thrust for m in metrics]),
+              ("saturated time [%]", [100 * m.saturated_fraction for m in metrics]))
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(2, 2, sharex=True, figsize=(7.5, 4.8), layout="constrained")
+    for k, (ax, (label, values)) in enumerate(zip(axes.flat, panels)):
+        ax.plot(x, values, marker="o", markersize=4, color=COLORS[k], linestyle=LINESTYLES[k % 4])
+        ax.set_ylabel(label)
+    if thrust_max is not None:
+        axes[1, 0].axhline(thrust_max, **LIMIT, label="thrust limit")
+        axes[1, 0].legend(loc="best")
+    axes[0, 1].axhline(1.0, **LIMIT, label="1 % specification")
+    axes[0, 1].legend(loc="best")
+    for ax in axes[1]:
+        ax.set_xlabel(xlabel)
+    if title:
+        fig.suptitle(title, fontsize=11)
+    return fig
+
+
+def plot_tracking(responses: dict, *, title: str | None = None):
+    """Depth and thrust of several designs on several vehicles, one column per vehicle (the paper's Figure 2).
+
+    Parameters
+    ----------
+    responses : dict
+        ``{vehicle name: {design label: Response}}``; every column shares the reference of its first response.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two rows: depth (axis pointing down, reference dotted) and applied thrust with the thrust limits.
+
+    Raises
+    ------
+    ValueError
+        If `responses` is empty or a vehicle has no responses.
+    """
+    if not responses or any(not runs for runs in responses.values()):
+        raise ValueError("responses must map each vehicle name to a non-empty {label: Response}")
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(2, len(responses), sharex=True, squeeze=False, figsize=(7.5, 4.8),
+                                 layout="constrained")
+    for j, (name, runs) in enumerate(responses.items()):
+        ax_z, ax_u = axes[0, j], axes[1, j]
+        first = next(iter(runs.values()))
+        for k, (label, response) in enumerate(runs.items()):
+            style = {"color": COLORS[k % 6], "linestyle": LINESTYLES[k % 4], "linewidth": 1.2}
+            ax_z.plot(response.t, response.z, label=label, **style)
+            ax_u.plot(response.t, response.u, **style)
+        ax_z.plot(first.t, first.r, color=COLORS[6], linestyle=":", linewidth=1.0, label="reference")
+        for sign in (1, -1):
+            ax_u.axhline(sign * first.vehicle.thrust_max, color=COLORS[1], linestyle="-.", linewidth=0.9)
+        ax_z.invert_yaxis()
+        ax_z.set_title(name, fontsize=10)
+        ax_u.set_xlabel("time t [s]")
+        ax_z.set_xlim(first.t[0], first.t[-1])
+    axes[0, 0].set_ylabel("depth z [m]")
+    axes[1, 0].set_ylabel("thrust u [N]")
+    axes[0, 0].legend(loc="lower right", fontsize=7)
+    if title:
+        fig.suptitle(title, fontsize=11)
     return fig

@@ -1,0 +1,96 @@
+"""The paper's Table 1 as data, its closed loops, the noise readings and the comparison table."""
+
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+import rovlib as rl
+from rovlib import paper, plotting
+
+LAM = 0.1
+
+
+def test_table1_has_the_nine_printed_columns():
+    assert set(paper.TABLE1) == set(paper.DESIGNS)
+    for design in paper.DESIGNS:
+        assert set(paper.TABLE1[design]) == set(rl.VEHICLES)
+    d = paper.printed_design("pp", rl.SIRI)
+    assert (d.kp, d.kd, d.ki, d.settling_time) == (0.610, 0.010, 0.505, 59.4)
+    assert d.pid == rl.PID(kp=0.610, ki=0.505, kd=0.010)
+
+
+def test_printed_design_rejects_unknown_names():
+    with pytest.raises(ValueError, match="design must be one of"):
+        paper.printed_design("MPC", "SIRI")
+    with pytest.raises(ValueError, match="vehicle must be one of"):
+        paper.printed_design("PID", "ALVIN")
+
+
+def test_pp_siri_printed_gains_fail_routh_by_hand():
+    # Hand-computed cubic of the printed PP/SIRI gains: m = 123.275 kg, lam = 0.1 1/s.
+    m = 123.275
+    a2, a1, a0 = 0.2 + 0.010 / m, 0.01 + 0.610 / m, 0.505 / m
+    assert a2 * a1 < a0
+    loop = paper.closed_loop(rl.SIRI, LAM, paper.TABLE1["PP"]["SIRI"].pid)
+    assert (loop.a2, loop.a1, loop.a0) == pytest.approx((a2, a1, a0))
+    assert not loop.routh_stable and not loop.stable
+    assert np.sort_complex(loop.poles) == pytest.approx(np.sort_complex(np.roots([1, a2, a1, a0])))
+
+
+@pytest.mark.parametrize("design", paper.DESIGNS)
+@pytest.mark.parametrize("name", sorted(rl.VEHICLES))
+def test_routh_agrees_with_eigenvalues(design, name):
+    loop = paper.closed_loop(name, LAM, paper.TABLE1[design][name].pid)
+    assert loop.routh_stable == loop.stable
+    poly = np.real(np.poly(loop.poles))
+    assert poly == pytest.approx([1.0, loop.a2, loop.a1, loop.a0], rel=1e-9, abs=1e-12)
+
+
+def test_closed_loop_of_a_placed_design_has_the_placed_poles():
+    poles = [-0.2, -0.25, -0.01]
+    loop = paper.closed_loop(rl.NEROV, LAM, rl.pole_placement(rl.NEROV, LAM, poles))
+    assert np.sort(loop.poles.real) == pytest.approx(np.sort(poles))
+    assert loop.stable and loop.routh_stable
+    with pytest.raises(ValueError, match="outer must be"):
+        paper.closed_loop(rl.NEROV, LAM, None)
+
+
+def test_noise_readings():
+    assert paper.noise_std(8.0) ** 2 == pytest.approx(0.25 * 8.0)
+    assert paper.noise_std(8.0, "std") == pytest.approx(2.0)
+    assert paper.noise_std(8.0, "variance-of-max") ** 2 == pytest.approx(0.25 * 64.0)
+    assert set(paper.NOISE_READINGS) == {"variance", "std", "variance-of-max"}
+    with pytest.raises(ValueError, match="reading must be one of"):
+        paper.noise_std(8.0, "rms")
+    with pytest.raises(ValueError, match="fraction must be in"):
+        paper.noise_std(8.0, fraction=2.0)
+
+
+def test_compare_designs_against_the_analytic_flc():
+    # A negligible outer loop leaves the critically damped FLC: t_s = 5.83/lam, peak speed R lam / e.
+    table, results = paper.compare_designs({("PID", "SIRI"): rl.PID(1e-9, 0.0, 0.0)}, LAM, t_final=150.0)
+    metrics = results[0].metrics
+    assert metrics.settling_time == pytest.approx(rl.critically_damped_settling_time(LAM), abs=0.06)
+    assert metrics.peak_speed == pytest.approx(8.0 * LAM / math.e, rel=1e-3)
+    assert metrics.overshoot_pct < 1e-6
+    assert len(table.rows) == 1 and table.rows[0][-1] == 56.2
+    assert "printed t_s [s]" in table.headers
+
+
+def test_plot_metric_sweep_and_tracking():
+    runs = {x: rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, x), 8.0, 100.0) for x in (0.05, 0.1)}
+    metrics = [rl.step_metrics(r) for r in runs.values()]
+    fig = plotting.plot_metric_sweep(list(runs), metrics, xlabel="lam", thrust_max=rl.SIRI.thrust_max)
+    settling = fig.axes[0].lines[0].get_ydata()
+    assert settling[1] == pytest.approx(rl.critically_damped_settling_time(0.1), abs=0.06)
+    plt.close(fig)
+    fig = plotting.plot_tracking({"SIRI": {"a": runs[0.05], "b": runs[0.1]}})
+    assert len(fig.axes) == 2
+    assert fig.axes[0].lines[1].get_ydata()[-1] == pytest.approx(runs[0.1].z[-1])
+    plt.close(fig)
+    with pytest.raises(ValueError):
+        plotting.plot_metric_sweep([1.0], [], xlabel="x")
+    with pytest.raises(ValueError):
+        plotting.plot_tracking({})
