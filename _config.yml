@@ -3,7 +3,7 @@ title: "Depth Control of ROVs by Feedback Linearization"
 author: "The rovlib authors"
 copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, node_modules, _vendor, README.md, bench, tests, "**/.ipynb_checkpoints"]
+exclude_patterns: [_build, .venv, node_modules, _vendor, README.md, bench, tests, .pytest_cache, "**/.ipynb_checkpoints"]
 
 execute:
   execute_notebooks: force

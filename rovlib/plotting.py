@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Sequence
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import FancyBboxPatch
@@ -19,7 +20,7 @@ from .simulation import Response
 # Load the backend now, outside any rc_context. In Jupyter, loading the inline backend switches interactive mode on;
 # if that happened inside the rc_context of the first figure, leaving the context would switch it off again and no
 # later figure of the session would be shown.
-plt._get_backend_mod()
+plt.switch_backend(matplotlib.get_backend())
 
 __all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
            "plot_poles", "plot_block_diagram", "plot_open_loop", "plot_metric_sweep", "plot_tracking"]
