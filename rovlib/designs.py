@@ -21,7 +21,7 @@ from .laws import PID, StateFeedback
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
-           "FLCStepLimits", "flc_step_limits"]
+           "FLCStepLimits", "flc_step_limits", "closed_loop_transfer"]
 
 
 def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
@@ -428,3 +428,51 @@ def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
     return FLCStepLimits(vehicle=vehicle.name, lam=lam, speed_limited_depth=speed_depth,
                          thrust_limited_depth=thrust_depth, largest_depth=min(speed_depth, thrust_depth),
                          binding=binding, thrust_peak_time=x_best / lam)
+
+
+def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
+                         outer: PID | StateFeedback | None = None) -> control.TransferFunction:
+    """Transfer function from the reference depth r to the depth z of the linearized closed loop.
+
+    With an exact model and no saturation the FLC leaves ``z'' = lam**2 (r - z) - 2 lam z' + v/m``. An outer loop
+    with gains ``(kp, kd, ki)`` on ``r - z``, ``-z'`` and ``int(r - z) dt`` (`rovlib.Controller.gains`: a `PID`,
+    or a `StateFeedback` with ``(K[0], K[1], -K[2])``) closes it to::
+
+        Z/R = (a1 s + a0) / (s**3 + a2 s**2 + a1 s + a0),
+        a2 = 2 lam + kd/m,  a1 = lam**2 + kp/m,  a0 = ki/m
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle; only its mass enters.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+    outer : PID, StateFeedback or None, optional
+        The outer loop; None for the FLC alone.
+
+    Returns
+    -------
+    control.TransferFunction
+        Z/R [m/m], DC gain 1. Without integral action (``ki = 0``) it is the second-order
+        ``a1 / (s**2 + a2 s + a1)``.
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not > 0, `outer` is of an unknown type or the vehicle is unknown.
+
+    Notes
+    -----
+    The numerator comes from the reference entering through the error ``r - z`` in the proportional and integral
+    terms. With integral action its zero, ``-a0/a1``, equals ``-1 / (1/p1 + 1/p2 + 1/p3)`` for real closed-loop
+    poles ``-p1, -p2, -p3``: it is slower than every pole, so the step response overshoots.
+    """
+    from .laws import Controller
+
+    vehicle = get_vehicle(vehicle)
+    kp, kd, ki = Controller(vehicle, lam, outer).gains
+    m = vehicle.mass
+    a2, a1, a0 = 2.0 * lam + kd / m, lam**2 + kp / m, ki / m
+    if a0 == 0.0:
+        return control.tf([a1], [1.0, a2, a1], inputs="r", outputs="z")
+    return control.tf([a1, a0], [1.0, a2, a1, a0], inputs="r", outputs="z")

@@ -14,6 +14,7 @@ __all__ = [
     "SYMBOLS", "ErrorDynamics", "flc_error_dynamics", "StateSpaceDerivation", "error_state_space",
     "AugmentedDerivation", "augmented_system", "RiccatiSolution", "riccati_error_model",
     "RestoringForces", "restoring_forces",
+    "paper_error_state_space", "ReferenceTransfer", "reference_transfer",
 ]
 
 t, p, s = sp.symbols("t p s")
@@ -275,3 +276,81 @@ def restoring_forces() -> RestoringForces:
     coincident = {**{q: 0 for q in r_b}, **{q: 0 for q in r_g}}
     return RestoringForces(g=g, weight=W, buoyancy=B, r_g=tuple(r_g), r_b=tuple(r_b), angles=(phi, theta, psi),
                            coincident_centres=coincident, neutral_buoyancy={B: W})
+
+
+def paper_error_state_space() -> StateSpaceDerivation:
+    """Derive the error model in the paper's states ``[z_d - z, (z_d - z)']`` (its Eq. 6 coordinates).
+
+    The same plant, corrected FLC and outer thrust v as `error_state_space`, with ``x1 = r - z`` and
+    ``x2 = r' - z'``. A shows the same ``[[0, 1], [-lam**2, -2 lam]]`` (the error dynamics are linear and
+    homogeneous), but ``B = [0, -1/m]``: a downward thrust v reduces ``r - z``. The paper prints ``B = [0, 1/m]``.
+
+    Returns
+    -------
+    StateSpaceDerivation
+        With ``x1 = r - z`` and ``x2 = r' - z'``; `states` are the symbols ``x1, x2``.
+    """
+    z, w, r, r_dot, r_ddot = sp.symbols("z w r rdot rddot", real=True)
+    x1, x2 = sp.symbols("x1 x2", real=True)
+    u_fl = c * w * sp.Abs(w) + m * (r_ddot + 2 * lam * (r_dot - w) + lam**2 * (r - z))
+    z_ddot = (u_fl + v - c * w * sp.Abs(w)) / m
+    rates = sp.Matrix([r_dot - w, r_ddot - z_ddot]).subs({z: r - x1, w: r_dot - x2})
+    rates = sp.simplify(rates)
+    return StateSpaceDerivation(A=rates.jacobian([x1, x2]), B=rates.jacobian([v]), C=sp.Matrix([[1, 0]]),
+                                states=(x1, x2), rates=rates)
+
+
+@dataclass(frozen=True)
+class ReferenceTransfer:
+    """The transfer function from the reference depth r to the depth z under the FLC and state feedback.
+
+    Attributes
+    ----------
+    transfer : sympy.Expr
+        ``Z/R`` in s, m, lambda and the gains ``k1, k2, k3`` of ``v = -K x_a``.
+    transfer_poles : sympy.Expr
+        ``Z/R`` with the gains that place the closed-loop poles at ``p1, p2, p3`` (`AugmentedDerivation.pole_gains`).
+    numerator, denominator : sympy.Expr
+        Numerator and denominator of `transfer_poles`, expanded in s; the denominator is monic.
+    zero : sympy.Expr
+        The zero of `transfer_poles`, in ``p1, p2, p3``.
+    gains, poles : tuple of sympy.Symbol
+        ``(k1, k2, k3)`` and ``(p1, p2, p3)``.
+    """
+
+    transfer: sp.Expr
+    transfer_poles: sp.Expr
+    numerator: sp.Expr
+    denominator: sp.Expr
+    zero: sp.Expr
+    gains: tuple
+    poles: tuple
+
+
+def reference_transfer() -> ReferenceTransfer:
+    """Derive ``Z/R`` of plant + corrected FLC + integral state feedback, and its zero.
+
+    For a piecewise-constant reference (``r' = r'' = 0``) the drag cancels and
+    ``z'' = lam**2 (r - z) - 2 lam z' + v/m`` with ``v = -k1 (z - r) - k2 z' - k3 int(r - z) dt``. In the Laplace
+    domain (zero initial state) ``z -> Z``, ``z' -> s Z``, ``int(r - z) dt -> (R - Z)/s``; solving for Z gives Z/R.
+
+    Returns
+    -------
+    ReferenceTransfer
+        The zero is ``p1 p2 p3 / (p1 p2 + p1 p3 + p2 p3) = 1 / (1/p1 + 1/p2 + 1/p3)``.
+    """
+    augmented = augmented_system()
+    k1, k2, k3 = augmented.gains
+    z, w, r, integral, Z, R = sp.symbols("z w r integral Z R", real=True)
+    u_fl = c * w * sp.Abs(w) + m * (2 * lam * (0 - w) + lam**2 * (r - z))
+    outer = -k1 * (z - r) - k2 * w - k3 * integral
+    z_ddot = sp.simplify((u_fl + outer - c * w * sp.Abs(w)) / m)
+    laplace = {z: Z, w: s * Z, r: R, integral: (R - Z) / s}
+    transfer = sp.factor(sp.solve(sp.Eq(s**2 * Z, z_ddot.subs(laplace)), Z)[0] / R)
+    transfer_poles = sp.factor(sp.simplify(transfer.subs(augmented.pole_gains)))
+    numerator, denominator = sp.fraction(sp.cancel(transfer_poles))
+    leading = sp.Poly(denominator, s).LC()
+    numerator, denominator = sp.expand(numerator / leading), sp.expand(denominator / leading)
+    zero = sp.solve(numerator, s)[0]
+    return ReferenceTransfer(transfer=transfer, transfer_poles=transfer_poles, numerator=numerator,
+                             denominator=denominator, zero=zero, gains=augmented.gains, poles=augmented.poles)

@@ -11,7 +11,7 @@ from typing import Sequence
 
 from .vehicles import KGF, Vehicle
 
-__all__ = ["Table", "vehicle_table"]
+__all__ = ["Table", "vehicle_table", "ziegler_nichols_table", "tuning_table", "metrics_table"]
 
 
 @dataclass(frozen=True)
@@ -103,3 +103,118 @@ def vehicle_table(vehicles: Sequence[Vehicle]) -> Table:
     return Table(headers=("vehicle", "mass m [kg]", "drag c [kg/m]", "thrust_max [N]", "thrust_max [kgf]",
                           "speed_max [m/s]", "terminal speed [m/s]"),
                  rows=rows, formats=("", ".6g", ".4g", ".2f", ".1f", ".2g", ".3f"))
+
+
+def ziegler_nichols_table(vehicles: Sequence[Vehicle], lam: float) -> Table:
+    """Ziegler-Nichols PID gains per vehicle: the classic table next to the paper's printed formulas.
+
+    Parameters
+    ----------
+    vehicles : sequence of Vehicle
+        Vehicles to tune.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+
+    Returns
+    -------
+    Table
+        Two rows per vehicle. The classic table, ``Kp = 1.2 T/(K L)`` [N/m], ``Ti = 2 L`` [s], ``Td = L/2`` [s];
+        and the paper's ``Kp = 1.2 T/L`` (a pure number: the process gain K [m/N] is missing) with
+        ``Ti = 1/(2 L)`` [1/s]. Both give ``ki = Kp/Ti`` and ``kd = Kp Td`` as the `PID` gains used in the
+        simulations.
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not > 0.
+    """
+    from .designs import ziegler_nichols
+
+    rows = []
+    for vehicle in vehicles:
+        zn = ziegler_nichols(vehicle, lam)
+        for rule, pid, kp_unit, ti, ti_unit in (
+                ("table: 1.2T/(KL), 2L, L/2", zn.pid, " N/m", 2.0 * zn.L, " s"),
+                ("paper: 1.2T/L, 1/(2L), L/2", zn.pid_as_printed, " (no unit)", 1.0 / (2.0 * zn.L), " 1/s")):
+            rows.append((vehicle.name, rule, zn.K, f"{pid.kp:.4g}{kp_unit}", f"{ti:.4g}{ti_unit}", 0.5 * zn.L,
+                         pid.ki, pid.kd))
+    return Table(headers=("vehicle", "rule (Kp, Ti, Td)", "K [m/N]", "Kp", "Ti", "Td [s]", "ki [N/(m s)]",
+                          "kd [N s/m]"),
+                 rows=rows, formats=("", "", ".3g", "", "", ".3g", ".4g", ".4g"))
+
+
+def _format_poles(poles) -> str:
+    parts = []
+    for p in sorted(poles, key=lambda q: (-q.real, q.imag)):
+        parts.append(f"{p.real:.3g}" if abs(p.imag) < 1e-9 else f"{p.real:.3g}{p.imag:+.3g}j")
+    return ", ".join(parts)
+
+
+def tuning_table(tunings: dict, lam: float) -> Table:
+    """The best design of each vehicle's tuning scan, with its metrics against the vehicle's limits.
+
+    Parameters
+    ----------
+    tunings : dict of str to Tuning
+        Vehicle name to the result of `rovlib.tuning.fastest_feasible` for that vehicle.
+    lam : float
+        FLC gain lambda > 0 [1/s] the scans used.
+
+    Returns
+    -------
+    Table
+        Per vehicle: closed-loop poles [1/s], the gains as ``K = (kp, kd, -ki)`` of ``v = -K x_a`` [N/m, N s/m,
+        N/(m s)], settling time [s], overshoot [%], error at the end of the run [% of the step], peak speed and
+        peak thrust with the vehicle's limits. A vehicle without a feasible design gets one row of dashes.
+
+    Raises
+    ------
+    ValueError
+        If a key is not a known vehicle name or `lam` is not > 0.
+    """
+    from .designs import closed_loop_transfer
+    from .laws import Controller
+    from .vehicles import get_vehicle
+
+    rows = []
+    for name, tuning in tunings.items():
+        vehicle = get_vehicle(name)
+        best = tuning.best
+        if best is None:
+            rows.append((vehicle.name, "no feasible design", *([None] * 8)))
+            continue
+        kp, kd, ki = Controller(vehicle, lam, best.outer).gains
+        metrics = best.metrics
+        rows.append((vehicle.name, _format_poles(closed_loop_transfer(vehicle, lam, best.outer).poles()), kp, kd,
+                     -ki, metrics.settling_time, metrics.overshoot_pct,
+                     100.0 * metrics.steady_state_error / metrics.step_size,
+                     f"{metrics.peak_speed:.3f} ({vehicle.speed_max:.2g})",
+                     f"{metrics.peak_thrust:.1f} ({vehicle.thrust_max:.1f})"))
+    return Table(headers=("vehicle", "poles [1/s]", "K1 [N/m]", "K2 [N s/m]", "K3 [N/(m s)]", "t_s [s]",
+                          "overshoot [%]", "final error [% of step]", "peak speed (limit) [m/s]",
+                          "peak thrust (limit) [N]"),
+                 rows=rows, formats=("", "", ".3g", ".3g", ".3g", ".1f", ".2f", ".2f", "", ""))
+
+
+def metrics_table(metrics: dict, *, caption: str | None = None) -> Table:
+    """Step metrics of several runs, one row each.
+
+    Parameters
+    ----------
+    metrics : dict of str to StepMetrics
+        Row label (e.g. vehicle and design) to the metrics of its step response.
+    caption : str, optional
+        Caption shown above the table.
+
+    Returns
+    -------
+    Table
+        Columns: label, overshoot [%], settling time [s] (a dash when unsettled), error at the end of the run
+        [% of the step], peak speed [m/s], whether it exceeds the speed limit, peak thrust [N] and the share of
+        the run with the thrust saturated [%].
+    """
+    rows = [(label, m.overshoot_pct, m.settling_time, 100.0 * m.steady_state_error / m.step_size, m.peak_speed,
+             m.speed_limit_exceeded, m.peak_thrust, 100.0 * m.saturated_fraction) for label, m in metrics.items()]
+    return Table(headers=("run", "overshoot [%]", "t_s [s]", "final error [% of step]", "peak speed [m/s]",
+                          "over speed limit", "peak thrust [N]", "saturated [% of run]"),
+                 rows=rows, formats=("", ".1f", ".1f", ".2f", ".3f", "", ".1f", ".1f"), caption=caption)
