@@ -12,7 +12,7 @@ VENDOR_STAMP := $(VENDOR)/.installed
 HTML := _build/html/index.html
 BOOK_SOURCES := _config.yml _toc.yml $(filter-out book/_ext,$(wildcard book/*)) $(wildcard book/_ext/*.*) $(wildcard book/_ext/static/*) \
 	$(wildcard notebooks/*.ipynb) $(wildcard rovlib/*.py) package-lock.json
-JB_BUILD = $(BIN)/jupyter-book build . --warningiserror --keep-going && touch $(HTML)
+JB_BUILD = $(BIN)/jupyter-book build . --all --warningiserror --keep-going && touch $(HTML)
 MJ := node_modules/mathjax/es5
 WM := node_modules/@jupyter-widgets/html-manager
 # Without npm there is nothing to vendor: the build falls back to the CDN defaults and says so in one line.
@@ -64,9 +64,10 @@ test-browser: $(STAMP) $(HTML)
 lab: $(STAMP)
 	$(BIN)/jupyter lab notebooks
 
-## make bench: performance against python-control
+## make bench: rl.simulate against python-control, and the labs' slider latency in a real kernel
 bench: $(STAMP)
 	$(BIN)/python bench/simulate.py
+	$(BIN)/python bench/labs.py
 
 clean:
 	rm -rf _build .pytest_cache $(VENDOR)

@@ -11,8 +11,8 @@ The companion library of the book. Data flows one way::
 2.0
 """
 
-from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, error_model, flc_step_limits, lqr,
-                      pole_placement, ziegler_nichols)
+from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, closed_loop_transfer, error_model,
+                      flc_step_limits, lqr, pole_placement, ziegler_nichols)
 from .laws import PID, Controller, OpenLoop, StateFeedback
 from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
 from .references import Reference, staircase, step
@@ -24,7 +24,7 @@ __all__ = [
     "Reference", "step", "staircase",
     "PID", "StateFeedback", "Controller", "OpenLoop",
     "error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
-    "FLCStepLimits", "flc_step_limits",
+    "FLCStepLimits", "flc_step_limits", "closed_loop_transfer",
     "Response", "simulate",
     "StepMetrics", "step_metrics", "critically_damped_settling_time",
 ]

@@ -212,7 +212,7 @@ def plot_responses(responses: Sequence[Response], labels: Sequence[str], *,
         ax_u.plot(response.t, response.u, linewidth=1.4, label=label, **style)
     _autoscale(ax_z, [r.z for r in responses] + [responses[0].r], invert=True)
     _autoscale(ax_w, [r.w for r in responses] + [[responses[0].vehicle.speed_max, -responses[0].vehicle.speed_max]])
-    _autoscale(ax_u, [r.u for r in responses])
+    _autoscale(ax_u, [r.u for r in responses] + [[responses[0].vehicle.thrust_max, -responses[0].vehicle.thrust_max]])
     _legends(figure)
     return figure
 
