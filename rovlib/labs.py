@@ -32,6 +32,7 @@ import struct
 import zlib
 from collections import OrderedDict
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable, Sequence
 
 import ipywidgets as widgets
@@ -44,7 +45,7 @@ from matplotlib.patches import Patch
 from matplotlib.transforms import Bbox
 
 from . import plotting
-from .designs import lqr, pole_placement, ziegler_nichols
+from .designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from .laws import PID, Controller
 from .metrics import StepMetrics, step_metrics
 from .simulation import Response, simulate
@@ -82,24 +83,9 @@ class _Setting:
 
 # --- design helpers ---------------------------------------------------------------------------------------------
 
-def _characteristic(controller: Controller) -> np.ndarray:
-    """Characteristic polynomial of the linear loop FLC + outer loop with an exact model, highest power first.
-
-    With the gains ``(kp, kd, ki)`` of `Controller.gains` it is
-    ``s^3 + (2 lam + kd/m) s^2 + (lam^2 + kp/m) s + ki/m``; without integral action the root at 0 belongs to an
-    unused integrator and is dropped.
-    """
-    kp, kd, ki = controller.gains
-    m, lam = controller.model.mass, controller.lam
-    coefficients = [1.0, 2.0 * lam + kd / m, lam**2 + kp / m]
-    if ki != 0:
-        coefficients.append(ki / m)
-    return np.array(coefficients)
-
-
 def _closed_loop_poles(controller: Controller) -> np.ndarray:
-    """Poles of the linear loop FLC + outer loop with an exact model [1/s]: roots of `_characteristic`."""
-    return np.roots(_characteristic(controller))
+    """Poles of the linear loop FLC + outer loop with an exact model [1/s] (`rovlib.closed_loop_transfer`)."""
+    return closed_loop_transfer(controller.model, controller.lam, controller.outer).poles()
 
 
 def _run_length(setting: _Setting, poles: np.ndarray) -> float:
@@ -111,11 +97,10 @@ def _run_length(setting: _Setting, poles: np.ndarray) -> float:
     return next((t for t in _T_LADDER if t >= wanted), _T_LADDER[-1])
 
 
-def _zn_gains(vehicle: Vehicle, lam: float) -> PID:
-    """Ziegler-Nichols PID in closed form: ``L = (3 - e)/lam``, ``T = e/lam``, ``K = 1/(m lam^2)``."""
-    L, T, K = (3.0 - math.e) / lam, math.e / lam, 1.0 / (vehicle.mass * lam**2)
-    kp = 1.2 * T / (K * L)
-    return PID(kp=kp, ki=kp / (2.0 * L), kd=kp * L / 2.0)
+@lru_cache(maxsize=64)
+def _zn_pid(vehicle: str, lam: float) -> PID:
+    """Ziegler-Nichols PID of `vehicle` at `lam`, cached: the readout shows it on every change of the PID lab."""
+    return ziegler_nichols(vehicle, lam).pid
 
 
 def _pair_poles(omega_n: float, zeta: float, integral_pole: float) -> list[complex]:
@@ -556,7 +541,7 @@ def pid_lab(vehicle: str = "SIRI") -> Lab:
 
     def design(kp, ki, kd, lam, step, vehicle, anti_windup) -> _Setting:
         v = VEHICLES[vehicle]
-        table = _zn_gains(v, lam)
+        table = _zn_pid(v.name, lam)
         controller = Controller(v, lam, PID(kp, ki, kd), anti_windup=anti_windup)
         return _Setting(v, controller, step, f"{_fmt_gains(controller)}. Ziegler&ndash;Nichols for {v.name} at "
                         f"&lambda; = {lam:.3g}: k<sub>p</sub> = {table.kp:.3g}, k<sub>i</sub> = {table.ki:.3g}, "
@@ -570,11 +555,7 @@ def _pp_setting(omega_n: float, zeta: float, integral_pole: float, step: float, 
                 scale: float = 1.0) -> _Setting:
     v = VEHICLES[vehicle]
     poles = scale * np.asarray(_pair_poles(omega_n, zeta, integral_pole))
-    controller = Controller(v, LAM, pole_placement(v, LAM, poles))
-    wanted, placed = np.real(np.poly(poles)), _characteristic(controller)
-    if len(placed) != 4 or not np.allclose(placed, wanted, rtol=1e-6, atol=1e-12 * np.max(np.abs(wanted))):
-        raise ValueError(f"poles: pole placement could not place {_fmt_poles(poles)} (got "
-                         f"{_fmt_poles(_closed_loop_poles(controller))})")
+    controller = Controller(v, LAM, pole_placement(v, LAM, poles))  # raises ValueError if the poles are not placed
     return _Setting(v, controller, step, f"Poles {_fmt_poles(poles)} 1/s; {_fmt_gains(controller)}.")
 
 

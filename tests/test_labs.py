@@ -132,9 +132,11 @@ def test_pid_lab_starts_at_ziegler_nichols_and_flags_an_unstable_loop():
     assert lab.controls["ki"].value == pytest.approx(zn.ki, abs=0.005)
     assert lab.controls["kd"].value == pytest.approx(zn.kd, abs=0.05)
     for vehicle, lam in ((rl.SIRI, 0.1), (rl.RRC, 0.05), (rl.NEROV, 0.3)):
-        closed = labs._zn_gains(vehicle, lam)
-        numeric = rl.ziegler_nichols(vehicle, lam).pid
-        assert (closed.kp, closed.ki, closed.kd) == pytest.approx((numeric.kp, numeric.ki, numeric.kd), rel=1e-4)
+        # The classic table on (1/m)/(s + lam)^2: L = (3 - e)/lam, T = e/lam, K = 1/(m lam^2).
+        L, T, K = (3 - math.e) / lam, math.e / lam, 1 / (vehicle.mass * lam**2)
+        kp = 1.2 * T / (K * L)
+        shown = labs._zn_pid(vehicle.name, lam)
+        assert (shown.kp, shown.ki, shown.kd) == pytest.approx((kp, kp / (2 * L), kp * L / 2), rel=1e-4)
     # Routh for s^3 + a2 s^2 + a1 s + a0: unstable when a2 a1 < a0. Here kp = kd = 0, ki = 12.
     for name, value in (("kp", 0.0), ("kd", 0.0), ("ki", 12.0)):
         lab.controls[name].value = value
