@@ -180,6 +180,9 @@ def plot_responses(responses: Sequence[Response], labels: Sequence[str], *,
                    title: str | None = None) -> ResponseFigure:
     """Overlay several responses of the same vehicle, each with its own colour and line style.
 
+    The depth panel's legend names the responses; the speed and thrust panels keep the same colours and list only
+    their limits.
+
     Parameters
     ----------
     responses : sequence of Response
@@ -206,10 +209,12 @@ def plot_responses(responses: Sequence[Response], labels: Sequence[str], *,
         style = {"color": COLORS[k % 6], "linestyle": LINESTYLES[k % 4]}
         if k == 0:
             _fill_response(figure, response, label=label, color=style["color"], first=True)
+            figure.lines["w"].set_label("_nolegend_")
+            figure.lines["u"].set_label("_nolegend_")
             continue
         ax_z.plot(response.t, response.z, linewidth=1.6, label=label, **style)
-        ax_w.plot(response.t, response.w, linewidth=1.4, label=label, **style)
-        ax_u.plot(response.t, response.u, linewidth=1.4, label=label, **style)
+        ax_w.plot(response.t, response.w, linewidth=1.4, **style)
+        ax_u.plot(response.t, response.u, linewidth=1.4, **style)
     _autoscale(ax_z, [r.z for r in responses] + [responses[0].r], invert=True)
     _autoscale(ax_w, [r.w for r in responses] + [[responses[0].vehicle.speed_max, -responses[0].vehicle.speed_max]])
     _autoscale(ax_u, [r.u for r in responses] + [[responses[0].vehicle.thrust_max, -responses[0].vehicle.thrust_max]])
