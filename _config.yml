@@ -17,11 +17,13 @@ parse:
 bibtex_bibfiles:
   - book/references.bib
 
+# Where the book's source lives: the repository button and the launch buttons build their links from it.
 repository:
   url: https://github.com/rov-depth-control/rov-depth-book
   path_to_book: .
   branch: main
 
+# Launch buttons open a chapter on a live kernel. An instructor sets jupyterhub_url to the course's own hub.
 launch_buttons:
   notebook_interface: jupyterlab
   binderhub_url: https://mybinder.org
