@@ -31,7 +31,7 @@ class Specification:
     overshoot_max_pct : float
         Largest overshoot [%]; the paper's 1 %.
     error_max_pct : float
-        Largest |steady-state error| at the end of the run, in percent of the step. Integral action makes the
+        Largest ``|steady-state error|`` at the end of the run, in percent of the step. Integral action makes the
         error vanish as t grows; a finite run can only check that it has become small.
     respect_speed_limit : bool
         Whether the peak speed must stay within the vehicle's `speed_max`.
