@@ -15,9 +15,10 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from ._validate import finite_array, positive
-from .laws import PID, StateFeedback
+from .laws import PID, Controller, StateFeedback
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
@@ -404,8 +405,6 @@ def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
     >>> round(rl.flc_step_limits(rl.RRC, 0.1).speed_limited_depth, 2)
     5.44
     """
-    from scipy.optimize import minimize_scalar
-
     vehicle = get_vehicle(vehicle)
     lam = positive("lam", lam, "1/s")
     m, c, thrust_max = vehicle.mass, vehicle.drag, vehicle.thrust_max
@@ -467,8 +466,6 @@ def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
     terms. With integral action its zero, ``-a0/a1``, equals ``-1 / (1/p1 + 1/p2 + 1/p3)`` for real closed-loop
     poles ``-p1, -p2, -p3``: it is slower than every pole, so the step response overshoots.
     """
-    from .laws import Controller
-
     vehicle = get_vehicle(vehicle)
     kp, kd, ki = Controller(vehicle, lam, outer).gains
     m = vehicle.mass

@@ -49,6 +49,7 @@ from .designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from .laws import PID, Controller
 from .metrics import StepMetrics, step_metrics
 from .simulation import Response, simulate
+from .tables import format_poles
 from .vehicles import VEHICLES, Vehicle, get_vehicle
 
 __all__ = ["OVERSHOOT_MAX_PCT", "ERROR_MAX", "Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab",
@@ -110,14 +111,6 @@ def _pair_poles(omega_n: float, zeta: float, integral_pole: float) -> list[compl
     if zeta >= 1:
         pair = [p.real for p in pair]
     return [*pair, -integral_pole]
-
-
-def _fmt_poles(poles) -> str:
-    parts = []
-    for p in sorted(np.atleast_1d(poles), key=lambda p: (p.real, p.imag)):
-        p = complex(p)
-        parts.append(f"{p.real:.3g}" if abs(p.imag) < 1e-9 else f"{p.real:.3g}{p.imag:+.3g}j")
-    return ", ".join(parts)
 
 
 def _fmt_gains(controller: Controller) -> str:
@@ -336,7 +329,7 @@ class _Engine:
         self.poles = _closed_loop_poles(setting.controller)
         self.t_final = _run_length(setting, self.poles)
         if np.any(self.poles.real >= 0):
-            self.message = (f"Unstable linear loop: closed-loop poles {_fmt_poles(self.poles)} (Re &ge; 0). "
+            self.message = (f"Unstable linear loop: closed-loop poles {format_poles(self.poles)} (Re &ge; 0). "
                             "The figure shows the saturated nonlinear simulation.")
         try:
             response = simulate(setting.vehicle, setting.controller, setting.step, self.t_final, dt=DT)
@@ -546,7 +539,7 @@ def pid_lab(vehicle: str = "SIRI") -> Lab:
         return _Setting(v, controller, step, f"{_fmt_gains(controller)}. Ziegler&ndash;Nichols for {v.name} at "
                         f"&lambda; = {lam:.3g}: k<sub>p</sub> = {table.kp:.3g}, k<sub>i</sub> = {table.ki:.3g}, "
                         f"k<sub>d</sub> = {table.kd:.3g}. Linear closed-loop poles: "
-                        f"{_fmt_poles(_closed_loop_poles(controller))} 1/s.")
+                        f"{format_poles(_closed_loop_poles(controller))} 1/s.")
 
     return Lab(design, controls, "FLC + PID")
 
@@ -556,7 +549,7 @@ def _pp_setting(omega_n: float, zeta: float, integral_pole: float, step: float, 
     v = VEHICLES[vehicle]
     poles = scale * np.asarray(_pair_poles(omega_n, zeta, integral_pole))
     controller = Controller(v, LAM, pole_placement(v, LAM, poles))  # raises ValueError if the poles are not placed
-    return _Setting(v, controller, step, f"Poles {_fmt_poles(poles)} 1/s; {_fmt_gains(controller)}.")
+    return _Setting(v, controller, step, f"Poles {format_poles(poles)} 1/s; {_fmt_gains(controller)}.")
 
 
 def pole_placement_lab(vehicle: str = "SIRI") -> Lab:
@@ -595,7 +588,7 @@ def _lqr_setting(q_depth: float, q_speed: float, q_integral: float, R: float, st
     design = lqr(v, LAM, [q_depth, q_speed, q_integral], R)
     controller = Controller(v, LAM, design)
     return _Setting(v, controller, step, f"Q = diag({q_depth:.3g}, {q_speed:.3g}, {q_integral:.3g}), R = {R:.3g}; "
-                    f"LQR poles {_fmt_poles(design.poles)} 1/s; {_fmt_gains(controller)}.")
+                    f"LQR poles {format_poles(design.poles)} 1/s; {_fmt_gains(controller)}.")
 
 
 def lqr_lab(vehicle: str = "SIRI") -> Lab:

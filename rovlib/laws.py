@@ -113,6 +113,10 @@ class OpenLoop:
             raise ValueError(f"thrust must be a finite number [N]; got {self.thrust!r}")
         object.__setattr__(self, "thrust", thrust)
 
+    def thrust_command(self, z, w, integral, r):
+        """The constant thrust, shaped like `z` [N]; the other arguments are ignored."""
+        return np.full(np.shape(z), self.thrust)
+
 
 @dataclass(frozen=True)
 class Controller:

@@ -163,6 +163,7 @@ class _Law:
 
     def __init__(self, vehicle: Vehicle, controller: Controller | OpenLoop) -> None:
         self.thrust_max = vehicle.thrust_max
+        self.thrust_command = controller.thrust_command
         if isinstance(controller, OpenLoop):
             self.constant, self.c_hat, self.k_e, self.k_w, self.ki, self.k_aw = controller.thrust, 0, 0, 0, 0, 0
             return
@@ -174,9 +175,6 @@ class _Law:
         self.k_w = flc_w + kd
         self.ki = ki
         self.k_aw = 1.0 / (ki * controller.tracking_time) if controller.anti_windup and ki > 0 else 0.0
-
-    def command(self, z, w, integral, r):
-        return self.constant + self.c_hat * w * np.abs(w) + self.k_e * (r - z) - self.k_w * w + self.ki * integral
 
 
 def _continuous(vehicle, law, reference, t_final, dt, force, rtol, atol) -> Response:
@@ -207,7 +205,7 @@ def _continuous(vehicle, law, reference, t_final, dt, force, rtol, atol) -> Resp
         state = path[-1]
     z, w, integral = states.T
     r = reference(grid)
-    u_cmd = law.command(z, w, integral, r)
+    u_cmd = law.thrust_command(z, w, integral, r)
     return _response(grid, z, w, u_cmd, r, z, integral, vehicle, None)
 
 

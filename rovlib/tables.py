@@ -9,9 +9,13 @@ import html
 from dataclasses import dataclass
 from typing import Sequence
 
-from .vehicles import KGF, Vehicle
+import numpy as np
 
-__all__ = ["Table", "vehicle_table", "ziegler_nichols_table", "tuning_table", "metrics_table"]
+from .designs import closed_loop_transfer, ziegler_nichols
+from .laws import Controller
+from .vehicles import KGF, Vehicle, get_vehicle
+
+__all__ = ["Table", "vehicle_table", "ziegler_nichols_table", "tuning_table", "metrics_table", "format_poles"]
 
 
 @dataclass(frozen=True)
@@ -128,8 +132,6 @@ def ziegler_nichols_table(vehicles: Sequence[Vehicle], lam: float) -> Table:
     ValueError
         If `lam` is not > 0.
     """
-    from .designs import ziegler_nichols
-
     rows = []
     for vehicle in vehicles:
         zn = ziegler_nichols(vehicle, lam)
@@ -143,9 +145,21 @@ def ziegler_nichols_table(vehicles: Sequence[Vehicle], lam: float) -> Table:
                  rows=rows, formats=("", "", ".3g", "", "", ".3g", ".4g", ".4g"))
 
 
-def _format_poles(poles) -> str:
+def format_poles(poles) -> str:
+    """Poles as text, slowest first: ``"-0.1, -0.2+0.3j, -0.2-0.3j"``.
+
+    Parameters
+    ----------
+    poles : array_like
+        Real or complex poles [1/s].
+
+    Returns
+    -------
+    str
+        Comma-separated, three significant digits, sorted by decreasing real part.
+    """
     parts = []
-    for p in sorted(poles, key=lambda q: (-q.real, q.imag)):
+    for p in sorted((complex(q) for q in np.atleast_1d(poles)), key=lambda q: (-q.real, q.imag)):
         parts.append(f"{p.real:.3g}" if abs(p.imag) < 1e-9 else f"{p.real:.3g}{p.imag:+.3g}j")
     return ", ".join(parts)
 
@@ -172,10 +186,6 @@ def tuning_table(tunings: dict, lam: float) -> Table:
     ValueError
         If a key is not a known vehicle name or `lam` is not > 0.
     """
-    from .designs import closed_loop_transfer
-    from .laws import Controller
-    from .vehicles import get_vehicle
-
     rows = []
     for name, tuning in tunings.items():
         vehicle = get_vehicle(name)
@@ -185,7 +195,7 @@ def tuning_table(tunings: dict, lam: float) -> Table:
             continue
         kp, kd, ki = Controller(vehicle, lam, best.outer).gains
         metrics = best.metrics
-        rows.append((vehicle.name, _format_poles(closed_loop_transfer(vehicle, lam, best.outer).poles()), kp, kd,
+        rows.append((vehicle.name, format_poles(closed_loop_transfer(vehicle, lam, best.outer).poles()), kp, kd,
                      -ki, metrics.settling_time, metrics.overshoot_pct,
                      100.0 * metrics.steady_state_error / metrics.step_size,
                      f"{metrics.peak_speed:.3f} ({vehicle.speed_max:.2g})",
