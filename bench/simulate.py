@@ -25,7 +25,8 @@ REPEATS = 7
 
 def closed_loop_rhs(controller):
     m, c, umax = VEHICLE.mass, VEHICLE.drag, VEHICLE.thrust_max
-    kp, kd, ki = controller.gains
+    outer = controller.outer.law
+    kp, kd, ki = outer.k_error, outer.k_speed, outer.k_integral
     m_hat, c_hat = controller.model.mass, controller.model.drag
 
     def rhs(t, x):

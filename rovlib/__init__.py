@@ -2,7 +2,12 @@
 
 The companion library of the book. Data flows one way::
 
-    vehicles -> designs -> laws (controllers) -> simulation -> metrics, plotting
+    vehicles -> laws <- designs       (designs return the outer loops that laws define)
+    references, laws -> simulation -> metrics -> specification, tuning -> plotting, tables, labs
+
+`laws` owns the control law (`LawCoefficients`); `simulation` only reads it; `specification` says once what
+"meets the paper's specification" means; `tuning` finds the fastest feasible member of a design family
+(`book_designs`).
 
 >>> import rovlib as rl
 >>> controller = rl.Controller(rl.SIRI, lam=0.1)
@@ -11,20 +16,24 @@ The companion library of the book. Data flows one way::
 2.0
 """
 
-from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, closed_loop_transfer, error_model,
-                      flc_step_limits, lqr, pole_placement, ziegler_nichols)
-from .laws import PID, Controller, OpenLoop, StateFeedback
+from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_weights, closed_loop_transfer,
+                      error_model, flc_step_limits, lqr, pole_placement, ziegler_nichols)
+from .laws import PID, Controller, LawCoefficients, OpenLoop, StateFeedback
 from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
-from .references import Reference, staircase, step
+from .references import Reference, Staircase, Trajectory, staircase, step, trajectory
 from .simulation import Response, simulate
+from .specification import PAPER_SPECIFICATION, Specification
+from .tuning import Candidate, Tuning, book_designs, book_tunings, fastest_feasible
 from .vehicles import KGF, NEROV, RRC, SIRI, VEHICLES, Vehicle, get_vehicle
 
 __all__ = [
     "KGF", "Vehicle", "SIRI", "RRC", "NEROV", "VEHICLES", "get_vehicle",
-    "Reference", "step", "staircase",
-    "PID", "StateFeedback", "Controller", "OpenLoop",
+    "Reference", "Staircase", "Trajectory", "step", "staircase", "trajectory",
+    "LawCoefficients", "PID", "StateFeedback", "Controller", "OpenLoop",
     "error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
-    "FLCStepLimits", "flc_step_limits", "closed_loop_transfer",
+    "bryson_weights", "FLCStepLimits", "flc_step_limits", "closed_loop_transfer",
     "Response", "simulate",
     "StepMetrics", "step_metrics", "critically_damped_settling_time",
+    "Specification", "PAPER_SPECIFICATION",
+    "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",
 ]

@@ -1,40 +1,130 @@
 """Argument checks shared by rovlib's public functions.
 
-Each check raises a `ValueError` that names the parameter and the allowed range, so that bad input fails at the
-boundary rather than deep inside numpy, scipy or python-control.
+Each check raises a `ValueError` (a value out of range) or a `TypeError` (a value of the wrong type) that names the
+parameter and the allowed range, so that bad input fails at the boundary, before any work, rather than deep inside
+numpy, scipy or python-control. Booleans and strings are never numbers here: ``True`` is not a mass and ``"0.1"``
+is not a gain.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
-__all__ = ["positive", "nonnegative", "finite_array"]
+__all__ = ["number", "positive", "nonnegative", "fraction", "integer", "boolean", "one_of", "finite_array",
+           "seed", "grid_size", "MAX_GRID_POINTS"]
+
+MAX_GRID_POINTS = 2_000_000
+"""Largest number of time samples a simulation or a design grid may ask for (about 50 MB of results)."""
 
 
-def positive(name: str, value: float, unit: str = "") -> float:
+def _unit(unit: str) -> str:
+    return f" [{unit}]" if unit else ""
+
+
+def _is_real_scalar(value) -> bool:
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    if isinstance(value, numbers.Real):
+        return True
+    return isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf"
+
+
+def _as_float(name: str, value, unit: str = "") -> float:
+    if not _is_real_scalar(value):
+        raise TypeError(f"{name} must be a real number{_unit(unit)}; got {value!r} ({type(value).__name__})")
+    return float(value)
+
+
+def number(name: str, value, unit: str = "", *, low: float | None = None, high: float | None = None,
+           low_open: bool = False, high_open: bool = False) -> float:
+    """Return `value` as a finite float in the range ``[low, high]`` (open ends as asked), or raise."""
+    x = _as_float(name, value, unit)
+    below = low is not None and (x <= low if low_open else x < low)
+    above = high is not None and (x >= high if high_open else x > high)
+    if not math.isfinite(x) or below or above:
+        raise ValueError(f"{name} must be a finite number{_range(low, high, low_open, high_open)}{_unit(unit)}; "
+                         f"got {value!r}")
+    return x
+
+
+def _range(low, high, low_open, high_open) -> str:
+    if low is not None and high is not None:
+        return f" in {'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
+    if low is not None:
+        return f" {'>' if low_open else '>='} {low:g}"
+    if high is not None:
+        return f" {'<' if high_open else '<='} {high:g}"
+    return ""
+
+
+def positive(name: str, value, unit: str = "") -> float:
     """Return `value` as a float, or raise if it is not a finite number > 0."""
-    number = _as_float(name, value)
-    if not number > 0 or math.isinf(number):
-        raise ValueError(f"{name} must be a finite number > 0{_unit(unit)}; got {value!r}")
-    return number
+    return number(name, value, unit, low=0.0, low_open=True)
 
 
-def nonnegative(name: str, value: float, unit: str = "") -> float:
+def nonnegative(name: str, value, unit: str = "") -> float:
     """Return `value` as a float, or raise if it is not a finite number >= 0."""
-    number = _as_float(name, value)
-    if not number >= 0 or math.isinf(number):
-        raise ValueError(f"{name} must be a finite number >= 0{_unit(unit)}; got {value!r}")
-    return number
+    return number(name, value, unit, low=0.0)
 
 
-def finite_array(name: str, value, shape: tuple[int, ...] | None = None, dtype=float) -> np.ndarray:
-    """Return `value` as an array of finite entries, optionally of a given shape."""
+def fraction(name: str, value, unit: str = "fraction") -> float:
+    """Return `value` as a float in the open interval (0, 1), or raise."""
+    return number(name, value, unit, low=0.0, high=1.0, low_open=True, high_open=True)
+
+
+def integer(name: str, value, *, low: int | None = None, high: int | None = None, advice: str = "") -> int:
+    """Return `value` as an int in ``[low, high]``, or raise (floats with an integer value are accepted)."""
+    if isinstance(value, (bool, np.bool_)) or not _is_real_scalar(value):
+        raise TypeError(f"{name} must be an integer; got {value!r} ({type(value).__name__})")
+    x = float(value)
+    if not math.isfinite(x) or x != int(x) or (low is not None and x < low) or (high is not None and x > high):
+        span = f" in [{low}, {high}]" if low is not None and high is not None else (
+            f" >= {low}" if low is not None else (f" <= {high}" if high is not None else ""))
+        raise ValueError(f"{name} must be an integer{span}; got {value!r}{'. ' + advice if advice else ''}")
+    return int(x)
+
+
+def boolean(name: str, value) -> bool:
+    """Return `value` if it is a bool, or raise a TypeError."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False; got {value!r} ({type(value).__name__})")
+    return bool(value)
+
+
+def one_of(name: str, value, options) -> str:
+    """Return `value` if it is one of `options`, or raise."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be one of {list(options)}; got {value!r} ({type(value).__name__})")
+    if value not in options:
+        raise ValueError(f"{name} must be one of {list(options)}; got {value!r}")
+    return value
+
+
+def finite_array(name: str, value, shape: tuple[int, ...] | None = None, dtype=float, *, unit: str = "",
+                 ravel: bool = False) -> np.ndarray:
+    """Return `value` as an array of finite real (or, with ``dtype=complex``, complex) entries, or raise.
+
+    Strings, None, booleans and (unless `dtype` is complex) complex numbers are a `TypeError`; a wrong shape or a
+    non-finite entry is a `ValueError`.
+    """
+    if value is None or isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be an array of numbers{_unit(unit)}; got {value!r}")
     try:
-        array = np.asarray(value, dtype=dtype)
+        raw = np.asarray(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an array of numbers; got {value!r}") from None
+        raise TypeError(f"{name} must be an array of numbers{_unit(unit)}; got {value!r}") from None
+    allowed = "iufc" if np.dtype(dtype).kind == "c" else "iuf"
+    if raw.dtype.kind not in allowed:
+        kind = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "strings", "O": "objects"}.get(
+            raw.dtype.kind, str(raw.dtype))
+        raise TypeError(f"{name} must be an array of {'complex' if 'c' in allowed else 'real'} numbers"
+                        f"{_unit(unit)}; got {kind}: {value!r}")
+    array = raw.astype(dtype)
+    if ravel:
+        array = np.ravel(array)
     if shape is not None and array.shape != shape:
         raise ValueError(f"{name} must have shape {shape}; got shape {array.shape}")
     if not np.all(np.isfinite(array)):
@@ -42,14 +132,20 @@ def finite_array(name: str, value, shape: tuple[int, ...] | None = None, dtype=f
     return array
 
 
-def _as_float(name: str, value) -> float:
-    if isinstance(value, bool):
-        raise ValueError(f"{name} must be a number; got {value!r}")
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number; got {value!r}") from None
+def seed(name: str, value) -> int | None:
+    """Return `value` if it is None or an integer >= 0 (a seed of `numpy.random.default_rng`), or raise."""
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, np.integer)):
+        raise TypeError(f"{name} must be None or an integer >= 0; got {value!r} ({type(value).__name__})")
+    if value < 0:
+        raise ValueError(f"{name} must be None or an integer >= 0; got {value!r}")
+    return int(value)
 
 
-def _unit(unit: str) -> str:
-    return f" [{unit}]" if unit else ""
+def grid_size(name: str, count: float, advice: str, limit: int = MAX_GRID_POINTS) -> int:
+    """Return `count` as an int, or raise if a grid of that many points exceeds `limit`; `advice` says what to change."""
+    if not count <= limit:
+        raise ValueError(f"{name}: this run needs {count:.3g} time samples, more than the limit of {limit:,}; "
+                         f"{advice}")
+    return int(count)

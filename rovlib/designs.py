@@ -17,12 +17,12 @@ import control
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ._validate import finite_array, positive
-from .laws import PID, Controller, StateFeedback
+from ._validate import finite_array, integer, number, positive
+from .laws import PID, LawCoefficients, StateFeedback
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
-           "FLCStepLimits", "flc_step_limits", "closed_loop_transfer"]
+           "bryson_weights", "FLCStepLimits", "flc_step_limits", "closed_loop_transfer"]
 
 
 def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
@@ -321,6 +321,59 @@ def lqr(vehicle: Vehicle | str, lam: float, Q, R: float) -> LQRDesign:
     return LQRDesign(K=np.ravel(gains), P=np.asarray(P), poles=np.asarray(poles), Q=Q, R=R)
 
 
+def bryson_weights(vehicle: Vehicle | str, speed_rate: float, integral_rate: float, rho: float = 1.0, *,
+                   depth: float = 8.0) -> tuple[np.ndarray, float]:
+    """LQR weights scaled by Bryson's rule, for `lqr` on the augmented error state.
+
+    Each state is divided by the size it may reasonably reach: the step `depth` Z for the depth error, ``a Z``
+    for the speed error (``a`` = `speed_rate`; Bryson's own choice is ``a = speed_max / Z``), ``Z / eps`` for the
+    integral state (``eps`` = `integral_rate`), and the thrust by `thrust_max`::
+
+        Q = rho diag(1/Z**2, 1/(a Z)**2, eps**2/Z**2),    R = 1/thrust_max**2
+
+    As ``rho`` grows the LQR poles approach ``-a`` and ``-eps`` (the roots of ``q2 s**4 - q1 s**2 + q3``), while
+    the third runs off to ``-inf``: ``a`` is the rate the expensive-state design settles at, ``eps`` the rate of
+    the integral mode.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle; its `thrust_max` scales R.
+    speed_rate : float
+        a > 0 [1/s].
+    integral_rate : float
+        eps > 0 [1/s].
+    rho : float, optional
+        State-to-input weight ratio, > 0; default 1.
+    depth : float, optional
+        Step size Z > 0 [m]; default 8, the paper's test.
+
+    Returns
+    -------
+    Q : ndarray, shape (3,)
+        Diagonal of the state weight [1/m^2, s^2/m^2, 1/(m s)^2].
+    R : float
+        Input weight [1/N^2].
+
+    Raises
+    ------
+    ValueError
+        If a rate, `rho` or `depth` is not a finite number > 0, or the vehicle is unknown.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> Q, R = rl.bryson_weights(rl.SIRI, speed_rate=0.4, integral_rate=5e-4, rho=0.1)
+    >>> design = rl.lqr(rl.SIRI, 0.1, Q, R)
+    """
+    vehicle = get_vehicle(vehicle)
+    a = positive("speed_rate", speed_rate, "1/s")
+    eps = positive("integral_rate", integral_rate, "1/s")
+    rho = positive("rho", rho)
+    depth = positive("depth", depth, "m")
+    return rho * np.array([1.0, 1.0 / a**2, eps**2]) / depth**2, 1.0 / vehicle.thrust_max**2
+
+
 @dataclass(frozen=True)
 class FLCStepLimits:
     """The largest depth steps the FLC alone takes within the vehicle's limits.
@@ -339,8 +392,6 @@ class FLCStepLimits:
         The smaller of the two: the largest step with neither limit broken [m].
     binding : str
         Which limit binds first, ``"speed"`` or ``"thrust"``.
-    thrust_peak_time : float
-        Time at which the thrust reaches `thrust_max` for the step `thrust_limited_depth` [s].
     """
 
     vehicle: str
@@ -349,7 +400,6 @@ class FLCStepLimits:
     thrust_limited_depth: float
     largest_depth: float
     binding: str
-    thrust_peak_time: float
 
 
 def _first_root(a: float, b: float, thrust_max: float) -> float:
@@ -416,29 +466,31 @@ def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
     grid = np.linspace(0.0, 30.0, 3001)
     depths = np.array([depth_at(x) for x in grid])
     i = int(np.argmin(depths))
-    x_best, thrust_depth = float(grid[i]), float(depths[i])
+    thrust_depth = float(depths[i])
     if 0 < i < len(grid) - 1:
         refined = minimize_scalar(depth_at, bounds=(grid[i - 1], grid[i + 1]), method="bounded",
                                   options={"xatol": 1e-10})
-        if refined.fun < thrust_depth:
-            x_best, thrust_depth = float(refined.x), float(refined.fun)
+        thrust_depth = min(thrust_depth, float(refined.fun))
     speed_depth = vehicle.speed_max * math.e / lam
     binding = "speed" if speed_depth <= thrust_depth else "thrust"
     return FLCStepLimits(vehicle=vehicle.name, lam=lam, speed_limited_depth=speed_depth,
                          thrust_limited_depth=thrust_depth, largest_depth=min(speed_depth, thrust_depth),
-                         binding=binding, thrust_peak_time=x_best / lam)
+                         binding=binding)
 
 
 def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
                          outer: PID | StateFeedback | None = None) -> control.TransferFunction:
     """Transfer function from the reference depth r to the depth z of the linearized closed loop.
 
-    With an exact model and no saturation the FLC leaves ``z'' = lam**2 (r - z) - 2 lam z' + v/m``. An outer loop
-    with gains ``(kp, kd, ki)`` on ``r - z``, ``-z'`` and ``int(r - z) dt`` (`rovlib.Controller.gains`: a `PID`,
-    or a `StateFeedback` with ``(K[0], K[1], -K[2])``) closes it to::
+    With an exact model, no saturation and a piecewise-constant reference (nothing fed forward) the FLC leaves
+    ``z'' = lam**2 (r - z) - 2 lam z' + v/m``. An outer loop whose law (`rovlib.PID.law`,
+    `rovlib.StateFeedback.law`) puts gains ``k_error``, ``k_speed`` and ``k_integral`` on ``r - z``, ``-z'`` and
+    ``int(r - z) dt`` closes it to::
 
         Z/R = (a1 s + a0) / (s**3 + a2 s**2 + a1 s + a0),
-        a2 = 2 lam + kd/m,  a1 = lam**2 + kp/m,  a0 = ki/m
+        a2 = 2 lam + k_speed/m,  a1 = lam**2 + k_error/m,  a0 = k_integral/m
+
+    This is the one closed-loop cubic of rovlib; `rovlib.paper.closed_loop` reads its coefficients.
 
     Parameters
     ----------
@@ -452,24 +504,30 @@ def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
     Returns
     -------
     control.TransferFunction
-        Z/R [m/m], DC gain 1. Without integral action (``ki = 0``) it is the second-order
+        Z/R [m/m], DC gain 1. Without integral action (``k_integral = 0``) it is the second-order
         ``a1 / (s**2 + a2 s + a1)``.
 
     Raises
     ------
     ValueError
-        If `lam` is not > 0, `outer` is of an unknown type or the vehicle is unknown.
+        If `lam` is not > 0 or the vehicle is unknown.
+    TypeError
+        If `outer` is of an unknown type or `lam` is not a real number.
 
     Notes
     -----
     The numerator comes from the reference entering through the error ``r - z`` in the proportional and integral
     terms. With integral action its zero, ``-a0/a1``, equals ``-1 / (1/p1 + 1/p2 + 1/p3)`` for real closed-loop
-    poles ``-p1, -p2, -p3``: it is slower than every pole, so the step response overshoots.
+    poles ``-p1, -p2, -p3``: it is slower than every pole, so the step response overshoots. A smooth reference
+    whose rate and acceleration are fed forward (`rovlib.trajectory`) is followed exactly instead: ``Z/R = 1``.
     """
     vehicle = get_vehicle(vehicle)
-    kp, kd, ki = Controller(vehicle, lam, outer).gains
+    lam = positive("lam", lam, "1/s")
+    if outer is not None and not isinstance(outer, (PID, StateFeedback)):
+        raise TypeError(f"outer must be None, a PID or a StateFeedback; got {type(outer).__name__}")
+    gains = outer.law if outer is not None else LawCoefficients()
     m = vehicle.mass
-    a2, a1, a0 = 2.0 * lam + kd / m, lam**2 + kp / m, ki / m
+    a2, a1, a0 = 2.0 * lam + gains.k_speed / m, lam**2 + gains.k_error / m, gains.k_integral / m
     if a0 == 0.0:
         return control.tf([a1], [1.0, a2, a1], inputs="r", outputs="z")
     return control.tf([a1, a0], [1.0, a2, a1, a0], inputs="r", outputs="z")

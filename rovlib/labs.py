@@ -114,7 +114,8 @@ def _pair_poles(omega_n: float, zeta: float, integral_pole: float) -> list[compl
 
 
 def _fmt_gains(controller: Controller) -> str:
-    kp, kd, ki = controller.gains
+    outer = controller.outer.law
+    kp, kd, ki = outer.k_error, outer.k_speed, outer.k_integral
     return f"outer-loop gains k<sub>p</sub> = {kp:.3g} N/m, k<sub>d</sub> = {kd:.3g} N s/m, k<sub>i</sub> = {ki:.3g} N/(m s)"
 
 
@@ -632,7 +633,7 @@ def _scrubber(frames: Sequence[tuple[str, _Setting]], title: str, dpi: int) -> H
         figure.update(responses[k], limits)
         m, v = metrics[k], responses[k].vehicle
         settling = f"{m.settling_time:.0f} s" if m.settling_time is not None else "not settled"
-        verdict = "meets spec" if m.meets_specification(OVERSHOOT_MAX_PCT, ERROR_MAX) else "fails spec"
+        verdict = "meets spec" if all(_checks(m, v).values()) and m.settling_time is not None else "fails spec"
         figure.fig._suptitle.set_text(
             f"{title}, {runs[k][0]}\novershoot {m.overshoot_pct:.1f} %, settling {settling}, peak speed "
             f"{m.peak_speed:.2f} m/s (limit {v.speed_max:g}), saturated {100 * m.saturated_fraction:.0f} % "

@@ -1,7 +1,8 @@
-"""Step-response metrics checked against the paper's specifications.
+"""Step-response metrics: what `rovlib.Specification` checks.
 
 The paper asks for at most 1 % overshoot, zero steady-state error and a vertical speed below each vehicle's limit,
-with the shortest settling time. `step_metrics` measures all of these on a `Response`.
+with the shortest settling time. `step_metrics` measures all of these on a `Response`, with the plant's limits, so
+that `rovlib.Specification.violations` can judge them.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validate import positive
+from ._validate import fraction, number, positive
 from .simulation import Response
 
 __all__ = ["StepMetrics", "step_metrics", "critically_damped_settling_time"]
@@ -37,9 +38,13 @@ class StepMetrics:
     peak_speed : float
         Largest ``|z'|`` [m/s].
     speed_limit_exceeded : bool
-        Whether `peak_speed` exceeds the vehicle's `speed_max`.
+        Whether `peak_speed` exceeds `speed_max`.
     peak_thrust : float
         Largest applied ``|u|`` [N].
+    speed_max : float
+        The plant's speed limit [m/s].
+    thrust_max : float
+        The plant's thrust limit [N].
     saturated_fraction : float
         Fraction of the run during which the commanded thrust exceeds `thrust_max`, in [0, 1].
     band : float
@@ -58,15 +63,8 @@ class StepMetrics:
     saturated_fraction: float
     band: float
     step_size: float
-
-    def meets_specification(self, overshoot_max_pct: float = 1.0, error_max: float = 1e-2) -> bool:
-        """Whether the response meets the paper's specification.
-
-        Overshoot at most `overshoot_max_pct` [%], settled, ``|steady-state error|`` at most `error_max` [m], and the
-        speed limit respected.
-        """
-        return (self.overshoot_pct <= overshoot_max_pct and self.settling_time is not None
-                and abs(self.steady_state_error) <= error_max and not self.speed_limit_exceeded)
+    speed_max: float
+    thrust_max: float
 
 
 def step_metrics(response: Response, target: float | None = None, band: float = 0.02) -> StepMetrics:
@@ -77,7 +75,8 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     response : Response
         A simulated step response starting from the surface.
     target : float, optional
-        Depth the step goes to [m]; default the final reference value.
+        Depth the step goes to [m]; default the reference's `final_depth` (the last reference sample for a
+        response built without a reference).
     band : float, optional
         Settling band as a fraction of the step size, 0 < band < 1; default 0.02 (the 2 % settling time).
 
@@ -88,21 +87,26 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     Raises
     ------
     ValueError
-        If `band` is not in (0, 1), or the step size (target minus initial depth) is zero.
+        If `band` is not in (0, 1), `target` is not finite, or the step size (target minus initial depth) is zero.
+    TypeError
+        If `response` is not a `Response`, or `target` or `band` is not a real number.
 
     Notes
     -----
     Overshoot, settling and rise time come from `control.step_info` on the depth relative to its initial value.
     The saturated fraction weights each sample by its share of the time grid.
     """
-    band = positive("band", band, "fraction of the step")
-    if band >= 1:
-        raise ValueError(f"band must be in (0, 1), a fraction of the step size; got {band!r}")
-    target = float(response.r[-1] if target is None else target)
+    if not isinstance(response, Response):
+        raise TypeError(f"response must be a Response (from rl.simulate); got {type(response).__name__}")
+    band = fraction("band", band, "fraction of the step")
+    if target is None:
+        target = response.reference.final_depth if response.reference is not None else float(response.r[-1])
+    target = number("target", target, "m")
     z0 = float(response.z[0])
     size = target - z0
     if size == 0:
-        raise ValueError("target: the step size (target minus initial depth) must be nonzero")
+        raise ValueError(f"target: the step size (target minus initial depth) must be nonzero; got target = "
+                         f"{target!r} m from z = {z0!r} m")
     y = response.z - z0
     reached = np.any(np.sign(size) * (y - 0.9 * size) >= 0)
     if reached:
@@ -120,7 +124,8 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
         steady_state_error=target - float(response.z[-1]), peak_speed=peak_speed,
         speed_limit_exceeded=peak_speed > response.vehicle.speed_max,
         peak_thrust=float(np.max(np.abs(response.u))),
-        saturated_fraction=float(np.sum(weights * saturated) / np.sum(weights)), band=band, step_size=size)
+        saturated_fraction=float(np.sum(weights * saturated) / np.sum(weights)), band=band, step_size=size,
+        speed_max=response.vehicle.speed_max, thrust_max=response.vehicle.thrust_max)
 
 
 def critically_damped_settling_time(lam: float, band: float = 0.02) -> float:
@@ -152,7 +157,5 @@ def critically_damped_settling_time(lam: float, band: float = 0.02) -> float:
     58.3
     """
     lam = positive("lam", lam, "1/s")
-    band = positive("band", band, "fraction of the step")
-    if band >= 1:
-        raise ValueError(f"band must be in (0, 1), a fraction of the step size; got {band!r}")
+    band = fraction("band", band, "fraction of the step")
     return brentq(lambda x: (1.0 + x) * np.exp(-x) - band, 0.0, 1e3) / lam

@@ -21,7 +21,7 @@ from typing import Mapping
 import numpy as np
 
 from ._validate import positive
-from .designs import augment, error_model
+from .designs import augment, closed_loop_transfer, error_model
 from .laws import PID, Controller, StateFeedback
 from .metrics import StepMetrics, step_metrics
 from .references import step
@@ -148,7 +148,7 @@ def closed_loop(vehicle: Vehicle | str, lam: float, outer: PID | StateFeedback) 
     lam : float
         FLC gain lambda > 0 [1/s].
     outer : PID or StateFeedback
-        The outer loop; both reduce to gains ``(kp, kd, ki)`` on ``r - z``, ``-z'`` and ``int(r - z) dt``.
+        The outer loop; its `law` gives the gains on ``r - z``, ``-z'`` and ``int(r - z) dt``.
 
     Returns
     -------
@@ -157,16 +157,23 @@ def closed_loop(vehicle: Vehicle | str, lam: float, outer: PID | StateFeedback) 
     Raises
     ------
     ValueError
-        If `lam` is not > 0, the vehicle is unknown, or `outer` is neither a PID nor a StateFeedback.
+        If `lam` is not > 0 or the vehicle is unknown.
+    TypeError
+        If `outer` is neither a PID nor a StateFeedback.
+
+    Notes
+    -----
+    The coefficients are the denominator of `rovlib.closed_loop_transfer` (the one closed-loop cubic; ``a0 = 0``
+    without integral action); the poles are computed independently, as eigenvalues of the augmented system.
     """
     vehicle = get_vehicle(vehicle)
     if not isinstance(outer, (PID, StateFeedback)):
-        raise ValueError(f"outer must be a PID or a StateFeedback; got {type(outer).__name__}")
-    kp, kd, ki = Controller(vehicle, lam, outer).gains
-    m = vehicle.mass
-    a2, a1, a0 = 2.0 * lam + kd / m, lam**2 + kp / m, ki / m
+        raise TypeError(f"outer must be a PID or a StateFeedback; got {type(outer).__name__}")
+    denominator = np.ravel(closed_loop_transfer(vehicle, lam, outer).den[0][0])
+    a2, a1, a0 = (float(a) for a in [*denominator[1:], 0.0][:3])
+    gains = outer.law
     sys = augment(error_model(vehicle, lam))
-    poles = np.linalg.eigvals(sys.A - sys.B @ np.array([[kp, kd, -ki]]))
+    poles = np.linalg.eigvals(sys.A - sys.B @ np.array([[gains.k_error, gains.k_speed, -gains.k_integral]]))
     poles = poles[np.argsort(-poles.real, kind="stable")]
     return ClosedLoop(a2=a2, a1=a1, a0=a0, poles=poles, routh_stable=bool(a2 > 0 and a0 > 0 and a2 * a1 > a0))
 
@@ -226,8 +233,8 @@ class DesignResult:
         Row label, e.g. ``"PID / SIRI"``.
     vehicle : Vehicle
         The vehicle.
-    gains : tuple of float
-        ``(kp, kd, ki)`` of the outer loop on ``r - z``, ``-z'``, ``int(r - z) dt``.
+    outer : PID or StateFeedback
+        The outer loop; ``outer.law`` holds its gains by name.
     closed_loop : ClosedLoop
         Its linear closed loop.
     metrics : StepMetrics
@@ -236,7 +243,7 @@ class DesignResult:
 
     label: str
     vehicle: Vehicle
-    gains: tuple[float, float, float]
+    outer: PID | StateFeedback
     closed_loop: ClosedLoop
     metrics: StepMetrics
 
@@ -277,10 +284,10 @@ def compare_designs(designs: Mapping[tuple[str, str], PID | StateFeedback], lam:
         vehicle = get_vehicle(name)
         controller = Controller(vehicle, lam, outer)
         metrics = step_metrics(simulate(vehicle, controller, step(depth), t_final))
-        result = DesignResult(f"{design} / {vehicle.name}", vehicle, controller.gains,
-                              closed_loop(vehicle, lam, outer), metrics)
+        result = DesignResult(f"{design} / {vehicle.name}", vehicle, outer, closed_loop(vehicle, lam, outer), metrics)
         results.append(result)
-        row = [result.label, *controller.gains, "yes" if result.closed_loop.stable else "NO", metrics.overshoot_pct,
+        gains = outer.law
+        row = [result.label, gains.k_error, gains.k_speed, gains.k_integral, "yes" if result.closed_loop.stable else "NO", metrics.overshoot_pct,
                metrics.settling_time, metrics.peak_speed, vehicle.speed_max, metrics.peak_thrust, vehicle.thrust_max,
                100.0 * metrics.saturated_fraction]
         if printed:

@@ -1,28 +1,63 @@
-"""Depth references: steps and staircases of set points.
+"""Depth references: steps, staircases of set points, and smooth trajectories.
 
-References are piecewise constant, so their first and second derivatives are zero between jumps. The controllers
-use that (``r' = r'' = 0``) rather than differentiating a discontinuous signal.
+A `Reference` gives the depth ``r(t)`` [m], its rate ``r'(t)`` [m/s] and its acceleration ``r''(t)`` [m/s^2], all
+vectorised, and its `breaks`: the times where any of the three jumps, at which the simulator restarts its solver.
+
+* `step` and `staircase` are piecewise constant (a `Staircase`): ``r' = r'' = 0`` between the jumps, and nothing
+  is fed forward at a jump.
+* `trajectory` wraps three callables (a `Trajectory`): a smooth reference whose ``r'`` and ``r''`` the FLC feeds
+  forward, so that with an exact model and no saturation the depth follows it exactly.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
-from ._validate import finite_array
+from ._validate import finite_array, number
 
-__all__ = ["Reference", "step", "staircase"]
+__all__ = ["Reference", "Staircase", "Trajectory", "step", "staircase", "trajectory"]
+
+
+class Reference:
+    """A depth reference, positive downwards: the interface that `rovlib.simulate` reads.
+
+    Subclasses define ``__call__`` (depth [m]), `rate` [m/s], `acceleration` [m/s^2] (arrays in, arrays out),
+    `breaks` and `final_depth`.
+
+    Attributes
+    ----------
+    breaks : tuple of float
+        Times where r, r' or r'' is discontinuous, increasing [s].
+    final_depth : float
+        Where the reference ends [m]: the target of `rovlib.step_metrics`.
+    """
+
+    breaks: tuple[float, ...] = ()
+    final_depth: float = 0.0
+
+    def __call__(self, t):
+        raise NotImplementedError
+
+    def rate(self, t):
+        """Reference rate r'(t) [m/s]."""
+        raise NotImplementedError
+
+    def acceleration(self, t):
+        """Reference acceleration r''(t) [m/s^2]."""
+        raise NotImplementedError
 
 
 @dataclass(frozen=True)
-class Reference:
-    """A piecewise-constant depth reference r(t), positive downwards.
+class Staircase(Reference):
+    """A piecewise-constant depth reference: set points held from given times on.
 
     Attributes
     ----------
     times : tuple of float
-        Times at which the set point changes, increasing, the first >= 0 [s].
+        Times at which the set point changes, increasing, the first >= 0 [s]. They are the `breaks`.
     depths : tuple of float
         Set point from each time on [m]. Before ``times[0]`` the reference is 0.
     """
@@ -36,13 +71,54 @@ class Reference:
         levels = np.concatenate(([0.0], self.depths))
         return levels[np.searchsorted(self.times, t, side="right")]
 
+    def rate(self, t):
+        """Zero between the jumps [m/s] (shaped like `t`)."""
+        return np.zeros(np.shape(t))
+
+    def acceleration(self, t):
+        """Zero between the jumps [m/s^2] (shaped like `t`)."""
+        return np.zeros(np.shape(t))
+
+    @property
+    def breaks(self) -> tuple[float, ...]:
+        """The jump times [s]."""
+        return self.times
+
     @property
     def final_depth(self) -> float:
         """The last set point [m]."""
         return self.depths[-1]
 
 
-def step(depth: float, time: float = 0.0) -> Reference:
+@dataclass(frozen=True)
+class Trajectory(Reference):
+    """A smooth depth reference given by three vectorised callables of t [s]; see `trajectory`."""
+
+    position: Callable
+    velocity: Callable
+    accel: Callable
+    breaks: tuple[float, ...]
+    final_depth: float
+
+    def __call__(self, t):
+        """Reference depth r(t) [m]."""
+        return _evaluate(self.position, t)
+
+    def rate(self, t):
+        """Reference rate r'(t) [m/s]."""
+        return _evaluate(self.velocity, t)
+
+    def acceleration(self, t):
+        """Reference acceleration r''(t) [m/s^2]."""
+        return _evaluate(self.accel, t)
+
+
+def _evaluate(function, t):
+    t = np.asarray(t, dtype=float)
+    return np.broadcast_to(np.asarray(function(t), dtype=float), t.shape)
+
+
+def step(depth: float, time: float = 0.0) -> Staircase:
     """A step from the surface (z = 0) to `depth` at `time`.
 
     Parameters
@@ -50,11 +126,18 @@ def step(depth: float, time: float = 0.0) -> Reference:
     depth : float
         Set point after the step, positive downwards [m].
     time : float, optional
-        When the step happens [s]; default 0.
+        When the step happens, >= 0 [s]; default 0.
 
     Returns
     -------
-    Reference
+    Staircase
+
+    Raises
+    ------
+    ValueError
+        If `depth` or `time` is not finite, or `time` < 0.
+    TypeError
+        If `depth` or `time` is not a real number.
 
     Examples
     --------
@@ -62,10 +145,10 @@ def step(depth: float, time: float = 0.0) -> Reference:
     >>> float(rl.step(8.0)(1.0))
     8.0
     """
-    return staircase([(time, depth)])
+    return staircase([(number("time", time, "s", low=0.0), number("depth", depth, "m"))])
 
 
-def staircase(points) -> Reference:
+def staircase(points) -> Staircase:
     """A sequence of set points.
 
     Parameters
@@ -75,12 +158,14 @@ def staircase(points) -> Reference:
 
     Returns
     -------
-    Reference
+    Staircase
 
     Raises
     ------
     ValueError
         If `points` is empty, has non-finite entries, or its times are negative or not increasing.
+    TypeError
+        If `points` is not a sequence of pairs of real numbers.
 
     Examples
     --------
@@ -89,10 +174,79 @@ def staircase(points) -> Reference:
     >>> float(ref(150.0))
     5.0
     """
-    array = finite_array("points", list(points))
-    if array.ndim != 2 or array.shape[1] != 2 or len(array) == 0:
-        raise ValueError(f"points must be a non-empty sequence of (time, depth) pairs; got {points!r}")
-    times, depths = array[:, 0], array[:, 1]
+    if points is None or isinstance(points, (str, bytes)) or not hasattr(points, "__iter__"):
+        raise TypeError(f"points must be a sequence of (time [s], depth [m]) pairs; got {points!r}")
+    pairs = list(points)
+    if not pairs or any(np.ndim(pair) != 1 or len(pair) != 2 for pair in pairs):
+        raise ValueError(f"points must be a non-empty sequence of (time [s], depth [m]) pairs; got {points!r}")
+    times = [number("points: time", t, "s") for t, _ in pairs]
+    depths = [number("points: depth", d, "m") for _, d in pairs]
     if times[0] < 0 or np.any(np.diff(times) <= 0):
-        raise ValueError(f"points: times must be >= 0 and strictly increasing; got {times.tolist()}")
-    return Reference(tuple(float(t) for t in times), tuple(float(d) for d in depths))
+        raise ValueError(f"points: times must be >= 0 and strictly increasing [s]; got {times}")
+    return Staircase(tuple(times), tuple(depths))
+
+
+def trajectory(position: Callable, rate: Callable, acceleration: Callable, *, breaks=(),
+               final_depth: float) -> Trajectory:
+    """A smooth reference from three vectorised callables of time.
+
+    Parameters
+    ----------
+    position, rate, acceleration : callable
+        ``r(t)`` [m], ``r'(t)`` [m/s] and ``r''(t)`` [m/s^2], each taking an array of times [s] and returning an
+        array of the same shape (or a scalar, broadcast). They must be consistent (``rate`` the derivative of
+        ``position``): the FLC feeds ``r'`` and ``r''`` forward. rovlib only evaluates them at ``t >= 0``; the
+        plant starts at rest at z = 0, so a reference with ``r(0) = r'(0) = 0`` starts without error.
+    breaks : sequence of float, optional
+        Times where r, r' or r'' is discontinuous (e.g. the switching times of a bang-coast-bang profile),
+        increasing, >= 0 [s]; the simulator restarts its solver there. Default none.
+    final_depth : float
+        Where the reference ends [m]: the target of `rovlib.step_metrics`.
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    TypeError
+        If a callable is not callable or returns something other than real numbers, or `final_depth` is not a
+        real number.
+    ValueError
+        If a callable returns non-finite values or the wrong shape at ``t = [0, 1]``, a break is negative, not
+        finite or out of order, or `final_depth` is not finite.
+
+    Examples
+    --------
+    A cosine ramp from 0 to 8 m over 40 s:
+
+    >>> import numpy as np
+    >>> import rovlib as rl
+    >>> T, D = 40.0, 8.0
+    >>> s = lambda t: np.clip(t / T, 0.0, 1.0)
+    >>> inside = lambda t: (t < T)
+    >>> ref = rl.trajectory(lambda t: D * (1 - np.cos(np.pi * s(t))) / 2,
+    ...                     lambda t: inside(t) * D * np.pi / (2 * T) * np.sin(np.pi * s(t)),
+    ...                     lambda t: inside(t) * D * (np.pi / T) ** 2 / 2 * np.cos(np.pi * s(t)),
+    ...                     breaks=(T,), final_depth=D)
+    >>> round(float(ref(20.0)), 6), round(float(ref.rate(20.0)), 4)
+    (4.0, 0.3142)
+    """
+    for name, function in (("position", position), ("rate", rate), ("acceleration", acceleration)):
+        if not callable(function):
+            raise TypeError(f"{name} must be a callable of t [s]; got {function!r}")
+        probe = np.array([0.0, 1.0])
+        try:
+            values = function(probe)
+        except Exception as err:  # the user's callable: report it with the parameter's name
+            raise TypeError(f"{name} must accept an array of times [s]; calling it with {probe} raised "
+                            f"{type(err).__name__}: {err}") from None
+        values = finite_array(name, values)
+        if values.shape not in ((), probe.shape):
+            raise ValueError(f"{name} must return an array shaped like t (vectorised); got shape {values.shape} "
+                             f"for t of shape {probe.shape}")
+    times = finite_array("breaks", breaks, unit="s", ravel=True)
+    if np.any(times < 0) or np.any(np.diff(times) <= 0):
+        raise ValueError(f"breaks must be >= 0 and strictly increasing [s]; got {times.tolist()}")
+    return Trajectory(position, rate, acceleration, tuple(float(t) for t in times),
+                      number("final_depth", final_depth, "m"))

@@ -18,12 +18,13 @@ from typing import Callable
 import numpy as np
 from scipy.integrate import ODEintWarning, odeint
 
-from ._validate import nonnegative, positive
+from . import _validate
+from ._validate import nonnegative, number, positive
 from .laws import Controller, OpenLoop
-from .references import Reference, step
+from .references import Reference, Staircase, step
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["Response", "simulate"]
+__all__ = ["Response", "simulate", "MIN_SAMPLES", "MAX_SAMPLES"]
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,9 @@ class Response:
         The simulated plant, for its limits.
     sample_time : float or None
         Controller sample time [s], or None for continuous time.
+    reference : Reference or None
+        The reference simulated (its `final_depth` is the default target of `rovlib.step_metrics`); None for a
+        response built by hand.
     """
 
     t: np.ndarray
@@ -60,6 +64,7 @@ class Response:
     integral: np.ndarray
     vehicle: Vehicle
     sample_time: float | None = None
+    reference: Reference | None = None
 
 
 class _ConstantForce:
@@ -72,19 +77,50 @@ class _ConstantForce:
         return self.constant
 
 
-def _disturbance_function(disturbance) -> Callable[[float], float]:
+class _CheckedForce:
+    """A user's disturbance callable whose every value is checked to be one finite real number [N]."""
+
+    constant = None
+
+    def __init__(self, function: Callable[[float], float]) -> None:
+        self.function = function
+
+    def __call__(self, t: float) -> float:
+        value = self.function(t)
+        if isinstance(value, float) and math.isfinite(value):
+            return value
+        if not _validate._is_real_scalar(value):
+            raise TypeError(f"disturbance(t) must return one real number [N]; at t = {t:g} s it returned "
+                            f"{value!r} ({type(value).__name__})")
+        value = float(value)
+        if not math.isfinite(value):
+            raise ValueError(f"disturbance(t) must return a finite force [N]; at t = {t:g} s it returned {value!r}")
+        return value
+
+
+def _disturbance_function(disturbance):
     if callable(disturbance):
-        return disturbance
-    try:
-        value = float(disturbance)
-    except (TypeError, ValueError):
-        value = math.nan
-    if not math.isfinite(value):
-        raise ValueError(f"disturbance must be a finite force [N] or a function of t; got {disturbance!r}")
-    return _ConstantForce(value)
+        force = _CheckedForce(disturbance)
+        force(0.0)  # fail before any work if the callable returns an array, a string or a complex
+        return force
+    return _ConstantForce(number("disturbance", disturbance, "N"))
 
 
-def simulate(vehicle: Vehicle | str, controller: Controller | OpenLoop, reference: Reference | float,
+def _time_scale(plant: Vehicle, controller: Controller | OpenLoop) -> tuple[float, str]:
+    """The loop's time constant the output grid must resolve [s], and what it is, for error messages."""
+    if isinstance(controller, Controller):
+        return 1.0 / controller.lam, "1/lam"
+    return plant.mass / math.sqrt(plant.drag * plant.thrust_max), "the plant's speed time constant m/sqrt(c u_max)"
+
+
+MIN_SAMPLES = 20
+"""Fewest samples of a run: `dt` and `sample_time` must be at most ``t_final / MIN_SAMPLES``."""
+
+MAX_SAMPLES = 200_000
+"""Most samples of a digital (sampled) run: ``t_final / sample_time`` must not exceed it."""
+
+
+def simulate(plant: Vehicle | str, controller: Controller | OpenLoop, reference: Reference | float,
              t_final: float, *, sample_time: float | None = None, noise_std: float = 0.0, seed: int | None = None,
              disturbance: float | Callable[[float], float] = 0.0, dt: float = 0.05,
              rtol: float = 1e-10, atol: float = 1e-10) -> Response:
@@ -92,28 +128,34 @@ def simulate(vehicle: Vehicle | str, controller: Controller | OpenLoop, referenc
 
     Parameters
     ----------
-    vehicle : Vehicle or str
-        The plant (its true mass, drag and thrust limit).
+    plant : Vehicle or str
+        The plant (its true mass, drag and thrust limit). The controller's `model` may differ (model mismatch).
     controller : Controller or OpenLoop
-        The control law.
+        The control law; the simulator reads its `law`.
     reference : Reference or float
-        Depth reference; a number is a step to that depth at t = 0 [m].
+        Depth reference; a number is a step to that depth at t = 0 [m]. A smooth `rovlib.trajectory` is fed
+        forward (its rate and acceleration enter the law).
     t_final : float
         Length of the run, > 0 [s].
     sample_time : float, optional
-        If given (> 0 [s]), the controller is digital: it samples the state every `sample_time`, holds its thrust
-        in between, and integrates with forward Euler. Default None: continuous time.
+        If given, the controller is digital: it samples the state every `sample_time` [s], holds its thrust in
+        between, and integrates with forward Euler. At most ``t_final / 20`` and at most the loop's time constant
+        (``1/lam``), and ``t_final / sample_time`` at most 200 000. The samples ``k sample_time <= t_final`` are
+        the output grid (the run does not go past `t_final`). Default None: continuous time.
     noise_std : float, optional
         Standard deviation of Gaussian noise on the measured depth [m], >= 0; needs `sample_time`.
     seed : int, optional
-        Seed of the noise generator.
+        Seed of the noise generator, an integer >= 0 (or None).
     disturbance : float or callable, optional
-        Disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: a constant or a function of t [s].
+        Disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: a constant or a function of t [s] returning one
+        real number.
     dt : float, optional
-        Output grid spacing in continuous time, > 0 [s]; default 0.05. Ignored with `sample_time`, whose samples
-        are the grid.
+        Output grid spacing in continuous time [s]; default 0.05. At most ``t_final / 20`` and ``1/(4 lam)`` so
+        that the metrics read on the grid resolve the response, and ``t_final / dt`` at most 2 000 000. Ignored
+        with `sample_time`, whose samples are the grid.
     rtol, atol : float, optional
-        Integrator tolerances (LSODA via `scipy.integrate.odeint`).
+        Integrator tolerances (LSODA via `scipy.integrate.odeint`), in [1e-13, 1e-3] (`atol` in [m], [m/s],
+        [m s]). Each jump of the reference must be at least ``1e4 atol``.
 
     Returns
     -------
@@ -122,91 +164,133 @@ def simulate(vehicle: Vehicle | str, controller: Controller | OpenLoop, referenc
     Raises
     ------
     ValueError
-        If `t_final`, `sample_time` or `dt` is not > 0, `noise_std` < 0, noise is asked for without a sample time,
-        or the simulation fails to produce finite values.
+        If a number is out of its range above (with what to change), noise is asked for without a sample time,
+        or the integration fails.
+    TypeError
+        If `plant`, `controller`, `reference`, `seed` or `disturbance` has the wrong type, or a number is not a
+        real number.
 
     Notes
     -----
-    The integration restarts at every jump of the reference, so the solver never steps across a discontinuity.
-    With `sample_time` and a constant disturbance, each hold interval is advanced exactly: under constant thrust the
-    heave equation has closed-form ``tanh``, ``coth`` and ``tan`` solutions; a time-varying disturbance uses odeint.
-    In continuous time with an exact model and no saturation, the depth error is exactly critically damped; the
-    tests compare the result with the analytic response and with a tight `scipy.integrate.solve_ivp` reference.
+    The integration restarts at every break of the reference (`Reference.breaks`), so the solver never steps
+    across a discontinuity. For a step or a staircase the right-hand side holds r constant between breaks; for a
+    smooth reference it evaluates r, r' and r'' at each time. With `sample_time` and a constant disturbance, each
+    hold interval is advanced exactly: under constant thrust the heave equation has closed-form ``tanh``, ``coth``
+    and ``tan`` solutions; a time-varying disturbance uses odeint. In continuous time with an exact model and no
+    saturation, the depth error is exactly critically damped; the tests compare the result with the analytic
+    response and with a tight `scipy.integrate.solve_ivp` reference.
     """
-    vehicle = get_vehicle(vehicle)
+    plant = get_vehicle(plant, "plant")
+    if not isinstance(controller, (Controller, OpenLoop)):
+        raise TypeError(f"controller must be a Controller or an OpenLoop; got {type(controller).__name__}")
+    if isinstance(reference, Reference):
+        pass
+    elif _validate._is_real_scalar(reference):
+        reference = step(number("reference", reference, "m"))
+    else:
+        raise TypeError(f"reference must be a Reference (rl.step, rl.staircase, rl.trajectory) or a depth [m]; "
+                        f"got {reference!r}")
     t_final = positive("t_final", t_final, "s")
     dt = positive("dt", dt, "s")
     noise_std = nonnegative("noise_std", noise_std, "m")
+    seed = _validate.seed("seed", seed)
+    rtol = number("rtol", rtol, low=1e-13, high=1e-3)
+    atol = number("atol", atol, low=1e-13, high=1e-3)
+    scale, scale_name = _time_scale(plant, controller)
     if sample_time is not None:
         sample_time = positive("sample_time", sample_time, "s")
+        limit = min(t_final / MIN_SAMPLES, scale)
+        if sample_time > limit:
+            raise ValueError(f"sample_time must be <= min(t_final/{MIN_SAMPLES}, {scale_name}) = {limit:.4g} s "
+                             f"so that the samples resolve the response; got {sample_time!r}")
+        _validate.grid_size("sample_time", t_final / sample_time, "raise sample_time or shorten t_final",
+                            MAX_SAMPLES)
+    else:
+        limit = min(t_final / MIN_SAMPLES, scale / 4)
+        if dt > limit:
+            raise ValueError(f"dt must be <= min(t_final/{MIN_SAMPLES}, {scale_name}/4) = {limit:.4g} s so that "
+                             f"the output grid resolves the response; got {dt!r}")
+        _validate.grid_size("dt", t_final / dt, "raise dt or shorten t_final")
     if noise_std > 0 and sample_time is None:
         raise ValueError("noise_std > 0 needs a sample_time > 0 [s]: measurement noise is sampled by a digital "
                          "controller")
-    if not isinstance(reference, Reference):
-        reference = step(float(reference))
-    if not isinstance(controller, (Controller, OpenLoop)):
-        raise ValueError(f"controller must be a Controller or an OpenLoop; got {type(controller).__name__}")
-    law = _Law(vehicle, controller)
+    _check_resolution(reference, atol)
     force = _disturbance_function(disturbance)
+    law = controller.law
     with warnings.catch_warnings():
         warnings.simplefilter("error", ODEintWarning)
         try:
             if sample_time is None:
-                return _continuous(vehicle, law, reference, t_final, dt, force, rtol, atol)
-            return _sampled(vehicle, law, reference, t_final, sample_time, noise_std, seed, force, rtol, atol)
+                response = _continuous(plant, law, reference, t_final, dt, force, rtol, atol)
+            else:
+                response = _sampled(plant, law, reference, t_final, sample_time, noise_std, seed, force, rtol,
+                                    atol)
         except ODEintWarning as err:
-            raise ValueError(f"the integration failed ({err}); check disturbance and the controller gains") from None
+            raise ValueError(f"the integration failed ({err}); the loop is probably unstable or its gains too "
+                             f"large for rtol = {rtol:g}, atol = {atol:g}: check the controller gains and the "
+                             f"disturbance") from None
+    return response
 
 
-class _Law:
-    """The controller reduced to floats, so that the right-hand side stays cheap."""
-
-    def __init__(self, vehicle: Vehicle, controller: Controller | OpenLoop) -> None:
-        self.thrust_max = vehicle.thrust_max
-        self.thrust_command = controller.thrust_command
-        if isinstance(controller, OpenLoop):
-            self.constant, self.c_hat, self.k_e, self.k_w, self.ki, self.k_aw = controller.thrust, 0, 0, 0, 0, 0
-            return
-        kp, kd, ki = controller.gains
-        flc_e, flc_w = controller.flc_gains
-        self.constant = 0.0
-        self.c_hat = controller.model.drag
-        self.k_e = flc_e + kp
-        self.k_w = flc_w + kd
-        self.ki = ki
-        self.k_aw = 1.0 / (ki * controller.tracking_time) if controller.anti_windup and ki > 0 else 0.0
+def _check_resolution(reference: Reference, atol: float) -> None:
+    """Refuse reference changes the integrator cannot resolve at `atol`."""
+    if isinstance(reference, Staircase):
+        jumps = np.abs(np.diff(np.concatenate(([0.0], reference.depths))))
+        jumps = jumps[jumps > 0]
+    else:
+        jumps = np.array([abs(reference.final_depth)]) if reference.final_depth != 0 else np.zeros(0)
+    if jumps.size and jumps.min() < 1e4 * atol:
+        raise ValueError(f"reference: a depth change of {jumps.min():.3g} m is below 1e4 * atol = {1e4 * atol:.3g} m, "
+                         f"which the integrator cannot resolve; use a larger step or a smaller atol (>= 1e-13)")
 
 
-def _continuous(vehicle, law, reference, t_final, dt, force, rtol, atol) -> Response:
-    m, c, umax = vehicle.mass, vehicle.drag, law.thrust_max
-    constant, c_hat, k_e, k_w, ki, k_aw = law.constant, law.c_hat, law.k_e, law.k_w, law.ki, law.k_aw
+def _grid(t_final: float, dt: float) -> np.ndarray:
+    n = int(round(t_final / dt))
+    if abs(n * dt - t_final) < 1e-9 * t_final:
+        return np.linspace(0.0, t_final, n + 1)
+    return np.append(np.arange(0.0, t_final, dt), t_final)
 
-    constant_force = getattr(force, "constant", None)
 
-    def rhs(y, t, r):
+def _continuous(plant, law, reference, t_final, dt, force, rtol, atol) -> Response:
+    m, c, umax = plant.mass, plant.drag, plant.thrust_max
+    k_aw = law.k_antiwindup
+    thrust = law.thrust_command
+    constant_force = force.constant
+
+    def rhs_staircase(y, t, r):
         z, w, integral = y.tolist()
-        drag = w * (w if w >= 0.0 else -w)
-        u_cmd = constant + c_hat * drag + k_e * (r - z) - k_w * w + ki * integral
+        u_cmd = thrust(z, w, integral, r)
         u = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
         d = constant_force if constant_force is not None else force(t)
-        return (w, (u - c * drag - d) / m, (r - z) + k_aw * (u - u_cmd))
+        return (w, (u - c * w * (w if w >= 0.0 else -w) - d) / m, (r - z) + k_aw * (u - u_cmd))
 
-    n = int(round(t_final / dt))
-    grid = np.linspace(0.0, t_final, n + 1) if abs(n * dt - t_final) < 1e-9 * t_final else \
-        np.append(np.arange(0.0, t_final, dt), t_final)
-    edges = [0.0, *(t for t in reference.times if 0.0 < t < t_final), t_final]
+    position, rate, acceleration = reference, reference.rate, reference.acceleration
+
+    def rhs_smooth(y, t, _):
+        z, w, integral = y.tolist()
+        r = float(position(t))
+        u_cmd = thrust(z, w, integral, r, float(rate(t)), float(acceleration(t)))
+        u = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
+        d = constant_force if constant_force is not None else force(t)
+        return (w, (u - c * w * (w if w >= 0.0 else -w) - d) / m, (r - z) + k_aw * (u - u_cmd))
+
+    staircase_reference = isinstance(reference, Staircase)
+    rhs = rhs_staircase if staircase_reference else rhs_smooth
+    grid = _grid(t_final, dt)
+    edges = [0.0, *(t for t in reference.breaks if 0.0 < t < t_final), t_final]
     states = np.empty((len(grid), 3))
     state = np.zeros(3)
     for start, stop in zip(edges[:-1], edges[1:]):
         mask = (grid >= start) & ((grid < stop) | (stop == t_final))
         times = np.unique(np.concatenate(([start], grid[mask], [stop])))
-        path = odeint(rhs, state, times, args=(float(reference(start)),), rtol=rtol, atol=atol, mxstep=50000)
+        level = float(reference(start)) if staircase_reference else 0.0
+        path = odeint(rhs, state, times, args=(level,), rtol=rtol, atol=atol, mxstep=50000)
         states[mask] = path[np.searchsorted(times, grid[mask])]
         state = path[-1]
     z, w, integral = states.T
-    r = reference(grid)
-    u_cmd = law.thrust_command(z, w, integral, r)
-    return _response(grid, z, w, u_cmd, r, z, integral, vehicle, None)
+    r, r_dot, r_ddot = reference(grid), reference.rate(grid), reference.acceleration(grid)
+    u_cmd = thrust(z, w, integral, r, r_dot, r_ddot)
+    return _response(grid, z, w, u_cmd, r, z, integral, plant, None, reference)
 
 
 def _log_cosh(x: float) -> float:
@@ -251,25 +335,27 @@ def _heave_step(w0: float, force: float, mass: float, drag: float, h: float) -> 
     return dz + v * h, v
 
 
-def _sampled(vehicle, law, reference, t_final, sample_time, noise_std, seed, force, rtol, atol) -> Response:
-    m, c, umax = vehicle.mass, vehicle.drag, law.thrust_max
-    constant_force = getattr(force, "constant", None)
+def _sampled(plant, law, reference, t_final, sample_time, noise_std, seed, force, rtol, atol) -> Response:
+    m, c, umax = plant.mass, plant.drag, plant.thrust_max
+    constant_force = force.constant
+    thrust, k_aw = law.thrust_command, law.k_antiwindup
 
-    def plant(y, t, u):
+    def plant_rhs(y, t, u):
         w = y[1].item()
         return (w, (u - c * w * (w if w >= 0.0 else -w) - force(t)) / m)
 
-    grid = np.arange(0.0, t_final + 0.5 * sample_time, sample_time)
+    grid = sample_time * np.arange(int(math.floor(t_final / sample_time * (1.0 + 1e-12))) + 1)
     noise = np.random.default_rng(seed).normal(0.0, noise_std, len(grid)) if noise_std > 0 else np.zeros(len(grid))
     measured = np.zeros(len(grid))
-    r = reference(grid)
+    r, r_dot, r_ddot = (np.asarray(x, dtype=float).tolist() for x in
+                        (reference(grid), reference.rate(grid), reference.acceleration(grid)))
     z, w, integral, u_cmd = (np.zeros(len(grid)) for _ in range(4))
     z_k, w_k, integral_k = 0.0, 0.0, 0.0
-    constant, c_hat, k_e, k_w, ki, k_aw = law.constant, law.c_hat, law.k_e, law.k_w, law.ki, law.k_aw
     for k in range(len(grid)):
         z[k], w[k], integral[k] = z_k, w_k, integral_k
-        measured[k] = z_k + noise[k]
-        command = constant + c_hat * w_k * abs(w_k) + k_e * (r[k] - measured[k]) - k_w * w_k + ki * integral_k
+        measured_k = z_k + float(noise[k])
+        measured[k] = measured_k
+        command = thrust(measured_k, w_k, integral_k, r[k], r_dot[k], r_ddot[k])
         u_cmd[k] = command
         u = min(max(command, -umax), umax)
         if k + 1 == len(grid):
@@ -278,15 +364,16 @@ def _sampled(vehicle, law, reference, t_final, sample_time, noise_std, seed, for
             dz, w_k = _heave_step(w_k, u - constant_force, m, c, sample_time)
             z_k += dz
         else:
-            z_k, w_k = odeint(plant, [z_k, w_k], (grid[k], grid[k + 1]), args=(u,), rtol=rtol, atol=atol,
+            z_k, w_k = odeint(plant_rhs, [z_k, w_k], (grid[k], grid[k + 1]), args=(u,), rtol=rtol, atol=atol,
                               mxstep=50000)[-1].tolist()
-        integral_k += sample_time * ((r[k] - measured[k]) + k_aw * (u - command))
-    return _response(grid, z, w, u_cmd, r, measured, integral, vehicle, sample_time)
+        integral_k += sample_time * ((r[k] - measured_k) + k_aw * (u - command))
+    return _response(grid, z, w, u_cmd, np.array(r), measured, integral, plant, sample_time, reference)
 
 
-def _response(t, z, w, u_cmd, r, z_measured, integral, vehicle, sample_time) -> Response:
+def _response(t, z, w, u_cmd, r, z_measured, integral, plant, sample_time, reference) -> Response:
     if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w)) and np.all(np.isfinite(u_cmd))):
-        raise ValueError("the simulation produced non-finite values; check disturbance and the controller gains")
-    u = np.clip(u_cmd, -vehicle.thrust_max, vehicle.thrust_max)
+        raise ValueError("the simulation produced non-finite values; the loop is probably unstable: check the "
+                         "controller gains and the disturbance")
+    u = np.clip(u_cmd, -plant.thrust_max, plant.thrust_max)
     return Response(t=t, z=z, w=w, u=u, u_cmd=u_cmd, r=r, z_measured=z_measured, integral=integral,
-                    vehicle=vehicle, sample_time=sample_time)
+                    vehicle=plant, sample_time=sample_time, reference=reference)

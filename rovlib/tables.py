@@ -12,7 +12,6 @@ from typing import Sequence
 import numpy as np
 
 from .designs import closed_loop_transfer, ziegler_nichols
-from .laws import Controller
 from .vehicles import KGF, Vehicle, get_vehicle
 
 __all__ = ["Table", "vehicle_table", "ziegler_nichols_table", "tuning_table", "metrics_table", "format_poles"]
@@ -193,7 +192,8 @@ def tuning_table(tunings: dict, lam: float) -> Table:
         if best is None:
             rows.append((vehicle.name, "no feasible design", *([None] * 8)))
             continue
-        kp, kd, ki = Controller(vehicle, lam, best.outer).gains
+        outer = best.outer.law
+        kp, kd, ki = outer.k_error, outer.k_speed, outer.k_integral
         metrics = best.metrics
         rows.append((vehicle.name, format_poles(closed_loop_transfer(vehicle, lam, best.outer).poles()), kp, kd,
                      -ki, metrics.settling_time, metrics.overshoot_pct,

@@ -1,64 +1,33 @@
 """Tuning by simulation: the fastest member of a design family that meets the paper's specification.
 
 The paper tunes its poles and weights "through simulation exercises". This module makes that search explicit and
-repeatable: a family maps one scalar (a pole scale, a weight ratio, a gain scale) to an outer loop, every candidate
-is simulated on the standard step, and the feasible candidate with the shortest settling time wins.
+repeatable: a family maps one scalar (a pole scale, a weight ratio, a gain scale, the FLC gain) to a controller,
+every candidate is simulated on the standard step, and the feasible candidate with the shortest settling time wins.
+
+The book's own families are defined here once (`flc_family`, `pid_family`, `pole_placement_family`,
+`lqr_family`, with their grids in `BOOK_FAMILIES`), and `book_tunings` / `book_designs` tune them once, under
+`rovlib.PAPER_SPECIFICATION`, for every chapter that needs "the book's final designs".
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable
 
 import numpy as np
 
 from ._validate import finite_array, positive
+from .designs import bryson_weights, lqr, pole_placement, ziegler_nichols
 from .laws import PID, Controller, StateFeedback
 from .metrics import StepMetrics, step_metrics
 from .references import step
 from .simulation import simulate
+from .specification import PAPER_SPECIFICATION, Specification
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["Specification", "Candidate", "Tuning", "fastest_feasible"]
-
-
-@dataclass(frozen=True)
-class Specification:
-    """The paper's design goals for a depth step.
-
-    Attributes
-    ----------
-    overshoot_max_pct : float
-        Largest overshoot [%]; the paper's 1 %.
-    error_max_pct : float
-        Largest ``|steady-state error|`` at the end of the run, in percent of the step. Integral action makes the
-        error vanish as t grows; a finite run can only check that it has become small.
-    respect_speed_limit : bool
-        Whether the peak speed must stay within the vehicle's `speed_max`.
-    allow_saturation : bool
-        Whether the thrust may saturate; the paper designs "avoiding saturation of physical limitations".
-    """
-
-    overshoot_max_pct: float = 1.0
-    error_max_pct: float = 1.0
-    respect_speed_limit: bool = True
-    allow_saturation: bool = False
-
-    def violations(self, metrics: StepMetrics) -> list[str]:
-        """The specification's clauses that `metrics` breaks, in words (empty when it meets them all)."""
-        broken = []
-        if metrics.overshoot_pct > self.overshoot_max_pct:
-            broken.append(f"overshoot {metrics.overshoot_pct:.2g} % > {self.overshoot_max_pct:g} %")
-        if metrics.settling_time is None:
-            broken.append("not settled")
-        if abs(metrics.steady_state_error) > self.error_max_pct / 100 * abs(metrics.step_size):
-            broken.append(f"steady-state error {metrics.steady_state_error:.2g} m > {self.error_max_pct:g} % "
-                          "of the step")
-        if self.respect_speed_limit and metrics.speed_limit_exceeded:
-            broken.append(f"peak speed {metrics.peak_speed:.2g} m/s over the limit")
-        if not self.allow_saturation and metrics.saturated_fraction > 0:
-            broken.append(f"thrust saturated {100 * metrics.saturated_fraction:.2g} % of the time")
-        return broken
+__all__ = ["Candidate", "Tuning", "fastest_feasible", "flc_family", "pid_family", "pole_placement_family",
+           "lqr_family", "BOOK_FAMILIES", "book_tunings", "book_designs"]
 
 
 @dataclass(frozen=True)
@@ -69,15 +38,18 @@ class Candidate:
     ----------
     parameter : float
         The family's scalar.
+    controller : Controller or None
+        The design (None when the family could not build it).
     outer : PID or StateFeedback or None
-        The outer loop (None when the family could not build one).
+        Its outer loop (None for the FLC alone or when the family could not build the design).
     metrics : StepMetrics or None
-        Metrics of the step response (None when there is no outer loop).
+        Metrics of the step response (None when the design could not be built).
     violations : tuple of str
         What the candidate breaks; empty when feasible (or the design error, when it could not be built).
     """
 
     parameter: float
+    controller: Controller | None
     outer: PID | StateFeedback | None
     metrics: StepMetrics | None
     violations: tuple[str, ...]
@@ -98,10 +70,13 @@ class Tuning:
         The feasible candidate with the shortest settling time, or None when no candidate is feasible.
     candidates : tuple of Candidate
         Every candidate, in the order of the parameters.
+    label : str
+        What was scanned (set by `book_tunings`; empty otherwise).
     """
 
     best: Candidate | None
     candidates: tuple[Candidate, ...]
+    label: str = ""
 
     @property
     def parameters(self) -> np.ndarray:
@@ -120,28 +95,29 @@ class Tuning:
         return np.array([c.feasible for c in self.candidates])
 
 
-def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float], PID | StateFeedback],
-                     parameters, *, depth: float = 8.0, t_final: float = 200.0,
-                     specification: Specification = Specification(), dt: float = 0.05) -> Tuning:
+def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float], PID | StateFeedback | Controller],
+                     parameters, *, depth: float = 8.0, t_final: float = 300.0,
+                     specification: Specification = PAPER_SPECIFICATION, dt: float = 0.05) -> Tuning:
     """Scan a one-parameter design family and keep the fastest design that meets the specification.
 
     Parameters
     ----------
     vehicle : Vehicle or str
-        The vehicle.
+        The vehicle (plant and model).
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda > 0 [1/s] of the designs whose family returns an outer loop.
     family : callable
-        Maps a parameter to an outer loop, e.g. ``lambda s: rl.pole_placement(v, lam, -s * np.array([1, 1.2, 1.4]))``.
-        A `ValueError` it raises marks that candidate infeasible.
+        Maps a parameter to an outer loop (put on the FLC at `lam`), e.g. ``lambda s: rl.pole_placement(v, lam,
+        -s * np.array([1, 1.2, 1.4]))``, or to a whole `Controller` (e.g. ``lambda x: rl.Controller(v, x)`` scans
+        the FLC gain). A `ValueError` it raises marks that candidate infeasible.
     parameters : array_like
-        Parameters to try (finite).
+        Parameters to try (finite, at most 10 000).
     depth : float, optional
         Step size, > 0 [m]; default 8, the paper's test.
     t_final : float, optional
-        Length of each run, > 0 [s].
+        Length of each run, > 0 [s]; default 300.
     specification : Specification, optional
-        What "feasible" means; default the paper's goals without saturation.
+        What "feasible" means; default `rovlib.PAPER_SPECIFICATION`.
     dt : float, optional
         Output grid of each run, > 0 [s].
 
@@ -152,24 +128,219 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
     Raises
     ------
     ValueError
-        If `parameters` is empty or not finite, or `depth`, `t_final` or `dt` is not > 0.
+        If `parameters` is empty, too long or not finite, or `depth`, `t_final` or `dt` is not > 0.
+    TypeError
+        If `family` is not callable, returns something other than an outer loop or a Controller, or
+        `specification` is not a Specification.
     """
     vehicle = get_vehicle(vehicle)
-    values = finite_array("parameters", np.ravel(np.asarray(parameters, dtype=float)))
-    if values.size == 0:
-        raise ValueError("parameters must hold at least one value")
+    lam = positive("lam", lam, "1/s")
+    if not callable(family):
+        raise TypeError(f"family must be a callable of one parameter; got {family!r}")
+    if not isinstance(specification, Specification):
+        raise TypeError(f"specification must be a Specification; got {type(specification).__name__}")
+    values = finite_array("parameters", parameters, ravel=True)
+    if values.size == 0 or values.size > 10_000:
+        raise ValueError(f"parameters must hold between 1 and 10 000 values; got {values.size}")
     depth = positive("depth", depth, "m")
+    t_final = positive("t_final", t_final, "s")
+    dt = positive("dt", dt, "s")
     reference = step(depth)
     candidates = []
     for value in values:
         try:
-            outer = family(float(value))
+            design = family(float(value))
         except ValueError as err:
-            candidates.append(Candidate(float(value), None, None, (str(err),)))
+            candidates.append(Candidate(float(value), None, None, None, (str(err),)))
             continue
-        response = simulate(vehicle, Controller(vehicle, lam, outer), reference, t_final, dt=dt)
-        metrics = step_metrics(response)
-        candidates.append(Candidate(float(value), outer, metrics, tuple(specification.violations(metrics))))
+        if isinstance(design, Controller):
+            controller = design
+        elif isinstance(design, (PID, StateFeedback)):
+            controller = Controller(vehicle, lam, design)
+        else:
+            raise TypeError(f"family must return a PID, a StateFeedback or a Controller; got "
+                            f"{type(design).__name__}")
+        response = simulate(vehicle, controller, reference, t_final, dt=dt)
+        metrics = step_metrics(response, band=specification.band)
+        candidates.append(Candidate(float(value), controller, controller.outer, metrics,
+                                    tuple(specification.violations(metrics))))
     feasible = [c for c in candidates if c.feasible]
     best = min(feasible, key=lambda c: c.metrics.settling_time) if feasible else None
     return Tuning(best=best, candidates=tuple(candidates))
+
+
+def flc_family(vehicle: Vehicle | str) -> Callable[[float], Controller]:
+    """The FLC alone, parameterised by its gain: ``lam -> Controller(vehicle, lam)``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle (the controller's model).
+
+    Returns
+    -------
+    callable
+        Maps lambda > 0 [1/s] to a `Controller` without outer loop.
+    """
+    vehicle = get_vehicle(vehicle)
+    return lambda gain: Controller(vehicle, gain)
+
+
+def pid_family(vehicle: Vehicle | str, lam: float) -> Callable[[float], PID]:
+    """Ziegler-Nichols PID gains scaled together (Ti and Td kept): ``g -> PID(g kp, g ki, g kd)``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float
+        FLC gain lambda > 0 [1/s] of the Ziegler-Nichols design (`rovlib.ziegler_nichols`).
+
+    Returns
+    -------
+    callable
+        Maps the scale g >= 0 to a `PID`.
+    """
+    zn = ziegler_nichols(vehicle, lam).pid
+    return lambda g: PID(g * zn.kp, g * zn.ki, g * zn.kd)
+
+
+def pole_placement_family(vehicle: Vehicle | str, lam: float,
+                          shape=(1.0, 1.05, 0.004)) -> Callable[[float], StateFeedback]:
+    """Poles on a fixed shape scaled by s [1/s]: ``s -> pole_placement(vehicle, lam, -s * shape)``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+    shape : array_like, shape (3,), optional
+        Pole ratios; default ``(1, 1.05, 0.004)``: a near-critically damped pair and a slow integral pole.
+
+    Returns
+    -------
+    callable
+        Maps s > 0 [1/s] to a `StateFeedback` (a `ValueError` for poles that cannot be placed).
+    """
+    vehicle = get_vehicle(vehicle)
+    lam = positive("lam", lam, "1/s")
+    ratios = finite_array("shape", shape, shape=(3,), ravel=True)
+    return lambda s: pole_placement(vehicle, lam, -s * ratios)
+
+
+def lqr_family(vehicle: Vehicle | str, lam: float, speed_rate: float,
+               integral_rate: float = 2e-4) -> Callable[[float], StateFeedback]:
+    """LQR with Bryson weights (`rovlib.bryson_weights`) and ``rho = 10**x``: ``x -> lqr(...)``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+    speed_rate : float
+        a > 0 [1/s] of `rovlib.bryson_weights` (Bryson's own choice: ``speed_max / 8 m``).
+    integral_rate : float, optional
+        eps > 0 [1/s]; default 2e-4.
+
+    Returns
+    -------
+    callable
+        Maps log10(rho) to an `rovlib.LQRDesign`.
+    """
+    vehicle = get_vehicle(vehicle)
+    return lambda x: lqr(vehicle, lam, *bryson_weights(vehicle, speed_rate, integral_rate, 10.0**x))
+
+
+def _book_shapes(vehicle: Vehicle, lam: float) -> dict[str, list[tuple[str, Callable, np.ndarray]]]:
+    """Each book family as its shapes: (label, family, parameter grid)."""
+    return {
+        "FLC": [("FLC alone; lam [1/s]", flc_family(vehicle), np.round(np.arange(0.01, 0.4001, 0.0025), 6))],
+        "PID": [("Ziegler-Nichols gains scaled by g", pid_family(vehicle, lam), np.geomspace(1e-6, 1.0, 61)),
+                ("derivative gain alone; kd [N s/m]", lambda kd: PID(0.0, 0.0, kd), np.geomspace(0.1, 1e3, 81))],
+        "PP": [(f"poles -s [1, 1.05, {q:g}]; s [1/s]", pole_placement_family(vehicle, lam, (1.0, 1.05, q)),
+                np.round(np.arange(0.01, 0.4001, 0.005), 6)) for q in BOOK_FAMILIES["PP"]],
+        "LQR": [(f"Bryson weights a = {a:.3g} 1/s, eps = {eps:g} 1/s; log10 rho", lqr_family(vehicle, lam, a, eps),
+                 np.arange(-4.0, 2.001, 0.25)) for a in (0.4, vehicle.speed_max / 8.0) for eps in
+                BOOK_FAMILIES["LQR"]],
+    }
+
+
+BOOK_FAMILIES = {"PP": (0.004, 1e-3, 5e-4), "LQR": (2e-4, 2e-5)}
+"""Shape parameters of the book's families with several shapes: the PP integral pole ratios q of
+``-s [1, 1.05, q]`` and the LQR integral rates eps [1/s] of `rovlib.bryson_weights`."""
+
+
+@lru_cache(maxsize=None)
+def _book_tunings(vehicle: Vehicle, lam: float) -> dict[str, Tuning]:
+    tunings = {}
+    for name, shapes in _book_shapes(vehicle, lam).items():
+        scans = [(label, fastest_feasible(vehicle, lam, family, grid)) for label, family, grid in shapes]
+        label, best = min(scans, key=lambda s: (s[1].best is None,
+                                                s[1].best.metrics.settling_time if s[1].best else 0.0))
+        tunings[name] = Tuning(best=best.best, candidates=best.candidates, label=label)
+    return tunings
+
+
+def book_tunings(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Tuning]:
+    """The book's tuning of each design family, once, under `rovlib.PAPER_SPECIFICATION`.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float, optional
+        FLC gain lambda > 0 [1/s] under the outer loops; default 0.1, the paper's.
+
+    Returns
+    -------
+    dict of str to Tuning
+        ``"FLC"`` (the FLC alone, its gain scanned), ``"PID"``, ``"PP"``, ``"LQR"``: for a family with several
+        shapes, the scan of the shape with the fastest feasible member (its `Tuning.label` says which).
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not > 0 or the vehicle is unknown.
+
+    Notes
+    -----
+    Each candidate is an 8 m step simulated for 300 s. Cached: the scans run once per process.
+    """
+    return _book_tunings(get_vehicle(vehicle), positive("lam", lam, "1/s"))
+
+
+def book_designs(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Controller]:
+    """The book's final designs: the fastest feasible member of each family under the paper's specification.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+    lam : float, optional
+        FLC gain lambda > 0 [1/s] under the outer loops; default 0.1.
+
+    Returns
+    -------
+    dict of str to Controller
+        ``"FLC"`` (the FLC alone at the largest feasible gain of its scan), ``"PID"``, ``"PP"``, ``"LQR"`` (outer
+        loops on the FLC at `lam`), from `book_tunings`.
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not > 0, the vehicle is unknown, or a family has no feasible member.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> sorted(rl.book_designs(rl.SIRI))
+    ['FLC', 'LQR', 'PID', 'PP']
+    """
+    tunings = book_tunings(vehicle, lam)
+    missing = [name for name, tuning in tunings.items() if tuning.best is None]
+    if missing:
+        raise ValueError(f"no feasible design in the families {missing} for {get_vehicle(vehicle).name} at "
+                         f"lam = {lam:g}")
+    return {name: tuning.best.controller for name, tuning in tunings.items()}

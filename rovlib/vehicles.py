@@ -33,13 +33,13 @@ class Vehicle:
         Largest vertical thrust the thrusters give, in either direction [N].
     speed_max : float
         Largest allowed vertical speed, a design specification [m/s].
-    source : str
-        Where the numbers come from.
 
     Raises
     ------
     ValueError
-        If `mass`, `drag`, `thrust_max` or `speed_max` is not a finite number > 0.
+        If `mass`, `drag`, `thrust_max` or `speed_max` is not a finite number > 0, or `name` is empty.
+    TypeError
+        If `name` is not a string, or a parameter is not a real number (``True`` is not a mass).
 
     Examples
     --------
@@ -53,9 +53,12 @@ class Vehicle:
     drag: float
     thrust_max: float
     speed_max: float
-    source: str = ""
 
     def __post_init__(self) -> None:
+        if not isinstance(self.name, str):
+            raise TypeError(f"name must be a string; got {self.name!r} ({type(self.name).__name__})")
+        if not self.name.strip():
+            raise ValueError("name must be a non-empty string")
         for field, unit in (("mass", "kg"), ("drag", "kg/m"), ("thrust_max", "N"), ("speed_max", "m/s")):
             object.__setattr__(self, field, positive(field, getattr(self, field), unit))
 
@@ -65,26 +68,25 @@ class Vehicle:
         return math.sqrt(self.thrust_max / self.drag)
 
 
-_PAPER = "Feedback Linearization Controllers for ROV Depth Control, Sec. 2"
-
-SIRI = Vehicle("SIRI", mass=123.275, drag=72.5, thrust_max=9.8 * KGF, speed_max=0.5,
-               source=f"{_PAPER}; SIRI, ARMTEC Tecnologia em Robótica")
-RRC = Vehicle("RRC", mass=115.0, drag=104.4, thrust_max=4.5 * KGF, speed_max=0.2,
-              source=f"{_PAPER}; RRC ROV, the paper's ref. [7]")
-NEROV = Vehicle("NEROV", mass=180.0, drag=150.0, thrust_max=3.0 * KGF, speed_max=0.6,
-                source=f"{_PAPER}; NEROV, the paper's ref. [8]")
+# The numbers are the paper's (Sec. 2): SIRI from ARMTEC Tecnologia em Robótica, RRC from its ref. [7], NEROV from
+# its ref. [8]. Thrust limits are printed in kgf.
+SIRI = Vehicle("SIRI", mass=123.275, drag=72.5, thrust_max=9.8 * KGF, speed_max=0.5)
+RRC = Vehicle("RRC", mass=115.0, drag=104.4, thrust_max=4.5 * KGF, speed_max=0.2)
+NEROV = Vehicle("NEROV", mass=180.0, drag=150.0, thrust_max=3.0 * KGF, speed_max=0.6)
 
 VEHICLES: dict[str, Vehicle] = {v.name: v for v in (SIRI, RRC, NEROV)}
 """The paper's three vehicles by name."""
 
 
-def get_vehicle(vehicle: str | Vehicle) -> Vehicle:
+def get_vehicle(vehicle: str | Vehicle, name: str = "vehicle") -> Vehicle:
     """Return a `Vehicle`, looking a name up in `VEHICLES`.
 
     Parameters
     ----------
     vehicle : str or Vehicle
         A vehicle, or one of the names ``"SIRI"``, ``"RRC"``, ``"NEROV"`` (any case).
+    name : str, optional
+        The parameter's name in error messages; default ``"vehicle"``.
 
     Returns
     -------
@@ -94,10 +96,15 @@ def get_vehicle(vehicle: str | Vehicle) -> Vehicle:
     ------
     ValueError
         If the name is not one of the known vehicles.
+    TypeError
+        If `vehicle` is neither a Vehicle nor a string.
     """
     if isinstance(vehicle, Vehicle):
         return vehicle
-    key = str(vehicle).upper()
+    if not isinstance(vehicle, str):
+        raise TypeError(f"{name} must be a Vehicle or one of the names {sorted(VEHICLES)}; got {vehicle!r} "
+                        f"({type(vehicle).__name__})")
+    key = vehicle.upper()
     if key not in VEHICLES:
-        raise ValueError(f"vehicle must be one of {sorted(VEHICLES)} or a Vehicle; got {vehicle!r}")
+        raise ValueError(f"{name} must be one of {sorted(VEHICLES)} or a Vehicle; got {vehicle!r}")
     return VEHICLES[key]

@@ -41,7 +41,8 @@ def _assert_readout_consistent(lab):
     assert (f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never") in html
     assert html.count("pass") + html.count("fail") == 3
     assert lab.checks["speed limit"] == (m.peak_speed <= lab.response.vehicle.speed_max)
-    assert lab.passed == m.meets_specification(labs.OVERSHOOT_MAX_PCT, labs.ERROR_MAX)
+    assert lab.passed == (m.overshoot_pct <= labs.OVERSHOOT_MAX_PCT and m.settling_time is not None
+                          and abs(m.steady_state_error) <= labs.ERROR_MAX and not m.speed_limit_exceeded)
     assert ("Meets the paper's specification" in html) == lab.passed
     assert m.peak_thrust <= lab.response.vehicle.thrust_max + 1e-9
 
@@ -109,7 +110,7 @@ def test_readout_matches_an_independent_simulation(builder):
     else:
         Q = [values["q_depth"], values["q_speed"], values["q_integral"]]
         controller = rl.Controller(v, 0.1, rl.lqr(v, 0.1, Q, values["R"]))
-    assert np.allclose(lab.controller.gains, controller.gains)
+    assert lab.controller.law == controller.law
     response = rl.simulate(v, controller, values["step"], lab.t_final, dt=labs.DT)
     expected = rl.step_metrics(response)
     assert lab.metrics == expected
@@ -175,7 +176,8 @@ def test_pole_with_nonnegative_real_part_shows_the_message_and_the_lab_recovers(
 
 
 def _closed_loop_matrix(lab):
-    kp, kd, ki = lab.controller.gains
+    law = lab.controller.outer.law
+    kp, kd, ki = law.k_error, law.k_speed, law.k_integral
     sys = rl.augment(rl.error_model(lab.response.vehicle, lab.controller.lam))
     return sys.A - sys.B @ np.array([[kp, kd, -ki]])
 

@@ -9,11 +9,7 @@ from scipy.optimize import brentq
 import rovlib as rl
 
 
-def response_from(t, z, vehicle=rl.SIRI, u_cmd=None):
-    z = np.asarray(z, dtype=float)
-    u_cmd = np.zeros_like(t) if u_cmd is None else np.asarray(u_cmd, dtype=float)
-    return rl.Response(t=t, z=z, w=np.gradient(z, t), u=np.clip(u_cmd, -vehicle.thrust_max, vehicle.thrust_max),
-                       u_cmd=u_cmd, r=np.ones_like(t), z_measured=z, integral=np.zeros_like(t), vehicle=vehicle)
+from conftest import build_response as response_from
 
 
 @pytest.mark.parametrize("zeta", [0.3, 0.5, 0.7])
@@ -46,7 +42,6 @@ def test_not_settled_and_not_risen_give_none():
     metrics = rl.step_metrics(response_from(t, 0.5 * t / 10))
     assert metrics.settling_time is None and metrics.rise_time is None
     assert metrics.steady_state_error == pytest.approx(0.5)
-    assert not metrics.meets_specification()
 
 
 def test_saturated_fraction_and_speed_limit():
@@ -56,6 +51,17 @@ def test_saturated_fraction_and_speed_limit():
     assert metrics.saturated_fraction == pytest.approx(0.5, abs=0.002)
     assert metrics.peak_thrust == pytest.approx(rl.SIRI.thrust_max)
     assert metrics.speed_limit_exceeded  # z' = e^-t peaks at 1 m/s > 0.5 m/s
+    assert (metrics.speed_max, metrics.thrust_max) == (rl.SIRI.speed_max, rl.SIRI.thrust_max)
+
+
+def test_the_default_target_is_the_references_final_depth():
+    # A ramp to 10 m over 200 s, cut at 100 s: the last reference sample is 5 m, but the target is 10 m.
+    ramp = rl.trajectory(lambda t: np.minimum(t / 20.0, 10.0), lambda t: (t < 200.0) / 20.0, lambda t: 0.0 * t,
+                         breaks=(200.0,), final_depth=10.0)
+    response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, 0.1), ramp, 100.0)
+    metrics = rl.step_metrics(response)
+    assert metrics.step_size == 10.0 and metrics.steady_state_error == pytest.approx(5.0, abs=1e-3)
+    assert rl.step_metrics(response, target=5.0).steady_state_error == pytest.approx(0.0, abs=1e-3)
 
 
 @pytest.mark.parametrize("band", [0.0, 1.0, -0.1, math.nan])

@@ -28,15 +28,21 @@ def test_printed_design_rejects_unknown_names():
         paper.printed_design("PID", "ALVIN")
 
 
-def test_pp_siri_printed_gains_fail_routh_by_hand():
-    # Hand-computed cubic of the printed PP/SIRI gains: m = 123.275 kg, lam = 0.1 1/s.
-    m = 123.275
-    a2, a1, a0 = 0.2 + 0.010 / m, 0.01 + 0.610 / m, 0.505 / m
-    assert a2 * a1 < a0
+def test_pp_siri_printed_gains_grow_in_simulation_at_the_unstable_pole_rate():
+    # Routh says the printed PP/SIRI loop is unstable; the oracle is the nonlinear simulation of a tiny step,
+    # which stays unsaturated and grows like exp(Re(p) t) for the rightmost pole p.
     loop = paper.closed_loop(rl.SIRI, LAM, paper.TABLE1["PP"]["SIRI"].pid)
-    assert (loop.a2, loop.a1, loop.a0) == pytest.approx((a2, a1, a0))
     assert not loop.routh_stable and not loop.stable
-    assert np.sort_complex(loop.poles) == pytest.approx(np.sort_complex(np.roots([1, a2, a1, a0])))
+    growth = float(loop.poles.real.max())
+    assert growth > 0
+    response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM, paper.TABLE1["PP"]["SIRI"].pid), 1e-3, 400.0)
+    assert np.abs(response.u_cmd).max() < rl.SIRI.thrust_max
+    late = response.t > 250.0
+    envelope = np.log(np.abs(response.z[late] - 1e-3) + 1e-30)
+    peaks = envelope[1:-1][(envelope[1:-1] > envelope[:-2]) & (envelope[1:-1] > envelope[2:])]
+    times = response.t[late][1:-1][(envelope[1:-1] > envelope[:-2]) & (envelope[1:-1] > envelope[2:])]
+    slope = np.polyfit(times, peaks, 1)[0]
+    assert slope == pytest.approx(growth, rel=0.02)
 
 
 @pytest.mark.parametrize("design", paper.DESIGNS)
@@ -53,8 +59,18 @@ def test_closed_loop_of_a_placed_design_has_the_placed_poles():
     loop = paper.closed_loop(rl.NEROV, LAM, rl.pole_placement(rl.NEROV, LAM, poles))
     assert np.sort(loop.poles.real) == pytest.approx(np.sort(poles))
     assert loop.stable and loop.routh_stable
-    with pytest.raises(ValueError, match="outer must be"):
+    with pytest.raises(TypeError, match="outer must be"):
         paper.closed_loop(rl.NEROV, LAM, None)
+
+
+@pytest.mark.parametrize("outer", [rl.PID(0.6, 0.5, 0.01), rl.PID(3.0, 0.0, 1.0), rl.StateFeedback([2.0, 5.0, -0.1])])
+def test_closed_loop_coefficients_are_those_of_closed_loop_transfer_and_its_poles(outer):
+    loop = paper.closed_loop(rl.RRC, LAM, outer)
+    transfer = rl.closed_loop_transfer(rl.RRC, LAM, outer)
+    poles = transfer.poles()
+    if loop.a0 == 0.0:
+        poles = np.append(poles, 0.0)  # no integral action: the integrator state is a pole at 0
+    np.testing.assert_allclose(np.sort_complex(loop.poles), np.sort_complex(poles), rtol=1e-9, atol=1e-12)
 
 
 def test_noise_readings():

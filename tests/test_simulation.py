@@ -11,8 +11,11 @@ import rovlib as rl
 LAM = 0.1
 
 
-def reference_solution(vehicle, controller, depth, t_final, t_eval, disturbance=0.0):
-    """Closed loop written out from the heave model and the control law, integrated with DOP853 at rtol 1e-12."""
+def reference_solution(vehicle, controller, reference, t_final, t_eval, disturbance=lambda t: 0.0):
+    """Closed loop written out from the heave model and the paper's law (corrected sign, with feedforward of r' and
+    r''), integrated with DOP853 at rtol 1e-12, restarting at the reference's breaks."""
+    if not isinstance(reference, rl.Reference):
+        reference = rl.step(reference)
     model, lam = controller.model, controller.lam
     outer = controller.outer
     if isinstance(outer, rl.PID):
@@ -24,15 +27,24 @@ def reference_solution(vehicle, controller, depth, t_final, t_eval, disturbance=
 
     def rhs(t, y):
         z, w, integral = y
-        e = depth - z
-        u_fl = model.drag * w * abs(w) + model.mass * (2 * lam * (0.0 - w) + lam**2 * e)
-        v = kp * e + kd * (0.0 - w) + ki * integral
+        r, r_dot, r_ddot = float(reference(t)), float(reference.rate(t)), float(reference.acceleration(t))
+        e, e_dot = r - z, r_dot - w
+        u_fl = model.drag * w * abs(w) + model.mass * (r_ddot + 2 * lam * e_dot + lam**2 * e)
+        v = kp * e + kd * e_dot + ki * integral
         u = np.clip(u_fl + v, -vehicle.thrust_max, vehicle.thrust_max)
-        return [w, (u - vehicle.drag * w * abs(w) - disturbance) / vehicle.mass, e]
+        return [w, (u - vehicle.drag * w * abs(w) - disturbance(t)) / vehicle.mass, e]
 
-    sol = solve_ivp(rhs, (0.0, t_final), [0.0, 0.0, 0.0], method="DOP853", rtol=1e-12, atol=1e-12,
-                    t_eval=t_eval, max_step=0.05)
-    return sol.y
+    edges = [0.0, *(b for b in reference.breaks if 0.0 < b < t_final), t_final]
+    state, out = [0.0, 0.0, 0.0], np.zeros((3, len(t_eval)))
+    for start, stop in zip(edges[:-1], edges[1:]):
+        inside = (t_eval >= start) & ((t_eval < stop) | (stop == t_final))
+        # Evaluate just after a break from its right: the reference is right-continuous.
+        sol = solve_ivp(lambda t, y: rhs(max(t, start + 1e-12 * (start > 0)), y), (start, stop), state,
+                        method="DOP853", rtol=1e-12, atol=1e-12, t_eval=t_eval[inside], max_step=0.05,
+                        dense_output=True)
+        out[:, inside] = sol.y
+        state = sol.sol(stop)
+    return out
 
 
 @pytest.mark.parametrize("vehicle", rl.VEHICLES.values(), ids=rl.VEHICLES)
@@ -47,25 +59,26 @@ def test_unsaturated_flc_step_is_critically_damped(vehicle, lam):
     np.testing.assert_allclose(response.w, depth * lam**2 * t * np.exp(-lam * t), atol=1e-6)
 
 
-CASES = {
-    "pole placement, saturating": (rl.SIRI, lambda: rl.pole_placement(rl.SIRI, LAM, [-0.3, -0.35, -1.0]), False),
-    "paper poles, saturating": (rl.RRC, lambda: rl.pole_placement(rl.RRC, LAM, [-0.625, -0.675, -38.2]), False),
-    "ZN PID, saturating": (rl.NEROV, lambda: rl.ziegler_nichols(rl.NEROV, LAM).pid, False),
-    "LQR": (rl.SIRI, lambda: rl.lqr(rl.SIRI, LAM, [10.0, 1.0, 1.0], 0.01), False),
+CASES = {  # name: (plant, outer loop, whether the thrust saturates on the 8 m step)
+    "pole placement, saturating": (rl.SIRI, lambda: rl.pole_placement(rl.SIRI, LAM, [-0.3, -0.35, -1.0]), True),
+    "paper poles, saturating": (rl.RRC, lambda: rl.pole_placement(rl.RRC, LAM, [-0.625, -0.675, -38.2]), True),
+    "ZN PID, saturating": (rl.NEROV, lambda: rl.ziegler_nichols(rl.NEROV, LAM).pid, True),
+    "LQR, saturating": (rl.SIRI, lambda: rl.lqr(rl.SIRI, LAM, [10.0, 1.0, 1.0], 0.01), True),
+    "LQR, light": (rl.SIRI, lambda: rl.lqr(rl.SIRI, LAM, [0.1, 1.0, 1e-4], 1.0), False),
 }
 
 
 @pytest.mark.parametrize("case", CASES)
 def test_simulate_matches_tight_solve_ivp(case):
-    vehicle, outer, _ = CASES[case]
+    vehicle, outer, saturates = CASES[case]
     controller = rl.Controller(vehicle, LAM, outer())
     response = rl.simulate(vehicle, controller, rl.step(8.0), 200.0)
     z, w, integral = reference_solution(vehicle, controller, 8.0, 200.0, response.t)
     assert np.max(np.abs(response.z - z)) < 1e-6
     assert np.max(np.abs(response.w - w)) < 1e-6
-    if case != "LQR":
-        saturated = np.mean(np.abs(response.u_cmd) > vehicle.thrust_max)
-        assert 0.0 < saturated < 1.0, "the case must saturate for part of the run"
+    assert np.max(np.abs(response.integral - integral)) < 1e-5
+    saturated = np.mean(np.abs(response.u_cmd) > vehicle.thrust_max)
+    assert (0.0 < saturated < 1.0) if saturates else saturated == 0.0
 
 
 def test_model_mismatch_and_disturbance_match_reference():
@@ -73,7 +86,7 @@ def test_model_mismatch_and_disturbance_match_reference():
                          thrust_max=rl.SIRI.thrust_max, speed_max=rl.SIRI.speed_max)
     controller = rl.Controller(rl.SIRI, LAM, rl.PID(5.0, 0.5, 10.0))
     response = rl.simulate(heavier, controller, rl.step(5.0), 150.0, disturbance=3.0)
-    z, _, _ = reference_solution(heavier, controller, 5.0, 150.0, response.t, disturbance=3.0)
+    z, _, _ = reference_solution(heavier, controller, 5.0, 150.0, response.t, disturbance=lambda t: 3.0)
     assert np.max(np.abs(response.z - z)) < 1e-6
 
 
@@ -88,9 +101,14 @@ def test_constant_disturbance_offset_without_integral_action():
 
 
 def test_time_varying_disturbance_is_called_with_time():
-    seen = []
-    rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), 1.0, 10.0, disturbance=lambda t: seen.append(t) or 0.0)
-    assert min(seen) == 0.0 and max(seen) == pytest.approx(10.0, abs=1.0)
+    # A wave-like force d(t) = 5 sin(0.2 t) N: the response must match the oracle driven by the same d(t).
+    controller = rl.Controller(rl.SIRI, LAM, rl.PID(2.0, 0.2, 1.0))
+    wave = lambda t: 5.0 * math.sin(0.2 * t)  # noqa: E731
+    response = rl.simulate(rl.SIRI, controller, 2.0, 100.0, disturbance=wave)
+    z, _, _ = reference_solution(rl.SIRI, controller, 2.0, 100.0, response.t, disturbance=wave)
+    assert np.max(np.abs(response.z - z)) < 1e-6
+    still = rl.simulate(rl.SIRI, controller, 2.0, 100.0)
+    assert np.max(np.abs(response.z - still.z)) > 1e-2  # the force acted
 
 
 def test_open_loop_full_thrust_reaches_terminal_speed_analytically():
@@ -145,46 +163,6 @@ def test_anti_windup_reduces_overshoot_under_saturation():
     assert np.max(guarded.z) - 8.0 < 0.5 * (np.max(plain.z) - 8.0)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"t_final": 0.0}, r"t_final must be a finite number > 0 \[s\]"),
-    ({"t_final": -5.0}, "t_final must be"),
-    ({"sample_time": 0.0}, r"sample_time must be a finite number > 0 \[s\]"),
-    ({"sample_time": -0.1}, "sample_time must be"),
-    ({"noise_std": 0.1}, "noise_std > 0 needs a sample_time"),
-    ({"noise_std": -0.1, "sample_time": 0.1}, "noise_std must be a finite number >= 0"),
-    ({"dt": 0.0}, "dt must be"),
-    ({"disturbance": math.nan}, "disturbance must be a finite force"),
-])
-def test_bad_simulation_arguments(kwargs, match):
-    arguments = {"t_final": 10.0, **kwargs}
-    t_final = arguments.pop("t_final")
-    with pytest.raises(ValueError, match=match):
-        rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), 1.0, t_final, **arguments)
-
-
-def test_bad_controller_type_and_gains():
-    with pytest.raises(ValueError, match="controller must be a Controller or an OpenLoop"):
-        rl.simulate(rl.SIRI, rl.PID(1.0), 1.0, 10.0)
-    with pytest.raises(ValueError, match="outer must be None, a PID or a StateFeedback"):
-        rl.Controller(rl.SIRI, LAM, outer=[1, 2, 3])
-    with pytest.raises(ValueError, match="kp must be a finite number >= 0"):
-        rl.PID(-1.0)
-    with pytest.raises(ValueError, match=r"K must have shape \(3,\)"):
-        rl.StateFeedback([1.0, 2.0])
-
-
-def test_nonfinite_disturbance_function_fails_clearly():
-    with pytest.raises(ValueError, match="non-finite|integration failed"):
-        rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), 1.0, 10.0, disturbance=lambda t: math.nan)
-
-
-def test_bad_references():
-    with pytest.raises(ValueError, match="strictly increasing"):
-        rl.staircase([(0.0, 1.0), (0.0, 2.0)])
-    with pytest.raises(ValueError, match="non-empty sequence of \\(time, depth\\) pairs"):
-        rl.staircase([])
-
-
 def test_printed_flc_sign_diverges():
     # The paper's Eq. 5 as printed: e'' - 2 lam e' - lam^2 e = 0, roots p = lam (1 +- sqrt 2). From e(0) = R,
     # e'(0) = 0: e = R (p1 exp(p2 t) - p2 exp(p1 t)) / (p1 - p2), while the thrust stays unsaturated.
@@ -197,8 +175,6 @@ def test_printed_flc_sign_diverges():
     e = depth * (p1 * np.exp(p2 * t) - p2 * np.exp(p1 * t)) / (p1 - p2)
     np.testing.assert_allclose(depth - response.z[unsaturated], e, atol=1e-6)
     assert abs(response.z[-1]) > 10 * depth
-    with pytest.raises(ValueError, match="sign must be 'corrected' or 'printed'"):
-        rl.Controller(rl.SIRI, LAM, sign="minus")
 
 
 def test_exact_hold_step_matches_tight_solve_ivp():
@@ -225,3 +201,68 @@ def test_sampled_constant_and_callable_disturbance_agree():
     numeric = rl.simulate(rl.NEROV, controller, 8.0, 150.0, disturbance=lambda t: 4.0, **kwargs)
     assert np.any(np.abs(exact.u_cmd) > rl.NEROV.thrust_max)
     np.testing.assert_allclose(exact.z, numeric.z, atol=1e-6)
+
+
+def minimum_jerk(depth, duration):
+    """r = D (10 s^3 - 15 s^4 + 6 s^5), s = t / T: starts and ends at rest with zero acceleration."""
+    def position(t):
+        s = np.clip(t / duration, 0.0, 1.0)
+        return depth * s**3 * (10 - 15 * s + 6 * s**2)
+
+    def rate(t):
+        s = np.clip(t / duration, 0.0, 1.0)
+        return depth / duration * 30 * s**2 * (1 - s) ** 2
+
+    def acceleration(t):
+        s = np.clip(t / duration, 0.0, 1.0)
+        return depth / duration**2 * 60 * s * (1 - s) * (1 - 2 * s)
+
+    return rl.trajectory(position, rate, acceleration, breaks=(duration,), final_depth=depth)
+
+
+@pytest.mark.parametrize("outer", [None, rl.PID(2.0, 0.2, 3.0)])
+@pytest.mark.parametrize("vehicle", rl.VEHICLES.values(), ids=rl.VEHICLES)
+def test_feedforward_tracks_a_feasible_smooth_reference_exactly(vehicle, outer):
+    # Exact model, no saturation, r(0) = r'(0) = 0: the error equation is homogeneous with zero initial state, so
+    # z = r at all times, with or without an outer loop.
+    reference = minimum_jerk(8.0, 80.0)
+    response = rl.simulate(vehicle, rl.Controller(vehicle, LAM, outer), reference, 120.0)
+    assert np.max(np.abs(response.u_cmd)) < vehicle.thrust_max
+    np.testing.assert_allclose(response.z, reference(response.t), atol=1e-6)
+    np.testing.assert_allclose(response.w, reference.rate(response.t), atol=1e-6)
+    assert np.max(np.abs(response.integral)) < 1e-5
+    metrics = rl.step_metrics(response)
+    assert metrics.overshoot_pct < 1e-4 and metrics.steady_state_error == pytest.approx(0.0, abs=1e-6)
+
+
+def test_feedforward_under_mismatch_and_saturation_matches_tight_solve_ivp():
+    # A trapezoidal speed profile (accelerations jump at the breaks) on a heavier, less draggy plant.
+    accel, cruise, t1 = 0.02, 0.4, 20.0
+    position = lambda t: np.where(t < t1, 0.5 * accel * t**2, 0.5 * accel * t1**2 + cruise * (t - t1))  # noqa: E731
+    rate = lambda t: np.where(t < t1, accel * t, cruise)  # noqa: E731
+    acceleration = lambda t: np.where(t < t1, accel, 0.0)  # noqa: E731
+    reference = rl.trajectory(position, rate, acceleration, breaks=(t1,), final_depth=float(position(60.0)))
+    plant = rl.Vehicle("heavy SIRI", 1.2 * rl.SIRI.mass, 0.7 * rl.SIRI.drag, 0.06 * rl.SIRI.thrust_max, 0.5)
+    controller = rl.Controller(rl.SIRI, LAM, rl.PID(5.0, 0.3, 8.0))
+    response = rl.simulate(plant, controller, reference, 60.0)
+    z, w, _ = reference_solution(plant, controller, reference, 60.0, response.t)
+    assert np.max(np.abs(response.z - z)) < 1e-6 and np.max(np.abs(response.w - w)) < 1e-6
+    assert np.any(np.abs(response.u_cmd) > plant.thrust_max)
+    np.testing.assert_allclose(response.r, reference(response.t))
+
+
+def test_sampled_feedforward_converges_to_continuous():
+    reference = minimum_jerk(8.0, 60.0)
+    controller = rl.Controller(rl.NEROV, LAM, rl.PID(2.0, 0.1, 4.0))
+    continuous = rl.simulate(rl.NEROV, controller, reference, 100.0, dt=0.01)
+    errors = []
+    for sample_time in (0.2, 0.02):
+        sampled = rl.simulate(rl.NEROV, controller, reference, 100.0, sample_time=sample_time)
+        errors.append(np.max(np.abs(sampled.z - np.interp(sampled.t, continuous.t, continuous.z))))
+    assert errors[1] < errors[0] / 5 and errors[1] < 5e-3
+
+
+def test_sampled_run_ends_at_t_final():
+    response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), 1.0, 100.0, sample_time=3.0)
+    assert response.t[-1] == pytest.approx(99.0) and np.all(response.t <= 100.0)
+    assert len(response.t) == 34

@@ -1,41 +1,46 @@
-"""Tuning by simulation: the chosen design is feasible and nothing faster in the scan is."""
+"""Tuning by simulation: the chosen design is feasible, nothing faster in the scan is, and the book's designs hold
+in an independent simulation."""
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 import rovlib as rl
-from rovlib.tuning import Specification, fastest_feasible
+from rovlib.tuning import fastest_feasible
 
 LAM = 0.1
-SHAPE = np.array([1.0, 1.05, 0.004])  # a near-double pole and a slow integral pole: little overshoot
+SHAPE = np.array([1.0, 1.05, 5e-4])  # a near-double pole and a very slow integral pole: little overshoot, small tail
 
 
 def test_fastest_feasible_pole_scale_is_feasible_and_fastest():
     scales = np.linspace(0.05, 0.3, 11)
     tuning = fastest_feasible(rl.SIRI, LAM, lambda s: rl.pole_placement(rl.SIRI, LAM, -s * SHAPE), scales)
     best = tuning.best
-    assert best is not None and best.feasible
-    # Independent check: simulate the chosen design again and measure it.
-    response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM, best.outer), rl.step(8.0), 200.0)
+    assert best is not None, "the scan must contain a feasible design"
+    assert best.feasible
+    # Independent check: simulate the chosen design again, on a finer grid, and measure it.
+    response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM, best.outer), rl.step(8.0), 300.0, dt=0.01)
     metrics = rl.step_metrics(response)
     assert metrics.overshoot_pct <= 1.0 and not metrics.speed_limit_exceeded
-    assert abs(metrics.steady_state_error) <= 0.01 * 8.0
+    assert abs(metrics.steady_state_error) <= 0.01
     assert np.all(np.abs(response.u_cmd) <= rl.SIRI.thrust_max)
-    assert metrics.settling_time == pytest.approx(best.metrics.settling_time)
+    assert metrics.settling_time == pytest.approx(best.metrics.settling_time, abs=0.05)
     faster = tuning.settling_times < best.metrics.settling_time
     assert not np.any(tuning.feasible & faster)
+    assert np.any(~tuning.feasible), "the scan must also reach infeasible (too fast) designs"
 
 
 def test_speed_limit_binds_for_rrc():
-    # The FLC alone peaks at 8 lam / e = 0.29 m/s > 0.2 m/s: a fast outer loop cannot fix that.
-    scales = np.linspace(0.05, 0.3, 6)
+    # The FLC alone peaks at 8 lam / e = 0.29 m/s > 0.2 m/s: fast pole scales break the limit, slow ones do not.
+    scales = np.linspace(0.04, 0.3, 14)
     tuning = fastest_feasible(rl.RRC, LAM, lambda s: rl.pole_placement(rl.RRC, LAM, -s * SHAPE), scales)
     limited = [c for c in tuning.candidates if c.metrics.speed_limit_exceeded]
     assert limited, "fast pole scales must break RRC's speed limit"
     for candidate in limited:
-        assert not candidate.feasible and any("speed" in v for v in candidate.violations)
-    if tuning.best is not None:
-        assert tuning.best.metrics.peak_speed <= rl.RRC.speed_max
+        assert not candidate.feasible and any(v.startswith("speed") for v in candidate.violations)
+    assert tuning.best is not None, "a slow enough pole scale must be feasible"
+    assert tuning.best.metrics.peak_speed <= rl.RRC.speed_max
+    assert tuning.best.parameter < min(c.parameter for c in limited)
 
 
 def test_family_errors_become_infeasible_candidates():
@@ -44,17 +49,56 @@ def test_family_errors_become_infeasible_candidates():
     assert tuning.candidates[1].metrics is not None
 
 
-def test_specification_lists_violations():
-    t = np.linspace(0, 10, 1001)
-    z = 1.1 * (1 - np.exp(-t))
-    response = rl.Response(t=t, z=z, w=np.gradient(z, t), u=np.zeros_like(t), u_cmd=np.zeros_like(t),
-                           r=np.ones_like(t), z_measured=z, integral=np.zeros_like(t), vehicle=rl.SIRI)
-    violations = Specification().violations(rl.step_metrics(response))
-    assert any("overshoot" in v for v in violations) and any("speed" in v for v in violations)
+def test_a_family_may_return_whole_controllers():
+    tuning = fastest_feasible(rl.SIRI, LAM, lambda lam: rl.Controller(rl.SIRI, lam), [0.05, 0.1])
+    # The FLC alone is critically damped: t_s = 5.83 / lam, so the larger gain wins.
+    assert tuning.best.controller.lam == 0.1
+    assert tuning.best.metrics.settling_time == pytest.approx(rl.critically_damped_settling_time(0.1), abs=0.05)
 
 
-def test_bad_parameters():
-    with pytest.raises(ValueError, match="parameters must hold at least one value"):
-        fastest_feasible(rl.SIRI, LAM, lambda s: None, [])
-    with pytest.raises(ValueError, match="depth must be"):
-        fastest_feasible(rl.SIRI, LAM, lambda s: None, [1.0], depth=0.0)
+def tight_simulation(vehicle, controller, depth=8.0, t_final=300.0):
+    """The closed loop from the law's definition, DOP853 at rtol 1e-11, on a 0.01 s grid."""
+    law = controller.law
+
+    def rhs(t, y):
+        z, w, integral = y
+        u_cmd = law.c_hat * w * abs(w) + law.k_error * (depth - z) - law.k_speed * w + law.k_integral * integral
+        u = min(max(u_cmd, -vehicle.thrust_max), vehicle.thrust_max)
+        return [w, (u - vehicle.drag * w * abs(w)) / vehicle.mass, depth - z], u_cmd
+
+    t = np.linspace(0.0, t_final, 30001)
+    sol = solve_ivp(lambda t, y: rhs(t, y)[0], (0.0, t_final), [0.0, 0.0, 0.0], method="DOP853", rtol=1e-11,
+                    atol=1e-11, t_eval=t, max_step=0.05)
+    z, w, integral = sol.y
+    u_cmd = np.array([rhs(ti, yi)[1] for ti, yi in zip(t, sol.y.T)])
+    return t, z, w, u_cmd
+
+
+@pytest.mark.parametrize("vehicle", rl.VEHICLES.values(), ids=rl.VEHICLES)
+def test_book_designs_meet_the_specification_in_an_independent_simulation(vehicle):
+    designs = rl.book_designs(vehicle)
+    assert set(designs) == {"FLC", "PID", "PP", "LQR"}
+    tunings = rl.book_tunings(vehicle)
+    for name, controller in designs.items():
+        t, z, w, u_cmd = tight_simulation(vehicle, controller)
+        overshoot = 100.0 * max(0.0, z.max() - 8.0) / 8.0
+        outside = np.abs(z - 8.0) > 0.02 * 8.0
+        settling = t[np.nonzero(outside)[0][-1] + 1]
+        assert overshoot <= 1.0, name
+        assert np.abs(w).max() <= vehicle.speed_max, name
+        assert np.abs(u_cmd).max() <= vehicle.thrust_max, name
+        assert abs(8.0 - z[-1]) <= 0.01, name
+        assert settling == pytest.approx(tunings[name].best.metrics.settling_time, abs=0.06), name
+        faster = [c for c in tunings[name].candidates
+                  if c.metrics is not None and c.metrics.settling_time is not None
+                  and c.metrics.settling_time < tunings[name].best.metrics.settling_time]
+        assert all(not c.feasible for c in faster), name
+    assert rl.book_designs(vehicle) is not designs and rl.book_designs(vehicle) == designs  # cached tunings
+
+
+def test_book_designs_are_outer_loops_at_lam_and_the_flc_scan():
+    designs = rl.book_designs(rl.RRC)
+    assert designs["FLC"].outer is None
+    assert all(designs[k].lam == LAM and designs[k].outer is not None for k in ("PID", "PP", "LQR"))
+    # The FLC alone on RRC is speed-limited: its fastest feasible gain is below e * 0.2 / 8 = 0.068 1/s.
+    assert designs["FLC"].lam <= np.e * rl.RRC.speed_max / 8.0

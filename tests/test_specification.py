@@ -1,0 +1,85 @@
+"""The one specification: each clause's message, met == no violations, and its own validation."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import rovlib as rl
+
+
+@pytest.fixture
+def good_metrics(make_response):
+    t = np.linspace(0.0, 100.0, 10001)
+    z = 1.0 - (1.0 + t) * np.exp(-t)  # critically damped, peak speed 1/e m/s < 0.5 m/s
+    return rl.step_metrics(make_response(t, z))
+
+
+def test_a_clean_response_meets_the_paper_specification(good_metrics):
+    assert rl.PAPER_SPECIFICATION.violations(good_metrics) == []
+    assert rl.PAPER_SPECIFICATION.met(good_metrics)
+    assert rl.PAPER_SPECIFICATION == rl.Specification(1.0, 0.01, False, 0.02)
+
+
+@pytest.mark.parametrize("change, clause", [
+    ({"overshoot_pct": 1.5}, "overshoot"),
+    ({"peak_speed": 0.6}, "speed"),
+    ({"saturated_fraction": 0.01}, "saturation"),
+    ({"steady_state_error": -0.02}, "steady-state error"),
+    ({"settling_time": None}, "settling"),
+])
+def test_each_clause_is_named_first(good_metrics, change, clause):
+    metrics = dataclasses.replace(good_metrics, **change)
+    violations = rl.PAPER_SPECIFICATION.violations(metrics)
+    assert len(violations) == 1 and violations[0].startswith(clause)
+    assert not rl.PAPER_SPECIFICATION.met(metrics)
+
+
+def test_messages_come_in_a_fixed_order_and_limits_are_inclusive(good_metrics):
+    everything = dataclasses.replace(good_metrics, overshoot_pct=5.0, peak_speed=1.0, saturated_fraction=0.5,
+                                     steady_state_error=0.5, settling_time=None)
+    firsts = [v.split()[0].rstrip(":") for v in rl.PAPER_SPECIFICATION.violations(everything)]
+    assert firsts == ["overshoot", "speed", "saturation", "steady-state", "settling"]
+    edge = dataclasses.replace(good_metrics, overshoot_pct=1.0, peak_speed=good_metrics.speed_max,
+                               steady_state_error=0.01)
+    assert rl.PAPER_SPECIFICATION.met(edge)
+
+
+def test_saturation_allowed_and_looser_limits(good_metrics):
+    saturated = dataclasses.replace(good_metrics, saturated_fraction=0.3, overshoot_pct=4.0)
+    assert rl.Specification(overshoot_max_pct=5.0, allow_saturation=True).met(saturated)
+
+
+def test_the_speed_limit_is_the_plants(make_response):
+    t = np.linspace(0.0, 100.0, 10001)
+    z = 1.0 - (1.0 + t) * np.exp(-t)  # peak speed 1/e = 0.37 m/s: within SIRI's 0.5, beyond RRC's 0.2
+    assert rl.PAPER_SPECIFICATION.met(rl.step_metrics(make_response(t, z, vehicle=rl.SIRI)))
+    violations = rl.PAPER_SPECIFICATION.violations(rl.step_metrics(make_response(t, z, vehicle=rl.RRC)))
+    assert len(violations) == 1 and violations[0].startswith("speed") and "0.2 m/s" in violations[0]
+
+
+def test_metrics_of_another_band_are_refused(make_response):
+    t = np.linspace(0.0, 100.0, 10001)
+    metrics = rl.step_metrics(make_response(t, 1 - np.exp(-0.1 * t)), band=0.05)
+    with pytest.raises(ValueError, match="band"):
+        rl.PAPER_SPECIFICATION.violations(metrics)
+    assert rl.Specification(band=0.05).met(metrics)
+    with pytest.raises(TypeError, match="metrics must be a StepMetrics"):
+        rl.PAPER_SPECIFICATION.violations(None)
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    ({"overshoot_max_pct": math.nan}, ValueError, "overshoot_max_pct must be a finite number in \\[0, 100\\]"),
+    ({"overshoot_max_pct": -1.0}, ValueError, "overshoot_max_pct"),
+    ({"error_max": math.nan}, ValueError, "error_max must be a finite number > 0"),
+    ({"error_max": 0.0}, ValueError, "error_max"),
+    ({"error_max": math.inf}, ValueError, "error_max"),
+    ({"band": 1.0}, ValueError, "band must be a finite number in \\(0, 1\\)"),
+    ({"band": math.nan}, ValueError, "band"),
+    ({"allow_saturation": "no"}, TypeError, "allow_saturation must be True or False"),
+    ({"error_max": "0.01"}, TypeError, "error_max must be a real number"),
+])
+def test_bad_specifications_are_refused(kwargs, error, match):
+    with pytest.raises(error, match=match):
+        rl.Specification(**kwargs)
