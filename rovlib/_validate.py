@@ -14,10 +14,14 @@ import numbers
 import numpy as np
 
 __all__ = ["number", "positive", "nonnegative", "fraction", "integer", "boolean", "one_of", "finite_array",
-           "seed", "grid_size", "MAX_GRID_POINTS"]
+           "seed", "grid_size", "flc_gain", "MAX_GRID_POINTS", "LAM_MAX"]
 
 MAX_GRID_POINTS = 2_000_000
 """Largest number of time samples a simulation or a design grid may ask for (about 50 MB of results)."""
+
+LAM_MAX = 100.0
+"""Largest FLC gain lambda [1/s]: a time constant of 10 ms, far beyond any thruster; larger ones only break the
+numerics of the designs."""
 
 
 def _unit(unit: str) -> str:
@@ -63,6 +67,11 @@ def _range(low, high, low_open, high_open) -> str:
 def positive(name: str, value, unit: str = "") -> float:
     """Return `value` as a float, or raise if it is not a finite number > 0."""
     return number(name, value, unit, low=0.0, low_open=True)
+
+
+def flc_gain(value, name: str = "lam") -> float:
+    """Return the FLC gain lambda as a float in (0, LAM_MAX] [1/s], or raise."""
+    return number(name, value, "1/s", low=0.0, high=LAM_MAX, low_open=True)
 
 
 def nonnegative(name: str, value, unit: str = "") -> float:
@@ -122,6 +131,9 @@ def finite_array(name: str, value, shape: tuple[int, ...] | None = None, dtype=f
             raw.dtype.kind, str(raw.dtype))
         raise TypeError(f"{name} must be an array of {'complex' if 'c' in allowed else 'real'} numbers"
                         f"{_unit(unit)}; got {kind}: {value!r}")
+    if isinstance(value, (list, tuple)) and raw.dtype.kind in "iufc" and any(
+            isinstance(x, (bool, np.bool_)) for x in np.asarray(value, dtype=object).ravel()):
+        raise TypeError(f"{name} must be an array of numbers{_unit(unit)}, not booleans; got {value!r}")
     array = raw.astype(dtype)
     if ravel:
         array = np.ravel(array)

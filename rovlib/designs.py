@@ -17,7 +17,7 @@ import control
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ._validate import finite_array, integer, number, positive
+from ._validate import finite_array, flc_gain, integer, positive
 from .laws import PID, LawCoefficients, StateFeedback
 from .vehicles import Vehicle, get_vehicle
 
@@ -33,7 +33,7 @@ def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
     vehicle : Vehicle or str
         The vehicle; only its mass enters.
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in (0, 100] [1/s].
 
     Returns
     -------
@@ -43,7 +43,7 @@ def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
     Raises
     ------
     ValueError
-        If `lam` is not > 0 or the vehicle is unknown.
+        If `lam` is not in (0, 100] or the vehicle is unknown.
 
     Notes
     -----
@@ -51,7 +51,7 @@ def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
     ``B`` must be ``[0, -1/m]``. Here the states are ``z - r`` so that ``B = [0, 1/m]``.
     """
     vehicle = get_vehicle(vehicle)
-    lam = positive("lam", lam, "1/s")
+    lam = flc_gain(lam)
     A = [[0.0, 1.0], [-lam**2, -2.0 * lam]]
     B = [[0.0], [1.0 / vehicle.mass]]
     return control.ss(A, B, [[1.0, 0.0]], [[0.0]], inputs=["v"], outputs=["z_err"],
@@ -77,8 +77,10 @@ def augment(sys: control.StateSpace) -> control.StateSpace:
     ValueError
         If `sys` is not a single-output state-space system.
     """
-    if not isinstance(sys, control.StateSpace) or sys.noutputs != 1:
-        raise ValueError("sys must be a single-output control.StateSpace")
+    if not isinstance(sys, control.StateSpace):
+        raise TypeError(f"sys must be a control.StateSpace; got {type(sys).__name__}")
+    if sys.noutputs != 1:
+        raise ValueError(f"sys must have a single output; got {sys.noutputs}")
     n = sys.nstates
     A = np.block([[sys.A, np.zeros((n, 1))], [-sys.C, np.zeros((1, 1))]])
     B = np.vstack([sys.B, np.zeros((1, sys.ninputs))])
@@ -138,9 +140,9 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in (0, 100] [1/s].
     points : int, optional
-        Samples of the step response over ``[0, 12/lam]``; default 4001.
+        Samples of the step response over ``[0, 12/lam]``, in [100, 1 000 000]; default 4001.
 
     Returns
     -------
@@ -149,7 +151,7 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
     Raises
     ------
     ValueError
-        If `lam` is not > 0, `points` < 100, or the vehicle is unknown.
+        If `lam` is not in (0, 100], `points` is not in [100, 1 000 000], or the vehicle is unknown.
 
     Notes
     -----
@@ -157,9 +159,9 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
     ``K = 1/(m lam**2)``; the tests check the numerical reading against them.
     """
     sys = error_model(vehicle, lam)
-    if int(points) < 100:
-        raise ValueError(f"points must be an integer >= 100; got {points!r}")
-    time = np.linspace(0.0, 12.0 / float(lam), int(points))
+    points = integer("points", points, low=100, high=1_000_000,
+                     advice="4001 samples already read L and T to 1e-5; use fewer points")
+    time = np.linspace(0.0, 12.0 / float(lam), points)
     output = control.step_response(sys, time).outputs
     slopes = control.impulse_response(sys, time).outputs
     i = int(np.argmax(slopes))
@@ -179,17 +181,37 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
                           time=time, output=output, pid=pid, pid_as_printed=pid_as_printed)
 
 
+POLE_RANGE = (1e-8, 1e4)
+"""Allowed pole magnitudes [1/s] for `pole_placement`: beyond them the placement loses all accuracy."""
+
+
 def _check_poles(poles) -> np.ndarray:
-    poles = finite_array("poles", np.ravel(np.asarray(poles, dtype=complex)), dtype=complex)
+    poles = finite_array("poles", poles, dtype=complex, unit="1/s", ravel=True)
     if poles.shape != (3,):
         raise ValueError(f"poles must hold 3 closed-loop poles (one per augmented state); got {poles.size}")
     if np.any(poles.real >= 0):
-        raise ValueError(f"poles must all have a negative real part (Re < 0); got {poles.tolist()}")
-    complex_poles = poles[np.abs(poles.imag) > 1e-12]
-    for p in complex_poles:
-        if not np.any(np.isclose(complex_poles, np.conj(p))):
-            raise ValueError(f"poles: a complex pole needs its conjugate; {p} has none in {poles.tolist()}")
-    return poles
+        raise ValueError(f"poles must all have a negative real part (Re < 0) [1/s]; got {poles.tolist()}")
+    low, high = POLE_RANGE
+    if np.any(np.abs(poles) < low) or np.any(np.abs(poles) > high):
+        raise ValueError(f"poles must have magnitudes in [{low:g}, {high:g}] 1/s; got {poles.tolist()}")
+    # Complex poles must pair with their conjugates one to one (a multiset test, so that a pole listed twice
+    # with one conjugate is refused rather than silently replaced by another).
+    scale = float(np.max(np.abs(poles)))
+    is_complex = np.abs(poles.imag) > 1e-12 * scale
+    unmatched = list(np.nonzero(is_complex)[0])
+    cleaned = np.where(is_complex, poles, poles.real + 0j)
+    while unmatched:
+        i = unmatched.pop(0)
+        partners = [j for j in unmatched if np.sign(poles[j].imag) != np.sign(poles[i].imag)
+                    and abs(poles[j] - np.conj(poles[i])) <= 1e-9 * scale]
+        if not partners:
+            raise ValueError(f"poles: the complex pole {poles[i]} needs its own conjugate {np.conj(poles[i])}; "
+                             f"got {poles.tolist()}")
+        j = partners[0]
+        unmatched.remove(j)
+        pair = 0.5 * (poles[i] + np.conj(poles[j]))
+        cleaned[i], cleaned[j] = pair, np.conj(pair)
+    return cleaned
 
 
 def pole_placement(vehicle: Vehicle | str, lam: float, poles) -> StateFeedback:
@@ -200,10 +222,10 @@ def pole_placement(vehicle: Vehicle | str, lam: float, poles) -> StateFeedback:
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in (0, 100] [1/s].
     poles : array_like, shape (3,)
-        Desired closed-loop poles of ``Aa - Ba K`` [1/s]. Each must have Re < 0, and complex poles come in
-        conjugate pairs.
+        Desired closed-loop poles of ``Aa - Ba K`` [1/s]. Each must have Re < 0 and a magnitude in
+        [1e-8, 1e4] 1/s, and complex poles come in conjugate pairs.
 
     Returns
     -------
@@ -213,7 +235,10 @@ def pole_placement(vehicle: Vehicle | str, lam: float, poles) -> StateFeedback:
     Raises
     ------
     ValueError
-        For the wrong number of poles, a pole with Re >= 0, or a complex pole without its conjugate.
+        For the wrong number of poles, a pole with Re >= 0 or out of range, a complex pole without its conjugate,
+        or poles that cannot be placed accurately.
+    TypeError
+        If `poles` is not an array of numbers.
 
     Notes
     -----
@@ -228,7 +253,10 @@ def pole_placement(vehicle: Vehicle | str, lam: float, poles) -> StateFeedback:
         # place's robust assignment can miss nearly repeated poles; Ackermann's formula is exact for one input.
         gains = control.acker(sys.A, sys.B, poles)
     if not _placed(sys, gains, poles):
-        raise ValueError(f"poles: could not place {poles.tolist()} accurately; separate nearly repeated poles")
+        spread = float(np.max(np.abs(poles)) / np.min(np.abs(poles)))
+        raise ValueError(f"poles: could not place {poles.tolist()} accurately (their magnitudes span a factor "
+                         f"{spread:.3g}, and the gains scale with their product): bring the poles closer together "
+                         f"(a spread below about 1e8) or, if some nearly coincide, make them exactly equal")
     return StateFeedback(np.real(np.ravel(gains)))
 
 
@@ -264,8 +292,8 @@ class LQRDesign(StateFeedback):
 
 
 def _check_weights(Q, R) -> tuple[np.ndarray, float]:
-    Q = np.asarray(Q, dtype=float) if np.ndim(Q) else Q
-    if np.ndim(Q) == 1:
+    Q = finite_array("Q", Q, unit="1/m^2, s^2/m^2, 1/(m s)^2")
+    if Q.ndim == 1:
         Q = np.diag(finite_array("Q", Q, shape=(3,)))
     Q = finite_array("Q", Q, shape=(3, 3))
     if not np.allclose(Q, Q.T):
@@ -275,6 +303,15 @@ def _check_weights(Q, R) -> tuple[np.ndarray, float]:
                          f"{np.linalg.eigvalsh(Q).round(6).tolist()}")
     R = positive("R", R, "1/N^2")
     return Q, R
+
+
+def _lqr_advice(Q: np.ndarray, R: float) -> str:
+    """What to change when the Riccati equation has no stabilizing solution."""
+    if Q[2, 2] <= 0:
+        return "weight the integral state (Q[2, 2] > 0): an unweighted integrator is a pole at 0 the cost does not see"
+    ratio = float(np.max(np.abs(Q)) / R)
+    return (f"the weights are too far apart for the Riccati solver (max |Q| / R = {ratio:.3g}); scale Q and R so "
+            f"that max |Q| / R stays below about 1e16")
 
 
 def lqr(vehicle: Vehicle | str, lam: float, Q, R: float) -> LQRDesign:
@@ -287,7 +324,7 @@ def lqr(vehicle: Vehicle | str, lam: float, Q, R: float) -> LQRDesign:
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in (0, 100] [1/s].
     Q : array_like, shape (3, 3) or (3,)
         State weight, symmetric positive semidefinite, or its diagonal. Weights depth error [1/m^2], speed error
         [s^2/m^2] and the integral state [1/(m s)^2].
@@ -313,11 +350,10 @@ def lqr(vehicle: Vehicle | str, lam: float, Q, R: float) -> LQRDesign:
     try:
         gains, P, poles = control.lqr(sys.A, sys.B, Q, R)
     except (ValueError, np.linalg.LinAlgError, control.ControlArgument) as err:
-        raise ValueError(f"Q, R: no stabilizing LQR solution for Q = {Q.tolist()}, R = {R} (is the integral state "
-                         f"weighted, Q[2, 2] > 0?): {err}") from None
+        raise ValueError(f"Q, R: no stabilizing LQR solution for Q = {Q.tolist()}, R = {R}: "
+                         f"{_lqr_advice(Q, R)} ({err})") from None
     if not np.all(np.isfinite(gains)) or np.any(np.real(poles) > -1e-9):
-        raise ValueError(f"Q, R: no stabilizing LQR solution for Q = {Q.tolist()}, R = {R}; weight the integral "
-                         "state (Q[2, 2] > 0)")
+        raise ValueError(f"Q, R: no stabilizing LQR solution for Q = {Q.tolist()}, R = {R}: {_lqr_advice(Q, R)}")
     return LQRDesign(K=np.ravel(gains), P=np.asarray(P), poles=np.asarray(poles), Q=Q, R=R)
 
 
@@ -433,7 +469,7 @@ def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in (0, 100] [1/s].
 
     Returns
     -------
@@ -442,7 +478,7 @@ def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
     Raises
     ------
     ValueError
-        If `lam` is not > 0 or the vehicle is unknown.
+        If `lam` is not in (0, 100] or the vehicle is unknown.
 
     Notes
     -----
@@ -456,7 +492,7 @@ def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
     5.44
     """
     vehicle = get_vehicle(vehicle)
-    lam = positive("lam", lam, "1/s")
+    lam = flc_gain(lam)
     m, c, thrust_max = vehicle.mass, vehicle.drag, vehicle.thrust_max
 
     def depth_at(x: float) -> float:
@@ -497,7 +533,7 @@ def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
     vehicle : Vehicle or str
         The vehicle; only its mass enters.
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in (0, 100] [1/s].
     outer : PID, StateFeedback or None, optional
         The outer loop; None for the FLC alone.
 
@@ -510,7 +546,7 @@ def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
     Raises
     ------
     ValueError
-        If `lam` is not > 0 or the vehicle is unknown.
+        If `lam` is not in (0, 100] or the vehicle is unknown.
     TypeError
         If `outer` is of an unknown type or `lam` is not a real number.
 
@@ -522,7 +558,7 @@ def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
     whose rate and acceleration are fed forward (`rovlib.trajectory`) is followed exactly instead: ``Z/R = 1``.
     """
     vehicle = get_vehicle(vehicle)
-    lam = positive("lam", lam, "1/s")
+    lam = flc_gain(lam)
     if outer is not None and not isinstance(outer, (PID, StateFeedback)):
         raise TypeError(f"outer must be None, a PID or a StateFeedback; got {type(outer).__name__}")
     gains = outer.law if outer is not None else LawCoefficients()

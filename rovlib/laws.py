@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validate import boolean, finite_array, nonnegative, number, one_of
+from ._validate import boolean, finite_array, flc_gain, nonnegative, number, one_of
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["LawCoefficients", "PID", "StateFeedback", "Controller", "OpenLoop"]
@@ -226,7 +226,7 @@ class Controller:
         The controller's model of the vehicle: the mass and drag the FLC cancels (``m_hat``, ``c_hat``). The plant
         is the first argument of `rovlib.simulate`; pass another vehicle there to study model mismatch.
     lam : float
-        FLC gain lambda > 0 [1/s]: both error poles sit at ``-lam``.
+        FLC gain lambda in (0, 100] [1/s]: both error poles sit at ``-lam``.
     outer : PID, StateFeedback or None, optional
         Outer loop whose output v [N] is added to the FLC thrust.
     anti_windup : bool, optional
@@ -245,7 +245,7 @@ class Controller:
     Raises
     ------
     ValueError
-        If `lam` is not > 0, `sign` is unknown, or a vehicle name is unknown.
+        If `lam` is not in (0, 100], `sign` is unknown, or a vehicle name is unknown.
     TypeError
         If `outer` is of an unknown type, `model` is neither a Vehicle nor a name, or `anti_windup` is not a bool.
 
@@ -266,7 +266,7 @@ class Controller:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "model", get_vehicle(self.model, "model"))
-        object.__setattr__(self, "lam", number("lam", self.lam, "1/s", low=0.0, low_open=True))
+        object.__setattr__(self, "lam", flc_gain(self.lam))
         one_of("sign", self.sign, ("corrected", "printed"))
         boolean("anti_windup", self.anti_windup)
         if self.outer is not None and not isinstance(self.outer, (PID, StateFeedback)):

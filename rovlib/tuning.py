@@ -17,7 +17,7 @@ from typing import Callable
 
 import numpy as np
 
-from ._validate import finite_array, positive
+from ._validate import finite_array, flc_gain, positive
 from .designs import bryson_weights, lqr, pole_placement, ziegler_nichols
 from .laws import PID, Controller, StateFeedback
 from .metrics import StepMetrics, step_metrics
@@ -105,7 +105,7 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
     vehicle : Vehicle or str
         The vehicle (plant and model).
     lam : float
-        FLC gain lambda > 0 [1/s] of the designs whose family returns an outer loop.
+        FLC gain lambda in (0, 100] [1/s] of the designs whose family returns an outer loop.
     family : callable
         Maps a parameter to an outer loop (put on the FLC at `lam`), e.g. ``lambda s: rl.pole_placement(v, lam,
         -s * np.array([1, 1.2, 1.4]))``, or to a whole `Controller` (e.g. ``lambda x: rl.Controller(v, x)`` scans
@@ -134,7 +134,7 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
         `specification` is not a Specification.
     """
     vehicle = get_vehicle(vehicle)
-    lam = positive("lam", lam, "1/s")
+    lam = flc_gain(lam)
     if not callable(family):
         raise TypeError(f"family must be a callable of one parameter; got {family!r}")
     if not isinstance(specification, Specification):
@@ -194,7 +194,7 @@ def pid_family(vehicle: Vehicle | str, lam: float) -> Callable[[float], PID]:
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda > 0 [1/s] of the Ziegler-Nichols design (`rovlib.ziegler_nichols`).
+        FLC gain lambda in (0, 100] [1/s] of the Ziegler-Nichols design (`rovlib.ziegler_nichols`).
 
     Returns
     -------
@@ -214,7 +214,7 @@ def pole_placement_family(vehicle: Vehicle | str, lam: float,
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in (0, 100] [1/s].
     shape : array_like, shape (3,), optional
         Pole ratios; default ``(1, 1.05, 0.004)``: a near-critically damped pair and a slow integral pole.
 
@@ -224,7 +224,7 @@ def pole_placement_family(vehicle: Vehicle | str, lam: float,
         Maps s > 0 [1/s] to a `StateFeedback` (a `ValueError` for poles that cannot be placed).
     """
     vehicle = get_vehicle(vehicle)
-    lam = positive("lam", lam, "1/s")
+    lam = flc_gain(lam)
     ratios = finite_array("shape", shape, shape=(3,), ravel=True)
     return lambda s: pole_placement(vehicle, lam, -s * ratios)
 
@@ -238,7 +238,7 @@ def lqr_family(vehicle: Vehicle | str, lam: float, speed_rate: float,
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in (0, 100] [1/s].
     speed_rate : float
         a > 0 [1/s] of `rovlib.bryson_weights` (Bryson's own choice: ``speed_max / 8 m``).
     integral_rate : float, optional
@@ -291,7 +291,7 @@ def book_tunings(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Tuning]:
     vehicle : Vehicle or str
         The vehicle.
     lam : float, optional
-        FLC gain lambda > 0 [1/s] under the outer loops; default 0.1, the paper's.
+        FLC gain lambda in (0, 100] [1/s] under the outer loops; default 0.1, the paper's.
 
     Returns
     -------
@@ -308,7 +308,7 @@ def book_tunings(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Tuning]:
     -----
     Each candidate is an 8 m step simulated for 300 s. Cached: the scans run once per process.
     """
-    return _book_tunings(get_vehicle(vehicle), positive("lam", lam, "1/s"))
+    return _book_tunings(get_vehicle(vehicle), flc_gain(lam))
 
 
 def book_designs(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Controller]:
@@ -319,7 +319,7 @@ def book_designs(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Controll
     vehicle : Vehicle or str
         The vehicle.
     lam : float, optional
-        FLC gain lambda > 0 [1/s] under the outer loops; default 0.1.
+        FLC gain lambda in (0, 100] [1/s] under the outer loops; default 0.1.
 
     Returns
     -------

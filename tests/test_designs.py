@@ -155,9 +155,9 @@ def test_bad_r_rejected(R):
     lambda lam: rl.closed_loop_transfer(rl.SIRI, lam),
     lambda lam: rl.flc_step_limits(rl.SIRI, lam),
 ])
-@pytest.mark.parametrize("lam", [0.0, -0.1, math.nan])
+@pytest.mark.parametrize("lam", [0.0, -0.1, math.nan, 1e3])
 def test_nonpositive_lambda_rejected(design, lam):
-    with pytest.raises(ValueError, match=r"lam must be a finite number > 0 \[1/s\]"):
+    with pytest.raises(ValueError, match=r"lam must be a finite number in \(0, 100\] \[1/s\]"):
         design(lam)
 
 
