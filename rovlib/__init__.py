@@ -1,12 +1,15 @@
 """rovlib: depth control of remotely operated vehicles by feedback linearization.
 
-The companion library of the book. Data flows one way::
+The companion library of the book. Data flows one way; each arrow is an import::
 
-    vehicles -> laws <- designs       (designs return the outer loops that laws define)
-    references, laws -> simulation -> metrics -> specification, tuning -> plotting, tables, labs
+    vehicles -> laws <- designs              (designs return the outer loops that laws define)
+    references, laws -> simulation -> metrics -> specification
+    designs, simulation, metrics, specification -> tuning, paper
+    tables, plotting                          (presentation: they format the results they are given)
+    labs                                      (the interactive front end: designs, simulates, presents)
 
 `laws` owns the control law (`LawCoefficients`); `simulation` only reads it; `specification` says once what
-"meets the paper's specification" means; `tuning` finds the fastest feasible member of a design family
+"meets the paper's specification" means; `tuning` finds the fastest feasible member of each design family
 (`book_designs`).
 
 >>> import rovlib as rl

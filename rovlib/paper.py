@@ -20,7 +20,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ._validate import positive
+from ._validate import boolean, number, positive
 from .designs import augment, closed_loop_transfer, error_model
 from .laws import PID, Controller, StateFeedback
 from .metrics import StepMetrics, step_metrics
@@ -102,8 +102,14 @@ def printed_design(design: str, vehicle: Vehicle | str) -> PrintedDesign:
     ------
     ValueError
         If the design or the vehicle is not in the table.
+    TypeError
+        If `design` is not a string or `vehicle` neither a Vehicle nor a string.
     """
-    key = str(design).upper()
+    if not isinstance(design, str):
+        raise TypeError(f"design must be one of {list(DESIGNS)}; got {design!r} ({type(design).__name__})")
+    if not isinstance(vehicle, (str, Vehicle)):
+        raise TypeError(f"vehicle must be a Vehicle or a name; got {vehicle!r} ({type(vehicle).__name__})")
+    key = design.upper()
     if key not in TABLE1:
         raise ValueError(f"design must be one of {list(DESIGNS)}; got {design!r}")
     name = vehicle.name if isinstance(vehicle, Vehicle) else str(vehicle).upper()
@@ -211,9 +217,9 @@ def noise_std(max_depth: float, reading: str = "variance", fraction: float = 0.2
         If `max_depth` is not > 0, `fraction` is not in (0, 1], or `reading` is unknown.
     """
     max_depth = positive("max_depth", max_depth, "m")
-    fraction = positive("fraction", fraction, "fraction")
-    if fraction > 1:
-        raise ValueError(f"fraction must be in (0, 1]; got {fraction!r}")
+    fraction = number("fraction", fraction, "fraction", low=0.0, high=1.0, low_open=True)
+    if not isinstance(reading, str):
+        raise TypeError(f"reading must be one of {list(NOISE_READINGS)}; got {reading!r}")
     if reading == "variance":
         return math.sqrt(fraction * max_depth)
     if reading == "std":
@@ -277,8 +283,14 @@ def compare_designs(designs: Mapping[tuple[str, str], PID | StateFeedback], lam:
     ------
     ValueError
         If `depth` or `t_final` is not > 0, or a vehicle or (with `printed`) a design is unknown.
+    TypeError
+        If `designs` is not a mapping or `printed` not a bool.
     """
+    if not isinstance(designs, Mapping):
+        raise TypeError(f"designs must be a mapping {{(design, vehicle name): outer loop}}; got "
+                        f"{type(designs).__name__}")
     depth = positive("depth", depth, "m")
+    boolean("printed", printed)
     results, rows = [], []
     for (design, name), outer in designs.items():
         vehicle = get_vehicle(name)

@@ -9,12 +9,9 @@ two-degree-of-freedom designs and the batch runs all apply `PAPER_SPECIFICATION`
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from ._validate import boolean, fraction, number
-
-if TYPE_CHECKING:
-    from .metrics import StepMetrics
+from .metrics import StepMetrics
 
 __all__ = ["Specification", "PAPER_SPECIFICATION"]
 
@@ -87,8 +84,6 @@ class Specification:
         ValueError
             If `metrics` was measured with another settling band.
         """
-        from .metrics import StepMetrics
-
         if not isinstance(metrics, StepMetrics):
             raise TypeError(f"metrics must be a StepMetrics (from rl.step_metrics); got {type(metrics).__name__}")
         if abs(metrics.band - self.band) > 1e-12:

@@ -80,7 +80,7 @@ def test_noise_readings():
     assert set(paper.NOISE_READINGS) == {"variance", "std", "variance-of-max"}
     with pytest.raises(ValueError, match="reading must be one of"):
         paper.noise_std(8.0, "rms")
-    with pytest.raises(ValueError, match="fraction must be in"):
+    with pytest.raises(ValueError, match=r"fraction must be a finite number in \(0, 1\]"):
         paper.noise_std(8.0, fraction=2.0)
 
 

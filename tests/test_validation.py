@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import rovlib as rl
+import rovlib.paper
 
 LAM = 0.1
 
@@ -242,3 +243,20 @@ def test_tuning_refuses_bad_scans():
         rl.fastest_feasible(rl.SIRI, LAM, lambda s: None, [1.0])
     with pytest.raises(TypeError, match="family must be a callable"):
         rl.fastest_feasible(rl.SIRI, LAM, None, [1.0])
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda: rl.paper.printed_design(None, "SIRI"), TypeError, "design must be one of"),
+    (lambda: rl.paper.printed_design("PID", 3), TypeError, "vehicle must be a Vehicle or a name"),
+    (lambda: rl.paper.noise_std(8.0, None), TypeError, "reading must be one of"),
+    (lambda: rl.paper.noise_std(math.nan), ValueError, "max_depth must be a finite number > 0"),
+    (lambda: rl.paper.compare_designs([rl.PID(1.0)], LAM), TypeError, "designs must be a mapping"),
+    (lambda: rl.paper.closed_loop(rl.SIRI, "0.1", rl.PID(1.0)), TypeError, "lam must be a real number"),
+    (lambda: rl.augment(None), TypeError, "sys must be a control.StateSpace"),
+    (lambda: rl.bryson_weights(rl.SIRI, 0.0, 1e-4), ValueError, "speed_rate must be a finite number > 0"),
+    (lambda: rl.book_designs(rl.SIRI, lam=math.nan), ValueError, "lam must be a finite number"),
+    (lambda: rl.get_vehicle(None), TypeError, "vehicle must be a Vehicle or one of the names"),
+])
+def test_paper_designs_and_lookup_refuse_bad_input(call, error, match):
+    with pytest.raises(error, match=match):
+        call()
