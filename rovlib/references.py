@@ -92,25 +92,35 @@ class Staircase(Reference):
 
 @dataclass(frozen=True)
 class Trajectory(Reference):
-    """A smooth depth reference given by three vectorised callables of t [s]; see `trajectory`."""
+    """A smooth depth reference given by three vectorised callables of t [s]; see `trajectory`.
 
-    position: Callable
-    velocity: Callable
-    accel: Callable
+    Attributes
+    ----------
+    position_function, rate_function, acceleration_function : callable
+        ``r(t)`` [m], ``r'(t)`` [m/s], ``r''(t)`` [m/s^2].
+    breaks : tuple of float
+        Times where r, r' or r'' is discontinuous [s].
+    final_depth : float
+        Where the reference ends [m].
+    """
+
+    position_function: Callable
+    rate_function: Callable
+    acceleration_function: Callable
     breaks: tuple[float, ...]
     final_depth: float
 
     def __call__(self, t):
         """Reference depth r(t) [m]."""
-        return _evaluate(self.position, t)
+        return _evaluate(self.position_function, t)
 
     def rate(self, t):
         """Reference rate r'(t) [m/s]."""
-        return _evaluate(self.velocity, t)
+        return _evaluate(self.rate_function, t)
 
     def acceleration(self, t):
         """Reference acceleration r''(t) [m/s^2]."""
-        return _evaluate(self.accel, t)
+        return _evaluate(self.acceleration_function, t)
 
 
 def _evaluate(function, t):

@@ -284,7 +284,7 @@ def _continuous(plant, law, reference, t_final, dt, force, rtol, atol) -> Respon
         mask = (grid >= start) & ((grid < stop) | (stop == t_final))
         times = np.unique(np.concatenate(([start], grid[mask], [stop])))
         level = float(reference(start)) if staircase_reference else 0.0
-        path = odeint(rhs, state, times, args=(level,), rtol=rtol, atol=atol, mxstep=50000)
+        path = odeint(rhs, state, times, args=(level,), rtol=rtol, atol=atol, mxstep=50000, tcrit=[stop])
         states[mask] = path[np.searchsorted(times, grid[mask])]
         state = path[-1]
     z, w, integral = states.T
