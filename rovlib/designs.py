@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import control
 import numpy as np
@@ -19,7 +20,10 @@ from scipy.optimize import minimize_scalar
 
 from ._validate import finite_array, flc_gain, integer, positive
 from .laws import PID, LawCoefficients, StateFeedback
-from .vehicles import Vehicle, get_vehicle
+from .vehicles import get_vehicle
+
+if TYPE_CHECKING:
+    from .vehicles import Vehicle
 
 __all__ = ["error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
            "bryson_weights", "FLCStepLimits", "flc_step_limits", "closed_loop_transfer"]

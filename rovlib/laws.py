@@ -33,11 +33,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ._validate import boolean, finite_array, flc_gain, nonnegative, number, one_of
-from .vehicles import Vehicle, get_vehicle
+from .vehicles import get_vehicle
+
+if TYPE_CHECKING:
+    from .vehicles import Vehicle
 
 __all__ = ["LawCoefficients", "PID", "StateFeedback", "Controller", "OpenLoop"]
 

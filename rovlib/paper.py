@@ -16,18 +16,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
 from ._validate import boolean, number, positive
 from .designs import augment, closed_loop_transfer, error_model
 from .laws import PID, Controller, StateFeedback
-from .metrics import StepMetrics, step_metrics
+from .metrics import step_metrics
 from .references import step
 from .simulation import simulate
 from .tables import Table
 from .vehicles import Vehicle, get_vehicle
+
+if TYPE_CHECKING:
+    from .metrics import StepMetrics
 
 __all__ = ["PrintedDesign", "TABLE1", "DESIGNS", "printed_design", "ClosedLoop", "closed_loop", "NOISE_READINGS",
            "noise_std", "DesignResult", "compare_designs"]

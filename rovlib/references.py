@@ -12,11 +12,14 @@ vectorised, and its `breaks`: the times where any of the three jumps, at which t
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ._validate import finite_array, number
+
+if TYPE_CHECKING:
+    from typing import Callable
 
 __all__ = ["Reference", "Staircase", "Trajectory", "step", "staircase", "trajectory"]
 

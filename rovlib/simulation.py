@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 from scipy.integrate import ODEintWarning, odeint
@@ -22,7 +22,10 @@ from . import _validate
 from ._validate import nonnegative, number, positive
 from .laws import Controller, OpenLoop
 from .references import Reference, Staircase, step
-from .vehicles import Vehicle, get_vehicle
+from .vehicles import get_vehicle
+
+if TYPE_CHECKING:
+    from .vehicles import Vehicle
 
 __all__ = ["Response", "simulate", "MIN_SAMPLES", "MAX_SAMPLES"]
 

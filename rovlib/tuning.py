@@ -13,18 +13,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from ._validate import finite_array, flc_gain, positive
 from .designs import bryson_weights, lqr, pole_placement, ziegler_nichols
 from .laws import PID, Controller, StateFeedback
-from .metrics import StepMetrics, step_metrics
+from .metrics import step_metrics
 from .references import step
 from .simulation import simulate
 from .specification import PAPER_SPECIFICATION, Specification
-from .vehicles import Vehicle, get_vehicle
+from .vehicles import get_vehicle
+
+if TYPE_CHECKING:
+    from .metrics import StepMetrics
+    from .vehicles import Vehicle
 
 __all__ = ["Candidate", "Tuning", "fastest_feasible", "flc_family", "pid_family", "pole_placement_family",
            "lqr_family", "BOOK_FAMILIES", "book_tunings", "book_designs"]
