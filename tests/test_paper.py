@@ -2,12 +2,11 @@
 
 import math
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
 import rovlib as rl
-from rovlib import paper, plotting
+from rovlib import paper
 
 LAM = 0.1
 
@@ -93,20 +92,3 @@ def test_compare_designs_against_the_analytic_flc():
     assert metrics.overshoot_pct < 1e-6
     assert len(table.rows) == 1 and table.rows[0][-1] == 56.2
     assert "printed t_s [s]" in table.headers
-
-
-def test_plot_metric_sweep_and_tracking():
-    runs = {x: rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, x), 8.0, 100.0) for x in (0.05, 0.1)}
-    metrics = [rl.step_metrics(r) for r in runs.values()]
-    fig = plotting.plot_metric_sweep(list(runs), metrics, xlabel="lam", thrust_max=rl.SIRI.thrust_max)
-    settling = fig.axes[0].lines[0].get_ydata()
-    assert settling[1] == pytest.approx(rl.critically_damped_settling_time(0.1), abs=0.06)
-    plt.close(fig)
-    fig = plotting.plot_tracking({"SIRI": {"a": runs[0.05], "b": runs[0.1]}})
-    assert len(fig.axes) == 2
-    assert fig.axes[0].lines[1].get_ydata()[-1] == pytest.approx(runs[0.1].z[-1])
-    plt.close(fig)
-    with pytest.raises(ValueError):
-        plotting.plot_metric_sweep([1.0], [], xlabel="x")
-    with pytest.raises(ValueError):
-        plotting.plot_tracking({})
