@@ -1,0 +1,110 @@
+"""Interactive labs: move a design parameter and watch thrust, speed and settling time respond.
+
+Each builder returns a `Lab` whose controls (``lab.controls``, by parameter name) re-run it on every change: it
+designs the controller, simulates a step, measures it with `rovlib.step_metrics` and redraws one three-panel figure
+(depth against the reference, vertical speed against its limit, thrust with the saturation band shaded) above a
+readout that checks the run against `rovlib.PAPER_SPECIFICATION` (``lab.specification``; ``lab.passed``).
+
+The package's modules:
+
+* `rovlib.labs.settings`: the four labs as data (parameters, ranges, defaults, designs, run length), the single
+  source of the ipywidgets labs and of the static JavaScript labs;
+* `rovlib.labs.controls`: one ipywidgets control per parameter;
+* `rovlib.labs.render`: the figure, its axis limits and the blitting PNG renderer;
+* `rovlib.labs.readout`: the HTML readout (formatting only);
+* `rovlib.labs.widget`: `Lab`;
+* `rovlib.labs.players`: precomputed JavaScript players for the static book (the ``*_scrubber`` functions).
+"""
+
+from __future__ import annotations
+
+from .players import flc_scrubber, lqr_scrubber, pid_scrubber, pole_placement_scrubber
+from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB
+from .widget import Lab
+
+__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab",
+           "flc_scrubber", "pid_scrubber", "pole_placement_scrubber", "lqr_scrubber"]
+
+
+def flc_lab(vehicle: str = "SIRI") -> Lab:
+    """The FLC alone: move lambda and the step size, and watch the thrust saturate and the speed cross its limit.
+
+    Controls: ``lam`` (0.02 to 1 1/s), ``step`` (1 to 20 m) and ``vehicle``. The initial thrust demand is
+    ``m lam**2 r``, so for an 8 m step SIRI saturates from lambda of about 0.31 1/s on; the peak speed of the
+    unsaturated loop is ``r lam / e``.
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle, one of ``"SIRI"``, ``"RRC"``, ``"NEROV"``; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(FLC_LAB, vehicle)
+
+
+def pid_lab(vehicle: str = "SIRI") -> Lab:
+    """FLC plus a PID outer loop, starting at the Ziegler-Nichols gains of the initial vehicle at lambda = 0.1.
+
+    Controls: ``kp`` (0 to 60 N/m), ``ki`` (0 to 12 N/(m s)), ``kd`` (0 to 100 N s/m), ``lam`` (0.02 to
+    0.5 1/s), ``step``, ``vehicle`` and an ``anti_windup`` toggle (back-calculation, see `rovlib.Controller`). The
+    readout also gives the Ziegler-Nichols gains for the current vehicle and lambda. A large ``ki`` with little
+    ``kp`` or ``kd`` makes the linear loop unstable (Routh: ``a2 a1 < a0``); the lab says so and shows the
+    saturated simulation.
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(PID_LAB, vehicle)
+
+
+def pole_placement_lab(vehicle: str = "SIRI") -> Lab:
+    """FLC plus pole-placement state feedback, the poles set as a pair (omega_n, zeta) and an integral pole.
+
+    Controls: ``omega_n`` (0.01 to 2 rad/s, log), ``zeta`` (-0.2 to 2), ``integral_pole`` (the third pole's
+    speed ``-p3``, 0.01 to 50 1/s, log), ``step`` and ``vehicle``. A pair and a real pole, rather than three
+    real-pole sliders, because the pair's two numbers map onto the two things a reader tunes: zeta the shape
+    (overshoot), omega_n the speed (and with it the thrust demand, which grows as omega_n**2); the third pole
+    sets how fast the integral state acts. zeta >= 1 gives two real poles, so every real-pole set is reachable,
+    the paper's ``[-0.625, -0.675, -38.2]`` included (omega_n 0.65, zeta 1.0, p3 38). zeta <= 0 puts the pair
+    on or right of the imaginary axis: `rovlib.pole_placement` refuses, and the lab shows its message. The
+    closed-loop poles do not depend on lambda (fixed at 0.1): only the gains do.
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(POLE_PLACEMENT_LAB, vehicle)
+
+
+def lqr_lab(vehicle: str = "SIRI") -> Lab:
+    """FLC plus LQR state feedback: log-scale controls for the diagonal of Q and for R.
+
+    Controls (1-2-5 steps): ``q_depth`` [1/m^2] and ``q_speed`` [s^2/m^2] from 0 and 1e-4 to 1e2,
+    ``q_integral`` [1/(m s)^2] from 0 and 1e-6 to 1e1, ``R`` [1/N^2] from 1e-6 to 1, then ``step`` and
+    ``vehicle``. Only the ratio of Q to R matters. ``q_integral = 0`` leaves the integrator, a pole at 0, unseen
+    by the cost: no stabilizing solution exists, and the lab shows `rovlib.lqr`'s message. Lambda is fixed at 0.1.
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(LQR_LAB, vehicle)

@@ -1,0 +1,140 @@
+"""The HTML readout under a lab's figure. It only formats: every number it shows is computed by the caller.
+
+The readout lists overshoot, steady-state error, peak speed, 2 % settling time, peak thrust and the saturated
+share of the run, marks each clause of the lab's `rovlib.Specification` pass or fail from the specification's own
+``violations`` (one message per broken clause, starting with the clause's name), and states the verdict with the
+messages themselves. A warning (an infeasible setting, an unstable linear loop) shows in red above it.
+"""
+
+from __future__ import annotations
+
+import html
+from typing import TYPE_CHECKING, Sequence
+
+from ..laws import PID, StateFeedback
+from ..tables import format_poles
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ..laws import Controller
+    from ..metrics import StepMetrics
+    from ..vehicles import Vehicle
+
+__all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "readout_html", "design_summary"]
+
+PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
+"""Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
+
+CLAUSES = ("overshoot", "steady-state error", "speed", "settling", "saturation")
+"""The first words of the specification's violation messages, one per clause, in the readout's row order."""
+
+
+def _mark(clause: str, violations: Sequence[str]) -> str:
+    if any(message.startswith(clause) for message in violations):
+        return f'<b style="color:{FAIL_COLOR}">&#10007; fail</b>'
+    return f'<b style="color:{PASS_COLOR}">&#10003; pass</b>'
+
+
+def readout_html(*, metrics: StepMetrics | None, violations: Sequence[str], limits: dict[str, str],
+                 vehicle: Vehicle | None, step: float | None, t_final: float | None, message: str = "",
+                 summary: str = "") -> str:
+    """The readout as HTML.
+
+    Parameters
+    ----------
+    metrics : StepMetrics or None
+        Metrics of the run shown; None when the setting was infeasible (only `message` and `summary` show).
+    violations : sequence of str
+        ``specification.violations(metrics)``; each message starts with one of `CLAUSES`.
+    limits : dict of str to str
+        The specification's limit per clause of `CLAUSES`, as text (``{"overshoot": "≤ 1 %", ...}``); a clause
+        missing from it is shown without a limit and without a mark.
+    vehicle : Vehicle or None
+        The simulated vehicle.
+    step : float or None
+        Step size [m].
+    t_final : float or None
+        Length of the run [s].
+    message : str, optional
+        A warning, plain text (it is escaped); default none.
+    summary : str, optional
+        The design line under the table (HTML, from `design_summary`).
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    parts = []
+    if message:
+        parts.append(f'<p style="color:{ERROR_COLOR}"><b>&#9888; {html.escape(message)}</b></p>')
+    if metrics is not None:
+        m = metrics
+        settling = (f"{m.settling_time:.1f} s" if m.settling_time is not None
+                    else f"not settled within {t_final:.0f} s")
+        saturated = f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never"
+        rows = [("overshoot", "overshoot", f"{m.overshoot_pct:.2f} %"),
+                ("steady-state error", "steady-state error", f"{100 * m.steady_state_error:.2f} cm"),
+                ("peak speed", "speed", f"{m.peak_speed:.3f} m/s"),
+                ("2 % settling time", "settling", settling),
+                ("peak thrust", None, f"{m.peak_thrust:.1f} N"),
+                ("thrust saturated", "saturation", saturated)]
+        cells = []
+        for label, clause, value in rows:
+            if clause is None:
+                limit, mark = f"thrust limit {vehicle.thrust_max:.1f} N", ""
+            else:
+                limit = limits.get(clause, "")
+                mark = _mark(clause, violations) if clause in limits else ""
+            cells.append(f"<tr><td>{label}</td><td style='text-align:right'>{value}</td><td>{limit}</td>"
+                         f"<td>{mark}</td></tr>")
+        verdict = ("Meets the paper's specification." if not violations
+                   else "Fails the paper's specification: " + "; ".join(html.escape(v) for v in violations) + ".")
+        parts.append(f"<p><b>{verdict}</b> {vehicle.name}, {step:g} m step, run of {t_final:.0f} s.</p>")
+        parts.append("<table style='border-collapse:collapse;font-size:90%'><tr><th style='text-align:left'>"
+                     "metric</th><th>value</th><th style='text-align:left'>paper's specification</th><th></th></tr>"
+                     + "".join(cells) + "</table>")
+    parts.append(f"<p style='font-size:85%'>{summary}</p>")
+    return "".join(parts)
+
+
+def _gains(controller: Controller) -> str:
+    outer = controller.outer
+    if isinstance(outer, PID):
+        return (f"outer-loop gains k<sub>p</sub> = {outer.kp:.3g} N/m, k<sub>i</sub> = {outer.ki:.3g} N/(m s), "
+                f"k<sub>d</sub> = {outer.kd:.3g} N s/m")
+    if isinstance(outer, StateFeedback):
+        k1, k2, k3 = outer.K
+        return (f"state feedback v = &minus;K x<sub>a</sub>, K = [{k1:.3g} N/m, {k2:.3g} N s/m, "
+                f"{k3:.3g} N/(m s)]")
+    return f"FLC alone, &lambda; = {controller.lam:.3g} 1/s"
+
+
+def design_summary(controller: Controller, poles: np.ndarray, initial_thrust: float,
+                   classic: PID | None = None) -> str:
+    """The design line of the readout: gains, closed-loop poles, initial thrust demand, a classic tuning.
+
+    Parameters
+    ----------
+    controller : Controller
+        The lab's controller.
+    poles : array_like
+        Its linear closed-loop poles [1/s].
+    initial_thrust : float
+        The thrust it commands at the start of the step, before saturation [N].
+    classic : PID, optional
+        A classic tuning to show next to the gains (the PID lab's Ziegler-Nichols gains).
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    parts = [f"{_gains(controller)}.", f"Linear closed-loop poles {format_poles(poles)} 1/s.",
+             f"Initial thrust demand {initial_thrust:.1f} N."]
+    if classic is not None:
+        parts.append(f"Ziegler&ndash;Nichols for {controller.model.name} at &lambda; = {controller.lam:.3g} 1/s: "
+                     f"k<sub>p</sub> = {classic.kp:.3g}, k<sub>i</sub> = {classic.ki:.3g}, "
+                     f"k<sub>d</sub> = {classic.kd:.3g}.")
+    return " ".join(parts)

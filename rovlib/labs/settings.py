@@ -1,0 +1,371 @@
+"""The four labs as data: their parameters, their designs and the length of their runs.
+
+This module is the single source of what a lab is. The ipywidgets labs (`rovlib.labs.widget`) build their sliders
+from it, the precomputed players (`rovlib.labs.players`) their frames, and the static JavaScript labs their
+configuration. A lab is a `LabSettings`:
+
+* its `Parameter` list: name (the keyword of the design function), label, range, step, default, unit and whether
+  the slider is logarithmic, or a tuple of options for a discrete choice;
+* its design function ``design(**values) -> (Controller, t_final)``, which raises `ValueError` for an infeasible
+  setting (a pole with Re >= 0, an LQR without a stabilizing solution);
+* the run-length rule, `run_length`, shared by all four.
+
+Every lab simulates a step of ``values["step"]`` metres on the controller's model (the model is exact in a lab).
+
+>>> controller, t_final = FLC_LAB.design(lam=0.1, step=8.0, vehicle="SIRI")
+>>> controller.lam, t_final
+(0.1, 120.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import lru_cache
+from typing import Callable
+
+import numpy as np
+
+from ..designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
+from ..laws import PID, Controller
+from ..vehicles import VEHICLES, Vehicle, get_vehicle
+
+__all__ = ["Parameter", "LabSettings", "LAM", "DT", "RUN_LADDER", "TIME_CONSTANTS", "TRAVEL_FACTOR",
+           "closed_loop_poles", "run_length", "pair_poles", "weight_stops",
+           "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB", "LABS"]
+
+LAM = 0.1
+"""FLC gain of the state-feedback labs, the paper's lambda [1/s]. Their closed-loop poles do not depend on it."""
+
+DT = 0.2
+"""Output grid of the lab simulations [s]: fine enough for the metrics, small enough to stay fast."""
+
+RUN_LADDER = (30.0, 60.0, 120.0, 240.0, 480.0)
+"""The run lengths a lab chooses from [s]: the shortest that covers `run_length`'s wanted time, else the last."""
+
+TIME_CONSTANTS = 8.0
+"""Time constants of the slowest closed-loop pole a run covers."""
+
+TRAVEL_FACTOR = 1.5
+"""Multiple of the full-thrust travel time ``|step| / terminal_speed`` a run adds for saturated transients."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One control of a lab: a slider over a range, or a choice among options.
+
+    Attributes
+    ----------
+    name : str
+        Keyword of the lab's design function.
+    label : str
+        What the control is called next to it (without the unit).
+    default : float, str or bool
+        Initial value.
+    unit : str
+        SI unit of the value (``""`` for a pure number or a choice).
+    low, high : float or None
+        Range of a numeric parameter (None for a choice among strings or booleans).
+    step : float or None
+        Step of a linear slider, in the parameter's unit; of a logarithmic slider, in decades (log10 units);
+        None when the parameter takes `options`.
+    log : bool
+        Whether the slider moves on a logarithmic scale.
+    options : tuple
+        The values a discrete parameter takes, in order (empty for a continuous slider). Strings are a choice
+        (the vehicle), booleans a toggle, numbers the stops of a stepped slider.
+    """
+
+    name: str
+    label: str
+    default: float | str | bool
+    unit: str = ""
+    low: float | None = None
+    high: float | None = None
+    step: float | None = None
+    log: bool = False
+    options: tuple = ()
+
+    @property
+    def description(self) -> str:
+        """The label with its unit in brackets: ``"FLC gain λ [1/s]"``."""
+        return f"{self.label} [{self.unit}]" if self.unit else self.label
+
+
+@dataclass(frozen=True)
+class LabSettings:
+    """A lab as data: its parameters and its design.
+
+    Attributes
+    ----------
+    name : str
+        Short identifier (``"flc"``, ``"pid"``, ``"pole_placement"``, ``"lqr"``).
+    title : str
+        Title of the lab's figure.
+    parameters : tuple of Parameter
+        The controls, in display order; their defaults are those of the initial vehicle SIRI.
+    design : callable
+        ``design(**values) -> (Controller, t_final)``, with one keyword per parameter; raises `ValueError` for
+        an infeasible setting.
+    initial : callable or None
+        ``initial(vehicle) -> dict`` of defaults that depend on the initial vehicle (the PID lab starts at that
+        vehicle's Ziegler-Nichols gains); None when no default does.
+    classic : callable or None
+        ``classic(**values) -> PID``: a classic tuning the readout shows next to the reader's gains (the PID
+        lab's Ziegler-Nichols gains for the current vehicle and lambda); None for no such tuning.
+    """
+
+    name: str
+    title: str
+    parameters: tuple[Parameter, ...]
+    design: Callable[..., tuple[Controller, float]]
+    initial: Callable[[Vehicle], dict] | None = None
+    classic: Callable[..., PID] | None = None
+
+    def parameters_for(self, vehicle: Vehicle | str = "SIRI") -> tuple[Parameter, ...]:
+        """The parameters with the defaults of a lab that starts on `vehicle`.
+
+        Parameters
+        ----------
+        vehicle : Vehicle or str, optional
+            Initial vehicle; default SIRI.
+
+        Returns
+        -------
+        tuple of Parameter
+
+        Raises
+        ------
+        ValueError
+            If the vehicle is unknown.
+        """
+        vehicle = get_vehicle(vehicle)
+        defaults = {"vehicle": vehicle.name, **(self.initial(vehicle) if self.initial else {})}
+        return tuple(replace(p, default=defaults[p.name]) if p.name in defaults else p for p in self.parameters)
+
+    def defaults(self, vehicle: Vehicle | str = "SIRI") -> dict:
+        """The initial values, by parameter name, of a lab that starts on `vehicle`.
+
+        Parameters
+        ----------
+        vehicle : Vehicle or str, optional
+            Initial vehicle; default SIRI.
+
+        Returns
+        -------
+        dict of str to value
+        """
+        return {p.name: p.default for p in self.parameters_for(vehicle)}
+
+
+# --- the rules every lab shares ---------------------------------------------------------------------------------
+
+def closed_loop_poles(controller: Controller) -> np.ndarray:
+    """Poles of the linear loop FLC + outer loop with an exact model [1/s].
+
+    Parameters
+    ----------
+    controller : Controller
+        The lab's controller.
+
+    Returns
+    -------
+    ndarray of complex
+        The poles of `rovlib.closed_loop_transfer` of the controller's model, lambda and outer loop.
+    """
+    return closed_loop_transfer(controller.model, controller.lam, controller.outer).poles()
+
+
+def run_length(controller: Controller, step: float) -> float:
+    """Length of a lab's run [s]: the first of `RUN_LADDER` that covers the transient, else the last.
+
+    The transient is taken as `TIME_CONSTANTS` time constants of the slowest closed-loop pole plus `TRAVEL_FACTOR`
+    times the time the vehicle needs to travel the step at its terminal speed. An unstable loop takes the FLC's
+    time constant ``1/lam`` instead of the slowest pole's.
+
+    Parameters
+    ----------
+    controller : Controller
+        The lab's controller; its model is the simulated vehicle.
+    step : float
+        Step size [m].
+
+    Returns
+    -------
+    float
+        One of `RUN_LADDER` [s].
+
+    Examples
+    --------
+    >>> run_length(Controller("SIRI", 0.1), 8.0)   # 8 / 0.1 + 1.5 * 8 / 0.62 = 99 s
+    120.0
+    """
+    poles = closed_loop_poles(controller)
+    travel = TRAVEL_FACTOR * abs(step) / controller.model.terminal_speed
+    stable = poles[poles.real < 0]
+    slowest = float(np.min(-stable.real)) if len(stable) == len(poles) else controller.lam
+    wanted = TIME_CONSTANTS / slowest + travel
+    return next((t for t in RUN_LADDER if t >= wanted), RUN_LADDER[-1])
+
+
+def pair_poles(omega_n: float, zeta: float, integral_pole: float) -> list[complex | float]:
+    """A pole pair of natural frequency `omega_n` [rad/s] and damping `zeta`, and a real pole at ``-integral_pole``.
+
+    Parameters
+    ----------
+    omega_n : float
+        Natural frequency of the pair [rad/s].
+    zeta : float
+        Damping ratio of the pair; ``zeta >= 1`` gives two real poles.
+    integral_pole : float
+        Speed of the third, real pole [1/s].
+
+    Returns
+    -------
+    list
+        Three poles [1/s]: the pair (real when ``zeta >= 1``) and ``-integral_pole``.
+
+    Examples
+    --------
+    >>> pair_poles(0.5, 1.0, 2.0)
+    [-0.5, -0.5, -2.0]
+    """
+    root = omega_n * np.sqrt(complex(zeta**2 - 1.0))
+    pair = [-zeta * omega_n + root, -zeta * omega_n - root]
+    if zeta >= 1:
+        pair = [float(p.real) for p in pair]
+    return [*pair, -integral_pole]
+
+
+def weight_stops(low_exponent: int, high_exponent: int, *, zero: bool) -> tuple[float, ...]:
+    """Stops of a stepped logarithmic slider: 1, 2, 5 times each power of ten, and 0 first when `zero`.
+
+    Parameters
+    ----------
+    low_exponent, high_exponent : int
+        The stops run from ``10**low_exponent`` to ``10**high_exponent``.
+    zero : bool
+        Whether 0 is the lowest stop.
+
+    Returns
+    -------
+    tuple of float
+
+    Examples
+    --------
+    >>> weight_stops(-1, 1, zero=True)
+    (0.0, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)
+    """
+    stops = [float(f"{m}e{k}") for k in range(low_exponent, high_exponent) for m in (1, 2, 5)]
+    return (*([0.0] if zero else []), *stops, float(f"1e{high_exponent}"))
+
+
+def _nearest_stop(stops: tuple[float, ...], value: float) -> float:
+    return min((s for s in stops if s > 0), key=lambda s: abs(math.log10(s / value)))
+
+
+# --- the parameters shared by the labs --------------------------------------------------------------------------
+
+STEP = Parameter("step", "step size r", 8.0, "m", low=1.0, high=20.0, step=0.5)
+VEHICLE = Parameter("vehicle", "vehicle", "SIRI", options=tuple(VEHICLES))
+
+
+def _lam(high: float) -> Parameter:
+    return Parameter("lam", "FLC gain λ", LAM, "1/s", low=0.02, high=high, step=0.01)
+
+
+# --- FLC alone --------------------------------------------------------------------------------------------------
+
+def _flc_design(lam: float, step: float, vehicle: str) -> tuple[Controller, float]:
+    controller = Controller(get_vehicle(vehicle), lam)
+    return controller, run_length(controller, step)
+
+
+FLC_LAB = LabSettings(name="flc", title="FLC alone", parameters=(_lam(1.0), STEP, VEHICLE), design=_flc_design)
+"""The FLC alone: lambda (0.02 to 1 1/s), the step size and the vehicle."""
+
+
+# --- FLC + PID --------------------------------------------------------------------------------------------------
+
+@lru_cache(maxsize=64)
+def _ziegler_nichols_pid(vehicle: str, lam: float) -> PID:
+    """Ziegler-Nichols PID of `vehicle` at `lam`, cached: the PID lab's readout shows it on every change."""
+    return ziegler_nichols(vehicle, lam).pid
+
+
+def _pid_initial(vehicle: Vehicle) -> dict:
+    zn = _ziegler_nichols_pid(vehicle.name, LAM)
+    return {"kp": round(zn.kp, 1), "ki": round(zn.ki, 2), "kd": round(zn.kd, 1)}
+
+
+def _pid_design(kp: float, ki: float, kd: float, lam: float, step: float, vehicle: str,
+                anti_windup: bool) -> tuple[Controller, float]:
+    controller = Controller(get_vehicle(vehicle), lam, PID(kp, ki, kd), anti_windup=anti_windup)
+    return controller, run_length(controller, step)
+
+
+def _pid_classic(*, vehicle: str, lam: float, **_) -> PID:
+    return _ziegler_nichols_pid(get_vehicle(vehicle).name, lam)
+
+
+_SIRI_PID = _pid_initial(VEHICLES["SIRI"])
+PID_LAB = LabSettings(
+    name="pid", title="FLC + PID",
+    parameters=(Parameter("kp", "k_p", _SIRI_PID["kp"], "N/m", low=0.0, high=60.0, step=0.5),
+                Parameter("ki", "k_i", _SIRI_PID["ki"], "N/(m s)", low=0.0, high=12.0, step=0.05),
+                Parameter("kd", "k_d", _SIRI_PID["kd"], "N s/m", low=0.0, high=100.0, step=0.5),
+                _lam(0.5), STEP, VEHICLE,
+                Parameter("anti_windup", "anti-windup", False, options=(False, True))),
+    design=_pid_design, initial=_pid_initial, classic=_pid_classic)
+"""FLC + PID: the three gains (starting at the initial vehicle's Ziegler-Nichols gains at lambda = 0.1), lambda
+(0.02 to 0.5 1/s), the step, the vehicle and back-calculation anti-windup."""
+
+
+# --- FLC + pole placement ---------------------------------------------------------------------------------------
+
+def _pole_placement_design(omega_n: float, zeta: float, integral_pole: float, step: float,
+                           vehicle: str) -> tuple[Controller, float]:
+    vehicle = get_vehicle(vehicle)
+    outer = pole_placement(vehicle, LAM, pair_poles(omega_n, zeta, integral_pole))  # ValueError if not placeable
+    controller = Controller(vehicle, LAM, outer)
+    return controller, run_length(controller, step)
+
+
+POLE_PLACEMENT_LAB = LabSettings(
+    name="pole_placement", title="FLC + pole placement",
+    parameters=(Parameter("omega_n", "pair ω_n", 0.1, "rad/s", low=0.01, high=2.0, step=0.05, log=True),
+                Parameter("zeta", "pair damping ζ", 1.0, low=-0.2, high=2.0, step=0.05),
+                Parameter("integral_pole", "integral pole −p₃", 0.1, "1/s", low=0.01, high=50.0, step=0.05,
+                          log=True),
+                STEP, VEHICLE),
+    design=_pole_placement_design)
+"""FLC + pole placement: a pole pair (omega_n, zeta) and an integral pole ``-p3``; lambda fixed at `LAM`."""
+
+
+# --- FLC + LQR --------------------------------------------------------------------------------------------------
+
+def _lqr_design(q_depth: float, q_speed: float, q_integral: float, R: float, step: float,
+                vehicle: str) -> tuple[Controller, float]:
+    vehicle = get_vehicle(vehicle)
+    controller = Controller(vehicle, LAM, lqr(vehicle, LAM, [q_depth, q_speed, q_integral], R))
+    return controller, run_length(controller, step)
+
+
+def _weight(name: str, label: str, unit: str, low: int, high: int, default: float, zero: bool) -> Parameter:
+    stops = weight_stops(low, high, zero=zero)
+    return Parameter(name, label, _nearest_stop(stops, default), unit, low=stops[0], high=stops[-1], log=True,
+                     options=stops)
+
+
+LQR_LAB = LabSettings(
+    name="lqr", title="FLC + LQR",
+    parameters=(_weight("q_depth", "Q depth", "1/m²", -4, 2, 1.0, True),
+                _weight("q_speed", "Q speed", "s²/m²", -4, 2, 1.0, True),
+                _weight("q_integral", "Q integral", "1/(m s)²", -6, 1, 1e-2, True),
+                _weight("R", "R", "1/N²", -6, 0, 1e-3, False),
+                STEP, VEHICLE),
+    design=_lqr_design)
+"""FLC + LQR: the diagonal of Q and R on 1-2-5 stops (0 included for Q); lambda fixed at `LAM`."""
+
+LABS = {lab.name: lab for lab in (FLC_LAB, PID_LAB, POLE_PLACEMENT_LAB, LQR_LAB)}
+"""The four labs by name."""

@@ -1,0 +1,149 @@
+"""`Lab`, the interactive lab: sliders, one figure and a readout, re-run on every change.
+
+Setting a control's value re-runs the lab synchronously: it designs the controller (the lab's
+`rovlib.labs.settings.LabSettings.design`), simulates the step on the controller's model, measures it with
+`rovlib.step_metrics`, checks it against `rovlib.PAPER_SPECIFICATION`, redraws the figure (`rovlib.labs.render`) and
+the readout (`rovlib.labs.readout`). An infeasible setting shows its message in red and leaves the controls alive;
+an unstable linear loop is simulated anyway and flagged.
+
+The lab is a plain `ipywidgets.VBox` that observes its controls: no output area, so nothing is printed, in a
+notebook or outside one.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import ipywidgets as widgets
+import numpy as np
+
+from ..metrics import step_metrics
+from ..simulation import simulate
+from ..tables import format_poles
+from ..tuning import Specification
+from . import readout
+from .controls import controls as make_controls
+from .render import Renderer
+from .settings import DT, closed_loop_poles
+
+if TYPE_CHECKING:
+    from ..laws import Controller
+    from ..metrics import StepMetrics
+    from ..simulation import Response
+    from ..vehicles import Vehicle
+    from .settings import LabSettings
+
+__all__ = ["Lab"]
+
+PAPER_SPECIFICATION = Specification()
+
+
+class Lab(widgets.VBox):
+    """An interactive lab: its controls, the figure (an `ipywidgets.Image`) and a readout (an `ipywidgets.HTML`).
+
+    Built by `rovlib.labs.flc_lab`, `pid_lab`, `pole_placement_lab` and `lqr_lab`. Setting a control's ``value``
+    re-runs the lab synchronously; the attributes below then hold the latest results.
+
+    Parameters
+    ----------
+    settings : LabSettings
+        The lab (`rovlib.labs.settings`).
+    vehicle : Vehicle or str, optional
+        Initial vehicle; default SIRI.
+
+    Attributes
+    ----------
+    settings : LabSettings
+        The lab's parameters and design.
+    controls : dict of str to ipywidgets.ValueWidget
+        The controls by parameter name: the public way to move a slider (``lab.controls["lam"].value = 0.2``).
+    specification : Specification
+        The specification the lab applies, `rovlib.PAPER_SPECIFICATION`.
+    controller : Controller or None
+        The latest controller; None when the latest setting was infeasible.
+    t_final : float or None
+        Length of the latest run [s].
+    poles : ndarray or None
+        Linear closed-loop poles of the latest controller [1/s].
+    response : Response or None
+        The latest simulated response.
+    metrics : StepMetrics or None
+        Its metrics; None when the latest setting was infeasible.
+    message : str
+        The latest warning or error ("" if none).
+    image : ipywidgets.Image
+        The figure as PNG; after an infeasible setting it keeps the last feasible one.
+    readout : ipywidgets.HTML
+        The readout.
+    """
+
+    def __init__(self, settings: LabSettings, vehicle: Vehicle | str = "SIRI") -> None:
+        self.settings = settings
+        self.controls = make_controls(settings.parameters_for(vehicle))
+        self.specification = PAPER_SPECIFICATION
+        self.image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%", height="auto"))
+        self.readout = widgets.HTML()
+        self.controller: Controller | None = None
+        self.t_final: float | None = None
+        self.poles: np.ndarray | None = None
+        self.response: Response | None = None
+        self.metrics: StepMetrics | None = None
+        self.message = ""
+        self._renderer: Renderer | None = None
+        super().__init__(children=[*self.controls.values(), self.image, self.readout])
+        for control in self.controls.values():
+            control.observe(self._changed, names="value")
+        self.run()
+
+    @property
+    def values(self) -> dict:
+        """The controls' current values, by parameter name."""
+        return {name: control.value for name, control in self.controls.items()}
+
+    @property
+    def passed(self) -> bool:
+        """Whether the latest run meets `specification`: ``not specification.violations(metrics)``."""
+        return self.metrics is not None and not self.specification.violations(self.metrics)
+
+    def _changed(self, change) -> None:
+        self.run()
+
+    def run(self) -> None:
+        """Run the lab at the controls' current values (setting a control does this already)."""
+        values = self.values
+        self.controller = self.t_final = self.poles = self.response = self.metrics = None
+        self.message = ""
+        try:
+            self.controller, self.t_final = self.settings.design(**values)
+        except ValueError as err:
+            self._report(values, f"Infeasible setting: {err}. The figure still shows the last feasible setting.")
+            return
+        self.poles = closed_loop_poles(self.controller)
+        if np.any(self.poles.real >= 0):
+            self.message = (f"Unstable linear loop: closed-loop poles {format_poles(self.poles)} 1/s (Re ≥ 0). "
+                            "The figure shows the saturated nonlinear simulation.")
+        try:
+            response = simulate(self.controller.model, self.controller, values["step"], self.t_final, dt=DT)
+            metrics = step_metrics(response)
+        except ValueError as err:
+            self._report(values, f"{self.message} Simulation failed: {err}".strip())
+            return
+        self.response, self.metrics = response, metrics
+        if self._renderer is None:
+            self._renderer = Renderer(response, self.settings.title)
+        self.image.value = self._renderer.render(response, self.t_final)
+        self._report(values, self.message)
+
+    def _report(self, values: dict, message: str) -> None:
+        self.message = message
+        summary = ""
+        if self.controller is not None:
+            classic = self.settings.classic(**values) if self.settings.classic else None
+            initial = float(self.controller.thrust_command(0.0, 0.0, 0.0, values["step"]))
+            summary = readout.design_summary(self.controller, self.poles, initial, classic)
+        violations = self.specification.violations(self.metrics) if self.metrics is not None else []
+        vehicle = self.controller.model if self.controller is not None else None
+        limits = {"overshoot": f"&le; {self.specification.overshoot_max_pct:g} %"}
+        self.readout.value = readout.readout_html(
+            metrics=self.metrics, violations=violations, limits=limits, vehicle=vehicle, step=values["step"],
+            t_final=self.t_final, message=message, summary=summary)
