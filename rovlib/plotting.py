@@ -7,20 +7,19 @@ line style as well as a colour. Depth axes point down, as depth does.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
-import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import FancyBboxPatch
 
-from .designs import ZieglerNichols
-from .simulation import Response
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
-# Load the backend now, outside any rc_context. In Jupyter, loading the inline backend switches interactive mode on;
-# if that happened inside the rc_context of the first figure, leaving the context would switch it off again and no
-# later figure of the session would be shown.
-plt.switch_backend(matplotlib.get_backend())
+    from .designs import ZieglerNichols
+    from .metrics import StepMetrics
+    from .simulation import Response
 
 __all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
            "plot_poles", "plot_block_diagram", "plot_open_loop", "plot_metric_sweep", "plot_tracking"]
@@ -41,6 +40,19 @@ LIMIT = {"color": "#555555", "linestyle": (0, (5, 3)), "linewidth": 1.0}
 SATURATION = {"color": COLORS[1], "alpha": 0.15, "linewidth": 0}
 
 
+def _subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float], **kwargs) -> tuple[Figure, Axes]:
+    """A new pyplot figure with the book's `STYLE`, like ``plt.subplots``.
+
+    The figure is created outside the style's ``rc_context`` and only its axes inside: pyplot loads its backend
+    with the first figure, and in Jupyter loading the inline backend switches interactive mode on; inside the
+    context, leaving it would switch interactive mode off again and no later figure of the session would show.
+    """
+    fig = plt.figure(figsize=figsize, dpi=STYLE["figure.dpi"], layout="constrained")
+    with plt.rc_context(STYLE):
+        axes = fig.subplots(nrows, ncols, **kwargs)
+    return fig, axes
+
+
 @dataclass
 class ResponseFigure:
     """A three-panel response figure (depth, speed, thrust) whose lines can be updated in place.
@@ -54,7 +66,7 @@ class ResponseFigure:
         Line artists by name, for `update`.
     """
 
-    fig: plt.Figure
+    fig: Figure
     axes: np.ndarray
     lines: dict = field(default_factory=dict)
 
@@ -74,8 +86,7 @@ class ResponseFigure:
 
 
 def _new_response_figure(title: str | None) -> ResponseFigure:
-    with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7.5, 6.0), layout="constrained")
+    fig, axes = _subplots(3, 1, sharex=True, figsize=(7.5, 6.0))
     axes[0].set_ylabel("depth z [m]\n(positive down)")
     axes[0].invert_yaxis()
     axes[1].set_ylabel("speed z' [m/s]")
@@ -236,8 +247,7 @@ def plot_zn_tangent(zn: ZieglerNichols, *, title: str | None = None):
     -------
     matplotlib.figure.Figure
     """
-    with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(7.5, 4.0), layout="constrained")
+    fig, ax = _subplots(figsize=(7.5, 4.0))
     ax.plot(zn.time, zn.output, color=COLORS[0], linewidth=1.8, label="unit step response")
     tangent_t = np.array([zn.L, zn.L + zn.T])
     ax.plot(tangent_t, zn.slope * (tangent_t - zn.t_inflection) + zn.y_inflection, color=COLORS[1],
@@ -273,8 +283,7 @@ def plot_poles(poles: dict, *, title: str | None = None):
     matplotlib.figure.Figure
     """
     markers = ("x", "o", "s", "^", "D")
-    with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(6.5, 3.5), layout="constrained")
+    fig, ax = _subplots(figsize=(6.5, 3.5))
     for k, (label, values) in enumerate(poles.items()):
         values = np.atleast_1d(np.asarray(values, dtype=complex))
         ax.plot(values.real, values.imag, markers[k % 5], color=COLORS[k % 6], markersize=8, label=label,
@@ -299,8 +308,7 @@ def plot_block_diagram():
     -------
     matplotlib.figure.Figure
     """
-    with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(8.0, 3.2), layout="constrained")
+    fig, ax = _subplots(figsize=(8.0, 3.2))
     ax.set_xlim(0, 10.4)
     ax.set_ylim(0, 4)
     ax.axis("off")
@@ -363,8 +371,7 @@ def plot_open_loop(responses: Sequence[Response], *, title: str | None = None):
     """
     if not responses:
         raise ValueError("responses must hold at least one Response")
-    with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(7.5, 4.2), layout="constrained")
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     t_end = max(float(r.t[-1]) for r in responses)
     for k, response in enumerate(responses):
         vehicle, color = response.vehicle, COLORS[k % 6]
@@ -384,7 +391,7 @@ def plot_open_loop(responses: Sequence[Response], *, title: str | None = None):
     return fig
 
 
-def plot_metric_sweep(parameters, metrics: Sequence, *, xlabel: str, thrust_max: float | None = None,
+def plot_metric_sweep(parameters, metrics: Sequence[StepMetrics], *, xlabel: str, thrust_max: float | None = None,
                       title: str | None = None):
     """Plot step metrics against a design parameter: settling time, overshoot, peak thrust, saturated time.
 
@@ -418,8 +425,7 @@ def plot_metric_sweep(parameters, metrics: Sequence, *, xlabel: str, thrust_max:
     panels = (("settling time [s]", settling), ("overshoot [%]", [m.overshoot_pct for m in metrics]),
               ("peak thrust [N]", [m.peak_thrust for m in metrics]),
               ("saturated time [%]", [100 * m.saturated_fraction for m in metrics]))
-    with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(2, 2, sharex=True, figsize=(7.5, 4.8), layout="constrained")
+    fig, axes = _subplots(2, 2, sharex=True, figsize=(7.5, 4.8))
     for k, (ax, (label, values)) in enumerate(zip(axes.flat, panels)):
         ax.plot(x, values, marker="o", markersize=4, color=COLORS[k], linestyle=LINESTYLES[k % 4])
         ax.set_ylabel(label)
@@ -457,9 +463,7 @@ def plot_tracking(responses: dict, *, title: str | None = None):
     """
     if not responses or any(not runs for runs in responses.values()):
         raise ValueError("responses must map each vehicle name to a non-empty {label: Response}")
-    with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(2, len(responses), sharex=True, squeeze=False, figsize=(7.5, 4.8),
-                                 layout="constrained")
+    fig, axes = _subplots(2, len(responses), sharex=True, squeeze=False, figsize=(7.5, 4.8))
     for j, (name, runs) in enumerate(responses.items()):
         ax_z, ax_u = axes[0, j], axes[1, j]
         first = next(iter(runs.values()))

@@ -1,20 +1,59 @@
 """Small tables for the book: rows of computed values rendered as HTML in the book and as Markdown in Jupyter.
 
 A `Table` keeps the numbers and their formats together, so that a notebook shows computed values, never typed ones.
+The functions here only format: each takes results computed elsewhere (designs, simulations, metrics, tunings) and
+lays them out; none designs or simulates. `fmt` formats one number and never shows a negative zero.
 """
 
 from __future__ import annotations
 
 import html
+import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 import numpy as np
 
-from .designs import closed_loop_transfer, ziegler_nichols
-from .vehicles import KGF, Vehicle, get_vehicle
+from .laws import PID, StateFeedback
+from .vehicles import KGF, get_vehicle
 
-__all__ = ["Table", "vehicle_table", "ziegler_nichols_table", "tuning_table", "metrics_table", "format_poles"]
+if TYPE_CHECKING:
+    from .designs import FLCStepLimits, ZieglerNichols
+    from .metrics import StepMetrics
+    from .paper import ClosedLoop, PrintedDesign
+    from .specification import Specification
+    from .tuning import Tuning
+    from .vehicles import Vehicle
+
+__all__ = ["Table", "fmt", "format_poles", "vehicle_table", "ziegler_nichols_table", "tuning_table",
+           "metrics_table", "settling_table", "step_limits_table", "state_feedback_table", "candidates_table",
+           "printed_table", "routh_table"]
+
+
+def fmt(value: float, spec: str = ".3g") -> str:
+    """A number formatted with `spec`, never as a negative zero.
+
+    Parameters
+    ----------
+    value : float
+        The number.
+    spec : str, optional
+        A format spec; default ``".3g"``.
+
+    Returns
+    -------
+    str
+        ``format(value, spec)``, with the sign dropped when the text shows zero (``-0.00`` becomes ``0.00``).
+
+    Examples
+    --------
+    >>> fmt(-0.0001, ".2f"), fmt(-0.0, ".3g"), fmt(-1.25, ".2f")
+    ('0.00', '0', '-1.25')
+    """
+    text = format(value, spec)
+    if text.startswith("-") and math.isfinite(value) and format(-value, spec) == format(0.0, spec):
+        return format(0.0, spec)
+    return text
 
 
 @dataclass(frozen=True)
@@ -83,8 +122,8 @@ def _format(value, spec: str) -> str:
         return "—"
     if isinstance(value, bool):
         return "yes" if value else "no"
-    if isinstance(value, (int, float)) and spec:
-        return format(value, spec)
+    if isinstance(value, (int, float, np.integer, np.floating)) and spec:
+        return fmt(value, spec)
     return str(value)
 
 
@@ -108,15 +147,14 @@ def vehicle_table(vehicles: Sequence[Vehicle]) -> Table:
                  rows=rows, formats=("", ".6g", ".4g", ".2f", ".1f", ".2g", ".3f"))
 
 
-def ziegler_nichols_table(vehicles: Sequence[Vehicle], lam: float) -> Table:
+def ziegler_nichols_table(results: Mapping[str, ZieglerNichols]) -> Table:
     """Ziegler-Nichols PID gains per vehicle: the classic table next to the paper's printed formulas.
 
     Parameters
     ----------
-    vehicles : sequence of Vehicle
-        Vehicles to tune.
-    lam : float
-        FLC gain lambda > 0 [1/s].
+    results : mapping of str to ZieglerNichols
+        Row label (the vehicle's name) to its `rovlib.ziegler_nichols` result, e.g.
+        ``{v.name: rl.ziegler_nichols(v, 0.1) for v in rl.VEHICLES.values()}``.
 
     Returns
     -------
@@ -125,19 +163,13 @@ def ziegler_nichols_table(vehicles: Sequence[Vehicle], lam: float) -> Table:
         and the paper's ``Kp = 1.2 T/L`` (a pure number: the process gain K [m/N] is missing) with
         ``Ti = 1/(2 L)`` [1/s]. Both give ``ki = Kp/Ti`` and ``kd = Kp Td`` as the `PID` gains used in the
         simulations.
-
-    Raises
-    ------
-    ValueError
-        If `lam` is not > 0.
     """
     rows = []
-    for vehicle in vehicles:
-        zn = ziegler_nichols(vehicle, lam)
+    for name, zn in results.items():
         for rule, pid, kp_unit, ti, ti_unit in (
                 ("table: 1.2T/(KL), 2L, L/2", zn.pid, " N/m", 2.0 * zn.L, " s"),
                 ("paper: 1.2T/L, 1/(2L), L/2", zn.pid_as_printed, " (no unit)", 1.0 / (2.0 * zn.L), " 1/s")):
-            rows.append((vehicle.name, rule, zn.K, f"{pid.kp:.4g}{kp_unit}", f"{ti:.4g}{ti_unit}", 0.5 * zn.L,
+            rows.append((name, rule, zn.K, fmt(pid.kp, ".4g") + kp_unit, fmt(ti, ".4g") + ti_unit, 0.5 * zn.L,
                          pid.ki, pid.kd))
     return Table(headers=("vehicle", "rule (Kp, Ti, Td)", "K [m/N]", "Kp", "Ti", "Td [s]", "ki [N/(m s)]",
                           "kd [N s/m]"),
@@ -146,6 +178,9 @@ def ziegler_nichols_table(vehicles: Sequence[Vehicle], lam: float) -> Table:
 
 def format_poles(poles) -> str:
     """Poles as text, slowest first: ``"-0.1, -0.2+0.3j, -0.2-0.3j"``.
+
+    An imaginary part below 1e-4 of the pole's modulus is shown as zero: a repeated real pole computed
+    numerically splits into a pair with a tiny imaginary part, which three significant digits cannot resolve.
 
     Parameters
     ----------
@@ -156,62 +191,93 @@ def format_poles(poles) -> str:
     -------
     str
         Comma-separated, three significant digits, sorted by decreasing real part.
+
+    Examples
+    --------
+    >>> format_poles([-0.2 + 0.3j, -0.1, -0.2 - 0.3j, -0.5 + 1e-9j])
+    '-0.1, -0.2-0.3j, -0.2+0.3j, -0.5'
     """
     parts = []
-    for p in sorted((complex(q) for q in np.atleast_1d(poles)), key=lambda q: (-q.real, q.imag)):
-        parts.append(f"{p.real:.3g}" if abs(p.imag) < 1e-9 else f"{p.real:.3g}{p.imag:+.3g}j")
+    values = [complex(q) for q in np.atleast_1d(poles)]
+    values = [complex(q.real, 0.0) if abs(q.imag) <= 1e-4 * abs(q) else q for q in values]
+    for p in sorted(values, key=lambda q: (-q.real, q.imag)):
+        parts.append(fmt(p.real) if p.imag == 0 else f"{fmt(p.real)}{p.imag:+.3g}j")
     return ", ".join(parts)
 
 
-def tuning_table(tunings: dict, lam: float) -> Table:
-    """The best design of each vehicle's tuning scan, with its metrics against the vehicle's limits.
+def _state_feedback_gains(outer: PID | StateFeedback) -> tuple[float, float, float]:
+    """``K`` of ``v = -K x_a`` for a state feedback, and ``(kp, kd, -ki)`` for a PID (the same loop, see `laws`)."""
+    if isinstance(outer, StateFeedback):
+        return tuple(float(k) for k in outer.K)
+    if isinstance(outer, PID):
+        return outer.kp, outer.kd, -outer.ki
+    raise TypeError(f"outer must be a PID or a StateFeedback; got {type(outer).__name__}")
+
+
+def _key(key) -> tuple:
+    return key if isinstance(key, tuple) else (key,)
+
+
+def tuning_table(tunings: Mapping, *, labels: Sequence[str] = ("vehicle",), parameter: str | None = None,
+                 poles: Mapping | None = None) -> Table:
+    """The best design of each tuning scan, with its metrics against the vehicle's limits.
 
     Parameters
     ----------
-    tunings : dict of str to Tuning
-        Vehicle name to the result of `rovlib.tuning.fastest_feasible` for that vehicle.
-    lam : float
-        FLC gain lambda > 0 [1/s] the scans used.
+    tunings : mapping
+        Row key to the result of `rovlib.tuning.fastest_feasible`. A key is a label (the vehicle's name) or a tuple
+        of labels, one per entry of `labels` (``("SIRI", "Bryson", 0.0625)``).
+    labels : sequence of str, optional
+        Headers of the key's columns; default ``("vehicle",)``.
+    parameter : str, optional
+        Header of a column with the best candidate's family parameter (``"best log10 ρ"``); default none.
+    poles : mapping, optional
+        Row key to the best design's closed-loop poles [1/s] (e.g. from `rovlib.closed_loop_transfer`); default no
+        poles column.
 
     Returns
     -------
     Table
-        Per vehicle: closed-loop poles [1/s], the gains as ``K = (kp, kd, -ki)`` of ``v = -K x_a`` [N/m, N s/m,
-        N/(m s)], settling time [s], overshoot [%], error at the end of the run [% of the step], peak speed and
-        peak thrust with the vehicle's limits. A vehicle without a feasible design gets one row of dashes.
+        Per scan: the key's labels, the parameter, the poles, the gains as ``K`` of ``v = -K x_a`` (a PID as
+        ``(kp, kd, -ki)``) [N/m, N s/m, N/(m s)], settling time [s], overshoot [%], error at the end of the run
+        [% of the step], peak speed and peak thrust with the vehicle's limits. A scan without a feasible design
+        gets one row of dashes.
 
     Raises
     ------
     ValueError
-        If a key is not a known vehicle name or `lam` is not > 0.
+        If a key does not have one entry per label.
     """
+    headers = [*labels, *([parameter] if parameter else []), *(["poles [1/s]"] if poles is not None else []),
+               "K1 [N/m]", "K2 [N s/m]", "K3 [N/(m s)]", "t_s [s]", "overshoot [%]", "final error [% of step]",
+               "peak speed (limit) [m/s]", "peak thrust (limit) [N]"]
+    formats = [".4g"] * len(labels) + [".3g"] * bool(parameter) + [""] * (poles is not None) + [
+        ".3g", ".3g", ".3g", ".1f", ".2f", ".2f", "", ""]
     rows = []
-    for name, tuning in tunings.items():
-        vehicle = get_vehicle(name)
+    for key, tuning in tunings.items():
+        names = _key(key)
+        if len(names) != len(labels):
+            raise ValueError(f"tunings: key {key!r} must have one entry per label {tuple(labels)}")
         best = tuning.best
         if best is None:
-            rows.append((vehicle.name, "no feasible design", *([None] * 8)))
+            rows.append((*names, "no feasible design", *([None] * (len(headers) - len(names) - 1))))
             continue
-        outer = best.outer.law
-        kp, kd, ki = outer.k_error, outer.k_speed, outer.k_integral
-        metrics = best.metrics
-        rows.append((vehicle.name, format_poles(closed_loop_transfer(vehicle, lam, best.outer).poles()), kp, kd,
-                     -ki, metrics.settling_time, metrics.overshoot_pct,
-                     100.0 * metrics.steady_state_error / metrics.step_size,
-                     f"{metrics.peak_speed:.3f} ({vehicle.speed_max:.2g})",
-                     f"{metrics.peak_thrust:.1f} ({vehicle.thrust_max:.1f})"))
-    return Table(headers=("vehicle", "poles [1/s]", "K1 [N/m]", "K2 [N s/m]", "K3 [N/(m s)]", "t_s [s]",
-                          "overshoot [%]", "final error [% of step]", "peak speed (limit) [m/s]",
-                          "peak thrust (limit) [N]"),
-                 rows=rows, formats=("", "", ".3g", ".3g", ".3g", ".1f", ".2f", ".2f", "", ""))
+        m = best.metrics
+        rows.append((*names, *([best.parameter] if parameter else []),
+                     *([format_poles(poles[key])] if poles is not None else []),
+                     *_state_feedback_gains(best.outer), m.settling_time, m.overshoot_pct,
+                     100.0 * m.steady_state_error / m.step_size,
+                     f"{fmt(m.peak_speed, '.3f')} ({fmt(m.speed_max, '.2g')})",
+                     f"{fmt(m.peak_thrust, '.1f')} ({fmt(m.thrust_max, '.1f')})"))
+    return Table(headers=headers, rows=rows, formats=formats)
 
 
-def metrics_table(metrics: dict, *, caption: str | None = None) -> Table:
+def metrics_table(metrics: Mapping[str, StepMetrics], *, caption: str | None = None) -> Table:
     """Step metrics of several runs, one row each.
 
     Parameters
     ----------
-    metrics : dict of str to StepMetrics
+    metrics : mapping of str to StepMetrics
         Row label (e.g. vehicle and design) to the metrics of its step response.
     caption : str, optional
         Caption shown above the table.
@@ -228,3 +294,172 @@ def metrics_table(metrics: dict, *, caption: str | None = None) -> Table:
     return Table(headers=("run", "overshoot [%]", "t_s [s]", "final error [% of step]", "peak speed [m/s]",
                           "over speed limit", "peak thrust [N]", "saturated [% of run]"),
                  rows=rows, formats=("", ".1f", ".1f", ".2f", ".3f", "", ".1f", ".1f"), caption=caption)
+
+
+def settling_table(measured: Mapping[float, Sequence[StepMetrics]],
+                   analytic: Mapping[float, Sequence[float]]) -> Table:
+    """Settling times of the FLC alone: the analytic value next to the simulated one, per lambda and band.
+
+    Parameters
+    ----------
+    measured : mapping of float to sequence of StepMetrics
+        Lambda [1/s] to the metrics of its step response, one per settling band (`StepMetrics.band`).
+    analytic : mapping of float to sequence of float
+        Lambda [1/s] to the analytic settling times [s] for the same bands, in the same order (e.g.
+        `rovlib.critically_damped_settling_time`).
+
+    Returns
+    -------
+    Table
+        Columns: lambda [1/s], band, analytic and simulated settling time [s], peak speed [m/s].
+
+    Raises
+    ------
+    ValueError
+        If `analytic` does not give one time per measured band.
+    """
+    rows = []
+    for lam, runs in measured.items():
+        times = list(analytic[lam])
+        if len(times) != len(runs):
+            raise ValueError(f"analytic[{lam!r}] must give one time per band ({len(runs)}); got {len(times)}")
+        rows += [(lam, f"{m.band:.0%}", t, m.settling_time, m.peak_speed) for m, t in zip(runs, times)]
+    return Table(("λ [1/s]", "band", "analytic t_s [s]", "simulated t_s [s]", "peak speed [m/s]"), rows,
+                 (".2g", "", ".1f", ".2f", ".3f"))
+
+
+def step_limits_table(limits: Mapping[str, FLCStepLimits], metrics: Mapping[str, StepMetrics],
+                      specification: Specification, *, claimed_depth: float = 3.0,
+                      caption: str | None = None) -> Table:
+    """The largest FLC step within each vehicle's limits, and how a test step fares against the specification.
+
+    Parameters
+    ----------
+    limits : mapping of str to FLCStepLimits
+        Vehicle name to its `rovlib.flc_step_limits`.
+    metrics : mapping of str to StepMetrics
+        Vehicle name to the metrics of the test step (the paper's 8 m) with the FLC alone.
+    specification : Specification
+        What the test step is checked against (`rovlib.PAPER_SPECIFICATION`).
+    claimed_depth : float, optional
+        The step the paper says stays within the limits [m]; default 3.0.
+    caption : str, optional
+        Caption shown above the table.
+
+    Returns
+    -------
+    Table
+        Columns: vehicle, speed- and thrust-limited steps and the smaller of the two [m], which limit binds
+        first, whether `claimed_depth` is within the limits, the test step's peak speed [m/s] and the clauses of
+        `specification` it breaks ("none" when it meets it).
+    """
+    rows = []
+    for name, s in limits.items():
+        m = metrics[name]
+        rows.append((name, s.speed_limited_depth, s.thrust_limited_depth, s.largest_depth, s.binding,
+                     s.largest_depth >= claimed_depth, m.peak_speed,
+                     "; ".join(specification.violations(m)) or "none"))
+    step = fmt(abs(next(iter(metrics.values())).step_size), "g") if metrics else ""
+    return Table(("vehicle", "speed-limited R [m]", "thrust-limited R [m]", "largest R [m]", "binds first",
+                  f"{fmt(claimed_depth, 'g')} m holds", f"{step} m step: peak speed [m/s]",
+                  f"{step} m step: what fails"),
+                 rows, ("", ".2f", ".2f", ".2f", "", "", ".3f", ""), caption=caption)
+
+
+def state_feedback_table(designs: Mapping[str, StateFeedback], *, caption: str | None = None) -> Table:
+    """State-feedback gains per vehicle, with ``k1 / m`` to show that every gain scales with the mass.
+
+    Parameters
+    ----------
+    designs : mapping of str to StateFeedback
+        Vehicle name to its design (e.g. `rovlib.pole_placement` of the same poles for each vehicle).
+    caption : str, optional
+        Caption shown above the table.
+
+    Returns
+    -------
+    Table
+        Columns: vehicle, ``k1`` [N/m], ``k2`` [N s/m], ``k3`` [N/(m s)] and ``k1 / m`` [1/s^2].
+
+    Raises
+    ------
+    ValueError
+        If a key is not a known vehicle name.
+    """
+    rows = [(name, *(float(k) for k in d.K), float(d.K[0]) / get_vehicle(name).mass) for name, d in designs.items()]
+    return Table(("vehicle", "k1 [N/m]", "k2 [N s/m]", "k3 [N/(m s)]", "k1 / m [1/s²]"), rows,
+                 ("", ".5g", ".5g", ".5g", ".4g"), caption=caption)
+
+
+def candidates_table(tuning: Tuning, *, parameter: str = "parameter", caption: str | None = None) -> Table:
+    """Every candidate of a tuning scan: its metrics and what it breaks.
+
+    Parameters
+    ----------
+    tuning : Tuning
+        A `rovlib.tuning.fastest_feasible` result.
+    parameter : str, optional
+        Header of the family-parameter column (``"log10 ρ"``); default ``"parameter"``.
+    caption : str, optional
+        Caption shown above the table.
+
+    Returns
+    -------
+    Table
+        Columns: parameter, settling time [s], overshoot [%], peak speed [m/s], peak thrust [N], saturated [%] and
+        the verdict (the specification's violations, "meets the spec" when there are none). A candidate that
+        could not be built shows its error and dashes.
+    """
+    rows = []
+    for c in tuning.candidates:
+        m = c.metrics
+        verdict = "; ".join(c.violations) or "meets the spec"
+        if m is None:
+            rows.append((c.parameter, None, None, None, None, None, verdict))
+            continue
+        rows.append((c.parameter, m.settling_time, m.overshoot_pct, m.peak_speed, m.peak_thrust,
+                     100.0 * m.saturated_fraction, verdict))
+    return Table((parameter, "t_s 2 % [s]", "overshoot [%]", "peak speed [m/s]", "peak thrust [N]",
+                  "saturated [%]", "verdict"), rows, (".3g", ".1f", ".2f", ".3f", ".1f", ".2f", ""),
+                 caption=caption)
+
+
+def printed_table(table: Mapping[str, Mapping[str, PrintedDesign]], *, caption: str | None = None) -> Table:
+    """The paper's Table 1 as printed, one row per design and vehicle.
+
+    Parameters
+    ----------
+    table : mapping
+        ``{design: {vehicle: PrintedDesign}}``, i.e. `rovlib.paper.TABLE1`.
+    caption : str, optional
+        Caption shown above the table.
+
+    Returns
+    -------
+    Table
+        Columns: design, vehicle, the printed ``K1 (Kp)``, ``K2 (Kd)``, ``Ki`` and ``t_s`` [s].
+    """
+    rows = [(d, n, p.kp, p.kd, p.ki, p.settling_time) for d, column in table.items() for n, p in column.items()]
+    return Table(("design", "vehicle", "K1 (Kp)", "K2 (Kd)", "Ki", "t_s [s]"), rows,
+                 ("", "", ".3f", ".3f", ".3f", ".1f"), caption=caption)
+
+
+def routh_table(loops: Mapping[tuple[str, str], ClosedLoop], *, caption: str | None = None) -> Table:
+    """The Routh test of linear closed loops next to their eigenvalues.
+
+    Parameters
+    ----------
+    loops : mapping
+        ``{(design, vehicle): ClosedLoop}`` from `rovlib.paper.closed_loop`.
+    caption : str, optional
+        Caption shown above the table.
+
+    Returns
+    -------
+    Table
+        Columns: design, vehicle, ``a2 a1``, ``a0``, whether Routh says stable, and the poles [1/s].
+    """
+    rows = [(d, n, loop.a2 * loop.a1, loop.a0, loop.routh_stable, format_poles(loop.poles))
+            for (d, n), loop in loops.items()]
+    return Table(("design", "vehicle", "a2 a1", "a0", "Routh stable", "poles [1/s]"), rows,
+                 ("", "", ".3g", ".3g", "", ""), caption=caption)
