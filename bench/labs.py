@@ -4,7 +4,9 @@ Starts the venv's ``python3`` kernel with `jupyter_client`, builds the four labs
 every slider of each through its range (``--changes`` positions, ends included, as a reader dragging it would),
 timing each change inside the kernel with `time.perf_counter`. A change is the whole round trip of the callback:
 design, simulation, metrics, redrawn figure (PNG into the `ipywidgets.Image`) and readout. The same run times the
-naive approach, a new `plot_response` figure saved to PNG per change, for the ratio.
+naive approach, a new `plot_response` figure saved to PNG per change, for the ratio, and the PNG encoding of a lab
+frame two ways: Pillow (what `rovlib.labs.render.encode_png` uses) against a hand-written encoder (no row filter,
+zlib level 1, the labs' encoder before Pillow), so the run shows whether the encoder matters for the latency.
 
 Run: ``.venv/bin/python bench/labs.py`` (about 30 s). Target: a median of at most 100 ms per change.
 """
@@ -23,12 +25,14 @@ from jupyter_client.manager import KernelManager
 TARGET_MS = 100.0
 
 KERNEL_CODE = textwrap.dedent("""
-    import io, json, os, time
+    import io, json, os, struct, time, zlib
     import numpy as np
     import ipywidgets as widgets
     import matplotlib.pyplot as plt
     import rovlib as rl
     from rovlib import labs, plotting
+    from rovlib.labs.render import Renderer, encode_png
+    from rovlib.labs.settings import DT
 
     def positions(widget, n):
         if isinstance(widget, widgets.Checkbox):
@@ -66,7 +70,7 @@ KERNEL_CODE = textwrap.dedent("""
     naive = []
     for lam in np.linspace(0.05, 0.5, __NAIVE__):
         t0 = time.perf_counter()
-        response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, float(lam)), 8.0, 120.0, dt=labs.DT)
+        response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, float(lam)), 8.0, 120.0, dt=DT)
         rl.step_metrics(response)
         figure = plotting.plot_response(response)
         buffer = io.BytesIO()
@@ -74,6 +78,30 @@ KERNEL_CODE = textwrap.dedent("""
         plt.close(figure.fig)
         naive.append(time.perf_counter() - t0)
     result["naive"] = naive
+
+    def hand_written_png(rgba):
+        height, width = rgba.shape[:2]
+        rows = np.zeros((height, 1 + 3 * width), dtype=np.uint8)
+        rows[:, 1:] = rgba[:, :, :3].reshape(height, 3 * width)
+        def chunk(tag, data):
+            return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data))
+        header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+        return (b"\\x89PNG\\r\\n\\x1a\\n" + chunk(b"IHDR", header)
+                + chunk(b"IDAT", zlib.compress(rows.tobytes(), 1)) + chunk(b"IEND", b""))
+
+    renderer = Renderer(rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, 0.3), 8.0, 120.0, dt=DT), "FLC alone")
+    renderer.render(rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, 0.3), 8.0, 120.0, dt=DT), 120.0)
+    frame = np.asarray(renderer.canvas.buffer_rgba())
+    encoders = {}
+    for name, encode in (("pillow", encode_png), ("hand-written zlib", hand_written_png)):
+        times = []
+        for _ in range(__ENCODES__):
+            t0 = time.perf_counter()
+            data = encode(frame)
+            times.append(time.perf_counter() - t0)
+        encoders[name] = {"times": times, "bytes": len(data)}
+    result["encoders"] = encoders
+    result["frame"] = list(frame.shape)
     result["load"] = os.getloadavg()
     print("BENCH" + json.dumps(result))
 """)
@@ -123,9 +151,12 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--changes", type=int, default=10, help="slider positions per slider (default 10)")
     parser.add_argument("--naive", type=int, default=8, help="naive redraws to time (default 8)")
+    parser.add_argument("--encodes", type=int, default=40, help="PNG encodings per encoder (default 40)")
     args = parser.parse_args(argv)
     start = time.perf_counter()
-    result = run_in_kernel(KERNEL_CODE.replace("__CHANGES__", str(args.changes)).replace("__NAIVE__", str(args.naive)), timeout=300)
+    code = (KERNEL_CODE.replace("__CHANGES__", str(args.changes)).replace("__NAIVE__", str(args.naive))
+            .replace("__ENCODES__", str(args.encodes)))
+    result = run_in_kernel(code, timeout=300)
     print(f"Slider changes in a real kernel ({os.cpu_count()} cores, load average at the end "
           f"{result['load'][0]:.1f}); {args.changes} positions per slider, ends included")
     print(f"{'lab':22s} {'changes':>7s} {'median ms':>9s} {'p90 ms':>7s} {'max ms':>7s} {'CPU median ms':>13s} "
@@ -142,6 +173,13 @@ def main(argv=None) -> int:
           f"{1e3 * max(everything):7.1f} {_ms(cpu):>13s}")
     print(f"naive (new plot_response figure + savefig per change): median {naive:.1f} ms "
           f"({naive / overall:.1f} times the labs' median)")
+    height, width = result["frame"][:2]
+    for name, encoder in result["encoders"].items():
+        print(f"PNG of a {width}x{height} lab frame, {name:17s}: median {float(_ms(encoder['times'])):.1f} ms, "
+              f"{encoder['bytes'] / 1024:.1f} KiB")
+    pillow, hand = (float(_ms(result["encoders"][k]["times"])) for k in ("pillow", "hand-written zlib"))
+    print(f"encoder difference {pillow - hand:+.1f} ms per change ({100 * (pillow - hand) / overall:+.0f} % of the "
+          f"labs' median)")
     verdict = "meets" if overall <= TARGET_MS else "MISSES"
     print(f"target: median <= {TARGET_MS:.0f} ms per change -> {verdict} it ({overall:.1f} ms); "
           f"benchmark took {time.perf_counter() - start:.0f} s")
