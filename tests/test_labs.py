@@ -1,21 +1,39 @@
-"""The interactive labs: every slider over its range, infeasible settings, and readouts checked against oracles."""
+"""rovlib.labs: every control over its range, infeasible settings, and readouts checked against oracles.
 
+The oracles are independent of the labs' code: the FLC's analytic step response (peak speed, thrust, settling
+time, final error), the Ziegler-Nichols formulas for a double pole, eigenvalues of the augmented error model, a
+tight `scipy.integrate.solve_ivp` of the plant under a PID written out here, and a fresh full redraw of the figure.
+"""
+
+import ast
+import importlib
+import inspect
 import io
 import math
+import pathlib
+import pkgutil
+import subprocess
+import sys
+import warnings
 
 import ipywidgets as widgets
 import numpy as np
 import pytest
+from numpydoc.docscrape import ClassDoc, FunctionDoc
 from PIL import Image
+from scipy.integrate import solve_ivp
 
 import rovlib as rl
 from rovlib import labs
+from rovlib.labs import readout, settings
+from rovlib.labs.render import Renderer, encode_png
 
 BUILDERS = [labs.flc_lab, labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab]
+LABS_DIR = pathlib.Path(labs.__file__).parent
 
 
 def _values(widget):
-    """The ends and the middle of a slider's range; every option of a dropdown or selection; both states."""
+    """The ends and the middle of a slider's range; every sixth option of a dropdown or stepped slider; both states."""
     if isinstance(widget, widgets.Checkbox):
         return [True, False]
     if isinstance(widget, (widgets.Dropdown, widgets.SelectionSlider)):
@@ -30,8 +48,9 @@ def _values(widget):
 def _assert_readout_consistent(lab):
     html = lab.readout.value
     if lab.metrics is None:
-        assert lab.message and "Infeasible" in lab.message
-        assert lab.message.split(":")[0] in html and labs._ERROR in html
+        assert lab.message.startswith(("Infeasible", "Simulation failed"))
+        assert lab.message.split(":")[0] in html and readout.ERROR_COLOR in html
+        assert not lab.passed
         return
     m = lab.metrics
     assert f"{m.overshoot_pct:.2f} %" in html
@@ -39,19 +58,23 @@ def _assert_readout_consistent(lab):
     assert f"{m.peak_thrust:.1f} N" in html
     assert (f"{m.settling_time:.1f} s" if m.settling_time is not None else "not settled") in html
     assert (f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never") in html
-    assert html.count("pass") + html.count("fail") == 3
-    assert lab.checks["speed limit"] == (m.peak_speed <= lab.response.vehicle.speed_max)
-    assert lab.passed == (m.overshoot_pct <= labs.OVERSHOOT_MAX_PCT and m.settling_time is not None
-                          and abs(m.steady_state_error) <= labs.ERROR_MAX and not m.speed_limit_exceeded)
+    violations = lab.specification.violations(m)
+    assert lab.passed == (not violations)
     assert ("Meets the paper's specification" in html) == lab.passed
+    for message in violations:
+        assert message.replace(">", "&gt;") in html
+    broken = {c for c in readout.CLAUSES if any(v.startswith(c) for v in violations)}
+    assert html.count("&#10007; fail") == len(broken)
+    assert html.count("&#10003; pass") == len(readout.CLAUSES) - len(broken)
     assert m.peak_thrust <= lab.response.vehicle.thrust_max + 1e-9
 
 
 @pytest.mark.parametrize("builder", BUILDERS, ids=lambda b: b.__name__)
-def test_every_slider_over_its_range_keeps_the_lab_alive(builder):
+def test_every_control_over_its_range_keeps_the_lab_alive(builder):
     lab = builder()
-    assert isinstance(lab, widgets.interactive)
+    assert lab.specification is rl.PAPER_SPECIFICATION
     assert lab.image in lab.children and lab.readout in lab.children
+    assert all(control in lab.children for control in lab.controls.values())
     assert lab.metrics is not None and lab.message == ""
     assert lab.image.value[:8] == b"\x89PNG\r\n\x1a\n"
     for name, widget in lab.controls.items():
@@ -63,9 +86,39 @@ def test_every_slider_over_its_range_keeps_the_lab_alive(builder):
         assert lab.metrics is not None, f"{name} back at its default should give a response"
 
 
+def _flc_oracle(vehicle, lam, depth, t_final):
+    """What the paper's specification says of the FLC alone, from its analytic response e = r (1 + lam t) e^-lam t."""
+    t = np.linspace(0.0, t_final, 400001)
+    w = depth * lam**2 * t * np.exp(-lam * t)
+    thrust = vehicle.mass * depth * lam**2 * (1 - lam * t) * np.exp(-lam * t) + vehicle.drag * w**2
+    return {"speed": depth * lam / math.e > vehicle.speed_max,
+            "saturation": np.max(np.abs(thrust)) > vehicle.thrust_max,
+            "steady-state error": depth * (1 + lam * t_final) * math.exp(-lam * t_final) > 0.01,
+            "settling": rl.critically_damped_settling_time(lam) > t_final}
+
+
+@pytest.mark.parametrize("vehicle", rl.VEHICLES.values(), ids=rl.VEHICLES)
+def test_flc_lab_verdict_matches_the_analytic_response(vehicle):
+    lab = labs.flc_lab(vehicle.name)
+    checked = 0
+    for lam, depth in ((0.05, 8.0), (0.1, 2.0), (0.1, 8.0), (0.2, 4.0), (0.3, 1.0), (0.5, 8.0), (1.0, 20.0)):
+        lab.controls["lam"].value, lab.controls["step"].value = lam, depth
+        expected = _flc_oracle(vehicle, lam, depth, lab.t_final)
+        if expected["saturation"]:
+            # Saturated, the analytic response no longer holds; only the saturation itself is known.
+            assert any(v.startswith("saturation") for v in lab.specification.violations(lab.metrics))
+            assert not lab.passed
+            continue
+        checked += 1
+        broken = {c for c in expected if any(v.startswith(c) for v in lab.specification.violations(lab.metrics))}
+        assert broken == {c for c, fails in expected.items() if fails}, (vehicle.name, lam, depth)
+        assert lab.passed == (not any(expected.values()))
+        assert lab.metrics.peak_speed == pytest.approx(depth * lam / math.e, rel=1e-4)
+        assert lab.metrics.overshoot_pct < 1e-6
+    assert checked >= 3
+
+
 def test_flc_lab_saturates_exactly_where_the_analytic_thrust_exceeds_the_limit():
-    # Exact model, no saturation: e = r (1 + lam t) exp(-lam t), so u = c w^2 + m z'' along the critically damped
-    # path. The thrust saturates iff the largest such u exceeds thrust_max.
     lab = labs.flc_lab()
     v, r = rl.SIRI, 8.0
     t = np.linspace(0.0, 200.0, 200001)
@@ -75,81 +128,84 @@ def test_flc_lab_saturates_exactly_where_the_analytic_thrust_exceeds_the_limit()
         saturates = np.max(v.drag * w**2 + v.mass * a) > v.thrust_max
         lab.controls["lam"].value = lam
         assert (lab.metrics.saturated_fraction > 0) == saturates, lam
-        assert ("saturates" in lab.readout.value) == saturates
     assert lab.metrics.saturated_fraction > 0  # lam = 0.5: the initial demand m lam^2 r = 247 N > 96 N
 
 
-def test_flc_lab_peak_speed_and_speed_limit_against_the_analytic_value():
+def test_flc_lab_settles_in_the_critically_damped_time_and_shows_the_initial_demand():
     lab = labs.flc_lab()
-    peak = 8.0 * 0.1 / math.e  # r lam / e, at t = 1/lam
-    assert lab.metrics.peak_speed == pytest.approx(peak, rel=1e-4)
-    assert lab.checks["speed limit"]                       # SIRI: 0.5 m/s
-    lab.controls["vehicle"].value = "RRC"                   # RRC: 0.2 m/s
-    assert lab.metrics.peak_speed == pytest.approx(peak, rel=1e-4)
-    assert not lab.checks["speed limit"] and not lab.passed
-    assert "speed limit" in lab.readout.value.split("</b>")[0]
-    # The FLC alone settles in 5.83 / lam (2 % band); the lab's grid is 0.2 s.
-    assert lab.metrics.settling_time == pytest.approx(rl.critically_damped_settling_time(0.1), abs=0.21)
+    for lam in (0.1, 0.2):
+        lab.controls["lam"].value = lam
+        # The FLC alone settles in 5.83 / lam (2 % band); the lab's grid is 0.2 s.
+        assert lab.metrics.settling_time == pytest.approx(rl.critically_damped_settling_time(lam), abs=0.21)
+        assert f"Initial thrust demand {rl.SIRI.mass * lam**2 * 8.0:.1f} N" in lab.readout.value
 
 
-@pytest.mark.parametrize("builder", [labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab],
-                         ids=lambda b: b.__name__)
-def test_readout_matches_an_independent_simulation(builder):
-    lab = builder()
-    values = {name: w.value for name, w in lab.controls.items()}
-    v = rl.get_vehicle(values["vehicle"])
-    if builder is labs.pid_lab:
-        outer = rl.PID(values["kp"], values["ki"], values["kd"])
-        controller = rl.Controller(v, values["lam"], outer, anti_windup=values["anti_windup"])
-    elif builder is labs.pole_placement_lab:
-        # Oracle: s^3 + (2 lam + kd/m) s^2 + (lam^2 + kp/m) s + ki/m = (s^2 + 2 zeta wn s + wn^2)(s + p3).
-        wn, zeta, p3, m = values["omega_n"], values["zeta"], values["integral_pole"], v.mass
-        a2, a1, a0 = np.polymul([1.0, 2 * zeta * wn, wn**2], [1.0, p3])[1:]
-        outer = rl.StateFeedback([m * (a1 - 0.01), m * (a2 - 0.2), -m * a0])
-        controller = rl.Controller(v, 0.1, outer)
-    else:
-        Q = [values["q_depth"], values["q_speed"], values["q_integral"]]
-        controller = rl.Controller(v, 0.1, rl.lqr(v, 0.1, Q, values["R"]))
-    assert lab.controller.law == controller.law
-    response = rl.simulate(v, controller, values["step"], lab.t_final, dt=labs.DT)
-    expected = rl.step_metrics(response)
-    assert lab.metrics == expected
-    assert f"{expected.settling_time:.1f} s" in lab.readout.value
+def _pid_metrics_by_solve_ivp(vehicle, lam, kp, ki, kd, depth, t_final, dt):
+    """The plant m z'' + c z'|z'| = clip(u) under the FLC plus a PID on e = r - z, integrated tightly here."""
+    m, c, u_max = vehicle.mass, vehicle.drag, vehicle.thrust_max
+
+    def command(z, w, integral):
+        e = depth - z
+        return c * w * abs(w) + m * (lam**2 * e - 2 * lam * w) + kp * e + ki * integral - kd * w
+
+    def rhs(t, x):
+        z, w, integral = x
+        u = min(max(command(z, w, integral), -u_max), u_max)
+        return [w, (u - c * w * abs(w)) / m, depth - z]
+
+    t = np.arange(0.0, t_final + dt / 2, dt)
+    sol = solve_ivp(rhs, (0.0, t_final), [0.0, 0.0, 0.0], t_eval=t, rtol=1e-11, atol=1e-11, method="LSODA")
+    z, w, integral = sol.y
+    u_cmd = np.array([command(*x) for x in sol.y.T])
+    response = rl.Response(t=t, z=z, w=w, u=np.clip(u_cmd, -u_max, u_max), u_cmd=u_cmd, r=np.full_like(t, depth),
+                           z_measured=z, integral=integral, vehicle=vehicle)
+    return rl.step_metrics(response)
 
 
-def test_closed_loop_poles_are_the_eigenvalues_of_the_augmented_loop():
-    for kp, ki, kd in ((14.3, 2.53, 20.1), (0.0, 12.0, 0.0), (5.0, 0.5, 60.0)):
-        controller = rl.Controller(rl.RRC, 0.2, rl.PID(kp, ki, kd))
-        sys = rl.augment(rl.error_model(rl.RRC, 0.2))
-        K = np.array([[kp, kd, -ki]])
-        expected = np.linalg.eigvals(sys.A - sys.B @ K)
-        assert np.allclose(np.sort_complex(labs._closed_loop_poles(controller)), np.sort_complex(expected))
+@pytest.mark.parametrize("gains", [None, (5.0, 0.5, 60.0)], ids=["ziegler-nichols", "damped"])
+def test_pid_lab_metrics_match_an_independent_integration(gains):
+    lab = labs.pid_lab("NEROV")
+    if gains is not None:
+        for name, value in zip(("kp", "ki", "kd"), gains):
+            lab.controls[name].value = value
+    values = lab.values
+    expected = _pid_metrics_by_solve_ivp(rl.NEROV, values["lam"], values["kp"], values["ki"], values["kd"],
+                                         values["step"], lab.t_final, settings.DT)
+    m = lab.metrics
+    assert m.overshoot_pct == pytest.approx(expected.overshoot_pct, rel=1e-4, abs=1e-4)
+    assert m.peak_speed == pytest.approx(expected.peak_speed, rel=1e-5)
+    assert m.peak_thrust == pytest.approx(expected.peak_thrust, rel=1e-5)
+    assert m.saturated_fraction == pytest.approx(expected.saturated_fraction, abs=0.01)
+    assert m.settling_time == pytest.approx(expected.settling_time, abs=settings.DT + 1e-9)
+    assert lab.passed == (not rl.PAPER_SPECIFICATION.violations(expected))
 
 
-def test_pid_lab_starts_at_ziegler_nichols_and_flags_an_unstable_loop():
-    lab = labs.pid_lab()
-    zn = rl.ziegler_nichols(rl.SIRI, 0.1).pid
-    assert lab.controls["kp"].value == pytest.approx(zn.kp, abs=0.05)
-    assert lab.controls["ki"].value == pytest.approx(zn.ki, abs=0.005)
-    assert lab.controls["kd"].value == pytest.approx(zn.kd, abs=0.05)
-    for vehicle, lam in ((rl.SIRI, 0.1), (rl.RRC, 0.05), (rl.NEROV, 0.3)):
+def _augmented_eigenvalues(vehicle, lam, K):
+    system = rl.augment(rl.error_model(vehicle, lam))
+    return np.linalg.eigvals(system.A - system.B @ np.array([K]))
+
+
+def test_pid_lab_starts_at_ziegler_nichols_and_flags_exactly_the_unstable_loops():
+    for vehicle in rl.VEHICLES.values():
+        lab = labs.pid_lab(vehicle.name)
         # The classic table on (1/m)/(s + lam)^2: L = (3 - e)/lam, T = e/lam, K = 1/(m lam^2).
+        lam = 0.1
         L, T, K = (3 - math.e) / lam, math.e / lam, 1 / (vehicle.mass * lam**2)
         kp = 1.2 * T / (K * L)
-        shown = labs._zn_pid(vehicle.name, lam)
-        assert (shown.kp, shown.ki, shown.kd) == pytest.approx((kp, kp / (2 * L), kp * L / 2), rel=1e-4)
-    # Routh for s^3 + a2 s^2 + a1 s + a0: unstable when a2 a1 < a0. Here kp = kd = 0, ki = 12.
-    for name, value in (("kp", 0.0), ("kd", 0.0), ("ki", 12.0)):
-        lab.controls[name].value = value
-    m, lam = rl.SIRI.mass, 0.1
-    assert (2 * lam) * lam**2 < 12.0 / m
-    assert "Unstable" in lab.message and "Unstable" in lab.readout.value
-    assert lab.metrics is not None and not lab.passed
-    lab.controls["kd"].value = 100.0   # a2 a1 = (0.2 + 100/m) 0.01 < 12/m: still unstable
-    assert (2 * lam + 100.0 / m) * lam**2 < 12.0 / m and "Unstable" in lab.message
-    lab.controls["kp"].value = 60.0    # a2 a1 = (0.2 + 100/m)(0.01 + 60/m) > 12/m: stable
-    assert (2 * lam + 100.0 / m) * (lam**2 + 60.0 / m) > 12.0 / m
-    assert lab.message == "" and np.all(labs._closed_loop_poles(lab.controller).real < 0)
+        assert lab.controls["kp"].value == pytest.approx(kp, abs=0.05)
+        assert lab.controls["ki"].value == pytest.approx(kp / (2 * L), abs=0.005)
+        assert lab.controls["kd"].value == pytest.approx(kp * L / 2, abs=0.05)
+        assert f"k<sub>p</sub> = {kp:.3g}, k<sub>i</sub> = {kp / (2 * L):.3g}" in lab.readout.value
+    lab = labs.pid_lab()
+    for kp, ki, kd in ((0.0, 12.0, 0.0), (0.0, 12.0, 100.0), (60.0, 12.0, 100.0), (2.0, 3.0, 5.0)):
+        for name, value in (("kp", kp), ("ki", ki), ("kd", kd)):
+            lab.controls[name].value = value
+        unstable = np.max(_augmented_eigenvalues(rl.SIRI, 0.1, [kp, kd, -ki]).real) >= 0
+        assert ("Unstable" in lab.message) == unstable, (kp, ki, kd)
+        assert ("Unstable" in lab.readout.value) == unstable
+        assert lab.metrics is not None
+        if unstable:
+            assert not lab.passed
 
 
 def test_anti_windup_cuts_the_ziegler_nichols_overshoot_on_rrc():
@@ -160,29 +216,29 @@ def test_anti_windup_cuts_the_ziegler_nichols_overshoot_on_rrc():
     assert lab.metrics.overshoot_pct < without
 
 
-def test_pole_with_nonnegative_real_part_shows_the_message_and_the_lab_recovers():
+def _lab_eigenvalues(lab):
+    law = lab.controller.outer.law
+    return _augmented_eigenvalues(lab.controller.model, lab.controller.lam,
+                                  [law.k_error, law.k_speed, -law.k_integral])
+
+
+def test_pole_placement_lab_places_the_pair_and_refuses_unstable_poles():
     lab = labs.pole_placement_lab()
     image = lab.image.value
     for zeta in (0.0, -0.2):
         lab.controls["zeta"].value = zeta
         assert lab.metrics is None and "negative real part" in lab.message
-        assert labs._ERROR in lab.readout.value and "negative real part" in lab.readout.value
+        assert readout.ERROR_COLOR in lab.readout.value and "negative real part" in lab.readout.value
         assert lab.image.value == image   # the last feasible figure stays
     lab.controls["zeta"].value = 0.8
+    lab.controls["omega_n"].value = 0.2
+    lab.controls["integral_pole"].value = 0.05
     assert lab.message == "" and lab.metrics is not None and lab.image.value != image
-    wn = lab.controls["omega_n"].value
-    poles = np.linalg.eigvals(_closed_loop_matrix(lab))
-    assert np.allclose(np.sort(poles.real)[-2:], -0.8 * wn, rtol=1e-6)
+    expected = [complex(-0.16, 0.12), complex(-0.16, -0.12), -0.05]   # -zeta wn +- j wn sqrt(1 - zeta^2), -p3
+    np.testing.assert_allclose(np.sort_complex(_lab_eigenvalues(lab)), np.sort_complex(expected), atol=1e-6)
 
 
-def _closed_loop_matrix(lab):
-    law = lab.controller.outer.law
-    kp, kd, ki = law.k_error, law.k_speed, law.k_integral
-    sys = rl.augment(rl.error_model(lab.response.vehicle, lab.controller.lam))
-    return sys.A - sys.B @ np.array([[kp, kd, -ki]])
-
-
-def test_lqr_without_integral_weight_shows_the_message_and_the_lab_recovers():
+def test_lqr_lab_without_integral_weight_shows_the_message_and_recovers():
     lab = labs.lqr_lab()
     lab.controls["q_integral"].value = 0.0
     assert lab.metrics is None and "no stabilizing" in lab.message and "no stabilizing" in lab.readout.value
@@ -191,26 +247,22 @@ def test_lqr_without_integral_weight_shows_the_message_and_the_lab_recovers():
     lab.controls["q_integral"].value = 1e-2
     assert lab.message == "" and lab.metrics is not None
     design = rl.lqr(rl.SIRI, 0.1, [1.0, 1.0, 1e-2], 1e-2)
-    assert np.allclose(np.sort_complex(np.linalg.eigvals(_closed_loop_matrix(lab))), np.sort_complex(design.poles))
+    np.testing.assert_allclose(np.sort_complex(_lab_eigenvalues(lab)), np.sort_complex(design.poles), rtol=1e-6)
 
 
 def test_blitted_image_matches_a_full_redraw():
-    lab = labs.lqr_lab()
-    for value in (1e-4, 1e-1, 1e-3):
-        lab.controls["R"].value = value
-    blitted = np.asarray(Image.open(io.BytesIO(lab.image.value)).convert("RGB"))
-    renderer = lab._engine.renderer
-    for artist in renderer._moving():
-        artist.set_animated(False)
-    renderer.canvas.draw()
-    full = np.asarray(renderer.canvas.buffer_rgba())[:, :, :3]
+    runs = [rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, lam), 8.0, 120.0, dt=settings.DT) for lam in (0.1, 0.4)]
+    renderer = Renderer(runs[0], "FLC alone")
+    renderer.render(runs[0], 120.0)
+    blitted = np.asarray(Image.open(io.BytesIO(renderer.render(runs[1], 120.0))).convert("RGB"))
+    full = renderer.full_redraw()
     assert blitted.shape == full.shape
     assert np.mean(np.any(blitted != full, axis=2)) < 0.005
 
 
 def test_png_encoder_round_trips():
     pixels = np.random.default_rng(1).integers(0, 256, (7, 5, 4), dtype=np.uint8)
-    decoded = np.asarray(Image.open(io.BytesIO(labs._png(pixels))).convert("RGB"))
+    decoded = np.asarray(Image.open(io.BytesIO(encode_png(pixels))).convert("RGB"))
     assert np.array_equal(decoded, pixels[:, :, :3])
 
 
@@ -219,3 +271,93 @@ def test_scrubber_is_a_small_self_contained_player():
     assert html.count("data:image/png;base64") == 9
     assert len(html) < 600_000
     assert "<script" in html
+
+
+def test_a_lab_in_a_script_prints_nothing():
+    code = ("from rovlib import labs\n"
+            "lab = labs.pid_lab()\n"
+            "lab.controls['kp'].value = 3.0\n"
+            "lab.controls['vehicle'].value = 'RRC'\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=300)
+    assert result.returncode == 0, result.stderr.decode()
+    assert result.stdout == b""
+
+
+def test_a_lab_in_a_test_prints_nothing(capfd):
+    lab = labs.flc_lab()
+    lab.controls["lam"].value = 0.3
+    captured = capfd.readouterr()
+    assert captured.out == "" and "\x1b" not in captured.err
+
+
+@pytest.mark.parametrize("lab", settings.LABS.values(), ids=settings.LABS)
+def test_settings_are_consistent_data(lab):
+    names = [p.name for p in lab.parameters]
+    assert names == list(inspect.signature(lab.design).parameters)
+    for vehicle in rl.VEHICLES:
+        for p in lab.parameters_for(vehicle):
+            if p.options:
+                assert p.default in p.options
+            else:
+                assert p.low <= p.default <= p.high and p.step > 0
+        controller, t_final = lab.design(**lab.defaults(vehicle))
+        assert controller.model.name == vehicle
+        assert t_final in settings.RUN_LADDER
+
+
+@pytest.mark.parametrize("builder", BUILDERS, ids=lambda b: b.__name__)
+def test_controls_follow_the_settings(builder):
+    lab = builder("NEROV")
+    for p in lab.settings.parameters_for("NEROV"):
+        control = lab.controls[p.name]
+        assert control.description == p.description
+        expected = p.default if isinstance(p.default, (str, bool)) else pytest.approx(p.default)
+        assert control.value == expected
+        if isinstance(control, widgets.FloatLogSlider):
+            assert (control.base**control.min, control.base**control.max) == pytest.approx((p.low, p.high))
+        elif isinstance(control, widgets.FloatSlider):
+            assert (control.min, control.max, control.step) == (p.low, p.high, p.step)
+        elif isinstance(control, widgets.SelectionSlider):
+            assert tuple(value for _, value in control.options) == p.options
+        elif isinstance(control, widgets.Dropdown):
+            assert tuple(control.options) == p.options == tuple(rl.VEHICLES)
+
+
+def test_run_length_covers_eight_time_constants_and_the_travel():
+    for lam in (0.02, 0.05, 0.1, 0.3):
+        controller = rl.Controller(rl.RRC, lam)
+        t_final = settings.run_length(controller, 8.0)
+        wanted = 8.0 / lam + 1.5 * 8.0 / rl.RRC.terminal_speed
+        assert t_final >= min(wanted, settings.RUN_LADDER[-1])
+        shorter = [t for t in settings.RUN_LADDER if t < t_final]
+        assert not shorter or shorter[-1] < wanted
+
+
+LAB_MODULES = [importlib.import_module(f"rovlib.labs.{info.name}") for info in pkgutil.iter_modules(labs.__path__)]
+
+
+@pytest.mark.parametrize("module", [labs, *LAB_MODULES], ids=lambda m: m.__name__)
+def test_lab_modules_have_docstrings_all_and_numpydoc(module):
+    assert module.__doc__ and module.__doc__.strip()
+    assert isinstance(module.__all__, list) and module.__all__
+    for name in module.__all__:
+        obj = getattr(module, name)
+        if not (inspect.isfunction(obj) or inspect.isclass(obj)):
+            continue
+        assert obj.__doc__ and obj.__doc__.strip(), f"{module.__name__}.{name} has no docstring"
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", UserWarning)
+            doc = ClassDoc(obj) if inspect.isclass(obj) else FunctionDoc(obj)
+        if inspect.isfunction(obj):
+            documented = {n.strip() for p in doc["Parameters"] for n in p.name.split(":")[0].split(",")}
+            missing = [p for p in inspect.signature(obj).parameters if p not in documented]
+            assert not missing, f"{module.__name__}.{name}: parameters not documented: {missing}"
+            assert doc["Returns"], f"{module.__name__}.{name} has no Returns section"
+
+
+def test_labs_use_no_private_attribute_of_another_object():
+    for path in LABS_DIR.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__"):
+                assert isinstance(node.value, ast.Name) and node.value.id == "self", \
+                    f"{path.name}:{node.lineno} reads the private attribute {node.attr}"

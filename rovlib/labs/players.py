@@ -18,7 +18,8 @@ from ..metrics import step_metrics
 from ..simulation import simulate
 from ..vehicles import get_vehicle
 from .render import LabFigure, axis_limits
-from .settings import DT, FLC_LAB, LAM, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, LabSettings, _ziegler_nichols_pid
+from .settings import (DT, FLC_LAB, LAM, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, LabSettings,
+                       ziegler_nichols_pid)
 from .widget import PAPER_SPECIFICATION
 
 __all__ = ["flc_scrubber", "pid_scrubber", "pole_placement_scrubber", "lqr_scrubber"]
@@ -93,7 +94,7 @@ def pid_scrubber(vehicle: str = "SIRI", *, dpi: int = 60) -> HTML:
         A matplotlib `to_jshtml` player.
     """
     name = get_vehicle(vehicle).name
-    zn = _ziegler_nichols_pid(name, LAM)
+    zn = ziegler_nichols_pid(name, LAM)
     frames = [(f"k_p = {s:g} × Ziegler–Nichols ({s * zn.kp:.3g} N/m)",
                {"kp": s * zn.kp, "ki": s * zn.ki, "kd": s * zn.kd, "lam": LAM, "step": _STEP, "vehicle": name,
                 "anti_windup": False})

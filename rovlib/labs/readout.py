@@ -19,15 +19,42 @@ if TYPE_CHECKING:
 
     from ..laws import Controller
     from ..metrics import StepMetrics
+    from ..specification import Specification
     from ..vehicles import Vehicle
 
-__all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "readout_html", "design_summary"]
+__all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
+           "design_summary"]
 
 PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 """Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
 
 CLAUSES = ("overshoot", "steady-state error", "speed", "settling", "saturation")
 """The first words of the specification's violation messages, one per clause, in the readout's row order."""
+
+
+def specification_limits(specification: Specification, vehicle: Vehicle) -> dict[str, str]:
+    """The limit of each clause of `specification`, as the readout shows it.
+
+    Parameters
+    ----------
+    specification : Specification
+        The lab's specification.
+    vehicle : Vehicle
+        The simulated vehicle (its speed limit).
+
+    Returns
+    -------
+    dict of str to str
+        HTML by clause of `CLAUSES`; ``"saturation"`` only when the specification forbids it.
+    """
+    s = specification
+    limits = {"overshoot": f"&le; {s.overshoot_max_pct:g} %",
+              "steady-state error": f"|e<sub>ss</sub>| &le; {100 * s.error_max:g} cm",
+              "speed": f"&le; {vehicle.speed_max:g} m/s ({vehicle.name} limit)",
+              "settling": f"within the {100 * s.band:g} % band by the end of the run"}
+    if not s.allow_saturation:
+        limits["saturation"] = "never"
+    return limits
 
 
 def _mark(clause: str, violations: Sequence[str]) -> str:
@@ -48,8 +75,8 @@ def readout_html(*, metrics: StepMetrics | None, violations: Sequence[str], limi
     violations : sequence of str
         ``specification.violations(metrics)``; each message starts with one of `CLAUSES`.
     limits : dict of str to str
-        The specification's limit per clause of `CLAUSES`, as text (``{"overshoot": "≤ 1 %", ...}``); a clause
-        missing from it is shown without a limit and without a mark.
+        The specification's limit per clause of `CLAUSES`, as HTML (`specification_limits`); a clause missing
+        from it is shown without a limit and without a mark.
     vehicle : Vehicle or None
         The simulated vehicle.
     step : float or None

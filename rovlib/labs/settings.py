@@ -31,7 +31,7 @@ from ..laws import PID, Controller
 from ..vehicles import VEHICLES, Vehicle, get_vehicle
 
 __all__ = ["Parameter", "LabSettings", "LAM", "DT", "RUN_LADDER", "TIME_CONSTANTS", "TRAVEL_FACTOR",
-           "closed_loop_poles", "run_length", "pair_poles", "weight_stops",
+           "closed_loop_poles", "run_length", "pair_poles", "weight_stops", "ziegler_nichols_pid",
            "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB", "LABS"]
 
 LAM = 0.1
@@ -288,13 +288,26 @@ FLC_LAB = LabSettings(name="flc", title="FLC alone", parameters=(_lam(1.0), STEP
 # --- FLC + PID --------------------------------------------------------------------------------------------------
 
 @lru_cache(maxsize=64)
-def _ziegler_nichols_pid(vehicle: str, lam: float) -> PID:
-    """Ziegler-Nichols PID of `vehicle` at `lam`, cached: the PID lab's readout shows it on every change."""
+def ziegler_nichols_pid(vehicle: str, lam: float) -> PID:
+    """The classic Ziegler-Nichols PID of a vehicle, cached: the PID lab's readout shows it on every change.
+
+    Parameters
+    ----------
+    vehicle : str
+        Vehicle name.
+    lam : float
+        FLC gain lambda > 0 [1/s].
+
+    Returns
+    -------
+    PID
+        ``rovlib.ziegler_nichols(vehicle, lam).pid``.
+    """
     return ziegler_nichols(vehicle, lam).pid
 
 
 def _pid_initial(vehicle: Vehicle) -> dict:
-    zn = _ziegler_nichols_pid(vehicle.name, LAM)
+    zn = ziegler_nichols_pid(vehicle.name, LAM)
     return {"kp": round(zn.kp, 1), "ki": round(zn.ki, 2), "kd": round(zn.kd, 1)}
 
 
@@ -305,7 +318,7 @@ def _pid_design(kp: float, ki: float, kd: float, lam: float, step: float, vehicl
 
 
 def _pid_classic(*, vehicle: str, lam: float, **_) -> PID:
-    return _ziegler_nichols_pid(get_vehicle(vehicle).name, lam)
+    return ziegler_nichols_pid(get_vehicle(vehicle).name, lam)
 
 
 _SIRI_PID = _pid_initial(VEHICLES["SIRI"])

@@ -143,7 +143,7 @@ class Lab(widgets.VBox):
             summary = readout.design_summary(self.controller, self.poles, initial, classic)
         violations = self.specification.violations(self.metrics) if self.metrics is not None else []
         vehicle = self.controller.model if self.controller is not None else None
-        limits = {"overshoot": f"&le; {self.specification.overshoot_max_pct:g} %"}
+        limits = readout.specification_limits(self.specification, vehicle) if vehicle is not None else {}
         self.readout.value = readout.readout_html(
             metrics=self.metrics, violations=violations, limits=limits, vehicle=vehicle, step=values["step"],
             t_final=self.t_final, message=message, summary=summary)
