@@ -197,7 +197,7 @@ def run_length(controller: Controller, step: float) -> float:
 
     Examples
     --------
-    >>> run_length(Controller("SIRI", 0.1), 8.0)   # 8 / 0.1 + 1.5 * 8 / 0.62 = 99 s
+    >>> run_length(Controller("SIRI", 0.1), 8.0)   # 8 / 0.1 + 1.5 * 8 / 1.15 = 90 s
     120.0
     """
     poles = closed_loop_poles(controller)
