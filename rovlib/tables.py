@@ -14,11 +14,11 @@ from typing import TYPE_CHECKING, Mapping, Sequence
 
 import numpy as np
 
-from .laws import PID, StateFeedback
 from .vehicles import KGF, get_vehicle
 
 if TYPE_CHECKING:
     from .designs import FLCStepLimits, ZieglerNichols
+    from .laws import PID, StateFeedback
     from .metrics import StepMetrics
     from .paper import ClosedLoop, PrintedDesign
     from .specification import Specification
@@ -205,13 +205,12 @@ def format_poles(poles) -> str:
     return ", ".join(parts)
 
 
-def _state_feedback_gains(outer: PID | StateFeedback) -> tuple[float, float, float]:
-    """``K`` of ``v = -K x_a`` for a state feedback, and ``(kp, kd, -ki)`` for a PID (the same loop, see `laws`)."""
-    if isinstance(outer, StateFeedback):
-        return tuple(float(k) for k in outer.K)
-    if isinstance(outer, PID):
-        return outer.kp, outer.kd, -outer.ki
-    raise TypeError(f"outer must be a PID or a StateFeedback; got {type(outer).__name__}")
+def _state_feedback_gains(outer: PID | StateFeedback | None) -> tuple[float | None, ...]:
+    """``K`` of ``v = -K x_a`` read from the outer loop's law: a PID shows as ``(kp, kd, -ki)``; none as dashes."""
+    if outer is None:
+        return (None, None, None)
+    law = outer.law
+    return law.k_error, law.k_speed, -law.k_integral
 
 
 def _key(key) -> tuple:

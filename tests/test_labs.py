@@ -113,7 +113,8 @@ def test_flc_lab_verdict_matches_the_analytic_response(vehicle):
         broken = {c for c in expected if any(v.startswith(c) for v in lab.specification.violations(lab.metrics))}
         assert broken == {c for c, fails in expected.items() if fails}, (vehicle.name, lam, depth)
         assert lab.passed == (not any(expected.values()))
-        assert lab.metrics.peak_speed == pytest.approx(depth * lam / math.e, rel=1e-4)
+        # Sampled on the lab's 0.2 s grid: the peak at t = 1/lam may fall between samples.
+        assert lab.metrics.peak_speed == pytest.approx(depth * lam / math.e, rel=(lam * settings.DT)**2)
         assert lab.metrics.overshoot_pct < 1e-6
     assert checked >= 3
 
@@ -346,7 +347,8 @@ def test_lab_modules_have_docstrings_all_and_numpydoc(module):
             continue
         assert obj.__doc__ and obj.__doc__.strip(), f"{module.__name__}.{name} has no docstring"
         with warnings.catch_warnings():
-            warnings.simplefilter("error", UserWarning)
+            warnings.simplefilter("error", UserWarning)            # numpydoc: a malformed section
+            warnings.simplefilter("ignore", DeprecationWarning)    # ipywidgets' deprecated class attributes
             doc = ClassDoc(obj) if inspect.isclass(obj) else FunctionDoc(obj)
         if inspect.isfunction(obj):
             documented = {n.strip() for p in doc["Parameters"] for n in p.name.split(":")[0].split(",")}

@@ -17,21 +17,19 @@ import rovlib as rl
 from rovlib import plotting
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+@pytest.fixture
+def analytic_response(make_response):
+    """``(vehicle, lam, depth, t_final, dt) -> Response``: the exact FLC step ``e = r (1 + lam t) exp(-lam t)``.
 
-
-def analytic_response(vehicle, lam, depth, t_final=100.0, dt=0.5, thrust_max=None):
-    """The exact FLC step response ``e = r (1 + lam t) exp(-lam t)``, with the thrust it takes, as a Response."""
-    t = np.arange(0.0, t_final + dt / 2, dt)
-    z = depth * (1.0 - (1.0 + lam * t) * np.exp(-lam * t))
-    w = depth * lam**2 * t * np.exp(-lam * t)
-    u_cmd = vehicle.mass * depth * lam**2 * (1.0 - lam * t) * np.exp(-lam * t) + vehicle.drag * w * np.abs(w)
-    u = np.clip(u_cmd, -vehicle.thrust_max, vehicle.thrust_max)
-    return rl.Response(t=t, z=z, w=w, u=u, u_cmd=u_cmd, r=np.full_like(t, depth), z_measured=z,
-                       integral=np.zeros_like(t), vehicle=vehicle)
+    The thrust is what that path takes, ``m z'' + c z'|z'|``; the conftest builder clips it to the limit.
+    """
+    def build(vehicle, lam, depth, t_final=100.0, dt=0.5):
+        t = np.arange(0.0, t_final + dt / 2, dt)
+        z = depth * (1.0 - (1.0 + lam * t) * np.exp(-lam * t))
+        w = depth * lam**2 * t * np.exp(-lam * t)
+        u_cmd = vehicle.mass * depth * lam**2 * (1.0 - lam * t) * np.exp(-lam * t) + vehicle.drag * w * np.abs(w)
+        return make_response(t, z, vehicle=vehicle, u_cmd=u_cmd, r=np.full_like(t, depth))
+    return build
 
 
 def test_importing_plotting_does_not_switch_the_backend():
@@ -47,7 +45,7 @@ def test_importing_plotting_does_not_switch_the_backend():
     assert result.stdout.strip() == "ok"
 
 
-def test_plot_response_draws_the_response_its_limits_and_the_saturated_times():
+def test_plot_response_draws_the_response_its_limits_and_the_saturated_times(analytic_response):
     vehicle, lam, depth = rl.SIRI, 0.5, 8.0      # initial demand m lam^2 r = 247 N > 96 N: saturates early
     response = analytic_response(vehicle, lam, depth, t_final=40.0, dt=0.1)
     figure = plotting.plot_response(response, title="t")
@@ -66,7 +64,7 @@ def test_plot_response_draws_the_response_its_limits_and_the_saturated_times():
     assert bottom > top   # depth points down
 
 
-def test_update_replaces_the_data_and_applies_the_limits():
+def test_update_replaces_the_data_and_applies_the_limits(analytic_response):
     figure = plotting.plot_response(analytic_response(rl.SIRI, 0.1, 8.0))
     other = analytic_response(rl.RRC, 0.2, 3.0, t_final=60.0)
     limits = ((0.0, 60.0), (4.0, -0.5), (-0.3, 0.3), (-80.0, 80.0))
@@ -80,7 +78,7 @@ def test_update_replaces_the_data_and_applies_the_limits():
         assert tuple(ax.get_ylim()) == expected
 
 
-def test_plot_responses_overlays_each_response_and_checks_its_arguments():
+def test_plot_responses_overlays_each_response_and_checks_its_arguments(analytic_response):
     runs = [analytic_response(rl.NEROV, lam, 8.0) for lam in (0.05, 0.1, 0.2)]
     figure = plotting.plot_responses(runs, ["a", "b", "c"])
     depth_lines = {line.get_label(): line for line in figure.axes[0].get_lines()}
@@ -129,7 +127,7 @@ def test_plot_open_loop_draws_speeds_terminal_speeds_and_limits():
         plotting.plot_open_loop([])
 
 
-def test_plot_metric_sweep_shows_the_metrics_it_is_given():
+def test_plot_metric_sweep_shows_the_metrics_it_is_given(analytic_response):
     lams = (0.05, 0.1, 0.2)
     metrics = [rl.step_metrics(analytic_response(rl.SIRI, lam, 8.0, t_final=200.0, dt=0.05)) for lam in lams]
     fig = plotting.plot_metric_sweep(lams, metrics, xlabel="λ [1/s]", thrust_max=rl.SIRI.thrust_max)
@@ -144,7 +142,7 @@ def test_plot_metric_sweep_shows_the_metrics_it_is_given():
         plotting.plot_metric_sweep([1.0], [], xlabel="x")
 
 
-def test_plot_tracking_has_one_column_per_vehicle():
+def test_plot_tracking_has_one_column_per_vehicle(analytic_response):
     runs = {name: {"slow": analytic_response(v, 0.05, 8.0), "fast": analytic_response(v, 0.1, 8.0)}
             for name, v in (("SIRI", rl.SIRI), ("RRC", rl.RRC))}
     fig = plotting.plot_tracking(runs)

@@ -17,15 +17,19 @@ from rovlib.tuning import fastest_feasible
 LAM = 0.1
 
 
-def analytic_response(vehicle, lam, depth, t_final=150.0, dt=0.05):
-    """The exact FLC step response ``e = r (1 + lam t) exp(-lam t)``, with the thrust it takes, as a Response."""
-    t = np.arange(0.0, t_final + dt / 2, dt)
-    z = depth * (1.0 - (1.0 + lam * t) * np.exp(-lam * t))
-    w = depth * lam**2 * t * np.exp(-lam * t)
-    u_cmd = vehicle.mass * depth * lam**2 * (1.0 - lam * t) * np.exp(-lam * t) + vehicle.drag * w * np.abs(w)
-    u = np.clip(u_cmd, -vehicle.thrust_max, vehicle.thrust_max)
-    return rl.Response(t=t, z=z, w=w, u=u, u_cmd=u_cmd, r=np.full_like(t, depth), z_measured=z,
-                       integral=np.zeros_like(t), vehicle=vehicle)
+@pytest.fixture
+def analytic_response(make_response):
+    """``(vehicle, lam, depth, t_final, dt) -> Response``: the exact FLC step ``e = r (1 + lam t) exp(-lam t)``.
+
+    The thrust is what that path takes, ``m z'' + c z'|z'|``; the conftest builder clips it to the limit.
+    """
+    def build(vehicle, lam, depth, t_final=150.0, dt=0.05):
+        t = np.arange(0.0, t_final + dt / 2, dt)
+        z = depth * (1.0 - (1.0 + lam * t) * np.exp(-lam * t))
+        w = depth * lam**2 * t * np.exp(-lam * t)
+        u_cmd = vehicle.mass * depth * lam**2 * (1.0 - lam * t) * np.exp(-lam * t) + vehicle.drag * w * np.abs(w)
+        return make_response(t, z, vehicle=vehicle, u_cmd=u_cmd, r=np.full_like(t, depth))
+    return build
 
 
 # --- Table and number formatting ---------------------------------------------------------------------------------
@@ -97,7 +101,7 @@ def _pole_gains(vehicle, lam, poles):
 
 
 def _family(vehicle):
-    return lambda s: rl.pole_placement(vehicle, LAM, [-s, -1.05 * s, -0.004 * s])
+    return lambda s: rl.pole_placement(vehicle, LAM, [-s, -1.05 * s, -5e-4 * s])
 
 
 def test_tuning_table_shows_the_best_design_its_limits_and_infeasible_scans():
@@ -105,7 +109,7 @@ def test_tuning_table_shows_the_best_design_its_limits_and_infeasible_scans():
     bad = fastest_feasible(rl.NEROV, LAM, _family(rl.NEROV), [2.0], t_final=300.0)
     assert good.best is not None and bad.best is None
     s = good.best.parameter
-    poles = {"SIRI": [-s, -1.05 * s, -0.004 * s]}
+    poles = {"SIRI": [-s, -1.05 * s, -5e-4 * s]}
     table = tables.tuning_table({"SIRI": good, "NEROV": bad}, parameter="s [1/s]", poles=poles)
     row = table.rows[0]
     assert row[:3] == ("SIRI", s, format_poles(poles["SIRI"]))
@@ -132,7 +136,7 @@ def test_candidates_table_lists_every_candidate_with_its_verdict():
     def family(s):
         if s < 0:
             raise ValueError("negative scale")
-        return rl.pole_placement(rl.SIRI, LAM, [-s, -1.05 * s, -0.004 * s])
+        return rl.pole_placement(rl.SIRI, LAM, [-s, -1.05 * s, -5e-4 * s])
 
     tuning = fastest_feasible(rl.SIRI, LAM, family, [-1.0, 0.1, 2.0], t_final=300.0)
     table = tables.candidates_table(tuning, parameter="s [1/s]")
@@ -144,7 +148,7 @@ def test_candidates_table_lists_every_candidate_with_its_verdict():
     assert table.rows[2][6].startswith(("overshoot", "speed", "saturation"))
 
 
-def test_metrics_table_against_the_analytic_flc_response():
+def test_metrics_table_against_the_analytic_flc_response(analytic_response):
     metrics = {name: rl.step_metrics(analytic_response(v, LAM, 8.0)) for name, v in (("SIRI", rl.SIRI),
                                                                                      ("RRC", rl.RRC))}
     table = tables.metrics_table(metrics)
@@ -157,7 +161,7 @@ def test_metrics_table_against_the_analytic_flc_response():
     assert table.rows[1][5] is True   # RRC: 0.294 m/s over its 0.2 m/s
 
 
-def test_settling_table_puts_the_analytic_time_next_to_the_measured_one():
+def test_settling_table_puts_the_analytic_time_next_to_the_measured_one(analytic_response):
     lams, bands = (0.05, 0.1), (0.02, 0.05)
     runs = {lam: analytic_response(rl.SIRI, lam, 8.0, t_final=200.0, dt=0.01) for lam in lams}
     measured = {lam: [rl.step_metrics(runs[lam], band=b) for b in bands] for lam in lams}
@@ -170,7 +174,7 @@ def test_settling_table_puts_the_analytic_time_next_to_the_measured_one():
         tables.settling_table(measured, {lam: [1.0] for lam in lams})
 
 
-def test_step_limits_table_reports_the_limits_and_what_the_test_step_breaks():
+def test_step_limits_table_reports_the_limits_and_what_the_test_step_breaks(analytic_response):
     limits = {v.name: rl.flc_step_limits(v, LAM) for v in rl.VEHICLES.values()}
     metrics = {v.name: rl.step_metrics(analytic_response(v, LAM, 8.0, t_final=200.0)) for v in rl.VEHICLES.values()}
     table = tables.step_limits_table(limits, metrics, rl.PAPER_SPECIFICATION)

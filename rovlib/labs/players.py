@@ -16,11 +16,11 @@ from matplotlib.animation import FuncAnimation
 
 from ..metrics import step_metrics
 from ..simulation import simulate
+from ..specification import PAPER_SPECIFICATION
 from ..vehicles import get_vehicle
 from .render import LabFigure, axis_limits
 from .settings import (DT, FLC_LAB, LAM, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, LabSettings,
                        ziegler_nichols_pid)
-from .widget import PAPER_SPECIFICATION
 
 __all__ = ["flc_scrubber", "pid_scrubber", "pole_placement_scrubber", "lqr_scrubber"]
 
@@ -33,7 +33,7 @@ def _scrubber(lab: LabSettings, frames: Sequence[tuple[str, dict]], dpi: int) ->
     t_final = max(t for _, t in designs)
     responses = [simulate(c.model, c, values["step"], t_final, dt=DT)
                  for (c, _), (_, values) in zip(designs, frames)]
-    metrics = [step_metrics(r) for r in responses]
+    metrics = [step_metrics(r, band=PAPER_SPECIFICATION.band) for r in responses]
     figure = LabFigure(responses[0], lab.title, top=0.83, title_size=9.5)
     limits = axis_limits(responses, t_final)
 

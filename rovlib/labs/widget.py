@@ -19,8 +19,8 @@ import numpy as np
 
 from ..metrics import step_metrics
 from ..simulation import simulate
+from ..specification import PAPER_SPECIFICATION
 from ..tables import format_poles
-from ..tuning import Specification
 from . import readout
 from .controls import controls as make_controls
 from .render import Renderer
@@ -30,12 +30,11 @@ if TYPE_CHECKING:
     from ..laws import Controller
     from ..metrics import StepMetrics
     from ..simulation import Response
+    from ..specification import Specification
     from ..vehicles import Vehicle
     from .settings import LabSettings
 
 __all__ = ["Lab"]
-
-PAPER_SPECIFICATION = Specification()
 
 
 class Lab(widgets.VBox):
@@ -80,7 +79,7 @@ class Lab(widgets.VBox):
     def __init__(self, settings: LabSettings, vehicle: Vehicle | str = "SIRI") -> None:
         self.settings = settings
         self.controls = make_controls(settings.parameters_for(vehicle))
-        self.specification = PAPER_SPECIFICATION
+        self.specification: Specification = PAPER_SPECIFICATION
         self.image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%", height="auto"))
         self.readout = widgets.HTML()
         self.controller: Controller | None = None
@@ -124,7 +123,7 @@ class Lab(widgets.VBox):
                             "The figure shows the saturated nonlinear simulation.")
         try:
             response = simulate(self.controller.model, self.controller, values["step"], self.t_final, dt=DT)
-            metrics = step_metrics(response)
+            metrics = step_metrics(response, band=self.specification.band)
         except ValueError as err:
             self._report(values, f"{self.message} Simulation failed: {err}".strip())
             return
