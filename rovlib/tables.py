@@ -20,14 +20,14 @@ if TYPE_CHECKING:
     from .designs import FLCStepLimits, ZieglerNichols
     from .laws import PID, StateFeedback
     from .metrics import StepMetrics
-    from .paper import ClosedLoop, PrintedDesign
+    from .paper import ClosedLoop, DesignResult, PrintedDesign
     from .specification import Specification
     from .tuning import Tuning
     from .vehicles import Vehicle
 
 __all__ = ["Table", "fmt", "format_poles", "vehicle_table", "ziegler_nichols_table", "tuning_table",
            "metrics_table", "settling_table", "step_limits_table", "state_feedback_table", "candidates_table",
-           "printed_table", "routh_table"]
+           "printed_table", "routh_table", "design_results_table"]
 
 
 def fmt(value: float, spec: str = ".3g") -> str:
@@ -462,3 +462,46 @@ def routh_table(loops: Mapping[tuple[str, str], ClosedLoop], *, caption: str | N
             for (d, n), loop in loops.items()]
     return Table(("design", "vehicle", "a2 a1", "a0", "Routh stable", "poles [1/s]"), rows,
                  ("", "", ".3g", ".3g", "", ""), caption=caption)
+
+
+def design_results_table(results: Sequence[DesignResult], *, printed_settling: Sequence[float] | None = None,
+                         caption: str | None = None) -> Table:
+    """Designs simulated on the standard step (`rovlib.paper.compare_designs`), one row each.
+
+    Parameters
+    ----------
+    results : sequence of DesignResult
+        The simulated designs.
+    printed_settling : sequence of float, optional
+        The paper's printed settling time [s] of each design, in the order of `results`; default no such column.
+    caption : str, optional
+        Caption shown above the table.
+
+    Returns
+    -------
+    Table
+        Columns: label, the outer loop's ``kp`` [N/m], ``kd`` [N s/m] and ``ki`` [N/(m s)] (read from its law),
+        whether the linear loop is stable, overshoot [%], 2 % settling time [s], peak speed and its limit [m/s],
+        peak thrust and its limit [N], saturated time [%] (and the printed t_s [s]).
+
+    Raises
+    ------
+    ValueError
+        If `printed_settling` does not have one entry per result.
+    """
+    if printed_settling is not None and len(printed_settling) != len(results):
+        raise ValueError(f"printed_settling must have one entry per result ({len(results)}); "
+                         f"got {len(printed_settling)}")
+    rows = []
+    for k, r in enumerate(results):
+        law, m = r.outer.law, r.metrics
+        rows.append([r.label, law.k_error, law.k_speed, law.k_integral, r.closed_loop.stable, m.overshoot_pct,
+                     m.settling_time, m.peak_speed, m.speed_max, m.peak_thrust, m.thrust_max,
+                     100.0 * m.saturated_fraction, *([printed_settling[k]] if printed_settling is not None else [])])
+    headers = ["design / vehicle", "kp [N/m]", "kd [N s/m]", "ki [N/(m s)]", "stable", "overshoot [%]",
+               "t_s 2 % [s]", "peak speed [m/s]", "limit [m/s]", "peak thrust [N]", "limit [N]", "saturated [%]"]
+    formats = ["", ".3g", ".3g", ".3g", "", ".2f", ".1f", ".3f", ".2g", ".1f", ".1f", ".1f"]
+    if printed_settling is not None:
+        headers.append("printed t_s [s]")
+        formats.append(".1f")
+    return Table(headers, rows, formats, caption=caption)

@@ -211,3 +211,19 @@ def test_printed_table_and_routh_table_follow_table_1():
         eigenvalues = np.linalg.eigvals(system.A - system.B @ np.array([[design.kp, design.kd, -design.ki]]))
         assert row[4] == bool(np.all(eigenvalues.real < 0))
         assert row[5] == format_poles(eigenvalues)
+
+
+def test_design_results_table_shows_each_simulated_design_with_its_limits():
+    designs = {("PID", "SIRI"): rl.PID(2.0, 0.01, 5.0), ("PP", "RRC"): rl.pole_placement(rl.RRC, LAM, [-0.1, -0.11,
+                                                                                                     -0.001])}
+    _, results = paper.compare_designs(designs, LAM, printed=False)
+    table = tables.design_results_table(results, printed_settling=[56.2, 63.2])
+    pid, pp = table.rows
+    assert pid[:4] == ["PID / SIRI", 2.0, 5.0, 0.01]
+    K = designs[("PP", "RRC")].K
+    assert pp[1:4] == pytest.approx([K[0], K[1], -K[2]])
+    assert pp[8] == rl.RRC.speed_max and pp[10] == rl.RRC.thrust_max and pp[-1] == 63.2
+    system = rl.augment(rl.error_model(rl.RRC, LAM))
+    assert pp[4] == bool(np.all(np.linalg.eigvals(system.A - system.B @ K[np.newaxis, :]).real < 0))
+    with pytest.raises(ValueError, match="one entry per result"):
+        tables.design_results_table(results, printed_settling=[1.0])
