@@ -7,7 +7,7 @@ common time axis and fixed limits, as a `matplotlib.animation` JavaScript player
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -19,8 +19,10 @@ from ..simulation import simulate
 from ..specification import PAPER_SPECIFICATION
 from ..vehicles import get_vehicle
 from .render import LabFigure, axis_limits
-from .settings import (DT, FLC_LAB, LAM, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, LabSettings,
-                       ziegler_nichols_pid)
+from .settings import DT, FLC_LAB, LAM, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, ziegler_nichols_pid
+
+if TYPE_CHECKING:
+    from .settings import LabSettings
 
 __all__ = ["flc_scrubber", "pid_scrubber", "pole_placement_scrubber", "lqr_scrubber"]
 

@@ -22,13 +22,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from functools import lru_cache
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from ..designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from ..laws import PID, Controller
-from ..vehicles import VEHICLES, Vehicle, get_vehicle
+from ..vehicles import VEHICLES, get_vehicle
+
+if TYPE_CHECKING:
+    from ..vehicles import Vehicle
 
 __all__ = ["Parameter", "LabSettings", "LAM", "DT", "RUN_LADDER", "TIME_CONSTANTS", "TRAVEL_FACTOR",
            "closed_loop_poles", "run_length", "pair_poles", "weight_stops", "ziegler_nichols_pid",
