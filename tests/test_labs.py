@@ -6,9 +6,11 @@ tight `scipy.integrate.solve_ivp` of the plant under a PID written out here, and
 """
 
 import ast
+import dataclasses
 import importlib
 import inspect
 import io
+import json
 import math
 import pathlib
 import pkgutil
@@ -304,6 +306,13 @@ def test_settings_are_consistent_data(lab):
         controller, t_final = lab.design(**lab.defaults(vehicle))
         assert controller.model.name == vehicle
         assert t_final in settings.RUN_LADDER
+
+
+def test_settings_parameters_are_plain_json_data_for_the_web_labs():
+    for lab in settings.LABS.values():
+        for vehicle in rl.VEHICLES:
+            data = [dataclasses.asdict(p) for p in lab.parameters_for(vehicle)]
+            assert json.loads(json.dumps(data)) == [{**d, "options": list(d["options"])} for d in data]
 
 
 @pytest.mark.parametrize("builder", BUILDERS, ids=lambda b: b.__name__)
