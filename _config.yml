@@ -48,6 +48,8 @@ sphinx:
   config:
     html_static_path: [_vendor, book/_ext/static]
     html_css_files: [rov-book.css]
+    # the browser asks every page for an icon; without one it logs a 404 in the console
+    html_favicon: book/_ext/static/favicon.svg
     # MathJax also typesets $$...$$ in HTML outputs (python-control's transfer functions), as Jupyter does
     myst_mathjax_classes: "tex2jax_process|mathjax_process|math|output_area|text_html"
     mathjax_path: mathjax/tex-chtml.js
