@@ -109,4 +109,4 @@ class Specification:
 
 
 PAPER_SPECIFICATION = Specification()
-"""The paper's specification: overshoot <= 1 %, |final error| <= 1 cm, the speed limit, no saturation, 2 % band."""
+"""The paper's specification: overshoot <= 1 %, ``|final error| <= 1 cm``, the speed limit, no saturation, 2 % band."""
