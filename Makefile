@@ -18,7 +18,7 @@ WM := node_modules/@jupyter-widgets/html-manager
 # Without npm there is nothing to vendor: the build falls back to the CDN defaults and says so in one line.
 VENDOR_DEP := $(if $(shell command -v npm),$(VENDOR_STAMP))
 
-.PHONY: book test test-browser lab bench clean
+.PHONY: book test test-browser lab bench clean student test-student pdf
 
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -68,6 +68,35 @@ lab: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python bench/simulate.py
 	$(BIN)/python bench/labs.py
+
+# --- Editions: the student edition (no solutions) and the PDF (branch i12) -----------------------------------------
+STUDENT_CONFIG := _config-student.yml
+STUDENT_HTML := _build/student/html
+PDF := _build/latex/book.pdf
+
+# _config-student.yml is _config.yml with sphinx-exercise's hide_solutions true and html_copy_source false (the copied
+# sources hold the solutions), nothing else; it is committed so that plain `jupyter-book build` can use it.
+$(STUDENT_CONFIG): _config.yml
+	sed -e '1i # GENERATED from _config.yml by `make student`: no solutions, no copied sources. Edit _config.yml.' \
+	  -e 's/^    hide_solutions: false$$/    hide_solutions: true/' \
+	  -e 's/^    html_copy_source: true$$/    html_copy_source: false/' _config.yml > $@
+	grep -q '^    hide_solutions: true$$' $@ && grep -q '^    html_copy_source: false$$' $@
+
+## make student: the student edition, every solution left out of the HTML files, into _build/student/html
+student: $(STAMP) $(VENDOR_DEP) $(STUDENT_CONFIG)
+	$(BIN)/jupyter-book build . --all --warningiserror --keep-going --config $(STUDENT_CONFIG) \
+	  --path-output _build/student
+	rm -rf $(STUDENT_HTML) && mv _build/student/_build/html $(STUDENT_HTML)
+
+## make test-student: the browser tests on the student edition (build it first with make student)
+test-student: $(STAMP)
+	BOOK_HTML=$(STUDENT_HTML) $(BIN)/pytest tests/browser
+
+## make pdf: the whole book as one PDF, _build/latex/book.pdf (XeLaTeX; the TeX Live packages are in the README)
+pdf: $(STAMP)
+	$(BIN)/jupyter-book build . --builder pdflatex --all --warningiserror --keep-going
+	test -s $(PDF)
+# --- end of the editions block --------------------------------------------------------------------------------------
 
 clean:
 	rm -rf _build .pytest_cache $(VENDOR)

@@ -30,6 +30,12 @@ launch_buttons:
   jupyterhub_url: https://hub.example.edu
   colab_url: https://colab.research.google.com
 
+# The PDF (`make pdf`, `jupyter-book build . --builder pdflatex`; sphinx-jupyterbook-latex typesets it with XeLaTeX):
+# one file, _build/latex/book.pdf. The LaTeX options are under sphinx.config below (latex_*).
+latex:
+  latex_documents:
+    targetname: book.tex
+
 html:
   use_repository_button: true
   use_issues_button: true
@@ -41,11 +47,17 @@ sphinx:
   # incomplete (no npm), book/_ext/offline_assets.py restores the CDN defaults and says so in one line.
   local_extensions:
     offline_assets: book/_ext
+    print_edition: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
     - sphinx_exercise
   config:
+    # Student edition: sphinx-exercise leaves every {solution} out of the built files, and no page source (which holds
+    # the solutions) is copied. _config-student.yml is this file with these two values flipped (make student
+    # regenerates it; tests/browser/test_editions.py checks that nothing else differs).
+    hide_solutions: false
+    html_copy_source: true
     html_static_path: [_vendor, book/_ext/static]
     html_css_files: [rov-book.css]
     # MathJax also typesets $$...$$ in HTML outputs (python-control's transfer functions), as Jupyter does
@@ -68,3 +80,24 @@ sphinx:
     autodoc_typehints: none
     add_module_names: false
     html_show_sourcelink: false
+    # PDF (make pdf). jupyterBook.cls wants bbm.sty (only in the 1.4 GB texlive-fonts-extra): a two-line shim
+    # (\mathbbm as \mathbb) is copied beside the .tex instead. The index is sorted by makeindex, not xindy. Long code
+    # lines wrap, also inside words, instead of running off the page; tables and figures stay inside the margins.
+    latex_additional_files: [book/_ext/latex/bbm.sty]
+    latex_use_xindy: false
+    latex_show_urls: footnote
+    # Markdown outputs (rovlib's tables) are parsed as MyST, so that the PDF gets real tables; the HTML builders
+    # keep choosing the same outputs' text/html.
+    nb_render_markdown_format: myst
+    latex_elements:
+      papersize: a4paper
+      pointsize: 11pt
+      # printed one-sided: chapters start on the next page, not the next right-hand one (no blank pages)
+      extraclassoptions: openany,oneside
+      # tables in small print; book/_ext/print_edition.py sizes their columns for it
+      preamble: |
+        \makeatletter
+        \g@addto@macro\sphinxattablestart{\footnotesize}
+        \g@addto@macro\sphinxatlongtablestart{\footnotesize}
+        \makeatother
+      sphinxsetup: "verbatimwrapslines=true, verbatimforcewraps=true, verbatimmaxoverfull=1, verbatimhintsturnover=false"

@@ -1,0 +1,104 @@
+# GENERATED from _config.yml by `make student`: no solutions, no copied sources. Edit _config.yml.
+# Jupyter Book 1 configuration. `make book` builds it with warnings as errors.
+title: "Depth Control of ROVs by Feedback Linearization"
+author: "The rovlib authors"
+copyright: "2026"
+only_build_toc_files: true
+exclude_patterns: [_build, .venv, node_modules, _vendor, README.md, bench, tests, .pytest_cache, "**/.ipynb_checkpoints"]
+
+execute:
+  execute_notebooks: force
+  timeout: 300
+  allow_errors: false
+  stderr_output: error
+
+parse:
+  myst_enable_extensions: [amsmath, colon_fence, deflist, dollarmath, html_image, substitution]
+
+bibtex_bibfiles:
+  - book/references.bib
+
+# Where the book's source lives: the repository button and the launch buttons build their links from it.
+repository:
+  url: https://github.com/rov-depth-control/rov-depth-book
+  path_to_book: .
+  branch: main
+
+# Launch buttons open a chapter on a live kernel. An instructor sets jupyterhub_url to the course's own hub.
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: https://mybinder.org
+  jupyterhub_url: https://hub.example.edu
+  colab_url: https://colab.research.google.com
+
+# The PDF (`make pdf`, `jupyter-book build . --builder pdflatex`; sphinx-jupyterbook-latex typesets it with XeLaTeX):
+# one file, _build/latex/book.pdf. The LaTeX options are under sphinx.config below (latex_*).
+latex:
+  latex_documents:
+    targetname: book.tex
+
+html:
+  use_repository_button: true
+  use_issues_button: true
+  use_edit_page_button: false
+
+sphinx:
+  # Offline: `make book` copies MathJax, require.js and the widget manager from the pinned npm packages into
+  # _vendor/ (see the Makefile); the paths below are relative to _static/ in the built HTML. If _vendor/ is
+  # incomplete (no npm), book/_ext/offline_assets.py restores the CDN defaults and says so in one line.
+  local_extensions:
+    offline_assets: book/_ext
+    print_edition: book/_ext
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
+    - sphinx_exercise
+  config:
+    # Student edition: sphinx-exercise leaves every {solution} out of the built files, and no page source (which holds
+    # the solutions) is copied. _config-student.yml is this file with these two values flipped (make student
+    # regenerates it; tests/browser/test_editions.py checks that nothing else differs).
+    hide_solutions: true
+    html_copy_source: false
+    html_static_path: [_vendor, book/_ext/static]
+    html_css_files: [rov-book.css]
+    # MathJax also typesets $$...$$ in HTML outputs (python-control's transfer functions), as Jupyter does
+    myst_mathjax_classes: "tex2jax_process|mathjax_process|math|output_area|text_html"
+    mathjax_path: mathjax/tex-chtml.js
+    # the theme starts in light mode (no console error about an empty mode); readers can still switch
+    html_context:
+      default_mode: light
+    nb_ipywidgets_js:
+      requirejs/require.js: {}
+      html-manager/widgets-offline.js: {}
+      html-manager/embed-amd.js: {}
+    nb_execution_raise_on_error: true
+    nb_merge_streams: true
+    bibtex_reference_style: author_year
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true
+    napoleon_use_ivar: true
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    add_module_names: false
+    html_show_sourcelink: false
+    # PDF (make pdf). jupyterBook.cls wants bbm.sty (only in the 1.4 GB texlive-fonts-extra): a two-line shim
+    # (\mathbbm as \mathbb) is copied beside the .tex instead. The index is sorted by makeindex, not xindy. Long code
+    # lines wrap, also inside words, instead of running off the page; tables and figures stay inside the margins.
+    latex_additional_files: [book/_ext/latex/bbm.sty]
+    latex_use_xindy: false
+    latex_show_urls: footnote
+    # Markdown outputs (rovlib's tables) are parsed as MyST, so that the PDF gets real tables; the HTML builders
+    # keep choosing the same outputs' text/html.
+    nb_render_markdown_format: myst
+    latex_elements:
+      papersize: a4paper
+      pointsize: 11pt
+      # printed one-sided: chapters start on the next page, not the next right-hand one (no blank pages)
+      extraclassoptions: openany,oneside
+      # tables in small print; book/_ext/print_edition.py sizes their columns for it
+      preamble: |
+        \makeatletter
+        \g@addto@macro\sphinxattablestart{\footnotesize}
+        \g@addto@macro\sphinxatlongtablestart{\footnotesize}
+        \makeatother
+      sphinxsetup: "verbatimwrapslines=true, verbatimforcewraps=true, verbatimmaxoverfull=1, verbatimhintsturnover=false"
