@@ -48,6 +48,7 @@ sphinx:
   local_extensions:
     offline_assets: book/_ext
     print_edition: book/_ext
+    accessible_html: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
@@ -60,6 +61,7 @@ sphinx:
     html_copy_source: true
     html_static_path: [_vendor, book/_ext/static]
     html_css_files: [rov-book.css]
+    html_js_files: [rov-book.js]
     # MathJax also typesets $$...$$ in HTML outputs (python-control's transfer functions), as Jupyter does
     myst_mathjax_classes: "tex2jax_process|mathjax_process|math|output_area|text_html"
     mathjax_path: mathjax/tex-chtml.js

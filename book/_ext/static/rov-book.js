@@ -1,0 +1,93 @@
+// The book's accessibility fixes for markup that the toolchain draws in the browser, where a stylesheet cannot reach
+// (checked by tests/browser/test_accessibility.py; the stylesheet is rov-book.css):
+// - a table or formula that scrolls sideways (a wide result table, a long formula on a phone) becomes a named,
+//   focusable region, so that a keyboard can reach and scroll it (axe: scrollable-region-focusable);
+// - the sliders of a lab's widget snapshot (ipywidgets) are named by their labels (axe: aria-input-field-name), and
+//   its figure gets alt text (ipywidgets' Image has no alt attribute);
+// - the frame slider of a lab's player (matplotlib's Animation.to_jshtml) gets a name (axe: label).
+(function () {
+  "use strict";
+  const SCROLLERS = ".bd-article .cell_output .output, .bd-article .cell_output table, .bd-article span.math, " +
+    ".bd-article div.math, .bd-article .pst-scrollable-table-container";
+  const LAB_FIGURE_ALT = "The lab's figure for the setting of its sliders: depth, vertical speed and thrust " +
+    "against time, with their limits";
+
+  function regionName(element) {
+    const table = element.matches("table") ? element : element.querySelector("table");
+    if (table) {
+      const caption = table.caption ? table.caption.textContent.trim() : "";
+      return (caption || "Table") + " (scrolls sideways)";
+    }
+    return "Formula (scrolls sideways)";
+  }
+
+  function scrollingAncestor(table) {
+    for (let e = table.parentElement; e && !e.matches(".bd-article"); e = e.parentElement) {
+      if (["auto", "scroll"].includes(getComputedStyle(e).overflowX)) return e;
+    }
+    return null;
+  }
+
+  function markScrollers() {
+    const candidates = new Set(document.querySelectorAll(SCROLLERS));
+    for (const table of document.querySelectorAll(".bd-article table")) {
+      const region = scrollingAncestor(table);
+      if (region) candidates.add(region);
+    }
+    for (const element of candidates) {
+      // a formula's box hides its overflow (the theme) until marked; 4 px is more than an accent's overhang
+      const math = element.matches("span.math");
+      const scrolls = element.scrollWidth > element.clientWidth + (math ? 4 : 1) &&
+        (math || ["auto", "scroll"].includes(getComputedStyle(element).overflowX));
+      if (scrolls && !element.classList.contains("rov-scrolls")) {
+        element.classList.add("rov-scrolls");
+        element.tabIndex = 0;
+        element.setAttribute("role", "region");
+        element.setAttribute("aria-label", regionName(element));
+      } else if (!scrolls && element.classList.contains("rov-scrolls")) {
+        element.classList.remove("rov-scrolls");
+        element.removeAttribute("tabindex");
+        element.removeAttribute("role");
+        element.removeAttribute("aria-label");
+      }
+    }
+  }
+
+  function nameWidgets() {
+    for (const slider of document.querySelectorAll(".bd-article .widget-slider")) {
+      const label = slider.querySelector(".widget-label");
+      const text = label ? label.textContent.trim() : "";
+      for (const handle of slider.querySelectorAll("[role='slider']:not([aria-label])")) {
+        handle.setAttribute("aria-label", text || "Lab parameter");
+      }
+    }
+    for (const image of document.querySelectorAll(".bd-article img.widget-image:not([alt])")) {
+      image.setAttribute("alt", LAB_FIGURE_ALT);
+    }
+    for (const input of document.querySelectorAll(".bd-article input.anim-slider:not([aria-label])")) {
+      input.setAttribute("aria-label", "Frame of the lab's player: move to step through the precomputed settings");
+    }
+  }
+
+  let pending = null;
+  function update() {
+    if (pending !== null) return;
+    pending = window.requestAnimationFrame(() => {
+      pending = null;
+      nameWidgets();
+      markScrollers();
+    });
+  }
+
+  function start() {
+    update();
+    if (window.MathJax && MathJax.startup && MathJax.startup.promise) MathJax.startup.promise.then(update);
+    const article = document.querySelector(".bd-article");
+    if (article) new MutationObserver(update).observe(article, {childList: true, subtree: true});
+    window.addEventListener("resize", update);
+    window.addEventListener("load", update);
+  }
+
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
+  else start();
+})();

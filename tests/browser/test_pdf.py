@@ -1,0 +1,96 @@
+"""The PDF (``make pdf``: Jupyter Book's LaTeX builder, ``_build/latex/book.pdf``) read back with poppler's pdftotext.
+
+Checked against the sources (tests/browser/sources.py), not against the build: a sane page count, every page title
+of ``_toc.yml`` in the text, no unresolved reference ("??"), every glued number the prose states, formatted as the
+role asks, each lab replaced by its static figure and the line saying where the live one is, and no raw reprs of
+widgets or HTML players. ``BOOK_PDF`` overrides the file; without it, or without pdftotext, the tests skip (fail
+under ``BROWSER_TESTS_REQUIRED``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from . import sources
+from .conftest import BOOK_DIR, stale_source, unavailable
+from .test_offline_book import PAGES
+
+BOOK_PDF = Path(os.environ.get("BOOK_PDF", BOOK_DIR / "_build" / "latex" / "book.pdf")).resolve()
+PAGE_RANGE = (60, 250)
+"""A sane length: the book printed at about 112 pages in December 2026."""
+
+LIVE_LINE = "The live lab, with its sliders, is in this chapter of the HTML edition"
+"""The start of the line book/_ext/print_edition.py prints under each lab's static figure."""
+
+
+def _normal(text: str) -> str:
+    # pdftotext gives ligatures and hyphenation back as the font has them; fold the ones that matter here
+    text = text.replace("\ufb01", "fi").replace("\ufb02", "fl").replace("\u2212", "-")
+    return " ".join(re.sub(r"(\w)-\n(\w)", r"\1\2", text).split())
+
+
+@pytest.fixture(scope="module")
+def pdf() -> Path:
+    if shutil.which("pdftotext") is None or shutil.which("pdfinfo") is None:
+        unavailable("PDF tests: pdftotext/pdfinfo are missing (Debian: poppler-utils)")
+    if not BOOK_PDF.is_file():
+        unavailable(f"PDF tests: no PDF at {BOOK_PDF}; `make pdf` builds it")
+    newer = stale_source(BOOK_PDF)
+    if newer is not None:
+        unavailable(f"PDF tests: the PDF is older than {newer.relative_to(BOOK_DIR)}; `make pdf` rebuilds it")
+    return BOOK_PDF
+
+
+@pytest.fixture(scope="module")
+def text(pdf: Path) -> str:
+    return _normal(subprocess.run(["pdftotext", str(pdf), "-"], check=True, capture_output=True, text=True).stdout)
+
+
+def test_page_count(pdf: Path) -> None:
+    info = subprocess.run(["pdfinfo", str(pdf)], check=True, capture_output=True, text=True).stdout
+    pages = int(re.search(r"^Pages:\s+(\d+)", info, re.MULTILINE).group(1))
+    assert PAGE_RANGE[0] <= pages <= PAGE_RANGE[1], f"{pages} pages, expected {PAGE_RANGE}"
+
+
+@pytest.mark.parametrize("docname", PAGES)
+def test_page_title_in_text(text: str, docname: str) -> None:
+    title = _normal(sources.title(sources.source_file(BOOK_DIR, docname)))
+    assert title.lower() in text.lower(), f"the title {title!r} of {docname} is not in the PDF's text"
+
+
+def test_no_unresolved_references(text: str) -> None:
+    found = [text[max(m.start() - 40, 0):m.end() + 20] for m in re.finditer(r"\?\?", text)]
+    assert not found, f"unresolved references (??) in the PDF: {found[:5]}"
+
+
+def test_glued_numbers_present(text: str) -> None:
+    glued = sources.glued_texts(BOOK_DIR)
+    assert len(glued) >= 10
+    missing = [f"{doc}: {key} = {value!r}" for doc, key, value in glued if _normal(value) not in text]
+    assert not missing, f"{len(missing)} of {len(glued)} glued values not in the PDF: {missing[:10]}"
+    assert "{glue" not in text
+
+
+def test_labs_printed_as_static_figures(text: str) -> None:
+    """One static figure (with its line) per lab: a code cell whose stored output is a widget view."""
+    labs = 0
+    for docname in PAGES:
+        path = sources.source_file(BOOK_DIR, docname)
+        if path.suffix == ".ipynb":
+            cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+            labs += sum(any("application/vnd.jupyter.widget-view+json" in o.get("data", {})
+                            for o in c.get("outputs", [])) for c in cells)
+    assert labs >= 1
+    assert text.count(_normal(LIVE_LINE)) == labs, f"{text.count(_normal(LIVE_LINE))} static labs, {labs} labs"
+
+
+def test_no_raw_outputs(text: str) -> None:
+    for raw in ("Lab(children=", "<IPython.core.display", "FloatSlider(", "widget-view+json"):
+        assert raw not in text, f"{raw!r} printed in the PDF"
