@@ -123,6 +123,8 @@ def axe_source(book_dir: Path) -> str | None:
 def audit_page(browser: Any, base_url: str, docname: str, axe: str, *, mode: str = "light",
                viewport: dict[str, int] = DESKTOP, printing: bool = False) -> Audit:
     """Load ``docname`` in ``mode`` ("light" or "dark") at ``viewport`` and audit it (see the module docstring)."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout  # imported here: conftest skips without it
+
     record = Audit(docname=docname, mode=mode, viewport=viewport)
     context = browser.new_context(viewport=viewport, service_workers="block", color_scheme=mode)
     context.set_default_timeout(TIMEOUT_MS)
@@ -131,7 +133,10 @@ def audit_page(browser: Any, base_url: str, docname: str, axe: str, *, mode: str
     page = context.new_page()
     try:
         page.goto(f"{base_url}{docname}.html", wait_until="load")
-        page.wait_for_load_state("networkidle")
+        try:
+            page.wait_for_load_state("networkidle")
+        except PlaywrightTimeout:  # a heuristic: on a loaded machine the widget manager may still be fetching
+            pass
         page.evaluate("async () => { if (window.MathJax && MathJax.startup && MathJax.startup.promise)"
                       " await MathJax.startup.promise; await document.fonts.ready; }")
         if printing:

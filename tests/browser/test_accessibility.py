@@ -20,8 +20,9 @@ from .test_offline_book import PAGES
 # The theme's own findings (sphinx-book-theme 1.3.0 on pydata-sphinx-theme), outside the book's content: rule id ->
 # cause. Measured with axe-core 4.14.1 on every page: see the README's accessibility note for the counts.
 THEME_KNOWN: dict[str, str] = {
-    "label-content-name-mismatch": "the header's search button is named 'Search' but shows 'Search Ctrl+K', and the "
-                                   "colour-mode button's name is not its visible text (pydata-sphinx-theme)",
+    "label-content-name-mismatch": "the two search buttons (header and sidebar) are named 'Search' but show 'Search "
+                                   "Ctrl + K', and the colour-mode button's name is not its visible text "
+                                   "(pydata-sphinx-theme): 3 nodes a page on a desktop, 1 on a phone",
 }
 
 
