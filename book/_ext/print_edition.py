@@ -4,10 +4,10 @@ live one is.
 A lab cell's output is a widget view (``application/vnd.jupyter.widget-view+json``), which only a browser with the
 widget manager can draw; the LaTeX builder has no use for it and myst-nb would print its ``text/plain`` repr
 (``Lab(children=(FloatSlider(...``). The notebook's saved widget state holds the lab's figure as drawn when the cell
-ran, at the default setting: the PNG value of its ``Image`` widget. When a page is read, this extension adds that
-PNG to the output's mime bundle as an ``image/png`` alternative, followed by one line saying where the live version
-is. myst-nb then picks, per builder, from its mime priority list: the HTML builders keep the widget (the PNG is never
-shown there), the LaTeX builder takes the PNG.
+ran, at the default setting: the PNG value of its ``Image`` widget. When a page is read, this extension puts that PNG,
+followed by one line saying where the live version is, after the lab's cell in an ``only:: latex`` block, read from
+the notebook as executed for this build (so it works too when the HTML book removes the widget's output and shows
+another lab there). In a LaTeX build the widget views themselves are left out.
 
 The scrubbable players (``Animation.to_jshtml``: raw HTML and JavaScript) cannot print at all: in a LaTeX build their
 cells are left out, input and output.
@@ -24,11 +24,11 @@ import base64
 import hashlib
 import json
 import os
-import re
 from pathlib import Path
 from typing import Any
 
 from docutils import nodes
+from sphinx import addnodes
 from sphinx.application import Sphinx
 from sphinx.transforms.post_transforms import SphinxPostTransform
 from sphinx.util import logging
@@ -36,6 +36,8 @@ from sphinx.util import logging
 logger = logging.getLogger(__name__)
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
+LAB_FIGURE_ALT = "The lab's figure at its default setting: depth, vertical speed and thrust against time, with their limits"
 LIVE_LINE = ("Static figure: the lab at its default setting. The live lab, with its sliders, is in this chapter of "
              "the HTML edition and in the notebook opened in Jupyter (make lab) or with a launch button.")
 """The line printed under each lab's static figure."""
@@ -44,17 +46,15 @@ _PLAYER_MARKERS = ("anim-slider", "_anim_img")
 """Strings by which the raw HTML of a scrubbable player (``Animation.to_jshtml``) is recognised."""
 
 
-def _widget_state(env: Any, docname: str) -> dict[str, Any]:
-    """The saved widget models of a notebook page (model id -> model), empty when it has none."""
-    js_files = getattr(env, "nb_metadata", {}).get(docname, {}).get("js_files", {})
-    entry = js_files.get("ipywidgets_state")
-    if not entry:
-        return {}
-    body = entry[1].get("body", "")
+def _executed_notebook(env: Any, docname: str) -> dict[str, Any] | None:
+    """The notebook as myst-nb executed it for this build (``<output folder>/<docname>.ipynb``), or None."""
+    path = Path(env.mystnb_config.output_folder).joinpath(*f"{docname}.ipynb".split("/"))
+    if not path.is_file():
+        return None
     try:
-        return json.loads(body).get("state", {})
+        return json.loads(path.read_text(encoding="utf-8"))
     except ValueError:
-        return {}
+        return None
 
 
 def _lab_png(state: dict[str, Any], model_id: str) -> bytes | None:
@@ -76,49 +76,55 @@ def _lab_png(state: dict[str, Any], model_id: str) -> bytes | None:
     return None
 
 
-_MODEL_ID = re.compile(r'"model_id"\s*:\s*"([0-9a-f]+)"')
-
-
-def _view_model_id(container: nodes.Element) -> str | None:
-    """The model id in a widget view's output (myst-nb renders it as a ``<script>`` holding the view's JSON)."""
-    match = _MODEL_ID.search(container.astext())
-    return match.group(1) if match else None
+def _view_ids(cell: dict[str, Any]) -> list[str]:
+    """The model ids of a code cell's widget-view outputs."""
+    ids = []
+    for output in cell.get("outputs", []):
+        view = output.get("data", {}).get(WIDGET_VIEW)
+        if isinstance(view, dict) and view.get("model_id"):
+            ids.append(view["model_id"])
+    return ids
 
 
 def add_static_lab_figures(app: Sphinx, doctree: nodes.document) -> None:
-    """Give every widget-view output the lab's PNG (and the live-version line) as an ``image/png`` alternative."""
+    """After every cell whose output is a lab (a widget view), put its PNG and the live-version line in an
+    ``only:: latex`` block.
+
+    The cell, its PNG and the widget state come from the notebook as executed for this build, so this works whether
+    the book shows the widget's output or removes it (``remove-output``: the HTML book draws another lab there).
+    """
     env = app.env
-    docname = env.docname
-    bundles = [b for b in doctree.findall(nodes.container) if b.get("nb_element") == "mime_bundle"]
-    if not bundles:
+    cells = [c for c in doctree.findall(nodes.container) if c.get("nb_element") == "cell_code"]
+    if not cells:
         return
-    state = _widget_state(env, docname)
+    notebook = _executed_notebook(env, env.docname)
+    if notebook is None:
+        return
+    state = (notebook.get("metadata", {}).get("widgets", {}).get(WIDGET_STATE, {}) or {}).get("state", {})
     if not state:
         return
     folder = Path(env.mystnb_config.output_folder)
-    for bundle in bundles:
-        types = [c.get("mime_type") for c in bundle.children]
-        if WIDGET_VIEW not in types or "image/png" in types:
+    for container in cells:
+        index = container.get("cell_index")
+        if not isinstance(index, int) or not 0 <= index < len(notebook["cells"]):
             continue
-        view = bundle.children[types.index(WIDGET_VIEW)]
-        model_id = _view_model_id(view)
-        png = _lab_png(state, model_id) if model_id else None
-        if png is None:
+        pngs = [png for png in map(lambda m: _lab_png(state, m), _view_ids(notebook["cells"][index])) if png]
+        if not pngs:
             continue
-        path = folder / f"lab-{hashlib.sha256(png).hexdigest()[:32]}.png"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        if not path.is_file():
-            path.write_bytes(png)
-        uri = "/" + os.path.relpath(path.resolve(), app.srcdir)
-        alternative = nodes.container(mime_type="image/png")
-        alternative += nodes.image(uri=uri, alt="The lab's figure at its default setting: depth, vertical speed "
-                                   "and thrust against time, with their limits")
-        alternative += nodes.paragraph(text=LIVE_LINE, classes=["lab-live-line"])
-        bundle += alternative
+        block = addnodes.only(expr="latex")
+        for png in pngs:
+            path = folder / f"lab-{hashlib.sha256(png).hexdigest()[:32]}.png"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            if not path.is_file():
+                path.write_bytes(png)
+            block += nodes.image(uri="/" + os.path.relpath(path.resolve(), app.srcdir), alt=LAB_FIGURE_ALT)
+        block += nodes.paragraph(text=LIVE_LINE, classes=["lab-live-line"])
+        container.parent.insert(container.parent.index(container) + 1, block)
 
 
 class DropPlayersInPrint(SphinxPostTransform):
-    """In a LaTeX build, leave out the cells whose output is a scrubbable player (raw HTML and JavaScript)."""
+    """In a LaTeX build, leave out the cells whose output is a scrubbable player (raw HTML and JavaScript), and the
+    widget views (their text repr); each lab's static figure follows its cell (:func:`add_static_lab_figures`)."""
 
     default_priority = 3  # before myst-nb's SelectMimeType (4) picks the text/plain repr of the HTML
     builders = ("latex",)
@@ -130,6 +136,11 @@ class DropPlayersInPrint(SphinxPostTransform):
             html = [c for c in cell.findall(nodes.container) if c.get("mime_type") == "text/html"]
             if any(marker in c.astext() for c in html for marker in _PLAYER_MARKERS):
                 cell.parent.remove(cell)
+                continue
+            for bundle in list(cell.findall(nodes.container)):
+                if bundle.get("nb_element") == "mime_bundle" and any(
+                        c.get("mime_type") == WIDGET_VIEW for c in bundle.children):
+                    bundle.parent.remove(bundle)
 
 
 LINE_CHARS = 115

@@ -171,23 +171,33 @@ def _formatted(plain: str, spec: str) -> str:
     return format(value, spec)
 
 
-def glued_texts(book: Path) -> list[tuple[str, str, str]]:
+def glued_texts(book: Path, executed: Path | None = None) -> list[tuple[str, str, str]]:
     """``(docname, key, text)`` for each ``{glue:text}`key:spec``` in the prose, formatted as myst-nb does from the
-    value stored in the notebook (its ``text/plain``), with Python's ``format(value, spec)``."""
+    value stored in the notebook (its ``text/plain``), with Python's ``format(value, spec)``.
+
+    ``executed``: the folder where a build keeps what it executed (``_build/jupyter_execute``, myst-nb's
+    ``<docname>.glue.json``), to read the values from instead of the committed notebooks (a value at round-off level
+    differs from run to run).
+    """
     values: dict[tuple[str, str], Any] = {}
     pages = toc_pages(book / "_toc.yml")
     for docname in pages:
         path = source_file(book, docname)
         if path.suffix != ".ipynb":
             continue
-        notebook = json.loads(path.read_text(encoding="utf-8"))
-        for cell in notebook["cells"]:
-            for output in cell.get("outputs", []):
-                scrapbook = output.get("metadata", {}).get("scrapbook", {})
-                name, prefix = scrapbook.get("name"), scrapbook.get("mime_prefix", "")
-                plain = output.get("data", {}).get(prefix + "text/plain")
-                if name and plain is not None:
-                    values[(docname, name)] = "".join(plain)
+        glue_file = executed / f"{docname}.glue.json" if executed is not None else None
+        if glue_file is not None and glue_file.is_file():
+            outputs = list(json.loads(glue_file.read_text(encoding="utf-8")).values())
+        else:
+            notebook = json.loads(path.read_text(encoding="utf-8"))
+            outputs = [o for cell in notebook["cells"] for o in cell.get("outputs", [])]
+        for output in outputs:
+            scrapbook = output.get("metadata", {}).get("scrapbook", {})
+            name, data = scrapbook.get("name"), output.get("data", {})
+            # stored in the notebook under the record prefix; myst-nb's glue.json has it without
+            plain = data.get(scrapbook.get("mime_prefix", "") + "text/plain", data.get("text/plain"))
+            if name and plain is not None:
+                values[(docname, name)] = "".join(plain)
     found = []
     for docname in pages:
         for text in markdown_cells(source_file(book, docname)):
