@@ -96,6 +96,9 @@ test-student: $(STAMP)
 pdf: $(STAMP)
 	$(BIN)/jupyter-book build . --builder pdflatex --all --warningiserror --keep-going
 	test -s $(PDF)
+	@# the glued values this PDF shows, for tests/browser/test_pdf.py (the next HTML build re-executes the notebooks)
+	rm -rf _build/latex/glue && mkdir -p _build/latex/glue
+	cd _build/jupyter_execute && find . -name '*.glue.json' -exec cp --parents {} ../latex/glue/ \;
 # --- end of the editions block --------------------------------------------------------------------------------------
 
 clean:

@@ -71,9 +71,10 @@ def test_no_unresolved_references(text: str) -> None:
 
 
 def test_glued_numbers_present(text: str) -> None:
-    """Values from the notebooks as the build executed them: a few glued values are round-off residuals (1e-15)
-    that differ from the committed outputs from run to run."""
-    glued = sources.glued_texts(BOOK_DIR, BOOK_PDF.parent.parent / "jupyter_execute")
+    """Values from the notebooks as the PDF's build executed them (``make pdf`` keeps myst-nb's glue data beside the
+    PDF, in ``glue/``): a few glued values are round-off residuals (1e-15) that change from run to run."""
+    kept = BOOK_PDF.parent / "glue"
+    glued = sources.glued_texts(BOOK_DIR, kept if kept.is_dir() else BOOK_PDF.parent.parent / "jupyter_execute")
     assert len(glued) >= 10
     missing = [f"{doc}: {key} = {value!r}" for doc, key, value in glued if _normal(value) not in text]
     assert not missing, f"{len(missing)} of {len(glued)} glued values not in the PDF: {missing[:10]}"
