@@ -24,7 +24,7 @@ from .test_offline_book import PAGES
 
 BOOK_PDF = Path(os.environ.get("BOOK_PDF", BOOK_DIR / "_build" / "latex" / "book.pdf")).resolve()
 PAGE_RANGE = (60, 250)
-"""A sane length: the book printed at about 112 pages in December 2026."""
+"""A sane length: the book printed at 114 pages in December 2026."""
 
 LIVE_LINE = "The live lab, with its sliders, is in this chapter of the HTML edition"
 """The start of the line book/_ext/print_edition.py prints under each lab's static figure."""
