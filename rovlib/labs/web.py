@@ -1,0 +1,116 @@
+"""The static labs' configuration: what the JavaScript labs of the HTML book read, written from rovlib's settings.
+
+The book's static labs (the ``weblab/`` folder: ``engine.js`` for the numerics, ``page.js`` for the controls and
+plots) run the heave loop in the reader's browser. They restate none of the lab's data: `config` gathers it from
+`rovlib.labs.settings` (slider names, labels, units, ranges, steps, defaults, logarithmic or stepped sliders, the
+fixed lambda of the state-feedback labs, the output grid and the run-length rule), `rovlib.vehicles` (mass, drag,
+limits), `rovlib.PAPER_SPECIFICATION` (the pass/fail limits), `rovlib.ziegler_nichols` (the identified L, T, K)
+and `rovlib.plotting` (the palette), and the book's Sphinx extension (``book/_ext/weblab.py``) writes it into
+the built book as ``weblab-config.js``.
+
+Formats only: nothing here designs or simulates, except reading the Ziegler-Nichols identification once per
+vehicle. The fixtures of the JavaScript tests (``weblab/make_fixtures.py``) embed the same configuration.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+
+from .. import plotting
+from ..designs import ziegler_nichols
+from ..specification import PAPER_SPECIFICATION
+from ..vehicles import VEHICLES
+from . import settings
+
+__all__ = ["DT", "SOLVER", "config", "config_script"]
+
+DT = settings.DT
+"""Output grid of the labs [s] (`rovlib.labs.settings.DT`)."""
+
+SOLVER = {"rtol": 1e-10, "atol": 1e-10}
+"""Tolerances of the JavaScript integrator: those of `rovlib.simulate`."""
+
+_DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr"}
+
+
+def _parameter(parameter: settings.Parameter) -> dict:
+    entry = {"name": parameter.name, "label": parameter.label, "unit": parameter.unit,
+             "description": parameter.description, "default": parameter.default}
+    if parameter.options and all(isinstance(o, bool) for o in parameter.options):
+        entry["kind"] = "toggle"
+    elif parameter.options and all(isinstance(o, str) for o in parameter.options):
+        entry.update(kind="choice", options=list(parameter.options))
+    elif parameter.options:
+        entry.update(kind="stops", options=[float(o) for o in parameter.options])
+    else:
+        entry.update(kind="log" if parameter.log else "linear", low=float(parameter.low),
+                     high=float(parameter.high), step=float(parameter.step))
+    return entry
+
+
+def _ziegler_nichols() -> dict:
+    """The identified L, T, K of each vehicle at the labs' lambda, and the lambda they were read at.
+
+    The error model ``(1/m)/(s + lam)**2`` and the reading's time grid ``[0, 12/lam]`` both scale with ``1/lam``,
+    so L and T scale as ``1/lam`` and K as ``1/lam**2``: the JavaScript rescales these to the slider's lambda.
+    """
+    points = inspect.signature(ziegler_nichols).parameters["points"].default
+    out = {}
+    for name in VEHICLES:
+        zn = ziegler_nichols(name, settings.LAM)
+        out[name] = {"L": zn.L, "T": zn.T, "K": zn.K}
+    return {"lam": settings.LAM, "points": points, "identified": out}
+
+
+def config() -> dict:
+    """The configuration of the four static labs, as JSON-ready data.
+
+    Returns
+    -------
+    dict
+        ``vehicles`` (name to mass [kg], drag [kg/m], thrust_max [N], speed_max [m/s]), ``specification``
+        (overshoot_max_pct [%], error_max [m], allow_saturation, band), ``dt`` [s], ``solver`` (rtol, atol),
+        ``run_length`` (time_constants, travel_factor, ladder [s]), ``ziegler_nichols`` (see above),
+        ``palette`` (`rovlib.plotting.COLORS`, limit and saturation styles) and ``labs``: for each lab its
+        ``title``, ``design`` (the family the JavaScript designs), ``lam`` [1/s] (fixed lambda of the
+        state-feedback labs) and ``parameters`` (name, label, unit, description, default, kind ``linear``,
+        ``log``, ``stops``, ``choice`` or ``toggle``, with low, high, step or options), with the defaults of
+        the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle.
+    """
+    spec = PAPER_SPECIFICATION
+    labs = {}
+    for name, lab in settings.LABS.items():
+        entry = {"title": lab.title, "design": _DESIGNS[name], "lam": settings.LAM,
+                 "parameters": [_parameter(p) for p in lab.parameters_for("SIRI")]}
+        if lab.initial is not None:
+            entry["initial"] = {v: lab.initial(VEHICLES[v]) for v in VEHICLES}
+        labs[name] = entry
+    return {
+        "version": 1,
+        "vehicles": {v.name: {"name": v.name, "mass": v.mass, "drag": v.drag, "thrust_max": v.thrust_max,
+                              "speed_max": v.speed_max} for v in VEHICLES.values()},
+        "specification": {"overshoot_max_pct": spec.overshoot_max_pct, "error_max": spec.error_max,
+                          "allow_saturation": spec.allow_saturation, "band": spec.band},
+        "dt": settings.DT,
+        "solver": dict(SOLVER),
+        "run_length": {"time_constants": settings.TIME_CONSTANTS, "travel_factor": settings.TRAVEL_FACTOR,
+                       "ladder": list(settings.RUN_LADDER)},
+        "ziegler_nichols": _ziegler_nichols(),
+        "palette": {"colors": list(plotting.COLORS), "limit": plotting.LIMIT["color"],
+                    "saturation": plotting.SATURATION["color"], "saturation_alpha": plotting.SATURATION["alpha"]},
+        "labs": labs,
+    }
+
+
+def config_script() -> str:
+    """`config` as a classic script that sets ``window.ROV_LAB_CONFIG`` (loads from ``file://`` as well).
+
+    Returns
+    -------
+    str
+        JavaScript source.
+    """
+    body = json.dumps(config(), ensure_ascii=False, separators=(",", ":"))
+    return ("// Written by rovlib.labs.web.config_script() when the book is built; do not edit.\n"
+            f"window.ROV_LAB_CONFIG = {body};\n")

@@ -1,0 +1,36 @@
+// Print how closely the engine matches rovlib over the fixtures (the worst case of each metric) and how long a
+// run (design, simulate, measure) takes in Node: `node weblab/agreement.mjs`. bench/weblab.py prints it too.
+import {readFileSync} from "node:fs";
+import {runLab} from "./engine.js";
+
+const fixtures = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8"));
+const worst = {overshoot_pct: 0, settling_time: 0, peak_speed: 0, peak_thrust: 0, saturated_fraction: 0};
+let points = 0, verdicts = 0, agree = 0;
+const times = [];
+for (const [lab, rows] of Object.entries(fixtures.points)) {
+  for (const row of rows) {
+    const start = performance.now();
+    const result = runLab(fixtures.config, lab, row.values);
+    times.push(performance.now() - start);
+    points++;
+    if (!row.metrics || !result.metrics) continue;
+    verdicts++;
+    if (result.meets === (row.violations.length === 0)) agree++;
+    for (const key of ["peak_speed", "peak_thrust"]) {
+      worst[key] = Math.max(worst[key], Math.abs(result.metrics[key] - row.metrics[key]) / Math.abs(row.metrics[key]));
+    }
+    worst.overshoot_pct = Math.max(worst.overshoot_pct, Math.abs(result.metrics.overshoot_pct - row.metrics.overshoot_pct));
+    worst.saturated_fraction = Math.max(worst.saturated_fraction,
+      Math.abs(result.metrics.saturated_fraction - row.metrics.saturated_fraction));
+    if (row.metrics.settling_time !== null && result.metrics.settling_time !== null) {
+      worst.settling_time = Math.max(worst.settling_time, Math.abs(result.metrics.settling_time - row.metrics.settling_time));
+    }
+  }
+}
+times.sort((a, b) => a - b);
+console.log(`engine vs rovlib over ${points} fixture points (${verdicts} simulated): worst |d overshoot| ` +
+  `${worst.overshoot_pct.toExponential(1)} pp, |d settling| ${worst.settling_time.toExponential(1)} s, ` +
+  `peak speed ${worst.peak_speed.toExponential(1)} rel, peak thrust ${worst.peak_thrust.toExponential(1)} rel, ` +
+  `|d saturated fraction| ${worst.saturated_fraction.toExponential(1)}; verdict agrees ${agree}/${verdicts}`);
+console.log(`engine run in Node (design + simulate + metrics): median ${times[times.length >> 1].toFixed(2)} ms, ` +
+  `max ${times[times.length - 1].toFixed(2)} ms`);

@@ -1,0 +1,434 @@
+// The numerics of the book's static labs: plant, thrust law, designs, simulation, metrics. No DOM.
+//
+// A port of rovlib (vehicles -> designs -> law -> simulate -> step_metrics -> Specification.violations) for
+// the reader's browser. Every number that is data (vehicles, slider ranges and defaults, the run-length rule,
+// the specification, the output grid) comes from the configuration rovlib writes (rovlib/labs/web.py); this
+// module holds only the formulas. The Node tests (engine.test.js) check it against traces and metrics that
+// rovlib writes (make_fixtures.py).
+//
+// The thrust law mirrors rovlib's LawCoefficients (the one description of the law):
+//   u_cmd = constant + c_hat w|w| + m_hat r'' + k_error (r - z) + k_speed (r' - w) + k_integral I
+//   I' = (r - z) + k_antiwindup (u - u_cmd),     u = clip(u_cmd, -thrust_max, thrust_max)
+// and the plant is m z'' + c z'|z'| = u, from rest at the surface (depth positive downwards).
+//
+// This file is an ES module for Node; the book serves it inside a classic script (book/_ext/weblab.py wraps it
+// and page.js in one function), because browsers refuse module scripts on pages opened from file://.
+
+// --- the thrust law ---------------------------------------------------------------------------------------------
+
+/** The law's coefficients for the FLC of `model` at `lam` [1/s] plus outer gains (kp, kd, ki) on
+ *  r - z, -z' and the integral of r - z; `antiWindup` adds back-calculation (rovlib.Controller). */
+export function lawCoefficients(model, lam, gains = {kp: 0, kd: 0, ki: 0}, antiWindup = false) {
+  const {kp, kd, ki} = gains;
+  return {
+    constant: 0,
+    c_hat: model.drag,
+    m_hat: model.mass,
+    k_error: model.mass * lam * lam + kp,
+    k_speed: 2 * model.mass * lam + kd,
+    k_integral: ki,
+    k_antiwindup: antiWindup && ki > 0 ? 1 / (ki * trackingTime(lam, gains)) : 0,
+  };
+}
+
+/** Back-calculation time constant T_t [s]: sqrt(Ti Td), Ti without derivative action, 1/lam without kp. */
+export function trackingTime(lam, {kp, kd, ki}) {
+  if (ki <= 0) return Infinity;
+  if (kp <= 0) return 1 / lam;
+  const integralTime = kp / ki, derivativeTime = kd / kp;
+  return derivativeTime > 0 ? Math.sqrt(integralTime * derivativeTime) : integralTime;
+}
+
+/** Outer gains (kp, kd, ki) of state feedback v = -K x_a on x_a = [z - r, z' - r', int(r - z)]. */
+export function stateFeedbackGains(K) {
+  return {kp: K[0], kd: K[1], ki: -K[2]};
+}
+
+// --- designs on the augmented error model ------------------------------------------------------------------------
+// With the FLC and an exact model the augmented error state obeys x_a' = A x_a + B v with
+// A = [[0, 1, 0], [-lam^2, -2 lam, 0], [-1, 0, 0]], B = [0, 1/m, 0]; under v = -K x_a its characteristic
+// polynomial is s^3 + (2 lam + K1/m) s^2 + (lam^2 + K0/m) s - K2/m (rovlib.closed_loop_transfer).
+
+/** Monic characteristic polynomial [1, a2, a1, a0] of the linear closed loop of a law (model exact); without
+ *  integral action the second-order [1, a2, a1], as rovlib.closed_loop_transfer. */
+export function closedLoopPolynomial(law) {
+  const m = law.m_hat;
+  const a2 = law.k_speed / m, a1 = law.k_error / m, a0 = law.k_integral / m;
+  return a0 === 0 ? [1, a2, a1] : [1, a2, a1, a0];
+}
+
+/** Gains K placing the augmented loop's characteristic polynomial at s^3 + c2 s^2 + c1 s + c0. */
+function gainsForPolynomial(mass, lam, c2, c1, c0) {
+  return [mass * (c1 - lam * lam), mass * (c2 - 2 * lam), -mass * c0];
+}
+
+/** Pole placement (rovlib.pole_placement): a pair of natural frequency omegaN [rad/s] and damping zeta, and a
+ *  real pole at -integralPole [1/s]. Returns {K, poles} or throws RangeError when a pole has Re >= 0. */
+export function polePlacement(mass, lam, omegaN, zeta, integralPole) {
+  const poles = pairPoles(omegaN, zeta, integralPole);
+  const unstable = poles.filter(p => !(p.re < 0));
+  if (unstable.length) {
+    throw new RangeError(`poles must all have a negative real part (Re < 0); got ${poles.map(formatPole).join(", ")}`);
+  }
+  // (s^2 + 2 zeta omegaN s + omegaN^2)(s + p3), real or complex pair alike
+  const c2 = 2 * zeta * omegaN + integralPole;
+  const c1 = omegaN * omegaN + 2 * zeta * omegaN * integralPole;
+  const c0 = omegaN * omegaN * integralPole;
+  return {K: gainsForPolynomial(mass, lam, c2, c1, c0), poles};
+}
+
+/** The pair -zeta omegaN +- omegaN sqrt(zeta^2 - 1) and the real pole -integralPole, as {re, im}. */
+export function pairPoles(omegaN, zeta, integralPole) {
+  const d = zeta * zeta - 1;
+  const pair = d >= 0
+    ? [{re: -zeta * omegaN + omegaN * Math.sqrt(d), im: 0}, {re: -zeta * omegaN - omegaN * Math.sqrt(d), im: 0}]
+    : [{re: -zeta * omegaN, im: omegaN * Math.sqrt(-d)}, {re: -zeta * omegaN, im: -omegaN * Math.sqrt(-d)}];
+  return [...pair, {re: -integralPole, im: 0}];
+}
+
+/** LQR on the augmented model with Q = diag(qDepth, qSpeed, qIntegral), R > 0 (rovlib.lqr, control.lqr).
+ *
+ *  For one input the stabilizing Riccati solution is fixed by its closed-loop polynomial Dc(s), the stable
+ *  spectral factor of Dc(s) Dc(-s) = D(s) D(-s) + N(-s)' Q N(s) / R, with D(s) = s (s + lam)^2 and
+ *  N(s) = adj(sI - A) B = [s, s^2, -1]/m. Matching powers of s^2 (rho = 1/(R m^2)):
+ *    c0^2 = rho qIntegral,  c2^2 - 2 c1 = 2 lam^2 + rho qSpeed,  c1^2 - 2 c2 c0 = lam^4 + rho qDepth.
+ *  With c2 = sqrt(2 c1 + a), g(c1) = c1^2 - 2 c0 sqrt(2 c1 + a) - b is convex with g(0) < 0: its one positive
+ *  root is found by Newton's method from the right, where it converges monotonically. Then K = R^-1 B' P;
+ *  `riccati` gives P for a check of the residual. Throws RangeError when qIntegral = 0: the integrator, a pole at
+ *  0 the cost does not see, cannot be stabilized. */
+export function lqr(mass, lam, qDepth, qSpeed, qIntegral, R) {
+  if (!(R > 0)) throw new RangeError(`R must be > 0 [1/N^2]; got ${R}`);
+  if (!(qDepth >= 0 && qSpeed >= 0 && qIntegral >= 0)) {
+    throw new RangeError("Q must be positive semidefinite (its diagonal >= 0)");
+  }
+  const rho = 1 / (R * mass * mass);
+  const c0 = Math.sqrt(rho * qIntegral);
+  if (!(c0 > 0)) {
+    throw new RangeError(`Q, R: no stabilizing LQR solution for Q = diag(${qDepth}, ${qSpeed}, ${qIntegral}), ` +
+      `R = ${R}; weight the integral state (Q[2, 2] > 0)`);
+  }
+  const a = 2 * lam * lam + rho * qSpeed, b = lam ** 4 + rho * qDepth;
+  const g = c1 => c1 * c1 - 2 * c0 * Math.sqrt(2 * c1 + a) - b;
+  let c1 = Math.max(1e-300, Math.sqrt(b));
+  while (g(c1) <= 0) c1 *= 2;
+  for (let k = 0; k < 200; k++) {
+    const root = Math.sqrt(2 * c1 + a);
+    const step = g(c1) / (2 * c1 - 2 * c0 / root);
+    c1 -= step;
+    if (!(Math.abs(step) > 1e-15 * c1)) break;
+  }
+  const c2 = Math.sqrt(2 * c1 + a);
+  return {K: gainsForPolynomial(mass, lam, c2, c1, c0)};
+}
+
+/** The augmented model (A, B) of the error loop. */
+export function augmentedModel(mass, lam) {
+  return {A: [[0, 1, 0], [-lam * lam, -2 * lam, 0], [-1, 0, 0]], B: [0, 1 / mass, 0]};
+}
+
+/** P solving (A - B K)' P + P (A - B K) + Q + K' R K = 0 (a Lyapunov equation: with the LQR gains it is the
+ *  Riccati solution); for checks of `lqr` against the Riccati residual. Q is a 3x3 array. */
+export function lyapunovCost(A, B, K, Q, R) {
+  const n = 3, Acl = A.map((row, i) => row.map((a, j) => a - B[i] * K[j]));
+  const pairs = [];
+  for (let i = 0; i < n; i++) for (let j = i; j < n; j++) pairs.push([i, j]);
+  const M = pairs.map(() => new Array(pairs.length).fill(0)), rhs = pairs.map(([i, j]) => -(Q[i][j] + K[i] * R * K[j]));
+  pairs.forEach(([p, q], col) => {
+    // E = e_p e_q' + e_q e_p' (once on the diagonal); row (i, j) of Acl' E + E Acl
+    pairs.forEach(([i, j], row) => {
+      let v = 0;
+      const E = (r, c) => ((r === p && c === q) || (r === q && c === p)) ? 1 : 0;
+      for (let k = 0; k < n; k++) v += Acl[k][i] * E(k, j) + E(i, k) * Acl[k][j];
+      M[row][col] = v;
+    });
+  });
+  const x = solveLinear(M, rhs);
+  const P = [[0, 0, 0], [0, 0, 0], [0, 0, 0]];
+  pairs.forEach(([i, j], k) => { P[i][j] = x[k]; P[j][i] = x[k]; });
+  return P;
+}
+
+function solveLinear(M, b) {
+  const n = b.length, A = M.map((row, i) => [...row, b[i]]);
+  for (let c = 0; c < n; c++) {
+    let pivot = c;
+    for (let r = c + 1; r < n; r++) if (Math.abs(A[r][c]) > Math.abs(A[pivot][c])) pivot = r;
+    [A[c], A[pivot]] = [A[pivot], A[c]];
+    for (let r = c + 1; r < n; r++) {
+      const f = A[r][c] / A[c][c];
+      for (let k = c; k <= n; k++) A[r][k] -= f * A[c][k];
+    }
+  }
+  const x = new Array(n).fill(0);
+  for (let r = n - 1; r >= 0; r--) {
+    let s = A[r][n];
+    for (let k = r + 1; k < n; k++) s -= A[r][k] * x[k];
+    x[r] = s / A[r][r];
+  }
+  return x;
+}
+
+/** Ziegler-Nichols PID (the classic table Kp = 1.2 T / (K L), Ti = 2 L, Td = L / 2) from the L, T, K that
+ *  rovlib.ziegler_nichols identified on the error model (1/m)/(s + lam0)^2 (config.ziegler_nichols). The model
+ *  and the reading's time grid scale with 1/lam, so at `lam` L and T are lam0/lam times, K (lam0/lam)^2 times
+ *  the identified values. Returns {L, T, K, pid: {kp, ki, kd}}. */
+export function zieglerNichols(identified, lam0, lam) {
+  const s = lam0 / lam;
+  const L = identified.L * s, T = identified.T * s, K = identified.K * s * s;
+  const kp = 1.2 * T / (K * L);
+  return {L, T, K, pid: {kp, ki: kp / (2 * L), kd: kp * (0.5 * L)}};
+}
+
+// --- poles and the run length -----------------------------------------------------------------------------------
+
+/** Roots of a real monic polynomial [1, a2, a1, a0] (a cubic) or [1, a1, a0], as {re, im}. */
+export function polynomialRoots(coefficients) {
+  const c = coefficients;
+  if (c.length === 3) return quadraticRoots(c[1], c[2]);
+  if (c[3] === 0) return [...quadraticRoots(c[1], c[2]), {re: 0, im: 0}];
+  const [, a2, a1, a0] = c;
+  // one real root by Newton from the Cauchy bound downwards/upwards (the cubic is monotone beyond it)
+  const f = x => ((x + a2) * x + a1) * x + a0, df = x => (3 * x + 2 * a2) * x + a1;
+  const bound = 1 + Math.max(Math.abs(a2), Math.abs(a1), Math.abs(a0));
+  let lo = -bound, hi = bound;
+  for (let k = 0; k < 200; k++) {
+    const mid = 0.5 * (lo + hi);
+    if (f(mid) > 0) hi = mid; else lo = mid;
+    if (hi - lo <= 1e-12 * Math.max(1, Math.abs(mid))) break;
+  }
+  let x = 0.5 * (lo + hi);
+  for (let k = 0; k < 3; k++) { const d = df(x); if (d !== 0) x -= f(x) / d; }
+  // deflate: (s - x)(s^2 + b1 s + b0)
+  const b1 = a2 + x, b0 = Math.abs(x) > 1 ? -a0 / x : a1 + x * b1;
+  return [{re: x, im: 0}, ...quadraticRoots(b1, b0)];
+}
+
+function quadraticRoots(b, c) {
+  const d = b * b - 4 * c;
+  if (d >= 0) {
+    const q = -0.5 * (b + (b >= 0 ? 1 : -1) * Math.sqrt(d));
+    const r1 = q, r2 = q !== 0 ? c / q : 0;
+    return [{re: r1, im: 0}, {re: r2, im: 0}];
+  }
+  return [{re: -b / 2, im: Math.sqrt(-d) / 2}, {re: -b / 2, im: -Math.sqrt(-d) / 2}];
+}
+
+/** Length of the run [s] by the rule rovlib writes (config.run_length: time_constants, travel_factor, ladder):
+ *  time_constants over the slowest pole's speed (lam when a pole has Re >= 0) plus travel_factor times the
+ *  full-thrust travel time |step| / terminal speed, rounded up the ladder (its last rung at most). */
+export function runLength(rule, poles, step, vehicle, lam) {
+  const travel = rule.travel_factor * Math.abs(step) / Math.sqrt(vehicle.thrust_max / vehicle.drag);
+  const stable = poles.every(p => p.re < 0);
+  const slowest = stable ? Math.min(...poles.map(p => -p.re)) : lam;
+  const wanted = rule.time_constants / slowest + travel;
+  return rule.ladder.find(t => t >= wanted) ?? rule.ladder[rule.ladder.length - 1];
+}
+
+// --- simulation ---------------------------------------------------------------------------------------------------
+
+// Dormand-Prince 5(4) coefficients (Hairer, Norsett & Wanner), first same as last.
+const C = [0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1, 1];
+const A = [[], [1 / 5], [3 / 40, 9 / 40], [44 / 45, -56 / 15, 32 / 9],
+  [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729],
+  [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
+  [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]];
+const E = [71 / 57600, 0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40];
+
+/** Simulate a step of `step` [m] at t = 0 under `law` on `plant` ({mass, drag, thrust_max}) for `tFinal` [s],
+ *  sampled every `dt` [s] (rovlib.simulate with a step reference, no disturbance, continuous time).
+ *
+ *  Adaptive Dormand-Prince 5(4) with error control at `rtol`, `atol`, every step ending on the output grid; a
+ *  step across a saturation kink of the thrust or the w = 0 kink of the drag fails its error test and is
+ *  retried shorter. Returns {t, z, w, u, u_cmd, r, integral} (Float64Arrays) and the number of RHS calls. */
+export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-10} = {}) {
+  const n = Math.round(tFinal / dt);
+  const m = plant.mass, c = plant.drag, umax = plant.thrust_max, r = step;
+  const {constant, c_hat, k_error, k_speed, k_integral, k_antiwindup} = law;
+  const rhs = (y, out) => {
+    const z = y[0], w = y[1];
+    const drag = w * (w >= 0 ? w : -w);
+    const uCmd = constant + c_hat * drag + k_error * (r - z) - k_speed * w + k_integral * y[2];
+    const u = uCmd > umax ? umax : (uCmd < -umax ? -umax : uCmd);
+    out[0] = w;
+    out[1] = (u - c * drag) / m;
+    out[2] = (r - z) + k_antiwindup * (u - uCmd);
+  };
+  const t = new Float64Array(n + 1), z = new Float64Array(n + 1), w = new Float64Array(n + 1);
+  const integral = new Float64Array(n + 1);
+  const k = Array.from({length: 7}, () => new Float64Array(3));
+  const y = new Float64Array(3), yNew = new Float64Array(3), stage = new Float64Array(3);
+  let time = 0, h = Math.min(dt, 1e-3), calls = 1, steps = 0;
+  rhs(y, k[0]);
+  for (let i = 1; i <= n; i++) {
+    const target = i === n ? tFinal : i * tFinal / n;
+    while (time < target) {
+      const last = time + h >= target * (1 - 1e-14) || time + h >= target;
+      const hs = last ? target - time : h;
+      for (let s = 1; s < 7; s++) {
+        for (let j = 0; j < 3; j++) {
+          let acc = y[j];
+          const a = A[s];
+          for (let q = 0; q < s; q++) acc += hs * a[q] * k[q][j];
+          stage[j] = acc;
+        }
+        rhs(stage, k[s]);
+      }
+      calls += 6;
+      yNew.set(stage); // the 7th stage is the 5th-order solution (FSAL)
+      let err = 0;
+      for (let j = 0; j < 3; j++) {
+        let e = 0;
+        for (let q = 0; q < 7; q++) e += E[q] * k[q][j];
+        const scale = atol + rtol * Math.max(Math.abs(y[j]), Math.abs(yNew[j]));
+        err += (hs * e / scale) ** 2;
+      }
+      err = Math.sqrt(err / 3);
+      if (!Number.isFinite(err)) throw new RangeError("the simulation produced non-finite values");
+      const factor = err === 0 ? 5 : Math.min(5, Math.max(0.2, 0.9 * err ** -0.2));
+      if (err <= 1) {
+        time = last ? target : time + hs;
+        y.set(yNew);
+        k[0].set(k[6]);
+        steps++;
+        // a step shortened to land on the grid does not shrink the next one
+        h = last && hs < h ? Math.max(h, hs * factor) : hs * factor;
+      } else {
+        h = hs * Math.max(0.2, factor);
+      }
+      if (steps > 5e6) throw new RangeError("the simulation needs too many steps");
+    }
+    t[i] = target; z[i] = y[0]; w[i] = y[1]; integral[i] = y[2];
+  }
+  const uCmd = new Float64Array(n + 1), u = new Float64Array(n + 1), ref = new Float64Array(n + 1).fill(r);
+  for (let i = 0; i <= n; i++) {
+    uCmd[i] = constant + c_hat * w[i] * Math.abs(w[i]) + k_error * (r - z[i]) - k_speed * w[i] + k_integral * integral[i];
+    u[i] = Math.min(Math.max(uCmd[i], -umax), umax);
+    if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) throw new RangeError("the simulation produced non-finite values");
+  }
+  return {t, z, w, u, u_cmd: uCmd, r: ref, integral, calls, steps};
+}
+
+// --- metrics and the specification ---------------------------------------------------------------------------------
+
+/** rovlib.step_metrics of a step response from the surface: overshoot [%], settling time [s] (null when the
+ *  depth is outside the band at the last sample), peak speed [m/s], peak thrust [N], saturated fraction, the
+ *  steady-state error [m]. Overshoot and settling as control.step_info computes them on the sampled depth. */
+export function stepMetrics(response, plant, band) {
+  const {t, z, w, u, u_cmd: uCmd} = response, n = t.length;
+  const size = response.r[n - 1] - z[0], sign = Math.sign(size);
+  let reached = false;
+  for (let i = 0; i < n; i++) if (sign * ((z[i] - z[0]) - 0.9 * size) >= 0) { reached = true; break; }
+  let overshoot = 0, settling = null;
+  if (reached) {
+    let peak = -Infinity, lastOutside = -1;
+    for (let i = 0; i < n; i++) {
+      const y = z[i] - z[0];
+      if (sign * y > peak) peak = sign * y;
+      if (Math.abs(y / size - 1) >= band) lastOutside = i;
+    }
+    const excess = Math.abs(peak) - Math.abs(size);
+    overshoot = excess > 0 ? Math.abs(100 * excess / size) : 0;
+    const settled = lastOutside + 1;
+    settling = settled < n ? t[settled] : null;
+  }
+  let peakSpeed = 0, peakThrust = 0, saturated = 0, total = 0;
+  for (let i = 0; i < n; i++) {
+    peakSpeed = Math.max(peakSpeed, Math.abs(w[i]));
+    peakThrust = Math.max(peakThrust, Math.abs(u[i]));
+    // np.gradient(t): one-sided at the ends, central inside
+    const weight = i === 0 ? t[1] - t[0] : (i === n - 1 ? t[n - 1] - t[n - 2] : 0.5 * (t[i + 1] - t[i - 1]));
+    total += weight;
+    if (Math.abs(uCmd[i]) > plant.thrust_max) saturated += weight;
+  }
+  return {
+    overshoot_pct: overshoot, settling_time: settling, peak_speed: peakSpeed, peak_thrust: peakThrust,
+    saturated_fraction: saturated / total, steady_state_error: response.r[n - 1] - z[n - 1],
+  };
+}
+
+/** rovlib.Specification.violations: messages for each unmet part of `spec` (config.specification); [] when met. */
+export function violations(spec, metrics, vehicle) {
+  const out = [];
+  if (metrics.overshoot_pct > spec.overshoot_max_pct) {
+    out.push(`overshoot ${metrics.overshoot_pct.toFixed(2)} % > ${spec.overshoot_max_pct} %`);
+  }
+  if (metrics.peak_speed > vehicle.speed_max) {
+    out.push(`speed ${metrics.peak_speed.toFixed(3)} m/s > ${vehicle.speed_max} m/s`);
+  }
+  if (!spec.allow_saturation && metrics.saturated_fraction > 0) {
+    out.push(`saturation during ${(100 * metrics.saturated_fraction).toFixed(1)} % of the run`);
+  }
+  if (Math.abs(metrics.steady_state_error) > spec.error_max) {
+    out.push(`steady-state error ${(100 * metrics.steady_state_error).toFixed(2)} cm > ${100 * spec.error_max} cm`);
+  }
+  if (metrics.settling_time === null) out.push("settling: not settled in the run");
+  return out;
+}
+
+// --- the four labs --------------------------------------------------------------------------------------------------
+
+export function formatPole(p) {
+  const g = x => Number(x.toPrecision(3)).toString().replace("-", "\u2212");
+  if (Math.abs(p.im) < 1e-12 * Math.max(1, Math.abs(p.re))) return g(p.re);
+  return `${g(p.re)} ${p.im < 0 ? "\u2212" : "+"} ${g(Math.abs(p.im))}j`;
+}
+
+/** The designs of the labs by config.labs[lab].design: values (physical, by parameter name) and the lab's
+ *  config -> {law, lam, model, summary fields}. Each throws RangeError for an infeasible setting. */
+export const DESIGNS = {
+  flc(values, model) {
+    return {lam: values.lam, gains: {kp: 0, kd: 0, ki: 0}};
+  },
+  pid(values, model, lab, config) {
+    const gains = {kp: values.kp, kd: values.kd, ki: values.ki};
+    for (const [name, unit] of [["kp", "N/m"], ["ki", "N/(m s)"], ["kd", "N s/m"]]) {
+      if (!(gains[name] >= 0)) throw new RangeError(`${name} must be >= 0 [${unit}]; got ${gains[name]}`);
+    }
+    const zn = zieglerNichols(config.ziegler_nichols.identified[model.name], config.ziegler_nichols.lam, values.lam);
+    return {lam: values.lam, gains, antiWindup: !!values.anti_windup, zieglerNichols: zn};
+  },
+  pole_placement(values, model, lab) {
+    const {K, poles} = polePlacement(model.mass, lab.lam, values.omega_n, values.zeta, values.integral_pole);
+    return {lam: lab.lam, gains: stateFeedbackGains(K), K, placed: poles};
+  },
+  lqr(values, model, lab) {
+    const {K} = lqr(model.mass, lab.lam, values.q_depth, values.q_speed, values.q_integral, values.R);
+    return {lam: lab.lam, gains: stateFeedbackGains(K), K};
+  },
+};
+
+/** Run one lab at `values` (physical, by the Python labs' keyword names): design, run length, simulate, measure.
+ *  Returns {design, law, poles, tFinal, response, metrics, violations, meets, message}; for an infeasible setting
+ *  response and metrics are null and message says why. */
+export function runLab(config, labName, values) {
+  const lab = config.labs[labName];
+  const vehicle = config.vehicles[values.vehicle];
+  if (!vehicle) throw new RangeError(`vehicle must be one of ${Object.keys(config.vehicles).join(", ")}`);
+  let design;
+  try {
+    design = DESIGNS[lab.design](values, vehicle, lab, config);
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return {design: null, law: null, poles: null, tFinal: null, response: null, metrics: null, violations: [],
+      meets: false, message: `Infeasible setting: ${err.message}.`};
+  }
+  const law = lawCoefficients(vehicle, design.lam, design.gains, design.antiWindup);
+  const poles = polynomialRoots(closedLoopPolynomial(law));
+  const tFinal = runLength(config.run_length, poles, values.step, vehicle, design.lam);
+  let message = "";
+  if (poles.some(p => p.re >= 0)) {
+    message = `Unstable linear loop: closed-loop poles ${poles.map(formatPole).join(", ")} (Re \u2265 0). ` +
+      "The figure shows the saturated nonlinear simulation.";
+  }
+  let response;
+  try {
+    response = simulate(vehicle, law, values.step, tFinal, config.dt, config.solver);
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return {design, law, poles, tFinal, response: null, metrics: null, violations: [], meets: false,
+      message: `${message} Simulation failed: ${err.message}`.trim()};
+  }
+  const metrics = stepMetrics(response, vehicle, config.specification.band);
+  const unmet = violations(config.specification, metrics, vehicle);
+  return {design, law, poles, tFinal, response, metrics, violations: unmet, meets: unmet.length === 0, message};
+}

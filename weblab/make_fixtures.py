@@ -1,0 +1,171 @@
+"""Write the fixtures the JavaScript engine is tested against (weblab/fixtures.json), all computed by rovlib.
+
+Run from the repository root: ``python weblab/make_fixtures.py`` (about a minute). The Node tests
+(``node --test weblab/``) read the file and the lab configuration next to it (``fixtures.json`` holds both, so the
+tests use exactly the configuration the book writes into its pages, `rovlib.labs.web.config`).
+
+What it holds:
+
+* ``config``: `rovlib.labs.web.config()`;
+* ``points``: per lab at least 24 parameter points spread over the sliders' ranges and the three vehicles (seeded
+  random draws, log-uniform on the logarithmic sliders, plus heavy saturation, an unstable and an infeasible
+  setting), each with rovlib's design (the law's coefficients), run length, `step_metrics` and the verdict of
+  `rovlib.PAPER_SPECIFICATION`, or the message of an infeasible setting;
+* ``traces``: a few full responses (depth, speed, commanded thrust on the lab's grid) for the integrator;
+* ``lqr``: gains and Riccati solutions of `rovlib.lqr` (`control.lqr`) over the weight sliders' stops;
+* ``ziegler_nichols``: `rovlib.ziegler_nichols` at several lambda;
+* ``pole_placement``: `rovlib.pole_placement` gains for pairs, real and complex.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import rovlib as rl  # noqa: E402
+from rovlib.labs import web  # noqa: E402
+from rovlib.labs.settings import LABS, LAM  # noqa: E402
+
+OUT = Path(__file__).with_name("fixtures.json")
+POINTS_PER_LAB = 24
+
+
+def _draw(parameter, rng: np.random.Generator):
+    if parameter.options:
+        return parameter.options[int(rng.integers(len(parameter.options)))]
+    if parameter.log:
+        return float(10.0 ** rng.uniform(math.log10(parameter.low), math.log10(parameter.high)))
+    return float(rng.uniform(parameter.low, parameter.high))
+
+
+def _special(lab: str) -> list[dict]:
+    """Settings a random draw may miss: heavy saturation, an unstable loop, infeasible designs, each vehicle."""
+    if lab == "flc":
+        return [{"lam": 1.0, "step": 20.0, "vehicle": "NEROV"}, {"lam": 0.02, "step": 1.0, "vehicle": "RRC"},
+                {"lam": 0.1, "step": 8.0, "vehicle": "SIRI"}, {"lam": 0.5, "step": 12.0, "vehicle": "SIRI"}]
+    if lab == "pid":
+        return [{"kp": 0.0, "ki": 12.0, "kd": 0.0, "lam": 0.05, "step": 8.0, "vehicle": "SIRI", "anti_windup": False},
+                {"kp": 0.0, "ki": 12.0, "kd": 0.0, "lam": 0.05, "step": 8.0, "vehicle": "SIRI", "anti_windup": True},
+                {"kp": 60.0, "ki": 12.0, "kd": 100.0, "lam": 0.5, "step": 20.0, "vehicle": "NEROV",
+                 "anti_windup": True},
+                {"kp": 60.0, "ki": 12.0, "kd": 100.0, "lam": 0.5, "step": 20.0, "vehicle": "NEROV",
+                 "anti_windup": False},
+                {**LABS["pid"].defaults("RRC"), "vehicle": "RRC"},
+                {"kp": 7.9, "ki": 0.017, "kd": 61.9, "lam": 0.28, "step": 1.6, "vehicle": "RRC", "anti_windup": True},
+                {"kp": 2.6, "ki": 0.056, "kd": 49.2, "lam": 0.48, "step": 2.4, "vehicle": "SIRI", "anti_windup": False}]
+    if lab == "pole_placement":
+        return [{"omega_n": 2.0, "zeta": 0.3, "integral_pole": 50.0, "step": 20.0, "vehicle": "RRC"},
+                {"omega_n": 0.1, "zeta": -0.1, "integral_pole": 0.1, "step": 8.0, "vehicle": "SIRI"},
+                {"omega_n": 0.65, "zeta": 1.0, "integral_pole": 38.0, "step": 8.0, "vehicle": "SIRI"},
+                {"omega_n": 0.01, "zeta": 2.0, "integral_pole": 0.01, "step": 1.0, "vehicle": "NEROV"}]
+    return [{"q_depth": 100.0, "q_speed": 0.0, "q_integral": 10.0, "R": 1e-6, "step": 20.0, "vehicle": "NEROV"},
+            {"q_depth": 1.0, "q_speed": 1.0, "q_integral": 0.0, "R": 1e-3, "step": 8.0, "vehicle": "SIRI"},
+            {"q_depth": 0.0, "q_speed": 0.0, "q_integral": 1e-6, "R": 1.0, "step": 1.0, "vehicle": "RRC"},
+            {"q_depth": 0.37, "q_speed": 3.1, "q_integral": 0.02, "R": 2.5e-4, "step": 5.0, "vehicle": "SIRI"}]
+
+
+def _vehicle_cycle(points: list[dict]) -> None:
+    """Make the random draws visit the three vehicles in turn."""
+    names = list(rl.VEHICLES)
+    for k, point in enumerate(points):
+        point["vehicle"] = names[k % len(names)]
+
+
+def _law(controller: rl.Controller) -> dict:
+    law = controller.law
+    return {name: float(getattr(law, name)) for name in
+            ("constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup")}
+
+
+def _metrics(m) -> dict:
+    return {"overshoot_pct": float(m.overshoot_pct), "settling_time": m.settling_time,
+            "peak_speed": float(m.peak_speed), "peak_thrust": float(m.peak_thrust),
+            "saturated_fraction": float(m.saturated_fraction), "steady_state_error": float(m.steady_state_error)}
+
+
+def lab_points(rng: np.random.Generator) -> tuple[dict, list]:
+    points, traces = {}, []
+    for name, lab in LABS.items():
+        drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB - len(_special(name)))]
+        _vehicle_cycle(drawn)
+        rows = []
+        for k, values in enumerate(_special(name) + drawn):
+            row = {"values": values}
+            try:
+                controller, t_final = lab.design(**values)
+            except ValueError as err:
+                row["infeasible"] = str(err)
+                rows.append(row)
+                continue
+            response = rl.simulate(controller.model, controller, values["step"], t_final, dt=web.DT)
+            metrics = rl.step_metrics(response)
+            poles = rl.closed_loop_transfer(controller.model, controller.lam, controller.outer).poles()
+            row.update(law=_law(controller), t_final=t_final, metrics=_metrics(metrics),
+                       violations=rl.PAPER_SPECIFICATION.violations(metrics),
+                       unstable=bool(np.any(poles.real >= 0)))
+            rows.append(row)
+            if k < 2:
+                traces.append({"lab": name, "values": values, "t_final": t_final,
+                               **{key: [float(f"{x:.12g}") for x in getattr(response, key)]
+                                  for key in ("t", "z", "w", "u_cmd")}})
+        points[name] = rows
+    return points, traces
+
+
+def lqr_cases() -> list[dict]:
+    lab = LABS["lqr"]
+    stops = {p.name: p.options for p in lab.parameters if p.options}
+    cases = []
+    rng = np.random.default_rng(11)
+    for k in range(40):
+        vehicle = list(rl.VEHICLES)[k % 3]
+        q = [float(rng.choice(stops[name])) for name in ("q_depth", "q_speed")]
+        q.append(float(rng.choice([s for s in stops["q_integral"] if s > 0])))
+        R = float(rng.choice(stops["R"]))
+        design = rl.lqr(vehicle, LAM, q, R)
+        cases.append({"vehicle": vehicle, "lam": LAM, "Q": q, "R": R, "K": design.K.tolist(), "P": design.P.tolist()})
+    return cases
+
+
+def zn_cases() -> list[dict]:
+    cases = []
+    for vehicle in rl.VEHICLES:
+        for lam in (0.02, 0.05, 0.1, 0.137, 0.3, 0.5):
+            zn = rl.ziegler_nichols(vehicle, lam)
+            cases.append({"vehicle": vehicle, "lam": lam, "L": zn.L, "T": zn.T, "K": zn.K,
+                          "kp": zn.pid.kp, "ki": zn.pid.ki, "kd": zn.pid.kd})
+    return cases
+
+
+def pole_placement_cases() -> list[dict]:
+    cases = []
+    for vehicle in rl.VEHICLES:
+        for omega_n, zeta, p3 in ((0.1, 1.0, 0.1), (0.65, 1.0, 38.0), (2.0, 0.3, 50.0), (0.01, 2.0, 0.01),
+                                  (0.4, 0.7, 1.3)):
+            from rovlib.labs.settings import pair_poles
+            K = rl.pole_placement(vehicle, LAM, pair_poles(omega_n, zeta, p3)).K
+            cases.append({"vehicle": vehicle, "lam": LAM, "omega_n": omega_n, "zeta": zeta, "integral_pole": p3,
+                          "K": K.tolist()})
+    return cases
+
+
+def main() -> None:
+    rng = np.random.default_rng(20261215)
+    points, traces = lab_points(rng)
+    fixtures = {"generated_by": "weblab/make_fixtures.py from rovlib", "config": web.config(), "points": points,
+                "traces": traces, "lqr": lqr_cases(), "ziegler_nichols": zn_cases(),
+                "pole_placement": pole_placement_cases()}
+    OUT.write_text(json.dumps(fixtures, separators=(",", ":")) + "\n", encoding="utf-8")
+    counts = {name: len(rows) for name, rows in points.items()}
+    print(f"wrote {OUT.relative_to(ROOT)}: points {counts}, {len(traces)} traces, {OUT.stat().st_size // 1024} kB")
+
+
+if __name__ == "__main__":
+    main()
