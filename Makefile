@@ -11,7 +11,8 @@ VENDOR := _vendor
 VENDOR_STAMP := $(VENDOR)/.installed
 HTML := _build/html/index.html
 BOOK_SOURCES := _config.yml _toc.yml $(filter-out book/_ext,$(wildcard book/*)) $(wildcard book/_ext/*.*) $(wildcard book/_ext/static/*) \
-	$(wildcard notebooks/*.ipynb) $(wildcard rovlib/*.py) package-lock.json
+	$(wildcard notebooks/*.ipynb) $(wildcard rovlib/*.py) $(wildcard rovlib/labs/*.py) $(wildcard weblab/*.js) \
+	weblab/page.css package-lock.json
 JB_BUILD = $(BIN)/jupyter-book build . --all --warningiserror --keep-going && touch $(HTML)
 MJ := node_modules/mathjax/es5
 WM := node_modules/@jupyter-widgets/html-manager
@@ -27,20 +28,23 @@ $(STAMP): environment.txt pyproject.toml
 	touch $(STAMP)
 
 # Only the files the pages load: MathJax's TeX-to-CHTML component, its fonts and the TeX extensions it autoloads;
-# the widget manager's AMD bundle, its icon fonts and a shim (book/_ext/widgets-offline.js); require.js.
+# the widget manager's AMD bundle, its icon fonts and a shim (book/_ext/widgets-offline.js); require.js; uPlot's
+# classic-script build and its style sheet for the static labs (book/_ext/weblab.py serves them with weblab/).
 # book/_ext/offline_assets.py checks they are there.
 $(VENDOR_STAMP): package.json package-lock.json book/_ext/widgets-offline.js
 	@set -e; \
 	  npm ci --no-audit --no-fund --ignore-scripts --loglevel=error; \
 	  rm -rf $(VENDOR); \
 	  mkdir -p $(VENDOR)/mathjax/output/chtml/fonts $(VENDOR)/mathjax/input/tex $(VENDOR)/html-manager \
-	    $(VENDOR)/requirejs; \
+	    $(VENDOR)/requirejs $(VENDOR)/uplot; \
 	  cp $(MJ)/tex-chtml.js node_modules/mathjax/LICENSE $(VENDOR)/mathjax/; \
 	  cp -r $(MJ)/output/chtml/fonts/woff-v2 $(VENDOR)/mathjax/output/chtml/fonts/; \
 	  cp -r $(MJ)/input/tex/extensions $(VENDOR)/mathjax/input/tex/; \
 	  cp $(WM)/dist/embed-amd.js $(WM)/dist/*.woff2 $(WM)/dist/*.woff $(VENDOR)/html-manager/; \
 	  cp book/_ext/widgets-offline.js $(VENDOR)/html-manager/widgets-offline.js; \
 	  cp node_modules/requirejs/require.js $(VENDOR)/requirejs/; \
+	  cp node_modules/uplot/dist/uPlot.iife.min.js node_modules/uplot/dist/uPlot.min.css node_modules/uplot/LICENSE \
+	    $(VENDOR)/uplot/; \
 	  touch $(VENDOR_STAMP)
 
 ## make book: build the HTML book into _build/html, warnings as errors (always rebuilds)
@@ -54,6 +58,7 @@ $(HTML): $(STAMP) $(VENDOR_DEP) $(BOOK_SOURCES)
 ## make test: build the book if it is missing or stale, then unit tests, doctests, every notebook (strict nbval)
 ## and the headless-Chromium tests of the built book (tests/browser)
 test: $(STAMP) $(HTML)
+	node --test weblab/
 	$(BIN)/pytest --nbval
 
 ## make test-browser: only the browser tests of the built book (rebuilt first if stale)

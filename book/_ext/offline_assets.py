@@ -112,7 +112,11 @@ def drop_duplicate_scripts(app: Sphinx, pagename: str, templatename: str, contex
 
 
 def setup(app: Sphinx) -> dict[str, Any]:
-    """Register the configuration check (before Sphinx validates ``html_static_path``) and the HTML rewrite."""
+    """Register the configuration check (before Sphinx validates ``html_static_path``) and the HTML rewrite.
+
+    Also loads the sibling extension ``weblab`` (book/_ext/weblab.py), which serves the static labs.
+    """
+    app.setup_extension("weblab")
     app.connect("config-inited", configure_offline_assets, priority=400)
     app.connect("doctree-resolved", localize_raw_html)
     app.connect("html-page-context", drop_duplicate_scripts, priority=900)
