@@ -1,0 +1,157 @@
+"""Benchmark: a slider change of the static labs in headless Chromium, beside the kernel labs' in the same run.
+
+Serves the built book (``_build/html``; ``make book`` first) on 127.0.0.1, opens chapters 2-5 in headless Chromium
+and moves every range slider of each lab through ``--changes`` positions (ends included), as `bench/labs.py` does
+in the kernel. A change is timed in the page with ``performance.now()`` around ``rovLab.set``: design, simulation,
+metrics, readout and the redraw of the three uPlot panels (uPlot draws in a microtask, which ``set``'s promise
+waits for). Then the same run starts a Jupyter kernel and times the ipywidgets labs (bench/labs.py's kernel code),
+and prints both medians; it also prints the engine's agreement with rovlib over the Node fixtures
+(weblab/agreement.mjs) and each chapter's page weight.
+
+Run: ``.venv/bin/python bench/weblab.py`` (about a minute). Target: median at most 16 ms per change (one frame).
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import http.server
+import os
+import re
+import statistics
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "_build" / "html"
+TARGET_MS = 16.0
+CHAPTERS = {"flc": "02-feedback-linearization", "pid": "03-ziegler-nichols", "pole_placement": "04-pole-placement",
+            "lqr": "05-lqr"}
+PLAIN = ["01-heave-model", "06-comparison"]
+
+PAGE_JS = """async n => {
+  const root = document.querySelector('div.rov-lab'), lab = root.rovLab, times = [];
+  const defaults = lab.values();
+  for (const input of root.querySelectorAll('input[type=range]')) {
+    const min = +input.min, max = +input.max, step = +input.step;
+    for (let k = 0; k < n; k++) {
+      input.value = String(Math.min(max, min + Math.round((max - min) * k / (n - 1) / step) * step));
+      // the physical value of that position, as the input event handler reads it
+      const p = window.ROV_LAB_CONFIG.labs[lab.labName].parameters.find(q => q.name === input.name);
+      const value = {[input.name]: p.kind === 'log' ? 10 ** +input.value
+        : p.kind === 'stops' ? p.options[+input.value] : +input.value};
+      const t0 = performance.now();
+      await lab.set(value);
+      times.push(performance.now() - t0);
+    }
+    await lab.set({[input.name]: defaults[input.name]});
+  }
+  return times;
+}"""
+
+
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args) -> None:
+        pass
+
+
+def median_ms(values) -> float:
+    return float(statistics.median(values))
+
+
+def browser_bench(changes: int, html: Path = HTML, labs: bool = True) -> tuple[dict, dict]:
+    from playwright.sync_api import sync_playwright
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(html)))
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    base = f"http://127.0.0.1:{server.server_address[1]}/notebooks/"
+    times, weights = {}, {}
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=os.environ.get("CHROMIUM", "/usr/bin/chromium"),
+                                        args=["--headless", "--no-sandbox", "--disable-gpu"])
+            for name in [*CHAPTERS.values(), *PLAIN]:
+                page = browser.new_page(viewport={"width": 1280, "height": 900})
+                sizes = {"bytes": 0, "requests": 0}
+
+                def count(request, sizes=sizes) -> None:
+                    sizes["requests"] += 1
+                    sizes["bytes"] += request.sizes()["responseBodySize"]
+
+                page.on("requestfinished", count)
+                page.goto(base + name + ".html", wait_until="load")
+                page.wait_for_load_state("networkidle")
+                weights[name] = sizes
+                lab = next((k for k, v in CHAPTERS.items() if v == name), None)
+                if lab and labs:
+                    page.wait_for_function("() => document.querySelector('div.rov-lab').rovLab")
+                    page.evaluate(PAGE_JS, 3)  # warm up the JIT as a reader's first moves do
+                    times[lab] = page.evaluate(PAGE_JS, changes)
+                page.close()
+            browser.close()
+    finally:
+        server.shutdown()
+    return times, weights
+
+
+def print_weights(weights: dict) -> None:
+    plain = min(weights[name]["bytes"] for name in PLAIN)
+    print("page weight (all bytes transferred on load):")
+    for name, w in weights.items():
+        print(f"  {name:28s} {w['bytes'] / 1e6:6.2f} MB {w['requests']:4d} requests  {w['bytes'] / plain:4.2f} x "
+              "the lighter chapter without labs")
+
+
+def kernel_bench(changes: int) -> list[float]:
+    sys.path.insert(0, str(ROOT / "bench"))
+    import labs  # bench/labs.py
+
+    code = labs.KERNEL_CODE.replace("__CHANGES__", str(changes))
+    code = re.sub(r"__[A-Z]+__", "1", code)
+    result = labs.run_in_kernel(code, timeout=600)
+    return [1e3 * t for times in result["labs"].values() for t in times]
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--changes", type=int, default=10, help="positions per slider (default 10)")
+    parser.add_argument("--no-kernel", action="store_true", help="skip the kernel labs")
+    parser.add_argument("--weights", type=Path, metavar="HTML",
+                        help="only print the page weights of the book built in HTML (e.g. an older build)")
+    args = parser.parse_args(argv)
+    if args.weights:
+        _, weights = browser_bench(0, args.weights, labs=False)
+        print_weights(weights)
+        return 0
+    if not (HTML / "index.html").is_file():
+        print(f"no built book at {HTML}: run `make book` first")
+        return 2
+    times, weights = browser_bench(args.changes)
+    print(f"Static labs in headless Chromium ({os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}); "
+          f"{args.changes} positions per slider, ends included; a change = rovLab.set: design, simulate, "
+          "metrics, readout, redraw")
+    print(f"{'lab':16s} {'changes':>7s} {'median ms':>9s} {'p90 ms':>7s} {'max ms':>7s}")
+    everything = []
+    for lab, values in times.items():
+        everything += values
+        ordered = sorted(values)
+        print(f"{lab:16s} {len(values):7d} {median_ms(values):9.2f} {ordered[int(0.9 * (len(ordered) - 1))]:7.2f} "
+              f"{max(values):7.2f}")
+    overall = median_ms(everything)
+    print(f"{'all four labs':16s} {len(everything):7d} {overall:9.2f}")
+    if not args.no_kernel:
+        kernel = kernel_bench(args.changes)
+        print(f"kernel ipywidgets labs, same run: {len(kernel)} changes, median {median_ms(kernel):.1f} ms "
+              f"({median_ms(kernel) / overall:.0f} times the static labs' median)")
+    print_weights(weights)
+    agreement = subprocess.run(["node", str(ROOT / "weblab" / "agreement.mjs")], capture_output=True, text=True)
+    print(agreement.stdout.strip())
+    verdict = "meets" if overall <= TARGET_MS else "MISSES"
+    print(f"target: median <= {TARGET_MS:.0f} ms per change -> {verdict} it ({overall:.2f} ms)")
+    return 0 if overall <= TARGET_MS else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,246 @@
+"""The static labs of chapters 2-5 in headless Chromium: every control works, the numbers are rovlib's, and the pages
+stay light and fit a phone.
+
+Each chapter with a lab is loaded offline (requests to other hosts are blocked and recorded) from the built book,
+served on 127.0.0.1 and also opened from ``file://``. The oracle of the numbers is rovlib itself, run here: the lab's
+design from `rovlib.labs.settings`, `rovlib.simulate` and `rovlib.step_metrics`, judged by
+`rovlib.PAPER_SPECIFICATION`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+import rovlib as rl
+from rovlib.labs.settings import LABS
+
+from .conftest import CHROMIUM_ARGS  # noqa: F401 - the browser fixture launches with them
+from .visit import TIMEOUT_MS, _is_local
+
+CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-ziegler-nichols",
+            "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr"}
+WITHOUT_LABS = ["notebooks/01-heave-model", "notebooks/06-comparison"]
+PHONE = {"width": 390, "height": 844}
+
+# Points checked against rovlib in the page (the Node tests check many more against fixtures): a default, a
+# saturated one on another vehicle, and one more per lab.
+POINTS = {
+    "flc": [{"lam": 0.1, "step": 8.0, "vehicle": "SIRI"}, {"lam": 0.8, "step": 15.0, "vehicle": "NEROV"},
+            {"lam": 0.05, "step": 3.0, "vehicle": "RRC"}],
+    "pid": [{"kp": 14.3, "ki": 2.53, "kd": 20.1, "lam": 0.1, "step": 8.0, "vehicle": "SIRI", "anti_windup": True},
+            {"kp": 0.0, "ki": 12.0, "kd": 0.0, "lam": 0.05, "step": 8.0, "vehicle": "SIRI", "anti_windup": False},
+            {"kp": 7.9, "ki": 0.017, "kd": 61.9, "lam": 0.28, "step": 1.6, "vehicle": "RRC", "anti_windup": True}],
+    "pole_placement": [{"omega_n": 0.65, "zeta": 1.0, "integral_pole": 38.0, "step": 8.0, "vehicle": "SIRI"},
+                       {"omega_n": 0.3, "zeta": 0.5, "integral_pole": 1.0, "step": 5.0, "vehicle": "NEROV"}],
+    "lqr": [{"q_depth": 1.0, "q_speed": 1.0, "q_integral": 0.01, "R": 0.001, "step": 8.0, "vehicle": "SIRI"},
+            {"q_depth": 100.0, "q_speed": 0.0, "q_integral": 10.0, "R": 1e-6, "step": 20.0, "vehicle": "RRC"}],
+}
+
+
+class Page:
+    """A loaded page and what it did: console errors, requests to other hosts, bytes transferred."""
+
+    def __init__(self, browser: Any, url: str, viewport: dict | None = None) -> None:
+        self.context = browser.new_context(viewport=viewport or {"width": 1280, "height": 900},
+                                           service_workers="block")
+        self.context.set_default_timeout(TIMEOUT_MS)
+        self.external: list[str] = []
+        self.errors: list[str] = []
+        self.bytes = 0
+        self.requests = 0
+
+        def route(r: Any) -> None:
+            if _is_local(r.request.url) or r.request.url.startswith("file://"):
+                r.continue_()
+            else:
+                self.external.append(r.request.url)
+                r.abort("blockedbyclient")
+
+        self.context.route("**/*", route)
+        self.page = self.context.new_page()
+        self.page.on("console", lambda m: self.errors.append(m.text) if m.type == "error" else None)
+        self.page.on("pageerror", lambda e: self.errors.append(f"uncaught: {e}"))
+        self.page.on("requestfinished", self._count)
+        self.page.goto(url, wait_until="load")
+        self.page.wait_for_load_state("networkidle")
+        self.page.wait_for_function("() => [...document.querySelectorAll('div.rov-lab')].every(d => d.rovLab)")
+
+    def _count(self, request: Any) -> None:
+        self.requests += 1
+        try:
+            self.bytes += request.sizes()["responseBodySize"]
+        except Exception:  # noqa: BLE001 - a request without sizes (data: URL) weighs nothing
+            pass
+
+    def close(self) -> None:
+        self.context.close()
+
+
+@pytest.fixture(scope="module")
+def pages(browser: Any, base_url: str) -> Iterator[dict[str, Page]]:
+    opened = {lab: Page(browser, f"{base_url}{doc}.html") for lab, doc in CHAPTERS.items()}
+    yield opened
+    for page in opened.values():
+        page.close()
+
+
+def _rovlib_metrics(lab: str, values: dict) -> dict:
+    controller, t_final = LABS[lab].design(**values)
+    response = rl.simulate(controller.model, controller, values["step"], t_final, dt=0.2)
+    m = rl.step_metrics(response)
+    return {"overshoot_pct": m.overshoot_pct, "settling_time": m.settling_time, "peak_speed": m.peak_speed,
+            "peak_thrust": m.peak_thrust, "saturated_fraction": m.saturated_fraction,
+            "meets": not rl.PAPER_SPECIFICATION.violations(m)}
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_chapter_has_its_live_lab_and_no_widgets(pages: dict[str, Page], lab: str) -> None:
+    page = pages[lab].page
+    found = page.evaluate("() => [...document.querySelectorAll('div.rov-lab')].map(d => d.dataset.lab)")
+    assert found == [lab]
+    assert page.evaluate("() => document.querySelectorAll('.jupyter-widgets, .widget-container, "
+                         "script[type^=\"application/vnd.jupyter.widget\"], .animation').length") == 0
+    scripts = page.evaluate("() => [...document.scripts].map(s => s.src).filter(Boolean)")
+    assert not [s for s in scripts if "html-manager" in s or "require" in s], scripts
+    assert not pages[lab].external and not pages[lab].errors, (pages[lab].external, pages[lab].errors)
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_every_control_changes_plot_and_readout(pages: dict[str, Page], lab: str) -> None:
+    """Keyboard on each slider (End, or Home at the top), another vehicle, the anti-windup box: all redraw."""
+    page = pages[lab].page
+    root = page.locator(f"div.rov-lab[data-lab={lab}]")
+    snapshot = ("r => ({readout: r.querySelector('.rov-lab-readout').innerHTML, plots: "
+                "[...r.querySelectorAll('canvas')].map(c => c.toDataURL()).join()})")
+    names = root.evaluate("r => [...r.querySelectorAll('input, select')].map(i => i.name)")
+    assert set(names) == {p.name for p in LABS[lab].parameters}
+    unchanged = []
+    for name in names:
+        control = root.locator(f"[name={name}]")
+        before = root.evaluate(snapshot)
+        kind = control.evaluate("e => e.type")
+        if kind == "range":
+            control.focus()
+            at_top = control.evaluate("e => +e.value >= +e.max")
+            control.press("Home" if at_top else "End")
+        elif kind == "checkbox":
+            control.focus()
+            control.press("Space")
+        else:
+            options = control.evaluate("e => [...e.options].map(o => o.value).filter(v => v !== e.value)")
+            control.select_option(options[-1])
+        page.wait_for_timeout(50)
+        page.evaluate("() => new Promise(r => requestAnimationFrame(() => setTimeout(r, 0)))")
+        after = root.evaluate(snapshot)
+        if after["readout"] == before["readout"] or after["plots"] == before["plots"]:
+            unchanged.append(name)
+    assert not unchanged, f"{lab}: controls that changed nothing: {unchanged}"
+    assert not pages[lab].errors, pages[lab].errors
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_set_returns_rovlib_metrics(pages: dict[str, Page], lab: str) -> None:
+    page = pages[lab].page
+    for values in POINTS[lab]:
+        got = page.evaluate(f"v => document.querySelector('div.rov-lab[data-lab={lab}]').rovLab.set(v)", values)
+        expected = _rovlib_metrics(lab, values)
+        readout = page.evaluate(f"() => ({{...document.querySelector('div.rov-lab[data-lab={lab}] "
+                                ".rov-lab-readout').dataset}})")
+        assert got["meets"] == expected["meets"], (values, got, expected)
+        assert readout["meets"] == str(expected["meets"]).lower()
+        assert abs(got["overshoot_pct"] - expected["overshoot_pct"]) <= 0.02, (values, got, expected)
+        assert abs(got["saturated_fraction"] - expected["saturated_fraction"]) <= 0.005, (values, got, expected)
+        for key in ("peak_speed", "peak_thrust"):
+            assert math.isclose(got[key], expected[key], rel_tol=0.005, abs_tol=1e-3), (key, values, got, expected)
+            attribute = {"peak_speed": "peakSpeed", "peak_thrust": "peakThrust"}[key]
+            assert math.isclose(float(readout[attribute]), got[key], rel_tol=1e-12)
+        if expected["settling_time"] is None:
+            assert got["settling_time"] is None and readout["settlingTime"] == "", (values, got)
+        else:
+            assert math.isclose(got["settling_time"], expected["settling_time"], rel_tol=0.005, abs_tol=0.05)
+
+
+def test_infeasible_settings_say_why(pages: dict[str, Page]) -> None:
+    pp = pages["pole_placement"].page.evaluate(
+        "() => document.querySelector('div.rov-lab[data-lab=pole_placement]').rovLab.set({zeta: 0})")
+    assert pp["meets"] is False and pp["overshoot_pct"] is None and "negative real part" in pp["message"]
+    lqr = pages["lqr"].page.evaluate(
+        "() => document.querySelector('div.rov-lab[data-lab=lqr]').rovLab.set({q_integral: 0})")
+    assert lqr["meets"] is False and "no stabilizing" in lqr["message"]
+    text = pages["lqr"].page.locator("div.rov-lab[data-lab=lqr] .rov-lab-readout").inner_text()
+    assert "no stabilizing" in text
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_controls_are_labelled_with_units_and_focus_shows(pages: dict[str, Page], lab: str) -> None:
+    page = pages[lab].page
+    info = page.evaluate(f"""() => {{
+      const root = document.querySelector('div.rov-lab[data-lab={lab}]');
+      const controls = [...root.querySelectorAll('input, select')].map(i => ({{
+        name: i.name, label: (document.querySelector(`label[for="${{i.id}}"]`) || {{}}).textContent || '',
+        valuetext: i.getAttribute('aria-valuetext'), type: i.type}}));
+      const readout = root.querySelector('.rov-lab-readout');
+      return {{controls, live: readout.getAttribute('aria-live')}};
+    }}""")
+    units = {p.name: p.unit for p in LABS[lab].parameters}
+    for control in info["controls"]:
+        assert control["label"].strip(), control
+        if units[control["name"]]:
+            assert f"[{units[control['name']]}]" in control["label"], control
+        if control["type"] == "range":
+            assert control["valuetext"], control
+    assert info["live"] == "polite"
+    first = page.locator(f"div.rov-lab[data-lab={lab}] input[type=range]").first
+    first.focus()
+    page.keyboard.press("Shift+Tab")
+    page.keyboard.press("Tab")
+    outline = first.evaluate("e => [document.activeElement === e, getComputedStyle(e).outlineStyle, "
+                             "getComputedStyle(e).outlineWidth]")
+    assert outline[0] and outline[1] != "none" and outline[2] != "0px", outline
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_lab_fits_a_phone(browser: Any, base_url: str, lab: str) -> None:
+    page = Page(browser, f"{base_url}{CHAPTERS[lab]}.html", viewport=PHONE)
+    try:
+        layout = page.page.evaluate("""() => {
+          const root = document.querySelector('div.rov-lab');
+          const article = document.querySelector('article, .bd-article') || document.body;
+          const right = article.getBoundingClientRect().right + 1;
+          const inside = [root, ...root.querySelectorAll('*')].filter(e => e.getBoundingClientRect().width > 0 &&
+            e.getBoundingClientRect().right > right && !e.closest('.rov-lab-readout'));
+          return {page: document.documentElement.scrollWidth, viewport: innerWidth,
+                  lab: root.getBoundingClientRect().width,
+                  wide: inside.map(e => e.tagName.toLowerCase() + '.' + (e.className || '')).slice(0, 5)};
+        }""")
+        assert layout["page"] <= layout["viewport"], layout
+        assert not layout["wide"], layout
+        assert not page.errors, page.errors
+    finally:
+        page.close()
+
+
+def test_labs_run_from_file_urls(browser: Any, html_dir: Any) -> None:
+    """Opened from disk (no server): classic scripts only, so the labs still mount and compute."""
+    page = Page(browser, (html_dir / f"{CHAPTERS['pid']}.html").as_uri())
+    try:
+        metrics = page.page.evaluate("() => document.querySelector('div.rov-lab').rovLab.set({kp: 20})")
+        assert metrics["peak_thrust"] > 0
+        assert not [e for e in page.errors if "rov-lab" in e or "uncaught" in e], page.errors
+    finally:
+        page.close()
+
+
+def test_page_weight(browser: Any, base_url: str, pages: dict[str, Page]) -> None:
+    """No chapter with a lab weighs more than 1.2 times the lighter chapter without labs (all bytes loaded)."""
+    plain = []
+    for doc in WITHOUT_LABS:
+        page = Page(browser, f"{base_url}{doc}.html")
+        plain.append(page.bytes)
+        page.close()
+    heavy = {lab: p.bytes for lab, p in pages.items() if p.bytes > 1.2 * min(plain)}
+    assert not heavy, f"chapters heavier than 1.2 x {min(plain)} bytes: {heavy}"
