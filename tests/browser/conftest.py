@@ -35,7 +35,7 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
 
 # What the built book is made from: the same list as BOOK_SOURCES in the Makefile.
 SOURCE_GLOBS = ["_config.yml", "_toc.yml", "book/*.*", "book/_ext/*.*", "book/_ext/static/*", "notebooks/*.ipynb", "rovlib/*.py",
-                "package-lock.json"]
+                "rovlib/labs/*.py", "weblab/*.js", "weblab/page.css", "package-lock.json"]
 
 
 def unavailable(reason: str) -> None:
