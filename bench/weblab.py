@@ -31,6 +31,12 @@ CHAPTERS = {"flc": "02-feedback-linearization", "pid": "03-ziegler-nichols", "po
             "lqr": "05-lqr"}
 PLAIN = ["01-heave-model", "06-comparison"]
 
+WEIGHT_JS = """() => {
+  // bytes of the page and of everything it loaded (fresh context: nothing cached), and the number of requests
+  const entries = [...performance.getEntriesByType('navigation'), ...performance.getEntriesByType('resource')];
+  return {bytes: entries.reduce((s, e) => s + (e.encodedBodySize || 0), 0), requests: entries.length};
+}"""
+
 PAGE_JS = """async n => {
   const root = document.querySelector('div.rov-lab'), lab = root.rovLab, times = [];
   const defaults = lab.values();
@@ -74,16 +80,11 @@ def browser_bench(changes: int, html: Path = HTML, labs: bool = True) -> tuple[d
                                         args=["--headless", "--no-sandbox", "--disable-gpu"])
             for name in [*CHAPTERS.values(), *PLAIN]:
                 page = browser.new_page(viewport={"width": 1280, "height": 900})
-                sizes = {"bytes": 0, "requests": 0}
-
-                def count(request, sizes=sizes) -> None:
-                    sizes["requests"] += 1
-                    sizes["bytes"] += request.sizes()["responseBodySize"]
-
-                page.on("requestfinished", count)
                 page.goto(base + name + ".html", wait_until="load")
                 page.wait_for_load_state("networkidle")
-                weights[name] = sizes
+                page.evaluate("() => document.fonts.ready.then(() => null)")
+                page.wait_for_load_state("networkidle")
+                weights[name] = page.evaluate(WEIGHT_JS)
                 lab = next((k for k, v in CHAPTERS.items() if v == name), None)
                 if lab and labs:
                     page.wait_for_function("() => document.querySelector('div.rov-lab').rovLab")
@@ -98,7 +99,7 @@ def browser_bench(changes: int, html: Path = HTML, labs: bool = True) -> tuple[d
 
 def print_weights(weights: dict) -> None:
     plain = min(weights[name]["bytes"] for name in PLAIN)
-    print("page weight (all bytes transferred on load):")
+    print("page weight (the page and every file it loads, encoded bytes, resource timing):")
     for name, w in weights.items():
         print(f"  {name:28s} {w['bytes'] / 1e6:6.2f} MB {w['requests']:4d} requests  {w['bytes'] / plain:4.2f} x "
               "the lighter chapter without labs")

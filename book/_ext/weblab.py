@@ -99,9 +99,8 @@ def add_lab_assets(app: Sphinx, pagename: str, templatename: str, context: dict[
     if _labs_in(doctree):
         app.add_css_file(UPLOT[1])
         app.add_css_file(f"{STATIC}/page.css")
-        app.add_js_file(UPLOT[0])
-        app.add_js_file(f"{STATIC}/rov-lab-config.js")
-        app.add_js_file(f"{STATIC}/rov-lab.js")
+        for script in (UPLOT[0], f"{STATIC}/rov-lab-config.js", f"{STATIC}/rov-lab.js"):
+            app.add_js_file(script, defer="defer")  # in order, after parsing: nothing blocks the text
     if not _has_widgets(doctree):
         manager = {f"_static/{name}" for name in app.config.nb_ipywidgets_js} | set(app.config.nb_ipywidgets_js)
         scripts = context.get("script_files")

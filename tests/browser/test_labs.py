@@ -25,6 +25,11 @@ CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-z
             "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr"}
 WITHOUT_LABS = ["notebooks/01-heave-model", "notebooks/06-comparison"]
 PHONE = {"width": 390, "height": 844}
+WEIGHT_JS = """() => {
+  // bytes of the page and of everything it loaded (fresh context: nothing cached), and the number of requests
+  const entries = [...performance.getEntriesByType('navigation'), ...performance.getEntriesByType('resource')];
+  return {bytes: entries.reduce((s, e) => s + (e.encodedBodySize || 0), 0), requests: entries.length};
+}"""
 
 # Points checked against rovlib in the page (the Node tests check many more against fixtures): a default, a
 # saturated one on another vehicle, and one more per lab.
@@ -42,7 +47,7 @@ POINTS = {
 
 
 class Page:
-    """A loaded page and what it did: console errors, requests to other hosts, bytes transferred."""
+    """A loaded page and what it did: console errors, requests to other hosts, bytes loaded (resource timing)."""
 
     def __init__(self, browser: Any, url: str, viewport: dict | None = None) -> None:
         self.context = browser.new_context(viewport=viewport or {"width": 1280, "height": 900},
@@ -50,8 +55,6 @@ class Page:
         self.context.set_default_timeout(TIMEOUT_MS)
         self.external: list[str] = []
         self.errors: list[str] = []
-        self.bytes = 0
-        self.requests = 0
 
         def route(r: Any) -> None:
             if _is_local(r.request.url) or r.request.url.startswith("file://"):
@@ -64,17 +67,13 @@ class Page:
         self.page = self.context.new_page()
         self.page.on("console", lambda m: self.errors.append(m.text) if m.type == "error" else None)
         self.page.on("pageerror", lambda e: self.errors.append(f"uncaught: {e}"))
-        self.page.on("requestfinished", self._count)
         self.page.goto(url, wait_until="load")
         self.page.wait_for_load_state("networkidle")
         self.page.wait_for_function("() => [...document.querySelectorAll('div.rov-lab')].every(d => d.rovLab)")
-
-    def _count(self, request: Any) -> None:
-        self.requests += 1
-        try:
-            self.bytes += request.sizes()["responseBodySize"]
-        except Exception:  # noqa: BLE001 - a request without sizes (data: URL) weighs nothing
-            pass
+        self.page.evaluate("() => document.fonts.ready.then(() => null)")
+        self.page.wait_for_load_state("networkidle")
+        weight = self.page.evaluate(WEIGHT_JS)
+        self.bytes, self.requests = weight["bytes"], weight["requests"]
 
     def close(self) -> None:
         self.context.close()
@@ -148,8 +147,8 @@ def test_set_returns_rovlib_metrics(pages: dict[str, Page], lab: str) -> None:
     for values in POINTS[lab]:
         got = page.evaluate(f"v => document.querySelector('div.rov-lab[data-lab={lab}]').rovLab.set(v)", values)
         expected = _rovlib_metrics(lab, values)
-        readout = page.evaluate(f"() => ({{...document.querySelector('div.rov-lab[data-lab={lab}] "
-                                ".rov-lab-readout').dataset}})")
+        readout = page.evaluate("s => Object.assign({}, document.querySelector(s).dataset)",
+                                f"div.rov-lab[data-lab={lab}] .rov-lab-readout")
         assert got["meets"] == expected["meets"], (values, got, expected)
         assert readout["meets"] == str(expected["meets"]).lower()
         assert abs(got["overshoot_pct"] - expected["overshoot_pct"]) <= 0.02, (values, got, expected)
