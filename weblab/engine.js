@@ -346,23 +346,40 @@ export function stepMetrics(response, plant, band) {
   };
 }
 
-/** rovlib.Specification.violations: messages for each unmet part of `spec` (config.specification); [] when met. */
+/** Python's "%.3g" and "%g" formats, for messages worded as rovlib's. */
+function g3(x) {
+  if (!Number.isFinite(x)) return String(x);
+  const text = x.toPrecision(3);
+  return String(Math.abs(x) < 1e-4 || Math.abs(x) >= 1e3 ? Number(text).toExponential().replace(/e([+-])(\d)$/, "e$10$2")
+    : Number(text));
+}
+
+/** The clause a violation message breaks: overshoot, speed, saturation, steady-state error or settling. */
+export function violationKind(message) {
+  return (message.match(/^(overshoot|speed|saturation|steady-state error|settling)/) || [""])[0];
+}
+
+/** rovlib.Specification.violations: what the metrics break, worded as rovlib words it, in the same order;
+ *  [] when `spec` (config.specification) is met. The speed limit is the plant's. */
 export function violations(spec, metrics, vehicle) {
-  const out = [];
-  if (metrics.overshoot_pct > spec.overshoot_max_pct) {
-    out.push(`overshoot ${metrics.overshoot_pct.toFixed(2)} % > ${spec.overshoot_max_pct} %`);
+  const broken = [];
+  if (!(metrics.overshoot_pct <= spec.overshoot_max_pct)) {
+    broken.push(`overshoot ${g3(metrics.overshoot_pct)} % > ${spec.overshoot_max_pct} %`);
   }
   if (metrics.peak_speed > vehicle.speed_max) {
-    out.push(`speed ${metrics.peak_speed.toFixed(3)} m/s > ${vehicle.speed_max} m/s`);
+    broken.push(`speed: peak ${g3(metrics.peak_speed)} m/s > limit ${vehicle.speed_max} m/s`);
   }
   if (!spec.allow_saturation && metrics.saturated_fraction > 0) {
-    out.push(`saturation during ${(100 * metrics.saturated_fraction).toFixed(1)} % of the run`);
+    broken.push(`saturation: thrust saturated ${g3(100 * metrics.saturated_fraction)} % of the run ` +
+      `(limit ${g3(vehicle.thrust_max)} N)`);
   }
-  if (Math.abs(metrics.steady_state_error) > spec.error_max) {
-    out.push(`steady-state error ${(100 * metrics.steady_state_error).toFixed(2)} cm > ${100 * spec.error_max} cm`);
+  if (!(Math.abs(metrics.steady_state_error) <= spec.error_max)) {
+    broken.push(`steady-state error ${g3(metrics.steady_state_error)} m, |error| > ${spec.error_max} m`);
   }
-  if (metrics.settling_time === null) out.push("settling: not settled in the run");
-  return out;
+  if (metrics.settling_time === null) {
+    broken.push(`settling: not within the ${100 * spec.band} % band by the end of the run`);
+  }
+  return broken;
 }
 
 // --- the four labs --------------------------------------------------------------------------------------------------

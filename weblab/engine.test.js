@@ -6,7 +6,7 @@ import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import {
   augmentedModel, closedLoopPolynomial, lawCoefficients, lqr, lyapunovCost, polePlacement, polynomialRoots,
-  runLab, simulate, stateFeedbackGains, zieglerNichols,
+  runLab, simulate, stateFeedbackGains, violationKind, zieglerNichols,
 } from "./engine.js";
 
 const fixtures = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8"));
@@ -64,8 +64,7 @@ for (const lab of LABS) {
       const errors = metricErrors(result.metrics, row.metrics);
       if (errors.length) failures.push(`${where}: ${errors.join(", ")}: ${JSON.stringify(result.metrics)} vs ${JSON.stringify(row.metrics)}`);
       if (result.meets !== (row.violations.length === 0)) failures.push(`${where}: meets ${result.meets} vs ${row.violations}`);
-      const kind = v => (v.match(/^(overshoot|speed|saturation|steady-state error|settling)/) || ["?"])[0];
-      const kinds = result.violations.map(kind), expected = row.violations.map(kind);
+      const kinds = result.violations.map(violationKind), expected = row.violations.map(violationKind);
       if (kinds.join() !== expected.join()) failures.push(`${where}: violations ${kinds} vs ${expected}`);
       if ((result.message.startsWith("Unstable")) !== row.unstable) failures.push(`${where}: unstable flag`);
     }

@@ -7,7 +7,7 @@
 // one re-runs the lab (engine.js) and redraws. The readout is an aria-live region whose data-* attributes carry
 // the metrics. mountAll(document, config, uPlot) mounts every lab of a page.
 
-import {formatPole, runLab, zieglerNichols} from "./engine.js";
+import {formatPole, runLab, violationKind, zieglerNichols} from "./engine.js";
 
 const NICE = [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10];
 
@@ -197,12 +197,12 @@ function readoutHtml(labName, values, result, vehicle, config) {
   if (result.message) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
   const m = result.metrics, spec = config.specification;
   if (m) {
-    const failed = new Set(result.violations.map(v => v.split(" ")[0]));
+    const failed = new Set(result.violations.map(violationKind));
     const settling = m.settling_time !== null ? `${m.settling_time.toFixed(1)} s` : `not settled within ${result.tFinal} s`;
     const rows = [
       ["overshoot", `${m.overshoot_pct.toFixed(2)} %`, `\u2264 ${spec.overshoot_max_pct} %`, mark(!failed.has("overshoot"))],
       ["steady-state error", `${(100 * m.steady_state_error).toFixed(2)} cm`,
-        `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`, mark(!failed.has("steady-state"))],
+        `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`, mark(!failed.has("steady-state error"))],
       ["peak speed", `${m.peak_speed.toFixed(3)} m/s`, `\u2264 ${vehicle.speed_max} m/s (${vehicle.name} limit)`,
         mark(!failed.has("speed"))],
       ["2 % settling time", settling, "as short as possible", m.settling_time === null ? mark(false) : ""],
