@@ -69,10 +69,11 @@ test-browser: $(STAMP) $(HTML)
 lab: $(STAMP)
 	$(BIN)/jupyter lab notebooks
 
-## make bench: rl.simulate against python-control, and the labs' slider latency in a real kernel
-bench: $(STAMP)
+## make bench: rl.simulate against python-control, the labs' slider latency in a real kernel and in Chromium
+bench: $(STAMP) $(HTML)
 	$(BIN)/python bench/simulate.py
 	$(BIN)/python bench/labs.py
+	$(BIN)/python bench/weblab.py
 
 clean:
 	rm -rf _build .pytest_cache $(VENDOR)

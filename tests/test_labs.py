@@ -269,13 +269,6 @@ def test_png_encoder_round_trips():
     assert np.array_equal(decoded, pixels[:, :, :3])
 
 
-def test_scrubber_is_a_small_self_contained_player():
-    html = labs.flc_scrubber().data
-    assert html.count("data:image/png;base64") == 9
-    assert len(html) < 600_000
-    assert "<script" in html
-
-
 def test_a_lab_in_a_script_prints_nothing():
     code = ("from rovlib import labs\n"
             "lab = labs.pid_lab()\n"

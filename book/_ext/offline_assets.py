@@ -12,25 +12,15 @@ This extension does two things when the configuration is read:
 - Jupyter Book 1 adds every ``.js`` and ``.css`` file found under ``html_static_path`` to every page once the book has
   a ``_static`` folder; it removes the vendored ones again, so that each page loads only what it uses.
 
-And in every page's raw HTML outputs (``Animation.to_jshtml()`` labs) it
-
-- drops matplotlib's ``<link>`` to Font Awesome 4 on a CDN: the theme's own Font Awesome (``fontawesome.js``, served
-  locally) draws the player's ``fa fa-*`` icons;
-- gives the animation's ``<img>`` the alt text of its cell (cell metadata ``mystnb.image.alt``, the same key as for
-  figures) when it has none.
-
-Last, it drops duplicate ``<script>`` entries of a page: sphinx-thebe 0.3.1 registers its inline configuration
+It also drops duplicate ``<script>`` entries of a page: sphinx-thebe 0.3.1 registers its inline configuration
 (``const THEBE_JS_URL = ...``) twice in this build, and the second copy is a redeclaration error in the console.
 """
 
 from __future__ import annotations
 
-import html
-import re
 from pathlib import Path
 from typing import Any
 
-from docutils import nodes
 from sphinx.application import Sphinx
 from sphinx.config import Config
 from sphinx.ext.mathjax import MATHJAX_URL
@@ -66,35 +56,6 @@ def configure_offline_assets(app: Sphinx, config: Config) -> None:
     config.html_css_files = [e for e in config.html_css_files if _name(e) not in vendored]
 
 
-_CDN_FONT_AWESOME = re.compile(
-    r'<link rel="stylesheet"\s+href="https://maxcdn\.bootstrapcdn\.com/font-awesome/[^"]*"\s*/?>')
-_ANIMATION_IMG = re.compile(r'<img id="_anim_img[0-9a-f]+"(?![^>]*\balt=)')
-
-
-def _cell_alt(node: nodes.Node) -> str | None:
-    parent = node.parent
-    while parent is not None and parent.get("nb_element") != "cell_code":
-        parent = parent.parent
-    if parent is None:
-        return None
-    alt = parent.get("cell_metadata", {}).get("mystnb", {}).get("image", {}).get("alt")
-    return str(alt) if alt else None
-
-
-def localize_raw_html(app: Sphinx, doctree: nodes.document, docname: str) -> None:
-    """Make the labs' raw HTML load nothing from a CDN, and give their frames the cell's alt text."""
-    for node in list(doctree.findall(nodes.raw)):
-        if "html" not in node.get("format", "").split() or not node.children:
-            continue
-        text = node.astext()
-        new = _CDN_FONT_AWESOME.sub("", text)
-        alt = _cell_alt(node) if _ANIMATION_IMG.search(new) else None
-        if alt:
-            new = _ANIMATION_IMG.sub(lambda m: f'{m.group(0)} alt="{html.escape(alt)}"', new)
-        if new != text:
-            node.replace(node.children[0], nodes.Text(new))
-
-
 def drop_duplicate_scripts(app: Sphinx, pagename: str, templatename: str, context: dict[str, Any],
                            doctree: Any) -> None:
     """Keep each script of a page once (same file or inline body, same attributes; inline ones come as None or "")."""
@@ -112,12 +73,11 @@ def drop_duplicate_scripts(app: Sphinx, pagename: str, templatename: str, contex
 
 
 def setup(app: Sphinx) -> dict[str, Any]:
-    """Register the configuration check (before Sphinx validates ``html_static_path``) and the HTML rewrite.
+    """Register the configuration check (before Sphinx validates ``html_static_path``) and the script dedup.
 
     Also loads the sibling extension ``weblab`` (book/_ext/weblab.py), which serves the static labs.
     """
     app.setup_extension("weblab")
     app.connect("config-inited", configure_offline_assets, priority=400)
-    app.connect("doctree-resolved", localize_raw_html)
     app.connect("html-page-context", drop_duplicate_scripts, priority=900)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

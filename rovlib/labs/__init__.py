@@ -13,17 +13,15 @@ The package's modules:
 * `rovlib.labs.render`: the figure, its axis limits and the blitting PNG renderer;
 * `rovlib.labs.readout`: the HTML readout (formatting only);
 * `rovlib.labs.widget`: `Lab`;
-* `rovlib.labs.players`: precomputed JavaScript players for the static book (the ``*_scrubber`` functions).
+* `rovlib.labs.web`: the configuration of the static JavaScript labs of the HTML book (``weblab/``).
 """
 
 from __future__ import annotations
 
-from .players import flc_scrubber, lqr_scrubber, pid_scrubber, pole_placement_scrubber
 from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB
 from .widget import Lab
 
-__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab",
-           "flc_scrubber", "pid_scrubber", "pole_placement_scrubber", "lqr_scrubber"]
+__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:

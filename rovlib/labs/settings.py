@@ -1,8 +1,8 @@
 """The four labs as data: their parameters, their designs and the length of their runs.
 
 This module is the single source of what a lab is. The ipywidgets labs (`rovlib.labs.widget`) build their sliders
-from it, the precomputed players (`rovlib.labs.players`) their frames, and the static JavaScript labs their
-configuration. A lab is a `LabSettings`:
+from it, and the static JavaScript labs of the HTML book their configuration (`rovlib.labs.web`). A lab is a
+`LabSettings`:
 
 * its `Parameter` list: name (the keyword of the design function), label, range, step, default, unit and whether
   the slider is logarithmic, or a tuple of options for a discrete choice;

@@ -85,7 +85,7 @@ def test_images_load(page: Visit) -> None:
 
 
 def test_images_have_alt_text(page: Visit) -> None:
-    """Figures and scrubber frames (alt from cell metadata ``mystnb.image.alt``; see book/_ext/offline_assets.py).
+    """Figures (alt from cell metadata ``mystnb.image.alt``).
 
     Images drawn by a widget snapshot are not checked: ipywidgets' ``Image`` has no alt attribute to set.
     """
@@ -120,13 +120,6 @@ def test_widgets_render(page: Visit) -> None:
     assert widgets["rendered"] == widgets["views"], (
         f"{widgets['views'] - widgets['rendered']} of {widgets['views']} widget snapshots blank on {page.docname}")
     assert not widgets["errors"], f"widget errors on {page.docname}: {widgets['errors']}"
-
-
-def test_scrubbers_move(page: Visit) -> None:
-    if not page.scrubbers:
-        return  # no scrubbable labs on this page
-    stuck = [s for s in page.scrubbers if not (s["changed"] and s["loaded"])]
-    assert not stuck, f"scrubbers on {page.docname} whose frame did not change when moved: {stuck}"
 
 
 def test_screenshot_saved(page: Visit) -> None:

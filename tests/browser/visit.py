@@ -1,9 +1,8 @@
 """Visit one page of the built book in headless Chromium and record what a reader would see.
 
 A visit blocks every request that does not go to 127.0.0.1 (the book must work offline) and records it, waits for
-MathJax and the widget manager, measures math, images, widgets and layout, takes a full-page screenshot, and then
-moves every scrubbable lab's slider (``input.anim-slider`` of ``Animation.to_jshtml``) from its first to its last
-frame.
+MathJax and the widget manager, measures math, images, widgets and layout, and takes a full-page screenshot. The
+static labs have their own tests (test_labs.py).
 """
 
 from __future__ import annotations
@@ -48,7 +47,6 @@ async () => {
     loaded: i.complete && i.naturalWidth > 0,
     alt: i.getAttribute('alt'),
     content: !!i.closest('article, .bd-article'),
-    animation: !!i.closest('.animation'),
     widget: !!i.closest('.jupyter-widgets'),
     width: i.getBoundingClientRect().width,
     natural_width: i.naturalWidth,
@@ -100,7 +98,6 @@ class Visit:
     images: list[dict[str, Any]] = dataclasses.field(default_factory=list)
     widgets: dict[str, Any] = dataclasses.field(default_factory=dict)
     layout: dict[str, Any] = dataclasses.field(default_factory=dict)
-    scrubbers: list[dict[str, Any]] = dataclasses.field(default_factory=list)
     screenshot: Path | None = None
 
 
@@ -148,29 +145,7 @@ def visit_page(browser: Any, base_url: str, docname: str, screenshots: Path) -> 
         page.wait_for_load_state("networkidle")
         record.screenshot = screenshots / (docname.replace("/", "__") + ".png")
         page.screenshot(path=str(record.screenshot), full_page=True, animations="disabled")
-        record.scrubbers = _scrub(page)
     finally:
         context.close()
     return record
 
-
-def _frame(page: Any, slider: Any) -> str:
-    return slider.evaluate("s => s.closest('.animation').querySelector('img').src")
-
-
-def _scrub(page: Any) -> list[dict[str, Any]]:
-    """Move each scrubber's slider with the keyboard (Home, then End) and record the frames it showed."""
-    results = []
-    for slider in page.locator("input.anim-slider").all():
-        slider.scroll_into_view_if_needed()
-        slider.focus()
-        slider.press("Home")
-        first = _frame(page, slider)
-        slider.press("End")
-        page.wait_for_timeout(100)
-        last = _frame(page, slider)
-        loaded = slider.evaluate("s => { const i = s.closest('.animation').querySelector('img');"
-                                 " return i.complete && i.naturalWidth > 0; }")
-        results.append({"id": slider.get_attribute("id"), "max": slider.get_attribute("max"),
-                        "changed": bool(first) and first != last, "loaded": loaded})
-    return results
