@@ -30,11 +30,10 @@ const fmt = (x, digits = 3) => {
 export function toPosition(parameter, value) {
   if (parameter.kind === "log") return Math.log10(value);
   if (parameter.kind === "stops") {
+    // the nearest stop on the log scale the stops follow (0, when a stop, only for values <= 0)
+    const distance = s => (s > 0 && value > 0 ? Math.abs(Math.log10(s / value)) : (s === value || (s <= 0 && value <= 0) ? 0 : Infinity));
     let best = 0;
-    parameter.options.forEach((s, i) => {
-      const d = Math.abs(s - value), b = Math.abs(parameter.options[best] - value);
-      if (d < b || (d === b && i < best)) best = i;
-    });
+    parameter.options.forEach((s, i) => { if (distance(s) < distance(parameter.options[best])) best = i; });
     return best;
   }
   return value;
@@ -266,7 +265,7 @@ export function mountLab(root, config, uPlot) {
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1]}, thrustMax: 1};
   const charts = makeCharts(uPlot, plots, config.palette, width(), view);
-  let lastShown = null, result = null;
+  let result = null;
 
   function draw(response, vehicle, tFinal) {
     const {t, z, w, u, u_cmd: uCmd, r} = response, n = t.length;
@@ -284,7 +283,6 @@ export function mountLab(root, config, uPlot) {
       ` m/s against the limit ${vehicle.speed_max} m/s`);
     charts.thrust.root.setAttribute("aria-label", `Thrust over ${tFinal} s: peak ${m.peak_thrust.toFixed(1)} N, ` +
       `limit ${vehicle.thrust_max.toFixed(1)} N, saturated ${(100 * m.saturated_fraction).toFixed(1)} % of the run`);
-    lastShown = response;
   }
 
   function update() {
