@@ -55,10 +55,10 @@ book: $(STAMP) $(VENDOR_DEP)
 $(HTML): $(STAMP) $(VENDOR_DEP) $(BOOK_SOURCES)
 	$(JB_BUILD)
 
-## make test: build the book if it is missing or stale, then unit tests, doctests, every notebook (strict nbval)
-## and the headless-Chromium tests of the built book (tests/browser)
+## make test: build the book if it is missing or stale, then unit tests, doctests, every notebook (strict nbval),
+## the static labs' Node tests (node --test weblab/, from tests/test_labs_web.py) and the headless-Chromium tests of
+## the built book (tests/browser)
 test: $(STAMP) $(HTML)
-	node --test weblab/
 	$(BIN)/pytest --nbval
 
 ## make test-browser: only the browser tests of the built book (rebuilt first if stale)

@@ -1,0 +1,99 @@
+"""rovlib.labs.web: the static labs' configuration is rovlib's data, and the JavaScript fixtures are current."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+import rovlib as rl
+from rovlib.labs import settings, web
+
+ROOT = Path(__file__).resolve().parents[1]
+FIXTURES = ROOT / "weblab" / "fixtures.json"
+
+
+@pytest.fixture(scope="module")
+def config() -> dict:
+    return web.config()
+
+
+def test_config_is_json_and_holds_every_lab_parameter(config: dict) -> None:
+    assert json.loads(json.dumps(config)) == config
+    for name, lab in settings.LABS.items():
+        entry = config["labs"][name]
+        assert [p["name"] for p in entry["parameters"]] == [p.name for p in lab.parameters]
+        for p, q in zip(lab.parameters_for("SIRI"), entry["parameters"]):
+            assert q["default"] == p.default and q["unit"] == p.unit and q["description"] == p.description
+            if q["kind"] in ("linear", "log"):
+                assert (q["low"], q["high"], q["step"], q["kind"] == "log") == (p.low, p.high, p.step, p.log)
+            elif q["kind"] == "stops":
+                assert tuple(q["options"]) == p.options
+
+
+def test_config_vehicles_specification_and_run_length_are_rovlibs(config: dict) -> None:
+    for v in rl.VEHICLES.values():
+        assert config["vehicles"][v.name] == {"name": v.name, "mass": v.mass, "drag": v.drag,
+                                             "thrust_max": v.thrust_max, "speed_max": v.speed_max}
+    spec = rl.PAPER_SPECIFICATION
+    assert config["specification"] == {"overshoot_max_pct": spec.overshoot_max_pct, "error_max": spec.error_max,
+                                       "allow_saturation": spec.allow_saturation, "band": spec.band}
+    rule = config["run_length"]
+    # the rule as data reproduces settings.run_length (poles of the FLC alone: -lam twice)
+    for vehicle in rl.VEHICLES.values():
+        for lam, step in ((0.1, 8.0), (0.02, 20.0), (1.0, 1.0)):
+            travel = rule["travel_factor"] * step / vehicle.terminal_speed
+            wanted = rule["time_constants"] / lam + travel
+            expected = next((t for t in rule["ladder"] if t >= wanted), rule["ladder"][-1])
+            assert settings.run_length(rl.Controller(vehicle, lam), step) == expected
+
+
+def test_ziegler_nichols_identification_rescales_with_lambda(config: dict) -> None:
+    """The identified L, T, K at the labs' lambda, rescaled as the JavaScript does, give rovlib's at another."""
+    zn = config["ziegler_nichols"]
+    for name in rl.VEHICLES:
+        for lam in (0.03, 0.37):
+            expected = rl.ziegler_nichols(name, lam)
+            scale = zn["lam"] / lam
+            identified = zn["identified"][name]
+            assert math.isclose(identified["L"] * scale, expected.L, rel_tol=1e-9)
+            assert math.isclose(identified["T"] * scale, expected.T, rel_tol=1e-9)
+            assert math.isclose(identified["K"] * scale**2, expected.K, rel_tol=1e-9)
+
+
+def test_config_script_sets_the_global(config: dict) -> None:
+    script = web.config_script()
+    match = re.search(r"window\.ROV_LAB_CONFIG = (\{.*\});\n$", script, re.DOTALL)
+    assert match and json.loads(match.group(1)) == config
+
+
+def test_fixtures_are_current(config: dict) -> None:
+    """weblab/fixtures.json holds today's configuration and today's rovlib numbers (rerun make_fixtures.py)."""
+    fixtures = json.loads(FIXTURES.read_text(encoding="utf-8"))
+    assert fixtures["config"] == config, "weblab/fixtures.json is stale: run python weblab/make_fixtures.py"
+    for name, rows in fixtures["points"].items():
+        for row in [r for r in rows if "metrics" in r][:2]:
+            controller, t_final = settings.LABS[name].design(**row["values"])
+            assert t_final == row["t_final"]
+            m = rl.step_metrics(rl.simulate(controller.model, controller, row["values"]["step"], t_final,
+                                            dt=web.DT))
+            for key, value in row["metrics"].items():
+                now = getattr(m, key)
+                assert (now is None and value is None) or math.isclose(now, value, rel_tol=1e-9, abs_tol=1e-12)
+
+
+def test_node_tests_pass() -> None:
+    """The engine's Node tests (``node --test weblab/``): ``make test`` runs them here. Without Node they skip, or
+    fail when ``BROWSER_TESTS_REQUIRED`` is set (CI)."""
+    if shutil.which("node") is None:
+        if os.environ.get("BROWSER_TESTS_REQUIRED", "").strip().lower() not in ("", "0", "false", "no"):
+            pytest.fail("node is not installed, and BROWSER_TESTS_REQUIRED is set")
+        pytest.skip("node is not installed: the JavaScript engine's tests did not run")
+    result = subprocess.run(["node", "--test", "weblab/"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]
