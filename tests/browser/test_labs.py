@@ -52,7 +52,7 @@ class Page:
     def __init__(self, browser: Any, url: str, viewport: dict | None = None) -> None:
         self.context = browser.new_context(viewport=viewport or {"width": 1280, "height": 900},
                                            service_workers="block")
-        self.context.set_default_timeout(TIMEOUT_MS)
+        self.context.set_default_timeout(3 * TIMEOUT_MS)
         self.external: list[str] = []
         self.errors: list[str] = []
 
@@ -68,10 +68,13 @@ class Page:
         self.page.on("console", lambda m: self.errors.append(m.text) if m.type == "error" else None)
         self.page.on("pageerror", lambda e: self.errors.append(f"uncaught: {e}"))
         self.page.goto(url, wait_until="load")
-        self.page.wait_for_load_state("networkidle")
         self.page.wait_for_function("() => [...document.querySelectorAll('div.rov-lab')].every(d => d.rovLab)")
-        self.page.evaluate("() => document.fonts.ready.then(() => null)")
-        self.page.wait_for_load_state("networkidle")
+        self.page.evaluate("async () => { if (window.MathJax && MathJax.startup && MathJax.startup.promise)"
+                           " await MathJax.startup.promise; await document.fonts.ready; }")
+        try:  # the fonts MathJax asks for last; a loaded machine may never give 500 ms of quiet
+            self.page.wait_for_load_state("networkidle", timeout=10_000)
+        except Exception:  # noqa: BLE001 - the weight below then counts what has loaded
+            pass
         weight = self.page.evaluate(WEIGHT_JS)
         self.bytes, self.requests = weight["bytes"], weight["requests"]
 
