@@ -81,9 +81,12 @@ def browser_bench(changes: int, html: Path = HTML, labs: bool = True) -> tuple[d
             for name in [*CHAPTERS.values(), *PLAIN]:
                 page = browser.new_page(viewport={"width": 1280, "height": 900})
                 page.goto(base + name + ".html", wait_until="load")
-                page.wait_for_load_state("networkidle")
-                page.evaluate("() => document.fonts.ready.then(() => null)")
-                page.wait_for_load_state("networkidle")
+                page.evaluate("async () => { if (window.MathJax && MathJax.startup && MathJax.startup.promise)"
+                              " await MathJax.startup.promise; await document.fonts.ready; }")
+                try:  # the last fonts; a loaded machine may never give 500 ms of network quiet
+                    page.wait_for_load_state("networkidle", timeout=10_000)
+                except Exception:  # noqa: BLE001 - then weigh what has loaded
+                    pass
                 weights[name] = page.evaluate(WEIGHT_JS)
                 lab = next((k for k, v in CHAPTERS.items() if v == name), None)
                 if lab and labs:
