@@ -68,7 +68,8 @@ export function polePlacement(mass, lam, omegaN, zeta, integralPole) {
   const poles = pairPoles(omegaN, zeta, integralPole);
   const unstable = poles.filter(p => !(p.re < 0));
   if (unstable.length) {
-    throw new RangeError(`poles must all have a negative real part (Re < 0); got ${poles.map(formatPole).join(", ")}`);
+    const listed = poles.map(formatPole).join(", ");
+    throw new RangeError(`poles must all have a negative real part (Re < 0); got ${listed}`);
   }
   // (s^2 + 2 zeta omegaN s + omegaN^2)(s + p3), real or complex pair alike
   const c2 = 2 * zeta * omegaN + integralPole;
@@ -132,7 +133,8 @@ export function lyapunovCost(A, B, K, Q, R) {
   const n = 3, Acl = A.map((row, i) => row.map((a, j) => a - B[i] * K[j]));
   const pairs = [];
   for (let i = 0; i < n; i++) for (let j = i; j < n; j++) pairs.push([i, j]);
-  const M = pairs.map(() => new Array(pairs.length).fill(0)), rhs = pairs.map(([i, j]) => -(Q[i][j] + K[i] * R * K[j]));
+  const M = pairs.map(() => new Array(pairs.length).fill(0));
+  const rhs = pairs.map(([i, j]) => -(Q[i][j] + K[i] * R * K[j]));
   pairs.forEach(([p, q], col) => {
     // E = e_p e_q' + e_q e_p' (once on the diagonal); row (i, j) of Acl' E + E Acl
     pairs.forEach(([i, j], row) => {
@@ -301,9 +303,12 @@ export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-
   }
   const uCmd = new Float64Array(n + 1), u = new Float64Array(n + 1), ref = new Float64Array(n + 1).fill(r);
   for (let i = 0; i <= n; i++) {
-    uCmd[i] = constant + c_hat * w[i] * Math.abs(w[i]) + k_error * (r - z[i]) - k_speed * w[i] + k_integral * integral[i];
+    uCmd[i] = constant + c_hat * w[i] * Math.abs(w[i]) + k_error * (r - z[i]) - k_speed * w[i]
+      + k_integral * integral[i];
     u[i] = Math.min(Math.max(uCmd[i], -umax), umax);
-    if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) throw new RangeError("the simulation produced non-finite values");
+    if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) {
+      throw new RangeError("the simulation produced non-finite values");
+    }
   }
   return {t, z, w, u, u_cmd: uCmd, r: ref, integral, calls, steps};
 }
@@ -350,8 +355,8 @@ export function stepMetrics(response, plant, band) {
 function g3(x) {
   if (!Number.isFinite(x)) return String(x);
   const text = x.toPrecision(3);
-  return String(Math.abs(x) < 1e-4 || Math.abs(x) >= 1e3 ? Number(text).toExponential().replace(/e([+-])(\d)$/, "e$10$2")
-    : Number(text));
+  const exponential = Math.abs(x) < 1e-4 || Math.abs(x) >= 1e3;
+  return String(exponential ? Number(text).toExponential().replace(/e([+-])(\d)$/, "e$10$2") : Number(text));
 }
 
 /** The clause a violation message breaks: overshoot, speed, saturation, steady-state error or settling. */
@@ -382,7 +387,7 @@ export function violations(spec, metrics, vehicle) {
   return broken;
 }
 
-// --- the four labs --------------------------------------------------------------------------------------------------
+// --- the four labs ----------------------------------------------------------------------------------------------
 
 export function formatPole(p) {
   const g = x => Number(x.toPrecision(3)).toString().replace("-", "\u2212");

@@ -23,7 +23,9 @@ function metricErrors(js, py) {
   const errors = [];
   if (!(Math.abs(js.overshoot_pct - py.overshoot_pct) <= 0.02)) errors.push("overshoot_pct");
   if ((js.settling_time === null) !== (py.settling_time === null)) errors.push("settling_time (settled?)");
-  else if (py.settling_time !== null && !close(js.settling_time, py.settling_time, {abs: 0.05})) errors.push("settling_time");
+  else if (py.settling_time !== null && !close(js.settling_time, py.settling_time, {abs: 0.05})) {
+    errors.push("settling_time");
+  }
   if (!close(js.peak_speed, py.peak_speed)) errors.push("peak_speed");
   if (!close(js.peak_thrust, py.peak_thrust)) errors.push("peak_thrust");
   if (!(Math.abs(js.saturated_fraction - py.saturated_fraction) <= 0.005)) errors.push("saturated_fraction");
@@ -40,7 +42,8 @@ test("the fixtures cover every lab with at least 20 points, three vehicles, satu
   assert.ok(fixtures.points.pid.some(r => r.unstable), "an unstable PID setting");
   assert.ok(fixtures.points.pole_placement.some(r => r.infeasible), "an infeasible pole placement");
   assert.ok(fixtures.points.lqr.some(r => r.infeasible), "an LQR without stabilizing solution");
-  const verdicts = LABS.flatMap(lab => fixtures.points[lab].filter(r => r.metrics).map(r => r.violations.length === 0));
+  const verdicts = LABS.flatMap(lab => fixtures.points[lab].filter(r => r.metrics)
+    .map(r => r.violations.length === 0));
   assert.ok(verdicts.includes(true) && verdicts.includes(false), "points that pass and points that fail");
 });
 
@@ -51,7 +54,9 @@ for (const lab of LABS) {
       const result = runLab(config, lab, row.values);
       const where = JSON.stringify(row.values);
       if (row.infeasible) {
-        if (result.metrics !== null || !/^Infeasible/.test(result.message)) failures.push(`${where}: should be infeasible`);
+        if (result.metrics !== null || !/^Infeasible/.test(result.message)) {
+          failures.push(`${where}: should be infeasible`);
+        }
         continue;
       }
       if (result.metrics === null) { failures.push(`${where}: JS says ${result.message}`); continue; }
@@ -62,8 +67,13 @@ for (const lab of LABS) {
       }
       if (result.tFinal !== row.t_final) failures.push(`${where}: t_final ${result.tFinal} vs ${row.t_final}`);
       const errors = metricErrors(result.metrics, row.metrics);
-      if (errors.length) failures.push(`${where}: ${errors.join(", ")}: ${JSON.stringify(result.metrics)} vs ${JSON.stringify(row.metrics)}`);
-      if (result.meets !== (row.violations.length === 0)) failures.push(`${where}: meets ${result.meets} vs ${row.violations}`);
+      if (errors.length) {
+        failures.push(`${where}: ${errors.join(", ")}: ${JSON.stringify(result.metrics)} vs ` +
+          JSON.stringify(row.metrics));
+      }
+      if (result.meets !== (row.violations.length === 0)) {
+        failures.push(`${where}: meets ${result.meets} vs ${row.violations}`);
+      }
       const kinds = result.violations.map(violationKind), expected = row.violations.map(violationKind);
       if (kinds.join() !== expected.join()) failures.push(`${where}: violations ${kinds} vs ${expected}`);
       if ((result.message.startsWith("Unstable")) !== row.unstable) failures.push(`${where}: unstable flag`);
@@ -134,7 +144,9 @@ test("Ziegler-Nichols gains match rovlib.ziegler_nichols at every lambda", () =>
   const zn = config.ziegler_nichols;
   for (const c of fixtures.ziegler_nichols) {
     const result = zieglerNichols(zn.identified[c.vehicle], zn.lam, c.lam);
-    for (const key of ["L", "T", "K"]) assert.ok(close(result[key], c[key], {rel: 1e-9, abs: 0}), `${key} ${JSON.stringify(c)}`);
+    for (const key of ["L", "T", "K"]) {
+      assert.ok(close(result[key], c[key], {rel: 1e-9, abs: 0}), `${key} ${JSON.stringify(c)}`);
+    }
     for (const key of ["kp", "ki", "kd"]) assert.ok(close(result.pid[key], c[key], {rel: 1e-9, abs: 0}), key);
   }
 });

@@ -31,7 +31,8 @@ export function toPosition(parameter, value) {
   if (parameter.kind === "log") return Math.log10(value);
   if (parameter.kind === "stops") {
     // the nearest stop on the log scale the stops follow (0, when a stop, only for values <= 0)
-    const distance = s => (s > 0 && value > 0 ? Math.abs(Math.log10(s / value)) : (s === value || (s <= 0 && value <= 0) ? 0 : Infinity));
+    const distance = s => (s > 0 && value > 0 ? Math.abs(Math.log10(s / value))
+      : (s === value || (s <= 0 && value <= 0) ? 0 : Infinity));
     let best = 0;
     parameter.options.forEach((s, i) => { if (distance(s) < distance(parameter.options[best])) best = i; });
     return best;
@@ -197,21 +198,25 @@ function readoutHtml(labName, values, result, vehicle, config) {
   const m = result.metrics, spec = config.specification;
   if (m) {
     const failed = new Set(result.violations.map(violationKind));
-    const settling = m.settling_time !== null ? `${m.settling_time.toFixed(1)} s` : `not settled within ${result.tFinal} s`;
+    const settling = m.settling_time !== null ? `${m.settling_time.toFixed(1)} s`
+      : `not settled within ${result.tFinal} s`;
     const rows = [
-      ["overshoot", `${m.overshoot_pct.toFixed(2)} %`, `\u2264 ${spec.overshoot_max_pct} %`, mark(!failed.has("overshoot"))],
+      ["overshoot", `${m.overshoot_pct.toFixed(2)} %`, `\u2264 ${spec.overshoot_max_pct} %`,
+        mark(!failed.has("overshoot"))],
       ["steady-state error", `${(100 * m.steady_state_error).toFixed(2)} cm`,
         `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`, mark(!failed.has("steady-state error"))],
       ["peak speed", `${m.peak_speed.toFixed(3)} m/s`, `\u2264 ${vehicle.speed_max} m/s (${vehicle.name} limit)`,
         mark(!failed.has("speed"))],
       ["2 % settling time", settling, "as short as possible", m.settling_time === null ? mark(false) : ""],
       ["peak thrust", `${m.peak_thrust.toFixed(1)} N`, `thrust limit ${vehicle.thrust_max.toFixed(1)} N`, ""],
-      ["thrust saturated", m.saturated_fraction > 0 ? `${(100 * m.saturated_fraction).toFixed(1)} % of the run` : "never",
+      ["thrust saturated",
+        m.saturated_fraction > 0 ? `${(100 * m.saturated_fraction).toFixed(1)} % of the run` : "never",
         spec.allow_saturation ? "allowed" : "never", spec.allow_saturation ? "" : mark(!failed.has("saturation"))],
     ];
     parts.push('<table class="rov-lab-table"><thead><tr><th scope="col">metric</th><th scope="col">value</th>' +
       '<th scope="col">paper\u2019s specification</th><th scope="col">verdict</th></tr></thead><tbody>' +
-      rows.map(r => `<tr><th scope="row">${r[0]}</th><td>${r[1]}</td><td>${r[2]}</td><td>${r[3]}</td></tr>`).join("") +
+      rows.map(([name, value, limit, verdict]) =>
+        `<tr><th scope="row">${name}</th><td>${value}</td><td>${limit}</td><td>${verdict}</td></tr>`).join("") +
       "</tbody></table>");
     parts.push(`<p class="rov-lab-verdict">${result.meets ? "Meets the paper\u2019s specification."
       : "Fails the paper\u2019s specification: " + result.violations.join("; ") + "."}</p>`);
@@ -331,7 +336,9 @@ export function mountLab(root, config, uPlot) {
         const p = c.parameter;
         let v = value;
         if (p.kind === "choice") {
-          if (!p.options.includes(v)) return Promise.reject(new RangeError(`rovLab.set: ${name} must be one of ${p.options}`));
+          if (!p.options.includes(v)) {
+            return Promise.reject(new RangeError(`rovLab.set: ${name} must be one of ${p.options}`));
+          }
         } else if (p.kind === "toggle") v = !!v;
         else {
           v = Number(v);
