@@ -106,6 +106,15 @@ def _is_local(url: str) -> bool:
     return parts.scheme in ("data", "blob", "about") or parts.hostname == "127.0.0.1"
 
 
+def _network_quiet(page: Any) -> None:
+    """Wait for 500 ms without requests, for at most 10 s: on a loaded machine Chromium may not report network idle
+    at all although every request has finished; the checks that follow wait for what they need themselves."""
+    try:
+        page.wait_for_load_state("networkidle", timeout=10_000)
+    except Exception:  # noqa: BLE001 - playwright's TimeoutError; failed requests are recorded separately
+        pass
+
+
 def visit_page(browser: Any, base_url: str, docname: str, screenshots: Path) -> Visit:
     """Load ``docname`` (a ``_toc.yml`` file entry) and record everything the tests check."""
     record = Visit(docname=docname, url=f"{base_url}{docname}.html")
@@ -129,7 +138,7 @@ def visit_page(browser: Any, base_url: str, docname: str, screenshots: Path) -> 
     try:
         response = page.goto(record.url, wait_until="load")
         record.status = response.status if response is not None else None
-        page.wait_for_load_state("networkidle")
+        _network_quiet(page)
         page.evaluate("async () => { if (window.MathJax && MathJax.startup && MathJax.startup.promise)"
                       " await MathJax.startup.promise; await document.fonts.ready; }")
         record.widgets = page.evaluate(_WIDGETS_JS)
@@ -142,7 +151,7 @@ def visit_page(browser: Any, base_url: str, docname: str, screenshots: Path) -> 
         record.math = page.evaluate(_MATH_JS)
         record.images = page.evaluate(_IMAGES_JS)
         record.layout = page.evaluate(_LAYOUT_JS)
-        page.wait_for_load_state("networkidle")
+        _network_quiet(page)
         record.screenshot = screenshots / (docname.replace("/", "__") + ".png")
         page.screenshot(path=str(record.screenshot), full_page=True, animations="disabled")
     finally:
