@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 import rovlib as rl  # noqa: E402
 from rovlib.labs import web  # noqa: E402
-from rovlib.labs.settings import LABS, LAM  # noqa: E402
+from rovlib.labs.settings import LABS, LAM, pair_poles  # noqa: E402
 
 OUT = Path(__file__).with_name("fixtures.json")
 POINTS_PER_LAB = 24
@@ -149,7 +149,6 @@ def pole_placement_cases() -> list[dict]:
     for vehicle in rl.VEHICLES:
         for omega_n, zeta, p3 in ((0.1, 1.0, 0.1), (0.65, 1.0, 38.0), (2.0, 0.3, 50.0), (0.01, 2.0, 0.01),
                                   (0.4, 0.7, 1.3)):
-            from rovlib.labs.settings import pair_poles
             K = rl.pole_placement(vehicle, LAM, pair_poles(omega_n, zeta, p3)).K
             cases.append({"vehicle": vehicle, "lam": LAM, "omega_n": omega_n, "zeta": zeta, "integral_pole": p3,
                           "K": K.tolist()})
