@@ -22,6 +22,7 @@ The companion library of the book. Data flows one way; each arrow is an import::
 from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_weights, closed_loop_transfer,
                       error_model, flc_step_limits, lqr, pole_placement, ziegler_nichols)
 from .laws import PID, Controller, LawCoefficients, OpenLoop, StateFeedback
+from .optimal import MinimumTimeMove, minimum_time
 from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
 from .references import Reference, Staircase, Trajectory, staircase, step, trajectory
 from .simulation import Response, simulate
@@ -39,4 +40,5 @@ __all__ = [
     "StepMetrics", "step_metrics", "critically_damped_settling_time",
     "Specification", "PAPER_SPECIFICATION",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",
+    "MinimumTimeMove", "minimum_time",
 ]

@@ -1,0 +1,357 @@
+"""The time-optimal depth change: how fast the heave model can move from rest to rest.
+
+For the heave model ``m z'' + c z'|z'| = u`` with ``|u| <= thrust_max`` and ``|z'| <= speed_max``, Pontryagin's
+principle says the fastest move over a distance D > 0 uses full thrust, then (if the speed limit is reached) cruises
+at ``speed_max``, then full reverse thrust: bang-cruise-bang, or bang-bang when the speed limit is out of reach.
+Under constant thrust the heave equation integrates in closed form: with ``v = sqrt(thrust_max / c)`` (the terminal
+speed) and ``k = c v / m``,
+
+* accelerating from rest, ``z' = v tanh(k t)`` and ``z = (m / c) log cosh(k t)``;
+* braking from ``w0 > 0`` (thrust and drag both oppose the motion), ``z' = v tan(atan(w0 / v) - k t)``, which stops
+  after ``atan(w0 / v) / k`` having covered ``(m / 2c) log(1 + w0**2 / v**2)``.
+
+`minimum_time` joins these arcs. `direct_transcription` solves the same problem numerically (trapezoidal collocation
+with a free final time, scipy's SLSQP), as an independent check of the closed form.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq, minimize
+
+from ._validate import positive
+from .vehicles import Vehicle, get_vehicle
+
+__all__ = ["MinimumTimeMove", "minimum_time", "TranscribedMove", "direct_transcription"]
+
+
+def _log_cosh(x: float) -> float:
+    """``log(cosh(x))`` without overflow."""
+    x = abs(x)
+    return x + math.log1p(math.exp(-2.0 * x)) - math.log(2.0)
+
+
+@dataclass(frozen=True)
+class MinimumTimeMove:
+    """The time-optimal rest-to-rest move of the heave model over a distance.
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+        The model that bounds the accelerating arc and the cruise (mass, drag, thrust and speed limits).
+    brake_model : Vehicle
+        The model that bounds the braking arc; the same as `vehicle` for `minimum_time` without `brake_model`.
+    distance : float
+        Depth change D > 0, positive downwards [m].
+    duration : float
+        Time of the move, T_min [s].
+    accelerate_time, cruise_time, brake_time : float
+        Length of the three arcs [s]: full thrust, cruise at `speed_max` (zero in a bang-bang move), full reverse
+        thrust.
+    peak_speed : float
+        Largest speed of the move [m/s]: `speed_max` when it cruises, less in a bang-bang move.
+
+    Notes
+    -----
+    `sample` gives the optimal depth, speed and thrust at any time; before 0 the vehicle rests at the surface and
+    after `duration` it rests at `distance`.
+    """
+
+    vehicle: Vehicle
+    brake_model: Vehicle
+    distance: float
+    duration: float
+    accelerate_time: float
+    cruise_time: float
+    brake_time: float
+    peak_speed: float
+
+    @property
+    def kind(self) -> str:
+        """``"bang-cruise-bang"`` if the move reaches the speed limit, else ``"bang-bang"``."""
+        return "bang-cruise-bang" if self.cruise_time > 0 else "bang-bang"
+
+    @property
+    def phase_times(self) -> tuple[float, float, float]:
+        """``(accelerate_time, cruise_time, brake_time)`` [s]."""
+        return self.accelerate_time, self.cruise_time, self.brake_time
+
+    @property
+    def switch_times(self) -> tuple[float, ...]:
+        """Times where the thrust jumps inside the move [s]: the ends of the arcs that have a nonzero length."""
+        ends = (self.accelerate_time, self.accelerate_time + self.cruise_time)
+        return tuple(sorted(set(ends)))
+
+    def _point(self, t: float) -> tuple[float, float, float, float]:
+        """Depth [m], speed [m/s], acceleration [m/s^2] and thrust [N] at one time t [s]."""
+        a, b = self.vehicle, self.brake_model
+        if t <= 0.0:
+            return 0.0, 0.0, 0.0, 0.0
+        if t >= self.duration:
+            return self.distance, 0.0, 0.0, 0.0
+        v_a, k_a = a.terminal_speed, a.drag * a.terminal_speed / a.mass
+        if t < self.accelerate_time:
+            speed = v_a * math.tanh(k_a * t)
+            return a.mass / a.drag * _log_cosh(k_a * t), speed, (a.thrust_max - a.drag * speed**2) / a.mass, \
+                a.thrust_max
+        accelerated = a.mass / a.drag * _log_cosh(k_a * self.accelerate_time)
+        cruise_end = self.accelerate_time + self.cruise_time
+        if t < cruise_end:
+            return accelerated + self.peak_speed * (t - self.accelerate_time), self.peak_speed, 0.0, \
+                a.drag * self.peak_speed**2
+        v_b, k_b = b.terminal_speed, b.drag * b.terminal_speed / b.mass
+        theta0 = math.atan(self.peak_speed / v_b)
+        theta = theta0 - k_b * (t - cruise_end)
+        speed = v_b * math.tan(theta)
+        depth = accelerated + self.peak_speed * self.cruise_time + b.mass / b.drag * math.log(
+            math.cos(theta) / math.cos(theta0))
+        return depth, speed, -(b.thrust_max + b.drag * speed**2) / b.mass, -b.thrust_max
+
+    def sample(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The optimal depth, speed and thrust at time(s) `t`.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Time(s) [s]; any real values (before 0 and after `duration` the vehicle is at rest).
+
+        Returns
+        -------
+        z, w, u : ndarray
+            Depth [m], speed z' [m/s] and thrust [N], shaped like `t`. On the braking arc of a move with a separate
+            `brake_model`, `u` is that model's thrust.
+        """
+        t = np.asarray(t, dtype=float)
+        points = np.array([self._point(float(s)) for s in t.ravel()]).reshape(t.shape + (4,))
+        return points[..., 0], points[..., 1], points[..., 3]
+
+    def acceleration(self, t) -> np.ndarray:
+        """The optimal acceleration z'' at time(s) `t`.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Time(s) [s].
+
+        Returns
+        -------
+        ndarray
+            z'' [m/s^2], shaped like `t`.
+        """
+        t = np.asarray(t, dtype=float)
+        return np.array([self._point(float(s))[2] for s in t.ravel()]).reshape(t.shape)
+
+
+def _check_distance(distance) -> float:
+    if isinstance(distance, bool) or not isinstance(distance, (int, float, np.integer, np.floating)):
+        raise ValueError(f"distance must be a finite number > 0 [m]; got {distance!r}")
+    return positive("distance", distance, "m")
+
+
+def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicle | str | None = None
+                 ) -> MinimumTimeMove:
+    """The fastest rest-to-rest depth change within the thrust and speed limits.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The heave model ``m z'' + c z'|z'| = u`` with its `thrust_max` and `speed_max`.
+    distance : float
+        Depth change D > 0, downwards [m].
+    brake_model : Vehicle or str, optional
+        A different model for the braking arc (its mass, drag and thrust limit; the speed limit is `vehicle`'s).
+        `rovlib.twodof` uses it to make one reference feasible for a set of plants. Default: `vehicle`.
+
+    Returns
+    -------
+    MinimumTimeMove
+
+    Raises
+    ------
+    ValueError
+        If `distance` is not a finite number > 0, or a vehicle name is unknown.
+
+    Notes
+    -----
+    Accelerating at full thrust from rest for a time ``t1`` reaches ``w = v tanh(k t1)`` after
+    ``(m / c) log cosh(k t1)``; braking from ``w`` takes ``atan(w / v) / k`` and ``(m / 2c) log(1 + w**2 / v**2)``.
+    If the speed limit is reachable (``speed_max < v``) and both arcs at ``speed_max`` fit in `distance`, the move
+    cruises at ``speed_max`` in between, with thrust ``c speed_max**2``. Otherwise it is bang-bang, with the peak
+    speed where the two arcs meet; for a single model that is ``w_p = v sqrt(tanh(c D / m))`` in closed form, and the
+    general case is solved by `scipy.optimize.brentq` in ``y = k t1`` (well conditioned near the terminal speed).
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> move = rl.minimum_time(rl.SIRI, 8.0)
+    >>> move.kind, round(move.duration, 2)
+    ('bang-cruise-bang', 16.64)
+    """
+    a = get_vehicle(vehicle)
+    b = a if brake_model is None else get_vehicle(brake_model)
+    distance = _check_distance(distance)
+    v_a, k_a = a.terminal_speed, a.drag * a.terminal_speed / a.mass
+    v_b, k_b = b.terminal_speed, b.drag * b.terminal_speed / b.mass
+
+    def braking_distance(speed: float) -> float:
+        return b.mass / (2.0 * b.drag) * math.log1p((speed / v_b) ** 2)
+
+    speed = a.speed_max
+    if speed < v_a:
+        y = math.atanh(speed / v_a)
+        arcs = a.mass / a.drag * _log_cosh(y) + braking_distance(speed)
+        if arcs <= distance:
+            return MinimumTimeMove(a, b, distance, duration=y / k_a + (distance - arcs) / speed
+                                   + math.atan(speed / v_b) / k_b, accelerate_time=y / k_a,
+                                   cruise_time=(distance - arcs) / speed, brake_time=math.atan(speed / v_b) / k_b,
+                                   peak_speed=speed)
+
+    def gap(y: float) -> float:
+        return a.mass / a.drag * _log_cosh(y) + braking_distance(v_a * math.tanh(y)) - distance
+
+    y_high = distance * a.drag / a.mass + math.log(2.0) + 1.0
+    y = brentq(gap, 0.0, y_high, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=500)
+    peak = v_a * math.tanh(y)
+    brake = math.atan(peak / v_b) / k_b
+    return MinimumTimeMove(a, b, distance, duration=y / k_a + brake, accelerate_time=y / k_a, cruise_time=0.0,
+                           brake_time=brake, peak_speed=peak)
+
+
+@dataclass(frozen=True)
+class TranscribedMove:
+    """A numerical solution of the minimum-time problem by direct transcription.
+
+    Attributes
+    ----------
+    duration : float
+        Final time found by the optimizer [s].
+    t : ndarray
+        The N + 1 grid nodes [s].
+    z, w : ndarray
+        Depth [m] and speed [m/s] at the nodes.
+    u : ndarray
+        Thrust on each of the N intervals [N] (piecewise constant).
+    end_error : float
+        Largest of ``|z(T) - D|`` [m] and ``|w(T)|`` [m/s] at the solution.
+    success : bool
+        Whether the optimizer reports convergence.
+    """
+
+    duration: float
+    t: np.ndarray
+    z: np.ndarray
+    w: np.ndarray
+    u: np.ndarray
+    end_error: float
+    success: bool
+
+
+def _shoot(vehicle: Vehicle, T: np.ndarray, u: np.ndarray, substeps: int) -> tuple[np.ndarray, np.ndarray]:
+    """Integrate ``z' = w, m w' = u - c w|w|`` from rest with RK4, for a batch of final times and thrust sequences.
+
+    `T` has shape (B,) and `u` shape (B, N); returns depth and speed at the N + 1 nodes, shape (B, N + 1).
+    """
+    m, c = vehicle.mass, vehicle.drag
+    batch, n = u.shape
+    h = T / (n * substeps)
+    z, w = np.zeros((batch, n + 1)), np.zeros((batch, n + 1))
+    zk, wk = np.zeros(batch), np.zeros(batch)
+
+    def accel(speed, thrust):
+        return (thrust - c * speed * np.abs(speed)) / m
+
+    for k in range(n):
+        thrust = u[:, k]
+        for _ in range(substeps):
+            a1 = accel(wk, thrust)
+            a2 = accel(wk + 0.5 * h * a1, thrust)
+            a3 = accel(wk + 0.5 * h * a2, thrust)
+            a4 = accel(wk + h * a3, thrust)
+            zk = zk + h * (wk + h * (a1 + a2 + a3) / 6.0)
+            wk = wk + h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0
+        z[:, k + 1], w[:, k + 1] = zk, wk
+    return z, w
+
+
+def direct_transcription(vehicle: Vehicle | str, distance: float, *, intervals: int = 100,
+                         substeps: int = 4) -> TranscribedMove:
+    """Solve the minimum-time move numerically, without using its closed form.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The heave model and its limits.
+    distance : float
+        Depth change D > 0 [m].
+    intervals : int, optional
+        Number N >= 10 of equal intervals of [0, T], on each of which the thrust is constant; default 100.
+    substeps : int, optional
+        Runge-Kutta (RK4) steps per interval, >= 1; default 4.
+
+    Returns
+    -------
+    TranscribedMove
+
+    Raises
+    ------
+    ValueError
+        If `distance` is not a finite number > 0, or `intervals` or `substeps` is not an integer in range.
+
+    Notes
+    -----
+    Direct single shooting: the unknowns are the final time T and the N thrust values. The heave equation is
+    integrated from rest by RK4 (no closed form); the constraints are ``z(T) = D``, ``z'(T) = 0``,
+    ``|z'| <= speed_max`` at the nodes and ``|u| <= thrust_max``. SLSQP minimizes T from a cautious initial guess
+    (accelerate, coast, brake over twice the cruise time), with finite-difference gradients computed for all
+    unknowns in one batched integration. A switch of the optimal thrust falls inside an interval, where the solver
+    can only average the two thrust levels, so T agrees with the closed form to a fraction of the interval T / N.
+    """
+    a = get_vehicle(vehicle)
+    distance = _check_distance(distance)
+    for name, value, low in (("intervals", intervals, 10), ("substeps", substeps, 1)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+            raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
+    n, substeps = int(intervals), int(substeps)
+    u_max, w_max = a.thrust_max, a.speed_max
+    w_scale = min(w_max, a.terminal_speed)
+    T0 = 2.0 * distance / w_scale
+    s = (np.arange(n) + 0.5) / n
+    u0 = np.where(s < 0.1, 0.5, np.where(s > 0.9, -0.5, 0.0))
+    u0 += 0.0 * s
+    # Scale the unknowns to order one: T by T0, thrust by its limit.
+    x0 = np.concatenate(([1.0], u0))
+    step = 1e-7
+
+    def nodes(x_batch):
+        x_batch = np.atleast_2d(x_batch)
+        return _shoot(a, x_batch[:, 0] * T0, x_batch[:, 1:] * u_max, substeps)
+
+    def constraint_values(z, w):
+        ends = np.stack((z[:, -1] / distance - 1.0, w[:, -1] / w_scale), axis=1)
+        speeds = np.concatenate((1.0 - w[:, 1:-1] / w_max, 1.0 + w[:, 1:-1] / w_max), axis=1)
+        return ends, speeds
+
+    cache = {}
+
+    def evaluate(x):
+        key = x.tobytes()
+        if key not in cache:
+            batch = np.vstack((x, x + step * np.eye(len(x))))
+            ends, speeds = constraint_values(*nodes(batch))
+            cache.clear()
+            cache[key] = (ends[0], (ends[1:] - ends[0]).T / step, speeds[0], (speeds[1:] - speeds[0]).T / step)
+        return cache[key]
+
+    result = minimize(lambda x: x[0], x0, jac=lambda x: np.eye(len(x))[0], method="SLSQP",
+                      bounds=[(0.05, 5.0)] + [(-1.0, 1.0)] * n,
+                      constraints=[{"type": "eq", "fun": lambda x: evaluate(x)[0], "jac": lambda x: evaluate(x)[1]},
+                                   {"type": "ineq", "fun": lambda x: evaluate(x)[2],
+                                    "jac": lambda x: evaluate(x)[3]}],
+                      options={"maxiter": 500, "ftol": 1e-12})
+    z, w = (array[0] for array in nodes(result.x))
+    T = float(result.x[0] * T0)
+    return TranscribedMove(duration=T, t=np.linspace(0.0, T, n + 1), z=z, w=w, u=result.x[1:] * u_max,
+                           end_error=float(max(abs(z[-1] - distance), abs(w[-1]))), success=bool(result.success))
