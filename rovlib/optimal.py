@@ -23,6 +23,8 @@ import numpy as np
 from scipy.optimize import brentq, minimize
 
 from ._validate import positive
+from .references import Reference
+from .simulation import Response
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["MinimumTimeMove", "minimum_time", "TranscribedMove", "direct_transcription"]
@@ -128,6 +130,50 @@ class MinimumTimeMove:
         points = np.array([self._point(float(s)) for s in t.ravel()]).reshape(t.shape + (4,))
         return points[..., 0], points[..., 1], points[..., 3]
 
+    def _column(self, t, index: int):
+        if np.ndim(t) == 0:
+            return self._point(float(t))[index]
+        t = np.asarray(t, dtype=float)
+        return np.array([self._point(float(s))[index] for s in t.ravel()]).reshape(t.shape)
+
+    def as_reference(self) -> Reference:
+        """The move as a smooth depth reference, with its rate and acceleration, for a 2-DOF controller.
+
+        Returns
+        -------
+        Reference
+            ``r(t)``, ``r'(t)`` and ``r''(t)`` of the move; ``r''`` jumps at 0, at the `switch_times` and at
+            `duration`, which are the reference's `breaks`.
+        """
+        from .references import trajectory
+
+        return trajectory(lambda t: self._column(t, 0), lambda t: self._column(t, 1), lambda t: self._column(t, 2),
+                          breaks=(0.0, *self.switch_times, self.duration), final_depth=self.distance)
+
+    def response(self, t_final: float | None = None, dt: float = 0.05) -> Response:
+        """The move sampled as a `Response`, so that metrics and plots read it like a simulation.
+
+        Parameters
+        ----------
+        t_final : float, optional
+            End of the sampled time grid [s], > 0; default 1.5 `duration`.
+        dt : float, optional
+            Grid spacing [s], > 0; default 0.05.
+
+        Returns
+        -------
+        Response
+            Depth, speed and thrust of the move on the grid (plus the end of every arc), the reference a step to
+            `distance` at t = 0, the thrust command equal to the thrust; for `vehicle`.
+        """
+        t_final = 1.5 * self.duration if t_final is None else positive("t_final", t_final, "s")
+        dt = positive("dt", dt, "s")
+        t = np.unique(np.concatenate((np.arange(0.0, t_final, dt), [t_final],
+                                      [x for x in (*self.switch_times, self.duration) if x < t_final])))
+        z, w, u = self.sample(t)
+        return Response(t=t, z=z, w=w, u=u, u_cmd=u, r=np.full(t.shape, self.distance), z_measured=z,
+                        integral=np.zeros(t.shape), vehicle=self.vehicle)
+
     def acceleration(self, t) -> np.ndarray:
         """The optimal acceleration z'' at time(s) `t`.
 
@@ -141,8 +187,7 @@ class MinimumTimeMove:
         ndarray
             z'' [m/s^2], shaped like `t`.
         """
-        t = np.asarray(t, dtype=float)
-        return np.array([self._point(float(s))[2] for s in t.ravel()]).reshape(t.shape)
+        return np.asarray(self._column(t, 2), dtype=float)
 
 
 def _check_distance(distance) -> float:

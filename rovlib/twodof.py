@@ -1,0 +1,413 @@
+"""Two-degree-of-freedom depth control: shape the reference, let feedback correct.
+
+A step asks the vehicle to be at the new depth at once, which no thruster can do; the loop's feedback then spends the
+move saturated or, tuned not to saturate, creeps. A two-degree-of-freedom (2-DOF) design separates the two jobs:
+
+* the **reference** ``r(t)`` is a move the vehicle *can* make: the time-optimal profile of `rovlib.optimal`,
+  recomputed with margins on the thrust and the speed limit, and drag-aware. With ``robust=True`` it is feasible
+  for every plant of a set (mass and drag off by given factors): the accelerating arc and the cruise are bounded by
+  the heaviest, most draggy plant, the braking arc by the heaviest, least draggy one;
+* the **FLC feeds it forward**: with ``r'`` and ``r''`` the law ``u = c_hat z'|z'| + m_hat (r'' + 2 lam (r' - z')
+  + lam**2 (r - z))`` asks, on the exact model, for exactly the thrust of the move, and the error stays zero;
+* **feedback** (the FLC's own terms and a slow integral outer loop) corrects what the model gets wrong.
+
+The margins are not chosen by hand: `fastest_design` raises the thrust margin while any plant saturates and the speed
+margin while any breaks its speed limit, in steps of `MARGIN_STEP`, until every plant meets
+`rovlib.PAPER_SPECIFICATION`. `margin_scan` maps the whole grid, to show that this is the fastest feasible corner.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from ._validate import nonnegative, positive
+from .laws import PID, Controller
+from .metrics import StepMetrics, step_metrics
+from .optimal import MinimumTimeMove, minimum_time
+from .references import Reference
+from .simulation import simulate
+from .specification import PAPER_SPECIFICATION
+from .vehicles import Vehicle, get_vehicle
+
+__all__ = ["LAM", "INTEGRAL_RATIO", "MARGIN_STEP", "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants",
+           "shaped_move", "TwoDofDesign", "two_dof_design", "fastest_design", "MarginScan", "margin_scan"]
+
+LAM = 1.0
+"""Default FLC gain of the 2-DOF design [1/s]: ten times the paper's, affordable because the reference, not the
+feedback, does the moving."""
+
+INTEGRAL_RATIO = 0.1
+"""Integral gain of the outer loop as ``ki = INTEGRAL_RATIO m lam**3`` [N/(m s)]: a slow integral pole near
+``-INTEGRAL_RATIO lam``, well below the FLC's double pole."""
+
+MARGIN_STEP = 0.01
+"""Step of the margin search in `fastest_design` (fraction of the limit)."""
+
+MASS_FACTORS = (0.8, 1.0, 1.2)
+"""True mass over the controller's model mass in the robust case."""
+
+DRAG_FACTORS = (0.7, 1.0, 1.3)
+"""True drag over the controller's model drag in the robust case."""
+
+_MAX_MARGIN = 0.5
+
+
+def mismatched_plants(vehicle: Vehicle | str, mass_factors=MASS_FACTORS, drag_factors=DRAG_FACTORS
+                      ) -> tuple[Vehicle, ...]:
+    """The plants whose mass and drag differ from `vehicle`'s by the given factors (every combination).
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The controller's model; the plants keep its thrust and speed limits.
+    mass_factors, drag_factors : sequence of float, optional
+        True mass and drag over the model's, each > 0; default `MASS_FACTORS` and `DRAG_FACTORS`.
+
+    Returns
+    -------
+    tuple of Vehicle
+        One plant per (mass factor, drag factor), mass factor varying slowest; named like
+        ``"SIRI (m x1.2, c x0.7)"``.
+
+    Raises
+    ------
+    ValueError
+        If a factor is not a finite number > 0.
+    """
+    vehicle = get_vehicle(vehicle)
+    masses = [positive("mass_factors", k) for k in mass_factors]
+    drags = [positive("drag_factors", k) for k in drag_factors]
+    if not masses or not drags:
+        raise ValueError("mass_factors and drag_factors must be non-empty sequences of numbers > 0")
+    return tuple(Vehicle(f"{vehicle.name} (m x{km:g}, c x{kc:g})", km * vehicle.mass, kc * vehicle.drag,
+                         vehicle.thrust_max, vehicle.speed_max, source=f"{vehicle.name} with model error")
+                 for km in masses for kc in drags)
+
+
+def _check_margin(name: str, value) -> float:
+    margin = nonnegative(name, value, "fraction of the limit")
+    if margin >= 1.0:
+        raise ValueError(f"{name} must be in [0, 1), a fraction of the limit; got {value!r}")
+    return margin
+
+
+def shaped_move(vehicle: Vehicle | str, distance: float, thrust_margin: float, speed_margin: float, *,
+                plants=None) -> MinimumTimeMove:
+    """The fastest move that keeps the margins, for every plant of a set.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The nominal vehicle (its limits).
+    distance : float
+        Depth change D > 0 [m].
+    thrust_margin, speed_margin : float
+        Fractions in [0, 1) of `thrust_max` and `speed_max` kept in reserve for the feedback.
+    plants : sequence of Vehicle, optional
+        Plants the move must be feasible for; default only `vehicle`.
+
+    Returns
+    -------
+    MinimumTimeMove
+        The minimum-time move of the bounding models, with thrust ``(1 - thrust_margin) thrust_max`` and speed limit
+        ``(1 - speed_margin) speed_max``.
+
+    Raises
+    ------
+    ValueError
+        If a margin is not in [0, 1) or `distance` is not > 0.
+
+    Notes
+    -----
+    A plant (m, c) follows ``r`` with the thrust ``m r'' + c r'|r'|``. For a downward move (``r' >= 0``) that is
+    largest, while accelerating, for the largest m and c, and most negative, while braking, for the largest m and
+    the smallest c. The move is therefore time-optimal for the model (max m, max c) while it accelerates and
+    cruises, and for (max m, min c) while it brakes, and every plant of the set can follow it within the reduced
+    thrust.
+    """
+    vehicle = get_vehicle(vehicle)
+    thrust_margin = _check_margin("thrust_margin", thrust_margin)
+    speed_margin = _check_margin("speed_margin", speed_margin)
+    plants = (vehicle,) if plants is None else tuple(get_vehicle(p) for p in plants)
+    thrust = (1.0 - thrust_margin) * vehicle.thrust_max
+    speed = (1.0 - speed_margin) * vehicle.speed_max
+    mass = max(p.mass for p in plants)
+    accelerate = Vehicle("accelerating bound", mass, max(p.drag for p in plants), thrust, speed)
+    brake = Vehicle("braking bound", mass, min(p.drag for p in plants), thrust, speed)
+    return minimum_time(accelerate, distance, brake_model=brake)
+
+
+@dataclass(frozen=True)
+class TwoDofDesign:
+    """A 2-DOF design (shaped reference, FLC feedforward, feedback) and its results on a set of plants.
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+        The nominal vehicle, which is also the controller's model.
+    distance : float
+        Depth change [m].
+    thrust_margin, speed_margin : float
+        Fractions of the limits kept in reserve by the reference.
+    robust : bool
+        Whether the reference and the check cover the mismatched plants (`mismatched_plants`).
+    move : MinimumTimeMove
+        The shaped move the reference follows.
+    reference : Reference
+        ``r(t)`` with its rate and acceleration.
+    controller : Controller
+        FLC on the nominal model with a slow integral outer loop.
+    t_final : float
+        Length of the run that checks the design [s].
+    minimum_time : float
+        T_min of the nominal vehicle over `distance` [s].
+    plants : tuple of Vehicle
+        The plants simulated: the nominal vehicle, or the nine mismatched ones.
+    metrics : tuple of StepMetrics
+        Step metrics of each plant's run.
+    violations : tuple of tuple of str
+        What each plant's run breaks in `rovlib.PAPER_SPECIFICATION` (empty when it meets it).
+    """
+
+    vehicle: Vehicle
+    distance: float
+    thrust_margin: float
+    speed_margin: float
+    robust: bool
+    move: MinimumTimeMove
+    reference: Reference
+    controller: Controller
+    t_final: float
+    minimum_time: float
+    plants: tuple[Vehicle, ...]
+    metrics: tuple[StepMetrics, ...]
+    violations: tuple[tuple[str, ...], ...]
+
+    @property
+    def lam(self) -> float:
+        """The FLC gain [1/s]."""
+        return self.controller.lam
+
+    @property
+    def feasible(self) -> bool:
+        """Whether every plant meets the specification."""
+        return not any(self.violations)
+
+    @property
+    def worst_settling_time(self) -> float | None:
+        """Largest 2 % settling time over the plants [s]; None if a run has not settled."""
+        times = [m.settling_time for m in self.metrics]
+        return None if any(t is None for t in times) else max(times)
+
+    @property
+    def settling_ratio(self) -> float | None:
+        """`worst_settling_time` over `minimum_time`: how far the design is from the physical limit."""
+        worst = self.worst_settling_time
+        return None if worst is None else worst / self.minimum_time
+
+
+def _reference(move: MinimumTimeMove) -> Reference:
+    return move.as_reference()
+
+
+def _controller(vehicle: Vehicle, lam: float) -> Controller:
+    return Controller(vehicle, lam, PID(0.0, INTEGRAL_RATIO * vehicle.mass * lam**3, 0.0))
+
+
+def two_dof_design(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_margin: float, speed_margin: float,
+                   lam: float = LAM, robust: bool = False) -> TwoDofDesign:
+    """Build one 2-DOF design with given margins and check it on the nominal or the mismatched plants.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The nominal vehicle, the controller's model.
+    distance : float, optional
+        Depth change D > 0 [m]; default 8 (the paper's step).
+    thrust_margin, speed_margin : float
+        Fractions in [0, 1) of the limits kept in reserve.
+    lam : float, optional
+        FLC gain > 0 [1/s]; default `LAM`.
+    robust : bool, optional
+        If True, shape the reference for and simulate the nine `mismatched_plants`; default False (nominal only).
+
+    Returns
+    -------
+    TwoDofDesign
+
+    Raises
+    ------
+    ValueError
+        If a margin is not in [0, 1), `lam` is not > 0 or `distance` is not > 0.
+
+    Notes
+    -----
+    The outer loop is ``PID(0, INTEGRAL_RATIO m lam**3, 0)``. Each run lasts the move plus ``40 / lam`` s, long
+    enough for the slow integral to unwind what it stored during the move.
+    """
+    vehicle = get_vehicle(vehicle)
+    lam = positive("lam", lam, "1/s")
+    plants = mismatched_plants(vehicle) if robust else (vehicle,)
+    move = shaped_move(vehicle, distance, thrust_margin, speed_margin, plants=plants)
+    reference, controller = _reference(move), _controller(vehicle, lam)
+    t_final = move.duration + 40.0 / lam
+    metrics = tuple(step_metrics(simulate(p, controller, reference, t_final)) for p in plants)
+    violations = tuple(tuple(PAPER_SPECIFICATION.violations(m)) for m in metrics)
+    return TwoDofDesign(vehicle, move.distance, float(thrust_margin), float(speed_margin), bool(robust), move,
+                        reference, controller, t_final, minimum_time(vehicle, distance).duration, plants, metrics,
+                        violations)
+
+
+_KINDS = ("overshoot", "speed", "saturation", "steady-state error", "settling")
+
+
+def _kinds(design: TwoDofDesign) -> set[str]:
+    """The kinds of violation (the first words of the specification's messages) over all plants."""
+    return {kind for messages in design.violations for message in messages for kind in _KINDS
+            if message.startswith(kind)}
+
+
+@lru_cache(maxsize=64)
+def _fastest(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> TwoDofDesign:
+    thrust, speed = 0.0, 0.0
+    while thrust < _MAX_MARGIN and speed < _MAX_MARGIN:
+        design = two_dof_design(vehicle, distance, thrust_margin=thrust, speed_margin=speed, lam=lam, robust=robust)
+        if design.feasible:
+            return design
+        broken = _kinds(design)
+        raise_thrust, raise_speed = "saturation" in broken, "speed" in broken
+        if not (raise_thrust or raise_speed):
+            raise_thrust = raise_speed = True
+        thrust = round(thrust + MARGIN_STEP * raise_thrust, 10)
+        speed = round(speed + MARGIN_STEP * raise_speed, 10)
+    raise ValueError(f"no margins below {_MAX_MARGIN:.0%} make the 2-DOF design meet the specification for "
+                     f"{vehicle.name} at lam = {lam:g} 1/s")
+
+
+def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bool = False,
+                   lam: float = LAM) -> TwoDofDesign:
+    """The fastest 2-DOF design that meets the paper's specification, with its margins found by computation.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The nominal vehicle, the controller's model.
+    distance : float, optional
+        Depth change D > 0 [m]; default 8.
+    robust : bool, optional
+        If True, the design must meet the specification on all nine `mismatched_plants` (true mass 0.8, 1.0 and 1.2
+        times the model's, true drag 0.7, 1.0 and 1.3 times); default False (the nominal plant).
+    lam : float, optional
+        FLC gain > 0 [1/s]; default `LAM`.
+
+    Returns
+    -------
+    TwoDofDesign
+        ``rl.simulate(plant, design.controller, design.reference, design.t_final)`` meets
+        `rovlib.PAPER_SPECIFICATION` for every plant in ``design.plants``.
+
+    Raises
+    ------
+    ValueError
+        If `distance` or `lam` is not > 0, or no margins up to 50 % give a feasible design.
+
+    Notes
+    -----
+    The search starts with no margins and, while the design fails, raises the thrust margin by `MARGIN_STEP` if a
+    plant saturates and the speed margin if a plant breaks its speed limit (both, if only the overshoot, the final
+    error or the settling fails). Larger margins only slow the reference down, so the first feasible pair is the
+    fastest on the grid; `margin_scan` checks that. Results are cached.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> design = rl.fastest_design(rl.SIRI)
+    >>> design.feasible, design.settling_ratio < 1.03
+    (True, True)
+    """
+    vehicle = get_vehicle(vehicle)
+    distance = positive("distance", distance, "m")
+    lam = positive("lam", lam, "1/s")
+    return _fastest(vehicle, distance, bool(robust), lam)
+
+
+@dataclass(frozen=True)
+class MarginScan:
+    """The 2-DOF design over a grid of margins.
+
+    Attributes
+    ----------
+    thrust_margins, speed_margins : ndarray
+        The grid's axes (fractions of the limits).
+    settling_ratio : ndarray, shape (len(thrust_margins), len(speed_margins))
+        Worst settling time over the plants divided by T_min; NaN where the design is infeasible.
+    violations : tuple of tuple of str
+        For each grid point (row-major), the distinct kinds of violation over the plants ("saturation", "speed",
+        "overshoot", ...); empty where feasible.
+    robust : bool
+        Whether the nine mismatched plants were checked.
+    """
+
+    thrust_margins: np.ndarray
+    speed_margins: np.ndarray
+    settling_ratio: np.ndarray
+    violations: tuple[tuple[str, ...], ...]
+    robust: bool
+
+    @property
+    def feasible(self) -> np.ndarray:
+        """Boolean grid, True where every plant meets the specification."""
+        return np.isfinite(self.settling_ratio)
+
+    @property
+    def best(self) -> tuple[float, float, float] | None:
+        """``(thrust_margin, speed_margin, settling_ratio)`` of the fastest feasible grid point, or None."""
+        if not self.feasible.any():
+            return None
+        i, j = np.unravel_index(np.nanargmin(self.settling_ratio), self.settling_ratio.shape)
+        return float(self.thrust_margins[i]), float(self.speed_margins[j]), float(self.settling_ratio[i, j])
+
+
+def margin_scan(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_margins, speed_margins,
+                robust: bool = False, lam: float = LAM) -> MarginScan:
+    """Evaluate the 2-DOF design on every pair of margins of a grid.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The nominal vehicle.
+    distance : float, optional
+        Depth change [m]; default 8.
+    thrust_margins, speed_margins : array_like
+        Margins to try, each in [0, 1).
+    robust : bool, optional
+        Check the nine mismatched plants (True) or the nominal one (default).
+    lam : float, optional
+        FLC gain [1/s]; default `LAM`.
+
+    Returns
+    -------
+    MarginScan
+
+    Raises
+    ------
+    ValueError
+        If a margin is not in [0, 1), or `distance` or `lam` is not > 0.
+    """
+    thrusts = np.array([_check_margin("thrust_margins", x) for x in np.ravel(thrust_margins)])
+    speeds = np.array([_check_margin("speed_margins", x) for x in np.ravel(speed_margins)])
+    ratio = np.full((len(thrusts), len(speeds)), math.nan)
+    kinds = []
+    for i, thrust in enumerate(thrusts):
+        for j, speed in enumerate(speeds):
+            design = two_dof_design(vehicle, distance, thrust_margin=thrust, speed_margin=speed, lam=lam,
+                                    robust=robust)
+            broken = sorted(_kinds(design))
+            kinds.append(tuple(broken))
+            if design.feasible:
+                ratio[i, j] = design.settling_ratio
+    return MarginScan(thrusts, speeds, ratio, tuple(kinds), bool(robust))
