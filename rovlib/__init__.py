@@ -27,6 +27,8 @@ from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
 from .references import Reference, Staircase, Trajectory, staircase, step, trajectory
 from .simulation import Response, simulate
 from .specification import PAPER_SPECIFICATION, Specification
+from .twodof import (MarginScan, TwoDofDesign, fastest_design, margin_frontier, margin_scan,
+                     mismatched_plants)
 from .tuning import Candidate, Tuning, book_designs, book_tunings, fastest_feasible
 from .vehicles import KGF, NEROV, RRC, SIRI, VEHICLES, Vehicle, get_vehicle
 
@@ -41,4 +43,5 @@ __all__ = [
     "Specification", "PAPER_SPECIFICATION",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",
     "MinimumTimeMove", "minimum_time",
+    "TwoDofDesign", "fastest_design", "margin_frontier", "MarginScan", "margin_scan", "mismatched_plants",
 ]

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize
 
-from ._validate import positive
-from .references import Reference
+from ._validate import integer, positive
+from .references import Reference, trajectory
 from .simulation import Response
 from .vehicles import Vehicle, get_vehicle
 
@@ -145,10 +145,20 @@ class MinimumTimeMove:
             ``r(t)``, ``r'(t)`` and ``r''(t)`` of the move; ``r''`` jumps at 0, at the `switch_times` and at
             `duration`, which are the reference's `breaks`.
         """
-        from .references import trajectory
+        last = [math.nan, None]               # the solver asks for r, r' and r'' at the same t: compute once
 
-        return trajectory(lambda t: self._column(t, 0), lambda t: self._column(t, 1), lambda t: self._column(t, 2),
-                          breaks=(0.0, *self.switch_times, self.duration), final_depth=self.distance)
+        def column(index: int):
+            def evaluate(t):
+                if np.ndim(t) == 0:
+                    s = float(t)
+                    if s != last[0]:
+                        last[0], last[1] = s, self._point(s)
+                    return last[1][index]
+                return self._column(t, index)
+            return evaluate
+
+        return trajectory(column(0), column(1), column(2), breaks=(0.0, *self.switch_times, self.duration),
+                          final_depth=self.distance)
 
     def response(self, t_final: float | None = None, dt: float = 0.05) -> Response:
         """The move sampled as a `Response`, so that metrics and plots read it like a simulation.
@@ -190,12 +200,6 @@ class MinimumTimeMove:
         return np.asarray(self._column(t, 2), dtype=float)
 
 
-def _check_distance(distance) -> float:
-    if isinstance(distance, bool) or not isinstance(distance, (int, float, np.integer, np.floating)):
-        raise ValueError(f"distance must be a finite number > 0 [m]; got {distance!r}")
-    return positive("distance", distance, "m")
-
-
 def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicle | str | None = None
                  ) -> MinimumTimeMove:
     """The fastest rest-to-rest depth change within the thrust and speed limits.
@@ -218,6 +222,8 @@ def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicl
     ------
     ValueError
         If `distance` is not a finite number > 0, or a vehicle name is unknown.
+    TypeError
+        If `distance` is not a real number.
 
     Notes
     -----
@@ -237,7 +243,7 @@ def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicl
     """
     a = get_vehicle(vehicle)
     b = a if brake_model is None else get_vehicle(brake_model)
-    distance = _check_distance(distance)
+    distance = positive("distance", distance, "m")
     v_a, k_a = a.terminal_speed, a.drag * a.terminal_speed / a.mass
     v_b, k_b = b.terminal_speed, b.drag * b.terminal_speed / b.mass
 
@@ -343,7 +349,9 @@ def direct_transcription(vehicle: Vehicle | str, distance: float, *, intervals: 
     Raises
     ------
     ValueError
-        If `distance` is not a finite number > 0, or `intervals` or `substeps` is not an integer in range.
+        If `distance` is not a finite number > 0, or `intervals` or `substeps` is out of range.
+    TypeError
+        If `distance` is not a real number, or `intervals` or `substeps` is not an integer.
 
     Notes
     -----
@@ -355,11 +363,8 @@ def direct_transcription(vehicle: Vehicle | str, distance: float, *, intervals: 
     can only average the two thrust levels, so T agrees with the closed form to a fraction of the interval T / N.
     """
     a = get_vehicle(vehicle)
-    distance = _check_distance(distance)
-    for name, value, low in (("intervals", intervals, 10), ("substeps", substeps, 1)):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-            raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
-    n, substeps = int(intervals), int(substeps)
+    distance = positive("distance", distance, "m")
+    n, substeps = integer("intervals", intervals, low=10), integer("substeps", substeps, low=1)
     u_max, w_max = a.thrust_max, a.speed_max
     w_scale = min(w_max, a.terminal_speed)
     T0 = 2.0 * distance / w_scale

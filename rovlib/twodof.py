@@ -11,9 +11,9 @@ move saturated or, tuned not to saturate, creeps. A two-degree-of-freedom (2-DOF
   + lam**2 (r - z))`` asks, on the exact model, for exactly the thrust of the move, and the error stays zero;
 * **feedback** (the FLC's own terms and a slow integral outer loop) corrects what the model gets wrong.
 
-The margins are not chosen by hand: `fastest_design` raises the thrust margin while any plant saturates and the speed
-margin while any breaks its speed limit, in steps of `MARGIN_STEP`, until every plant meets
-`rovlib.PAPER_SPECIFICATION`. `margin_scan` maps the whole grid, to show that this is the fastest feasible corner.
+The margins are not chosen by hand: `margin_frontier` walks the boundary of the feasible margins (every plant meets
+`rovlib.PAPER_SPECIFICATION`) on a grid of `MARGIN_STEP`, and `fastest_design` takes its fastest member.
+`margin_scan` maps a whole grid, to check the walk.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ._validate import nonnegative, positive
+from ._validate import boolean, number, positive
 from .laws import PID, Controller
 from .metrics import StepMetrics, step_metrics
 from .optimal import MinimumTimeMove, minimum_time
@@ -34,7 +34,7 @@ from .specification import PAPER_SPECIFICATION
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["LAM", "INTEGRAL_RATIO", "MARGIN_STEP", "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants",
-           "shaped_move", "TwoDofDesign", "two_dof_design", "fastest_design", "MarginScan", "margin_scan"]
+           "shaped_move", "TwoDofDesign", "two_dof_design", "margin_frontier", "fastest_design", "MarginScan", "margin_scan"]
 
 LAM = 1.0
 """Default FLC gain of the 2-DOF design [1/s]: ten times the paper's, affordable because the reference, not the
@@ -45,7 +45,8 @@ INTEGRAL_RATIO = 0.1
 ``-INTEGRAL_RATIO lam``, well below the FLC's double pole."""
 
 MARGIN_STEP = 0.01
-"""Step of the margin search in `fastest_design` (fraction of the limit)."""
+"""Resolution of the margins in the search of `margin_frontier` (fraction of the limit)."""
+
 
 MASS_FACTORS = (0.8, 1.0, 1.2)
 """True mass over the controller's model mass in the robust case."""
@@ -54,6 +55,7 @@ DRAG_FACTORS = (0.7, 1.0, 1.3)
 """True drag over the controller's model drag in the robust case."""
 
 _MAX_MARGIN = 0.5
+_MAX_SPEED_MARGIN = 0.3
 
 
 def mismatched_plants(vehicle: Vehicle | str, mass_factors=MASS_FACTORS, drag_factors=DRAG_FACTORS
@@ -84,15 +86,12 @@ def mismatched_plants(vehicle: Vehicle | str, mass_factors=MASS_FACTORS, drag_fa
     if not masses or not drags:
         raise ValueError("mass_factors and drag_factors must be non-empty sequences of numbers > 0")
     return tuple(Vehicle(f"{vehicle.name} (m x{km:g}, c x{kc:g})", km * vehicle.mass, kc * vehicle.drag,
-                         vehicle.thrust_max, vehicle.speed_max, source=f"{vehicle.name} with model error")
+                         vehicle.thrust_max, vehicle.speed_max)
                  for km in masses for kc in drags)
 
 
 def _check_margin(name: str, value) -> float:
-    margin = nonnegative(name, value, "fraction of the limit")
-    if margin >= 1.0:
-        raise ValueError(f"{name} must be in [0, 1), a fraction of the limit; got {value!r}")
-    return margin
+    return number(name, value, "fraction of the limit", low=0.0, high=1.0, high_open=True)
 
 
 def shaped_move(vehicle: Vehicle | str, distance: float, thrust_margin: float, speed_margin: float, *,
@@ -251,7 +250,7 @@ def two_dof_design(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_marg
     """
     vehicle = get_vehicle(vehicle)
     lam = positive("lam", lam, "1/s")
-    plants = mismatched_plants(vehicle) if robust else (vehicle,)
+    plants = mismatched_plants(vehicle) if boolean("robust", robust) else (vehicle,)
     move = shaped_move(vehicle, distance, thrust_margin, speed_margin, plants=plants)
     reference, controller = _reference(move), _controller(vehicle, lam)
     t_final = move.duration + 40.0 / lam
@@ -271,21 +270,118 @@ def _kinds(design: TwoDofDesign) -> set[str]:
             if message.startswith(kind)}
 
 
+def _extreme_plants(vehicle: Vehicle, robust: bool) -> list[Vehicle]:
+    """The plants the search checks: the nominal one, and with `robust` the four corners of the mismatch box."""
+    if not robust:
+        return [vehicle]
+    low, high = (min(MASS_FACTORS), max(MASS_FACTORS)), (min(DRAG_FACTORS), max(DRAG_FACTORS))
+    corners = mismatched_plants(vehicle, low, high)
+    return [*corners, vehicle]
+
+
 @lru_cache(maxsize=64)
-def _fastest(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> TwoDofDesign:
-    thrust, speed = 0.0, 0.0
-    while thrust < _MAX_MARGIN and speed < _MAX_MARGIN:
-        design = two_dof_design(vehicle, distance, thrust_margin=thrust, speed_margin=speed, lam=lam, robust=robust)
-        if design.feasible:
-            return design
-        broken = _kinds(design)
-        raise_thrust, raise_speed = "saturation" in broken, "speed" in broken
-        if not (raise_thrust or raise_speed):
-            raise_thrust = raise_speed = True
-        thrust = round(thrust + MARGIN_STEP * raise_thrust, 10)
-        speed = round(speed + MARGIN_STEP * raise_speed, 10)
-    raise ValueError(f"no margins below {_MAX_MARGIN:.0%} make the 2-DOF design meet the specification for "
-                     f"{vehicle.name} at lam = {lam:g} 1/s")
+def _frontier(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> tuple[TwoDofDesign, ...]:
+    top = int(round(_MAX_SPEED_MARGIN / MARGIN_STEP))
+    last = int(round(_MAX_MARGIN / MARGIN_STEP))
+    plants, controller = _extreme_plants(vehicle, robust), _controller(vehicle, lam)
+    everything = mismatched_plants(vehicle) if robust else (vehicle,)
+    t_min = minimum_time(vehicle, distance).duration
+    tried: dict[tuple[int, int], TwoDofDesign | None] = {}
+
+    def design(i: int, j: int) -> TwoDofDesign | None:
+        """The design at thrust margin i and speed margin j steps if every plant meets the spec, else None."""
+        if (i, j) not in tried:
+            thrust, speed = round(i * MARGIN_STEP, 10), round(j * MARGIN_STEP, 10)
+            move = shaped_move(vehicle, distance, thrust, speed, plants=everything)
+            reference, t_final = _reference(move), move.duration + 40.0 / lam
+            metrics = {}
+            for plant in list(plants):
+                metrics[plant] = step_metrics(simulate(plant, controller, reference, t_final))
+                if PAPER_SPECIFICATION.violations(metrics[plant]):
+                    plants.remove(plant)
+                    plants.insert(0, plant)          # the plant that failed is tried first next time
+                    tried[(i, j)] = None
+                    return None
+            checked = tuple(p for p in _extreme_plants(vehicle, robust))
+            tried[(i, j)] = TwoDofDesign(vehicle, move.distance, thrust, speed, robust, move, reference,
+                                         controller, t_final, t_min, checked, tuple(metrics[p] for p in checked),
+                                         tuple(() for _ in checked))
+        return tried[(i, j)]
+
+    def smallest_speed_margin(i: int, start: int | None) -> TwoDofDesign | None:
+        """The smallest feasible speed margin at thrust i: a walk down from a feasible `start`, else bisection."""
+        if start is not None and design(i, start) is not None:
+            j = start
+            while j > 0 and design(i, j - 1) is not None:
+                j -= 1
+            return design(i, j)
+        if start is None and design(i, 0) is not None:
+            return design(i, 0)
+        if design(i, top) is None:
+            return None
+        low, high = (0 if start is None else start), top       # design(i, high) is feasible, low is not
+        while high - low > 1:
+            middle = (low + high) // 2
+            low, high = (low, middle) if design(i, middle) is not None else (middle, high)
+        return design(i, high)
+
+    coarse = int(round(0.05 / MARGIN_STEP))
+    found: dict[int, TwoDofDesign] = {}
+    for i in range(0, last + 1, coarse):
+        result = smallest_speed_margin(i, None)
+        if result is not None:
+            found[i] = result
+    if found:
+        best = min(found, key=lambda i: found[i].settling_ratio)
+        start = round(found[best].speed_margin / MARGIN_STEP)
+        for i in [*range(best - 1, best - coarse, -1), *range(best + 1, best + coarse)]:
+            if 0 <= i <= last:
+                result = smallest_speed_margin(i, start)
+                if result is not None:
+                    found[i] = result
+    return tuple(found[i] for i in sorted(found))
+
+
+def margin_frontier(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bool = False,
+                    lam: float = LAM) -> tuple[TwoDofDesign, ...]:
+    """For each thrust margin, the feasible 2-DOF design with the smallest speed margin.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The nominal vehicle, the controller's model.
+    distance : float, optional
+        Depth change D > 0 [m]; default 8.
+    robust : bool, optional
+        Check the nine `mismatched_plants` (True) or only the nominal plant (default).
+    lam : float, optional
+        FLC gain > 0 [1/s]; default `LAM`.
+
+    Returns
+    -------
+    tuple of TwoDofDesign
+        Feasible designs in order of increasing thrust margin, each with the smallest feasible speed margin on the
+        grid of `MARGIN_STEP`: every 5 % from 0 to 50 %, and every `MARGIN_STEP` around the fastest of those.
+        Thrust margins with no feasible speed margin up to 50 % are left out.
+
+    Raises
+    ------
+    ValueError
+        If `distance` or `lam` is not > 0.
+    TypeError
+        If `robust` is not a bool.
+
+    Notes
+    -----
+    At each coarse thrust margin the smallest feasible speed margin is found by bisection on the grid, which
+    assumes that a larger speed margin (a slower reference) never breaks a design that a smaller one met; around
+    the fastest, the finer thrust margins start from its speed margin. A candidate is rejected at its first failing
+    plant, the most mismatched ones tried first. Cached.
+    """
+    vehicle = get_vehicle(vehicle)
+    distance = positive("distance", distance, "m")
+    lam = positive("lam", lam, "1/s")
+    return _frontier(vehicle, distance, boolean("robust", robust), lam)
 
 
 def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bool = False,
@@ -314,13 +410,15 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
     ------
     ValueError
         If `distance` or `lam` is not > 0, or no margins up to 50 % give a feasible design.
+    TypeError
+        If `robust` is not a bool.
 
     Notes
     -----
-    The search starts with no margins and, while the design fails, raises the thrust margin by `MARGIN_STEP` if a
-    plant saturates and the speed margin if a plant breaks its speed limit (both, if only the overshoot, the final
-    error or the settling fails). Larger margins only slow the reference down, so the first feasible pair is the
-    fastest on the grid; `margin_scan` checks that. Results are cached.
+    The fastest design lies on the boundary of the feasible region in the plane of the two margins: shrink either
+    margin and some plant breaks the specification. `margin_frontier` walks that boundary on the grid of
+    `MARGIN_STEP`; this function returns its member with the shortest worst settling time (the smaller margins on a
+    tie). `margin_scan` maps the whole grid, to check it. Results are cached.
 
     Examples
     --------
@@ -332,7 +430,20 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
     vehicle = get_vehicle(vehicle)
     distance = positive("distance", distance, "m")
     lam = positive("lam", lam, "1/s")
-    return _fastest(vehicle, distance, bool(robust), lam)
+    return _fastest(vehicle, distance, boolean("robust", robust), lam)
+
+
+@lru_cache(maxsize=64)
+def _fastest(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> TwoDofDesign:
+    frontier = sorted(_frontier(vehicle, distance, robust, lam),
+                      key=lambda d: (d.settling_ratio, d.thrust_margin + d.speed_margin))
+    for candidate in frontier:
+        design = two_dof_design(vehicle, distance, thrust_margin=candidate.thrust_margin,
+                                speed_margin=candidate.speed_margin, lam=lam, robust=robust)
+        if design.feasible:
+            return design
+    raise ValueError(f"no margins (thrust up to {_MAX_MARGIN:.0%}, speed up to {_MAX_SPEED_MARGIN:.0%}) make the "
+                     f"2-DOF design meet the specification for {vehicle.name} at lam = {lam:g} 1/s")
 
 
 @dataclass(frozen=True)

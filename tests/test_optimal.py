@@ -128,9 +128,15 @@ def test_separate_brake_model_governs_the_braking_arc(distance):
     assert abs(states[-1, 0] - distance) < 1e-6 and abs(states[-1, 1]) < 1e-6
 
 
-@pytest.mark.parametrize("bad", [0.0, -8.0, math.nan, math.inf, "8", None, True])
+@pytest.mark.parametrize("bad", [0.0, -8.0, math.nan, math.inf])
 def test_bad_distance_is_refused(bad):
     with pytest.raises(ValueError, match="distance"):
+        rl.minimum_time(rl.SIRI, bad)
+
+
+@pytest.mark.parametrize("bad", ["8", None, True])
+def test_distance_of_the_wrong_type_is_refused(bad):
+    with pytest.raises(TypeError, match="distance"):
         rl.minimum_time(rl.SIRI, bad)
 
 
