@@ -18,6 +18,10 @@ parts:
     chapters:
       - file: notebooks/06-comparison
       - file: book/errata
+  - caption: Beyond the paper
+    chapters:
+      - file: notebooks/07-minimum-time
+      - file: notebooks/08-two-degree-of-freedom
   - caption: Reference
     chapters:
       - file: book/api
