@@ -34,7 +34,8 @@ from .specification import PAPER_SPECIFICATION
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["LAM", "INTEGRAL_RATIO", "MARGIN_STEP", "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants",
-           "shaped_move", "TwoDofDesign", "two_dof_design", "margin_frontier", "fastest_design", "MarginScan", "margin_scan"]
+           "shaped_move", "TwoDofDesign", "two_dof_design", "margin_frontier", "fastest_design", "MarginScan",
+           "margin_scan"]
 
 LAM = 1.0
 """Default FLC gain of the 2-DOF design [1/s]: ten times the paper's, affordable because the reference, not the
@@ -46,7 +47,6 @@ INTEGRAL_RATIO = 0.1
 
 MARGIN_STEP = 0.01
 """Resolution of the margins in the search of `margin_frontier` (fraction of the limit)."""
-
 
 MASS_FACTORS = (0.8, 1.0, 1.2)
 """True mass over the controller's model mass in the robust case."""

@@ -128,6 +128,22 @@ def test_separate_brake_model_governs_the_braking_arc(distance):
     assert abs(states[-1, 0] - distance) < 1e-6 and abs(states[-1, 1]) < 1e-6
 
 
+def test_response_samples_the_move_for_metrics_and_plots():
+    move = rl.minimum_time(rl.SIRI, 8.0)
+    response = move.response(30.0)
+    assert response.t[-1] == 30.0 and set(move.switch_times) <= set(response.t.tolist())
+    z, w, u = move.sample(response.t)
+    np.testing.assert_array_equal(response.z, z)
+    np.testing.assert_array_equal(response.u_cmd, u)
+    assert np.all(response.r == 8.0)
+    metrics = rl.step_metrics(response)
+    # It reaches the 2 % band while cruising, (0.16 m - braking distance) / speed_max before it starts braking.
+    braking = rl.SIRI.mass / (2 * rl.SIRI.drag) * math.log1p((0.5 / rl.SIRI.terminal_speed) ** 2)
+    enters = move.accelerate_time + move.cruise_time - (0.16 - braking) / 0.5
+    assert metrics.settling_time == pytest.approx(enters, abs=0.05)
+    assert metrics.overshoot_pct == 0.0 and metrics.saturated_fraction == 0.0
+
+
 @pytest.mark.parametrize("bad", [0.0, -8.0, math.nan, math.inf])
 def test_bad_distance_is_refused(bad):
     with pytest.raises(ValueError, match="distance"):
