@@ -289,6 +289,8 @@ class TranscribedMove:
         Largest of ``|z(T) - D|`` [m] and ``|w(T)|`` [m/s] at the solution.
     success : bool
         Whether the optimizer reports convergence.
+    vehicle : Vehicle
+        The vehicle the move was solved for.
     """
 
     duration: float
@@ -298,6 +300,20 @@ class TranscribedMove:
     u: np.ndarray
     end_error: float
     success: bool
+    vehicle: Vehicle | None = None
+
+    def response(self) -> Response:
+        """The solution at its nodes as a `Response`, for plots next to the closed form.
+
+        Returns
+        -------
+        Response
+            Depth and speed at the nodes; the thrust of each interval at its start node (the last node repeats the
+            last interval's); the reference a step to the final depth; for `vehicle`.
+        """
+        u = np.append(self.u, self.u[-1])
+        return Response(t=self.t, z=self.z, w=self.w, u=u, u_cmd=u, r=np.full(self.t.shape, self.z[-1]),
+                        z_measured=self.z, integral=np.zeros(self.t.shape), vehicle=self.vehicle)
 
 
 def _shoot(vehicle: Vehicle, T: np.ndarray, u: np.ndarray, substeps: int) -> tuple[np.ndarray, np.ndarray]:
@@ -404,4 +420,5 @@ def direct_transcription(vehicle: Vehicle | str, distance: float, *, intervals: 
     z, w = (array[0] for array in nodes(result.x))
     T = float(result.x[0] * T0)
     return TranscribedMove(duration=T, t=np.linspace(0.0, T, n + 1), z=z, w=w, u=result.x[1:] * u_max,
-                           end_error=float(max(abs(z[-1] - distance), abs(w[-1]))), success=bool(result.success))
+                           end_error=float(max(abs(z[-1] - distance), abs(w[-1]))), success=bool(result.success),
+                           vehicle=a)

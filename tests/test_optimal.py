@@ -108,6 +108,9 @@ def test_direct_transcription_agrees_with_the_closed_form(vehicle):
     assert numeric.duration <= move.duration * 1.01
     assert numeric.duration - move.duration < 0.6 * numeric.duration / 60
     assert np.all(np.abs(numeric.w) <= vehicle.speed_max * (1 + 1e-6))
+    response = numeric.response()
+    assert response.vehicle == vehicle and len(response.u) == len(response.t) == 61
+    assert np.all(np.abs(response.u) <= vehicle.thrust_max * (1 + 1e-9))
 
 
 def test_a_slower_profile_with_less_thrust_is_not_faster():
