@@ -22,10 +22,13 @@ The companion library of the book. Data flows one way; each arrow is an import::
 from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_weights, closed_loop_transfer,
                       error_model, flc_step_limits, lqr, pole_placement, ziegler_nichols)
 from .laws import PID, Controller, LawCoefficients, OpenLoop, StateFeedback
+from .optimal import MinimumTimeMove, minimum_time
 from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
 from .references import Reference, Staircase, Trajectory, staircase, step, trajectory
 from .simulation import Response, simulate
 from .specification import PAPER_SPECIFICATION, Specification
+from .twodof import (MarginScan, TwoDofDesign, fastest_design, margin_frontier, margin_scan,
+                     mismatched_plants)
 from .tuning import Candidate, Tuning, book_designs, book_tunings, fastest_feasible
 from .vehicles import KGF, NEROV, RRC, SIRI, VEHICLES, Vehicle, get_vehicle
 
@@ -39,4 +42,6 @@ __all__ = [
     "StepMetrics", "step_metrics", "critically_damped_settling_time",
     "Specification", "PAPER_SPECIFICATION",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",
+    "MinimumTimeMove", "minimum_time",
+    "TwoDofDesign", "fastest_design", "margin_frontier", "MarginScan", "margin_scan", "mismatched_plants",
 ]
