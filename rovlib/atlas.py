@@ -1,0 +1,211 @@
+"""Robustness atlas: step metrics of fixed designs over a grid of true/model mass and drag ratios.
+
+Each design keeps the model it was designed on; the true plant's mass and drag are the model's times a ratio.
+`robustness_atlases` runs every design on every grid point in one `simulate_batch` call, and `plot_atlas` draws
+the maps. The module computes the maps; the figure function only draws what it is given.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Mapping, Sequence
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ._validate import finite_array
+from .batch import simulate_batch
+from .plotting import COLORS, STYLE
+from .vehicles import Vehicle
+
+__all__ = ["Atlas", "mismatched_plant", "robustness_atlases", "plot_atlas"]
+
+
+@dataclass(frozen=True)
+class Atlas:
+    """Step metrics of one design over a mass x drag grid of true/model ratios.
+
+    Attributes
+    ----------
+    name : str
+        The design's name.
+    model : Vehicle
+        The vehicle the design was made for (ratio 1, 1).
+    mass_ratios, drag_ratios : ndarray
+        True/model ratios of mass (rows) and drag (columns).
+    overshoot_pct, settling_time, peak_speed, saturated_fraction, steady_state_error : ndarray
+        Metrics, shape ``(len(mass_ratios), len(drag_ratios))``; settling time NaN where not settled [%, s, m/s,
+        fraction, m].
+    met : ndarray of bool
+        Whether the specification holds at each grid point.
+    """
+
+    name: str
+    model: Vehicle
+    mass_ratios: np.ndarray
+    drag_ratios: np.ndarray
+    overshoot_pct: np.ndarray
+    settling_time: np.ndarray
+    peak_speed: np.ndarray
+    saturated_fraction: np.ndarray
+    steady_state_error: np.ndarray
+    met: np.ndarray
+
+    def worst(self, metric: str) -> tuple[float, float, float]:
+        """Largest value of `metric` on the grid and where: ``(value, mass_ratio, drag_ratio)``.
+
+        An unsettled run counts as an infinite settling time.
+        """
+        values = getattr(self, metric)
+        values = np.where(np.isnan(values), np.inf, values) if metric == "settling_time" else values
+        i, j = np.unravel_index(np.argmax(values), values.shape)
+        return float(values[i, j]), float(self.mass_ratios[i]), float(self.drag_ratios[j])
+
+
+def mismatched_plant(model: Vehicle, mass_ratio: float, drag_ratio: float) -> Vehicle:
+    """The true plant whose mass and drag are the model's times the given ratios (same limits).
+
+    Parameters
+    ----------
+    model : Vehicle
+        The controller's model.
+    mass_ratio, drag_ratio : float
+        True/model ratios, > 0.
+
+    Returns
+    -------
+    Vehicle
+
+    Raises
+    ------
+    ValueError
+        If a ratio is not > 0.
+    """
+    return replace(model, name=f"{model.name} m x{mass_ratio:.3g} c x{drag_ratio:.3g}",
+                   mass=model.mass * mass_ratio, drag=model.drag * drag_ratio)
+
+
+def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, *, depth: float = 8.0,
+                       t_final: float = 200.0, disturbance: float = 0.0, specification=None) -> dict[str, Atlas]:
+    """Run every design over a grid of true/model mass and drag ratios, in one batch.
+
+    Parameters
+    ----------
+    designs : mapping of str to Controller
+        Named controllers; each keeps its own model.
+    mass_ratios, drag_ratios : array_like
+        True/model ratios (> 0) of mass and drag.
+    depth : float, optional
+        Step depth [m]; default 8.
+    t_final : float, optional
+        Run length [s]; default 200.
+    disturbance : float, optional
+        Constant disturbance force on every run [N]; default 0.
+    specification : Specification, optional
+        What `Atlas.met` checks; default `rovlib.PAPER_SPECIFICATION`.
+
+    Returns
+    -------
+    dict of str to Atlas
+
+    Raises
+    ------
+    ValueError
+        If `designs` is empty or a ratio is not a finite number > 0.
+    """
+    if len(designs) == 0:
+        raise ValueError("designs must name at least one controller")
+    masses = finite_array("mass_ratios", np.ravel(mass_ratios))
+    drags = finite_array("drag_ratios", np.ravel(drag_ratios))
+    for name, ratios in (("mass_ratios", masses), ("drag_ratios", drags)):
+        if ratios.size == 0 or np.any(ratios <= 0):
+            raise ValueError(f"{name} must be non-empty and > 0; got {ratios.tolist()}")
+    plants, controllers = [], []
+    for controller in designs.values():
+        for a in masses:
+            for b in drags:
+                plants.append(mismatched_plant(controller.model, float(a), float(b)))
+                controllers.append(controller)
+    batch = simulate_batch(plants, controllers, depth, t_final, disturbance=disturbance, output_dt=t_final)
+    metrics = batch.metrics()
+    met = metrics.met(specification)
+    shape = (len(designs), len(masses), len(drags))
+    atlases = {}
+    for k, (name, controller) in enumerate(designs.items()):
+        def grid(values):
+            return np.asarray(values).reshape(shape)[k]
+        atlases[name] = Atlas(
+            name=name, model=controller.model, mass_ratios=masses, drag_ratios=drags,
+            overshoot_pct=grid(metrics.overshoot_pct), settling_time=grid(metrics.settling_time),
+            peak_speed=grid(metrics.peak_speed), saturated_fraction=grid(metrics.saturated_fraction),
+            steady_state_error=grid(metrics.steady_state_error), met=grid(met))
+    return atlases
+
+
+_PANELS = {
+    "overshoot_pct": ("overshoot [%]", "viridis", 1.0),
+    "settling_time": ("settling time [s]", "cividis", None),
+    "peak_speed": ("peak speed [m/s]", "magma", "speed_max"),
+}
+
+
+def plot_atlas(atlases: Sequence[Atlas], metrics: Sequence[str] = tuple(_PANELS), *, title: str | None = None):
+    """Maps of metrics over the mass x drag grid: one row per metric, one column per design.
+
+    Each row shares one colour scale. The specification's limit (1 % overshoot, the speed limit) is drawn as a
+    dashed contour, the nominal point (1, 1) as a white cross, and the grid points that fail the specification
+    are hatched.
+
+    Parameters
+    ----------
+    atlases : sequence of Atlas
+        The designs to show, in order.
+    metrics : sequence of str, optional
+        Any of ``"overshoot_pct"``, ``"settling_time"``, ``"peak_speed"``; default all three.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        If `atlases` is empty or a metric is unknown.
+    """
+    if len(atlases) == 0:
+        raise ValueError("atlases must not be empty")
+    for metric in metrics:
+        if metric not in _PANELS:
+            raise ValueError(f"metrics must be among {sorted(_PANELS)}; got {metric!r}")
+    with plt.rc_context({**STYLE, "axes.grid": False}):
+        fig, axes = plt.subplots(len(metrics), len(atlases), figsize=(2.1 * len(atlases) + 1.2,
+                                 2.0 * len(metrics) + 0.6), sharex=True, sharey=True, layout="constrained",
+                                 squeeze=False)
+    for row, metric in enumerate(metrics):
+        label, cmap, limit = _PANELS[metric]
+        values = [getattr(a, metric) for a in atlases]
+        finite = np.concatenate([v[np.isfinite(v)] for v in values])
+        low, high = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+        for col, (atlas, value) in enumerate(zip(atlases, values)):
+            ax = axes[row, col]
+            mesh = ax.pcolormesh(atlas.drag_ratios, atlas.mass_ratios, value, cmap=cmap, vmin=low, vmax=high,
+                                 shading="nearest")
+            level = atlas.model.speed_max if limit == "speed_max" else limit
+            if level is not None and np.nanmin(value) < level < np.nanmax(value):
+                ax.contour(atlas.drag_ratios, atlas.mass_ratios, value, levels=[level], colors="white",
+                           linestyles="--", linewidths=1.2)
+            ax.contourf(atlas.drag_ratios, atlas.mass_ratios, (~atlas.met).astype(float), levels=[0.5, 1.5],
+                        colors="none", hatches=["///"])
+            ax.plot(1.0, 1.0, marker="+", color="white", markersize=10, markeredgewidth=2)
+            if row == 0:
+                ax.set_title(atlas.name, fontsize=10)
+            if row == len(metrics) - 1:
+                ax.set_xlabel("true/model drag")
+            if col == 0:
+                ax.set_ylabel("true/model mass")
+        fig.colorbar(mesh, ax=axes[row, :], label=label, shrink=0.9)
+    if title:
+        fig.suptitle(title, fontsize=11, color=COLORS[-1])
+    return fig
