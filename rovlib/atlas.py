@@ -38,6 +38,9 @@ class Atlas:
         fraction, m].
     met : ndarray of bool
         Whether the specification holds at each grid point.
+    failures : ndarray of object
+        At each grid point, the tuple of clauses it breaks (``"overshoot"``, ``"speed"``, ``"saturation"``,
+        ``"steady-state error"``, ``"settling"``); empty where `met`.
     """
 
     name: str
@@ -50,6 +53,12 @@ class Atlas:
     saturated_fraction: np.ndarray
     steady_state_error: np.ndarray
     met: np.ndarray
+    failures: np.ndarray
+
+    def failed_clauses(self) -> tuple[str, ...]:
+        """The clauses broken anywhere on the grid, in the specification's order."""
+        broken = {clause for point in self.failures.flat for clause in point}
+        return tuple(c for c in _CLAUSES if c in broken)
 
     def worst(self, metric: str) -> tuple[float, float, float]:
         """Largest value of `metric` on the grid and where: ``(value, mass_ratio, drag_ratio)``.
@@ -60,6 +69,13 @@ class Atlas:
         values = np.where(np.isnan(values), np.inf, values) if metric == "settling_time" else values
         i, j = np.unravel_index(np.argmax(values), values.shape)
         return float(values[i, j]), float(self.mass_ratios[i]), float(self.drag_ratios[j])
+
+
+_CLAUSES = ("overshoot", "speed", "saturation", "steady-state error", "settling")
+
+
+def _clauses(messages) -> tuple[str, ...]:
+    return tuple(c for c in _CLAUSES if any(m.startswith(c) for m in messages))
 
 
 def mismatched_plant(model: Vehicle, mass_ratio: float, drag_ratio: float) -> Vehicle:
@@ -128,7 +144,10 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
                 controllers.append(controller)
     batch = simulate_batch(plants, controllers, depth, t_final, disturbance=disturbance, output_dt=t_final)
     metrics = batch.metrics()
-    met = metrics.met(specification)
+    broken = [_clauses(messages) for messages in metrics.violations(specification)]
+    met = np.array([not b for b in broken], dtype=bool)
+    failures = np.empty(len(broken), dtype=object)
+    failures[:] = broken
     shape = (len(designs), len(masses), len(drags))
     atlases = {}
     for k, (name, controller) in enumerate(designs.items()):
@@ -138,23 +157,26 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
             name=name, model=controller.model, mass_ratios=masses, drag_ratios=drags,
             overshoot_pct=grid(metrics.overshoot_pct), settling_time=grid(metrics.settling_time),
             peak_speed=grid(metrics.peak_speed), saturated_fraction=grid(metrics.saturated_fraction),
-            steady_state_error=grid(metrics.steady_state_error), met=grid(met))
+            steady_state_error=grid(metrics.steady_state_error), met=grid(met), failures=grid(failures))
     return atlases
 
 
 _PANELS = {
-    "overshoot_pct": ("overshoot [%]", "viridis", 1.0),
-    "settling_time": ("settling time [s]", "cividis", None),
-    "peak_speed": ("peak speed [m/s]", "magma", "speed_max"),
+    # label, colour map, limit drawn as a contour, top of the colour scale
+    "overshoot_pct": ("overshoot [%]", "viridis", 1.0, lambda finite, atlas: 10.0),
+    "settling_time": ("settling time [s]", "cividis", None, lambda finite, atlas: 3.0 * np.median(finite)),
+    "peak_speed": ("peak speed [m/s]", "magma", "speed_max", lambda finite, atlas: 2.0 * atlas.model.speed_max),
 }
 
 
 def plot_atlas(atlases: Sequence[Atlas], metrics: Sequence[str] = tuple(_PANELS), *, title: str | None = None):
     """Maps of metrics over the mass x drag grid: one row per metric, one column per design.
 
-    Each row shares one colour scale. The specification's limit (1 % overshoot, the speed limit) is drawn as a
-    dashed contour, the nominal point (1, 1) as a white cross, and the grid points that fail the specification
-    are hatched.
+    Each row shares one colour scale, capped so that a few runaway runs do not wash out the rest: overshoot at
+    10 %, peak speed at twice the speed limit, settling time at three times its median (values beyond show in
+    the top colour; unsettled runs are left white). The specification's limit (1 % overshoot, the speed limit) is
+    drawn as a dashed contour, the nominal point (1, 1) as a white cross, and the grid points that fail the
+    specification are hatched.
 
     Parameters
     ----------
@@ -184,10 +206,11 @@ def plot_atlas(atlases: Sequence[Atlas], metrics: Sequence[str] = tuple(_PANELS)
                                  2.0 * len(metrics) + 0.6), sharex=True, sharey=True, layout="constrained",
                                  squeeze=False)
     for row, metric in enumerate(metrics):
-        label, cmap, limit = _PANELS[metric]
+        label, cmap, limit, top = _PANELS[metric]
         values = [getattr(a, metric) for a in atlases]
         finite = np.concatenate([v[np.isfinite(v)] for v in values])
-        low, high = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+        low = float(finite.min()) if finite.size else 0.0
+        high = max(min(float(finite.max()), top(finite, atlases[0])), low + 1e-9) if finite.size else 1.0
         for col, (atlas, value) in enumerate(zip(atlases, values)):
             ax = axes[row, col]
             mesh = ax.pcolormesh(atlas.drag_ratios, atlas.mass_ratios, value, cmap=cmap, vmin=low, vmax=high,
@@ -205,7 +228,8 @@ def plot_atlas(atlases: Sequence[Atlas], metrics: Sequence[str] = tuple(_PANELS)
                 ax.set_xlabel("true/model drag")
             if col == 0:
                 ax.set_ylabel("true/model mass")
-        fig.colorbar(mesh, ax=axes[row, :], label=label, shrink=0.9)
+        extend = "max" if finite.size and finite.max() > high else "neither"
+        fig.colorbar(mesh, ax=axes[row, :], label=label, shrink=0.9, extend=extend)
     if title:
         fig.suptitle(title, fontsize=11, color=COLORS[-1])
     return fig

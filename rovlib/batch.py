@@ -94,14 +94,38 @@ class BatchMetrics:
             values[name] = value
         return StepMetrics(**values)
 
-    def met(self, specification=None) -> np.ndarray:
-        """Whether each run meets `specification` (default `rovlib.PAPER_SPECIFICATION`), as a bool array.
+    def violations(self, specification=None) -> list[list[str]]:
+        """What each run breaks, in words (``specification.violations`` of its `StepMetrics`).
 
-        Each run's `StepMetrics` goes through ``specification.met``: the specification has one definition.
+        Parameters
+        ----------
+        specification : Specification, optional
+            Default `rovlib.PAPER_SPECIFICATION`.
+
+        Returns
+        -------
+        list of list of str
+            One list per run; empty where the run meets the specification.
         """
         if specification is None:
             from .specification import PAPER_SPECIFICATION as specification
-        return np.array([specification.met(self[i]) for i in range(len(self))], dtype=bool)
+        return [specification.violations(self[i]) for i in range(len(self))]
+
+    def met(self, specification=None) -> np.ndarray:
+        """Whether each run meets `specification` (default `rovlib.PAPER_SPECIFICATION`), as a bool array.
+
+        Each run's `StepMetrics` goes through the specification itself: it has one definition.
+
+        Parameters
+        ----------
+        specification : Specification, optional
+            Default `rovlib.PAPER_SPECIFICATION`.
+
+        Returns
+        -------
+        ndarray of bool
+        """
+        return np.array([not broken for broken in self.violations(specification)], dtype=bool)
 
 
 @dataclass(frozen=True)

@@ -54,3 +54,13 @@ def test_rejects_bad_input():
         robustness_atlases(flc, [0.0, 1.0], [1.0])
     with pytest.raises(ValueError, match="metrics"):
         plot_atlas([object()], ["rise_time"])
+
+
+def test_failures_name_the_broken_clauses(atlases):
+    designs, maps = atlases
+    atlas = maps["FLC"]
+    plant = mismatched_plant(rl.SIRI, 0.8, 0.7)
+    messages = rl.PAPER_SPECIFICATION.violations(rl.step_metrics(rl.simulate(plant, designs["FLC"], 8.0, 150.0)))
+    assert atlas.failures[0, 0] == tuple(m.split(" ")[0] if not m.startswith("steady") else "steady-state error"
+                                         for m in messages)
+    assert "speed" in atlas.failed_clauses()
