@@ -19,6 +19,7 @@ The companion library of the book. Data flows one way; each arrow is an import::
 2.0
 """
 
+from .batch import BatchMetrics, BatchResponse, simulate_batch
 from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_weights, closed_loop_transfer,
                       error_model, flc_step_limits, lqr, pole_placement, ziegler_nichols)
 from .laws import PID, Controller, LawCoefficients, OpenLoop, StateFeedback
@@ -35,7 +36,7 @@ __all__ = [
     "LawCoefficients", "PID", "StateFeedback", "Controller", "OpenLoop",
     "error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
     "bryson_weights", "FLCStepLimits", "flc_step_limits", "closed_loop_transfer",
-    "Response", "simulate",
+    "Response", "simulate", "BatchMetrics", "BatchResponse", "simulate_batch",
     "StepMetrics", "step_metrics", "critically_damped_settling_time",
     "Specification", "PAPER_SPECIFICATION",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",

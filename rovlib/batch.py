@@ -20,6 +20,7 @@ from typing import Sequence
 import numpy as np
 
 from ._validate import positive
+from .laws import Controller, OpenLoop
 from .metrics import StepMetrics
 from .references import Reference, step
 from .vehicles import Vehicle
@@ -177,17 +178,15 @@ def _sequence(name: str, values, kind) -> tuple:
 
 def _laws(controllers: Sequence) -> tuple:
     if isinstance(controllers, (str, bytes)) or not isinstance(controllers, Sequence):
-        raise TypeError(f"controllers must be a sequence (list or tuple) of controllers with a law; got "
+        raise TypeError(f"controllers must be a sequence (list or tuple) of Controller or OpenLoop; got "
                         f"{type(controllers).__name__}")
     if len(controllers) == 0:
         raise ValueError("controllers must not be empty")
     laws = []
     for i, controller in enumerate(controllers):
-        law = getattr(controller, "law", None)
-        if law is None:
-            raise TypeError(f"controllers[{i}] must be a Controller or OpenLoop (with a law); got "
-                            f"{type(controller).__name__}")
-        laws.append(law)
+        if not isinstance(controller, (Controller, OpenLoop)):
+            raise TypeError(f"controllers[{i}] must be a Controller or an OpenLoop; got {type(controller).__name__}")
+        laws.append(controller.law)
     return tuple(laws)
 
 
@@ -234,7 +233,7 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     Raises
     ------
     TypeError
-        If `plants` or `controllers` is not a sequence of vehicles or of controllers with a `law`.
+        If `plants` or `controllers` is not a sequence of vehicles or of `Controller` / `OpenLoop`.
     ValueError
         If the sequences differ in length or are empty, `t_final`, `dt` or `output_dt` is not > 0 or not on the
         grid, `band` is not in (0, 1), `disturbance` has the wrong shape or is not finite, a reference break is off

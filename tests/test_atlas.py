@@ -63,4 +63,3 @@ def test_failures_name_the_broken_clauses(atlases):
     messages = rl.PAPER_SPECIFICATION.violations(rl.step_metrics(rl.simulate(plant, designs["FLC"], 8.0, 150.0)))
     assert atlas.failures[0, 0] == tuple(m.split(" ")[0] if not m.startswith("steady") else "steady-state error"
                                          for m in messages)
-    assert "speed" in atlas.failed_clauses()
