@@ -1,8 +1,8 @@
 """Benchmark: rl.simulate_batch against looping rl.simulate over the same runs, in the same process.
 
-The runs are the robustness atlas of Chapter 9 at full size: SIRI's final PID design (`rl.book_designs`) on a
-100 x 100 grid of true/model mass ratio 0.6-1.4 and drag ratio 0.5-1.5, an 8 m step over 200 s: 10 000 closed
-loops, some of them saturating. The batch is timed whole (median of repeats). Looping rl.simulate over all 10 000
+The runs are the robustness atlas of Chapter 9 at full size: SIRI's final pole-placement design (`rl.book_designs`)
+on a 100 x 100 grid of true/model mass ratio 0.6-1.4 and drag ratio 0.5-1.5, an 8 m step over 200 s: 10 000 closed
+loops, those in the light, low-drag corner saturating. The batch is timed whole (median of repeats). Looping rl.simulate over all 10 000
 would take minutes, so a random subsample of the same runs is looped and its time scaled to 10 000; the script says
 so in its output. The subsample also checks agreement: depth within 1 mm and settling time within 0.05 s of
 rl.simulate on every sampled run. Run: make bench, or python bench/batch.py.
@@ -10,6 +10,7 @@ rl.simulate on every sampled run. Run: make bench, or python bench/batch.py.
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 
@@ -33,7 +34,7 @@ def grid_runs(controller):
 
 
 def main() -> None:
-    controller = rl.book_designs(VEHICLE)["PID"]
+    controller = rl.book_designs(VEHICLE)["PP"]
     plants, controllers = grid_runs(controller)
     n = len(plants)
     times = []
@@ -60,14 +61,16 @@ def main() -> None:
             settling_error = max(settling_error, abs(expected - got))
 
     saturated = float(np.mean(metrics.saturated_fraction > 0))
-    print(f"{n} closed loops (SIRI PID design, mass x0.6-1.4, drag x0.5-1.5), {DEPTH:g} m step over {T_FINAL:g} s;"
+    load = os.getloadavg()[0]
+    print(f"load average {load:.1f} on {os.cpu_count()} cores (timings are only meaningful below about 1)")
+    print(f"{n} closed loops (SIRI PP design, mass x0.6-1.4, drag x0.5-1.5), {DEPTH:g} m step over {T_FINAL:g} s;"
           f" {saturated:.0%} of the runs saturate")
     print(f"simulate_batch: {batch_time:.2f} s (median of {REPEATS}; integration step {batch.step:g} s, metrics on "
           f"a {batch.dt:g} s grid)")
     print(f"looping rl.simulate: {loop_time:.0f} s for {n} runs, scaled from {SUBSAMPLE} random runs of the same set")
     print(f"speed-up: {loop_time / batch_time:.0f}x")
     print(f"agreement on the {SUBSAMPLE} runs: depth {1e3 * depth_error:.2g} mm (target 1 mm), settling time "
-          f"{settling_error:.3f} s (target 0.05 s)")
+          f"{settling_error:.4f} s (target 0.05 s)")
     verdict = "meets it" if batch_time <= TARGET_SECONDS else "misses it"
     print(f"target: {n} runs in <= {TARGET_SECONDS:g} s -> {verdict} ({batch_time:.2f} s)")
 
