@@ -18,6 +18,10 @@ parts:
     chapters:
       - file: notebooks/06-comparison
       - file: book/errata
+  - caption: Beyond the paper
+    chapters:
+      - file: notebooks/09-robustness
+      - file: notebooks/11-sliding-mode
   - caption: Reference
     chapters:
       - file: book/api

@@ -172,7 +172,7 @@ class SlidingMode:
 
 def sliding_mode(vehicle: Vehicle | str, *, mass_range=(0.8, 1.2), drag_range=(0.7, 1.3),
                  disturbance_max: float = 0.3 * KGF, boundary_layer: float = 0.03, eta: float = 0.05,
-                 integral_ratio: float = 0.02) -> SlidingMode:
+                 integral_ratio: float = 0.01) -> SlidingMode:
     """A sliding mode design for a vehicle, from its limits and the uncertainty it must tolerate.
 
     The cruise speed keeps the peak speed (cruise plus the boundary layer) 5 % under the speed limit and the
@@ -193,7 +193,7 @@ def sliding_mode(vehicle: Vehicle | str, *, mass_range=(0.8, 1.2), drag_range=(0
     eta : float, optional
         Reaching rate [m/s^2], > 0; default 0.05.
     integral_ratio : float, optional
-        ``k_integral / lam**2``, >= 0; default 0.02.
+        ``k_integral / lam**2``, >= 0; default 0.01.
 
     Returns
     -------
