@@ -60,13 +60,13 @@ def main() -> None:
         elif expected is not None:
             settling_error = max(settling_error, abs(expected - got))
 
-    saturated = float(np.mean(metrics.saturated_fraction > 0))
+    saturated = int(np.sum(metrics.saturated_fraction > 0))
     load = os.getloadavg()[0]
     print(f"load average {load:.1f} on {os.cpu_count()} cores (timings are only meaningful below about 1)")
     print(f"{n} closed loops (SIRI PP design, mass x0.6-1.4, drag x0.5-1.5), {DEPTH:g} m step over {T_FINAL:g} s;"
-          f" {saturated:.0%} of the runs saturate")
+          f" {saturated} of them saturate")
     print(f"simulate_batch: {batch_time:.2f} s (median of {REPEATS}; integration step {batch.step:g} s, metrics on "
-          f"a {batch.dt:g} s grid)")
+          f"a {batch.dt:g} s grid, the settling band on {batch.dt / 2:g} s)")
     print(f"looping rl.simulate: {loop_time:.0f} s for {n} runs, scaled from {SUBSAMPLE} random runs of the same set")
     print(f"speed-up: {loop_time / batch_time:.0f}x")
     print(f"agreement on the {SUBSAMPLE} runs: depth {1e3 * depth_error:.2g} mm (target 1 mm), settling time "

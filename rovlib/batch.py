@@ -217,7 +217,8 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
         Constant disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: one number for all runs or one per run.
         Default None: no disturbance.
     dt : float, optional
-        Spacing of the grid on which the metrics are measured, > 0 [s]; default 0.1. The RK4 integration step is
+        Spacing of the grid on which the metrics are measured (the settling band on a grid of ``dt / 2``), > 0 [s];
+        default 0.1. The RK4 integration step is
         `dt`, or `dt` divided by the smallest whole number that keeps ``step * |pole|`` <= 0.5 for the fastest pole
         of every run's loop linearized at rest.
     output_dt : float, optional
@@ -251,9 +252,11 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     times (the left limit at the end of a step, so a jump takes effect at its break). The metrics are updated at
     every `dt` sample with the definitions of `step_metrics` (which uses `control.step_info`): overshoot from the
     peak, rise time between the first samples at or beyond 10 % and 90 % of the step, saturated fraction as the
-    share of samples whose command exceeds the limit. The settling time is interpolated linearly between the last
-    sample outside the band and the next one, so it does not depend on `dt`; `step_metrics` reports the first
-    sample after, which is later by less than its own grid spacing.
+    share of samples whose command exceeds the limit. The settling band is also checked half-way through every
+    step, at the depth given by cubic Hermite interpolation of z and z' at its ends, so with the default `dt` the
+    band is watched on the same 0.05 s grid as `rovlib.simulate` uses; the settling time is then interpolated
+    linearly between the last sample outside the band and the next one. `step_metrics` reports that next sample
+    itself, so it is later than the batch's value by less than 0.05 s.
 
     The default `dt` of 0.1 s is twice that of `rovlib.simulate`: on the book's designs both agree within
     micrometres in depth, and the batch runs twice as fast. The tests compare sampled runs, saturated and
@@ -422,7 +425,8 @@ def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, targe
             np.multiply(tmp, k_aw_mass, out=tmp)
             np.add(di_out, tmp, out=di_out)
 
-    # Streaming step metrics (the definitions of step_metrics / control.step_info on the dt grid).
+    # Streaming step metrics (the definitions of step_metrics / control.step_info on the dt grid; the settling band
+    # also at the middle of every step).
     sign = 1.0 if target > 0 else -1.0
     size = abs(target)
     peak_depth = np.full(n, -np.inf)
@@ -435,22 +439,34 @@ def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, targe
     flag = np.empty(n, dtype=bool)
     threshold = band * size
 
+    def band_sample(depth: np.ndarray, index: int) -> None:
+        """Settling band bookkeeping for one sample of the half-step grid (index in units of dt / 2)."""
+        nonlocal outside, was_outside
+        np.subtract(depth, target, out=deviation)
+        np.abs(deviation, out=deviation)
+        outside, was_outside = was_outside, outside
+        np.greater_equal(deviation, threshold, out=outside)
+        np.copyto(last_outside, index, where=outside)
+        np.copyto(outside_deviation, deviation, where=outside)
+        np.copyto(after_deviation, deviation, where=was_outside)
+
+    def measure_middle() -> None:
+        """The depth half-way through the step just taken, by cubic Hermite interpolation (z' = w at both ends)."""
+        np.add(z_start, z, out=middle)
+        np.multiply(middle, 0.5, out=middle)
+        np.subtract(w_start, w, out=tmp)
+        np.multiply(tmp, dt / 8.0, out=tmp)
+        np.add(middle, tmp, out=middle)
+
     def measure(k: int) -> None:
         """Update the metrics with sample k: z, w and this state's u / m, u_cmd / m."""
-        nonlocal outside, was_outside
         np.multiply(z, sign, out=tmp)
         np.maximum(peak_depth, tmp, out=peak_depth)
         np.less(peak_depth, 0.1 * size, out=flag)
         np.add(below_10, flag, out=below_10)
         np.less(peak_depth, 0.9 * size, out=flag)
         np.add(below_90, flag, out=below_90)
-        np.subtract(z, target, out=deviation)
-        np.abs(deviation, out=deviation)
-        outside, was_outside = was_outside, outside
-        np.greater_equal(deviation, threshold, out=outside)
-        np.copyto(last_outside, k, where=outside)
-        np.copyto(outside_deviation, deviation, where=outside)
-        np.copyto(after_deviation, deviation, where=was_outside)
+        band_sample(z, 2 * k)
         np.abs(w, out=tmp)
         np.maximum(peak_speed, tmp, out=peak_speed)
         np.abs(u, out=tmp)
@@ -463,7 +479,10 @@ def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, targe
 
     half, sixth = 0.5 * h, h / 6.0
     step_index = 0
+    z_start, w_start, middle = np.empty(n), np.empty(n), np.empty(n)
     for k in range(n_steps):
+        np.copyto(z_start, z)
+        np.copyto(w_start, w)
         for s in range(substeps):
             rhs(z, w, integral, r0[step_index], rd0[step_index], rdd0[step_index], acc[0], d_int[0])
             if s == 0:
@@ -479,6 +498,8 @@ def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, targe
                 rhs(zs, ws, i_s, r[step_index], rd[step_index], rdd[step_index], acc[j], d_int[j])
             _combine(z, w, integral, acc, d_int, ws, h, sixth, tmp, offset)
             step_index += 1
+        measure_middle()
+        band_sample(middle, 2 * k + 1)
     rhs(z, w, integral, r_end[0], rd_end[0], rdd_end[0], acc[0], d_int[0])
     measure(n_steps)
     if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w))):
@@ -524,10 +545,9 @@ def _response(grid, stride, z_out, w_out, u_out, dt, h, target, z_final, sign, s
     overshoot = np.where(peak > 0, 100.0 * peak / size, 0.0)
     reached = below_90 < n_t
     rise = np.where(reached, (np.minimum(below_90, n_t - 1) - np.minimum(below_10, n_t - 1)) * dt, np.nan)
-    settled_index = last_outside + 1
-    # The last sample outside the band, plus the linearly interpolated way to the band edge.
-    settled = reached & (settled_index < n_t)
-    settling = np.where(settled, np.where(last_outside >= 0, (last_outside + crossing) * dt, 0.0), np.nan)
+    # On the half-step grid: the last sample outside the band, plus the linearly interpolated way to its edge.
+    settled = reached & (last_outside + 1 < 2 * n_t - 1)
+    settling = np.where(settled, np.where(last_outside >= 0, (last_outside + crossing) * dt / 2, 0.0), np.nan)
     overshoot = np.where(reached, overshoot, 0.0)
     metrics = BatchMetrics(
         overshoot_pct=overshoot, settling_time=settling, rise_time=rise, steady_state_error=target - z_final,
