@@ -1,0 +1,284 @@
+"""The digital depth loop: sampled closed-loop matrices, the largest sample time, and speed estimated from depth.
+
+`rovlib.simulate` with a `sample_time` runs the book's controllers as a real vehicle would: the controller samples,
+computes a thrust and holds it until the next sample. Linearized at rest (the drag has zero slope there) that loop
+is a linear recursion on ``x = [z - r, z', int(r - z) dt]``; `sampled_loop` builds its matrix and
+`largest_sample_time` finds where it stops being stable.
+
+The paper assumes the speed is measured. `simulate_estimated` closes the same loop on a speed *estimated* from the
+noisy depth, either by a steady-state Kalman filter on the heave model linearized at rest (`speed_filter`, from
+`control.dlqe`) or by a finite difference, with the same exact plant step and noise model as `rovlib.simulate`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import control
+import numpy as np
+
+from ._validate import nonnegative, positive
+from .laws import Controller
+from .references import Reference, step
+from .simulation import Response, _heave_step
+from .vehicles import Vehicle, get_vehicle
+
+__all__ = ["sampled_loop", "largest_sample_time", "SpeedFilter", "speed_filter", "simulate_estimated"]
+
+
+def _law(controller):
+    if not isinstance(controller, Controller):
+        raise TypeError(f"controller must be a Controller; got {type(controller).__name__}")
+    return controller.law
+
+
+def sampled_loop(controller: Controller, plant: Vehicle | None = None, *, sample_time: float) -> np.ndarray:
+    """Matrix of the sampled closed loop linearized at rest: ``x[k+1] = A x[k]``.
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller (its `law`).
+    plant : Vehicle, optional
+        The true plant (only its mass enters); default the controller's model.
+    sample_time : float
+        Sample time T > 0 [s]; the thrust is held in between (zero-order hold).
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        On ``x = [z - r, z', int(r - z) dt]``: the plant ``1/(m s^2)`` advanced exactly over T under the held
+        thrust ``u = -k_error x0 - k_speed x1 + k_integral x2``, and the integral by forward Euler, as
+        `rovlib.simulate` does.
+
+    Raises
+    ------
+    TypeError
+        If `controller` is not a Controller.
+    ValueError
+        If `sample_time` is not > 0.
+    """
+    law = _law(controller)
+    plant = controller.model if plant is None else get_vehicle(plant)
+    T = positive("sample_time", sample_time, "s")
+    m = plant.mass
+    gain = np.array([-law.k_error, -law.k_speed, law.k_integral])
+    phi = np.array([[1.0, T, 0.0], [0.0, 1.0, 0.0], [-T, 0.0, 1.0]])
+    gamma = np.array([T**2 / (2 * m), T / m, 0.0])
+    return phi + np.outer(gamma, gain)
+
+
+def largest_sample_time(controller: Controller, plant: Vehicle | None = None, *, upper: float = 10.0) -> float:
+    """The sample time at which the sampled loop (linearized at rest) loses stability [s].
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller.
+    plant : Vehicle, optional
+        The true plant; default the controller's model.
+    upper : float, optional
+        Largest sample time searched, > 0 [s]; default 10.
+
+    Returns
+    -------
+    float
+        The smallest T at which the spectral radius of `sampled_loop` reaches 1 (to 1e-9 relative), or `upper` if
+        it stays below 1 up to there. Without integral action only the depth and speed block counts (the integral
+        state is then not fed back and sits at the eigenvalue 1).
+
+    Raises
+    ------
+    ValueError
+        If the loop is unstable for every T (the continuous loop itself is unstable) or `upper` is not > 0.
+    """
+    upper = positive("upper", upper, "s")
+    states = 3 if _law(controller).k_integral != 0 else 2  # without integral action its state is not fed back
+
+    def radius(T):
+        A = sampled_loop(controller, plant, sample_time=T)[:states, :states]
+        return float(np.max(np.abs(np.linalg.eigvals(A))))
+
+    grid = np.geomspace(1e-4, upper, 400)
+    stable = np.array([radius(T) < 1.0 for T in grid])
+    if not stable[0]:
+        raise ValueError("controller: the loop is unstable even at a 0.1 ms sample time")
+    if stable.all():
+        return upper
+    k = int(np.argmin(stable))
+    low, high = grid[k - 1], grid[k]
+    while high - low > 1e-9 * high:
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if radius(middle) < 1.0 else (low, middle)
+    return high
+
+
+@dataclass(frozen=True)
+class SpeedFilter:
+    """A steady-state Kalman filter for depth and speed from sampled depth.
+
+    Attributes
+    ----------
+    A, B, C : ndarray
+        The heave model linearized at rest, sampled with a zero-order hold: state ``[z, z']``, input thrust [N].
+    gain : ndarray, shape (2,)
+        Kalman gain L of the update ``x = x_pred + L (z_measured - z_pred)``.
+    sample_time : float
+        [s].
+    noise_std, acceleration_std : float
+        Depth noise [m] and process noise on the acceleration [m/s^2] the filter is tuned for.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    gain: np.ndarray
+    sample_time: float
+    noise_std: float
+    acceleration_std: float
+
+    @property
+    def poles(self) -> np.ndarray:
+        """Eigenvalues of the estimation error ``(I - L C) A``."""
+        return np.linalg.eigvals((np.eye(2) - np.outer(self.gain, self.C)) @ self.A)
+
+
+def speed_filter(model: Vehicle | str, sample_time: float, noise_std: float,
+                 acceleration_std: float = 0.01) -> SpeedFilter:
+    """Steady-state Kalman filter for depth and speed on the double integrator ``m z'' = u``.
+
+    Parameters
+    ----------
+    model : Vehicle or str
+        The model (its mass).
+    sample_time : float
+        Sample time, > 0 [s].
+    noise_std : float
+        Standard deviation of the depth measurement, > 0 [m].
+    acceleration_std : float, optional
+        Standard deviation of the unmodelled acceleration (drag, disturbances), > 0 [m/s^2]; default 0.01.
+
+    Returns
+    -------
+    SpeedFilter
+
+    Raises
+    ------
+    ValueError
+        If an argument is not > 0.
+
+    Notes
+    -----
+    The gain comes from `control.dlqe` with the process noise entering as an acceleration held over the sample,
+    ``G = [T^2/2, T]``, and the measurement covariance ``noise_std**2``. `control.dlqe` returns the predictor gain
+    ``A M``; the filter here updates the prediction with the innovation gain ``M``.
+    """
+    model = get_vehicle(model)
+    T = positive("sample_time", sample_time, "s")
+    noise_std = positive("noise_std", noise_std, "m")
+    acceleration_std = positive("acceleration_std", acceleration_std, "m/s^2")
+    A = np.array([[1.0, T], [0.0, 1.0]])
+    B = np.array([T**2 / (2 * model.mass), T / model.mass])
+    C = np.array([1.0, 0.0])
+    G = np.array([[T**2 / 2], [T]])
+    predictor, _, _ = control.dlqe(A, G, C.reshape(1, 2), [[acceleration_std**2]], [[noise_std**2]])
+    gain = np.linalg.solve(A, np.ravel(predictor))  # dlqe's gain acts on the next prediction: L = A M
+    return SpeedFilter(A=A, B=B, C=C, gain=gain, sample_time=T, noise_std=noise_std,
+                       acceleration_std=acceleration_std)
+
+
+def simulate_estimated(plant: Vehicle | str, controller: Controller, reference: Reference | float, t_final: float,
+                       *, sample_time: float, noise_std: float, estimator: str | SpeedFilter = "kalman",
+                       seed: int | None = None, disturbance: float = 0.0) -> Response:
+    """Sampled closed loop with the speed estimated from the noisy depth.
+
+    Parameters
+    ----------
+    plant : Vehicle or str
+        The true plant.
+    controller : Controller
+        The controller; its law receives the estimated depth and speed.
+    reference : Reference or float
+        Piecewise-constant reference; a number is a step at t = 0 [m].
+    t_final : float
+        Run length, > 0 [s].
+    sample_time : float
+        Controller sample time, > 0 [s].
+    noise_std : float
+        Standard deviation of the depth noise, >= 0 [m].
+    estimator : {"kalman", "difference", "measured"} or SpeedFilter, optional
+        ``"kalman"`` (default): `speed_filter` on the controller's model, tuned for `noise_std` (at least 1 mm),
+        predicting with the thrust minus the model's drag ``c_hat w|w|`` at the estimated speed;
+        ``"difference"``: ``(z_k - z_{k-1}) / T`` on the measured depth, which is used as it is;
+        ``"measured"``: the true speed and the measured depth, as `rovlib.simulate` does; or a `SpeedFilter`.
+    seed : int, optional
+        Seed of the noise generator.
+    disturbance : float, optional
+        Constant disturbance force [N].
+
+    Returns
+    -------
+    Response
+        As `rovlib.simulate`; `z_measured` holds the depth the law used (estimated or measured).
+
+    Raises
+    ------
+    TypeError
+        If `controller` is not a Controller.
+    ValueError
+        If an argument is out of range or `estimator` is unknown.
+    """
+    plant = get_vehicle(plant)
+    law = _law(controller)
+    t_final = positive("t_final", t_final, "s")
+    T = positive("sample_time", sample_time, "s")
+    noise_std = nonnegative("noise_std", noise_std, "m")
+    if not isinstance(reference, Reference):
+        reference = step(float(reference))
+    if isinstance(estimator, SpeedFilter):
+        kalman = estimator
+    elif estimator == "kalman":
+        kalman = speed_filter(controller.model, T, max(noise_std, 1e-3))
+    elif estimator in ("difference", "measured"):
+        kalman = None
+    else:
+        raise ValueError(f"estimator must be 'kalman', 'difference', 'measured' or a SpeedFilter; got {estimator!r}")
+    m, c, umax = plant.mass, plant.drag, plant.thrust_max
+    grid = T * np.arange(int(math.floor(t_final / T * (1.0 + 1e-12))) + 1)
+    noise = np.random.default_rng(seed).normal(0.0, noise_std, len(grid)) if noise_std > 0 else np.zeros(len(grid))
+    r = np.asarray(reference(grid), dtype=float).tolist()
+    z, w, integral, u_cmd, used = (np.zeros(len(grid)) for _ in range(5))
+    z_k = w_k = integral_k = 0.0
+    estimate = np.zeros(2)
+    previous, u_previous = 0.0, 0.0
+    for k in range(len(grid)):
+        z[k], w[k], integral[k] = z_k, w_k, integral_k
+        y = z_k + float(noise[k])
+        if kalman is not None:
+            # Predict with the model's own drag, as the FLC cancels it: the force is u - c_hat w|w|.
+            force = u_previous - law.c_hat * estimate[1] * abs(estimate[1])
+            predicted = kalman.A @ estimate + kalman.B * force if k else estimate
+            estimate = predicted + kalman.gain * (y - predicted[0])
+            z_used, w_used = float(estimate[0]), float(estimate[1])
+        elif estimator == "difference":
+            z_used, w_used = y, (y - previous) / T if k else 0.0
+        else:
+            z_used, w_used = y, w_k
+        previous = y
+        used[k] = z_used
+        command = law.thrust_command(z_used, w_used, integral_k, r[k])
+        u_cmd[k] = command
+        u = min(max(command, -umax), umax)
+        u_previous = u
+        if k + 1 == len(grid):
+            break
+        dz, w_k = _heave_step(w_k, u - disturbance, m, c, T)
+        z_k += dz
+        integral_k += T * ((r[k] - z_used) + law.k_antiwindup * (u - command))
+    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w))):
+        raise ValueError("the simulation produced non-finite values; the sampled loop is probably unstable")
+    values = dict(t=grid, z=z, w=w, u=np.clip(u_cmd, -umax, umax), u_cmd=u_cmd, r=np.array(r), z_measured=used,
+                  integral=integral, vehicle=plant, sample_time=T, reference=reference)
+    names = {f.name for f in fields(Response)}
+    return Response(**{k: v for k, v in values.items() if k in names})

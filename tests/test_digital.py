@@ -1,0 +1,100 @@
+"""Sampled loop matrices, the largest sample time and the speed estimators, against independent oracles."""
+
+import control
+import numpy as np
+import pytest
+
+import rovlib as rl
+from rovlib import digital
+
+LAM = 0.1
+
+
+def controllers():
+    siri = rl.SIRI
+    return [rl.Controller(siri, LAM, rl.pole_placement(siri, LAM, [-0.2, -0.25, -0.3])),
+            rl.Controller(rl.RRC, LAM, rl.PID(kp=0.6, ki=0.05, kd=1.0))]
+
+
+@pytest.mark.parametrize("index", range(2))
+def test_sampled_loop_matches_c2d_of_the_closed_loop_plant(index):
+    # Oracle: control.c2d (zero-order hold) of m z'' = u, with the integral by forward Euler and u = -K x.
+    controller, T = controllers()[index], 0.3
+    law, m = controller.law, controller.model.mass
+    plant = control.c2d(control.ss([[0, 1], [0, 0]], [[0], [1 / m]], np.eye(2), 0), T, method="zoh")
+    phi = np.block([[plant.A, np.zeros((2, 1))], [np.array([[-T, 0.0, 1.0]])]])
+    gamma = np.vstack([plant.B, [[0.0]]])
+    K = np.array([[law.k_error, law.k_speed, -law.k_integral]])
+    np.testing.assert_allclose(digital.sampled_loop(controller, sample_time=T), phi - gamma @ K, atol=1e-12)
+
+
+def test_small_sample_time_eigenvalues_approach_the_continuous_poles():
+    controller, T = controllers()[0], 1e-4
+    eigenvalues = np.linalg.eigvals(digital.sampled_loop(controller, sample_time=T))
+    continuous = np.log(eigenvalues) / T
+    np.testing.assert_allclose(np.sort(continuous.real), [-0.3, -0.25, -0.2], atol=1e-3)
+
+
+def test_largest_sample_time_separates_decay_from_growth_in_simulation():
+    # A small step keeps the drag negligible, so the nonlinear sampled simulation behaves like the matrix.
+    controller = rl.Controller(rl.SIRI, LAM, rl.pole_placement(rl.SIRI, LAM, [-0.625, -0.675, -38.2]))
+    limit = digital.largest_sample_time(controller)
+    assert 0.04 < limit < 0.06
+    for factor, grows in ((0.9, False), (1.1, True)):
+        run = rl.simulate(rl.SIRI, controller, rl.step(1e-4), 20.0, sample_time=factor * limit)
+        late_error = np.max(np.abs(run.z[-20:] - 1e-4))
+        assert (late_error > 1e-4) == grows
+
+
+def test_flc_alone_ignores_the_unused_integral_state():
+    flc = rl.Controller(rl.SIRI, LAM)
+    # Double integrator with PD at the FLC's gains: stable for T < 4 m / (k_w + ...); check against the matrix.
+    limit = digital.largest_sample_time(flc)
+    A = digital.sampled_loop(flc, sample_time=0.99 * limit)[:2, :2]
+    assert np.max(np.abs(np.linalg.eigvals(A))) < 1.0
+    A = digital.sampled_loop(flc, sample_time=1.01 * limit)[:2, :2]
+    assert np.max(np.abs(np.linalg.eigvals(A))) > 1.0
+
+
+def test_speed_filter_gain_solves_the_discrete_riccati_equation():
+    f = digital.speed_filter(rl.SIRI, 0.1, 0.002, acceleration_std=0.05)  # innovation gain M
+    T = 0.1
+    A, C = f.A, f.C.reshape(1, 2)
+    G = np.array([[T**2 / 2], [T]])
+    Q, R = 0.05**2 * G @ G.T, np.array([[0.002**2]])
+    P = np.eye(2)
+    for _ in range(5000):  # the a priori covariance by iterating the Riccati recursion
+        P = A @ (P - P @ C.T @ np.linalg.inv(C @ P @ C.T + R) @ C @ P) @ A.T + Q
+    L = P @ C.T @ np.linalg.inv(C @ P @ C.T + R)
+    np.testing.assert_allclose(f.gain, np.ravel(L), rtol=1e-6)
+    assert np.all(np.abs(f.poles) < 1)
+
+
+def test_measured_estimator_reproduces_simulate():
+    controller = controllers()[0]
+    a = digital.simulate_estimated(rl.SIRI, controller, 8.0, 100.0, sample_time=0.1, noise_std=0.01,
+                                   estimator="measured", seed=4)
+    b = rl.simulate(rl.SIRI, controller, 8.0, 100.0, sample_time=0.1, noise_std=0.01, seed=4)
+    np.testing.assert_allclose(a.z, b.z, atol=1e-9)
+    np.testing.assert_allclose(a.u, b.u, atol=1e-6)
+
+
+def test_kalman_speed_is_far_quieter_than_a_difference():
+    controller = controllers()[0]
+    runs = {e: digital.simulate_estimated(rl.SIRI, controller, 8.0, 150.0, sample_time=0.1, noise_std=0.01,
+                                          estimator=e, seed=2) for e in ("kalman", "difference")}
+    late = {e: np.std(r.u[r.t > 100]) for e, r in runs.items()}
+    assert late["kalman"] < late["difference"] / 10
+    assert abs(runs["kalman"].z[-1] - 8.0) < 0.05
+
+
+def test_rejects_bad_input():
+    with pytest.raises(TypeError, match="Controller"):
+        digital.sampled_loop(rl.PID(1.0), sample_time=0.1)
+    with pytest.raises(ValueError, match="sample_time"):
+        digital.sampled_loop(controllers()[0], sample_time=0.0)
+    with pytest.raises(ValueError, match="estimator"):
+        digital.simulate_estimated(rl.SIRI, controllers()[0], 8.0, 10.0, sample_time=0.1, noise_std=0.01,
+                                   estimator="magic")
+    with pytest.raises(ValueError, match="noise_std"):
+        digital.speed_filter(rl.SIRI, 0.1, 0.0)
