@@ -21,6 +21,7 @@ parts:
   - caption: Beyond the paper
     chapters:
       - file: notebooks/09-robustness
+      - file: notebooks/10-real-vehicle
       - file: notebooks/11-sliding-mode
   - caption: Reference
     chapters:

@@ -105,13 +105,13 @@ def largest_sample_time(controller: Controller, plant: Vehicle | None = None, *,
     if not stable[0]:
         raise ValueError("controller: the loop is unstable even at a 0.1 ms sample time")
     if stable.all():
-        return upper
+        return float(upper)
     k = int(np.argmin(stable))
     low, high = grid[k - 1], grid[k]
     while high - low > 1e-9 * high:
         middle = 0.5 * (low + high)
         low, high = (middle, high) if radius(middle) < 1.0 else (low, middle)
-    return high
+    return float(high)
 
 
 @dataclass(frozen=True)
