@@ -22,6 +22,9 @@ parts:
     chapters:
       - file: notebooks/07-minimum-time
       - file: notebooks/08-two-degree-of-freedom
+      - file: notebooks/09-robustness
+      - file: notebooks/10-real-vehicle
+      - file: notebooks/11-sliding-mode
   - caption: Reference
     chapters:
       - file: book/api
