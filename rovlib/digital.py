@@ -5,6 +5,10 @@ computes a thrust and holds it until the next sample. Linearized at rest (the dr
 is a linear recursion on ``x = [z - r, z', int(r - z) dt]``; `sampled_loop` builds its matrix and
 `largest_sample_time` finds where it stops being stable.
 
+The thruster is not ideal either: `simulate_thruster` adds a first-order lag and a deadband between the command and
+the thrust, and `predict_limit_cycle` predicts the oscillation they cause by harmonic balance with the describing
+function of the deadband (`deadband_describing_function`).
+
 The paper assumes the speed is measured. `simulate_estimated` closes the same loop on a speed *estimated* from the
 noisy depth, either by a steady-state Kalman filter on the heave model linearized at rest (`speed_filter`, from
 `control.dlqe`) or by a finite difference, with the same exact plant step and noise model as `rovlib.simulate`.
@@ -17,6 +21,7 @@ from dataclasses import dataclass, fields
 
 import control
 import numpy as np
+from scipy.optimize import brentq
 
 from ._validate import nonnegative, positive
 from .laws import Controller
@@ -24,7 +29,8 @@ from .references import Reference, step
 from .simulation import Response, _heave_step
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["sampled_loop", "largest_sample_time", "SpeedFilter", "speed_filter", "simulate_estimated"]
+__all__ = ["sampled_loop", "largest_sample_time", "SpeedFilter", "speed_filter", "simulate_estimated",
+           "deadband_describing_function", "LimitCycle", "predict_limit_cycle", "simulate_thruster"]
 
 
 def _law(controller):
@@ -280,5 +286,206 @@ def simulate_estimated(plant: Vehicle | str, controller: Controller, reference: 
         raise ValueError("the simulation produced non-finite values; the sampled loop is probably unstable")
     values = dict(t=grid, z=z, w=w, u=np.clip(u_cmd, -umax, umax), u_cmd=u_cmd, r=np.array(r), z_measured=used,
                   integral=integral, vehicle=plant, sample_time=T, reference=reference)
+    names = {f.name for f in fields(Response)}
+    return Response(**{k: v for k, v in values.items() if k in names})
+
+
+def deadband_describing_function(amplitude, width: float):
+    """Describing function of a deadband of half-width `width`: the gain on the first harmonic of ``A sin wt``.
+
+    ``N(A) = 1 - (2/pi) (asin(d/A) + (d/A) sqrt(1 - (d/A)**2))`` for ``A > d``, 0 otherwise; real (no phase).
+
+    Parameters
+    ----------
+    amplitude : float or array_like
+        Input amplitude A >= 0 [N].
+    width : float
+        Half-width d of the deadband, > 0 [N]: commands with ``|u| <= d`` give no thrust.
+
+    Returns
+    -------
+    float or ndarray
+        N(A), in [0, 1).
+
+    Raises
+    ------
+    ValueError
+        If `width` is not > 0 or an amplitude is negative.
+    """
+    width = positive("width", width, "N")
+    A = np.asarray(amplitude, dtype=float)
+    if np.any(A < 0) or not np.all(np.isfinite(A)):
+        raise ValueError(f"amplitude must be finite and >= 0 [N]; got {amplitude!r}")
+    x = np.minimum(width / np.maximum(A, 1e-300), 1.0)
+    value = np.where(A > width, 1.0 - (2.0 / np.pi) * (np.arcsin(x) + x * np.sqrt(1.0 - x * x)), 0.0)
+    return float(value) if value.ndim == 0 else value
+
+
+@dataclass(frozen=True)
+class LimitCycle:
+    """A limit cycle predicted by harmonic balance.
+
+    Attributes
+    ----------
+    frequency : float
+        [rad/s].
+    period : float
+        ``2 pi / frequency`` [s].
+    command_amplitude : float
+        Amplitude A of the thrust command at the deadband's input [N].
+    depth_amplitude : float
+        Amplitude of the depth oscillation, ``A / |K(jw)|`` with K the law's transfer function from depth error
+        to command [m].
+    gain : float
+        The describing function N(A) at the solution, ``1 / |L(jw)|``.
+    """
+
+    frequency: float
+    period: float
+    command_amplitude: float
+    depth_amplitude: float
+    gain: float
+
+
+def _thruster_loop(controller, plant, lag):
+    law = _law(controller)
+    m = (controller.model if plant is None else get_vehicle(plant)).mass
+    K = control.tf([law.k_speed, law.k_error, law.k_integral], [1.0, 0.0])
+    L = K * control.tf([1.0], [m, 0.0, 0.0]) * control.tf([1.0], [lag, 1.0])
+    return K, L
+
+
+def predict_limit_cycle(controller: Controller, plant: Vehicle | None = None, *, deadband: float,
+                        lag: float) -> list[LimitCycle]:
+    """Limit cycles of the loop with a thruster deadband and lag, by the describing function.
+
+    The loop linearized at rest, broken at the deadband, is ``L(s) = K(s) / (m s^2 (lag s + 1))`` with
+    ``K(s) = k_speed s + k_error + k_integral / s``. Harmonic balance ``1 + N(A) L(jw) = 0`` needs ``L(jw)`` real
+    and at most -1 (N is real, in [0, 1)): at each phase crossover with ``|L| > 1`` there is one amplitude A with
+    ``N(A) = 1/|L|``.
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller (its `law`).
+    plant : Vehicle, optional
+        The true plant (its mass); default the controller's model.
+    deadband : float
+        Deadband half-width, > 0 [N].
+    lag : float
+        Thruster time constant, > 0 [s].
+
+    Returns
+    -------
+    list of LimitCycle
+        One per phase crossover where a solution exists, slowest first; empty if none.
+
+    Raises
+    ------
+    ValueError
+        If `deadband` or `lag` is not > 0.
+    """
+    deadband = positive("deadband", deadband, "N")
+    lag = positive("lag", lag, "s")
+    K, L = _thruster_loop(controller, plant, lag)
+    omega = np.logspace(-6, 3, 200001)
+    response = L(1j * omega)
+    crossings = np.flatnonzero((np.diff(np.sign(response.imag)) != 0) & (response.real[:-1] < 0))
+    cycles = []
+    for k in crossings:
+        w = brentq(lambda x: float(np.imag(L(1j * x))), omega[k], omega[k + 1], xtol=1e-14)
+        magnitude = abs(complex(L(1j * w)))
+        if magnitude <= 1.0:
+            continue
+        target = 1.0 / magnitude
+        A = brentq(lambda a: deadband_describing_function(a, deadband) - target, deadband * (1 + 1e-12),
+                   deadband * 1e9, xtol=1e-12 * deadband)
+        cycles.append(LimitCycle(frequency=w, period=2 * math.pi / w, command_amplitude=A,
+                                 depth_amplitude=A / abs(complex(K(1j * w))), gain=target))
+    return cycles
+
+
+def simulate_thruster(plant: Vehicle | str, controller: Controller, reference: Reference | float, t_final: float,
+                      *, sample_time: float, deadband: float = 0.0, lag: float = 0.0, substeps: int = 10,
+                      disturbance: float = 0.0) -> Response:
+    """Sampled closed loop through a thruster with a deadband and a first-order lag.
+
+    The command ``u_cmd`` (held over each sample) passes a deadband, ``0`` for ``|u_cmd| <= deadband`` and
+    ``u_cmd - deadband sign(u_cmd)`` beyond, is clipped to the thrust limit, and the thrust follows it with
+    ``lag u' = u_target - u``. Each hold is split into `substeps`; over each the thrust is advanced exactly and
+    the plant by the exact constant-thrust step of `rovlib.simulation` at the substep's mean thrust.
+
+    Parameters
+    ----------
+    plant : Vehicle or str
+        The true plant.
+    controller : Controller
+        The controller; depth and speed are measured exactly.
+    reference : Reference or float
+        Piecewise-constant reference; a number is a step at t = 0 [m].
+    t_final : float
+        Run length, > 0 [s].
+    sample_time : float
+        Controller sample time, > 0 [s].
+    deadband : float, optional
+        Deadband half-width, >= 0 [N]; default 0.
+    lag : float, optional
+        Thruster time constant, >= 0 [s]; default 0 (the thrust follows at once).
+    substeps : int, optional
+        Substeps per hold, >= 1; default 10.
+    disturbance : float, optional
+        Constant disturbance force [N].
+
+    Returns
+    -------
+    Response
+        As `rovlib.simulate`; `u` is the thrust the thruster delivers at the samples, `u_cmd` the command.
+
+    Raises
+    ------
+    TypeError
+        If `controller` is not a Controller.
+    ValueError
+        If an argument is out of range.
+    """
+    plant = get_vehicle(plant)
+    law = _law(controller)
+    t_final = positive("t_final", t_final, "s")
+    T = positive("sample_time", sample_time, "s")
+    deadband = nonnegative("deadband", deadband, "N")
+    lag = nonnegative("lag", lag, "s")
+    if int(substeps) != substeps or substeps < 1:
+        raise ValueError(f"substeps must be an integer >= 1; got {substeps!r}")
+    substeps = int(substeps)
+    if not isinstance(reference, Reference):
+        reference = step(float(reference))
+    m, c, umax = plant.mass, plant.drag, plant.thrust_max
+    h = T / substeps
+    decay = math.exp(-h / lag) if lag > 0 else 0.0
+    # Mean of the thrust over a substep, as a fraction of the step from its start value to the target.
+    mean_fraction = 1.0 - lag / h * (1.0 - decay) if lag > 0 else 1.0
+    grid = T * np.arange(int(math.floor(t_final / T * (1.0 + 1e-12))) + 1)
+    r = np.asarray(reference(grid), dtype=float).tolist()
+    z, w, integral, u_cmd, thrust = (np.zeros(len(grid)) for _ in range(5))
+    z_k = w_k = integral_k = u_k = 0.0
+    for k in range(len(grid)):
+        z[k], w[k], integral[k], thrust[k] = z_k, w_k, integral_k, u_k
+        command = law.thrust_command(z_k, w_k, integral_k, r[k])
+        u_cmd[k] = command
+        if k + 1 == len(grid):
+            break
+        target = 0.0 if abs(command) <= deadband else command - math.copysign(deadband, command)
+        target = min(max(target, -umax), umax)
+        for _ in range(substeps):
+            mean = u_k + (target - u_k) * mean_fraction
+            force = mean - disturbance
+            dz, w_k = _heave_step(w_k, force if abs(force) > 1e-9 else 0.0, m, c, h)
+            z_k += dz
+            u_k = target + (u_k - target) * decay
+        integral_k += T * (r[k] - z[k])
+    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w))):
+        raise ValueError("the simulation produced non-finite values")
+    values = dict(t=grid, z=z, w=w, u=thrust, u_cmd=u_cmd, r=np.array(r), z_measured=z.copy(), integral=integral,
+                  vehicle=plant, sample_time=T, reference=reference)
     names = {f.name for f in fields(Response)}
     return Response(**{k: v for k, v in values.items() if k in names})

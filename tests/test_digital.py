@@ -98,3 +98,50 @@ def test_rejects_bad_input():
                                    estimator="magic")
     with pytest.raises(ValueError, match="noise_std"):
         digital.speed_filter(rl.SIRI, 0.1, 0.0)
+
+
+def faster_integral_pp():
+    fast = [-0.17325, -0.165]
+    return rl.Controller(rl.SIRI, LAM, rl.pole_placement(rl.SIRI, LAM, [*fast, -0.01]))
+
+
+def test_deadband_describing_function_matches_python_control():
+    def deadband(x):
+        return 0.0 if abs(x) <= 1.5 else x - np.sign(x) * 1.5
+    amplitudes = np.array([0.5, 1.6, 2.0, 5.0, 40.0])
+    numeric = np.real(control.describing_function(deadband, amplitudes, num_points=4000))
+    np.testing.assert_allclose(digital.deadband_describing_function(amplitudes, 1.5), numeric, atol=2e-4)
+
+
+def test_predicted_limit_cycle_satisfies_harmonic_balance():
+    controller, m, lag = faster_integral_pp(), rl.SIRI.mass, 0.5
+    law = controller.law
+    (cycle,) = digital.predict_limit_cycle(controller, deadband=1.0, lag=lag)
+    s = 1j * cycle.frequency
+    L = (law.k_speed * s**2 + law.k_error * s + law.k_integral) / (s * m * s**2 * (lag * s + 1))
+    N = digital.deadband_describing_function(cycle.command_amplitude, 1.0)
+    assert abs(1 + N * L) < 1e-6
+
+
+def test_no_integral_no_limit_cycle_and_the_offset_stays_inside_the_deadband():
+    flc = rl.Controller(rl.SIRI, LAM)
+    assert digital.predict_limit_cycle(flc, deadband=1.0, lag=0.5) == []
+    run = digital.simulate_thruster(rl.SIRI, flc, 8.0, 300.0, sample_time=0.05, deadband=1.0, lag=0.5)
+    assert abs(8.0 - run.z[-1]) <= 1.0 / flc.law.k_error + 1e-9
+    assert np.ptp(run.z[run.t > 200]) < 1e-3  # it coasts to rest: no oscillation
+
+
+def test_ideal_thruster_reproduces_simulate():
+    controller = controllers()[0]
+    a = digital.simulate_thruster(rl.SIRI, controller, 8.0, 100.0, sample_time=0.1, substeps=3)
+    b = rl.simulate(rl.SIRI, controller, 8.0, 100.0, sample_time=0.1)
+    np.testing.assert_allclose(a.z, b.z, atol=1e-9)
+
+
+def test_simulated_limit_cycle_amplitude_is_near_the_describing_function():
+    controller = faster_integral_pp()
+    (cycle,) = digital.predict_limit_cycle(controller, deadband=1.0, lag=0.5)
+    run = digital.simulate_thruster(rl.SIRI, controller, 8.0, 3000.0, sample_time=0.05, deadband=1.0, lag=0.5)
+    late = run.z[run.t > 1500]
+    amplitude = (late.max() - late.min()) / 2
+    assert amplitude == pytest.approx(cycle.depth_amplitude, rel=0.15)
