@@ -7,7 +7,7 @@ The plant is ``m z'' + c z'|z'| + d = u`` with the true m and c only known to li
 
 a straight line of slope ``lam`` towards the set point, capped at a cruise speed ``v_c`` below the speed limit, with
 an integral that runs only near the set point (it cannot wind up during the cruise). The sliding variable is
-``s = w - w_des`` and the law is
+``s = w - w_des`` and the law is::
 
     u = c_hat w|w| + m_hat a_des - K(w, a_des) sat(s / phi),     a_des = d(w_des)/dt,
     K = dc w**2 + dm |a_des| + D + eta m_max,
