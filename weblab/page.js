@@ -135,7 +135,7 @@ function makeCharts(uPlot, container, palette, width, view) {
   const [blue, vermillion] = palette.colors, black = palette.colors[6];
   const limitDash = [5, 3], thrustDash = [6, 2, 1, 2], hidden = "rov-lab-nolegend";
   const chart = (title, yLabel, key, series, dir = 1) => {
-    const target = element("div", {class: "rov-lab-plot", role: "img"});
+    const target = element("div", {class: "rov-lab-plot", role: "img", "aria-label": `${title}: live plot`});
     container.append(target);
     return new uPlot({
       width, height: 150, title, legend: {show: true, live: false},
