@@ -19,7 +19,7 @@ WM := node_modules/@jupyter-widgets/html-manager
 # Without npm there is nothing to vendor: the build falls back to the CDN defaults and says so in one line.
 VENDOR_DEP := $(if $(shell command -v npm),$(VENDOR_STAMP))
 
-.PHONY: book test test-browser lab bench clean student test-student pdf
+.PHONY: book test test-browser lab notebooks bench clean student test-student pdf
 
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -65,9 +65,13 @@ test: $(STAMP) $(HTML)
 test-browser: $(STAMP) $(HTML)
 	$(BIN)/pytest tests/browser
 
-## make lab: open the notebooks live in Jupyter Lab
+## make lab: open the notebooks live in JupyterLab (jupyterlab-myst renders their prose as the book does)
 lab: $(STAMP)
 	$(BIN)/jupyter lab notebooks
+
+## make notebooks: re-execute every chapter in place, storing its outputs and its prose's numbers (tools/run_notebooks.py)
+notebooks: $(STAMP)
+	$(BIN)/python tools/run_notebooks.py
 
 ## make bench: rl.simulate against python-control, the labs' slider latency in a real kernel and in Chromium
 bench: $(STAMP) $(HTML)

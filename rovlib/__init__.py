@@ -5,7 +5,7 @@ The companion library of the book. Data flows one way; each arrow is an import::
     vehicles -> laws <- designs              (designs return the outer loops that laws define)
     references, laws -> simulation -> metrics -> specification
     designs, simulation, metrics, specification -> tuning, paper
-    tables, plotting                          (presentation: they format the results they are given)
+    tables, prose, plotting                   (presentation: they format the results they are given)
     labs                                      (the interactive front end: designs, simulates, presents)
 
 `laws` owns the control law (`LawCoefficients`); `simulation` only reads it; `specification` says once what
@@ -24,6 +24,7 @@ from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_
                       error_model, flc_step_limits, lqr, pole_placement, ziegler_nichols)
 from .laws import PID, Controller, LawCoefficients, OpenLoop, StateFeedback
 from .optimal import MinimumTimeMove, minimum_time
+from .prose import Prose
 from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
 from .references import Reference, Staircase, Trajectory, staircase, step, trajectory
 from .simulation import Response, simulate
@@ -44,5 +45,6 @@ __all__ = [
     "Specification", "PAPER_SPECIFICATION",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",
     "MinimumTimeMove", "minimum_time",
+    "Prose",
     "TwoDofDesign", "fastest_design", "margin_frontier", "MarginScan", "margin_scan", "mismatched_plants",
 ]

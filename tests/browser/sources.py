@@ -22,6 +22,8 @@ _OPTION = re.compile(r"^:(?P<name>[a-z-]+):\s*(?P<value>.*)$")
 _MARKUP = re.compile(r"\$\$.*?\$\$|\$[^$]*\$|`[^`]*`|\{[^}]*\}|\[[^\]]*\]\([^)]*\)|\*+|_+|<[^>]*>")
 _PLAIN_WORD = re.compile(r"^[A-Za-z][A-Za-z0-9]*,?$")
 _GLUE = re.compile(r"\{glue:text\}`(?P<key>[^`:]+(?:::[^`:]+)?)(?::(?P<spec>[^`]*))?`")
+# A chapter's own numbers: `rovlib.Prose` glues each text under the name its {eval} role reads.
+_EVAL = re.compile(r"\{eval\}`prose\.(?P<key>[A-Za-z_][A-Za-z0-9_]*)`")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -173,7 +175,8 @@ def _formatted(plain: str, spec: str) -> str:
 
 def glued_texts(book: Path, executed: Path | None = None) -> list[tuple[str, str, str]]:
     """``(docname, key, text)`` for each ``{glue:text}`key:spec``` in the prose, formatted as myst-nb does from the
-    value stored in the notebook (its ``text/plain``), with Python's ``format(value, spec)``.
+    value stored in the notebook (its ``text/plain``), with Python's ``format(value, spec)``, and for each
+    ``{eval}`prose.key```, the text that `rovlib.Prose` glued under ``key``.
 
     ``executed``: the folder where a build keeps what it executed (``_build/jupyter_execute``, myst-nb's
     ``<docname>.glue.json``), to read the values from instead of the committed notebooks (a value at round-off level
@@ -206,4 +209,6 @@ def glued_texts(book: Path, executed: Path | None = None) -> list[tuple[str, str
                 owner, name = key.split("::") if "::" in key else (docname, key)
                 owner = posixpath.normpath(posixpath.join(posixpath.dirname(docname), owner)) if "::" in key else owner
                 found.append((docname, name, _formatted(values[(owner.removesuffix(".ipynb"), name)], spec)))
+            for match in _EVAL.finditer(text):
+                found.append((docname, match.group("key"), _formatted(values[(docname, match.group("key"))], "")))
     return found

@@ -78,7 +78,7 @@ def test_glued_numbers_present(text: str) -> None:
     assert len(glued) >= 10
     missing = [f"{doc}: {key} = {value!r}" for doc, key, value in glued if _normal(value) not in text]
     assert not missing, f"{len(missing)} of {len(glued)} glued values not in the PDF: {missing[:10]}"
-    assert "{glue" not in text
+    assert "{glue" not in text and "{eval}" not in text
 
 
 def test_labs_printed_as_static_figures(text: str) -> None:
