@@ -51,6 +51,7 @@ sphinx:
     offline_assets: book/_ext
     print_edition: book/_ext
     accessible_html: book/_ext
+    inline_notebooks: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
@@ -77,6 +78,9 @@ sphinx:
       html-manager/widgets-offline.js: {}
       html-manager/embed-amd.js: {}
     nb_execution_raise_on_error: true
+    # the notebooks without their committed outputs: inline execution replaces them (book/_ext/inline_notebooks.py)
+    nb_custom_formats:
+      .ipynb: inline_notebooks.read_without_outputs
     # the only inline roles the chapters use: a number their Prose object formatted (rovlib.prose)
     nb_eval_name_regex: '^prose\.[A-Za-z_][A-Za-z0-9_]*$'
     nb_merge_streams: true

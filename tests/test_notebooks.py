@@ -3,7 +3,8 @@
 Read from the committed notebooks (what a reader opens), independently of rovlib: every number in a chapter's prose
 is an ``{eval}`prose.name``` role; the text stored for it in the Markdown cell's ``user_expressions`` (what
 jupyterlab-myst shows before the chapter runs) is the text the chapter glued under ``name`` in an earlier code
-cell (what the book and nbval see); and every number the errata cite from a chapter is glued there.
+cell (what the book and nbval see); and every number the errata cite from a chapter is glued there (as text: ``path::name:s``, the ``s`` spec
+keeping myst-nb from reading the name as a format).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CHAPTERS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 ROLE = re.compile(r"\{eval\}`([^`]*)`")
 PROSE_ROLE = re.compile(r"prose\.[A-Za-z_][A-Za-z0-9_]*")
-CITED = re.compile(r"\{glue:text\}`\.\./notebooks/(?P<chapter>[^`:]+\.ipynb)::(?P<name>[^`:]+)`")
+CITED = re.compile(r"\{glue:text\}`\.\./notebooks/(?P<chapter>[^`:]+\.ipynb)::(?P<name>[^`:]+):s`")
 
 
 def glue_outputs(cell: dict) -> dict[str, str]:
@@ -80,3 +81,13 @@ def test_errata_cite_numbers_the_chapters_glue():
     assert len(cited) >= 20
     glued = {p.name: {n for c in load(p) if c["cell_type"] == "code" for n in glue_outputs(c)} for p in CHAPTERS}
     assert [(c, n) for c, n in cited if n not in glued.get(c, set())] == []
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.stem)
+def test_code_cells_run_in_order_in_the_books_inline_execution(path):
+    """The book executes a cell when it renders it: a removed cell (``remove-cell``) would run only when a later
+    shown cell does, after the prose that shows its numbers; and a cell ending in ``;`` makes IPython hide the value
+    of the inline roles that follow it. Hidden bookkeeping cells use ``remove-input`` and ``remove-output``."""
+    code = [c for c in load(path) if c["cell_type"] == "code"]
+    assert [c["id"] for c in code if "remove-cell" in c["metadata"].get("tags", [])] == []
+    assert [c["id"] for c in code if "".join(c["source"]).rstrip().endswith(";")] == []

@@ -129,8 +129,9 @@ def ran(jupyterlab: str) -> Iterator[Any]:
 
 
 def rendered_markdown(page: Any) -> list[str]:
-    return page.eval_on_selector_all(".jp-Notebook .jp-MarkdownCell .jp-RenderedMarkdown",
-                                     "els => els.map(e => e.innerText)")
+    """The text of every Markdown cell as jupyterlab-myst rendered it (folded solutions included)."""
+    return page.eval_on_selector_all(".jp-Notebook .jp-MarkdownCell .jp-InputArea > .myst",
+                                     "els => els.map(e => e.textContent)")
 
 
 def test_every_cell_ran_without_error(ran: Any) -> None:
