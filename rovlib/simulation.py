@@ -296,21 +296,24 @@ def _continuous(plant, law, reference, t_final, dt, force, rtol, atol) -> Respon
     return _response(grid, z, w, u_cmd, r, z, integral, plant, None, reference)
 
 
-def _log_cosh(x: float) -> float:
-    x = abs(x)
-    return x + math.log1p(math.exp(-2.0 * x)) - math.log(2.0)
+def _log_cosh_ratio(x1: float, x0: float) -> float:
+    """``log(cosh(x1) / cosh(x0))`` for ``x1 >= x0 >= 0``, without overflow."""
+    return x1 - x0 + math.log1p(math.exp(-2.0 * x1)) - math.log1p(math.exp(-2.0 * x0))
 
 
-def _log_sinh(x: float) -> float:
-    return x + math.log1p(-math.exp(-2.0 * x)) - math.log(2.0)
+def _log_sinh_ratio(x1: float, x0: float) -> float:
+    """``log(sinh(x1) / sinh(x0))`` for ``x1 >= x0 > 0``, without overflow and to full precision for tiny x0."""
+    return x1 - x0 + math.log(math.expm1(-2.0 * x1) / math.expm1(-2.0 * x0))
 
 
 def _heave_step(w0: float, force: float, mass: float, drag: float, h: float) -> tuple[float, float]:
     """Exact solution of ``m w' = F - c w|w|`` over a hold interval of length h with F constant.
 
-    Returns the depth change and the final speed. With F > 0 and ``v = sqrt(F/c)``, ``a = c v/m``: moving up
-    (w < 0) the speed follows ``v tan(atan(w0/v) + a t)`` until it reaches 0; moving down it follows
-    ``v tanh(atanh(w0/v) + a t)`` below v and ``v coth(acoth(w0/v) + a t)`` above it. F < 0 mirrors F > 0.
+    Returns the depth change and the final speed. With F > 0, ``v = sqrt(F/c)`` and ``a = c v/m``: moving up
+    (w < 0) the speed follows ``-v cot(psi + a t)``, ``psi = atan(v/|w0|)``, until it reaches 0; moving down it
+    follows ``v tanh(atanh(w0/v) + a t)`` below v and ``v coth(atanh(v/w0) + a t)`` above it. F < 0 mirrors
+    F > 0. Every angle is formed from the ratio of the smaller speed to the larger, so a force far below the drag
+    ``c w0^2`` (a tiny v) loses no digits and the result tends to the free coast F = 0.
     """
     if force < 0.0:
         dz, w = _heave_step(-w0, -force, mass, drag, h)
@@ -322,19 +325,22 @@ def _heave_step(w0: float, force: float, mass: float, drag: float, h: float) -> 
         return math.copysign(mass / drag * math.log1p(k * h), w0), w0 / (1.0 + k * h)
     v = math.sqrt(force / drag)
     a = drag * v / mass
+    scale = mass / drag
     dz = 0.0
     if w0 < 0.0:
-        theta = math.atan(w0 / v)
-        t_stop = -theta / a
-        if h <= t_stop:
-            return v / a * math.log(math.cos(theta) / math.cos(theta + a * h)), v * math.tan(theta + a * h)
-        dz, h, w0 = v / a * math.log(math.cos(theta)), h - t_stop, 0.0
+        to_stop = math.atan2(-w0, v)
+        psi = math.atan2(v, -w0)
+        if a * h <= to_stop:
+            left = to_stop - a * h
+            w = -v * math.tan(left) if left < 0.25 * math.pi else -v / math.tan(psi + a * h)
+            return scale * math.log(math.sin(psi) / math.sin(psi + a * h)), w
+        dz, h, w0 = scale * math.log(math.sin(psi)), h - to_stop / a, 0.0
     if w0 < v:
         phi = math.atanh(w0 / v)
-        return dz + v / a * (_log_cosh(phi + a * h) - _log_cosh(phi)), v * math.tanh(phi + a * h)
+        return dz + scale * _log_cosh_ratio(phi + a * h, phi), v * math.tanh(phi + a * h)
     if w0 > v:
         phi = math.atanh(v / w0)
-        return dz + v / a * (_log_sinh(phi + a * h) - _log_sinh(phi)), v / math.tanh(phi + a * h)
+        return dz + scale * _log_sinh_ratio(phi + a * h, phi), v / math.tanh(phi + a * h)
     return dz + v * h, v
 
 

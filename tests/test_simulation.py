@@ -193,6 +193,44 @@ def test_exact_hold_step_matches_tight_solve_ivp():
         assert w == pytest.approx(sol.y[1, -1], abs=1e-9)
 
 
+@pytest.mark.parametrize("force", [1e-300, 1e-40, 1e-30, 1e-20, 1e-16, 1e-12])
+@pytest.mark.parametrize("w0", [3.0, 0.5, -0.5, -3.0])
+def test_exact_hold_step_with_a_tiny_force_is_the_free_coast(w0, force):
+    # A force far below the drag c w0^2 leaves the coast m w' = -c w|w| unchanged to rounding, whose solution is
+    # w = w0 / (1 + k t), z = sign(w0) m/c log(1 + k t) with k = c|w0|/m. The tan/tanh/coth forms divide by the
+    # tiny limit speed sqrt(F/c), where rounding once lost every digit or raised a math domain error.
+    from rovlib.simulation import _heave_step
+
+    m, c, h = rl.SIRI.mass, rl.SIRI.drag, 0.7
+    k = c * abs(w0) / m
+    for sign in (1.0, -1.0):
+        dz, w = _heave_step(w0, sign * force, m, c, h)
+        assert dz == pytest.approx(math.copysign(m / c * math.log1p(k * h), w0), rel=1e-11)
+        assert w == pytest.approx(w0 / (1.0 + k * h), rel=1e-11)
+
+
+def test_exact_hold_step_matches_solve_ivp_over_many_decades_of_force():
+    # Forces from 1e-12 N to 1e3 N against speeds from 1e-3 to 10 m/s (both signs), including speeds within a few
+    # ulps of the limit speed sqrt(F/c) and hold intervals long enough to stop and reverse.
+    from rovlib.simulation import _heave_step
+
+    rng = np.random.default_rng(1)
+    m, c = rl.SIRI.mass, rl.SIRI.drag
+    for k in range(300):
+        force = rng.choice([-1.0, 1.0]) * 10.0 ** rng.uniform(-12, 3)
+        v = math.sqrt(abs(force) / c)
+        if k % 10 == 0:
+            w0 = math.copysign(v, force) * (1.0 + rng.choice([-1, 1]) * 4e-16)
+        else:
+            w0 = rng.choice([-1.0, 1.0]) * 10.0 ** rng.uniform(-3, 1)
+        h = 10.0 ** rng.uniform(-2, 1)
+        sol = solve_ivp(lambda t, y: [y[1], (force - c * y[1] * abs(y[1])) / m], (0, h), [0.0, w0],
+                        method="DOP853", rtol=1e-12, atol=1e-14)
+        dz, w = _heave_step(w0, force, m, c, h)
+        assert dz == pytest.approx(sol.y[0, -1], rel=1e-9, abs=1e-12)
+        assert w == pytest.approx(sol.y[1, -1], rel=1e-9, abs=1e-12)
+
+
 def test_sampled_constant_and_callable_disturbance_agree():
     # A callable disturbance takes the odeint path; a constant one the closed-form path.
     controller = rl.Controller(rl.NEROV, LAM, rl.ziegler_nichols(rl.NEROV, LAM).pid, anti_windup=True)
