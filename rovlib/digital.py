@@ -478,8 +478,7 @@ def simulate_thruster(plant: Vehicle | str, controller: Controller, reference: R
         target = min(max(target, -umax), umax)
         for _ in range(substeps):
             mean = u_k + (target - u_k) * mean_fraction
-            force = mean - disturbance
-            dz, w_k = _heave_step(w_k, force if abs(force) > 1e-9 else 0.0, m, c, h)
+            dz, w_k = _heave_step(w_k, mean - disturbance, m, c, h)
             z_k += dz
             u_k = target + (u_k - target) * decay
         integral_k += T * (r[k] - z[k])

@@ -1,8 +1,11 @@
 """Sampled loop matrices, the largest sample time and the speed estimators, against independent oracles."""
 
+import math
+
 import control
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 import rovlib as rl
 from rovlib import digital
@@ -129,6 +132,26 @@ def test_no_integral_no_limit_cycle_and_the_offset_stays_inside_the_deadband():
     run = digital.simulate_thruster(rl.SIRI, flc, 8.0, 300.0, sample_time=0.05, deadband=1.0, lag=0.5)
     assert abs(8.0 - run.z[-1]) <= 1.0 / flc.law.k_error + 1e-9
     assert np.ptp(run.z[run.t > 200]) < 1e-3  # it coasts to rest: no oscillation
+
+
+def test_lagging_thrust_through_the_deadband_matches_solve_ivp():
+    # Oracle: the held target, the lag u' = (target - u)/lag and the plant integrated together by DOP853 over each
+    # sample. Inside the deadband the thrust decays below 1e-40 N while the vehicle still coasts at 0.02 m/s.
+    flc, T, lag, deadband = rl.Controller(rl.SIRI, LAM), 0.05, 0.5, 1.0
+    m, c, umax, law = rl.SIRI.mass, rl.SIRI.drag, rl.SIRI.thrust_max, flc.law
+    run = digital.simulate_thruster(rl.SIRI, flc, 8.0, 300.0, sample_time=T, deadband=deadband, lag=lag)
+    state, integral, z = np.zeros(3), 0.0, [0.0]
+    for _ in run.t[1:]:
+        command = law.thrust_command(state[0], state[1], integral, 8.0)
+        target = 0.0 if abs(command) <= deadband else command - math.copysign(deadband, command)
+        target = min(max(target, -umax), umax)
+        sol = solve_ivp(lambda t, y: [y[1], (y[2] - c * y[1] * abs(y[1])) / m, (target - y[2]) / lag], (0, T),
+                        state, method="DOP853", rtol=1e-11, atol=1e-12)
+        integral += T * (8.0 - state[0])
+        state = sol.y[:, -1]
+        z.append(state[0])
+    assert np.any((np.abs(run.u) > 0.0) & (np.abs(run.u) < 1e-40) & (np.abs(run.w) > 0.01))
+    np.testing.assert_allclose(run.z, z, atol=1e-6)
 
 
 def test_ideal_thruster_reproduces_simulate():
