@@ -522,20 +522,18 @@ def _combine(z, w, integral, acc, d_int, w_stage4, h, sixth, tmp, offset) -> Non
     np.multiply(w, h, out=offset)
     np.add(offset, tmp, out=offset)
     np.add(z, offset, out=z)
-    # w_{n+1} = w + h/6 (a1 + 2 a2 + 2 a3 + a4)
-    np.add(acc[1], acc[2], out=tmp)
+    _rk4_sum(w, acc, sixth, tmp)
+    _rk4_sum(integral, d_int, sixth, tmp)
+
+
+def _rk4_sum(y, slopes, sixth, tmp) -> None:
+    """In place ``y += h/6 (k1 + 2 k2 + 2 k3 + k4)`` for the four stage slopes; `sixth` is h/6, `tmp` scratch."""
+    np.add(slopes[1], slopes[2], out=tmp)
     np.multiply(tmp, 2.0, out=tmp)
-    np.add(tmp, acc[0], out=tmp)
-    np.add(tmp, acc[3], out=tmp)
+    np.add(tmp, slopes[0], out=tmp)
+    np.add(tmp, slopes[3], out=tmp)
     np.multiply(tmp, sixth, out=tmp)
-    np.add(w, tmp, out=w)
-    # I_{n+1} = I + h/6 (d1 + 2 d2 + 2 d3 + d4)
-    np.add(d_int[1], d_int[2], out=tmp)
-    np.multiply(tmp, 2.0, out=tmp)
-    np.add(tmp, d_int[0], out=tmp)
-    np.add(tmp, d_int[3], out=tmp)
-    np.multiply(tmp, sixth, out=tmp)
-    np.add(integral, tmp, out=integral)
+    np.add(y, tmp, out=y)
 
 
 def _response(grid, stride, z_out, w_out, u_out, dt, h, target, z_final, sign, size, band, peak_depth,
