@@ -69,9 +69,11 @@ test-browser: $(STAMP) $(HTML)
 lab: $(STAMP)
 	$(BIN)/jupyter lab notebooks
 
-## make bench: rl.simulate against python-control, the labs' slider latency in a real kernel and in Chromium
+## make bench: rl.simulate against python-control, rl.simulate_batch against looping rl.simulate, the labs' slider
+## latency in a real kernel and in Chromium
 bench: $(STAMP) $(HTML)
 	$(BIN)/python bench/simulate.py
+	$(BIN)/python bench/batch.py
 	$(BIN)/python bench/labs.py
 	$(BIN)/python bench/weblab.py
 
