@@ -1,4 +1,6 @@
-"""Designs checked against independent oracles: derivations, eigenvalues and the Riccati residual."""
+"""Designs checked against independent oracles: eigenvalues, the Riccati residual, simulation and the analytic limits.
+
+The sympy derivations of the same models are checked in tests/test_symbolic.py."""
 
 import dataclasses
 import math
@@ -6,22 +8,10 @@ import math
 import control
 import numpy as np
 import pytest
-import sympy as sp
 
 import rovlib as rl
-from rovlib import symbolic
 
 LAM = 0.1
-
-
-@pytest.mark.parametrize("vehicle", rl.VEHICLES.values(), ids=rl.VEHICLES)
-def test_error_model_matches_symbolic_derivation(vehicle):
-    derived = symbolic.error_state_space()
-    values = {symbolic.SYMBOLS["m"]: vehicle.mass, symbolic.SYMBOLS["lam"]: LAM}
-    sys = rl.error_model(vehicle, LAM)
-    np.testing.assert_allclose(sys.A, np.array(derived.A.subs(values), dtype=float))
-    np.testing.assert_allclose(sys.B, np.array(derived.B.subs(values), dtype=float))
-    np.testing.assert_allclose(sys.C, [[1.0, 0.0]])
 
 
 def test_error_model_transfer_function_is_double_pole_at_minus_lambda():
@@ -82,15 +72,6 @@ def test_pole_placement_places_the_eigenvalues(vehicle, poles):
                                rtol=1e-4, atol=1e-6)
 
 
-def test_pole_placement_matches_symbolic_gains():
-    derived = symbolic.augmented_system()
-    poles = (-0.2, -0.25, -0.3)
-    values = {symbolic.SYMBOLS["m"]: rl.NEROV.mass, symbolic.SYMBOLS["lam"]: LAM,
-              **dict(zip(derived.poles, poles))}
-    expected = [float(derived.pole_gains[k].subs(values)) for k in derived.gains]
-    np.testing.assert_allclose(rl.pole_placement(rl.NEROV, LAM, poles).K, expected, rtol=1e-9)
-
-
 @pytest.mark.parametrize("poles, match", [
     ([-1.0, -2.0], "3 closed-loop poles"),
     ([-1.0, 0.0, -2.0], "negative real part"),
@@ -118,15 +99,6 @@ def test_lqr_solves_the_riccati_equation(vehicle, Q, R):
     np.testing.assert_allclose(np.sort_complex(design.poles),
                                np.sort_complex(np.linalg.eigvals(A - B @ design.K[np.newaxis, :])), rtol=1e-6)
     assert np.all(np.real(design.poles) < 0)
-
-
-def test_symbolic_riccati_matches_care():
-    solution = symbolic.riccati_error_model()
-    q1, q2, R = solution.weights
-    values = {q1: 3.0, q2: 2.0, R: 0.5, symbolic.SYMBOLS["m"]: rl.SIRI.mass, symbolic.SYMBOLS["lam"]: LAM}
-    sys = rl.error_model(rl.SIRI, LAM)
-    P, _, _ = control.care(sys.A, sys.B, np.diag([3.0, 2.0]), 0.5)
-    np.testing.assert_allclose(np.array(solution.P.subs(values), dtype=float), P, rtol=1e-8)
 
 
 @pytest.mark.parametrize("Q, match", [
@@ -159,27 +131,6 @@ def test_bad_r_rejected(R):
 def test_nonpositive_lambda_rejected(design, lam):
     with pytest.raises(ValueError, match=r"lam must be a finite number in \(0, 100\] \[1/s\]"):
         design(lam)
-
-
-def test_symbolic_flc_signs():
-    lam, p = symbolic.SYMBOLS["lam"], symbolic.SYMBOLS["p"]
-    corrected = symbolic.flc_error_dynamics("corrected")
-    printed = symbolic.flc_error_dynamics("printed")
-    assert sp.expand(corrected.characteristic - (p + lam) ** 2) == 0
-    assert sorted(corrected.roots, key=str) == [-lam, -lam]
-    # The printed law has a root at lam (1 + sqrt 2) > 0: unstable.
-    assert any(sp.simplify(root - lam * (1 + sp.sqrt(2))) == 0 for root in printed.roots)
-    with pytest.raises(ValueError, match="sign must be"):
-        symbolic.flc_error_dynamics("other")
-
-
-def test_symbolic_augmented_characteristic_polynomial():
-    derived = symbolic.augmented_system()
-    s, m, lam = (symbolic.SYMBOLS[k] for k in ("s", "m", "lam"))
-    k1, k2, k3 = derived.gains
-    expected = s**3 + (2 * lam + k2 / m) * s**2 + (lam**2 + k1 / m) * s - k3 / m
-    assert sp.expand(derived.characteristic - expected) == 0
-    assert derived.controllability.rank() == 3
 
 
 def test_nearly_repeated_poles_are_placed_exactly():
@@ -216,18 +167,6 @@ def test_flc_alone_transfer_is_critically_damped():
     np.testing.assert_allclose(tf.poles(), [-LAM, -LAM], atol=1e-6)
     assert tf.zeros().size == 0
     assert float(control.dcgain(tf)) == pytest.approx(1.0)
-
-
-def test_transfer_matches_the_symbolic_derivation():
-    derived = symbolic.reference_transfer()
-    vehicle, poles = rl.SIRI, [-0.3, -0.4, -0.05]
-    K = rl.pole_placement(vehicle, LAM, poles).K
-    S = symbolic.SYMBOLS
-    values = {S["m"]: vehicle.mass, S["lam"]: LAM, **dict(zip(derived.gains, K))}
-    tf = rl.closed_loop_transfer(vehicle, LAM, rl.StateFeedback(K))
-    for point in (0.3j, 1.0 + 0.5j, 2.0):
-        assert complex(derived.transfer.subs(values).subs(S["s"], point)) == pytest.approx(complex(tf(point)),
-                                                                                             rel=1e-9)
 
 
 # --- Bryson's weights ---------------------------------------------------------------------------------------------
