@@ -16,6 +16,7 @@ import numpy as np
 from ._validate import finite_array
 from .batch import simulate_batch
 from .plotting import COLORS, STYLE
+from .specification import PAPER_SPECIFICATION
 from .vehicles import Vehicle
 
 __all__ = ["Atlas", "mismatched_plant", "robustness_atlases", "plot_atlas"]
@@ -142,9 +143,11 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
             for b in drags:
                 plants.append(mismatched_plant(controller.model, float(a), float(b)))
                 controllers.append(controller)
-    batch = simulate_batch(plants, controllers, depth, t_final, disturbance=disturbance, output_dt=t_final)
+    spec = PAPER_SPECIFICATION if specification is None else specification
+    batch = simulate_batch(plants, controllers, depth, t_final, disturbance=disturbance, output_dt=t_final,
+                           band=spec.band, hold=spec.hold)
     metrics = batch.metrics()
-    broken = [_clauses(messages) for messages in metrics.violations(specification)]
+    broken = [_clauses(messages) for messages in metrics.violations(spec)]
     met = np.array([not b for b in broken], dtype=bool)
     failures = np.empty(len(broken), dtype=object)
     failures[:] = broken

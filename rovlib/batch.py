@@ -19,9 +19,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ._validate import positive
+from ._validate import nonnegative, positive
 from .laws import Controller, OpenLoop
-from .metrics import StepMetrics
+from .metrics import StepMetrics, _settled
 from .references import Reference, step
 from .vehicles import Vehicle
 
@@ -46,7 +46,8 @@ class BatchMetrics:
     overshoot_pct : ndarray
         Peak beyond the target, in percent of the step size.
     settling_time : ndarray
-        Time after which the depth stays within the band [s]; NaN if not settled by the end of the run.
+        Time after which the depth stays within the band [s]; NaN unless the depth has been inside the band for
+        more than `hold` when the run ends.
     rise_time : ndarray
         Time from 10 % to 90 % of the step [s]; NaN if the depth never reaches 90 %.
     steady_state_error : ndarray
@@ -65,6 +66,8 @@ class BatchMetrics:
         Settling band, a fraction of the step size.
     step_size : float
         Target minus initial depth [m].
+    hold : float
+        Settling hold [s], as in `rovlib.metrics.StepMetrics`.
     """
 
     overshoot_pct: np.ndarray
@@ -79,6 +82,7 @@ class BatchMetrics:
     thrust_max: np.ndarray
     band: float
     step_size: float
+    hold: float
 
     def __len__(self) -> int:
         return len(self.overshoot_pct)
@@ -199,7 +203,7 @@ def _grid_count(name: str, length: float, dt: float) -> int:
 
 def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: Reference | float, t_final: float,
                    *, disturbance=None, dt: float = 0.1, output_dt: float | None = None,
-                   band: float = 0.02) -> BatchResponse:
+                   band: float = 0.02, hold: float = 0.0) -> BatchResponse:
     """Simulate many closed loops at once, in continuous time.
 
     Parameters
@@ -226,6 +230,9 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
         large batches within `MAX_STORED_SAMPLES` without changing the metrics.
     band : float, optional
         Settling band as a fraction of the step, 0 < band < 1; default 0.02, as `rovlib.step_metrics`.
+    hold : float, optional
+        Settling hold, >= 0 [s]: a run has settled only if its depth has been inside the band for more than `hold`
+        when it ends; default 0, as `rovlib.step_metrics`.
 
     Returns
     -------
@@ -237,8 +244,9 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
         If `plants` or `controllers` is not a sequence of vehicles or of `Controller` / `OpenLoop`.
     ValueError
         If the sequences differ in length or are empty, `t_final`, `dt` or `output_dt` is not > 0 or not on the
-        grid, `band` is not in (0, 1), `disturbance` has the wrong shape or is not finite, a reference break is off
-        the grid, the stored samples would exceed `MAX_STORED_SAMPLES`, the step size is zero, or a run diverges.
+        grid, `band` is not in (0, 1), `hold` is negative, `disturbance` has the wrong shape or is not finite, a
+        reference break is off the grid, the stored samples would exceed `MAX_STORED_SAMPLES`, the step size is
+        zero, or a run diverges.
 
     See Also
     --------
@@ -284,6 +292,7 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     band = positive("band", band, "fraction of the step")
     if band >= 1:
         raise ValueError(f"band must be in (0, 1), a fraction of the step size; got {band!r}")
+    hold = nonnegative("hold", hold, "s")
     if not isinstance(reference, Reference):
         reference = step(float(reference))
     n_steps = _grid_count("t_final", t_final, dt)
@@ -311,7 +320,7 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     target = float(reference(t_final))
     if target == 0:
         raise ValueError("reference: the step size (final reference depth minus the initial 0 m) must be nonzero")
-    return _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, target, band)
+    return _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, target, band, hold)
 
 
 def _breaks(reference: Reference) -> tuple:
@@ -352,7 +361,7 @@ def _fastest_pole(mass, k_error, k_speed, k_integral, k_antiwindup) -> float:
     return float(np.max(np.maximum(poles, k_antiwindup * np.maximum(k_integral, 0.0))))
 
 
-def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, target, band) -> BatchResponse:
+def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, target, band, hold) -> BatchResponse:
     n = len(plants)
     mass = np.array([p.mass for p in plants])
     drag = np.array([p.drag for p in plants])
@@ -509,7 +518,7 @@ def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, targe
                                                           outside_deviation - after_deviation, np.inf)
     return _response(grid, stride, z_out, w_out, u_out, dt, h, target, z, sign, size, band, peak_depth,
                      peak_speed, peak_thrust * mass, below_10, below_90, saturated, last_outside,
-                     np.clip(crossing, 0.0, 1.0), speed_max, u_max)
+                     np.clip(crossing, 0.0, 1.0), speed_max, u_max, hold)
 
 
 def _combine(z, w, integral, acc, d_int, w_stage4, h, sixth, tmp, offset) -> None:
@@ -537,19 +546,20 @@ def _rk4_sum(y, slopes, sixth, tmp) -> None:
 
 
 def _response(grid, stride, z_out, w_out, u_out, dt, h, target, z_final, sign, size, band, peak_depth,
-              peak_speed, peak_thrust, below_10, below_90, saturated, last_outside, crossing, speed_max, u_max):
+              peak_speed, peak_thrust, below_10, below_90, saturated, last_outside, crossing, speed_max, u_max,
+              hold):
     n_t = len(grid)
     peak = peak_depth - size
     overshoot = np.where(peak > 0, 100.0 * peak / size, 0.0)
     reached = below_90 < n_t
     rise = np.where(reached, (np.minimum(below_90, n_t - 1) - np.minimum(below_10, n_t - 1)) * dt, np.nan)
     # On the half-step grid: the last sample outside the band, plus the linearly interpolated way to its edge.
-    settled = reached & (last_outside + 1 < 2 * n_t - 1)
-    settling = np.where(settled, np.where(last_outside >= 0, (last_outside + crossing) * dt / 2, 0.0), np.nan)
+    settling = np.where(last_outside >= 0, (last_outside + crossing) * dt / 2, 0.0)
+    settling = np.where(reached & _settled(settling, grid[-1], hold), settling, np.nan)
     overshoot = np.where(reached, overshoot, 0.0)
     metrics = BatchMetrics(
         overshoot_pct=overshoot, settling_time=settling, rise_time=rise, steady_state_error=target - z_final,
         peak_speed=peak_speed, speed_limit_exceeded=peak_speed > speed_max, peak_thrust=peak_thrust,
         saturated_fraction=saturated / n_t, speed_max=speed_max, thrust_max=u_max, band=band,
-        step_size=sign * size)
+        step_size=sign * size, hold=hold)
     return BatchResponse(t=grid[::stride], z=z_out, w=w_out, u=u_out, dt=dt, step=h, _metrics=metrics)

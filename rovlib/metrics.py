@@ -7,14 +7,13 @@ that `rovlib.Specification.violations` can judge them.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import control
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validate import fraction, number, positive
+from ._validate import fraction, nonnegative, number, positive
 from .simulation import Response
 
 __all__ = ["StepMetrics", "step_metrics", "critically_damped_settling_time"]
@@ -29,8 +28,8 @@ class StepMetrics:
     overshoot_pct : float
         Peak beyond the target, in percent of the step size.
     settling_time : float or None
-        Time after which the depth stays within the band around the target [s]; None if it has not settled by
-        the end of the run.
+        Time after which the depth stays within the band around the target [s]; None unless the depth has been
+        inside the band for more than `hold` when the run ends (not settled in the run).
     rise_time : float or None
         Time from 10 % to 90 % of the step [s]; None if the depth never reaches 90 %.
     steady_state_error : float
@@ -51,6 +50,8 @@ class StepMetrics:
         Settling band used, as a fraction of the step size.
     step_size : float
         Target minus initial depth [m].
+    hold : float
+        Settling hold used, >= 0 [s]: settled means inside the band for more than `hold` when the run ends.
     """
 
     overshoot_pct: float
@@ -65,9 +66,20 @@ class StepMetrics:
     step_size: float
     speed_max: float
     thrust_max: float
+    hold: float
 
 
-def step_metrics(response: Response, target: float | None = None, band: float = 0.02) -> StepMetrics:
+def _settled(settling_time, run_end, hold):
+    """The settling rule: inside the band for more than `hold` [s] when the run ends at `run_end` [s].
+
+    `settling_time` [s] is the time after which the depth stays in the band (NaN where it never enters it); works
+    elementwise on arrays. With ``hold = 0`` a run that enters the band only at its last sample has not settled.
+    """
+    return run_end - settling_time > hold
+
+
+def step_metrics(response: Response, target: float | None = None, band: float = 0.02,
+                 hold: float = 0.0) -> StepMetrics:
     """Measure a step response.
 
     Parameters
@@ -79,6 +91,9 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
         response built without a reference).
     band : float, optional
         Settling band as a fraction of the step size, 0 < band < 1; default 0.02 (the 2 % settling time).
+    hold : float, optional
+        Settling hold, >= 0 [s]: the run has settled only if the depth has been inside the band for more than
+        `hold` when it ends; default 0 (inside the band for more than the last sample).
 
     Returns
     -------
@@ -87,18 +102,21 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     Raises
     ------
     ValueError
-        If `band` is not in (0, 1), `target` is not finite, or the step size (target minus initial depth) is zero.
+        If `band` is not in (0, 1), `hold` is negative, `target` is not finite, or the step size (target minus
+        initial depth) is zero.
     TypeError
-        If `response` is not a `Response`, or `target` or `band` is not a real number.
+        If `response` is not a `Response`, or `target`, `band` or `hold` is not a real number.
 
     Notes
     -----
-    Overshoot, settling and rise time come from `control.step_info` on the depth relative to its initial value.
+    Overshoot, settling and rise time come from `control.step_info` on the depth relative to its initial value;
+    the settling time is kept only if the depth has been inside the band for more than `hold` at the end.
     The saturated fraction weights each sample by its share of the time grid.
     """
     if not isinstance(response, Response):
         raise TypeError(f"response must be a Response (from rl.simulate); got {type(response).__name__}")
     band = fraction("band", band, "fraction of the step")
+    hold = nonnegative("hold", hold, "s")
     if target is None:
         target = response.reference.final_depth if response.reference is not None else float(response.r[-1])
     target = number("target", target, "m")
@@ -112,7 +130,8 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     if reached:
         info = control.step_info(y, response.t, yfinal=size, SettlingTimeThreshold=band)
         overshoot = float(info["Overshoot"])
-        settling = None if math.isnan(info["SettlingTime"]) else float(info["SettlingTime"])
+        settling = float(info["SettlingTime"])
+        settling = settling if _settled(settling, float(response.t[-1]), hold) else None
         rise = float(info["RiseTime"])
     else:
         overshoot, settling, rise = 0.0, None, None
@@ -125,7 +144,7 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
         speed_limit_exceeded=peak_speed > response.vehicle.speed_max,
         peak_thrust=float(np.max(np.abs(response.u))),
         saturated_fraction=float(np.sum(weights * saturated) / np.sum(weights)), band=band, step_size=size,
-        speed_max=response.vehicle.speed_max, thrust_max=response.vehicle.thrust_max)
+        speed_max=response.vehicle.speed_max, thrust_max=response.vehicle.thrust_max, hold=hold)
 
 
 def critically_damped_settling_time(lam: float, band: float = 0.02) -> float:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ._validate import boolean, fraction, number
+from ._validate import boolean, fraction, nonnegative, number
 from .metrics import StepMetrics
 
 __all__ = ["Specification", "PAPER_SPECIFICATION"]
@@ -30,6 +30,9 @@ class Specification:
         Whether the thrust may saturate; default False (the paper designs "avoiding saturation").
     band : float, optional
         Settling band, a fraction of the step in (0, 1); default 0.02. The metrics must be measured with it.
+    hold : float, optional
+        Settling hold, >= 0 [s]: the depth must have been inside the band for more than `hold` when the run ends
+        (`rovlib.step_metrics`); default 0. The metrics must be measured with it.
 
     Raises
     ------
@@ -54,6 +57,7 @@ class Specification:
     error_max: float = 0.01
     allow_saturation: bool = False
     band: float = 0.02
+    hold: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "overshoot_max_pct",
@@ -61,6 +65,7 @@ class Specification:
         object.__setattr__(self, "error_max", number("error_max", self.error_max, "m", low=0.0, low_open=True))
         boolean("allow_saturation", self.allow_saturation)
         object.__setattr__(self, "band", fraction("band", self.band, "fraction of the step"))
+        object.__setattr__(self, "hold", nonnegative("hold", self.hold, "s"))
 
     def violations(self, metrics: StepMetrics) -> list[str]:
         """What `metrics` breaks, in words; empty when the specification is met.
@@ -71,7 +76,7 @@ class Specification:
         Parameters
         ----------
         metrics : StepMetrics
-            Metrics measured with this specification's `band`.
+            Metrics measured with this specification's `band` and `hold`.
 
         Returns
         -------
@@ -82,13 +87,16 @@ class Specification:
         TypeError
             If `metrics` is not a `StepMetrics`.
         ValueError
-            If `metrics` was measured with another settling band.
+            If `metrics` was measured with another settling band or hold.
         """
         if not isinstance(metrics, StepMetrics):
             raise TypeError(f"metrics must be a StepMetrics (from rl.step_metrics); got {type(metrics).__name__}")
         if abs(metrics.band - self.band) > 1e-12:
             raise ValueError(f"metrics were measured with band = {metrics.band:g}, the specification's band is "
                              f"{self.band:g}: measure with rl.step_metrics(response, band={self.band:g})")
+        if metrics.hold != self.hold:
+            raise ValueError(f"metrics were measured with hold = {metrics.hold:g} s, the specification's hold is "
+                             f"{self.hold:g} s: measure with rl.step_metrics(response, hold={self.hold:g})")
         broken = []
         if not metrics.overshoot_pct <= self.overshoot_max_pct:
             broken.append(f"overshoot {metrics.overshoot_pct:.3g} % > {self.overshoot_max_pct:g} %")
@@ -100,7 +108,8 @@ class Specification:
         if not abs(metrics.steady_state_error) <= self.error_max:
             broken.append(f"steady-state error {metrics.steady_state_error:.3g} m, |error| > {self.error_max:g} m")
         if metrics.settling_time is None:
-            broken.append(f"settling: not within the {100 * self.band:g} % band by the end of the run")
+            held = f" for more than {self.hold:g} s" if self.hold > 0 else ""
+            broken.append(f"settling: not within the {100 * self.band:g} % band{held} by the end of the run")
         return broken
 
     def met(self, metrics: StepMetrics) -> bool:

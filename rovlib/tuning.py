@@ -165,7 +165,7 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
             raise TypeError(f"family must return a PID, a StateFeedback or a Controller; got "
                             f"{type(design).__name__}")
         response = simulate(vehicle, controller, reference, t_final, dt=dt)
-        metrics = step_metrics(response, band=specification.band)
+        metrics = step_metrics(response, band=specification.band, hold=specification.hold)
         candidates.append(Candidate(float(value), controller, controller.outer, metrics,
                                     tuple(specification.violations(metrics))))
     feasible = [c for c in candidates if c.feasible]

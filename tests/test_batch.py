@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 import rovlib as rl
 from rovlib.batch import MAX_STORED_SAMPLES, simulate_batch
@@ -104,6 +105,20 @@ def test_unsaturated_flc_is_critically_damped_and_settles_analytically(vehicle):
     assert runs.metrics().peak_speed[0] == pytest.approx(depth * LAM / math.e, abs=1e-5)
 
 
+@pytest.mark.parametrize("margin", [-0.05, 0.05])
+def test_batch_settled_means_inside_the_band_for_more_than_hold(margin):
+    # The unsaturated FLC step enters the 2 % band once, at the analytic x / lam, (1 + x) exp(-x) = 0.02, and
+    # stays: over a 70 s run it has settled iff 70 - x / lam > hold, as in rl.step_metrics.
+    settling = brentq(lambda x: (1 + x) * math.exp(-x) - 0.02, 1.0, 20.0) / LAM
+    hold = 70.0 - settling + margin
+    runs = simulate_batch([rl.SIRI], [rl.Controller(rl.SIRI, LAM)], rl.step(2.0), 70.0, hold=hold)
+    one = runs.metrics()[0]
+    assert one.hold == hold
+    assert one.settling_time == (None if margin > 0 else pytest.approx(settling, abs=1e-3))
+    clauses = [v.split(":")[0] for v in rl.Specification(hold=hold).violations(one)]
+    assert ("settling" in clauses) == (margin > 0)
+
+
 def test_staircase_reference_restarts_at_its_break():
     plant, controller = scaled(rl.SIRI, 1.2, 0.8), rl.Controller(rl.SIRI, LAM, rl.PID(0.6, 0.05, 1.0))
     reference = rl.staircase([(0.0, 4.0), (100.0, 7.0)])
@@ -147,6 +162,8 @@ def test_rejects_bad_input():
         simulate_batch([siri], [flc], DEPTH, 10.0, output_dt=0.15)
     with pytest.raises(ValueError, match="band"):
         simulate_batch([siri], [flc], DEPTH, 10.0, band=1.5)
+    with pytest.raises(ValueError, match=r"hold must be a finite number >= 0 \[s\]"):
+        simulate_batch([siri], [flc], DEPTH, 10.0, hold=-1.0)
     with pytest.raises(ValueError, match="disturbance"):
         simulate_batch([siri, siri], [flc, flc], DEPTH, 10.0, disturbance=[1.0, 2.0, 3.0])
     with pytest.raises(ValueError, match="break"):

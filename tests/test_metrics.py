@@ -64,6 +64,42 @@ def test_the_default_target_is_the_references_final_depth():
     assert rl.step_metrics(response, target=5.0).steady_state_error == pytest.approx(0.0, abs=1e-3)
 
 
+def critically_damped(lam, t_end, dt=0.05, band=0.02):
+    """The FLC step 1 - (1 + lam t) exp(-lam t) on a dt grid to t_end, and the first grid time inside the band,
+    from the analytic settling time x / lam, (1 + x) exp(-x) = band."""
+    t = dt * np.arange(round(t_end / dt) + 1)
+    t_in = dt * math.ceil(brentq(lambda x: (1 + x) * math.exp(-x) - band, 1.0, 20.0) / lam / dt)
+    return response_from(t, 1.0 - (1.0 + lam * t) * np.exp(-lam * t)), t_in
+
+
+def test_entering_the_band_at_the_last_sample_is_not_settling():
+    lam = 0.1
+    _, t_in = critically_damped(lam, 100.0)
+    at_last, _ = critically_damped(lam, t_in)
+    assert rl.step_metrics(at_last).settling_time is None
+    one_more, _ = critically_damped(lam, t_in + 0.05)
+    assert rl.step_metrics(one_more).settling_time == pytest.approx(t_in)
+
+
+@pytest.mark.parametrize("margin", [-0.02, 0.02])
+def test_settled_means_inside_the_band_for_more_than_hold(margin):
+    # The monotone response enters the band once, at t_in, and stays: it has settled iff t_end - t_in > hold.
+    response, t_in = critically_damped(0.1, 70.0)
+    hold = 70.0 - t_in + margin
+    metrics = rl.step_metrics(response, hold=hold)
+    assert metrics.hold == hold
+    assert metrics.settling_time == (None if margin > 0 else pytest.approx(t_in))
+    assert rl.step_metrics(response, hold=0.0).settling_time == pytest.approx(t_in)
+
+
+@pytest.mark.parametrize("hold, error, match", [(-1.0, ValueError, r"hold must be a finite number >= 0 \[s\]"),
+                                                 (math.nan, ValueError, "hold"), ("1", TypeError, "hold")])
+def test_bad_hold(hold, error, match):
+    response, _ = critically_damped(0.1, 70.0)
+    with pytest.raises(error, match=match):
+        rl.step_metrics(response, hold=hold)
+
+
 @pytest.mark.parametrize("band", [0.0, 1.0, -0.1, math.nan])
 def test_bad_band(band):
     t = np.linspace(0, 10, 11)

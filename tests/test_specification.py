@@ -19,7 +19,7 @@ def good_metrics(make_response):
 def test_a_clean_response_meets_the_paper_specification(good_metrics):
     assert rl.PAPER_SPECIFICATION.violations(good_metrics) == []
     assert rl.PAPER_SPECIFICATION.met(good_metrics)
-    assert rl.PAPER_SPECIFICATION == rl.Specification(1.0, 0.01, False, 0.02)
+    assert rl.PAPER_SPECIFICATION == rl.Specification(1.0, 0.01, False, 0.02, 0.0)
 
 
 @pytest.mark.parametrize("change, clause", [
@@ -69,6 +69,16 @@ def test_metrics_of_another_band_are_refused(make_response):
         rl.PAPER_SPECIFICATION.violations(None)
 
 
+def test_metrics_of_another_hold_are_refused_and_the_hold_is_named(make_response):
+    t = np.linspace(0.0, 100.0, 10001)
+    response = make_response(t, 1.0 - (1.0 + 0.1 * t) * np.exp(-0.1 * t))  # 2 % band entered at 58.34 s
+    with pytest.raises(ValueError, match="hold = 10 s, the specification's hold is 0 s"):
+        rl.PAPER_SPECIFICATION.violations(rl.step_metrics(response, hold=10.0))
+    assert rl.Specification(hold=41.0).met(rl.step_metrics(response, hold=41.0))
+    (violation,) = rl.Specification(hold=42.0).violations(rl.step_metrics(response, hold=42.0))
+    assert violation == "settling: not within the 2 % band for more than 42 s by the end of the run"
+
+
 @pytest.mark.parametrize("kwargs, error, match", [
     ({"overshoot_max_pct": math.nan}, ValueError, "overshoot_max_pct must be a finite number in \\[0, 100\\]"),
     ({"overshoot_max_pct": -1.0}, ValueError, "overshoot_max_pct"),
@@ -77,6 +87,8 @@ def test_metrics_of_another_band_are_refused(make_response):
     ({"error_max": math.inf}, ValueError, "error_max"),
     ({"band": 1.0}, ValueError, "band must be a finite number in \\(0, 1\\)"),
     ({"band": math.nan}, ValueError, "band"),
+    ({"hold": -1.0}, ValueError, "hold must be a finite number >= 0 \\[s\\]"),
+    ({"hold": math.inf}, ValueError, "hold"),
     ({"allow_saturation": "no"}, TypeError, "allow_saturation must be True or False"),
     ({"error_max": "0.01"}, TypeError, "error_max must be a real number"),
 ])

@@ -315,9 +315,10 @@ export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-
 
 // --- metrics and the specification ---------------------------------------------------------------------------------
 
-/** rovlib.step_metrics of a step response from the surface: overshoot [%], settling time [s] (null when the
- *  depth is outside the band at the last sample), peak speed [m/s], peak thrust [N], saturated fraction, the
- *  steady-state error [m]. Overshoot and settling as control.step_info computes them on the sampled depth. */
+/** rovlib.step_metrics of a step response from the surface: overshoot [%], settling time [s] (null unless the
+ *  depth has been inside the band for more than its last sample: hold 0), peak speed [m/s], peak thrust [N],
+ *  saturated fraction, the steady-state error [m]. Overshoot and settling as control.step_info computes them on
+ *  the sampled depth. */
 export function stepMetrics(response, plant, band) {
   const {t, z, w, u, u_cmd: uCmd} = response, n = t.length;
   const size = response.r[n - 1] - z[0], sign = Math.sign(size);
@@ -334,7 +335,7 @@ export function stepMetrics(response, plant, band) {
     const excess = Math.abs(peak) - Math.abs(size);
     overshoot = excess > 0 ? Math.abs(100 * excess / size) : 0;
     const settled = lastOutside + 1;
-    settling = settled < n ? t[settled] : null;
+    settling = settled < n - 1 ? t[settled] : null;
   }
   let peakSpeed = 0, peakThrust = 0, saturated = 0, total = 0;
   for (let i = 0; i < n; i++) {

@@ -6,7 +6,7 @@ import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import {
   augmentedModel, closedLoopPolynomial, lawCoefficients, lqr, lyapunovCost, polePlacement, polynomialRoots,
-  runLab, simulate, stateFeedbackGains, violationKind, zieglerNichols,
+  runLab, simulate, stateFeedbackGains, stepMetrics, violationKind, zieglerNichols,
 } from "./engine.js";
 
 const fixtures = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8"));
@@ -164,4 +164,22 @@ test("polynomial roots: cubic and quadratic, real and complex", () => {
   // a0 = 0: a root at the origin; s^2 + 2 s + 1
   assert.ok(sorted(polynomialRoots([1, 2, 1, 0])).some(([re, im]) => re === 0 && im === 0));
   sorted(polynomialRoots([1, 2, 1])).forEach(([re]) => assert.ok(Math.abs(re + 1) < 1e-7));
+});
+
+test("settling needs more than the last sample inside the band, as rovlib.step_metrics", () => {
+  // The FLC step 1 - (1 + lam t) exp(-lam t) on a 0.05 s grid enters the 2 % band once, at the first sample
+  // past the analytic x / lam, (1 + x) exp(-x) = 0.02, found here by bisection.
+  const lam = 0.1, dt = 0.05, f = x => (1 + x) * Math.exp(-x) - 0.02;
+  let lo = 1, hi = 20;
+  for (let i = 0; i < 100; i++) [lo, hi] = f((lo + hi) / 2) > 0 ? [(lo + hi) / 2, hi] : [lo, (lo + hi) / 2];
+  const first = Math.ceil(lo / lam / dt);
+  const run = n => {
+    const t = Array.from({length: n + 1}, (_, i) => i * dt);
+    const z = t.map(s => 1 - (1 + lam * s) * Math.exp(-lam * s));
+    const zeros = t.map(() => 0);
+    return {t, z, w: zeros, u: zeros, u_cmd: zeros, r: t.map(() => 1)};
+  };
+  const plant = {thrust_max: 100};
+  assert.equal(stepMetrics(run(first), plant, 0.02).settling_time, null);
+  assert.ok(Math.abs(stepMetrics(run(first + 1), plant, 0.02).settling_time - first * dt) < 1e-9);
 });

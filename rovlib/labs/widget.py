@@ -123,7 +123,8 @@ class Lab(widgets.VBox):
                             "The figure shows the saturated nonlinear simulation.")
         try:
             response = simulate(self.controller.model, self.controller, values["step"], self.t_final, dt=DT)
-            metrics = step_metrics(response, band=self.specification.band)
+            spec = self.specification
+            metrics = step_metrics(response, band=spec.band, hold=spec.hold)
         except ValueError as err:
             self._report(values, f"{self.message} Simulation failed: {err}".strip())
             return
