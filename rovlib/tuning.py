@@ -15,6 +15,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Callable
 
+import math
+
 import numpy as np
 
 from ._validate import finite_array, flc_gain, positive
@@ -31,7 +33,7 @@ if TYPE_CHECKING:
     from .vehicles import Vehicle
 
 __all__ = ["Candidate", "Tuning", "fastest_feasible", "flc_family", "pid_family", "pole_placement_family",
-           "lqr_family", "BOOK_FAMILIES", "book_tunings", "book_designs"]
+           "ScaleBounds", "pole_scale_bounds", "lqr_family", "BOOK_FAMILIES", "book_tunings", "book_designs"]
 
 
 @dataclass(frozen=True)
@@ -231,6 +233,69 @@ def pole_placement_family(vehicle: Vehicle | str, lam: float,
     lam = flc_gain(lam)
     ratios = finite_array("shape", shape, shape=(3,), ravel=True)
     return lambda s: pole_placement(vehicle, lam, -s * ratios)
+
+
+@dataclass(frozen=True)
+class ScaleBounds:
+    """Estimated largest pole scale s of `pole_placement_family` on a step, one per limit.
+
+    Attributes
+    ----------
+    speed : float
+        ``e speed_max / R`` [1/s]: the critically damped pair at ``-s`` peaks at speed ``R s / e``.
+    thrust : float
+        ``sqrt(thrust_max / (a b m R))`` [1/s]: the command at t = 0 is ``m e_2 R``, and the fast pair
+        ``-a s, -b s`` makes ``e_2`` about ``a b s**2`` (the slow integral pole neglected).
+    """
+
+    speed: float
+    thrust: float
+
+
+def pole_scale_bounds(vehicle: Vehicle | str, depth: float = 8.0, pair=(1.0, 1.05)) -> ScaleBounds:
+    """Estimates of the largest pole scale s that respects the speed and the thrust limit on a depth step.
+
+    For the family ``p = -s (a, b, eps)`` of `pole_placement_family` with ``eps << 1``: the fast pair keeps the
+    FLC's critically damped shape, so the speed peaks at about ``R s / e``; the thrust at t = 0 is
+    ``(m lam**2 + k_1) R = m e_2 R`` with ``e_2`` the sum of the poles' pairwise products, about ``a b s**2``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle (its mass [kg], thrust limit [N] and speed limit [m/s]).
+    depth : float, optional
+        Step size R, > 0 [m]; default 8.
+    pair : array_like, shape (2,), optional
+        Ratios ``(a, b)`` > 0 of the fast pair to s; default ``(1, 1.05)``, the book's shape.
+
+    Returns
+    -------
+    ScaleBounds
+
+    Raises
+    ------
+    ValueError
+        If `depth` is not > 0 or `pair` is not two finite numbers > 0.
+
+    Notes
+    -----
+    These are estimates: the zero of the integral loop, the drag cancellation while the vehicle moves and the
+    slow pole change the real limits a little; `fastest_feasible` checks the real thing by simulation.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> bounds = rl.tuning.pole_scale_bounds(rl.SIRI)
+    >>> round(bounds.speed, 3), round(bounds.thrust, 3)
+    (0.17, 0.305)
+    """
+    vehicle = get_vehicle(vehicle)
+    depth = positive("depth", depth, "m")
+    a, b = finite_array("pair", pair, shape=(2,), ravel=True)
+    if a <= 0 or b <= 0:
+        raise ValueError(f"pair must be two ratios > 0; got {[float(a), float(b)]}")
+    return ScaleBounds(speed=math.e * vehicle.speed_max / depth,
+                       thrust=math.sqrt(vehicle.thrust_max / (a * b * vehicle.mass * depth)))
 
 
 def lqr_family(vehicle: Vehicle | str, lam: float, speed_rate: float,

@@ -102,3 +102,33 @@ def test_book_designs_are_outer_loops_at_lam_and_the_flc_scan():
     assert all(designs[k].lam == LAM and designs[k].outer is not None for k in ("PID", "PP", "LQR"))
     # The FLC alone on RRC is speed-limited: its fastest feasible gain is below e * 0.2 / 8 = 0.068 1/s.
     assert designs["FLC"].lam <= np.e * rl.RRC.speed_max / 8.0
+
+
+@pytest.mark.parametrize("vehicle", rl.VEHICLES.values(), ids=rl.VEHICLES)
+def test_speed_bound_is_where_the_critically_damped_step_peaks_at_the_limit(vehicle):
+    # The FLC alone with lam = s is exactly the critically damped pair at -s: simulated on the nonlinear plant,
+    # unsaturated (ten times the thrust, which the speed bound does not read), its peak speed at the speed bound
+    # is the speed limit.
+    strong = rl.Vehicle("strong", vehicle.mass, vehicle.drag, 10 * vehicle.thrust_max, vehicle.speed_max)
+    bound = rl.tuning.pole_scale_bounds(strong, depth=8.0).speed
+    assert bound == rl.tuning.pole_scale_bounds(vehicle, depth=8.0).speed
+    run = rl.simulate(strong, rl.Controller(strong, bound), 8.0, 10.0 / bound, dt=0.01)
+    assert np.max(np.abs(run.u_cmd)) < strong.thrust_max
+    assert np.max(np.abs(run.w)) == pytest.approx(vehicle.speed_max, rel=1e-5)
+
+
+@pytest.mark.parametrize("pair", [(1.0, 1.05), (0.8, 1.5)])
+@pytest.mark.parametrize("vehicle", rl.VEHICLES.values(), ids=rl.VEHICLES)
+def test_thrust_bound_is_where_the_first_command_reaches_the_limit(vehicle, pair):
+    # The pole-placement controller's own command at t = 0, with a negligible integral pole (eps = 1e-7).
+    s = rl.tuning.pole_scale_bounds(vehicle, depth=8.0, pair=pair).thrust
+    outer = rl.pole_placement(vehicle, LAM, [-s * pair[0], -s * pair[1], -1e-7 * s])
+    command = rl.Controller(vehicle, LAM, outer).thrust_command(0.0, 0.0, 0.0, 8.0)
+    assert command == pytest.approx(vehicle.thrust_max, rel=1e-6)
+
+
+@pytest.mark.parametrize("kwargs, match", [({"depth": 0.0}, "depth must be"), ({"pair": (1.0, 0.0)}, "pair"),
+                                           ({"pair": (1.0, 2.0, 3.0)}, "pair")])
+def test_bad_bound_arguments(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        rl.tuning.pole_scale_bounds(rl.SIRI, **kwargs)
