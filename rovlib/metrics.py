@@ -16,7 +16,7 @@ from scipy.optimize import brentq
 from ._validate import fraction, nonnegative, number, positive
 from .simulation import Response
 
-__all__ = ["StepMetrics", "step_metrics", "critically_damped_settling_time"]
+__all__ = ["StepMetrics", "step_metrics", "reach_time", "rms_deviation", "critically_damped_settling_time"]
 
 
 @dataclass(frozen=True)
@@ -78,6 +78,19 @@ def _settled(settling_time, run_end, hold):
     return run_end - settling_time > hold
 
 
+def _step(response: Response, target) -> tuple[float, float, float]:
+    """Target, initial depth and step size [m] of a response; the target defaults to the reference's final depth."""
+    if target is None:
+        target = response.reference.final_depth if response.reference is not None else float(response.r[-1])
+    target = number("target", target, "m")
+    z0 = float(response.z[0])
+    size = target - z0
+    if size == 0:
+        raise ValueError(f"target: the step size (target minus initial depth) must be nonzero; got target = "
+                         f"{target!r} m from z = {z0!r} m")
+    return target, z0, size
+
+
 def step_metrics(response: Response, target: float | None = None, band: float = 0.02,
                  hold: float = 0.0) -> StepMetrics:
     """Measure a step response.
@@ -117,14 +130,7 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
         raise TypeError(f"response must be a Response (from rl.simulate); got {type(response).__name__}")
     band = fraction("band", band, "fraction of the step")
     hold = nonnegative("hold", hold, "s")
-    if target is None:
-        target = response.reference.final_depth if response.reference is not None else float(response.r[-1])
-    target = number("target", target, "m")
-    z0 = float(response.z[0])
-    size = target - z0
-    if size == 0:
-        raise ValueError(f"target: the step size (target minus initial depth) must be nonzero; got target = "
-                         f"{target!r} m from z = {z0!r} m")
+    target, z0, size = _step(response, target)
     y = response.z - z0
     reached = np.any(np.sign(size) * (y - 0.9 * size) >= 0)
     if reached:
@@ -145,6 +151,75 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
         peak_thrust=float(np.max(np.abs(response.u))),
         saturated_fraction=float(np.sum(weights * saturated) / np.sum(weights)), band=band, step_size=size,
         speed_max=response.vehicle.speed_max, thrust_max=response.vehicle.thrust_max, hold=hold)
+
+
+def reach_time(response: Response, fraction: float, target: float | None = None) -> float | None:
+    """Time of the first sample at which the depth has covered `fraction` of the step.
+
+    Parameters
+    ----------
+    response : Response
+        A simulated step response.
+    fraction : float
+        Part of the step, > 0 (0.98: the first sample at or beyond 98 % of the way to the target).
+    target : float, optional
+        Depth the step goes to [m]; default as `step_metrics`.
+
+    Returns
+    -------
+    float or None
+        The sample's time [s]; None if the depth never gets that far in the run.
+
+    Raises
+    ------
+    ValueError
+        If `fraction` is not > 0, `target` is not finite, or the step size is zero.
+    TypeError
+        If `response` is not a `Response`.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> round(reach_time(rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, 0.1), 8.0, 100.0), 0.98), 2)
+    58.35
+    """
+    if not isinstance(response, Response):
+        raise TypeError(f"response must be a Response (from rl.simulate); got {type(response).__name__}")
+    fraction = positive("fraction", fraction, "fraction of the step")
+    _, z0, size = _step(response, target)
+    reached = np.sign(size) * (response.z - z0 - fraction * size) >= 0
+    return float(response.t[np.argmax(reached)]) if np.any(reached) else None
+
+
+def rms_deviation(response: Response, baseline: Response) -> float:
+    """Root mean square of the depth difference between two runs on the same time grid [m].
+
+    Parameters
+    ----------
+    response : Response
+        A run, for example with measurement noise.
+    baseline : Response
+        The run to compare with, for example the same loop without noise, on the same time grid.
+
+    Returns
+    -------
+    float
+        ``sqrt(mean((z - z_baseline)**2))`` over the samples [m] (the true depths, not the measured ones).
+
+    Raises
+    ------
+    ValueError
+        If the two runs are not sampled at the same times.
+    TypeError
+        If either is not a `Response`.
+    """
+    for name, value in (("response", response), ("baseline", baseline)):
+        if not isinstance(value, Response):
+            raise TypeError(f"{name} must be a Response (from rl.simulate); got {type(value).__name__}")
+    if response.t.shape != baseline.t.shape or not np.array_equal(response.t, baseline.t):
+        raise ValueError(f"baseline must be sampled at the response's times; got {len(baseline.t)} samples to "
+                         f"{float(baseline.t[-1]):g} s against {len(response.t)} to {float(response.t[-1]):g} s")
+    return float(np.sqrt(np.mean((response.z - baseline.z) ** 2)))
 
 
 def critically_damped_settling_time(lam: float, band: float = 0.02) -> float:

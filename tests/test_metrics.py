@@ -119,3 +119,33 @@ def test_analytic_settling_time_matches_simulation(lam):
     assert response.u_cmd.max() < rl.NEROV.thrust_max
     assert rl.critically_damped_settling_time(lam) == pytest.approx(rl.step_metrics(response).settling_time,
                                                                     abs=0.006 / lam)
+
+
+def test_reach_time_is_the_first_sample_past_the_fraction_of_the_step():
+    # 1 - (1 + lam t) exp(-lam t) >= 0.98 from the first grid sample past the analytic 2 % time on.
+    response, t_in = critically_damped(0.1, 100.0)
+    assert rl.metrics.reach_time(response, 0.98) == pytest.approx(t_in)
+    assert rl.metrics.reach_time(response, 1.5) is None
+
+
+def test_reach_time_of_a_step_upwards():
+    # From 6 m up to 1 m (a step of -5 m): half way at (1 + x) exp(-x) = 1/2, x = lam t.
+    lam, dt = 0.2, 0.01
+    t = dt * np.arange(5001)
+    response = response_from(t, 6.0 - 5.0 * (1.0 - (1.0 + lam * t) * np.exp(-lam * t)), r=np.ones_like(t))
+    half = brentq(lambda x: (1 + x) * math.exp(-x) - 0.5, 0.1, 10.0) / lam
+    assert rl.metrics.reach_time(response, 0.5) == pytest.approx(dt * math.ceil(half / dt))
+    with pytest.raises(ValueError, match="fraction must be a finite number > 0"):
+        rl.metrics.reach_time(response, 0.0)
+
+
+def test_rms_deviation_of_an_offset_and_of_a_sine():
+    t = 0.01 * np.arange(4000)  # 40 s: 8 whole periods of 5 s
+    base = response_from(t, 1.0 - np.exp(-t))
+    assert rl.metrics.rms_deviation(response_from(t, base.z - 0.3), base) == pytest.approx(0.3, rel=1e-12)
+    wobble = response_from(t, base.z + 0.2 * np.sin(2 * np.pi * t / 5.0))
+    assert rl.metrics.rms_deviation(wobble, base) == pytest.approx(0.2 / math.sqrt(2), rel=1e-12)
+    with pytest.raises(ValueError, match="baseline must be sampled at the response's times"):
+        rl.metrics.rms_deviation(wobble, response_from(t[:-1], base.z[:-1]))
+    with pytest.raises(TypeError, match="baseline must be a Response"):
+        rl.metrics.rms_deviation(wobble, base.z)
