@@ -33,8 +33,8 @@ from .simulation import simulate
 from .specification import PAPER_SPECIFICATION
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["LAM", "INTEGRAL_RATIO", "MARGIN_STEP", "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants",
-           "shaped_move", "TwoDofDesign", "two_dof_design", "margin_frontier", "fastest_design", "MarginScan",
+__all__ = ["LAM", "INTEGRAL_RATIO", "RUN_TIME_CONSTANTS", "MARGIN_STEP", "MAX_THRUST_MARGIN", "MAX_SPEED_MARGIN",
+           "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants", "shaped_move", "two_dof_controller", "TwoDofDesign", "two_dof_design", "margin_frontier", "fastest_design", "MarginScan",
            "margin_scan"]
 
 LAM = 1.0
@@ -45,6 +45,10 @@ INTEGRAL_RATIO = 0.1
 """Integral gain of the outer loop as ``ki = INTEGRAL_RATIO m lam**3`` [N/(m s)]: a slow integral pole near
 ``-INTEGRAL_RATIO lam``, well below the FLC's double pole."""
 
+RUN_TIME_CONSTANTS = 40.0
+"""A 2-DOF run lasts the move plus this many FLC time constants ``1/lam``: time for the slow integral to unwind
+what it stored during the move."""
+
 MARGIN_STEP = 0.01
 """Resolution of the margins in the search of `margin_frontier` (fraction of the limit)."""
 
@@ -54,8 +58,14 @@ MASS_FACTORS = (0.8, 1.0, 1.2)
 DRAG_FACTORS = (0.7, 1.0, 1.3)
 """True drag over the controller's model drag in the robust case."""
 
-_MAX_MARGIN = 0.5
-_MAX_SPEED_MARGIN = 0.3
+MAX_THRUST_MARGIN = 0.5
+"""Largest thrust margin the search of `margin_frontier` tries (fraction of `thrust_max`)."""
+
+MAX_SPEED_MARGIN = 0.3
+"""Largest speed margin the search of `margin_frontier` tries (fraction of `speed_max`)."""
+
+_MAX_MARGIN = MAX_THRUST_MARGIN
+_MAX_SPEED_MARGIN = MAX_SPEED_MARGIN
 
 
 def mismatched_plants(vehicle: Vehicle | str, mass_factors=MASS_FACTORS, drag_factors=DRAG_FACTORS
@@ -213,6 +223,29 @@ def _reference(move: MinimumTimeMove) -> Reference:
     return move.as_reference()
 
 
+def two_dof_controller(vehicle: Vehicle | str, lam: float = LAM) -> Controller:
+    """The feedback of the 2-DOF design: the FLC on the nominal model and a slow integral outer loop.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The controller's model.
+    lam : float, optional
+        FLC gain > 0 [1/s]; default `LAM`.
+
+    Returns
+    -------
+    Controller
+        ``Controller(vehicle, lam, PID(0, INTEGRAL_RATIO m lam**3, 0))``.
+
+    Raises
+    ------
+    ValueError
+        If `lam` is not a finite number > 0 or the vehicle is unknown.
+    """
+    return _controller(get_vehicle(vehicle), positive("lam", lam, "1/s"))
+
+
 def _controller(vehicle: Vehicle, lam: float) -> Controller:
     return Controller(vehicle, lam, PID(0.0, INTEGRAL_RATIO * vehicle.mass * lam**3, 0.0))
 
@@ -245,15 +278,15 @@ def two_dof_design(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_marg
 
     Notes
     -----
-    The outer loop is ``PID(0, INTEGRAL_RATIO m lam**3, 0)``. Each run lasts the move plus ``40 / lam`` s, long
-    enough for the slow integral to unwind what it stored during the move.
+    The outer loop is ``PID(0, INTEGRAL_RATIO m lam**3, 0)`` (`two_dof_controller`). Each run lasts the move plus
+    ``RUN_TIME_CONSTANTS / lam`` s, long enough for the slow integral to unwind what it stored during the move.
     """
     vehicle = get_vehicle(vehicle)
     lam = positive("lam", lam, "1/s")
     plants = mismatched_plants(vehicle) if boolean("robust", robust) else (vehicle,)
     move = shaped_move(vehicle, distance, thrust_margin, speed_margin, plants=plants)
     reference, controller = _reference(move), _controller(vehicle, lam)
-    t_final = move.duration + 40.0 / lam
+    t_final = move.duration + RUN_TIME_CONSTANTS / lam
     metrics = tuple(step_metrics(simulate(p, controller, reference, t_final)) for p in plants)
     violations = tuple(tuple(PAPER_SPECIFICATION.violations(m)) for m in metrics)
     return TwoDofDesign(vehicle, move.distance, float(thrust_margin), float(speed_margin), bool(robust), move,
@@ -293,7 +326,7 @@ def _frontier(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> tu
         if (i, j) not in tried:
             thrust, speed = round(i * MARGIN_STEP, 10), round(j * MARGIN_STEP, 10)
             move = shaped_move(vehicle, distance, thrust, speed, plants=everything)
-            reference, t_final = _reference(move), move.duration + 40.0 / lam
+            reference, t_final = _reference(move), move.duration + RUN_TIME_CONSTANTS / lam
             metrics = {}
             for plant in list(plants):
                 metrics[plant] = step_metrics(simulate(plant, controller, reference, t_final))

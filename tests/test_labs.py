@@ -26,7 +26,7 @@ from PIL import Image
 from scipy.integrate import solve_ivp
 
 import rovlib as rl
-from rovlib import labs
+from rovlib import labs, twodof
 from rovlib.labs import readout, settings
 from rovlib.labs.render import Renderer, encode_png
 
@@ -296,9 +296,13 @@ def test_settings_are_consistent_data(lab):
                 assert p.default in p.options
             else:
                 assert p.low <= p.default <= p.high and p.step > 0
-        controller, t_final = lab.design(**lab.defaults(vehicle))
-        assert controller.model.name == vehicle
-        assert t_final in settings.RUN_LADDER
+        design = lab.design(**lab.defaults(vehicle))
+        controller, t_final = design
+        assert controller.model.name == vehicle and design.plants[0] is controller.model
+        if lab.readout == "step":
+            assert t_final in settings.RUN_LADDER and design.reference == design.step
+        else:
+            assert t_final == pytest.approx(design.move.duration + 40.0 / controller.lam, rel=1e-12)
 
 
 def test_settings_parameters_are_plain_json_data_for_the_web_labs():
@@ -308,7 +312,7 @@ def test_settings_parameters_are_plain_json_data_for_the_web_labs():
             assert json.loads(json.dumps(data)) == [{**d, "options": list(d["options"])} for d in data]
 
 
-@pytest.mark.parametrize("builder", BUILDERS, ids=lambda b: b.__name__)
+@pytest.mark.parametrize("builder", [*BUILDERS, labs.two_dof_lab], ids=lambda b: b.__name__)
 def test_controls_follow_the_settings(builder):
     lab = builder("NEROV")
     for p in lab.settings.parameters_for("NEROV"):
@@ -323,7 +327,8 @@ def test_controls_follow_the_settings(builder):
         elif isinstance(control, widgets.SelectionSlider):
             assert tuple(value for _, value in control.options) == p.options
         elif isinstance(control, widgets.Dropdown):
-            assert tuple(control.options) == p.options == tuple(rl.VEHICLES)
+            assert tuple(control.options) == p.options
+            assert p.options == (tuple(rl.VEHICLES) if p.name == "vehicle" else settings.MISMATCHES)
 
 
 def test_run_length_covers_eight_time_constants_and_the_travel():
@@ -365,3 +370,113 @@ def test_labs_use_no_private_attribute_of_another_object():
             if isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__"):
                 assert isinstance(node.value, ast.Name) and node.value.id == "self", \
                     f"{path.name}:{node.lineno} reads the private attribute {node.attr}"
+
+
+# --- the 2-DOF lab ------------------------------------------------------------------------------------------------
+
+def _two_dof_oracle(values):
+    """The 2-DOF design of `rovlib.twodof` at the lab's values, simulated here on the nominal and the chosen plant."""
+    vehicle = rl.get_vehicle(values["vehicle"])
+    design = twodof.two_dof_design(vehicle, values["step"], thrust_margin=values["thrust_margin"],
+                                   speed_margin=values["speed_margin"], lam=values["lam"], robust=values["robust"])
+    plant = [p for p in rl.mismatched_plants(vehicle) if p.name == f"{vehicle.name} ({values['mismatch']})"]
+    assert len(plant) == 1
+    runs = [rl.simulate(p, design.controller, design.reference, design.t_final) for p in (vehicle, plant[0])]
+    return design, [rl.step_metrics(run) for run in runs]
+
+
+def _assert_same_metrics(got, expected):
+    for name in ("overshoot_pct", "peak_speed", "peak_thrust", "saturated_fraction", "steady_state_error"):
+        assert getattr(got, name) == pytest.approx(getattr(expected, name), rel=1e-9, abs=1e-9), name
+    assert got.settling_time == expected.settling_time
+
+
+@pytest.mark.parametrize("values", [
+    {},
+    {"robust": True},
+    {"vehicle": "NEROV", "mismatch": "m x0.8, c x0.7", "thrust_margin": 0.0, "speed_margin": 0.0, "lam": 3.0},
+    {"vehicle": "RRC", "mismatch": "m x1.2, c x1.3", "robust": True, "step": 3.0, "lam": 0.3},
+], ids=["default", "robust", "nerov-no-margins", "rrc-robust-short"])
+def test_two_dof_lab_runs_rovlibs_design_on_both_plants(values):
+    lab = labs.two_dof_lab()
+    for name, value in values.items():
+        lab.controls[name].value = value
+    design, expected = _two_dof_oracle(lab.values)
+    assert lab.t_final == design.t_final and lab.design.minimum_time == design.minimum_time
+    assert lab.design.move == design.move and lab.controller.law == design.controller.law
+    if not values.get("robust"):
+        _assert_same_metrics(design.metrics[0], expected[0])   # two_dof_design's own check of the nominal plant
+    for got, want in zip(lab.plant_metrics, expected):
+        _assert_same_metrics(got, want)
+    html = lab.readout.value
+    for m in expected:
+        assert f"{m.overshoot_pct:.2f} %" in html
+        assert f"{m.peak_speed / m.speed_max:.3f} ({m.peak_speed:.3f} m/s)" in html
+        if m.settling_time is not None:
+            assert f"{m.settling_time / design.minimum_time:.3f}" in html
+    verdicts = [not rl.PAPER_SPECIFICATION.violations(m) for m in expected]
+    assert lab.passed == all(verdicts)
+    assert html.count("meets the paper's specification") == sum(verdicts)
+
+
+def test_two_dof_lab_every_control_over_its_range_gives_numbers_or_a_message():
+    lab = labs.two_dof_lab()
+    for name, widget in lab.controls.items():
+        default = widget.value
+        for value in _values(widget) if name != "mismatch" else list(widget.options):
+            widget.value = value
+            assert lab.message == "" and len(lab.plant_metrics) == 2, (name, value, lab.message)
+            html = lab.readout.value
+            assert "nan" not in html.lower() and "inf" not in html.replace("infeasible", "")
+            for m in lab.plant_metrics:
+                assert all(math.isfinite(x) for x in (m.overshoot_pct, m.peak_speed, m.peak_thrust))
+                assert m.peak_thrust <= m.thrust_max + 1e-9
+            assert lab.passed == (not any(rl.PAPER_SPECIFICATION.violations(m) for m in lab.plant_metrics))
+        widget.value = default
+
+
+def test_two_dof_lab_holds_the_chapters_robust_design_on_every_mismatch():
+    best = rl.fastest_design(rl.SIRI, robust=True)
+    lab = labs.two_dof_lab()
+    for name, value in (("robust", True), ("thrust_margin", best.thrust_margin),
+                        ("speed_margin", best.speed_margin), ("lam", best.lam)):
+        lab.controls[name].value = value
+    for mismatch in settings.MISMATCHES:
+        lab.controls["mismatch"].value = mismatch
+        assert lab.passed, (mismatch, [rl.PAPER_SPECIFICATION.violations(m) for m in lab.plant_metrics])
+        ratio = max(m.settling_time for m in lab.plant_metrics) / lab.design.minimum_time
+        assert ratio <= best.settling_ratio + 0.05 / lab.design.minimum_time
+
+
+def test_two_dof_lab_mismatches_are_rovlibs_plants_in_order():
+    for vehicle in rl.VEHICLES.values():
+        plants = rl.mismatched_plants(vehicle)
+        assert [p.name for p in plants] == [f"{vehicle.name} ({m})" for m in settings.MISMATCHES]
+        for mismatch, plant in zip(settings.MISMATCHES, plants):
+            design = settings.TWO_DOF_LAB.design(**{**settings.TWO_DOF_LAB.defaults(vehicle.name),
+                                                    "mismatch": mismatch})
+            assert design.plants == (vehicle, plant) and design.labels == ("nominal plant", mismatch)
+
+
+@pytest.mark.parametrize("bad, message", [({"thrust_margin": 1.0}, "thrust_margin"),
+                                          ({"speed_margin": -0.1}, "speed_margin"),
+                                          ({"lam": 0.0}, "lam"), ({"step": -1.0}, "distance"),
+                                          ({"mismatch": "m x2, c x1"}, "mismatch")])
+def test_two_dof_design_refuses_bad_values_naming_the_parameter(bad, message):
+    with pytest.raises(ValueError, match=message):
+        settings.TWO_DOF_LAB.design(**{**settings.TWO_DOF_LAB.defaults(), **bad})
+
+
+def test_two_dof_figure_draws_both_runs_and_blits_like_a_full_redraw():
+    lab = labs.two_dof_lab()
+    lab.controls["mismatch"].value = "m x0.8, c x0.7"
+    image = np.asarray(Image.open(io.BytesIO(lab.image.value)).convert("RGB"))
+    lab.controls["lam"].value = 0.3
+    changed = np.asarray(Image.open(io.BytesIO(lab.image.value)).convert("RGB"))
+    assert image.shape == changed.shape and np.mean(np.any(image != changed, axis=2)) > 0.001
+    renderer = Renderer(lab.responses, "2-DOF", lab.design.labels)
+    renderer.render(lab.responses, lab.t_final)
+    blitted = np.asarray(Image.open(io.BytesIO(renderer.render(lab.responses, lab.t_final))).convert("RGB"))
+    assert np.mean(np.any(blitted != renderer.full_redraw(), axis=2)) < 0.005
+    lines = renderer.figure.others[0]
+    np.testing.assert_array_equal(lines[0].get_ydata(), lab.responses[1].z)

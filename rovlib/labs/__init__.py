@@ -1,13 +1,14 @@
 """Interactive labs: move a design parameter and watch thrust, speed and settling time respond.
 
 Each builder returns a `Lab` whose controls (``lab.controls``, by parameter name) re-run it on every change: it
-designs the controller, simulates a step, measures it with `rovlib.step_metrics` and redraws one three-panel figure
+designs the controller, simulates a step (the 2-DOF lab: a shaped move, on the nominal plant and a mismatched
+one), measures it with `rovlib.step_metrics` and redraws one three-panel figure
 (depth against the reference, vertical speed against its limit, thrust with the saturation band shaded) above a
 readout that checks the run against `rovlib.PAPER_SPECIFICATION` (``lab.specification``; ``lab.passed``).
 
 The package's modules:
 
-* `rovlib.labs.settings`: the four labs as data (parameters, ranges, defaults, designs, run length), the single
+* `rovlib.labs.settings`: the labs as data (parameters, ranges, defaults, designs, run length), the single
   source of the ipywidgets labs and of the static JavaScript labs;
 * `rovlib.labs.controls`: one ipywidgets control per parameter;
 * `rovlib.labs.render`: the figure, its axis limits and the blitting PNG renderer;
@@ -18,10 +19,10 @@ The package's modules:
 
 from __future__ import annotations
 
-from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB
+from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, TWO_DOF_LAB
 from .widget import Lab
 
-__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab"]
+__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:
@@ -106,3 +107,26 @@ def lqr_lab(vehicle: str = "SIRI") -> Lab:
     Lab
     """
     return Lab(LQR_LAB, vehicle)
+
+
+def two_dof_lab(vehicle: str = "SIRI") -> Lab:
+    """The 2-DOF design of chapter 8: a shaped minimum-time move fed forward through the FLC, integral feedback.
+
+    Controls: ``thrust_margin`` (0 to 0.5) and ``speed_margin`` (0 to 0.3), the fractions of the thrust and speed
+    limits the shaped move keeps free (`rovlib.twodof.shaped_move`); ``lam`` (0.1 to 4 1/s, log); ``step`` (the
+    distance, 1 to 20 m); ``vehicle``; ``mismatch``, the plant shown next to the nominal one (true mass and drag
+    over the model's, one of the nine `rovlib.mismatched_plants`); and ``robust``, whether the move is shaped for
+    all nine plants. Each run is `rovlib.simulate` of the design's controller and reference on one plant, as
+    `rovlib.twodof.two_dof_design` checks it; the readout gives t_s / T_min, the overshoot and the peak speed of
+    both runs, marked against `rovlib.PAPER_SPECIFICATION`. ``lab.passed`` is True when both runs meet it.
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(TWO_DOF_LAB, vehicle)

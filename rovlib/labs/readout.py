@@ -1,5 +1,8 @@
 """The HTML readout under a lab's figure. It only formats: every number it shows is computed by the caller.
 
+A step lab's readout (`readout_html`) shows one run; the 2-DOF lab's (`plants_html`) shows the runs on its plants
+side by side, with the settling time over T_min.
+
 The readout lists overshoot, steady-state error, peak speed, 2 % settling time, peak thrust and the saturated
 share of the run, marks each clause of the lab's `rovlib.Specification` pass or fail from the specification's own
 ``violations`` (one message per broken clause, starting with the clause's name), and states the verdict with the
@@ -21,9 +24,10 @@ if TYPE_CHECKING:
     from ..metrics import StepMetrics
     from ..specification import Specification
     from ..vehicles import Vehicle
+    from .settings import LabDesign
 
 __all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
-           "design_summary"]
+           "design_summary", "plants_html", "two_dof_summary"]
 
 PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 """Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
@@ -165,3 +169,98 @@ def design_summary(controller: Controller, poles: np.ndarray, initial_thrust: fl
                      f"k<sub>p</sub> = {classic.kp:.3g}, k<sub>i</sub> = {classic.ki:.3g}, "
                      f"k<sub>d</sub> = {classic.kd:.3g}.")
     return " ".join(parts)
+
+
+def _ratio(value: float | None, limit: float) -> str:
+    return "&ndash;" if value is None else f"{value / limit:.3f}"
+
+
+def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics], violations: Sequence[Sequence[str]],
+                limits: dict[str, str], message: str = "", summary: str = "") -> str:
+    """The readout of a lab that runs one reference on several plants (the 2-DOF lab), as HTML.
+
+    One column per plant: t_s / T_min, 2 % settling time, overshoot, peak speed over its limit, peak thrust over
+    its limit, the saturated share of the run and the final error, each clause of the specification marked pass
+    or fail, then each plant's verdict with the specification's messages.
+
+    Parameters
+    ----------
+    design : LabDesign or None
+        The design run (its plants, labels, run length and `minimum_time`); None when the setting was infeasible
+        (only `message` and `summary` show).
+    metrics : sequence of StepMetrics
+        Metrics of each plant's run, in the order of ``design.plants``; empty when infeasible.
+    violations : sequence of sequence of str
+        ``specification.violations(m)`` for each of `metrics`.
+    limits : dict of str to str
+        The specification's limit per clause of `CLAUSES` (`specification_limits`).
+    message : str, optional
+        A warning, plain text (it is escaped); default none.
+    summary : str, optional
+        The design line under the table (HTML, from `two_dof_summary`).
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    parts = []
+    if message:
+        parts.append(f'<p style="color:{ERROR_COLOR}"><b>&#9888; {html.escape(message)}</b></p>')
+    if design is not None and metrics:
+        t_min = design.minimum_time
+        rows = [("t<sub>s</sub> / T<sub>min</sub>", None, "as small as possible",
+                 [_ratio(m.settling_time, t_min) for m in metrics]),
+                ("2 % settling time", "settling", limits.get("settling", ""),
+                 [f"{m.settling_time:.2f} s" if m.settling_time is not None else "not settled" for m in metrics]),
+                ("overshoot", "overshoot", limits.get("overshoot", ""),
+                 [f"{m.overshoot_pct:.2f} %" for m in metrics]),
+                ("peak speed / limit", "speed", limits.get("speed", ""),
+                 [f"{m.peak_speed / m.speed_max:.3f} ({m.peak_speed:.3f} m/s)" for m in metrics]),
+                ("peak thrust / limit", None, f"thrust limit {design.plants[0].thrust_max:.1f} N",
+                 [f"{m.peak_thrust / m.thrust_max:.3f}" for m in metrics]),
+                ("thrust saturated", "saturation", limits.get("saturation", "allowed"),
+                 [f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never"
+                  for m in metrics]),
+                ("final error", "steady-state error", limits.get("steady-state error", ""),
+                 [f"{100 * m.steady_state_error:.2f} cm" for m in metrics])]
+        head = "".join(f"<th>{html.escape(label)}</th>" for label in design.labels)
+        cells = []
+        for label, clause, limit, values in rows:
+            marked = [f"{value} {_mark(clause, v) if clause in limits else ''}".strip()
+                      for value, v in zip(values, violations)]
+            cells.append(f"<tr><td>{label}</td><td>{limit}</td>"
+                         + "".join(f"<td style='text-align:right'>{x}</td>" for x in marked) + "</tr>")
+        verdicts = []
+        for label, v in zip(design.labels, violations):
+            verdict = ("meets the paper's specification" if not v
+                       else "fails it: " + "; ".join(html.escape(x) for x in v))
+            verdicts.append(f"{html.escape(label)} {verdict}.")
+        parts.append(f"<p><b>{' '.join(verdicts)}</b> {design.plants[0].name}, {design.step:g} m move, "
+                     f"T<sub>min</sub> = {t_min:.2f} s, run of {design.t_final:.0f} s.</p>")
+        parts.append("<table style='border-collapse:collapse;font-size:90%'><tr><th style='text-align:left'>"
+                     "metric</th><th style='text-align:left'>paper's specification</th>" + head + "</tr>"
+                     + "".join(cells) + "</table>")
+    parts.append(f"<p style='font-size:85%'>{summary}</p>")
+    return "".join(parts)
+
+
+def two_dof_summary(design: LabDesign) -> str:
+    """The design line of the 2-DOF lab: the shaped move, its limits and the feedback.
+
+    Parameters
+    ----------
+    design : LabDesign
+        The 2-DOF lab's design (its `move` and `controller`).
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    move, controller = design.move, design.controller
+    shaped = "the nine mismatched plants" if design.robust else "the nominal plant"
+    return (f"Reference: the {move.kind} move for {shaped}, T = {move.duration:.2f} s, thrust &le; "
+            f"{move.vehicle.thrust_max:.1f} N, speed &le; {move.vehicle.speed_max:.3f} m/s. Feedback: FLC "
+            f"&lambda; = {controller.lam:.3g} 1/s with an integral k<sub>i</sub> = {controller.outer.ki:.3g} "
+            f"N/(m s).")

@@ -6,7 +6,8 @@ builds its figure once and, on each change, updates the line data in place (`rov
 snaps the axis limits to a short ladder of round values (`axis_limits`), and *blits*: the figure without its
 moving lines (axes, ticks, labels, legend, limit lines) is rendered once per distinct set of limits and cached; a
 change restores that background and draws only the moving artists (reference, depth, speed, thrust, saturation
-shading) before encoding the pixels as PNG with Pillow (`encode_png`). Snapped limits also keep the axes still
+shading, and the runs on further plants a lab compares) before encoding the pixels as PNG with Pillow
+(`encode_png`). Snapped limits also keep the axes still
 while a slider is dragged, which makes changes easier to see. ``bench/labs.py`` measures the result in a real
 kernel.
 """
@@ -26,11 +27,10 @@ from matplotlib.transforms import Bbox
 from PIL import Image
 
 from .. import plotting
+from ..simulation import Response
 
 if TYPE_CHECKING:
     from matplotlib.text import Text
-
-    from ..simulation import Response
 
 __all__ = ["nice_up", "axis_limits", "encode_png", "LabFigure", "Renderer"]
 
@@ -120,15 +120,22 @@ def encode_png(rgba: np.ndarray) -> bytes:
     return buffer.getvalue()
 
 
+def _runs(responses: Response | Sequence[Response]) -> tuple[Response, ...]:
+    return (responses,) if isinstance(responses, Response) else tuple(responses)
+
+
 class LabFigure:
     """A lab's `rovlib.plotting.ResponseFigure` with one legend above the panels and a title it can change.
 
     Parameters
     ----------
-    response : Response
-        The first response drawn.
+    response : Response or sequence of Response
+        The first response drawn, or one per plant of a lab that compares plants (the first is the nominal one,
+        drawn as `rovlib.plotting.plot_response` does; each further one gets its own colour and line style).
     title : str
         Title above the legend.
+    labels : sequence of str, optional
+        A legend label per response, when there are several; default none.
     top : float, optional
         Top of the panels as a fraction of the figure height; default 0.875.
     title_size : float, optional
@@ -142,28 +149,71 @@ class LabFigure:
         The figure, not registered with pyplot: the inline backend never displays it on its own.
     title : matplotlib.text.Text
         The title artist (``set_text`` changes it).
+    others : list of tuple of Line2D
+        The depth, speed and thrust lines of each response after the first.
     """
 
-    def __init__(self, response: Response, title: str, *, top: float = 0.875, title_size: float = 11.0) -> None:
-        self.response_figure = figure = plotting.plot_response(response)
+    def __init__(self, response: Response | Sequence[Response], title: str, labels: Sequence[str] | None = None,
+                 *, top: float = 0.875, title_size: float = 11.0) -> None:
+        runs = _runs(response)
+        several = len(runs) > 1 and labels is not None
+        self.response_figure = figure = plotting.plot_response(runs[0], label=labels[0] if several else None)
         self.fig = fig = figure.fig
         plt.close(fig)
-        handles = []
+        self.others = []
+        for k, run in enumerate(runs[1:], start=1):
+            style = {"color": plotting.COLORS[k + 1], "linestyle": plotting.LINESTYLES[k % 4]}
+            ax_z, ax_w, ax_u = figure.axes
+            self.others.append((ax_z.plot(run.t, run.z, linewidth=1.6, label=labels[k] if several else None,
+                                          zorder=2, **style)[0],
+                                ax_w.plot(run.t, run.w, linewidth=1.4, **style)[0],
+                                ax_u.plot(run.t, run.u, linewidth=1.4, **style)[0]))
+        handles, seen = [], set()
         for ax in figure.axes:
             if ax.get_legend() is not None:
                 ax.get_legend().remove()
-            handles += [h for h, label in zip(*ax.get_legend_handles_labels()) if label != "saturated"]
+            for h, label in zip(*ax.get_legend_handles_labels()):
+                if label != "saturated" and label not in seen:
+                    seen.add(label)
+                    handles.append(h)
         handles.append(Patch(**plotting.SATURATION, label="saturated"))
         fig.set_layout_engine(None)
         fig.subplots_adjust(left=0.13, right=0.98, top=top, bottom=0.085, hspace=0.2)
-        fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, top + 0.07), ncol=len(handles),
-                   fontsize=8, frameon=False, handlelength=1.8, columnspacing=1.0)
+        fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, top + 0.07),
+                   ncol=len(handles) if len(handles) <= 6 else (len(handles) + 1) // 2, fontsize=8, frameon=False,
+                   handlelength=1.8, columnspacing=1.0)
         self.title: Text = fig.suptitle(title, y=0.99, fontsize=title_size)
 
     @property
     def moving(self) -> list:
-        """The artists that change with the response: saturation shading, reference, depth, speed, thrust."""
-        return [self.response_figure.lines[key] for key in _MOVING]
+        """The artists that change with the response: saturation shading, reference, depth, speed, thrust (and
+        the lines of the further responses)."""
+        return [self.response_figure.lines[key] for key in _MOVING] + [line for lines in self.others
+                                                                      for line in lines]
+
+    def update(self, responses: Sequence[Response], limits: tuple) -> None:
+        """Put new responses (as many as the figure was built with) into the lines, and set the axis limits.
+
+        Parameters
+        ----------
+        responses : sequence of Response
+            The first is drawn as `rovlib.plotting.ResponseFigure.update` draws it; the others into `others`. With
+            several, the thrust panel shades the times when any of them saturates (they share a time grid).
+        limits : tuple
+            ``(xlim, zlim, wlim, ulim)`` (`axis_limits`).
+        """
+        self.response_figure.update(responses[0], limits)
+        for run, (z, w, u) in zip(responses[1:], self.others):
+            z.set_data(run.t, run.z)
+            w.set_data(run.t, run.w)
+            u.set_data(run.t, run.u)
+        if self.others:
+            lines, first = self.response_figure.lines, responses[0]
+            u_max = first.vehicle.thrust_max
+            saturated = np.any([np.abs(run.u_cmd) > u_max for run in responses], axis=0)
+            lines.pop("shade").remove()
+            lines["shade"] = self.response_figure.axes[2].fill_between(
+                first.t, -u_max, u_max, where=saturated, **plotting.SATURATION, step="mid")
 
 
 class Renderer:
@@ -176,10 +226,12 @@ class Renderer:
 
     Parameters
     ----------
-    response : Response
-        The first response, which builds the figure.
+    response : Response or sequence of Response
+        The first response, which builds the figure; or one per plant of a lab that compares plants.
     title : str
         Title of the figure.
+    labels : sequence of str, optional
+        Legend labels of the responses, when there are several.
 
     Attributes
     ----------
@@ -189,8 +241,9 @@ class Renderer:
         Its canvas; ``numpy.asarray(canvas.buffer_rgba())`` holds the last rendered pixels.
     """
 
-    def __init__(self, response: Response, title: str) -> None:
-        self.figure = LabFigure(response, title)
+    def __init__(self, response: Response | Sequence[Response], title: str,
+                 labels: Sequence[str] | None = None) -> None:
+        self.figure = LabFigure(response, title, labels)
         fig = self.figure.fig
         self.canvas = FigureCanvasAgg(fig)
         width, height = fig.bbox.width, fig.bbox.height
@@ -201,13 +254,14 @@ class Renderer:
         self._cache: list[OrderedDict] = [OrderedDict() for _ in axes]
         self._top = None
 
-    def render(self, response: Response, t_final: float) -> bytes:
+    def render(self, response: Response | Sequence[Response], t_final: float) -> bytes:
         """Draw `response` on a time axis to `t_final` [s] and return the figure as PNG.
 
         Parameters
         ----------
-        response : Response
-            The response to show; its vehicle sets the limit lines.
+        response : Response or sequence of Response
+            The response to show, or as many as the figure was built with; the (first) vehicle sets the limit
+            lines.
         t_final : float
             End of the time axis [s].
 
@@ -218,12 +272,13 @@ class Renderer:
         """
         figure, canvas = self.figure, self.canvas
         axes = figure.response_figure.axes
-        limits = axis_limits([response], t_final)
-        figure.response_figure.update(response, limits)
+        runs = _runs(response)
+        limits = axis_limits(runs, t_final)
+        figure.update(runs, limits)
         moving = figure.moving
         for artist in moving:
             artist.set_animated(True)
-        vehicle = response.vehicle
+        vehicle = runs[0].vehicle
         keys = [(limits[0], limits[1]), (limits[0], limits[2], vehicle.speed_max),
                 (limits[0], limits[3], vehicle.thrust_max)]
         if self._top is None:

@@ -1,4 +1,4 @@
-"""The four labs as data: their parameters, their designs and the length of their runs.
+"""The labs as data: their parameters, their designs and the length of their runs.
 
 This module is the single source of what a lab is. The ipywidgets labs (`rovlib.labs.widget`) build their sliders
 from it, and the static JavaScript labs of the HTML book their configuration (`rovlib.labs.web`). A lab is a
@@ -6,11 +6,14 @@ from it, and the static JavaScript labs of the HTML book their configuration (`r
 
 * its `Parameter` list: name (the keyword of the design function), label, range, step, default, unit and whether
   the slider is logarithmic, or a tuple of options for a discrete choice;
-* its design function ``design(**values) -> (Controller, t_final)``, which raises `ValueError` for an infeasible
-  setting (a pole with Re >= 0, an LQR without a stabilizing solution);
-* the run-length rule, `run_length`, shared by all four.
+* its design function ``design(**values) -> LabDesign``, which raises `ValueError` for an infeasible setting (a
+  pole with Re >= 0, an LQR without a stabilizing solution);
+* the run-length rule: `run_length` for the four step labs, the 2-DOF design's own for `TWO_DOF_LAB`.
 
-Every lab simulates a step of ``values["step"]`` metres on the controller's model (the model is exact in a lab).
+A `LabDesign` says what the lab runs: the controller, the reference (a step of ``values["step"]`` metres, or the
+2-DOF lab's shaped move), the plants it is simulated on (the controller's model in the step labs, where the model
+is exact; the nominal plant and a chosen mismatch in the 2-DOF lab), the run length and the output grid. It
+unpacks like the pair ``(controller, t_final)``.
 
 >>> controller, t_final = FLC_LAB.design(lam=0.1, step=8.0, vehicle="SIRI")
 >>> controller.lam, t_final
@@ -26,22 +29,31 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from .. import twodof
 from ..designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from ..laws import PID, Controller
+from ..optimal import minimum_time
 from ..vehicles import VEHICLES, get_vehicle
 
 if TYPE_CHECKING:
+    from ..optimal import MinimumTimeMove
+    from ..references import Reference
     from ..vehicles import Vehicle
 
-__all__ = ["Parameter", "LabSettings", "LAM", "DT", "RUN_LADDER", "TIME_CONSTANTS", "TRAVEL_FACTOR",
-           "closed_loop_poles", "run_length", "pair_poles", "weight_stops", "ziegler_nichols_pid",
-           "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB", "LABS"]
+__all__ = ["Parameter", "LabDesign", "LabSettings", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER", "TIME_CONSTANTS",
+           "TRAVEL_FACTOR", "MISMATCHES", "closed_loop_poles", "run_length", "step_design", "pair_poles",
+           "weight_stops", "ziegler_nichols_pid", "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB",
+           "TWO_DOF_LAB", "LABS"]
 
 LAM = 0.1
 """FLC gain of the state-feedback labs, the paper's lambda [1/s]. Their closed-loop poles do not depend on it."""
 
 DT = 0.2
-"""Output grid of the lab simulations [s]: fine enough for the metrics, small enough to stay fast."""
+"""Output grid of the step labs' simulations [s]: fine enough for the metrics, small enough to stay fast."""
+
+TWO_DOF_DT = 0.05
+"""Output grid of the 2-DOF lab [s]: `rovlib.simulate`'s default, the grid of `rovlib.two_dof_design`'s checks.
+Its settling times sit near T_min, where the step labs' grid would read them to only about 1 %."""
 
 RUN_LADDER = (30.0, 60.0, 120.0, 240.0, 480.0)
 """The run lengths a lab chooses from [s]: the shortest that covers `run_length`'s wanted time, else the last."""
@@ -96,6 +108,53 @@ class Parameter:
 
 
 @dataclass(frozen=True)
+class LabDesign:
+    """What a lab runs at one setting: the controller, its reference, the plants, the run length and grid.
+
+    Unpacks like ``(controller, t_final)``.
+
+    Attributes
+    ----------
+    controller : Controller
+        The controller; its model is the nominal plant.
+    t_final : float
+        Length of each run [s].
+    reference : Reference or float
+        The reference every run follows: a step size [m] or a `rovlib.Reference` (the 2-DOF lab's shaped move).
+    plants : tuple of Vehicle
+        The plants simulated, the nominal one first.
+    labels : tuple of str
+        A name for each plant's run, for the legend and the readout.
+    dt : float
+        Output grid of the runs [s].
+    move : MinimumTimeMove or None
+        The shaped move the reference follows (2-DOF lab); None for a step.
+    minimum_time : float or None
+        T_min of the nominal vehicle over the same distance [s] (2-DOF lab); None for a step lab.
+    robust : bool
+        Whether the reference is shaped for the nine `rovlib.mismatched_plants` (2-DOF lab).
+    """
+
+    controller: Controller
+    t_final: float
+    reference: Reference | float
+    plants: tuple[Vehicle, ...]
+    labels: tuple[str, ...]
+    dt: float = DT
+    move: MinimumTimeMove | None = None
+    minimum_time: float | None = None
+    robust: bool = False
+
+    def __iter__(self):
+        return iter((self.controller, self.t_final))
+
+    @property
+    def step(self) -> float:
+        """The depth change of the runs [m]."""
+        return float(self.reference) if isinstance(self.reference, (int, float)) else self.reference.final_depth
+
+
+@dataclass(frozen=True)
 class LabSettings:
     """A lab as data: its parameters and its design.
 
@@ -108,22 +167,27 @@ class LabSettings:
     parameters : tuple of Parameter
         The controls, in display order; their defaults are those of the initial vehicle SIRI.
     design : callable
-        ``design(**values) -> (Controller, t_final)``, with one keyword per parameter; raises `ValueError` for
-        an infeasible setting.
+        ``design(**values) -> LabDesign``, with one keyword per parameter; raises `ValueError` for an infeasible
+        setting.
     initial : callable or None
         ``initial(vehicle) -> dict`` of defaults that depend on the initial vehicle (the PID lab starts at that
         vehicle's Ziegler-Nichols gains); None when no default does.
     classic : callable or None
         ``classic(**values) -> PID``: a classic tuning the readout shows next to the reader's gains (the PID
         lab's Ziegler-Nichols gains for the current vehicle and lambda); None for no such tuning.
+    readout : str
+        ``"step"``: one run's metrics against the specification (`rovlib.labs.readout.readout_html`);
+        ``"plants"``: the runs on the design's plants side by side, with t_s / T_min
+        (`rovlib.labs.readout.plants_html`).
     """
 
     name: str
     title: str
     parameters: tuple[Parameter, ...]
-    design: Callable[..., tuple[Controller, float]]
+    design: Callable[..., LabDesign]
     initial: Callable[[Vehicle], dict] | None = None
     classic: Callable[..., PID] | None = None
+    readout: str = "step"
 
     def parameters_for(self, vehicle: Vehicle | str = "SIRI") -> tuple[Parameter, ...]:
         """The parameters with the defaults of a lab that starts on `vehicle`.
@@ -211,6 +275,23 @@ def run_length(controller: Controller, step: float) -> float:
     return next((t for t in RUN_LADDER if t >= wanted), RUN_LADDER[-1])
 
 
+def step_design(controller: Controller, step: float) -> LabDesign:
+    """The `LabDesign` of a step lab: a step of `step` on the controller's model, for `run_length`.
+
+    Parameters
+    ----------
+    controller : Controller
+        The lab's controller.
+    step : float
+        Step size [m].
+
+    Returns
+    -------
+    LabDesign
+    """
+    return LabDesign(controller, run_length(controller, step), step, (controller.model,), (controller.model.name,))
+
+
 def pair_poles(omega_n: float, zeta: float, integral_pole: float) -> list[complex | float]:
     """A pole pair of natural frequency `omega_n` [rad/s] and damping `zeta`, and a real pole at ``-integral_pole``.
 
@@ -279,9 +360,8 @@ def _lam(high: float) -> Parameter:
 
 # --- FLC alone --------------------------------------------------------------------------------------------------
 
-def _flc_design(lam: float, step: float, vehicle: str) -> tuple[Controller, float]:
-    controller = Controller(get_vehicle(vehicle), lam)
-    return controller, run_length(controller, step)
+def _flc_design(lam: float, step: float, vehicle: str) -> LabDesign:
+    return step_design(Controller(get_vehicle(vehicle), lam), step)
 
 
 FLC_LAB = LabSettings(name="flc", title="FLC alone", parameters=(_lam(1.0), STEP, VEHICLE), design=_flc_design)
@@ -315,9 +395,8 @@ def _pid_initial(vehicle: Vehicle) -> dict:
 
 
 def _pid_design(kp: float, ki: float, kd: float, lam: float, step: float, vehicle: str,
-                anti_windup: bool) -> tuple[Controller, float]:
-    controller = Controller(get_vehicle(vehicle), lam, PID(kp, ki, kd), anti_windup=anti_windup)
-    return controller, run_length(controller, step)
+                anti_windup: bool) -> LabDesign:
+    return step_design(Controller(get_vehicle(vehicle), lam, PID(kp, ki, kd), anti_windup=anti_windup), step)
 
 
 def _pid_classic(*, vehicle: str, lam: float, **_) -> PID:
@@ -340,11 +419,10 @@ PID_LAB = LabSettings(
 # --- FLC + pole placement ---------------------------------------------------------------------------------------
 
 def _pole_placement_design(omega_n: float, zeta: float, integral_pole: float, step: float,
-                           vehicle: str) -> tuple[Controller, float]:
+                           vehicle: str) -> LabDesign:
     vehicle = get_vehicle(vehicle)
     outer = pole_placement(vehicle, LAM, pair_poles(omega_n, zeta, integral_pole))  # ValueError if not placeable
-    controller = Controller(vehicle, LAM, outer)
-    return controller, run_length(controller, step)
+    return step_design(Controller(vehicle, LAM, outer), step)
 
 
 POLE_PLACEMENT_LAB = LabSettings(
@@ -361,10 +439,9 @@ POLE_PLACEMENT_LAB = LabSettings(
 # --- FLC + LQR --------------------------------------------------------------------------------------------------
 
 def _lqr_design(q_depth: float, q_speed: float, q_integral: float, R: float, step: float,
-                vehicle: str) -> tuple[Controller, float]:
+                vehicle: str) -> LabDesign:
     vehicle = get_vehicle(vehicle)
-    controller = Controller(vehicle, LAM, lqr(vehicle, LAM, [q_depth, q_speed, q_integral], R))
-    return controller, run_length(controller, step)
+    return step_design(Controller(vehicle, LAM, lqr(vehicle, LAM, [q_depth, q_speed, q_integral], R)), step)
 
 
 def _weight(name: str, label: str, unit: str, low: int, high: int, default: float, zero: bool) -> Parameter:
@@ -383,5 +460,41 @@ LQR_LAB = LabSettings(
     design=_lqr_design)
 """FLC + LQR: the diagonal of Q and R on 1-2-5 stops (0 included for Q); lambda fixed at `LAM`."""
 
-LABS = {lab.name: lab for lab in (FLC_LAB, PID_LAB, POLE_PLACEMENT_LAB, LQR_LAB)}
-"""The four labs by name."""
+# --- 2-DOF: shaped reference, FLC feedforward, integral feedback ------------------------------------------------
+
+MISMATCHES = tuple(f"m x{km:g}, c x{kc:g}" for km in twodof.MASS_FACTORS for kc in twodof.DRAG_FACTORS)
+"""The 2-DOF lab's choice of mismatch: true mass and drag over the model's, in the order of
+`rovlib.mismatched_plants` (whose plants are named ``"SIRI (m x1.2, c x0.7)"``)."""
+
+
+def _two_dof_design(thrust_margin: float, speed_margin: float, lam: float, step: float, vehicle: str,
+                    mismatch: str, robust: bool) -> LabDesign:
+    vehicle = get_vehicle(vehicle)
+    if mismatch not in MISMATCHES:
+        raise ValueError(f"mismatch must be one of {list(MISMATCHES)}; got {mismatch!r}")
+    controller = twodof.two_dof_controller(vehicle, lam)
+    plants = twodof.mismatched_plants(vehicle)
+    move = twodof.shaped_move(vehicle, step, thrust_margin, speed_margin, plants=plants if robust else None)
+    plant = plants[MISMATCHES.index(mismatch)]
+    return LabDesign(controller, move.duration + twodof.RUN_TIME_CONSTANTS / controller.lam, move.as_reference(),
+                     (vehicle, plant), ("nominal plant", mismatch), TWO_DOF_DT, move,
+                     minimum_time(vehicle, step).duration, robust)
+
+
+TWO_DOF_LAB = LabSettings(
+    name="two_dof", title="2-DOF: shaped reference + FLC + integral",
+    parameters=(Parameter("thrust_margin", "thrust margin μ_u", 0.1, low=0.0, high=twodof.MAX_THRUST_MARGIN,
+                          step=twodof.MARGIN_STEP),
+                Parameter("speed_margin", "speed margin μ_w", 0.1, low=0.0, high=twodof.MAX_SPEED_MARGIN,
+                          step=twodof.MARGIN_STEP),
+                Parameter("lam", "FLC gain λ", twodof.LAM, "1/s", low=0.1, high=4.0, step=0.05, log=True),
+                STEP, VEHICLE,
+                Parameter("mismatch", "mismatched plant", "m x1.2, c x0.7", options=MISMATCHES),
+                Parameter("robust", "reference shaped for the nine plants", False, options=(False, True))),
+    design=_two_dof_design, readout="plants")
+"""2-DOF: the thrust and speed margins of the shaped move (fractions of the limits, up to the search's bounds in
+`rovlib.twodof`), lambda (0.1 to 4 1/s, log), the distance, the vehicle, the mismatched plant shown next to the
+nominal one and whether the move is shaped for all nine plants (`rovlib.twodof.shaped_move`)."""
+
+LABS = {lab.name: lab for lab in (FLC_LAB, PID_LAB, POLE_PLACEMENT_LAB, LQR_LAB, TWO_DOF_LAB)}
+"""The labs by name."""

@@ -1,9 +1,10 @@
 """`Lab`, the interactive lab: sliders, one figure and a readout, re-run on every change.
 
 Setting a control's value re-runs the lab synchronously: it designs the controller (the lab's
-`rovlib.labs.settings.LabSettings.design`), simulates the step on the controller's model, measures it with
-`rovlib.step_metrics`, checks it against `rovlib.PAPER_SPECIFICATION`, redraws the figure (`rovlib.labs.render`) and
-the readout (`rovlib.labs.readout`). An infeasible setting shows its message in red and leaves the controls alive;
+`rovlib.labs.settings.LabSettings.design`, which gives a `rovlib.labs.settings.LabDesign`), simulates the design's
+reference on each of its plants (the controller's model in the step labs; the nominal plant and a chosen mismatch
+in the 2-DOF lab), measures each run with `rovlib.step_metrics`, checks it against `rovlib.PAPER_SPECIFICATION`,
+redraws the figure (`rovlib.labs.render`) and the readout (`rovlib.labs.readout`). An infeasible setting shows its message in red and leaves the controls alive;
 an unstable linear loop is simulated anyway and flagged.
 
 The lab is a plain `ipywidgets.VBox` that observes its controls: no output area, so nothing is printed, in a
@@ -24,7 +25,7 @@ from ..tables import format_poles
 from . import readout
 from .controls import controls as make_controls
 from .render import Renderer
-from .settings import DT, closed_loop_poles
+from .settings import closed_loop_poles
 
 if TYPE_CHECKING:
     from ..laws import Controller
@@ -32,7 +33,7 @@ if TYPE_CHECKING:
     from ..simulation import Response
     from ..specification import Specification
     from ..vehicles import Vehicle
-    from .settings import LabSettings
+    from .settings import LabDesign, LabSettings
 
 __all__ = ["Lab"]
 
@@ -40,7 +41,7 @@ __all__ = ["Lab"]
 class Lab(widgets.VBox):
     """An interactive lab: its controls, the figure (an `ipywidgets.Image`) and a readout (an `ipywidgets.HTML`).
 
-    Built by `rovlib.labs.flc_lab`, `pid_lab`, `pole_placement_lab` and `lqr_lab`. Setting a control's ``value``
+    Built by `rovlib.labs.flc_lab`, `pid_lab`, `pole_placement_lab`, `lqr_lab` and `two_dof_lab`. Setting a control's ``value``
     re-runs the lab synchronously; the attributes below then hold the latest results.
 
     Parameters
@@ -58,6 +59,8 @@ class Lab(widgets.VBox):
         The controls by parameter name: the public way to move a slider (``lab.controls["lam"].value = 0.2``).
     specification : Specification
         The specification the lab applies, `rovlib.PAPER_SPECIFICATION`.
+    design : LabDesign or None
+        The latest design (controller, reference, plants, run length); None when the setting was infeasible.
     controller : Controller or None
         The latest controller; None when the latest setting was infeasible.
     t_final : float or None
@@ -65,9 +68,13 @@ class Lab(widgets.VBox):
     poles : ndarray or None
         Linear closed-loop poles of the latest controller [1/s].
     response : Response or None
-        The latest simulated response.
+        The latest simulated response on the first (nominal) plant.
     metrics : StepMetrics or None
         Its metrics; None when the latest setting was infeasible.
+    responses : tuple of Response
+        The latest responses, one per plant of the design (empty when infeasible).
+    plant_metrics : tuple of StepMetrics
+        Their metrics, in the same order.
     message : str
         The latest warning or error ("" if none).
     image : ipywidgets.Image
@@ -82,11 +89,14 @@ class Lab(widgets.VBox):
         self.specification: Specification = PAPER_SPECIFICATION
         self.image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%", height="auto"))
         self.readout = widgets.HTML()
+        self.design: LabDesign | None = None
         self.controller: Controller | None = None
         self.t_final: float | None = None
         self.poles: np.ndarray | None = None
         self.response: Response | None = None
         self.metrics: StepMetrics | None = None
+        self.responses: tuple[Response, ...] = ()
+        self.plant_metrics: tuple[StepMetrics, ...] = ()
         self.message = ""
         self._renderer: Renderer | None = None
         super().__init__(children=[*self.controls.values(), self.image, self.readout])
@@ -101,8 +111,9 @@ class Lab(widgets.VBox):
 
     @property
     def passed(self) -> bool:
-        """Whether the latest run meets `specification`: ``not specification.violations(metrics)``."""
-        return self.metrics is not None and not self.specification.violations(self.metrics)
+        """Whether every run of the latest setting meets `specification` (for a step lab, its one run:
+        ``not specification.violations(metrics)``)."""
+        return bool(self.plant_metrics) and not any(self.specification.violations(m) for m in self.plant_metrics)
 
     def _changed(self, change) -> None:
         self.run()
@@ -110,31 +121,39 @@ class Lab(widgets.VBox):
     def run(self) -> None:
         """Run the lab at the controls' current values (setting a control does this already)."""
         values = self.values
-        self.controller = self.t_final = self.poles = self.response = self.metrics = None
+        self.design = self.controller = self.t_final = self.poles = self.response = self.metrics = None
+        self.responses, self.plant_metrics = (), ()
         self.message = ""
         try:
-            self.controller, self.t_final = self.settings.design(**values)
+            design = self.settings.design(**values)
         except ValueError as err:
             self._report(values, f"Infeasible setting: {err}. The figure still shows the last feasible setting.")
             return
+        self.design = design
+        self.controller, self.t_final = design
         self.poles = closed_loop_poles(self.controller)
         if np.any(self.poles.real >= 0):
             self.message = (f"Unstable linear loop: closed-loop poles {format_poles(self.poles)} 1/s (Re ≥ 0). "
                             "The figure shows the saturated nonlinear simulation.")
         try:
-            response = simulate(self.controller.model, self.controller, values["step"], self.t_final, dt=DT)
-            metrics = step_metrics(response, band=self.specification.band)
+            responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt)
+                              for plant in design.plants)
+            metrics = tuple(step_metrics(r, band=self.specification.band) for r in responses)
         except ValueError as err:
             self._report(values, f"{self.message} Simulation failed: {err}".strip())
             return
-        self.response, self.metrics = response, metrics
+        self.responses, self.plant_metrics = responses, metrics
+        self.response, self.metrics = responses[0], metrics[0]
         if self._renderer is None:
-            self._renderer = Renderer(response, self.settings.title)
-        self.image.value = self._renderer.render(response, self.t_final)
+            self._renderer = Renderer(responses, self.settings.title, design.labels)
+        self.image.value = self._renderer.render(responses, self.t_final)
         self._report(values, self.message)
 
     def _report(self, values: dict, message: str) -> None:
         self.message = message
+        if self.settings.readout == "plants":
+            self._report_plants(message)
+            return
         summary = ""
         if self.controller is not None:
             classic = self.settings.classic(**values) if self.settings.classic else None
@@ -146,3 +165,11 @@ class Lab(widgets.VBox):
         self.readout.value = readout.readout_html(
             metrics=self.metrics, violations=violations, limits=limits, vehicle=vehicle, step=values["step"],
             t_final=self.t_final, message=message, summary=summary)
+
+    def _report_plants(self, message: str) -> None:
+        design = self.design
+        violations = [self.specification.violations(m) for m in self.plant_metrics]
+        limits = readout.specification_limits(self.specification, design.plants[0]) if design is not None else {}
+        self.readout.value = readout.plants_html(
+            design=design, metrics=self.plant_metrics, violations=violations, limits=limits, message=message,
+            summary=readout.two_dof_summary(design) if design is not None else "")
