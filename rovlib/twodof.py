@@ -34,8 +34,8 @@ from .specification import PAPER_SPECIFICATION
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["LAM", "INTEGRAL_RATIO", "RUN_TIME_CONSTANTS", "MARGIN_STEP", "MAX_THRUST_MARGIN", "MAX_SPEED_MARGIN",
-           "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants", "shaped_move", "two_dof_controller", "TwoDofDesign", "two_dof_design", "margin_frontier", "fastest_design", "MarginScan",
-           "margin_scan"]
+           "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants", "shaped_move", "two_dof_controller", "TwoDofDesign",
+           "two_dof_design", "margin_frontier", "fastest_design", "MarginScan", "margin_scan"]
 
 LAM = 1.0
 """Default FLC gain of the 2-DOF design [1/s]: ten times the paper's, affordable because the reference, not the

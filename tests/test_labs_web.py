@@ -97,3 +97,34 @@ def test_node_tests_pass() -> None:
         pytest.skip("node is not installed: the JavaScript engine's tests did not run")
     result = subprocess.run(["node", "--test", "weblab/"], cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]
+
+
+def test_two_dof_config_is_rovlibs(config: dict) -> None:
+    from rovlib import twodof
+
+    entry = config["labs"]["two_dof"]
+    assert entry["design"] == "two_dof"
+    assert entry["two_dof"] == {"integral_ratio": twodof.INTEGRAL_RATIO,
+                                "run_time_constants": twodof.RUN_TIME_CONSTANTS, "dt": settings.TWO_DOF_DT,
+                                "mass_factors": list(twodof.MASS_FACTORS), "drag_factors": list(twodof.DRAG_FACTORS)}
+    mismatch = next(p for p in entry["parameters"] if p["name"] == "mismatch")
+    assert mismatch["kind"] == "choice" and mismatch["options"] == list(settings.MISMATCHES)
+    law = twodof.two_dof_controller(rl.SIRI, 0.7).law
+    assert law.k_integral == pytest.approx(entry["two_dof"]["integral_ratio"] * rl.SIRI.mass * 0.7**3, rel=1e-12)
+
+
+def test_two_dof_fixtures_are_current() -> None:
+    """The 2-DOF fixture points are today's rovlib: the lab's design simulated on both plants."""
+    fixtures = json.loads(FIXTURES.read_text(encoding="utf-8"))["two_dof"]
+    for row in fixtures["points"][:3]:
+        design = settings.TWO_DOF_LAB.design(**row["values"])
+        assert design.t_final == row["t_final"] and design.move.duration == row["move"]["duration"]
+        for plant, expected in zip(design.plants, row["metrics"]):
+            m = rl.step_metrics(rl.simulate(plant, design.controller, design.reference, design.t_final,
+                                            dt=design.dt))
+            for key, value in expected.items():
+                now = getattr(m, key)
+                assert (now is None and value is None) or math.isclose(now, value, rel_tol=1e-9, abs_tol=1e-12)
+    for case in fixtures["minimum_time"][:6]:
+        if case["brake"] is None:
+            assert rl.minimum_time(case["vehicle"], case["distance"]).duration == case["duration"]

@@ -387,7 +387,7 @@ export function violations(spec, metrics, vehicle) {
   return broken;
 }
 
-// --- the four labs ----------------------------------------------------------------------------------------------
+// --- the step labs ----------------------------------------------------------------------------------------------
 
 export function formatPole(p) {
   const g = x => Number(x.toPrecision(3)).toString().replace("-", "\u2212");
@@ -426,6 +426,7 @@ export function runLab(config, labName, values) {
   const lab = config.labs[labName];
   const vehicle = config.vehicles[values.vehicle];
   if (!vehicle) throw new RangeError(`vehicle must be one of ${Object.keys(config.vehicles).join(", ")}`);
+  if (lab.design === "two_dof") return runTwoDof(config, lab, values);
   let design;
   try {
     design = DESIGNS[lab.design](values, vehicle, lab, config);
@@ -453,4 +454,253 @@ export function runLab(config, labName, values) {
   const metrics = stepMetrics(response, vehicle, config.specification.band);
   const unmet = violations(config.specification, metrics, vehicle);
   return {design, law, poles, tFinal, response, metrics, violations: unmet, meets: unmet.length === 0, message};
+}
+
+// --- the 2-DOF lab: the minimum-time move with margins, fed forward -------------------------------------------------
+// rovlib.optimal.minimum_time and rovlib.twodof.shaped_move. Under full thrust from rest the heave equation gives
+// z' = v tanh(k t), z = (m/c) log cosh(k t), with v = sqrt(thrust/c), k = c v/m; braking from w0 (thrust and drag
+// both oppose the motion) z' = v tan(atan(w0/v) - k t), which stops after atan(w0/v)/k having covered
+// (m/2c) log(1 + w0^2/v^2).
+
+function logCosh(x) {
+  const a = Math.abs(x);
+  return a + Math.log1p(Math.exp(-2 * a)) - Math.log(2);
+}
+
+/** The time-optimal rest-to-rest move over `distance` [m] > 0: full thrust, a cruise at speed_max when the arcs
+ *  leave room for one (bang-cruise-bang), full reverse thrust. `model` ({mass, drag, thrust_max, speed_max})
+ *  bounds the accelerating arc and the cruise, `brakeModel` ({mass, drag, thrust_max}) the braking arc (default
+ *  `model`). Returns {model, brake, distance, duration, accelerate_time, cruise_time, brake_time, peak_speed,
+ *  kind}. Throws RangeError for a distance that is not a finite number > 0. */
+export function minimumTime(model, distance, brakeModel = model) {
+  if (!(Number.isFinite(distance) && distance > 0)) {
+    throw new RangeError(`distance must be a finite number > 0 [m]; got ${distance}`);
+  }
+  const a = model, b = brakeModel;
+  const vA = Math.sqrt(a.thrust_max / a.drag), kA = a.drag * vA / a.mass;
+  const vB = Math.sqrt(b.thrust_max / b.drag), kB = b.drag * vB / b.mass;
+  const braking = speed => b.mass / (2 * b.drag) * Math.log1p((speed / vB) ** 2);
+  const move = (accelerate, cruise, peak) => {
+    const brake = Math.atan(peak / vB) / kB;
+    return {model: a, brake: b, distance, duration: accelerate + cruise + brake, accelerate_time: accelerate,
+      cruise_time: cruise, brake_time: brake, peak_speed: peak,
+      kind: cruise > 0 ? "bang-cruise-bang" : "bang-bang"};
+  };
+  const speed = a.speed_max;
+  if (speed < vA) {
+    const y = Math.atanh(speed / vA);
+    const arcs = a.mass / a.drag * logCosh(y) + braking(speed);
+    if (arcs <= distance) return move(y / kA, (distance - arcs) / speed, speed);
+  }
+  // bang-bang: the accelerating arc's y = k t1 where it meets the braking arc (the gap grows with y)
+  const gap = y => a.mass / a.drag * logCosh(y) + braking(vA * Math.tanh(y)) - distance;
+  let lo = 0, hi = distance * a.drag / a.mass + Math.log(2) + 1;
+  for (let k = 0; k < 200 && hi - lo > 1e-15 + 4 * Number.EPSILON * lo; k++) {
+    const mid = 0.5 * (lo + hi);
+    if (gap(mid) > 0) hi = mid; else lo = mid;
+  }
+  const y = 0.5 * (lo + hi);
+  return move(y / kA, 0, vA * Math.tanh(y));
+}
+
+/** The move's phase at time t [s]: 0 at rest before, 1 accelerating, 2 cruising, 3 braking, 4 at rest after. */
+export function movePhase(move, t) {
+  if (t <= 0) return 0;
+  if (t >= move.duration) return 4;
+  if (t < move.accelerate_time) return 1;
+  return t < move.accelerate_time + move.cruise_time ? 2 : 3;
+}
+
+/** Depth [m], speed [m/s], acceleration [m/s^2] and thrust [N] of the move at t [s], on the arc of `phase`
+ *  (default the phase at t; the simulation holds one arc over each interval between breaks). */
+export function movePoint(move, t, phase = movePhase(move, t)) {
+  const a = move.model, b = move.brake;
+  if (phase === 0) return [0, 0, 0, 0];
+  if (phase === 4) return [move.distance, 0, 0, 0];
+  const vA = Math.sqrt(a.thrust_max / a.drag), kA = a.drag * vA / a.mass;
+  if (phase === 1) {
+    const speed = vA * Math.tanh(kA * t);
+    return [a.mass / a.drag * logCosh(kA * t), speed, (a.thrust_max - a.drag * speed * speed) / a.mass,
+      a.thrust_max];
+  }
+  const accelerated = a.mass / a.drag * logCosh(kA * move.accelerate_time);
+  const cruiseEnd = move.accelerate_time + move.cruise_time;
+  if (phase === 2) {
+    return [accelerated + move.peak_speed * (t - move.accelerate_time), move.peak_speed, 0,
+      a.drag * move.peak_speed ** 2];
+  }
+  const vB = Math.sqrt(b.thrust_max / b.drag), kB = b.drag * vB / b.mass;
+  const theta0 = Math.atan(move.peak_speed / vB), theta = theta0 - kB * (t - cruiseEnd);
+  const speed = vB * Math.tan(theta);
+  const depth = accelerated + move.peak_speed * move.cruise_time + b.mass / b.drag *
+    Math.log(Math.cos(theta) / Math.cos(theta0));
+  return [depth, speed, -(b.thrust_max + b.drag * speed * speed) / b.mass, -b.thrust_max];
+}
+
+/** The times where the move's acceleration jumps [s]: 0, the ends of its arcs, its end (rovlib's breaks). */
+export function moveBreaks(move) {
+  const ends = [...new Set([move.accelerate_time, move.accelerate_time + move.cruise_time])].sort((x, y) => x - y);
+  return [0, ...ends, move.duration];
+}
+
+/** The plants whose mass and drag differ from `vehicle`'s by the given factors, mass varying slowest
+ *  (rovlib.mismatched_plants), each {name, mass, drag, thrust_max, speed_max, mass_factor, drag_factor}. */
+export function mismatchedPlants(vehicle, massFactors, dragFactors) {
+  return massFactors.flatMap(km => dragFactors.map(kc => ({
+    name: `${vehicle.name} (m x${km}, c x${kc})`, mass: km * vehicle.mass, drag: kc * vehicle.drag,
+    thrust_max: vehicle.thrust_max, speed_max: vehicle.speed_max, mass_factor: km, drag_factor: kc})));
+}
+
+function checkMargin(name, value) {
+  if (!(Number.isFinite(value) && value >= 0 && value < 1)) {
+    throw new RangeError(`${name} must be a finite number in [0, 1) (fraction of the limit); got ${value}`);
+  }
+  return value;
+}
+
+/** The fastest move that keeps the margins (fractions in [0, 1) of thrust_max and speed_max) for every plant
+ *  of `plants` (default the vehicle alone): time-optimal for (max mass, max drag) while it accelerates and
+ *  cruises, for (max mass, min drag) while it brakes (rovlib.twodof.shaped_move). */
+export function shapedMove(vehicle, distance, thrustMargin, speedMargin, plants = [vehicle]) {
+  checkMargin("thrust_margin", thrustMargin);
+  checkMargin("speed_margin", speedMargin);
+  const thrust = (1 - thrustMargin) * vehicle.thrust_max, speed = (1 - speedMargin) * vehicle.speed_max;
+  const mass = Math.max(...plants.map(p => p.mass));
+  const accelerate = {mass, drag: Math.max(...plants.map(p => p.drag)), thrust_max: thrust, speed_max: speed};
+  const brake = {mass, drag: Math.min(...plants.map(p => p.drag)), thrust_max: thrust, speed_max: speed};
+  return minimumTime(accelerate, distance, brake);
+}
+
+/** rovlib's output grid of a continuous-time run: 0, dt, 2 dt, ... and t_final (simulation._grid). */
+export function outputGrid(tFinal, dt) {
+  const n = Math.round(tFinal / dt);
+  if (Math.abs(n * dt - tFinal) < 1e-9 * tFinal) return Float64Array.from({length: n + 1}, (_, i) => i * tFinal / n);
+  const count = Math.ceil(tFinal / dt);
+  const grid = Array.from({length: count}, (_, i) => i * dt).filter(t => t < tFinal);
+  return Float64Array.from([...grid, tFinal]);
+}
+
+/** Simulate `plant` under `law` following the shaped `move` as reference (r, r', r'' fed forward) for `tFinal`
+ *  [s], sampled on rovlib's grid for `dt` [s] (rovlib.simulate with the move's Reference). Dormand-Prince 5(4)
+ *  at `rtol`, `atol`; every step ends on the grid and on the move's breaks, and each interval between breaks
+ *  holds one arc of the move, so no step straddles a jump of r''. Returns {t, z, w, u, u_cmd, r, integral}. */
+export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol = 1e-10} = {}) {
+  const m = plant.mass, c = plant.drag, umax = plant.thrust_max;
+  const {constant, c_hat, m_hat, k_error, k_speed, k_integral, k_antiwindup} = law;
+  const command = (z, w, integral, p) => constant + c_hat * w * Math.abs(w) + m_hat * p[2] + k_error * (p[0] - z)
+    + k_speed * (p[1] - w) + k_integral * integral;
+  let phase = 0;
+  const rhs = (time, y, out) => {
+    const p = movePoint(move, time, phase), z = y[0], w = y[1];
+    const uCmd = command(z, w, y[2], p);
+    const u = uCmd > umax ? umax : (uCmd < -umax ? -umax : uCmd);
+    out[0] = w;
+    out[1] = (u - c * w * Math.abs(w)) / m;
+    out[2] = (p[0] - z) + k_antiwindup * (u - uCmd);
+  };
+  const grid = outputGrid(tFinal, dt), n = grid.length;
+  const edges = [...moveBreaks(move).filter(b => b > 0 && b < tFinal), tFinal];
+  const z = new Float64Array(n), w = new Float64Array(n), integral = new Float64Array(n);
+  const k = Array.from({length: 7}, () => new Float64Array(3));
+  const y = new Float64Array(3), stage = new Float64Array(3);
+  let time = 0, h = Math.min(dt, 1e-3), steps = 0, next = 1, edge = 0;
+  phase = movePhase(move, 0.5 * edges[0]);
+  rhs(0, y, k[0]);
+  while (next < n) {
+    const target = Math.min(grid[next], edges[edge]);
+    while (time < target) {
+      const last = time + h >= target * (1 - 1e-14) || time + h >= target;
+      const hs = last ? target - time : h;
+      for (let s = 1; s < 7; s++) {
+        for (let j = 0; j < 3; j++) {
+          let acc = y[j];
+          for (let q = 0; q < s; q++) acc += hs * A[s][q] * k[q][j];
+          stage[j] = acc;
+        }
+        rhs(time + C[s] * hs, stage, k[s]);
+      }
+      let err = 0;
+      for (let j = 0; j < 3; j++) {
+        let e = 0;
+        for (let q = 0; q < 7; q++) e += E[q] * k[q][j];
+        const scale = atol + rtol * Math.max(Math.abs(y[j]), Math.abs(stage[j]));
+        err += (hs * e / scale) ** 2;
+      }
+      err = Math.sqrt(err / 3);
+      if (!Number.isFinite(err)) throw new RangeError("the simulation produced non-finite values");
+      const factor = err === 0 ? 5 : Math.min(5, Math.max(0.2, 0.9 * err ** -0.2));
+      if (err <= 1) {
+        time = last ? target : time + hs;
+        y.set(stage);
+        k[0].set(k[6]);
+        steps++;
+        h = last && hs < h ? Math.max(h, hs * factor) : hs * factor;
+      } else {
+        h = hs * Math.max(0.2, factor);
+      }
+      if (steps > 5e6) throw new RangeError("the simulation needs too many steps");
+    }
+    if (target === grid[next]) {
+      z[next] = y[0]; w[next] = y[1]; integral[next] = y[2];
+      next++;
+    }
+    if (target === edges[edge] && edge < edges.length - 1) {
+      edge++;
+      phase = movePhase(move, 0.5 * (edges[edge - 1] + edges[edge]));
+      rhs(time, y, k[0]);
+    }
+  }
+  const uCmd = new Float64Array(n), u = new Float64Array(n), r = new Float64Array(n);
+  for (let i = 0; i < n; i++) {
+    const p = movePoint(move, grid[i]);
+    r[i] = p[0];
+    uCmd[i] = command(z[i], w[i], integral[i], p);
+    u[i] = Math.min(Math.max(uCmd[i], -umax), umax);
+    if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) {
+      throw new RangeError("the simulation produced non-finite values");
+    }
+  }
+  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, steps};
+}
+
+/** The 2-DOF lab (rovlib.labs.settings.TWO_DOF_LAB) at `values`: the shaped move (for the nominal plant, or for
+ *  the nine mismatched plants when values.robust), the FLC with its slow integral, run on the nominal plant and
+ *  on values.mismatch, measured and judged. Returns runLab's fields with responses, plantMetrics,
+ *  plantViolations, labels, move and minimumTime; meets is true when both runs meet the specification. */
+export function runTwoDof(config, lab, values) {
+  const vehicle = config.vehicles[values.vehicle], rule = lab.two_dof;
+  const plants = mismatchedPlants(vehicle, rule.mass_factors, rule.drag_factors);
+  const index = lab.parameters.find(p => p.name === "mismatch").options.indexOf(values.mismatch);
+  const empty = message => ({design: null, law: null, poles: null, tFinal: null, response: null, metrics: null,
+    responses: [], plantMetrics: [], plantViolations: [], violations: [], meets: false, message});
+  if (index < 0) return empty(`Infeasible setting: mismatch must be one of the nine plants; got ${values.mismatch}.`);
+  if (!(values.lam > 0)) return empty(`Infeasible setting: lam must be a finite number > 0 [1/s]; got ${values.lam}.`);
+  let move, minimum;
+  try {
+    move = shapedMove(vehicle, values.step, values.thrust_margin, values.speed_margin,
+      values.robust ? plants : [vehicle]);
+    minimum = minimumTime(vehicle, values.step).duration;
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return empty(`Infeasible setting: ${err.message}.`);
+  }
+  const gains = {kp: 0, kd: 0, ki: rule.integral_ratio * vehicle.mass * values.lam ** 3};
+  const law = lawCoefficients(vehicle, values.lam, gains);
+  const poles = polynomialRoots(closedLoopPolynomial(law));
+  const tFinal = move.duration + rule.run_time_constants / values.lam;
+  const runs = [vehicle, plants[index]];
+  const labels = ["nominal plant", values.mismatch];
+  let responses;
+  try {
+    responses = runs.map(p => simulateMove(p, law, move, tFinal, rule.dt, config.solver));
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return {...empty(`Simulation failed: ${err.message}`), law, poles, tFinal};
+  }
+  const plantMetrics = responses.map((r, i) => stepMetrics(r, runs[i], config.specification.band));
+  const plantViolations = plantMetrics.map((m, i) => violations(config.specification, m, runs[i]));
+  const design = {lam: values.lam, gains, move, minimumTime: minimum, plants: runs, labels, robust: !!values.robust};
+  return {design, law, poles, tFinal, response: responses[0], metrics: plantMetrics[0], responses, plantMetrics,
+    plantViolations, violations: plantViolations[0], meets: plantViolations.every(v => v.length === 0),
+    message: "", move, minimumTime: minimum, labels, plants: runs};
 }

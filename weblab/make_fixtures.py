@@ -14,7 +14,11 @@ What it holds:
 * ``traces``: a few full responses (depth, speed, commanded thrust on the lab's grid) for the integrator;
 * ``lqr``: gains and Riccati solutions of `rovlib.lqr` (`control.lqr`) over the weight sliders' stops;
 * ``ziegler_nichols``: `rovlib.ziegler_nichols` at several lambda;
-* ``pole_placement``: `rovlib.pole_placement` gains for pairs, real and complex.
+* ``pole_placement``: `rovlib.pole_placement` gains for pairs, real and complex;
+* ``two_dof``: the 2-DOF lab at 24 points (its shaped move's arcs, T_min, the law, run length, and each plant's
+  metrics and verdict from `rovlib.simulate` of `rovlib.twodof.two_dof_design`'s controller and reference), two
+  traces, and ``minimum_time``: `rovlib.minimum_time` (with and without a brake model) over the vehicles and
+  distances, bang-bang and bang-cruise-bang.
 """
 
 from __future__ import annotations
@@ -31,7 +35,8 @@ sys.path.insert(0, str(ROOT))
 
 import rovlib as rl  # noqa: E402
 from rovlib.labs import web  # noqa: E402
-from rovlib.labs.settings import LABS, LAM, pair_poles  # noqa: E402
+from rovlib import twodof  # noqa: E402
+from rovlib.labs.settings import LABS, LAM, MISMATCHES, TWO_DOF_DT, pair_poles  # noqa: E402
 
 OUT = Path(__file__).with_name("fixtures.json")
 POINTS_PER_LAB = 24
@@ -93,6 +98,8 @@ def _metrics(m) -> dict:
 def lab_points(rng: np.random.Generator) -> tuple[dict, list]:
     points, traces = {}, []
     for name, lab in LABS.items():
+        if lab.readout != "step":
+            continue
         drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB - len(_special(name)))]
         _vehicle_cycle(drawn)
         rows = []
@@ -155,15 +162,81 @@ def pole_placement_cases() -> list[dict]:
     return cases
 
 
+def _move(move) -> dict:
+    return {"duration": move.duration, "accelerate_time": move.accelerate_time, "cruise_time": move.cruise_time,
+            "brake_time": move.brake_time, "peak_speed": move.peak_speed, "kind": move.kind}
+
+
+def _two_dof_special() -> list[dict]:
+    default = LABS["two_dof"].defaults()
+    points = [default, {**default, "robust": True},
+              {**default, "thrust_margin": 0.0, "speed_margin": 0.0, "mismatch": "m x0.8, c x0.7"},
+              {**default, "thrust_margin": 0.5, "speed_margin": 0.3, "lam": 4.0, "vehicle": "RRC"},
+              {**default, "lam": 0.1, "step": 20.0, "vehicle": "NEROV", "robust": True},
+              {**default, "step": 1.0, "mismatch": "m x1.2, c x1.3"}]
+    for vehicle in rl.VEHICLES:
+        best = rl.fastest_design(vehicle, robust=True)
+        points.append({**default, "vehicle": vehicle, "thrust_margin": best.thrust_margin,
+                       "speed_margin": best.speed_margin, "lam": best.lam, "robust": True,
+                       "mismatch": "m x1.2, c x0.7"})
+    return points
+
+
+def two_dof_points(rng: np.random.Generator) -> tuple[list, list]:
+    """The 2-DOF lab: rovlib's design at each point, run on the nominal plant and on the chosen mismatch."""
+    lab = LABS["two_dof"]
+    special = _two_dof_special()
+    drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB - len(special))]
+    _vehicle_cycle(drawn)
+    rows, traces = [], []
+    for k, values in enumerate(special + drawn):
+        values = {key: (round(v, 2) if key.endswith("margin") else v) for key, v in values.items()}
+        vehicle = rl.get_vehicle(values["vehicle"])
+        design = twodof.two_dof_design(vehicle, values["step"], thrust_margin=values["thrust_margin"],
+                                       speed_margin=values["speed_margin"], lam=values["lam"],
+                                       robust=values["robust"])
+        plants = (vehicle, rl.mismatched_plants(vehicle)[MISMATCHES.index(values["mismatch"])])
+        runs = [rl.simulate(p, design.controller, design.reference, design.t_final, dt=TWO_DOF_DT) for p in plants]
+        metrics = [rl.step_metrics(run) for run in runs]
+        rows.append({"values": values, "law": _law(design.controller), "t_final": design.t_final,
+                     "move": _move(design.move), "minimum_time": design.minimum_time,
+                     "metrics": [_metrics(m) for m in metrics],
+                     "command_excess": [float(np.max(np.abs(run.u_cmd))) / run.vehicle.thrust_max - 1.0
+                                        for run in runs],
+                     "violations": [rl.PAPER_SPECIFICATION.violations(m) for m in metrics]})
+        if k < 2:
+            traces.append({"values": values, "t_final": design.t_final,
+                           **{key: [[float(f"{x:.12g}") for x in getattr(run, key)] for run in runs]
+                              for key in ("t", "z", "w", "u_cmd", "r")}})
+    return rows, traces
+
+
+def minimum_time_cases() -> list[dict]:
+    cases = []
+    for vehicle in rl.VEHICLES.values():
+        for distance in (0.05, 0.5, 2.0, 8.0, 20.0, 100.0):
+            cases.append({"vehicle": vehicle.name, "distance": distance, "brake": None,
+                          **_move(rl.minimum_time(vehicle, distance))})
+            plants = rl.mismatched_plants(vehicle)
+            for thrust_margin, speed_margin in ((0.1, 0.1), (0.3, 0.0)):
+                move = twodof.shaped_move(vehicle, distance, thrust_margin, speed_margin, plants=plants)
+                cases.append({"vehicle": vehicle.name, "distance": distance, "thrust_margin": thrust_margin,
+                              "speed_margin": speed_margin, "brake": "robust", **_move(move)})
+    return cases
+
+
 def main() -> None:
     rng = np.random.default_rng(20261215)
     points, traces = lab_points(rng)
+    two_dof, two_dof_traces = two_dof_points(rng)
     fixtures = {"generated_by": "weblab/make_fixtures.py from rovlib", "config": web.config(), "points": points,
                 "traces": traces, "lqr": lqr_cases(), "ziegler_nichols": zn_cases(),
-                "pole_placement": pole_placement_cases()}
+                "pole_placement": pole_placement_cases(),
+                "two_dof": {"points": two_dof, "traces": two_dof_traces, "minimum_time": minimum_time_cases()}}
     OUT.write_text(json.dumps(fixtures, separators=(",", ":")) + "\n", encoding="utf-8")
     counts = {name: len(rows) for name, rows in points.items()}
-    print(f"wrote {OUT.relative_to(ROOT)}: points {counts}, {len(traces)} traces, {OUT.stat().st_size // 1024} kB")
+    print(f"wrote {OUT.relative_to(ROOT)}: points {counts}, two_dof {len(two_dof)}, {len(traces)} + "
+          f"{len(two_dof_traces)} traces, {OUT.stat().st_size // 1024} kB")
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@
 The book's static labs (the ``weblab/`` folder: ``engine.js`` for the numerics, ``page.js`` for the controls and
 plots) run the heave loop in the reader's browser. They restate none of the lab's data: `config` gathers it from
 `rovlib.labs.settings` (slider names, labels, units, ranges, steps, defaults, logarithmic or stepped sliders, the
-fixed lambda of the state-feedback labs, the output grid and the run-length rule), `rovlib.vehicles` (mass, drag,
+fixed lambda of the state-feedback labs, the output grid and the run-length rule; the 2-DOF lab's feedback
+rule, run length and mismatch factors from `rovlib.twodof`), `rovlib.vehicles` (mass, drag,
 limits), `rovlib.PAPER_SPECIFICATION` (the pass/fail limits), `rovlib.ziegler_nichols` (the identified L, T, K)
 and `rovlib.plotting` (the palette), and the book's Sphinx extension (``book/_ext/weblab.py``) writes it into
 the built book as ``weblab-config.js``.
@@ -17,7 +18,7 @@ from __future__ import annotations
 import inspect
 import json
 
-from .. import plotting
+from .. import plotting, twodof
 from ..designs import ziegler_nichols
 from ..specification import PAPER_SPECIFICATION
 from ..vehicles import VEHICLES
@@ -31,7 +32,15 @@ DT = settings.DT
 SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 """Tolerances of the JavaScript integrator: those of `rovlib.simulate`."""
 
-_DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr"}
+_DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
+
+
+def _two_dof() -> dict:
+    """What the JavaScript 2-DOF lab needs beyond its sliders: the feedback's rule, the run length, the grid and
+    the mismatch factors (`rovlib.twodof`, `rovlib.labs.settings.TWO_DOF_DT`)."""
+    return {"integral_ratio": twodof.INTEGRAL_RATIO, "run_time_constants": twodof.RUN_TIME_CONSTANTS,
+            "dt": settings.TWO_DOF_DT, "mass_factors": list(twodof.MASS_FACTORS),
+            "drag_factors": list(twodof.DRAG_FACTORS)}
 
 
 def _parameter(parameter: settings.Parameter) -> dict:
@@ -64,7 +73,7 @@ def _ziegler_nichols() -> dict:
 
 
 def config() -> dict:
-    """The configuration of the four static labs, as JSON-ready data.
+    """The configuration of the static labs, as JSON-ready data.
 
     Returns
     -------
@@ -76,7 +85,8 @@ def config() -> dict:
         ``title``, ``design`` (the family the JavaScript designs), ``lam`` [1/s] (fixed lambda of the
         state-feedback labs) and ``parameters`` (name, label, unit, description, default, kind ``linear``,
         ``log``, ``stops``, ``choice`` or ``toggle``, with low, high, step or options), with the defaults of
-        the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle.
+        the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle; the 2-DOF lab adds
+        ``two_dof`` (integral_ratio, run_time_constants, dt [s], mass_factors, drag_factors).
     """
     spec = PAPER_SPECIFICATION
     labs = {}
@@ -85,6 +95,8 @@ def config() -> dict:
                  "parameters": [_parameter(p) for p in lab.parameters_for("SIRI")]}
         if lab.initial is not None:
             entry["initial"] = {v: lab.initial(VEHICLES[v]) for v in VEHICLES}
+        if name == "two_dof":
+            entry["two_dof"] = _two_dof()
         labs[name] = entry
     return {
         "version": 1,

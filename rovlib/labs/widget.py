@@ -4,8 +4,8 @@ Setting a control's value re-runs the lab synchronously: it designs the controll
 `rovlib.labs.settings.LabSettings.design`, which gives a `rovlib.labs.settings.LabDesign`), simulates the design's
 reference on each of its plants (the controller's model in the step labs; the nominal plant and a chosen mismatch
 in the 2-DOF lab), measures each run with `rovlib.step_metrics`, checks it against `rovlib.PAPER_SPECIFICATION`,
-redraws the figure (`rovlib.labs.render`) and the readout (`rovlib.labs.readout`). An infeasible setting shows its message in red and leaves the controls alive;
-an unstable linear loop is simulated anyway and flagged.
+redraws the figure (`rovlib.labs.render`) and the readout (`rovlib.labs.readout`). An infeasible setting shows its
+message in red and leaves the controls alive; an unstable linear loop is simulated anyway and flagged.
 
 The lab is a plain `ipywidgets.VBox` that observes its controls: no output area, so nothing is printed, in a
 notebook or outside one.
@@ -41,8 +41,8 @@ __all__ = ["Lab"]
 class Lab(widgets.VBox):
     """An interactive lab: its controls, the figure (an `ipywidgets.Image`) and a readout (an `ipywidgets.HTML`).
 
-    Built by `rovlib.labs.flc_lab`, `pid_lab`, `pole_placement_lab`, `lqr_lab` and `two_dof_lab`. Setting a control's ``value``
-    re-runs the lab synchronously; the attributes below then hold the latest results.
+    Built by `rovlib.labs.flc_lab`, `pid_lab`, `pole_placement_lab`, `lqr_lab` and `two_dof_lab`. Setting a
+    control's ``value`` re-runs the lab synchronously; the attributes below then hold the latest results.
 
     Parameters
     ----------
