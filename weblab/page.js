@@ -1,11 +1,12 @@
 // The page side of the static labs: controls, three uPlot panels and the readout of each div.rov-lab.
 //
 // mountLab(root, config, uPlot) builds one lab inside `root` (a div.rov-lab with data-lab = flc, pid,
-// pole_placement or lqr) from the configuration rovlib writes (rovlib/labs/web.py), and sets root.rovLab =
+// pole_placement, lqr or two_dof) from the configuration rovlib writes (rovlib/labs/web.py), and sets root.rovLab =
 // {set(values) -> Promise of metrics, values(), result}. Every control is a labelled <input type=range> (the
 // exponent for a logarithmic slider, the index for a stepped one), a <select name=vehicle> or a checkbox; moving
 // one re-runs the lab (engine.js) and redraws. The readout is an aria-live region whose data-* attributes carry
-// the metrics. mountAll(document, config, uPlot) mounts every lab of a page.
+// the metrics. The 2-DOF lab runs two plants, the nominal one and a chosen mismatch: its panels draw both runs
+// and its readout sets them side by side. mountAll(document, config, uPlot) mounts every lab of a page.
 
 import {formatPole, runLab, violationKind, zieglerNichols} from "./engine.js";
 
@@ -88,7 +89,8 @@ function buildControl(parameter, id, value, config) {
   if (parameter.kind === "toggle") {
     const box = element("input", {type: "checkbox", id, name: parameter.name});
     box.checked = !!value;
-    wrap.append(box, element("label", {for: id, text: ` ${parameter.description} (back-calculation)`}));
+    const hint = parameter.name === "anti_windup" ? " (back-calculation)" : "";
+    wrap.append(box, element("label", {for: id, text: ` ${parameter.description}${hint}`}));
     return {wrap, input: box, read: () => box.checked, write: v => { box.checked = !!v; }};
   }
   const range = element("input", {type: "range", id, name: parameter.name});
@@ -116,12 +118,15 @@ function buildControl(parameter, id, value, config) {
 
 // --- plots ------------------------------------------------------------------------------------------------------
 
-function limitsFor(response, vehicle, tFinal) {
+function limitsFor(responses, vehicle, tFinal) {
   // Axes that move as little as possible (as rovlib's lab figure): speed and thrust fixed per vehicle, depth
-  // from the surface to the next round depth below the deepest point (at most five steps).
+  // from the surface to the next round depth below the deepest point of any run (at most five steps).
+  const response = responses[0];
   const step = Math.abs(response.r[response.r.length - 1]) || 1;
   let deepest = step, highest = 0;
-  for (const z of response.z) { if (z > deepest) deepest = z; if (-z > highest) highest = -z; }
+  for (const run of responses) {
+    for (const z of run.z) { if (z > deepest) deepest = z; if (-z > highest) highest = -z; }
+  }
   const zHigh = Math.min(niceUp(1.02 * deepest), niceUp(5 * step));
   const zLow = highest > 0.02 * step ? -Math.min(niceUp(1.02 * highest), niceUp(2 * step)) : 0;
   const terminal = Math.sqrt(vehicle.thrust_max / vehicle.drag);
@@ -130,9 +135,12 @@ function limitsFor(response, vehicle, tFinal) {
   return {x: [0, tFinal], z: [zLow - pad, zHigh + pad], w: [-wMax, wMax], u: [-uMax, uMax]};
 }
 
-function makeCharts(uPlot, container, palette, width, view) {
-  // view: {limits, thrustMax}, read by the scales' ranges and the saturation fill on every redraw
-  const [blue, vermillion] = palette.colors, black = palette.colors[6];
+function makeCharts(uPlot, container, palette, width, view, labels = null) {
+  // view: {limits, thrustMax}, read by the scales' ranges and the saturation fill on every redraw; `labels`
+  // names two runs (the 2-DOF lab: nominal plant, mismatch), drawn as rovlib's lab figure draws them
+  const [blue, vermillion] = palette.colors, black = palette.colors[6], green = palette.colors[2];
+  const second = labels ? [labels[1]] : [];
+  const other = {stroke: green, dash: [6, 3]};
   const limitDash = [5, 3], thrustDash = [6, 2, 1, 2], hidden = "rov-lab-nolegend";
   const chart = (title, yLabel, key, series, dir = 1) => {
     const target = element("div", {class: "rov-lab-plot", role: "img", "aria-label": `${title}: live plot`});
@@ -147,10 +155,12 @@ function makeCharts(uPlot, container, palette, width, view) {
   };
   const depth = chart("Depth (positive down)", "depth z [m]", "z", [
     {label: "reference r", stroke: black, dash: [2, 2], width: 1},
-    {label: "depth z", stroke: blue, width: 2},
+    {label: labels ? `depth z, ${labels[0]}` : "depth z", stroke: blue, width: 2},
+    ...second.map(label => ({label: `depth z, ${label}`, ...other, width: 2})),
   ], -1);
   const speed = chart("Vertical speed", "speed z\u2032 [m/s]", "w", [
-    {label: "speed z\u2032", stroke: blue, width: 1.6},
+    {label: labels ? `speed, ${labels[0]}` : "speed z\u2032", stroke: blue, width: 1.6},
+    ...second.map(label => ({label: `speed, ${label}`, ...other, width: 1.6})),
     {label: "speed limit", stroke: palette.limit, dash: limitDash, width: 1},
     {label: "speed limit", stroke: palette.limit, dash: limitDash, width: 1, class: hidden},
   ]);
@@ -158,7 +168,8 @@ function makeCharts(uPlot, container, palette, width, view) {
   const thrust = chart("Thrust", "thrust u [N]", "u", [
     {label: "saturated", stroke: palette.saturation + alpha, width: 0, fill: palette.saturation + alpha,
       fillTo: () => -view.thrustMax, spanGaps: false, points: {show: false}},
-    {label: "applied thrust u", stroke: blue, width: 1.6},
+    {label: labels ? `thrust, ${labels[0]}` : "applied thrust u", stroke: blue, width: 1.6},
+    ...second.map(label => ({label: `thrust, ${label}`, ...other, width: 1.6})),
     {label: "thrust limit", stroke: vermillion, dash: thrustDash, width: 1},
     {label: "thrust limit", stroke: vermillion, dash: thrustDash, width: 1, class: hidden},
   ]);
@@ -192,7 +203,59 @@ function summary(labName, values, result, vehicle, config) {
     `R = ${fmt(values.R)}; LQR poles ${poles} 1/s; ${gains}.`;
 }
 
+function twoDofReadoutHtml(values, result, vehicle, config) {
+  // rovlib.labs.readout.plants_html: the two runs side by side, each clause marked pass or fail
+  const parts = [];
+  if (result.message) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
+  const runs = result.plantMetrics, spec = config.specification;
+  if (runs && runs.length) {
+    const tMin = result.minimumTime;
+    const failed = result.plantViolations.map(v => new Set(v.map(violationKind)));
+    const cell = (k, text, clause) => `${text}${clause ? " " + mark(!failed[k].has(clause)) : ""}`;
+    const rows = [
+      ["t<sub>s</sub> / T<sub>min</sub>", "as small as possible",
+        runs.map(m => m.settling_time === null ? "\u2013" : (m.settling_time / tMin).toFixed(3)), null],
+      ["2 % settling time", `within the ${100 * spec.band} % band by the end of the run`,
+        runs.map(m => m.settling_time === null ? "not settled" : `${m.settling_time.toFixed(2)} s`), "settling"],
+      ["overshoot", `\u2264 ${spec.overshoot_max_pct} %`, runs.map(m => `${m.overshoot_pct.toFixed(2)} %`),
+        "overshoot"],
+      ["peak speed / limit", `\u2264 ${vehicle.speed_max} m/s (${vehicle.name} limit)`,
+        runs.map(m => `${(m.peak_speed / vehicle.speed_max).toFixed(3)} (${m.peak_speed.toFixed(3)} m/s)`), "speed"],
+      ["peak thrust / limit", `thrust limit ${vehicle.thrust_max.toFixed(1)} N`,
+        runs.map(m => (m.peak_thrust / vehicle.thrust_max).toFixed(3)), null],
+      ["thrust saturated", spec.allow_saturation ? "allowed" : "never",
+        runs.map(m => m.saturated_fraction > 0 ? `${(100 * m.saturated_fraction).toFixed(1)} % of the run` : "never"),
+        spec.allow_saturation ? null : "saturation"],
+      ["final error", `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`,
+        runs.map(m => `${(100 * m.steady_state_error).toFixed(2)} cm`), "steady-state error"],
+    ];
+    const labels = result.labels;
+    parts.push('<table class="rov-lab-table rov-lab-plants"><thead><tr><th scope="col">metric</th>' +
+      '<th scope="col">paper\u2019s specification</th>' +
+      labels.map(l => `<th scope="col">${l}</th>`).join("") + "</tr></thead><tbody>" +
+      rows.map(([name, limit, texts, clause]) => `<tr><th scope="row">${name}</th><td>${limit}</td>` +
+        texts.map((text, k) => `<td>${cell(k, text, clause)}</td>`).join("") + "</tr>").join("") +
+      "</tbody></table>");
+    const verdicts = labels.map((label, k) => result.plantViolations[k].length === 0
+      ? `${label}: meets the paper\u2019s specification.`
+      : `${label}: fails it: ${result.plantViolations[k].join("; ")}.`);
+    parts.push(`<p class="rov-lab-verdict">${verdicts.join(" ")}</p>`);
+  }
+  const d = result.design;
+  if (d) {
+    const move = d.move;
+    parts.push(`<p class="rov-lab-summary">${vehicle.name}, ${fmt(values.step)} m move, T<sub>min</sub> = ` +
+      `${result.minimumTime.toFixed(2)} s, run of ${result.tFinal.toFixed(0)} s. Reference: the ${move.kind} move ` +
+      `for ${d.robust ? "the nine mismatched plants" : "the nominal plant"}, T = ${move.duration.toFixed(2)} s, ` +
+      `thrust \u2264 ${move.model.thrust_max.toFixed(1)} N, speed \u2264 ${move.model.speed_max.toFixed(3)} m/s. ` +
+      `Feedback: FLC \u03bb = ${fmt(values.lam)} 1/s with an integral k<sub>i</sub> = ${fmt(d.gains.ki)} ` +
+      "N/(m s).</p>");
+  }
+  return parts.join("");
+}
+
 function readoutHtml(labName, values, result, vehicle, config) {
+  if (labName === "two_dof") return twoDofReadoutHtml(values, result, vehicle, config);
   const parts = [];
   if (result.message) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
   const m = result.metrics, spec = config.specification;
@@ -227,13 +290,23 @@ function readoutHtml(labName, values, result, vehicle, config) {
 
 function publicMetrics(result) {
   const m = result.metrics;
-  return {
+  const metrics = {
     overshoot_pct: m ? m.overshoot_pct : null, settling_time: m ? m.settling_time : null,
     peak_speed: m ? m.peak_speed : null, peak_thrust: m ? m.peak_thrust : null,
     saturated_fraction: m ? m.saturated_fraction : null, meets: result.meets,
     steady_state_error: m ? m.steady_state_error : null, violations: result.violations.slice(),
     t_final: result.tFinal, message: result.message,
   };
+  if (result.plantMetrics) {
+    // the 2-DOF lab: each run, nominal plant first; `meets` is true when both meet the specification
+    metrics.minimum_time = result.minimumTime ?? null;
+    metrics.plants = result.plantMetrics.map((p, k) => ({
+      label: result.labels[k], ...p, meets: result.plantViolations[k].length === 0,
+      settling_ratio: p.settling_time === null ? null : p.settling_time / result.minimumTime,
+      violations: result.plantViolations[k].slice()}));
+    metrics.settling_ratio = metrics.plants.length ? metrics.plants[0].settling_ratio : null;
+  }
+  return metrics;
 }
 
 // --- one lab ----------------------------------------------------------------------------------------------------
@@ -269,18 +342,35 @@ export function mountLab(root, config, uPlot) {
   root.append(heading, form, plots, readout);
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1]}, thrustMax: 1};
-  const charts = makeCharts(uPlot, plots, config.palette, width(), view);
+  const twoRuns = lab.design === "two_dof";
+  const charts = makeCharts(uPlot, plots, config.palette, width(), view,
+    twoRuns ? ["nominal plant", "mismatched plant"] : null);
   let result = null;
 
-  function draw(response, vehicle, tFinal) {
-    const {t, z, w, u, u_cmd: uCmd, r} = response, n = t.length;
-    view.limits = limitsFor(response, vehicle, tFinal);
+  function draw(runs, vehicle, tFinal) {
+    const {t, r} = runs[0], n = t.length;
+    view.limits = limitsFor(runs, vehicle, tFinal);
     view.thrustMax = vehicle.thrust_max;
     const filled = value => new Float64Array(n).fill(value);
-    const saturated = Array.from(uCmd, c => (Math.abs(c) > vehicle.thrust_max ? vehicle.thrust_max : null));
-    charts.depth.setData([t, r, z]);
-    charts.speed.setData([t, w, filled(vehicle.speed_max), filled(-vehicle.speed_max)]);
-    charts.thrust.setData([t, saturated, u, filled(vehicle.thrust_max), filled(-vehicle.thrust_max)]);
+    const saturated = Array.from(t, (_, i) => (runs.some(run => Math.abs(run.u_cmd[i]) > vehicle.thrust_max)
+      ? vehicle.thrust_max : null));
+    charts.depth.setData([t, r, ...runs.map(run => run.z)]);
+    charts.speed.setData([t, ...runs.map(run => run.w), filled(vehicle.speed_max), filled(-vehicle.speed_max)]);
+    charts.thrust.setData([t, saturated, ...runs.map(run => run.u), filled(vehicle.thrust_max),
+      filled(-vehicle.thrust_max)]);
+    if (twoRuns) {
+      const [a, b] = result.plantMetrics, name = result.labels[1];
+      const ts = x => (x.settling_time === null ? "none" : `${x.settling_time.toFixed(2)} s`);
+      charts.depth.root.setAttribute("aria-label", `Depth against the shaped reference over ${tFinal.toFixed(0)} s` +
+        `: nominal plant settling ${ts(a)}, overshoot ${a.overshoot_pct.toFixed(2)} %; ${name} settling ${ts(b)}, ` +
+        `overshoot ${b.overshoot_pct.toFixed(2)} %`);
+      charts.speed.root.setAttribute("aria-label", `Vertical speed: peak ${a.peak_speed.toFixed(3)} m/s (nominal) ` +
+        `and ${b.peak_speed.toFixed(3)} m/s (${name}) against the limit ${vehicle.speed_max} m/s`);
+      charts.thrust.root.setAttribute("aria-label", `Thrust: saturated ${(100 * a.saturated_fraction).toFixed(1)}` +
+        ` % (nominal) and ${(100 * b.saturated_fraction).toFixed(1)} % (${name}) of the run, limit ` +
+        `${vehicle.thrust_max.toFixed(1)} N`);
+      return;
+    }
     const m = result.metrics;
     charts.depth.root.setAttribute("aria-label", `Depth against the reference over ${tFinal} s: step ` +
       `${fmt(values.step)} m, overshoot ${m.overshoot_pct.toFixed(2)} %, settling ${m.settling_time ?? "none"} s`);
@@ -294,11 +384,17 @@ export function mountLab(root, config, uPlot) {
     const start = performance.now();
     const vehicle = config.vehicles[values.vehicle];
     result = runLab(config, labName, values);
-    if (result.response) draw(result.response, vehicle, result.tFinal);
+    if (result.response) draw(result.responses || [result.response], vehicle, result.tFinal);
     readout.innerHTML = readoutHtml(labName, values, result, vehicle, config);
     const m = publicMetrics(result);
     const data = {overshootPct: m.overshoot_pct, settlingTime: m.settling_time, peakSpeed: m.peak_speed,
       peakThrust: m.peak_thrust, saturatedFraction: m.saturated_fraction};
+    if (m.plants) {
+      const other = m.plants[1] || {};
+      Object.assign(data, {settlingRatio: m.settling_ratio, mismatchSettlingRatio: other.settling_ratio ?? null,
+        mismatchOvershootPct: other.overshoot_pct ?? null, mismatchPeakSpeed: other.peak_speed ?? null,
+        mismatchMeets: other.meets ?? null});
+    }
     for (const [key, value] of Object.entries(data)) readout.dataset[key] = value === null ? "" : String(value);
     readout.dataset.meets = String(m.meets);
     root.dataset.state = result.response ? "ready" : "infeasible";
