@@ -50,7 +50,7 @@ KERNEL_CODE = textwrap.dedent("""
         return [float(v) for v in np.clip(values, widget.min, widget.max)]
 
     result = {"labs": {}, "cpu": {}, "build": {}}
-    for builder in (labs.flc_lab, labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab):
+    for builder in (labs.flc_lab, labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab, labs.two_dof_lab):
         start = time.perf_counter()
         lab = builder()
         result["build"][builder.__name__] = time.perf_counter() - start
@@ -169,7 +169,7 @@ def main(argv=None) -> int:
               f"{_ms(result['cpu'][name]):>13s} {1e3 * result['build'][name]:8.0f}")
     overall = float(_ms(everything))
     naive = float(_ms(result["naive"]))
-    print(f"{'all four labs':22s} {len(everything):7d} {overall:9.1f} {_p90(everything):>7s} "
+    print(f"{'all labs':22s} {len(everything):7d} {overall:9.1f} {_p90(everything):>7s} "
           f"{1e3 * max(everything):7.1f} {_ms(cpu):>13s}")
     print(f"naive (new plot_response figure + savefig per change): median {naive:.1f} ms "
           f"({naive / overall:.1f} times the labs' median)")

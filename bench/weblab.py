@@ -1,8 +1,8 @@
 """Benchmark: a slider change of the static labs in headless Chromium, beside the kernel labs' in the same run.
 
-Serves the built book (``_build/html``; ``make book`` first) on 127.0.0.1, opens chapters 2-5 in headless Chromium
-and moves every range slider of each lab through ``--changes`` positions (ends included), as `bench/labs.py` does
-in the kernel. A change is timed in the page with ``performance.now()`` around ``rovLab.set``: design, simulation,
+Serves the built book (``_build/html``; ``make book`` first) on 127.0.0.1, opens chapters 2-5 and 8 in headless
+Chromium and moves every range slider of each lab through ``--changes`` positions (ends included), as
+`bench/labs.py` does in the kernel. A change is timed in the page with ``performance.now()`` around ``rovLab.set``: design, simulation,
 metrics, readout and the redraw of the three uPlot panels (uPlot draws in a microtask, which ``set``'s promise
 waits for). Then the same run starts a Jupyter kernel and times the ipywidgets labs (bench/labs.py's kernel code),
 and prints both medians; it also prints the engine's agreement with rovlib over the Node fixtures
@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
 TARGET_MS = 16.0
 CHAPTERS = {"flc": "02-feedback-linearization", "pid": "03-ziegler-nichols", "pole_placement": "04-pole-placement",
-            "lqr": "05-lqr"}
+            "lqr": "05-lqr", "two_dof": "08-two-degree-of-freedom"}
 PLAIN = ["01-heave-model", "06-comparison"]
 
 WEIGHT_JS = """() => {
@@ -144,7 +144,7 @@ def main(argv=None) -> int:
         print(f"{lab:16s} {len(values):7d} {median_ms(values):9.2f} {ordered[int(0.9 * (len(ordered) - 1))]:7.2f} "
               f"{max(values):7.2f}")
     overall = median_ms(everything)
-    print(f"{'all four labs':16s} {len(everything):7d} {overall:9.2f}")
+    print(f"{'all labs':16s} {len(everything):7d} {overall:9.2f}")
     if not args.no_kernel:
         kernel = kernel_bench(args.changes)
         print(f"kernel ipywidgets labs, same run: {len(kernel)} changes, median {median_ms(kernel):.1f} ms "

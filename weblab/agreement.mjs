@@ -34,3 +34,29 @@ console.log(`engine vs rovlib over ${points} fixture points (${verdicts} simulat
   `|d saturated fraction| ${worst.saturated_fraction.toExponential(1)}; verdict agrees ${agree}/${verdicts}`);
 console.log(`engine run in Node (design + simulate + metrics): median ${times[times.length >> 1].toFixed(2)} ms, ` +
   `max ${times[times.length - 1].toFixed(2)} ms`);
+
+const twoDof = {overshoot_pct: 0, settling_time: 0, peak_speed: 0, minimum_time: 0};
+let runs = 0, agreeRuns = 0;
+const twoDofTimes = [];
+for (const row of fixtures.two_dof.points) {
+  const start = performance.now();
+  const result = runLab(fixtures.config, "two_dof", row.values);
+  twoDofTimes.push(performance.now() - start);
+  twoDof.minimum_time = Math.max(twoDof.minimum_time, Math.abs(result.minimumTime - row.minimum_time) / row.minimum_time);
+  result.plantMetrics.forEach((m, k) => {
+    const py = row.metrics[k];
+    runs++;
+    if ((result.plantViolations[k].length === 0) === (row.violations[k].length === 0)) agreeRuns++;
+    twoDof.overshoot_pct = Math.max(twoDof.overshoot_pct, Math.abs(m.overshoot_pct - py.overshoot_pct));
+    twoDof.peak_speed = Math.max(twoDof.peak_speed, Math.abs(m.peak_speed - py.peak_speed) / py.peak_speed);
+    if (m.settling_time !== null && py.settling_time !== null) {
+      twoDof.settling_time = Math.max(twoDof.settling_time, Math.abs(m.settling_time - py.settling_time));
+    }
+  });
+}
+twoDofTimes.sort((a, b) => a - b);
+console.log(`2-DOF lab vs rovlib over ${fixtures.two_dof.points.length} fixture points (${runs} runs): T_min ` +
+  `${twoDof.minimum_time.toExponential(1)} rel, |d overshoot| ${twoDof.overshoot_pct.toExponential(1)} pp, ` +
+  `|d settling| ${twoDof.settling_time.toExponential(1)} s, peak speed ${twoDof.peak_speed.toExponential(1)} rel; ` +
+  `verdict agrees ${agreeRuns}/${runs}; run in Node (two plants) median ` +
+  `${twoDofTimes[twoDofTimes.length >> 1].toFixed(2)} ms, max ${twoDofTimes[twoDofTimes.length - 1].toFixed(2)} ms`);
