@@ -455,7 +455,7 @@ def test_two_dof_lab_mismatches_are_rovlibs_plants_in_order():
         for mismatch, plant in zip(settings.MISMATCHES, plants):
             design = settings.TWO_DOF_LAB.design(**{**settings.TWO_DOF_LAB.defaults(vehicle.name),
                                                     "mismatch": mismatch})
-            assert design.plants == (vehicle, plant) and design.labels == ("nominal plant", mismatch)
+            assert design.plants == (vehicle, plant) and design.labels == ("nominal plant", f"mismatch {mismatch}")
 
 
 @pytest.mark.parametrize("bad, message", [({"thrust_margin": 1.0}, "thrust_margin"),
@@ -474,7 +474,9 @@ def test_two_dof_figure_draws_both_runs_and_blits_like_a_full_redraw():
     lab.controls["lam"].value = 0.3
     changed = np.asarray(Image.open(io.BytesIO(lab.image.value)).convert("RGB"))
     assert image.shape == changed.shape and np.mean(np.any(image != changed, axis=2)) > 0.001
-    renderer = Renderer(lab.responses, "2-DOF", lab.design.labels)
+    renderer = Renderer(lab.responses, "2-DOF", lab.settings.legend)
+    legend = [text.get_text() for text in renderer.figure.fig.legends[0].get_texts()]
+    assert legend[:3] == ["reference r", "nominal plant", "mismatched plant"] and "saturated" in legend
     renderer.render(lab.responses, lab.t_final)
     blitted = np.asarray(Image.open(io.BytesIO(renderer.render(lab.responses, lab.t_final))).convert("RGB"))
     assert np.mean(np.any(blitted != renderer.full_redraw(), axis=2)) < 0.005

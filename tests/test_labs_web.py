@@ -103,7 +103,7 @@ def test_two_dof_config_is_rovlibs(config: dict) -> None:
     from rovlib import twodof
 
     entry = config["labs"]["two_dof"]
-    assert entry["design"] == "two_dof"
+    assert entry["design"] == "two_dof" and entry["legend"] == list(settings.TWO_DOF_LAB.legend)
     assert entry["two_dof"] == {"integral_ratio": twodof.INTEGRAL_RATIO,
                                 "run_time_constants": twodof.RUN_TIME_CONSTANTS, "dt": settings.TWO_DOF_DT,
                                 "mass_factors": list(twodof.MASS_FACTORS), "drag_factors": list(twodof.DRAG_FACTORS)}

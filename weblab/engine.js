@@ -689,7 +689,7 @@ export function runTwoDof(config, lab, values) {
   const poles = polynomialRoots(closedLoopPolynomial(law));
   const tFinal = move.duration + rule.run_time_constants / values.lam;
   const runs = [vehicle, plants[index]];
-  const labels = ["nominal plant", values.mismatch];
+  const labels = ["nominal plant", `mismatch ${values.mismatch}`];
   let responses;
   try {
     responses = runs.map(p => simulateMove(p, law, move, tFinal, rule.dt, config.solver));

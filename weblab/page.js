@@ -343,8 +343,7 @@ export function mountLab(root, config, uPlot) {
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1]}, thrustMax: 1};
   const twoRuns = lab.design === "two_dof";
-  const charts = makeCharts(uPlot, plots, config.palette, width(), view,
-    twoRuns ? ["nominal plant", "mismatched plant"] : null);
+  const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
   let result = null;
 
   function draw(runs, vehicle, tFinal) {

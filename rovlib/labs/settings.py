@@ -179,6 +179,9 @@ class LabSettings:
         ``"step"``: one run's metrics against the specification (`rovlib.labs.readout.readout_html`);
         ``"plants"``: the runs on the design's plants side by side, with t_s / T_min
         (`rovlib.labs.readout.plants_html`).
+    legend : tuple of str
+        The figure's legend names of the runs when a lab runs several plants (fixed, so the legend holds still
+        while the plants change); empty for one run.
     """
 
     name: str
@@ -188,6 +191,7 @@ class LabSettings:
     initial: Callable[[Vehicle], dict] | None = None
     classic: Callable[..., PID] | None = None
     readout: str = "step"
+    legend: tuple[str, ...] = ()
 
     def parameters_for(self, vehicle: Vehicle | str = "SIRI") -> tuple[Parameter, ...]:
         """The parameters with the defaults of a lab that starts on `vehicle`.
@@ -477,7 +481,7 @@ def _two_dof_design(thrust_margin: float, speed_margin: float, lam: float, step:
     move = twodof.shaped_move(vehicle, step, thrust_margin, speed_margin, plants=plants if robust else None)
     plant = plants[MISMATCHES.index(mismatch)]
     return LabDesign(controller, move.duration + twodof.RUN_TIME_CONSTANTS / controller.lam, move.as_reference(),
-                     (vehicle, plant), ("nominal plant", mismatch), TWO_DOF_DT, move,
+                     (vehicle, plant), ("nominal plant", f"mismatch {mismatch}"), TWO_DOF_DT, move,
                      minimum_time(vehicle, step).duration, robust)
 
 
@@ -488,10 +492,11 @@ TWO_DOF_LAB = LabSettings(
                 Parameter("speed_margin", "speed margin μ_w", 0.1, low=0.0, high=twodof.MAX_SPEED_MARGIN,
                           step=twodof.MARGIN_STEP),
                 Parameter("lam", "FLC gain λ", twodof.LAM, "1/s", low=0.1, high=4.0, step=0.05, log=True),
-                STEP, VEHICLE,
-                Parameter("mismatch", "mismatched plant", "m x1.2, c x0.7", options=MISMATCHES),
+                Parameter("step", "distance D", 8.0, "m", low=1.0, high=20.0, step=0.5), VEHICLE,
+                Parameter("mismatch", "mismatched plant: true mass m and drag c over the model's", "m x1.2, c x0.7",
+                          options=MISMATCHES),
                 Parameter("robust", "reference shaped for the nine plants", False, options=(False, True))),
-    design=_two_dof_design, readout="plants")
+    design=_two_dof_design, readout="plants", legend=("nominal plant", "mismatched plant"))
 """2-DOF: the thrust and speed margins of the shaped move (fractions of the limits, up to the search's bounds in
 `rovlib.twodof`), lambda (0.1 to 4 1/s, log), the distance, the vehicle, the mismatched plant shown next to the
 nominal one and whether the move is shaped for all nine plants (`rovlib.twodof.shaped_move`)."""

@@ -86,7 +86,8 @@ def config() -> dict:
         state-feedback labs) and ``parameters`` (name, label, unit, description, default, kind ``linear``,
         ``log``, ``stops``, ``choice`` or ``toggle``, with low, high, step or options), with the defaults of
         the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle; the 2-DOF lab adds
-        ``two_dof`` (integral_ratio, run_time_constants, dt [s], mass_factors, drag_factors).
+        ``legend`` (the names of its two runs in the plots) and ``two_dof`` (integral_ratio, run_time_constants,
+        dt [s], mass_factors, drag_factors).
     """
     spec = PAPER_SPECIFICATION
     labs = {}
@@ -95,6 +96,8 @@ def config() -> dict:
                  "parameters": [_parameter(p) for p in lab.parameters_for("SIRI")]}
         if lab.initial is not None:
             entry["initial"] = {v: lab.initial(VEHICLES[v]) for v in VEHICLES}
+        if lab.legend:
+            entry["legend"] = list(lab.legend)
         if name == "two_dof":
             entry["two_dof"] = _two_dof()
         labs[name] = entry

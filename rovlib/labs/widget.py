@@ -145,7 +145,7 @@ class Lab(widgets.VBox):
         self.responses, self.plant_metrics = responses, metrics
         self.response, self.metrics = responses[0], metrics[0]
         if self._renderer is None:
-            self._renderer = Renderer(responses, self.settings.title, design.labels)
+            self._renderer = Renderer(responses, self.settings.title, self.settings.legend or None)
         self.image.value = self._renderer.render(responses, self.t_final)
         self._report(values, self.message)
 

@@ -1,10 +1,11 @@
-"""The static labs of chapters 2-5 in headless Chromium: every control works, the numbers are rovlib's, and the pages
+"""The static labs of chapters 2-5 and 8 in headless Chromium: every control works, the numbers are rovlib's, and the pages
 stay light and fit a phone.
 
 Each chapter with a lab is loaded offline (requests to other hosts are blocked and recorded) from the built book,
 served on 127.0.0.1 and also opened from ``file://``. The oracle of the numbers is rovlib itself, run here: the lab's
 design from `rovlib.labs.settings`, `rovlib.simulate` and `rovlib.step_metrics`, judged by
-`rovlib.PAPER_SPECIFICATION`.
+`rovlib.PAPER_SPECIFICATION`; for the 2-DOF lab of chapter 8, `rovlib.twodof.two_dof_design`'s controller and
+reference simulated on the nominal and the chosen mismatched plant.
 """
 
 from __future__ import annotations
@@ -16,13 +17,15 @@ from typing import Any
 import pytest
 
 import rovlib as rl
+from rovlib import twodof
 from rovlib.labs.settings import LABS
 
 from .conftest import CHROMIUM_ARGS  # noqa: F401 - the browser fixture launches with them
 from .visit import TIMEOUT_MS, _is_local
 
 CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-ziegler-nichols",
-            "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr"}
+            "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr",
+            "two_dof": "notebooks/08-two-degree-of-freedom"}
 WITHOUT_LABS = ["notebooks/01-heave-model", "notebooks/06-comparison"]
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
@@ -144,7 +147,7 @@ def test_every_control_changes_plot_and_readout(pages: dict[str, Page], lab: str
     assert not pages[lab].errors, pages[lab].errors
 
 
-@pytest.mark.parametrize("lab", list(CHAPTERS))
+@pytest.mark.parametrize("lab", list(POINTS))
 def test_set_returns_rovlib_metrics(pages: dict[str, Page], lab: str) -> None:
     page = pages[lab].page
     for values in POINTS[lab]:
@@ -164,6 +167,63 @@ def test_set_returns_rovlib_metrics(pages: dict[str, Page], lab: str) -> None:
             assert got["settling_time"] is None and readout["settlingTime"] == "", (values, got)
         else:
             assert math.isclose(got["settling_time"], expected["settling_time"], rel_tol=0.005, abs_tol=0.05)
+
+
+TWO_DOF_POINTS = [
+    {"thrust_margin": 0.1, "speed_margin": 0.1, "lam": 1.0, "step": 8.0, "vehicle": "SIRI",
+     "mismatch": "m x1.2, c x0.7", "robust": False},
+    {"thrust_margin": 0.2, "speed_margin": 0.05, "lam": 0.4, "step": 12.0, "vehicle": "NEROV",
+     "mismatch": "m x0.8, c x0.7", "robust": True},
+    {"thrust_margin": 0.0, "speed_margin": 0.15, "lam": 2.5, "step": 3.0, "vehicle": "RRC",
+     "mismatch": "m x1.2, c x1.3", "robust": False},
+]
+
+
+@pytest.mark.parametrize("values", TWO_DOF_POINTS, ids=["siri-default", "nerov-robust", "rrc-short"])
+def test_two_dof_set_returns_rovlib_runs_on_both_plants(pages: dict[str, Page], values: dict) -> None:
+    vehicle = rl.get_vehicle(values["vehicle"])
+    design = twodof.two_dof_design(vehicle, values["step"], thrust_margin=values["thrust_margin"],
+                                   speed_margin=values["speed_margin"], lam=values["lam"], robust=values["robust"])
+    plants = [vehicle, *(p for p in rl.mismatched_plants(vehicle) if p.name.endswith(f"({values['mismatch']})"))]
+    expected = [rl.step_metrics(rl.simulate(p, design.controller, design.reference, design.t_final)) for p in plants]
+    page = pages["two_dof"].page
+    got = page.evaluate("v => document.querySelector('div.rov-lab[data-lab=two_dof]').rovLab.set(v)", values)
+    readout = page.evaluate("s => Object.assign({}, document.querySelector(s).dataset)",
+                            "div.rov-lab[data-lab=two_dof] .rov-lab-readout")
+    assert math.isclose(got["minimum_time"], design.minimum_time, rel_tol=1e-9)
+    assert len(got["plants"]) == 2 and got["plants"][1]["label"] == f"mismatch {values['mismatch']}"
+    for run, m in zip(got["plants"], expected):
+        assert run["meets"] == (not rl.PAPER_SPECIFICATION.violations(m)), (values, run, m)
+        assert abs(run["overshoot_pct"] - m.overshoot_pct) <= 0.02
+        assert math.isclose(run["peak_speed"], m.peak_speed, rel_tol=1e-6)
+        assert (run["settling_time"] is None) == (m.settling_time is None)
+        if m.settling_time is not None:
+            assert math.isclose(run["settling_ratio"], m.settling_time / design.minimum_time, rel_tol=1e-9)
+    assert got["meets"] == all(run["meets"] for run in got["plants"])
+    assert readout["meets"] == str(got["meets"]).lower()
+    assert readout["mismatchMeets"] == str(got["plants"][1]["meets"]).lower()
+    text = page.locator("div.rov-lab[data-lab=two_dof] .rov-lab-readout").inner_text()
+    for m in expected:
+        assert f"{m.overshoot_pct:.2f} %" in text and f"({m.peak_speed:.3f} m/s)" in text
+        if m.settling_time is not None:
+            assert f"{m.settling_time / design.minimum_time:.3f}" in text
+    assert not pages["two_dof"].errors, pages["two_dof"].errors
+
+
+def test_two_dof_margin_slider_changes_the_ratio_in_the_readout(pages: dict[str, Page]) -> None:
+    page = pages["two_dof"].page
+    root = page.locator("div.rov-lab[data-lab=two_dof]")
+    root.evaluate("r => r.rovLab.set({thrust_margin: 0.1, speed_margin: 0.1, lam: 1, step: 8, vehicle: 'SIRI', "
+                  "mismatch: 'm x1.2, c x0.7', robust: false})")
+    before = root.evaluate("r => r.querySelector('.rov-lab-readout').dataset.settlingRatio")
+    slider = root.locator("[name=speed_margin]")
+    slider.focus()
+    for _ in range(10):
+        slider.press("ArrowRight")
+    page.evaluate("() => new Promise(r => requestAnimationFrame(() => setTimeout(r, 0)))")
+    after = root.evaluate("r => r.querySelector('.rov-lab-readout').dataset.settlingRatio")
+    assert float(after) > float(before), (before, after)   # a slower reference: t_s / T_min grows
+    assert root.evaluate("r => r.rovLab.values().speed_margin") == pytest.approx(0.2)
 
 
 def test_infeasible_settings_say_why(pages: dict[str, Page]) -> None:
