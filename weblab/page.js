@@ -348,7 +348,7 @@ export function mountLab(root, config, uPlot) {
 
   function draw(runs, vehicle, tFinal) {
     const {t, r} = runs[0], n = t.length;
-    view.limits = limitsFor(runs, vehicle, tFinal);
+    view.limits = limitsFor(runs, vehicle, twoRuns ? niceUp(tFinal) : tFinal);  // as rovlib's 2-DOF lab
     view.thrustMax = vehicle.thrust_max;
     const filled = value => new Float64Array(n).fill(value);
     const saturated = Array.from(t, (_, i) => (runs.some(run => Math.abs(run.u_cmd[i]) > vehicle.thrust_max)

@@ -24,7 +24,7 @@ from ..specification import PAPER_SPECIFICATION
 from ..tables import format_poles
 from . import readout
 from .controls import controls as make_controls
-from .render import Renderer
+from .render import Renderer, nice_up
 from .settings import closed_loop_poles
 
 if TYPE_CHECKING:
@@ -146,7 +146,10 @@ class Lab(widgets.VBox):
         self.response, self.metrics = responses[0], metrics[0]
         if self._renderer is None:
             self._renderer = Renderer(responses, self.settings.title, self.settings.legend or None)
-        self.image.value = self._renderer.render(responses, self.t_final)
+        # a shaped move's run length varies with every slider: its time axis ends at a round time instead, so
+        # the axes (and the cached backgrounds) hold still
+        t_axis = self.t_final if design.move is None else nice_up(self.t_final)
+        self.image.value = self._renderer.render(responses, t_axis)
         self._report(values, self.message)
 
     def _report(self, values: dict, message: str) -> None:
