@@ -52,7 +52,7 @@ DT = 0.2
 """Output grid of the step labs' simulations [s]: fine enough for the metrics, small enough to stay fast."""
 
 TWO_DOF_DT = 0.05
-"""Output grid of the 2-DOF lab [s]: `rovlib.simulate`'s default, the grid of `rovlib.two_dof_design`'s checks.
+"""Output grid of the 2-DOF lab [s]: `rovlib.simulate`'s default, the grid of `rovlib.twodof.two_dof_design`'s checks.
 Its settling times sit near T_min, where the step labs' grid would read them to only about 1 %."""
 
 RUN_LADDER = (30.0, 60.0, 120.0, 240.0, 480.0)
@@ -124,7 +124,7 @@ class LabDesign:
     plants : tuple of Vehicle
         The plants simulated, the nominal one first.
     labels : tuple of str
-        A name for each plant's run, for the legend and the readout.
+        A name for each plant's run, for the readout.
     dt : float
         Output grid of the runs [s].
     move : MinimumTimeMove or None
