@@ -7,7 +7,9 @@ only_build_toc_files: true
 exclude_patterns: [_build, .venv, node_modules, _vendor, README.md, bench, tests, .pytest_cache, "**/.ipynb_checkpoints"]
 
 execute:
-  execute_notebooks: force
+  # inline: myst-nb runs each chapter in a kernel while it reads it, so that the prose's {eval}`prose.name` roles
+  # show the numbers the chapter computed (JupyterLab's jupyterlab-myst evaluates the same roles)
+  execute_notebooks: inline
   timeout: 300
   allow_errors: false
   stderr_output: error
@@ -50,6 +52,7 @@ sphinx:
     offline_assets: book/_ext
     print_edition: book/_ext
     accessible_html: book/_ext
+    inline_notebooks: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
@@ -76,6 +79,11 @@ sphinx:
       html-manager/widgets-offline.js: {}
       html-manager/embed-amd.js: {}
     nb_execution_raise_on_error: true
+    # the notebooks without their committed outputs: inline execution replaces them (book/_ext/inline_notebooks.py)
+    nb_custom_formats:
+      .ipynb: inline_notebooks.read_without_outputs
+    # the only inline roles the chapters use: a number their Prose object formatted (rovlib.prose)
+    nb_eval_name_regex: '^prose\.[A-Za-z_][A-Za-z0-9_]*$'
     nb_merge_streams: true
     bibtex_reference_style: author_year
     napoleon_google_docstring: false

@@ -15,10 +15,10 @@ it is the same on every machine.
 
 >>> prose = Prose(glue=False)
 >>> prose("speed", 0.3149, ".2f")
-'0.31'
 >>> prose.speed
 '0.31'
 >>> prose("tiny", -0.0004, ".3f")
+>>> prose.tiny
 '0.000'
 """
 
@@ -83,8 +83,8 @@ class Prose:
     """The texts of the numbers one chapter states, by name.
 
     Call it with a name, a value and a format spec: it formats the value (`format_value`), keeps the text as the
-    attribute `name`, glues it under `name` and returns it. Calling it again with the same name replaces the text,
-    as rerunning a cell does.
+    attribute `name` and glues it under `name`. It returns nothing, so that a cell ending in a call shows no
+    output. Calling it again with the same name replaces the text, as rerunning a cell does.
 
     Parameters
     ----------
@@ -95,10 +95,10 @@ class Prose:
     Examples
     --------
     >>> prose = Prose(glue=False)
-    >>> prose("ratio", 0.9731, ".3f"), prose("vehicle", "SIRI")
-    ('0.973', 'SIRI')
-    >>> prose.names
-    ('ratio', 'vehicle')
+    >>> prose("ratio", 0.9731, ".3f")
+    >>> prose("vehicle", "SIRI")
+    >>> prose.ratio, prose.vehicle, prose.names
+    ('0.973', 'SIRI', ('ratio', 'vehicle'))
     """
 
     def __init__(self, *, glue: bool = True) -> None:
@@ -107,7 +107,7 @@ class Prose:
         object.__setattr__(self, "_glue", glue)
         object.__setattr__(self, "_texts", {})
 
-    def __call__(self, name: str, value: Any, spec: str = "") -> str:
+    def __call__(self, name: str, value: Any, spec: str = "") -> None:
         if not isinstance(name, str) or not name.isidentifier() or name.startswith("_"):
             raise ValueError(f"name must be a Python identifier not starting with '_', got {name!r}")
         if name in ("names",):
@@ -118,7 +118,6 @@ class Prose:
             from myst_nb import glue  # a dependency of the book, not of rovlib
 
             glue(name, text, display=False)
-        return text
 
     def __getattr__(self, name: str) -> str:
         texts = object.__getattribute__(self, "_texts")

@@ -3,8 +3,8 @@
 Read from the committed notebooks (what a reader opens), independently of rovlib: every number in a chapter's prose
 is an ``{eval}`prose.name``` role; the text stored for it in the Markdown cell's ``user_expressions`` (what
 jupyterlab-myst shows before the chapter runs) is the text the chapter glued under ``name`` in an earlier code
-cell (what the book and nbval see); and every number the errata cite from a chapter is glued there (as text: ``path::name:s``, the ``s`` spec
-keeping myst-nb from reading the name as a format).
+cell (what the book and nbval see); and every number the errata cite from a chapter is glued there (cited as
+``path::name:s``: the ``s`` spec keeps myst-nb from reading the name as a format).
 """
 
 from __future__ import annotations

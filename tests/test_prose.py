@@ -29,7 +29,7 @@ def test_no_negative_zero(value, spec, text):
 
 def test_prose_keeps_the_text_by_name_and_replaces_it_on_rerun():
     prose = Prose(glue=False)
-    assert prose("speed", 0.31494, ".2f") == "0.31"
+    assert prose("speed", 0.31494, ".2f") is None
     assert prose.speed == "0.31"
     prose("speed", 0.4, ".2f")
     assert (prose.speed, prose.names) == ("0.40", ("speed",))
@@ -45,7 +45,8 @@ def test_prose_glues_the_same_text(monkeypatch):
 
 @pytest.mark.parametrize("value, spec, match", [
     (math.nan, ".2f", "value must be finite"), (math.inf, ".0f", "value must be finite"),
-    ("ten", ".2f", "value must be a real number"), (None, ".2f", "value must be a real number"), (2.5, "d", "value must be a whole number"),
+    ("ten", ".2f", "value must be a real number"), (None, ".2f", "value must be a real number"),
+    (2.5, "d", "value must be a whole number"),
     (1.0, ".2q", "spec must end in one of"), (True, ".1f", "value must be a real number")])
 def test_bad_values_and_specs_name_the_problem(value, spec, match):
     with pytest.raises(ValueError, match=match):

@@ -1,7 +1,7 @@
 """A chapter live in JupyterLab, as a student opens it: it runs, its prose reads like the book's, its lab responds.
 
 JupyterLab (the project's environment, with jupyterlab-myst) is started on 127.0.0.1 on a copy of the chapters, so
-that nothing the test does is saved into the repository. Chromium opens chapter 2, runs all cells from the menu and
+that nothing the test does is saved into the repository. The suite's Chromium opens chapter 2, runs all cells from the menu and
 waits for the kernel to finish. Then:
 
 * no rendered Markdown cell shows MyST source: no ``{glue``, ``{eval}``, ``:::{`` or ``{exercise}`` text;
@@ -28,7 +28,7 @@ from typing import Any
 
 import pytest
 
-from .conftest import BOOK_DIR, CHROMIUM_ARGS, HTML_DIR, chromium_path, unavailable
+from .conftest import BOOK_DIR, HTML_DIR, SCREENSHOTS, unavailable
 from .test_editions import page_text
 
 CHAPTER = "02-feedback-linearization"
@@ -57,9 +57,15 @@ def stated_numbers(notebook: Path) -> list[tuple[str, str]]:
     return found
 
 
+FULL_EDITION = BOOK_DIR / "_build" / "html"
+
+
 @pytest.fixture(scope="module")
 def jupyterlab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     """JupyterLab serving a copy of ``notebooks/`` on 127.0.0.1; yields the URL of the chapter, token included."""
+    if HTML_DIR != FULL_EDITION.resolve():
+        pytest.skip("the JupyterLab test runs with the full edition (make test); "
+                    "this run checks another edition's pages")
     if shutil.which("jupyter", path=str(Path(sys.executable).parent)) is None:
         unavailable("JupyterLab test: jupyter is not installed in this environment; `make test` installs it")
     root = tmp_path_factory.mktemp("lab")
@@ -68,13 +74,17 @@ def jupyterlab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     settings.mkdir(parents=True)
     # every cell in the page, not only those scrolled into view, so that all rendered Markdown can be read
     (settings / "tracker.jupyterlab-settings").write_text(json.dumps({"windowingMode": "none"}))
+    apputils = root / "settings" / "@jupyterlab" / "apputils-extension"
+    apputils.mkdir(parents=True)
+    # no question about Jupyter news over the chapter (and no request for them)
+    (apputils / "notification.jupyterlab-settings").write_text(json.dumps({"fetchNews": "false"}))
     port, token = _free_port(), os.urandom(12).hex()
     env = {**os.environ, "JUPYTERLAB_SETTINGS_DIR": str(root / "settings"),
            "JUPYTERLAB_WORKSPACES_DIR": str(root / "workspaces"), "JUPYTER_RUNTIME_DIR": str(root / "runtime"),
            "PYTHONPATH": os.pathsep.join(filter(None, [str(BOOK_DIR), os.environ.get("PYTHONPATH")]))}
     command = [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root", "--ip=127.0.0.1",
                f"--port={port}", f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root / 'notebooks'}",
-               "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+               "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
     log = (root / "jupyterlab.log").open("w")
     server = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}"
@@ -98,34 +108,27 @@ def jupyterlab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
 
 
 @pytest.fixture(scope="module")
-def ran(jupyterlab: str) -> Iterator[Any]:
-    """The chapter open in Chromium after Run > Run All Cells has finished."""
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        unavailable("JupyterLab test: the playwright package is missing; `make test` installs environment.txt")
-    executable = chromium_path()
-    if executable is None:
-        unavailable("JupyterLab test: Chromium is not installed")
-    with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS)
-        page = browser.new_page(viewport={"width": 1280, "height": 900})
-        page.set_default_timeout(RUN_TIMEOUT_S * 1000)
-        page.goto(jupyterlab)
-        page.wait_for_selector(".jp-Notebook .jp-MarkdownCell", state="attached")
-        page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", state="attached")
-        page.get_by_role("menuitem", name="Run", exact=True).click()
-        page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
-        codes = page.locator(".jp-Notebook .jp-CodeCell")
-        count = codes.count()
-        # a cell's prompt shows [n]: once it ran; [*]: while queued or running
-        page.wait_for_function(
-            """(count) => { const p = [...document.querySelectorAll('.jp-Notebook .jp-CodeCell .jp-InputPrompt')];
-                   return p.length === count && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }""",
-            arg=count, timeout=RUN_TIMEOUT_S * 1000)
-        page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", state="attached")
-        yield page
-        browser.close()
+def ran(jupyterlab: str, browser: Any) -> Iterator[Any]:
+    """The chapter open in Chromium (the suite's browser) after Run > Run All Cells has finished."""
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    page = context.new_page()
+    page.set_default_timeout(RUN_TIMEOUT_S * 1000)
+    page.goto(jupyterlab)
+    page.wait_for_selector(".jp-Notebook .jp-MarkdownCell", state="attached")
+    page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", state="attached")
+    page.get_by_role("menuitem", name="Run", exact=True).click()
+    page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+    count = page.locator(".jp-Notebook .jp-CodeCell").count()
+    # a cell's prompt shows [n]: once it ran; [*]: while queued or running
+    page.wait_for_function(
+        """(count) => { const p = [...document.querySelectorAll('.jp-Notebook .jp-CodeCell .jp-InputPrompt')];
+               return p.length === count && p.every(e => /\\[\\d+\\]/.test(e.textContent)); }""",
+        arg=count, timeout=RUN_TIMEOUT_S * 1000)
+    page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", state="attached")
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SCREENSHOTS / f"jupyterlab-{CHAPTER}.png"))
+    yield page
+    context.close()
 
 
 def rendered_markdown(page: Any) -> list[str]:
@@ -173,3 +176,4 @@ def test_lab_slider_moves_the_readout(ran: Any) -> None:
     ran.wait_for_function("([el, text]) => el.innerText !== text", arg=[readout.element_handle(), before],
                           timeout=60_000)
     assert readout.inner_text() != before
+    ran.screenshot(path=str(SCREENSHOTS / f"jupyterlab-{CHAPTER}-lab.png"))
