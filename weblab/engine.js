@@ -236,6 +236,53 @@ const A = [[], [1 / 5], [3 / 40, 9 / 40], [44 / 45, -56 / 15, 32 / 9],
   [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]];
 const E = [71 / 57600, 0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40];
 
+/** Advance the three states `y` (in place) from `time` to `target` [s] by adaptive Dormand-Prince 5(4) steps
+ *  with error control at `control.rtol`, `control.atol`; the last step is shortened to end on `target`.
+ *  `rhs(t, y, out)` writes the derivatives; `k[0]` holds them at (time, y) on entry and at (target, y) on return
+ *  (first same as last). `control` carries the step size `h` [s] and the counts `steps` and `calls` from one call
+ *  to the next, and a scratch array `stage`. Returns `target`. */
+function dormandPrince(rhs, y, k, time, target, control) {
+  const {rtol, atol, stage} = control;
+  let h = control.h;
+  while (time < target) {
+    const last = time + h >= target * (1 - 1e-14) || time + h >= target;
+    const hs = last ? target - time : h;
+    for (let s = 1; s < 7; s++) {
+      for (let j = 0; j < 3; j++) {
+        let acc = y[j];
+        const a = A[s];
+        for (let q = 0; q < s; q++) acc += hs * a[q] * k[q][j];
+        stage[j] = acc;
+      }
+      rhs(time + C[s] * hs, stage, k[s]);
+    }
+    control.calls += 6;
+    let err = 0;
+    for (let j = 0; j < 3; j++) {
+      let e = 0;
+      for (let q = 0; q < 7; q++) e += E[q] * k[q][j];
+      const scale = atol + rtol * Math.max(Math.abs(y[j]), Math.abs(stage[j]));
+      err += (hs * e / scale) ** 2;
+    }
+    err = Math.sqrt(err / 3);
+    if (!Number.isFinite(err)) throw new RangeError("the simulation produced non-finite values");
+    const factor = err === 0 ? 5 : Math.min(5, Math.max(0.2, 0.9 * err ** -0.2));
+    if (err <= 1) {
+      time = last ? target : time + hs;
+      y.set(stage); // the 7th stage is the 5th-order solution
+      k[0].set(k[6]);
+      control.steps++;
+      // a step shortened to land on the target does not shrink the next one
+      h = last && hs < h ? Math.max(h, hs * factor) : hs * factor;
+    } else {
+      h = hs * Math.max(0.2, factor);
+    }
+    if (control.steps > 5e6) throw new RangeError("the simulation needs too many steps");
+  }
+  control.h = h;
+  return target;
+}
+
 /** Simulate a step of `step` [m] at t = 0 under `law` on `plant` ({mass, drag, thrust_max}) for `tFinal` [s],
  *  sampled every `dt` [s] (rovlib.simulate with a step reference, no disturbance, continuous time).
  *
@@ -246,7 +293,7 @@ export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-
   const n = Math.round(tFinal / dt);
   const m = plant.mass, c = plant.drag, umax = plant.thrust_max, r = step;
   const {constant, c_hat, k_error, k_speed, k_integral, k_antiwindup} = law;
-  const rhs = (y, out) => {
+  const rhs = (time, y, out) => {
     const z = y[0], w = y[1];
     const drag = w * (w >= 0 ? w : -w);
     const uCmd = constant + c_hat * drag + k_error * (r - z) - k_speed * w + k_integral * y[2];
@@ -258,47 +305,13 @@ export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-
   const t = new Float64Array(n + 1), z = new Float64Array(n + 1), w = new Float64Array(n + 1);
   const integral = new Float64Array(n + 1);
   const k = Array.from({length: 7}, () => new Float64Array(3));
-  const y = new Float64Array(3), yNew = new Float64Array(3), stage = new Float64Array(3);
-  let time = 0, h = Math.min(dt, 1e-3), calls = 1, steps = 0;
-  rhs(y, k[0]);
+  const y = new Float64Array(3);
+  const control = {rtol, atol, h: Math.min(dt, 1e-3), steps: 0, calls: 1, stage: new Float64Array(3)};
+  let time = 0;
+  rhs(0, y, k[0]);
   for (let i = 1; i <= n; i++) {
     const target = i === n ? tFinal : i * tFinal / n;
-    while (time < target) {
-      const last = time + h >= target * (1 - 1e-14) || time + h >= target;
-      const hs = last ? target - time : h;
-      for (let s = 1; s < 7; s++) {
-        for (let j = 0; j < 3; j++) {
-          let acc = y[j];
-          const a = A[s];
-          for (let q = 0; q < s; q++) acc += hs * a[q] * k[q][j];
-          stage[j] = acc;
-        }
-        rhs(stage, k[s]);
-      }
-      calls += 6;
-      yNew.set(stage); // the 7th stage is the 5th-order solution (FSAL)
-      let err = 0;
-      for (let j = 0; j < 3; j++) {
-        let e = 0;
-        for (let q = 0; q < 7; q++) e += E[q] * k[q][j];
-        const scale = atol + rtol * Math.max(Math.abs(y[j]), Math.abs(yNew[j]));
-        err += (hs * e / scale) ** 2;
-      }
-      err = Math.sqrt(err / 3);
-      if (!Number.isFinite(err)) throw new RangeError("the simulation produced non-finite values");
-      const factor = err === 0 ? 5 : Math.min(5, Math.max(0.2, 0.9 * err ** -0.2));
-      if (err <= 1) {
-        time = last ? target : time + hs;
-        y.set(yNew);
-        k[0].set(k[6]);
-        steps++;
-        // a step shortened to land on the grid does not shrink the next one
-        h = last && hs < h ? Math.max(h, hs * factor) : hs * factor;
-      } else {
-        h = hs * Math.max(0.2, factor);
-      }
-      if (steps > 5e6) throw new RangeError("the simulation needs too many steps");
-    }
+    time = dormandPrince(rhs, y, k, time, target, control);
     t[i] = target; z[i] = y[0]; w[i] = y[1]; integral[i] = y[2];
   }
   const uCmd = new Float64Array(n + 1), u = new Float64Array(n + 1), ref = new Float64Array(n + 1).fill(r);
@@ -310,7 +323,7 @@ export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-
       throw new RangeError("the simulation produced non-finite values");
     }
   }
-  return {t, z, w, u, u_cmd: uCmd, r: ref, integral, calls, steps};
+  return {t, z, w, u, u_cmd: uCmd, r: ref, integral, calls: control.calls, steps: control.steps};
 }
 
 // --- metrics and the specification ---------------------------------------------------------------------------------
@@ -603,44 +616,14 @@ export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol =
   const edges = [...moveBreaks(move).filter(b => b > 0 && b < tFinal), tFinal];
   const z = new Float64Array(n), w = new Float64Array(n), integral = new Float64Array(n);
   const k = Array.from({length: 7}, () => new Float64Array(3));
-  const y = new Float64Array(3), stage = new Float64Array(3);
-  let time = 0, h = Math.min(dt, 1e-3), steps = 0, next = 1, edge = 0;
+  const y = new Float64Array(3);
+  const control = {rtol, atol, h: Math.min(dt, 1e-3), steps: 0, calls: 1, stage: new Float64Array(3)};
+  let time = 0, next = 1, edge = 0;
   phase = movePhase(move, 0.5 * edges[0]);
   rhs(0, y, k[0]);
   while (next < n) {
     const target = Math.min(grid[next], edges[edge]);
-    while (time < target) {
-      const last = time + h >= target * (1 - 1e-14) || time + h >= target;
-      const hs = last ? target - time : h;
-      for (let s = 1; s < 7; s++) {
-        for (let j = 0; j < 3; j++) {
-          let acc = y[j];
-          for (let q = 0; q < s; q++) acc += hs * A[s][q] * k[q][j];
-          stage[j] = acc;
-        }
-        rhs(time + C[s] * hs, stage, k[s]);
-      }
-      let err = 0;
-      for (let j = 0; j < 3; j++) {
-        let e = 0;
-        for (let q = 0; q < 7; q++) e += E[q] * k[q][j];
-        const scale = atol + rtol * Math.max(Math.abs(y[j]), Math.abs(stage[j]));
-        err += (hs * e / scale) ** 2;
-      }
-      err = Math.sqrt(err / 3);
-      if (!Number.isFinite(err)) throw new RangeError("the simulation produced non-finite values");
-      const factor = err === 0 ? 5 : Math.min(5, Math.max(0.2, 0.9 * err ** -0.2));
-      if (err <= 1) {
-        time = last ? target : time + hs;
-        y.set(stage);
-        k[0].set(k[6]);
-        steps++;
-        h = last && hs < h ? Math.max(h, hs * factor) : hs * factor;
-      } else {
-        h = hs * Math.max(0.2, factor);
-      }
-      if (steps > 5e6) throw new RangeError("the simulation needs too many steps");
-    }
+    time = dormandPrince(rhs, y, k, time, target, control);
     if (target === grid[next]) {
       z[next] = y[0]; w[next] = y[1]; integral[next] = y[2];
       next++;
@@ -661,7 +644,7 @@ export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol =
       throw new RangeError("the simulation produced non-finite values");
     }
   }
-  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, steps};
+  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, calls: control.calls, steps: control.steps};
 }
 
 /** The 2-DOF lab (rovlib.labs.settings.TWO_DOF_LAB) at `values`: the shaped move (for the nominal plant, or for
