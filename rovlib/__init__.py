@@ -32,10 +32,10 @@ from .specification import PAPER_SPECIFICATION, Specification
 from .twodof import (MarginScan, TwoDofDesign, fastest_design, margin_frontier, margin_scan,
                      mismatched_plants)
 from .tuning import Candidate, Tuning, book_designs, book_tunings, fastest_feasible
-from .vehicles import KGF, NEROV, RRC, SIRI, VEHICLES, Vehicle, get_vehicle
+from .vehicles import KGF, NEROV, RRC, SIRI, VEHICLES, Vehicle, get_vehicle, mismatched_plant
 
 __all__ = [
-    "KGF", "Vehicle", "SIRI", "RRC", "NEROV", "VEHICLES", "get_vehicle",
+    "KGF", "Vehicle", "SIRI", "RRC", "NEROV", "VEHICLES", "get_vehicle", "mismatched_plant",
     "Reference", "Staircase", "Trajectory", "step", "staircase", "trajectory",
     "LawCoefficients", "PID", "StateFeedback", "Controller", "OpenLoop",
     "error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",

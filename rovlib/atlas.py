@@ -7,7 +7,7 @@ the maps. The module computes the maps; the figure function only draws what it i
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 import matplotlib.pyplot as plt
@@ -17,9 +17,9 @@ from ._validate import finite_array
 from .batch import simulate_batch
 from .plotting import COLORS, STYLE
 from .specification import PAPER_SPECIFICATION
-from .vehicles import Vehicle
+from .vehicles import Vehicle, mismatched_plant
 
-__all__ = ["Atlas", "mismatched_plant", "robustness_atlases", "plot_atlas"]
+__all__ = ["Atlas", "robustness_atlases", "plot_atlas"]
 
 
 @dataclass(frozen=True)
@@ -77,29 +77,6 @@ _CLAUSES = ("overshoot", "speed", "saturation", "steady-state error", "settling"
 
 def _clauses(messages) -> tuple[str, ...]:
     return tuple(c for c in _CLAUSES if any(m.startswith(c) for m in messages))
-
-
-def mismatched_plant(model: Vehicle, mass_ratio: float, drag_ratio: float) -> Vehicle:
-    """The true plant whose mass and drag are the model's times the given ratios (same limits).
-
-    Parameters
-    ----------
-    model : Vehicle
-        The controller's model.
-    mass_ratio, drag_ratio : float
-        True/model ratios, > 0.
-
-    Returns
-    -------
-    Vehicle
-
-    Raises
-    ------
-    ValueError
-        If a ratio is not > 0.
-    """
-    return replace(model, name=f"{model.name} m x{mass_ratio:.3g} c x{drag_ratio:.3g}",
-                   mass=model.mass * mass_ratio, drag=model.drag * drag_ratio)
 
 
 def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, *, depth: float = 8.0,

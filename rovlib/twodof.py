@@ -31,7 +31,7 @@ from .optimal import MinimumTimeMove, minimum_time
 from .references import Reference
 from .simulation import simulate
 from .specification import PAPER_SPECIFICATION
-from .vehicles import Vehicle, get_vehicle
+from .vehicles import Vehicle, get_vehicle, mismatched_plant
 
 __all__ = ["LAM", "INTEGRAL_RATIO", "RUN_TIME_CONSTANTS", "MARGIN_STEP", "MAX_THRUST_MARGIN", "MAX_SPEED_MARGIN",
            "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants", "shaped_move", "two_dof_controller", "TwoDofDesign",
@@ -95,9 +95,7 @@ def mismatched_plants(vehicle: Vehicle | str, mass_factors=MASS_FACTORS, drag_fa
     drags = [positive("drag_factors", k) for k in drag_factors]
     if not masses or not drags:
         raise ValueError("mass_factors and drag_factors must be non-empty sequences of numbers > 0")
-    return tuple(Vehicle(f"{vehicle.name} (m x{km:g}, c x{kc:g})", km * vehicle.mass, kc * vehicle.drag,
-                         vehicle.thrust_max, vehicle.speed_max)
-                 for km in masses for kc in drags)
+    return tuple(mismatched_plant(vehicle, km, kc) for km in masses for kc in drags)
 
 
 def _check_margin(name: str, value) -> float:

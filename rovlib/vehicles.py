@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from ._validate import positive
 
-__all__ = ["KGF", "Vehicle", "SIRI", "RRC", "NEROV", "VEHICLES", "get_vehicle"]
+__all__ = ["KGF", "Vehicle", "SIRI", "RRC", "NEROV", "VEHICLES", "get_vehicle", "mismatched_plant"]
 
 KGF = 9.80665
 """Newtons per kilogram-force (standard gravity) [N/kgf]."""
@@ -108,3 +108,36 @@ def get_vehicle(vehicle: str | Vehicle, name: str = "vehicle") -> Vehicle:
     if key not in VEHICLES:
         raise ValueError(f"{name} must be one of {sorted(VEHICLES)} or a Vehicle; got {vehicle!r}")
     return VEHICLES[key]
+
+
+def mismatched_plant(model: Vehicle | str, mass_factor: float, drag_factor: float) -> Vehicle:
+    """The true plant whose mass and drag are the model's times the given factors (same limits).
+
+    Parameters
+    ----------
+    model : Vehicle or str
+        The controller's model.
+    mass_factor, drag_factor : float
+        True mass and drag over the model's, each > 0.
+
+    Returns
+    -------
+    Vehicle
+        Named like ``"SIRI (m x1.2, c x0.7)"``.
+
+    Raises
+    ------
+    ValueError
+        If a factor is not a finite number > 0, or the model is unknown.
+
+    Examples
+    --------
+    >>> plant = mismatched_plant("SIRI", 1.2, 0.7)
+    >>> plant.name, round(plant.mass / SIRI.mass, 2), plant.thrust_max == SIRI.thrust_max
+    ('SIRI (m x1.2, c x0.7)', 1.2, True)
+    """
+    model = get_vehicle(model, "model")
+    km = positive("mass_factor", mass_factor)
+    kc = positive("drag_factor", drag_factor)
+    return Vehicle(f"{model.name} (m x{km:g}, c x{kc:g})", km * model.mass, kc * model.drag, model.thrust_max,
+                   model.speed_max)

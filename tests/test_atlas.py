@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import rovlib as rl
-from rovlib.atlas import mismatched_plant, plot_atlas, robustness_atlases
+from rovlib.atlas import plot_atlas, robustness_atlases
+from rovlib.vehicles import mismatched_plant
 
 LAM = 0.1
 
