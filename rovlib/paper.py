@@ -26,7 +26,6 @@ from .laws import PID, Controller, StateFeedback
 from .metrics import step_metrics
 from .references import step
 from .simulation import simulate
-from .tables import Table
 from .vehicles import Vehicle, get_vehicle
 
 if TYPE_CHECKING:
@@ -248,6 +247,8 @@ class DesignResult:
         Its linear closed loop.
     metrics : StepMetrics
         Metrics of the simulated step (2 % band).
+    printed_settling_time : float
+        The paper's printed 2 % settling time of this design [s]; NaN when not attached.
     """
 
     label: str
@@ -255,11 +256,12 @@ class DesignResult:
     outer: PID | StateFeedback
     closed_loop: ClosedLoop
     metrics: StepMetrics
+    printed_settling_time: float = math.nan
 
 
 def compare_designs(designs: Mapping[tuple[str, str], PID | StateFeedback], lam: float, *, depth: float = 8.0,
-                    t_final: float = 300.0, printed: bool = True) -> tuple[Table, list[DesignResult]]:
-    """Simulate outer loops on the standard step and tabulate them beside Table 1's printed values.
+                    t_final: float = 300.0, printed: bool = True) -> list[DesignResult]:
+    """Simulate outer loops on the standard step, each beside Table 1's printed settling time.
 
     Parameters
     ----------
@@ -272,15 +274,12 @@ def compare_designs(designs: Mapping[tuple[str, str], PID | StateFeedback], lam:
     t_final : float, optional
         Length of each run, > 0 [s]; default 300.
     printed : bool, optional
-        Add the paper's printed t_s column (needs design names of `DESIGNS`); default True.
+        Attach the paper's printed t_s (needs design names of `DESIGNS`); default True.
 
     Returns
     -------
-    table : Table
-        One row per design: gains, whether the linear loop is stable, overshoot [%], 2 % settling time [s],
-        peak speed and its limit [m/s], peak thrust and its limit [N], saturated time [%] (and printed t_s [s]).
-    results : list of DesignResult
-        The same, as data.
+    list of DesignResult
+        One per design, in the order of `designs`; `rovlib.tables.design_results_table` tabulates them.
 
     Raises
     ------
@@ -294,24 +293,12 @@ def compare_designs(designs: Mapping[tuple[str, str], PID | StateFeedback], lam:
                         f"{type(designs).__name__}")
     depth = positive("depth", depth, "m")
     boolean("printed", printed)
-    results, rows = [], []
+    results = []
     for (design, name), outer in designs.items():
         vehicle = get_vehicle(name)
         controller = Controller(vehicle, lam, outer)
         metrics = step_metrics(simulate(vehicle, controller, step(depth), t_final))
-        result = DesignResult(f"{design} / {vehicle.name}", vehicle, outer, closed_loop(vehicle, lam, outer), metrics)
-        results.append(result)
-        gains = outer.law
-        row = [result.label, gains.k_error, gains.k_speed, gains.k_integral, "yes" if result.closed_loop.stable else "NO", metrics.overshoot_pct,
-               metrics.settling_time, metrics.peak_speed, vehicle.speed_max, metrics.peak_thrust, vehicle.thrust_max,
-               100.0 * metrics.saturated_fraction]
-        if printed:
-            row.append(printed_design(design, vehicle).settling_time)
-        rows.append(row)
-    headers = ["design / vehicle", "kp [N/m]", "kd [N s/m]", "ki [N/(m s)]", "stable", "overshoot [%]", "t_s 2 % [s]",
-               "peak speed [m/s]", "limit [m/s]", "peak thrust [N]", "limit [N]", "saturated [%]"]
-    formats = ["", ".3g", ".3g", ".3g", "", ".2f", ".1f", ".3f", ".2g", ".1f", ".1f", ".1f"]
-    if printed:
-        headers.append("printed t_s [s]")
-        formats.append(".1f")
-    return Table(headers, rows, formats), results
+        printed_time = printed_design(design, vehicle).settling_time if printed else math.nan
+        results.append(DesignResult(f"{design} / {vehicle.name}", vehicle, outer, closed_loop(vehicle, lam, outer),
+                                    metrics, printed_time))
+    return results

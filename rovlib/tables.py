@@ -65,7 +65,8 @@ class Table:
     headers : sequence of str
         Column headers.
     rows : sequence of sequence
-        Cell values; numbers are formatted with `formats`, None shows as an em dash, anything else with `str`.
+        Cell values; numbers are formatted with `formats`, None and NaN (a missing value) show as an em dash,
+        anything else with `str`.
     formats : sequence of str, optional
         A format spec per column (``".3g"``, ``".1f"``, ``""``); default ``".4g"`` for numbers.
     caption : str, optional
@@ -118,7 +119,7 @@ class Table:
 
 
 def _format(value, spec: str) -> str:
-    if value is None:
+    if value is None or (isinstance(value, (float, np.floating)) and math.isnan(value)):
         return "—"
     if isinstance(value, bool):
         return "yes" if value else "no"
@@ -464,16 +465,13 @@ def routh_table(loops: Mapping[tuple[str, str], ClosedLoop], *, caption: str | N
                  ("", "", ".3g", ".3g", "", ""), caption=caption)
 
 
-def design_results_table(results: Sequence[DesignResult], *, printed_settling: Sequence[float] | None = None,
-                         caption: str | None = None) -> Table:
+def design_results_table(results: Sequence[DesignResult], *, caption: str | None = None) -> Table:
     """Designs simulated on the standard step (`rovlib.paper.compare_designs`), one row each.
 
     Parameters
     ----------
     results : sequence of DesignResult
         The simulated designs.
-    printed_settling : sequence of float, optional
-        The paper's printed settling time [s] of each design, in the order of `results`; default no such column.
     caption : str, optional
         Caption shown above the table.
 
@@ -482,26 +480,21 @@ def design_results_table(results: Sequence[DesignResult], *, printed_settling: S
     Table
         Columns: label, the outer loop's ``kp`` [N/m], ``kd`` [N s/m] and ``ki`` [N/(m s)] (read from its law),
         whether the linear loop is stable, overshoot [%], 2 % settling time [s], peak speed and its limit [m/s],
-        peak thrust and its limit [N], saturated time [%] (and the printed t_s [s]).
-
-    Raises
-    ------
-    ValueError
-        If `printed_settling` does not have one entry per result.
+        peak thrust and its limit [N], saturated time [%], and the paper's printed t_s [s] when any result
+        carries one.
     """
-    if printed_settling is not None and len(printed_settling) != len(results):
-        raise ValueError(f"printed_settling must have one entry per result ({len(results)}); "
-                         f"got {len(printed_settling)}")
+    printed = any(math.isfinite(r.printed_settling_time) for r in results)
     rows = []
-    for k, r in enumerate(results):
+    for r in results:
         law, m = r.outer.law, r.metrics
-        rows.append([r.label, law.k_error, law.k_speed, law.k_integral, r.closed_loop.stable, m.overshoot_pct,
-                     m.settling_time, m.peak_speed, m.speed_max, m.peak_thrust, m.thrust_max,
-                     100.0 * m.saturated_fraction, *([printed_settling[k]] if printed_settling is not None else [])])
+        stable = "yes" if r.closed_loop.stable else "NO"
+        rows.append([r.label, law.k_error, law.k_speed, law.k_integral, stable, m.overshoot_pct, m.settling_time,
+                     m.peak_speed, m.speed_max, m.peak_thrust, m.thrust_max, 100.0 * m.saturated_fraction,
+                     *([r.printed_settling_time] if printed else [])])
     headers = ["design / vehicle", "kp [N/m]", "kd [N s/m]", "ki [N/(m s)]", "stable", "overshoot [%]",
                "t_s 2 % [s]", "peak speed [m/s]", "limit [m/s]", "peak thrust [N]", "limit [N]", "saturated [%]"]
     formats = ["", ".3g", ".3g", ".3g", "", ".2f", ".1f", ".3f", ".2g", ".1f", ".1f", ".1f"]
-    if printed_settling is not None:
+    if printed:
         headers.append("printed t_s [s]")
         formats.append(".1f")
     return Table(headers, rows, formats, caption=caption)

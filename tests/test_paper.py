@@ -85,7 +85,8 @@ def test_noise_readings():
 
 def test_compare_designs_against_the_analytic_flc():
     # A negligible outer loop leaves the critically damped FLC: t_s = 5.83/lam, peak speed R lam / e.
-    table, results = paper.compare_designs({("PID", "SIRI"): rl.PID(1e-9, 0.0, 0.0)}, LAM, t_final=150.0)
+    results = paper.compare_designs({("PID", "SIRI"): rl.PID(1e-9, 0.0, 0.0)}, LAM, t_final=150.0)
+    table = rl.tables.design_results_table(results)
     metrics = results[0].metrics
     assert metrics.settling_time == pytest.approx(rl.critically_damped_settling_time(LAM), abs=0.06)
     assert metrics.peak_speed == pytest.approx(8.0 * LAM / math.e, rel=1e-3)

@@ -216,14 +216,15 @@ def test_printed_table_and_routh_table_follow_table_1():
 def test_design_results_table_shows_each_simulated_design_with_its_limits():
     designs = {("PID", "SIRI"): rl.PID(2.0, 0.01, 5.0), ("PP", "RRC"): rl.pole_placement(rl.RRC, LAM, [-0.1, -0.11,
                                                                                                      -0.001])}
-    _, results = paper.compare_designs(designs, LAM, printed=False)
-    table = tables.design_results_table(results, printed_settling=[56.2, 63.2])
+    results = paper.compare_designs(designs, LAM, printed=False)
+    assert "printed t_s [s]" not in tables.design_results_table(results).headers
+    table = tables.design_results_table(paper.compare_designs(designs, LAM))
     pid, pp = table.rows
     assert pid[:4] == ["PID / SIRI", 2.0, 5.0, 0.01]
     K = designs[("PP", "RRC")].K
     assert pp[1:4] == pytest.approx([K[0], K[1], -K[2]])
-    assert pp[8] == rl.RRC.speed_max and pp[10] == rl.RRC.thrust_max and pp[-1] == 63.2
+    assert pp[8] == rl.RRC.speed_max and pp[10] == rl.RRC.thrust_max
+    assert (pid[-1], pp[-1]) == (paper.TABLE1["PID"]["SIRI"].settling_time, paper.TABLE1["PP"]["RRC"].settling_time)
     system = rl.augment(rl.error_model(rl.RRC, LAM))
-    assert pp[4] == bool(np.all(np.linalg.eigvals(system.A - system.B @ K[np.newaxis, :]).real < 0))
-    with pytest.raises(ValueError, match="one entry per result"):
-        tables.design_results_table(results, printed_settling=[1.0])
+    stable = bool(np.all(np.linalg.eigvals(system.A - system.B @ K[np.newaxis, :]).real < 0))
+    assert pp[4] == ("yes" if stable else "NO")
