@@ -14,14 +14,21 @@ import numbers
 import numpy as np
 
 __all__ = ["number", "positive", "nonnegative", "fraction", "integer", "boolean", "one_of", "finite_array",
-           "seed", "grid_size", "flc_gain", "MAX_GRID_POINTS", "LAM_MAX"]
+           "seed", "grid_size", "flc_gain", "real_sequence", "instance", "distance", "MAX_GRID_POINTS", "LAM_MIN",
+           "LAM_MAX", "DISTANCE_RANGE"]
 
 MAX_GRID_POINTS = 2_000_000
 """Largest number of time samples a simulation or a design grid may ask for (about 50 MB of results)."""
 
+LAM_MIN = 1e-6
+"""Smallest FLC gain lambda [1/s]: a time constant of 11 days; smaller ones overflow the designs' time grids."""
+
 LAM_MAX = 100.0
 """Largest FLC gain lambda [1/s]: a time constant of 10 ms, far beyond any thruster; larger ones only break the
 numerics of the designs."""
+
+DISTANCE_RANGE = (1e-9, 1e5)
+"""Allowed size of a depth change [m]: from a nanometre to 100 km, nine times deeper than the deepest ocean."""
 
 
 def _unit(unit: str) -> str:
@@ -70,8 +77,18 @@ def positive(name: str, value, unit: str = "") -> float:
 
 
 def flc_gain(value, name: str = "lam") -> float:
-    """Return the FLC gain lambda as a float in (0, LAM_MAX] [1/s], or raise."""
-    return number(name, value, "1/s", low=0.0, high=LAM_MAX, low_open=True)
+    """Return the FLC gain lambda as a float in [LAM_MIN, LAM_MAX] [1/s], or raise."""
+    return number(name, value, "1/s", low=LAM_MIN, high=LAM_MAX)
+
+
+def distance(name: str, value, *, signed: bool = False) -> float:
+    """Return a depth change [m] whose size is in `DISTANCE_RANGE` (either sign if `signed`), or raise."""
+    x = _as_float(name, value, "m")
+    low, high = DISTANCE_RANGE
+    if not (math.isfinite(x) and low <= (abs(x) if signed else x) <= high):
+        size = "size " if signed else ""
+        raise ValueError(f"{name} must be a finite depth change of {size}[{low:g}, {high:g}] [m]; got {value!r}")
+    return x
 
 
 def nonnegative(name: str, value, unit: str = "") -> float:
@@ -142,6 +159,34 @@ def finite_array(name: str, value, shape: tuple[int, ...] | None = None, dtype=f
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must contain only finite numbers; got {value!r}")
     return array
+
+
+def real_sequence(name: str, value, unit: str = "", *, low: float | None = None, high: float | None = None,
+                  low_open: bool = False, high_open: bool = False, min_length: int = 1,
+                  max_length: int = MAX_GRID_POINTS) -> tuple[float, ...]:
+    """Return a one-dimensional sequence of real numbers as a tuple of floats, each in ``[low, high]``, or raise.
+
+    A scalar, a string, None or a nested sequence is a `TypeError`; too few or too many entries, or an entry out of
+    range, a `ValueError` naming the entry (``name[i]``).
+    """
+    try:
+        flat = not isinstance(value, (str, bytes, dict)) and hasattr(value, "__len__") and np.ndim(value) == 1
+    except ValueError:                      # a ragged nesting
+        flat = False
+    if not flat:
+        raise TypeError(f"{name} must be a sequence of real numbers{_unit(unit)}; got {value!r} "
+                        f"({type(value).__name__})")
+    if not min_length <= len(value) <= max_length:
+        raise ValueError(f"{name} must hold between {min_length} and {max_length:,} numbers; got {len(value)}")
+    return tuple(number(f"{name}[{i}]", x, unit, low=low, high=high, low_open=low_open, high_open=high_open)
+                 for i, x in enumerate(value))
+
+
+def instance(name: str, value, types, what: str):
+    """Return `value` if it is an instance of `types`, or raise a TypeError saying it must be `what`."""
+    if not isinstance(value, types):
+        raise TypeError(f"{name} must be {what}; got {value!r} ({type(value).__name__})")
+    return value
 
 
 def seed(name: str, value) -> int | None:

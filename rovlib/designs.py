@@ -37,7 +37,7 @@ def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
     vehicle : Vehicle or str
         The vehicle; only its mass enters.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
 
     Returns
     -------
@@ -47,7 +47,7 @@ def error_model(vehicle: Vehicle | str, lam: float) -> control.StateSpace:
     Raises
     ------
     ValueError
-        If `lam` is not in (0, 100] or the vehicle is unknown.
+        If `lam` is not in [1e-6, 100] or the vehicle is unknown.
 
     Notes
     -----
@@ -144,7 +144,7 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     points : int, optional
         Samples of the step response over ``[0, 12/lam]``, in [100, 1 000 000]; default 4001.
 
@@ -155,7 +155,7 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
     Raises
     ------
     ValueError
-        If `lam` is not in (0, 100], `points` is not in [100, 1 000 000], or the vehicle is unknown.
+        If `lam` is not in [1e-6, 100], `points` is not in [100, 1 000 000], or the vehicle is unknown.
 
     Notes
     -----
@@ -226,7 +226,7 @@ def pole_placement(vehicle: Vehicle | str, lam: float, poles) -> StateFeedback:
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     poles : array_like, shape (3,)
         Desired closed-loop poles of ``Aa - Ba K`` [1/s]. Each must have Re < 0 and a magnitude in
         [1e-8, 1e4] 1/s, and complex poles come in conjugate pairs.
@@ -328,7 +328,7 @@ def lqr(vehicle: Vehicle | str, lam: float, Q, R: float) -> LQRDesign:
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     Q : array_like, shape (3, 3) or (3,)
         State weight, symmetric positive semidefinite, or its diagonal. Weights depth error [1/m^2], speed error
         [s^2/m^2] and the integral state [1/(m s)^2].
@@ -473,7 +473,7 @@ def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
 
     Returns
     -------
@@ -482,7 +482,7 @@ def flc_step_limits(vehicle: Vehicle | str, lam: float) -> FLCStepLimits:
     Raises
     ------
     ValueError
-        If `lam` is not in (0, 100] or the vehicle is unknown.
+        If `lam` is not in [1e-6, 100] or the vehicle is unknown.
 
     Notes
     -----
@@ -537,7 +537,7 @@ def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
     vehicle : Vehicle or str
         The vehicle; only its mass enters.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     outer : PID, StateFeedback or None, optional
         The outer loop; None for the FLC alone.
 
@@ -550,7 +550,7 @@ def closed_loop_transfer(vehicle: Vehicle | str, lam: float,
     Raises
     ------
     ValueError
-        If `lam` is not in (0, 100] or the vehicle is unknown.
+        If `lam` is not in [1e-6, 100] or the vehicle is unknown.
     TypeError
         If `outer` is of an unknown type or `lam` is not a real number.
 

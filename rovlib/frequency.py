@@ -19,19 +19,20 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+from scipy.optimize import brentq
 
-from .laws import PID, StateFeedback
+from ._validate import finite_array, grid_size, instance, integer, one_of
+from .laws import PID, Controller, StateFeedback
 from .vehicles import Vehicle
 
 __all__ = ["loop_transfer", "sensitivity_functions", "noise_to_thrust", "Margins", "margins", "frequency_grid"]
 
 
 def _plant(controller, plant: Vehicle | None) -> Vehicle:
+    instance("controller", controller, Controller, "a Controller")
     if plant is None:
         return controller.model
-    if not isinstance(plant, Vehicle):
-        raise TypeError(f"plant must be a Vehicle or None; got {type(plant).__name__}")
-    return plant
+    return instance("plant", plant, Vehicle, "a Vehicle or None")
 
 
 def _outer_polynomial(outer) -> np.ndarray:
@@ -65,10 +66,9 @@ def loop_transfer(controller, plant: Vehicle | None = None, *, break_at: str = "
     Raises
     ------
     TypeError
-        If `plant` is not a Vehicle.
+        If `controller` is not a Controller or `plant` is not a Vehicle.
     ValueError
-        If `break_at` is unknown, the controller has no `law`, or it has no linear outer loop for
-        ``break_at="outer"``.
+        If `break_at` is unknown, or the controller has no linear outer loop for ``break_at="outer"``.
 
     Examples
     --------
@@ -79,21 +79,19 @@ def loop_transfer(controller, plant: Vehicle | None = None, *, break_at: str = "
     [0.0, 0.0]
     """
     plant = _plant(controller, plant)
-    law = getattr(controller, "law", None)
-    if law is None:
-        raise ValueError(f"controller must be a Controller with a law; got {type(controller).__name__}")
+    law = controller.law
+    one_of("break_at", break_at, ("thrust", "outer"))
     if break_at == "thrust":
         numerator = [law.k_speed, law.k_error, law.k_integral]
         denominator = [plant.mass, 0.0, 0.0, 0.0] if law.k_integral != 0 else [plant.mass, 0.0, 0.0]
         if law.k_integral == 0:
             numerator = numerator[:2]
         return control.tf(numerator, denominator, name="L_thrust")
-    if break_at == "outer":
+    else:
         numerator = _outer_polynomial(controller.outer)
         m_hat, lam = controller.model.mass, controller.lam
         plant_denominator = np.array([plant.mass, 2.0 * m_hat * lam, m_hat * lam**2])
-        return control.tf(numerator, np.polymul(plant_denominator, [1.0, 0.0]), name="L_outer")
-    raise ValueError(f"break_at must be 'thrust' or 'outer'; got {break_at!r}")
+    return control.tf(numerator, np.polymul(plant_denominator, [1.0, 0.0]), name="L_outer")
 
 
 def sensitivity_functions(loop: control.TransferFunction) -> tuple[control.TransferFunction, control.TransferFunction]:
@@ -112,8 +110,10 @@ def sensitivity_functions(loop: control.TransferFunction) -> tuple[control.Trans
 
     Raises
     ------
+    TypeError
+        If `loop` is not a control.TransferFunction.
     ValueError
-        If `loop` is not a SISO transfer function.
+        If `loop` is not SISO.
     """
     _check_siso(loop)
     S = control.feedback(1, loop)
@@ -142,41 +142,90 @@ def noise_to_thrust(controller, plant: Vehicle | None = None) -> control.Transfe
     Raises
     ------
     TypeError
-        If `plant` is not a Vehicle.
+        If `controller` is not a Controller or `plant` is not a Vehicle.
     """
-    law = controller.law
     S, _ = sensitivity_functions(loop_transfer(controller, plant))
+    law = controller.law
     depth_path = control.tf([-law.k_error, -law.k_integral], [1.0, 0.0]) if law.k_integral != 0 else \
         control.tf([-law.k_error], [1.0])
     return control.minreal(depth_path * S, verbose=False)
 
 
+def _polynomials(loop: control.TransferFunction) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator of L(s) as polynomials in omega of L(j omega) (complex coefficients)."""
+    def in_omega(coefficients):
+        coefficients = np.trim_zeros(np.atleast_1d(np.asarray(coefficients, dtype=float)), "f")
+        degree = len(coefficients) - 1
+        return coefficients * 1j ** np.arange(degree, -1, -1) if degree >= 0 else np.zeros(1, dtype=complex)
+    return in_omega(loop.num[0][0]), in_omega(loop.den[0][0])
+
+
+def _squared(p: np.ndarray) -> np.ndarray:
+    """``|p(omega)|**2`` for real omega, as a real polynomial."""
+    return np.real(np.polymul(p, np.conj(p)))
+
+
+def _positive_roots(p: np.ndarray) -> np.ndarray:
+    """The real roots omega > 0 of a real polynomial."""
+    p = np.trim_zeros(np.real_if_close(np.asarray(p)).real, "f")
+    if p.size < 2 or not np.all(np.isfinite(p)):
+        return np.zeros(0)
+    roots = np.roots(p / np.max(np.abs(p)))
+    real = roots[np.abs(roots.imag) <= 1e-7 * np.maximum(np.abs(roots), 1e-300)].real
+    return np.sort(real[real > 0])
+
+
+def _characteristic_frequencies(loop: control.TransferFunction) -> np.ndarray:
+    """Every frequency where the loop's behaviour can change [rad/s]: its poles and zeros, the closed-loop poles,
+    the gain and phase crossovers, the stationary points of |S| and |T| and where |T| = 1/sqrt(2)."""
+    n, d = _polynomials(loop)
+    nn, dd, cc = _squared(n), _squared(d), _squared(np.polyadd(n, d))
+    candidates = [np.abs(loop.poles()), np.abs(loop.zeros()), np.abs(np.roots(np.polyadd(loop.num[0][0],
+                                                                                           loop.den[0][0])))]
+    for polynomial in (np.polysub(nn, dd),                                    # |L| = 1
+                       np.imag(np.polymul(n, np.conj(d))),                     # L real: phase 0 or -180 deg
+                       np.polysub(np.polymul(np.polyder(dd), cc), np.polymul(dd, np.polyder(cc))),  # d|S|/dw = 0
+                       np.polysub(np.polymul(np.polyder(nn), cc), np.polymul(nn, np.polyder(cc))),  # d|T|/dw = 0
+                       np.polysub(2.0 * nn, cc)):                              # |T| = 1/sqrt(2)
+        candidates.append(_positive_roots(polynomial))
+    corners = np.concatenate(candidates)
+    return np.unique(corners[np.isfinite(corners) & (corners > 1e-12)])
+
+
 def frequency_grid(loop: control.TransferFunction, points: int = 2000) -> np.ndarray:
-    """Log-spaced frequencies [rad/s] four decades either side of the loop's poles and zeros (excluding 0).
+    """Frequencies [rad/s] that resolve the loop: log-spaced four decades either side of its characteristic
+    frequencies, and those frequencies themselves.
+
+    The characteristic frequencies are the nonzero magnitudes of the loop's poles and zeros and of the closed-loop
+    poles, the gain and phase crossovers, the stationary points of ``|S|`` and ``|T|`` and the frequency where
+    ``|T| = 1/sqrt(2)``, each the positive real root of a polynomial in omega: the grid holds every peak of S and
+    T and every crossover, however far from the poles and zeros they lie.
 
     Parameters
     ----------
     loop : control.TransferFunction
         The loop transfer function.
     points : int, optional
-        Number of frequencies, >= 10; default 2000.
+        Number of log-spaced frequencies, in [10, `rovlib._validate.MAX_GRID_POINTS`]; default 2000.
 
     Returns
     -------
     ndarray
-        Increasing frequencies [rad/s].
+        Increasing frequencies [rad/s]: the `points` log-spaced ones and the characteristic ones.
 
     Raises
     ------
     ValueError
-        If `points` is < 10.
+        If `points` is out of range or `loop` is not SISO.
+    TypeError
+        If `points` is not an integer or `loop` is not a control.TransferFunction.
     """
-    if int(points) < 10:
-        raise ValueError(f"points must be an integer >= 10; got {points!r}")
-    corners = np.abs(np.concatenate([loop.poles(), loop.zeros()]))
-    corners = corners[corners > 1e-12]
+    _check_siso(loop)
+    points = integer("points", points, low=10)
+    grid_size("points", points, "use fewer points")
+    corners = _characteristic_frequencies(loop)
     low, high = (corners.min(), corners.max()) if corners.size else (1.0, 1.0)
-    return np.logspace(math.log10(low) - 4, math.log10(high) + 4, int(points))
+    return np.union1d(np.logspace(math.log10(low) - 4, math.log10(high) + 4, points), corners)
 
 
 @dataclass(frozen=True)
@@ -201,13 +250,15 @@ class Margins:
     disk_phase_margin : float
         Phase variation [deg] guaranteed by the disk margin.
     sensitivity_peak : float
-        ``Ms = max |S(jw)|``; ``1 / Ms`` is the distance of the Nyquist curve from -1.
+        ``Ms = sup |S(jw)|`` (>= 1 for a strictly proper loop); ``1 / Ms`` is the distance of the Nyquist curve
+        from -1.
     sensitivity_peak_frequency : float
-        Where Ms occurs [rad/s].
+        Where Ms occurs [rad/s] (inf when |S| only approaches its supremum at high frequency).
     complementary_peak : float
-        ``Mt = max |T(jw)|``.
+        ``Mt = sup |T(jw)|``.
     bandwidth : float
-        Frequency where ``|T|`` first falls below ``1/sqrt(2)`` [rad/s].
+        Frequency where ``|T|`` first falls below ``1/sqrt(2)`` [rad/s]; NaN if it starts below, or never falls
+        below it on the grid.
     """
 
     gain_margin: float
@@ -224,8 +275,10 @@ class Margins:
 
 
 def _check_siso(loop) -> None:
-    if not isinstance(loop, control.TransferFunction) or loop.ninputs != 1 or loop.noutputs != 1:
-        raise ValueError(f"loop must be a SISO control.TransferFunction; got {type(loop).__name__}")
+    instance("loop", loop, control.TransferFunction, "a SISO control.TransferFunction")
+    if loop.ninputs != 1 or loop.noutputs != 1:
+        raise ValueError(f"loop must be a SISO control.TransferFunction; got {loop.noutputs} outputs and "
+                         f"{loop.ninputs} inputs")
 
 
 def margins(loop: control.TransferFunction, omega=None) -> Margins:
@@ -236,7 +289,8 @@ def margins(loop: control.TransferFunction, omega=None) -> Margins:
     loop : control.TransferFunction
         A SISO loop transfer function whose closed loop (negative unit feedback) is stable.
     omega : array_like, optional
-        Frequencies [rad/s] for the disk margin and the peaks; default `frequency_grid`.
+        Frequencies [rad/s], > 0 and increasing, at least 2, for the disk margin and the peaks; default
+        `frequency_grid`, which holds every peak of S and T.
 
     Returns
     -------
@@ -245,28 +299,48 @@ def margins(loop: control.TransferFunction, omega=None) -> Margins:
     Raises
     ------
     ValueError
-        If `loop` is not SISO, or its closed loop is unstable (margins would mislead).
+        If `loop` is not SISO, its closed loop is unstable (margins would mislead), or `omega` is not an increasing
+        sequence of at least two positive frequencies.
+    TypeError
+        If `loop` is not a control.TransferFunction or `omega` is not an array of real numbers.
 
     Notes
     -----
     Gain and phase margins come from `control.stability_margins`, the disk margin from `control.disk_margins`
-    (skew 0), the peaks from the frequency response on `omega`.
+    (skew 0), the peaks from the frequency response on `omega` and its limit at infinite frequency (where
+    ``|S| -> 1`` for a strictly proper loop), the bandwidth from the first sample below ``1/sqrt(2)``, refined
+    between it and the sample before by `scipy.optimize.brentq`.
     """
     _check_siso(loop)
+    if omega is not None:
+        omega = finite_array("omega", omega, unit="rad/s", ravel=True)
+        grid_size("omega", omega.size, "use fewer frequencies")
+        if omega.size < 2 or np.any(omega <= 0) or np.any(np.diff(omega) <= 0):
+            raise ValueError(f"omega must hold at least two frequencies > 0 [rad/s], increasing; got "
+                             f"{omega.size} values from {omega.min() if omega.size else math.nan:g}")
     S, T = sensitivity_functions(loop)
     if np.any(np.real(S.poles()) >= 0):
         raise ValueError("loop: the closed loop is unstable; its margins are not defined")
-    omega = frequency_grid(loop) if omega is None else np.asarray(omega, dtype=float)
+    omega = frequency_grid(loop) if omega is None else omega
     gm, pm, _, w_pc, w_gc, _ = control.stability_margins(loop, returnall=False)
     dm, dgm, dpm = control.disk_margins(loop, omega, skew=0.0)
     s_mag = np.abs(S(1j * omega))
     t_mag = np.abs(T(1j * omega))
+    n, d = (np.atleast_1d(np.asarray(p, dtype=float)) for p in (loop.num[0][0], loop.den[0][0]))
+    high = n[0] / d[0] if len(n) == len(d) else 0.0           # L(j inf)
+    s_inf, t_inf = 1.0 / abs(1.0 + high), abs(high / (1.0 + high))
+    k = int(s_mag.argmax())
+    ms, ms_frequency = (float(s_mag[k]), float(omega[k])) if s_mag[k] >= s_inf else (s_inf, math.inf)
+    bandwidth = math.nan
     below = np.flatnonzero(t_mag < 1 / math.sqrt(2))
-    bandwidth = float(omega[below[0]]) if below.size else math.nan
+    if below.size and below[0] > 0:
+        i = int(below[0])
+        bandwidth = brentq(lambda w: abs(complex(T(1j * w))) - 1 / math.sqrt(2), omega[i - 1], omega[i],
+                           xtol=1e-14 * omega[i], rtol=1e-12)
     dm = float(dm)
     low_high = ((1 - dm / 2) / (1 + dm / 2), (1 + dm / 2) / (1 - dm / 2)) if dm < 2 else (0.0, math.inf)
     return Margins(
         gain_margin=float(gm), phase_margin=float(pm), phase_crossover=float(w_pc) if np.isfinite(gm) else math.nan,
         gain_crossover=float(w_gc), disk_margin=dm, disk_gain_margin=low_high, disk_phase_margin=float(dpm),
-        sensitivity_peak=float(s_mag.max()), sensitivity_peak_frequency=float(omega[s_mag.argmax()]),
-        complementary_peak=float(t_mag.max()), bandwidth=bandwidth)
+        sensitivity_peak=ms, sensitivity_peak_frequency=ms_frequency,
+        complementary_peak=float(max(t_mag.max(), t_inf)), bandwidth=float(bandwidth))

@@ -230,7 +230,7 @@ class Controller:
         The controller's model of the vehicle: the mass and drag the FLC cancels (``m_hat``, ``c_hat``). The plant
         is the first argument of `rovlib.simulate`; pass another vehicle there to study model mismatch.
     lam : float
-        FLC gain lambda in (0, 100] [1/s]: both error poles sit at ``-lam``.
+        FLC gain lambda in [1e-6, 100] [1/s]: both error poles sit at ``-lam``.
     outer : PID, StateFeedback or None, optional
         Outer loop whose output v [N] is added to the FLC thrust.
     anti_windup : bool, optional
@@ -249,7 +249,7 @@ class Controller:
     Raises
     ------
     ValueError
-        If `lam` is not in (0, 100], `sign` is unknown, or a vehicle name is unknown.
+        If `lam` is not in [1e-6, 100], `sign` is unknown, or a vehicle name is unknown.
     TypeError
         If `outer` is of an unknown type, `model` is neither a Vehicle nor a name, or `anti_windup` is not a bool.
 

@@ -22,18 +22,35 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize
 
-from ._validate import integer, positive
+from ._validate import MAX_GRID_POINTS, distance as check_distance, finite_array, grid_size, integer, positive
 from .references import Reference, trajectory
 from .simulation import Response
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["MinimumTimeMove", "minimum_time", "TranscribedMove", "direct_transcription"]
+__all__ = ["MinimumTimeMove", "minimum_time", "TranscribedMove", "direct_transcription", "MAX_INTERVALS",
+           "MAX_RK4_STEPS"]
+
+MAX_INTERVALS = 200
+"""Largest number of intervals of `direct_transcription` (SLSQP's work grows with their cube)."""
+
+MAX_RK4_STEPS = 4000
+"""Largest number of RK4 steps of one integration in `direct_transcription` (every optimizer iteration integrates
+once per unknown)."""
 
 
 def _log_cosh(x: float) -> float:
-    """``log(cosh(x))`` without overflow."""
+    """``log(cosh(x))`` without overflow, and without cancellation for small x (``cosh x - 1 = 2 sinh(x/2)**2``)."""
     x = abs(x)
+    if x < 1.0:
+        return math.log1p(2.0 * math.sinh(0.5 * x) ** 2)
     return x + math.log1p(math.exp(-2.0 * x)) - math.log(2.0)
+
+
+def _log_cosh_array(x: np.ndarray) -> np.ndarray:
+    """`_log_cosh` elementwise."""
+    x = np.abs(x)
+    small = np.minimum(x, 1.0)
+    return np.where(x < 1.0, np.log1p(2.0 * np.sinh(0.5 * small) ** 2), x + np.log1p(np.exp(-2.0 * x)) - math.log(2.0))
 
 
 @dataclass(frozen=True)
@@ -112,29 +129,69 @@ class MinimumTimeMove:
             math.cos(theta) / math.cos(theta0))
         return depth, speed, -(b.thrust_max + b.drag * speed**2) / b.mass, -b.thrust_max
 
+    def _points(self, t: np.ndarray) -> np.ndarray:
+        """`_point` on an array of times, vectorised: shape ``t.shape + (4,)``."""
+        a, b = self.vehicle, self.brake_model
+        v_a, k_a = a.terminal_speed, a.drag * a.terminal_speed / a.mass
+        v_b, k_b = b.terminal_speed, b.drag * b.terminal_speed / b.mass
+        cruise_end = self.accelerate_time + self.cruise_time
+        accelerated = a.mass / a.drag * _log_cosh(k_a * self.accelerate_time)
+        theta0 = math.atan(self.peak_speed / v_b)
+        out = np.zeros(t.shape + (4,))
+        out[t >= self.duration, 0] = self.distance
+        inside = (t > 0.0) & (t < self.duration)
+        arcs = (inside & (t < self.accelerate_time), inside & (t >= self.accelerate_time) & (t < cruise_end),
+                inside & (t >= cruise_end))
+        s = t[arcs[0]]
+        speed = v_a * np.tanh(k_a * s)
+        out[arcs[0]] = np.stack((a.mass / a.drag * _log_cosh_array(k_a * s), speed,
+                                 (a.thrust_max - a.drag * speed**2) / a.mass, np.full(s.shape, a.thrust_max)), -1)
+        s = t[arcs[1]]
+        out[arcs[1]] = np.stack((accelerated + self.peak_speed * (s - self.accelerate_time),
+                                 np.full(s.shape, self.peak_speed), np.zeros(s.shape),
+                                 np.full(s.shape, a.drag * self.peak_speed**2)), -1)
+        theta = theta0 - k_b * (t[arcs[2]] - cruise_end)
+        speed = v_b * np.tan(theta)
+        depth = accelerated + self.peak_speed * self.cruise_time + b.mass / b.drag * np.log(np.cos(theta)
+                                                                                            / math.cos(theta0))
+        out[arcs[2]] = np.stack((depth, speed, -(b.thrust_max + b.drag * speed**2) / b.mass,
+                                 np.full(theta.shape, -b.thrust_max)), -1)
+        return out
+
+    def _times(self, t) -> np.ndarray:
+        t = finite_array("t", t, unit="s")
+        grid_size("t", t.size, "sample the move at fewer times")
+        return t
+
     def sample(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The optimal depth, speed and thrust at time(s) `t`.
 
         Parameters
         ----------
         t : float or array_like
-            Time(s) [s]; any real values (before 0 and after `duration` the vehicle is at rest).
+            Time(s) [s]; any finite values (before 0 and after `duration` the vehicle is at rest), at most
+            `rovlib._validate.MAX_GRID_POINTS` of them.
 
         Returns
         -------
         z, w, u : ndarray
             Depth [m], speed z' [m/s] and thrust [N], shaped like `t`. On the braking arc of a move with a separate
             `brake_model`, `u` is that model's thrust.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or there are too many.
+        TypeError
+            If `t` is not an array of real numbers.
         """
-        t = np.asarray(t, dtype=float)
-        points = np.array([self._point(float(s)) for s in t.ravel()]).reshape(t.shape + (4,))
+        points = self._points(self._times(t))
         return points[..., 0], points[..., 1], points[..., 3]
 
     def _column(self, t, index: int):
         if np.ndim(t) == 0:
             return self._point(float(t))[index]
-        t = np.asarray(t, dtype=float)
-        return np.array([self._point(float(s))[index] for s in t.ravel()]).reshape(t.shape)
+        return self._points(np.asarray(t, dtype=float))[..., index]
 
     def as_reference(self) -> Reference:
         """The move as a smooth depth reference, with its rate and acceleration, for a 2-DOF controller.
@@ -175,9 +232,15 @@ class MinimumTimeMove:
         Response
             Depth, speed and thrust of the move on the grid (plus the end of every arc), the reference a step to
             `distance` at t = 0, the thrust command equal to the thrust; for `vehicle`.
+
+        Raises
+        ------
+        ValueError
+            If `t_final` or `dt` is not > 0, or the grid would exceed `rovlib._validate.MAX_GRID_POINTS` samples.
         """
         t_final = 1.5 * self.duration if t_final is None else positive("t_final", t_final, "s")
         dt = positive("dt", dt, "s")
+        grid_size("t_final / dt", t_final / dt + 1.0, "raise dt or shorten t_final")
         t = np.unique(np.concatenate((np.arange(0.0, t_final, dt), [t_final],
                                       [x for x in (*self.switch_times, self.duration) if x < t_final])))
         z, w, u = self.sample(t)
@@ -196,8 +259,15 @@ class MinimumTimeMove:
         -------
         ndarray
             z'' [m/s^2], shaped like `t`.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or there are too many.
+        TypeError
+            If `t` is not an array of real numbers.
         """
-        return np.asarray(self._column(t, 2), dtype=float)
+        return self._points(self._times(t))[..., 2]
 
 
 def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicle | str | None = None
@@ -209,7 +279,7 @@ def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicl
     vehicle : Vehicle or str
         The heave model ``m z'' + c z'|z'| = u`` with its `thrust_max` and `speed_max`.
     distance : float
-        Depth change D > 0, downwards [m].
+        Depth change D, downwards, in [1e-9, 1e5] m (`rovlib._validate.DISTANCE_RANGE`).
     brake_model : Vehicle or str, optional
         A different model for the braking arc (its mass, drag and thrust limit; the speed limit is `vehicle`'s).
         `rovlib.twodof` uses it to make one reference feasible for a set of plants. Default: `vehicle`.
@@ -221,9 +291,9 @@ def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicl
     Raises
     ------
     ValueError
-        If `distance` is not a finite number > 0, or a vehicle name is unknown.
+        If `distance` is out of range, or a vehicle name is unknown.
     TypeError
-        If `distance` is not a real number.
+        If `distance` is not a real number, or a vehicle is neither a Vehicle nor a name.
 
     Notes
     -----
@@ -242,8 +312,8 @@ def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicl
     ('bang-cruise-bang', 16.64)
     """
     a = get_vehicle(vehicle)
-    b = a if brake_model is None else get_vehicle(brake_model)
-    distance = positive("distance", distance, "m")
+    b = a if brake_model is None else get_vehicle(brake_model, "brake_model")
+    distance = check_distance("distance", distance)
     v_a, k_a = a.terminal_speed, a.drag * a.terminal_speed / a.mass
     v_b, k_b = b.terminal_speed, b.drag * b.terminal_speed / b.mass
 
@@ -264,7 +334,7 @@ def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicl
         return a.mass / a.drag * _log_cosh(y) + braking_distance(v_a * math.tanh(y)) - distance
 
     y_high = distance * a.drag / a.mass + math.log(2.0) + 1.0
-    y = brentq(gap, 0.0, y_high, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=500)
+    y = brentq(gap, 0.0, y_high, xtol=1e-300, rtol=4 * np.finfo(float).eps, maxiter=500)
     peak = v_a * math.tanh(y)
     brake = math.atan(peak / v_b) / k_b
     return MinimumTimeMove(a, b, distance, duration=y / k_a + brake, accelerate_time=y / k_a, cruise_time=0.0,
@@ -344,7 +414,7 @@ def _shoot(vehicle: Vehicle, T: np.ndarray, u: np.ndarray, substeps: int) -> tup
 
 
 def direct_transcription(vehicle: Vehicle | str, distance: float, *, intervals: int = 100,
-                         substeps: int = 4) -> TranscribedMove:
+                         substeps: int | None = None) -> TranscribedMove:
     """Solve the minimum-time move numerically, without using its closed form.
 
     Parameters
@@ -352,22 +422,29 @@ def direct_transcription(vehicle: Vehicle | str, distance: float, *, intervals: 
     vehicle : Vehicle or str
         The heave model and its limits.
     distance : float
-        Depth change D > 0 [m].
+        Depth change D in [1e-9, 1e5] m; moves far longer than the vehicle's time constant are refused (see
+        `substeps`).
     intervals : int, optional
-        Number N >= 10 of equal intervals of [0, T], on each of which the thrust is constant; default 100.
+        Number N of equal intervals of [0, T], in [10, `MAX_INTERVALS`], on each of which the thrust is constant;
+        default 100.
     substeps : int, optional
-        Runge-Kutta (RK4) steps per interval, >= 1; default 4.
+        Runge-Kutta (RK4) steps per interval; default the fewest (at least 4) that keep RK4 stable over every final
+        time the optimizer may try. A smaller number is refused, and so is a move whose N x substeps exceeds
+        `MAX_RK4_STEPS`.
 
     Returns
     -------
     TranscribedMove
+        Always converged: ``success`` is True.
 
     Raises
     ------
     ValueError
-        If `distance` is not a finite number > 0, or `intervals` or `substeps` is out of range.
+        If `distance` is out of range or too long for the step limit, or `intervals` or `substeps` is out of range.
     TypeError
         If `distance` is not a real number, or `intervals` or `substeps` is not an integer.
+    RuntimeError
+        If SLSQP does not converge; the message gives its reason and the end error.
 
     Notes
     -----
@@ -377,13 +454,31 @@ def direct_transcription(vehicle: Vehicle | str, distance: float, *, intervals: 
     (accelerate, coast, brake over twice the cruise time), with finite-difference gradients computed for all
     unknowns in one batched integration. A switch of the optimal thrust falls inside an interval, where the solver
     can only average the two thrust levels, so T agrees with the closed form to a fraction of the interval T / N.
+
+    The time scale is ``T0 = 2 max(D / w_lim, 2 sqrt(D m / thrust_max))`` (twice the cruise time at the lower of
+    the speed limit and the terminal speed v, or twice the bang-bang time without drag) and T is searched in
+    [0.05, 5] T0. Near the terminal speed the linearized speed equation has the rate ``2 c v / m``; RK4 is stable
+    for steps h with ``h * 2 c v / m`` below about 2.8, so the default `substeps` keeps it at most 2 at T = 5 T0.
     """
     a = get_vehicle(vehicle)
-    distance = positive("distance", distance, "m")
-    n, substeps = integer("intervals", intervals, low=10), integer("substeps", substeps, low=1)
+    distance = check_distance("distance", distance)
+    n = integer("intervals", intervals, low=10, high=MAX_INTERVALS,
+                advice="100 intervals already put T within 0.1 % of the closed form")
     u_max, w_max = a.thrust_max, a.speed_max
-    w_scale = min(w_max, a.terminal_speed)
-    T0 = 2.0 * distance / w_scale
+    w_lim = min(w_max, a.terminal_speed)
+    T0 = 2.0 * max(distance / w_lim, 2.0 * math.sqrt(distance * a.mass / u_max))
+    w_scale = min(w_lim, 4.0 * distance / T0)      # the bang-bang peak speed of a short move
+    rate = 2.0 * a.drag * a.terminal_speed / a.mass
+    needed = max(1, math.ceil(5.0 * T0 * rate / (2.0 * n)))
+    grid_size("distance", n * needed, f"transcribe a shorter move: a {distance:g} m move of {a.name} lasts about "
+              f"{T0 / 2:.3g} s, {T0 / 2 * rate:.3g} times the time constant m / (2 c v) of its speed, which RK4 must "
+              f"resolve", limit=MAX_RK4_STEPS)
+    if substeps is None:
+        substeps = min(max(4, needed), MAX_RK4_STEPS // n)
+    substeps = integer("substeps", substeps, low=needed, high=MAX_RK4_STEPS // n,
+                       advice=f"RK4 steps longer than 2 / (2 c v / m) = {2.0 / rate:.3g} s diverge over the longest "
+                              f"final time tried, 5 T0 = {5.0 * T0:.3g} s, and intervals x substeps is at most "
+                              f"{MAX_RK4_STEPS}; leave substeps at its default")
     s = (np.arange(n) + 0.5) / n
     u0 = np.where(s < 0.1, 0.5, np.where(s > 0.9, -0.5, 0.0))
     u0 += 0.0 * s
@@ -419,6 +514,9 @@ def direct_transcription(vehicle: Vehicle | str, distance: float, *, intervals: 
                       options={"maxiter": 500, "ftol": 1e-12})
     z, w = (array[0] for array in nodes(result.x))
     T = float(result.x[0] * T0)
+    end_error = float(max(abs(z[-1] - distance), abs(w[-1])))
+    if not result.success or not np.isfinite(end_error):
+        raise RuntimeError(f"direct_transcription: SLSQP did not converge for a {distance:g} m move of {a.name} "
+                           f"({result.message}; end error {end_error:.3g}); try other intervals")
     return TranscribedMove(duration=T, t=np.linspace(0.0, T, n + 1), z=z, w=w, u=result.x[1:] * u_max,
-                           end_error=float(max(abs(z[-1] - distance), abs(w[-1]))), success=bool(result.success),
-                           vehicle=a)
+                           end_error=end_error, success=True, vehicle=a)

@@ -155,7 +155,7 @@ def closed_loop(vehicle: Vehicle | str, lam: float, outer: PID | StateFeedback) 
     vehicle : Vehicle or str
         The vehicle; only its mass enters.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     outer : PID or StateFeedback
         The outer loop; its `law` gives the gains on ``r - z``, ``-z'`` and ``int(r - z) dt``.
 
@@ -266,7 +266,7 @@ def compare_designs(designs: Mapping[tuple[str, str], PID | StateFeedback], lam:
     designs : mapping
         ``{(design, vehicle name): outer loop}``, e.g. ``{("PID", "SIRI"): rl.PID(...)}``.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     depth : float, optional
         Step size, > 0 [m]; default 8.
     t_final : float, optional

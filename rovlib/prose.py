@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import re
 from typing import Any
 
 from .tables import fmt
@@ -34,6 +35,9 @@ __all__ = ["Prose", "format_value"]
 
 _INTEGER_TYPES = "bcdoxX"
 _FLOAT_TYPES = "eEfFgGn%"
+_MAX_WIDTH = 100
+"""Largest width and precision a spec may ask for: a number in the prose is never wider than a line."""
+_SPEC = re.compile(r"(?:.?[<>=^])?[-+ ]?z?#?0?(?P<width>\d*)[,_]?(?:\.(?P<precision>\d+))?[a-zA-Z%]?", re.DOTALL)
 
 
 def format_value(value: Any, spec: str = "") -> str:
@@ -54,7 +58,8 @@ def format_value(value: Any, spec: str = "") -> str:
     Raises
     ------
     ValueError
-        If `spec` asks for a number and `value` is not a finite real number, or `spec` is not a format spec.
+        If `spec` asks for a number and `value` is not a finite real number, `spec` is not a format spec, or its
+        width or precision is above 100.
 
     Examples
     --------
@@ -63,6 +68,11 @@ def format_value(value: Any, spec: str = "") -> str:
     """
     if not isinstance(spec, str):
         raise TypeError(f"spec must be a format spec string, got {type(spec).__name__}")
+    parts = _SPEC.fullmatch(spec)
+    if parts is None:
+        raise ValueError(f"spec must be a format spec such as '.2f', 'd' or '.0%', got {spec!r}")
+    if any(int(parts[key] or 0) > _MAX_WIDTH for key in ("width", "precision")):
+        raise ValueError(f"spec must ask for a width and a precision of at most {_MAX_WIDTH}, got {spec!r}")
     if spec in ("", "s"):
         return str(value)
     if isinstance(value, (str, bool)) or not isinstance(value, numbers.Real):

@@ -111,7 +111,7 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
     vehicle : Vehicle or str
         The vehicle (plant and model).
     lam : float
-        FLC gain lambda in (0, 100] [1/s] of the designs whose family returns an outer loop.
+        FLC gain lambda in [1e-6, 100] [1/s] of the designs whose family returns an outer loop.
     family : callable
         Maps a parameter to an outer loop (put on the FLC at `lam`), e.g. ``lambda s: rl.pole_placement(v, lam,
         -s * np.array([1, 1.2, 1.4]))``, or to a whole `Controller` (e.g. ``lambda x: rl.Controller(v, x)`` scans
@@ -200,7 +200,7 @@ def pid_family(vehicle: Vehicle | str, lam: float) -> Callable[[float], PID]:
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda in (0, 100] [1/s] of the Ziegler-Nichols design (`rovlib.ziegler_nichols`).
+        FLC gain lambda in [1e-6, 100] [1/s] of the Ziegler-Nichols design (`rovlib.ziegler_nichols`).
 
     Returns
     -------
@@ -220,7 +220,7 @@ def pole_placement_family(vehicle: Vehicle | str, lam: float,
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     shape : array_like, shape (3,), optional
         Pole ratios; default ``(1, 1.05, 0.004)``: a near-critically damped pair and a slow integral pole.
 
@@ -307,7 +307,7 @@ def lqr_family(vehicle: Vehicle | str, lam: float, speed_rate: float,
     vehicle : Vehicle or str
         The vehicle.
     lam : float
-        FLC gain lambda in (0, 100] [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     speed_rate : float
         a > 0 [1/s] of `rovlib.bryson_weights` (Bryson's own choice: ``speed_max / 8 m``).
     integral_rate : float, optional
@@ -360,7 +360,7 @@ def book_tunings(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Tuning]:
     vehicle : Vehicle or str
         The vehicle.
     lam : float, optional
-        FLC gain lambda in (0, 100] [1/s] under the outer loops; default 0.1, the paper's.
+        FLC gain lambda in [1e-6, 100] [1/s] under the outer loops; default 0.1, the paper's.
 
     Returns
     -------
@@ -388,7 +388,7 @@ def book_designs(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Controll
     vehicle : Vehicle or str
         The vehicle.
     lam : float, optional
-        FLC gain lambda in (0, 100] [1/s] under the outer loops; default 0.1.
+        FLC gain lambda in [1e-6, 100] [1/s] under the outer loops; default 0.1.
 
     Returns
     -------

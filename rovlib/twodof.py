@@ -24,7 +24,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from ._validate import boolean, number, positive
+from ._validate import boolean, distance as check_distance, finite_array, flc_gain, grid_size, number, \
+    real_sequence
 from .laws import PID, Controller
 from .metrics import StepMetrics, step_metrics
 from .optimal import MinimumTimeMove, minimum_time
@@ -77,7 +78,8 @@ def mismatched_plants(vehicle: Vehicle | str, mass_factors=MASS_FACTORS, drag_fa
     vehicle : Vehicle or str
         The controller's model; the plants keep its thrust and speed limits.
     mass_factors, drag_factors : sequence of float, optional
-        True mass and drag over the model's, each > 0; default `MASS_FACTORS` and `DRAG_FACTORS`.
+        True mass and drag over the model's, each in `rovlib.vehicles.FACTOR_RANGE`, at least one of each; default
+        `MASS_FACTORS` and `DRAG_FACTORS`.
 
     Returns
     -------
@@ -88,14 +90,36 @@ def mismatched_plants(vehicle: Vehicle | str, mass_factors=MASS_FACTORS, drag_fa
     Raises
     ------
     ValueError
-        If a factor is not a finite number > 0.
+        If a factor is out of range, or a sequence is empty.
+    TypeError
+        If a factor sequence is not a sequence of real numbers.
     """
     vehicle = get_vehicle(vehicle)
-    masses = [positive("mass_factors", k) for k in mass_factors]
-    drags = [positive("drag_factors", k) for k in drag_factors]
-    if not masses or not drags:
-        raise ValueError("mass_factors and drag_factors must be non-empty sequences of numbers > 0")
-    return tuple(mismatched_plant(vehicle, km, kc) for km in masses for kc in drags)
+    masses = real_sequence("mass_factors", mass_factors, "true/model ratio", low=0.0, low_open=True, max_length=100)
+    drags = real_sequence("drag_factors", drag_factors, "true/model ratio", low=0.0, low_open=True, max_length=100)
+    try:
+        return tuple(mismatched_plant(vehicle, km, kc) for km in masses for kc in drags)
+    except ValueError as err:
+        name = "mass_factors" if "mass_factor" in str(err) else "drag_factors"
+        raise ValueError(f"{name}: {err}") from None
+
+
+def _plants(plants) -> tuple[Vehicle, ...]:
+    if plants is None or isinstance(plants, (str, bytes, Vehicle)) or not hasattr(plants, "__len__"):
+        raise TypeError(f"plants must be a sequence of Vehicles (or vehicle names); got {plants!r} "
+                        f"({type(plants).__name__})")
+    if len(plants) == 0:
+        raise ValueError("plants must hold at least one Vehicle; got an empty sequence")
+    return tuple(get_vehicle(p, f"plants[{i}]") for i, p in enumerate(plants))
+
+
+def _run(move: MinimumTimeMove, lam: float) -> tuple[float, float]:
+    """Length [s] and output grid [s] of the run that checks a design: the move plus `RUN_TIME_CONSTANTS` / lam,
+    on a grid fine enough for the FLC's time constant."""
+    t_final = move.duration + RUN_TIME_CONSTANTS / lam
+    dt = min(0.05, 0.2 / lam)
+    grid_size("distance", t_final / dt, f"a {move.distance:g} m move lasts {move.duration:.3g} s; shorten it")
+    return t_final, dt
 
 
 def _check_margin(name: str, value) -> float:
@@ -114,8 +138,8 @@ def shaped_move(vehicle: Vehicle | str, distance: float, thrust_margin: float, s
         Depth change D > 0 [m].
     thrust_margin, speed_margin : float
         Fractions in [0, 1) of `thrust_max` and `speed_max` kept in reserve for the feedback.
-    plants : sequence of Vehicle, optional
-        Plants the move must be feasible for; default only `vehicle`.
+    plants : sequence of Vehicle or str, optional
+        Plants the move must be feasible for, at least one; default only `vehicle`.
 
     Returns
     -------
@@ -126,7 +150,9 @@ def shaped_move(vehicle: Vehicle | str, distance: float, thrust_margin: float, s
     Raises
     ------
     ValueError
-        If a margin is not in [0, 1) or `distance` is not > 0.
+        If a margin is not in [0, 1), `distance` is out of range (`rovlib.minimum_time`) or `plants` is empty.
+    TypeError
+        If `plants` is not a sequence of vehicles.
 
     Notes
     -----
@@ -139,7 +165,7 @@ def shaped_move(vehicle: Vehicle | str, distance: float, thrust_margin: float, s
     vehicle = get_vehicle(vehicle)
     thrust_margin = _check_margin("thrust_margin", thrust_margin)
     speed_margin = _check_margin("speed_margin", speed_margin)
-    plants = (vehicle,) if plants is None else tuple(get_vehicle(p) for p in plants)
+    plants = (vehicle,) if plants is None else _plants(plants)
     thrust = (1.0 - thrust_margin) * vehicle.thrust_max
     speed = (1.0 - speed_margin) * vehicle.speed_max
     mass = max(p.mass for p in plants)
@@ -229,7 +255,7 @@ def two_dof_controller(vehicle: Vehicle | str, lam: float = LAM) -> Controller:
     vehicle : Vehicle or str
         The controller's model.
     lam : float, optional
-        FLC gain > 0 [1/s]; default `LAM`.
+        FLC gain in [1e-6, 100] [1/s]; default `LAM`.
 
     Returns
     -------
@@ -239,9 +265,9 @@ def two_dof_controller(vehicle: Vehicle | str, lam: float = LAM) -> Controller:
     Raises
     ------
     ValueError
-        If `lam` is not a finite number > 0 or the vehicle is unknown.
+        If `lam` is out of range or the vehicle is unknown.
     """
-    return _controller(get_vehicle(vehicle), positive("lam", lam, "1/s"))
+    return _controller(get_vehicle(vehicle), flc_gain(lam))
 
 
 def _controller(vehicle: Vehicle, lam: float) -> Controller:
@@ -261,7 +287,7 @@ def two_dof_design(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_marg
     thrust_margin, speed_margin : float
         Fractions in [0, 1) of the limits kept in reserve.
     lam : float, optional
-        FLC gain > 0 [1/s]; default `LAM`.
+        FLC gain in [1e-6, 100] [1/s]; default `LAM`.
     robust : bool, optional
         If True, shape the reference for and simulate the nine `mismatched_plants`; default False (nominal only).
 
@@ -272,20 +298,22 @@ def two_dof_design(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_marg
     Raises
     ------
     ValueError
-        If a margin is not in [0, 1), `lam` is not > 0 or `distance` is not > 0.
+        If a margin is not in [0, 1), `lam` or `distance` is out of range, or the run would exceed
+        `rovlib._validate.MAX_GRID_POINTS` samples.
 
     Notes
     -----
     The outer loop is ``PID(0, INTEGRAL_RATIO m lam**3, 0)`` (`two_dof_controller`). Each run lasts the move plus
-    ``RUN_TIME_CONSTANTS / lam`` s, long enough for the slow integral to unwind what it stored during the move.
+    ``RUN_TIME_CONSTANTS / lam`` s, long enough for the slow integral to unwind what it stored during the move, on
+    an output grid of ``min(0.05, 0.2 / lam)`` s.
     """
     vehicle = get_vehicle(vehicle)
-    lam = positive("lam", lam, "1/s")
+    lam = flc_gain(lam)
     plants = mismatched_plants(vehicle) if boolean("robust", robust) else (vehicle,)
     move = shaped_move(vehicle, distance, thrust_margin, speed_margin, plants=plants)
     reference, controller = _reference(move), _controller(vehicle, lam)
-    t_final = move.duration + RUN_TIME_CONSTANTS / lam
-    metrics = tuple(step_metrics(simulate(p, controller, reference, t_final)) for p in plants)
+    t_final, dt = _run(move, lam)
+    metrics = tuple(step_metrics(simulate(p, controller, reference, t_final, dt=dt)) for p in plants)
     violations = tuple(tuple(PAPER_SPECIFICATION.violations(m)) for m in metrics)
     return TwoDofDesign(vehicle, move.distance, float(thrust_margin), float(speed_margin), bool(robust), move,
                         reference, controller, t_final, minimum_time(vehicle, distance).duration, plants, metrics,
@@ -324,10 +352,10 @@ def _frontier(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> tu
         if (i, j) not in tried:
             thrust, speed = round(i * MARGIN_STEP, 10), round(j * MARGIN_STEP, 10)
             move = shaped_move(vehicle, distance, thrust, speed, plants=everything)
-            reference, t_final = _reference(move), move.duration + RUN_TIME_CONSTANTS / lam
+            reference, (t_final, dt) = _reference(move), _run(move, lam)
             metrics = {}
             for plant in list(plants):
-                metrics[plant] = step_metrics(simulate(plant, controller, reference, t_final))
+                metrics[plant] = step_metrics(simulate(plant, controller, reference, t_final, dt=dt))
                 if PAPER_SPECIFICATION.violations(metrics[plant]):
                     plants.remove(plant)
                     plants.insert(0, plant)          # the plant that failed is tried first next time
@@ -410,8 +438,8 @@ def margin_frontier(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bo
     plant, the most mismatched ones tried first. Cached.
     """
     vehicle = get_vehicle(vehicle)
-    distance = positive("distance", distance, "m")
-    lam = positive("lam", lam, "1/s")
+    distance = check_distance("distance", distance)
+    lam = flc_gain(lam)
     return _frontier(vehicle, distance, boolean("robust", robust), lam)
 
 
@@ -459,8 +487,8 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
     (True, True)
     """
     vehicle = get_vehicle(vehicle)
-    distance = positive("distance", distance, "m")
-    lam = positive("lam", lam, "1/s")
+    distance = check_distance("distance", distance)
+    lam = flc_gain(lam)
     return _fastest(vehicle, distance, boolean("robust", robust), lam)
 
 
@@ -525,7 +553,7 @@ def margin_scan(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_margins
     distance : float, optional
         Depth change [m]; default 8.
     thrust_margins, speed_margins : array_like
-        Margins to try, each in [0, 1).
+        Margins to try, each in [0, 1), at least one of each.
     robust : bool, optional
         Check the nine mismatched plants (True) or the nominal one (default).
     lam : float, optional
@@ -538,10 +566,21 @@ def margin_scan(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_margins
     Raises
     ------
     ValueError
-        If a margin is not in [0, 1), or `distance` or `lam` is not > 0.
+        If a margin is not in [0, 1), a grid is empty, or `distance` or `lam` is out of range.
+    TypeError
+        If a grid is not an array of real numbers, or `robust` is not a bool.
     """
-    thrusts = np.array([_check_margin("thrust_margins", x) for x in np.ravel(thrust_margins)])
-    speeds = np.array([_check_margin("speed_margins", x) for x in np.ravel(speed_margins)])
+    vehicle = get_vehicle(vehicle)
+    distance = check_distance("distance", distance)
+    lam = flc_gain(lam)
+    robust = boolean("robust", robust)
+    grids = []
+    for name, values in (("thrust_margins", thrust_margins), ("speed_margins", speed_margins)):
+        values = finite_array(name, values, unit="fraction of the limit", ravel=True)
+        if values.size == 0:
+            raise ValueError(f"{name} must hold at least one margin in [0, 1); got an empty grid")
+        grids.append(np.array([_check_margin(f"{name}[{i}]", x) for i, x in enumerate(values)]))
+    thrusts, speeds = grids
     ratio = np.full((len(thrusts), len(speeds)), math.nan)
     kinds = []
     for i, thrust in enumerate(thrusts):

@@ -9,12 +9,21 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ._validate import positive
+from ._validate import number
 
-__all__ = ["KGF", "Vehicle", "SIRI", "RRC", "NEROV", "VEHICLES", "get_vehicle", "mismatched_plant"]
+__all__ = ["KGF", "Vehicle", "SIRI", "RRC", "NEROV", "VEHICLES", "get_vehicle", "mismatched_plant", "PARAMETER_RANGES",
+           "FACTOR_RANGE"]
 
 KGF = 9.80665
 """Newtons per kilogram-force (standard gravity) [N/kgf]."""
+
+PARAMETER_RANGES = {"mass": (1e-6, 1e9, "kg"), "drag": (1e-12, 1e9, "kg/m"), "thrust_max": (1e-6, 1e9, "N"),
+                    "speed_max": (1e-6, 1e6, "m/s")}
+"""Allowed range and unit of each `Vehicle` parameter: far wider than any vehicle, narrow enough that the derived
+quantities (terminal speed, time constants, squares of gains) stay finite in double precision."""
+
+FACTOR_RANGE = (1e-3, 1e3)
+"""Allowed true/model ratio of mass and drag in `mismatched_plant`."""
 
 
 @dataclass(frozen=True)
@@ -37,7 +46,9 @@ class Vehicle:
     Raises
     ------
     ValueError
-        If `mass`, `drag`, `thrust_max` or `speed_max` is not a finite number > 0, or `name` is empty.
+        If `mass`, `drag`, `thrust_max` or `speed_max` is not a finite number in its `PARAMETER_RANGES` (mass in
+        [1e-6, 1e9] kg, drag in [1e-12, 1e9] kg/m, thrust_max in [1e-6, 1e9] N, speed_max in [1e-6, 1e6] m/s), or
+        `name` is empty.
     TypeError
         If `name` is not a string, or a parameter is not a real number (``True`` is not a mass).
 
@@ -59,8 +70,8 @@ class Vehicle:
             raise TypeError(f"name must be a string; got {self.name!r} ({type(self.name).__name__})")
         if not self.name.strip():
             raise ValueError("name must be a non-empty string")
-        for field, unit in (("mass", "kg"), ("drag", "kg/m"), ("thrust_max", "N"), ("speed_max", "m/s")):
-            object.__setattr__(self, field, positive(field, getattr(self, field), unit))
+        for field, (low, high, unit) in PARAMETER_RANGES.items():
+            object.__setattr__(self, field, number(field, getattr(self, field), unit, low=low, high=high))
 
     @property
     def terminal_speed(self) -> float:
@@ -118,7 +129,7 @@ def mismatched_plant(model: Vehicle | str, mass_factor: float, drag_factor: floa
     model : Vehicle or str
         The controller's model.
     mass_factor, drag_factor : float
-        True mass and drag over the model's, each > 0.
+        True mass and drag over the model's, each in `FACTOR_RANGE` ([0.001, 1000]).
 
     Returns
     -------
@@ -128,7 +139,8 @@ def mismatched_plant(model: Vehicle | str, mass_factor: float, drag_factor: floa
     Raises
     ------
     ValueError
-        If a factor is not a finite number > 0, or the model is unknown.
+        If a factor is not a finite number in `FACTOR_RANGE`, the mismatched mass or drag leaves the range of
+        `Vehicle`, or the model is unknown.
 
     Examples
     --------
@@ -137,7 +149,11 @@ def mismatched_plant(model: Vehicle | str, mass_factor: float, drag_factor: floa
     ('SIRI (m x1.2, c x0.7)', 1.2, True)
     """
     model = get_vehicle(model, "model")
-    km = positive("mass_factor", mass_factor)
-    kc = positive("drag_factor", drag_factor)
+    km, kc = (number(name, value, "true/model ratio", low=FACTOR_RANGE[0], high=FACTOR_RANGE[1])
+              for name, value in (("mass_factor", mass_factor), ("drag_factor", drag_factor)))
+    for name, field, factor in (("mass_factor", "mass", km), ("drag_factor", "drag", kc)):
+        low, high, unit = PARAMETER_RANGES[field]
+        if not low <= factor * getattr(model, field) <= high:
+            raise ValueError(f"{name}: {factor:g} times the model's {field} is outside [{low:g}, {high:g}] {unit}")
     return Vehicle(f"{model.name} (m x{km:g}, c x{kc:g})", km * model.mass, kc * model.drag, model.thrust_max,
                    model.speed_max)

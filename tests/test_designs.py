@@ -129,7 +129,7 @@ def test_bad_r_rejected(R):
 ])
 @pytest.mark.parametrize("lam", [0.0, -0.1, math.nan, 1e3])
 def test_nonpositive_lambda_rejected(design, lam):
-    with pytest.raises(ValueError, match=r"lam must be a finite number in \(0, 100\] \[1/s\]"):
+    with pytest.raises(ValueError, match=r"lam must be a finite number in \[1e-06, 100\] \[1/s\]"):
         design(lam)
 
 

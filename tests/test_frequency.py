@@ -107,5 +107,5 @@ def test_rejects_bad_input():
         loop_transfer(flc, "SIRI")
     with pytest.raises(ValueError, match="unstable"):
         margins(control.tf([1.0], [1.0, -1.0, -2.0]))
-    with pytest.raises(ValueError, match="SISO"):
+    with pytest.raises(TypeError, match="loop must be a SISO control.TransferFunction"):
         margins(np.ones(3))

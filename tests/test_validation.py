@@ -132,7 +132,7 @@ def test_ziegler_nichols_points_are_bounded():
 
 
 def test_huge_lambda_is_refused_before_pole_placement():
-    with pytest.raises(ValueError, match=r"lam must be a finite number in \(0, 100\] \[1/s\]"):
+    with pytest.raises(ValueError, match=r"lam must be a finite number in \[1e-06, 100\] \[1/s\]"):
         rl.pole_placement(rl.SIRI, 1e6, [-1.0, -2.0, -3.0])
 
 

@@ -37,10 +37,11 @@ def test_lookup_by_name_any_case():
 
 
 @pytest.mark.parametrize("field", ["mass", "drag", "thrust_max", "speed_max"])
-@pytest.mark.parametrize("value", [0.0, -1.0, math.nan, math.inf])
-def test_nonpositive_parameters_rejected(field, value):
+@pytest.mark.parametrize("value", [0.0, -1.0, math.nan, math.inf, 1e300, 1e-320])
+def test_parameters_out_of_range_rejected(field, value):
     kwargs = {"name": "X", "mass": 100.0, "drag": 50.0, "thrust_max": 40.0, "speed_max": 0.5, field: value}
-    with pytest.raises(ValueError, match=rf"{field} must be a finite number > 0"):
+    low, high, unit = rl.vehicles.PARAMETER_RANGES[field]
+    with pytest.raises(ValueError, match=rf"{field} must be a finite number in \[{low:g}, {high:g}\] \[{unit}\]"):
         rl.Vehicle(**kwargs)
 
 
