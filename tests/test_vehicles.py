@@ -1,6 +1,7 @@
 """Vehicles: the paper's numbers in SI units, and validation."""
 
 import math
+import re
 
 import pytest
 
@@ -41,7 +42,7 @@ def test_lookup_by_name_any_case():
 def test_parameters_out_of_range_rejected(field, value):
     kwargs = {"name": "X", "mass": 100.0, "drag": 50.0, "thrust_max": 40.0, "speed_max": 0.5, field: value}
     low, high, unit = rl.vehicles.PARAMETER_RANGES[field]
-    with pytest.raises(ValueError, match=rf"{field} must be a finite number in \[{low:g}, {high:g}\] \[{unit}\]"):
+    with pytest.raises(ValueError, match=re.escape(f"{field} must be a finite number in [{low:g}, {high:g}] [{unit}]")):
         rl.Vehicle(**kwargs)
 
 
