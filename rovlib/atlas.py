@@ -13,10 +13,11 @@ from typing import Mapping, Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ._validate import finite_array
+from ._validate import distance as check_distance, finite_array, grid_size, instance, number, positive
 from .batch import simulate_batch
+from .laws import Controller
 from .plotting import COLORS, STYLE
-from .specification import PAPER_SPECIFICATION
+from .specification import PAPER_SPECIFICATION, Specification
 from .vehicles import Vehicle, mismatched_plant
 
 __all__ = ["Atlas", "robustness_atlases", "plot_atlas"]
@@ -74,6 +75,9 @@ class Atlas:
 
 _CLAUSES = ("overshoot", "speed", "saturation", "steady-state error", "settling")
 
+_BATCH_DT = 0.1
+"""Grid of the batch's metrics [s] (`rovlib.simulate_batch`'s default)."""
+
 
 def _clauses(messages) -> tuple[str, ...]:
     return tuple(c for c in _CLAUSES if any(m.startswith(c) for m in messages))
@@ -88,11 +92,11 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
     designs : mapping of str to Controller
         Named controllers; each keeps its own model.
     mass_ratios, drag_ratios : array_like
-        True/model ratios (> 0) of mass and drag.
+        True/model ratios of mass and drag, each in `rovlib.vehicles.FACTOR_RANGE`.
     depth : float, optional
-        Step depth [m]; default 8.
+        Step depth, of size in [1e-9, 1e5] m; default 8.
     t_final : float, optional
-        Run length [s]; default 200.
+        Run length, > 0 [s], at most `rovlib._validate.MAX_GRID_POINTS` steps of the batch's 0.1 s; default 200.
     disturbance : float, optional
         Constant disturbance force on every run [N]; default 0.
     specification : Specification, optional
@@ -105,24 +109,34 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
     Raises
     ------
     ValueError
-        If `designs` is empty or a ratio is not a finite number > 0.
+        If `designs` is empty, a ratio is out of range, or `depth`, `t_final` or `disturbance` is.
+    TypeError
+        If `designs` is not a mapping of names to Controllers, or `specification` is not a Specification.
     """
+    instance("designs", designs, Mapping, "a mapping of names to Controllers, e.g. {'FLC': controller}")
     if len(designs) == 0:
         raise ValueError("designs must name at least one controller")
-    masses = finite_array("mass_ratios", np.ravel(mass_ratios))
-    drags = finite_array("drag_ratios", np.ravel(drag_ratios))
+    for name, controller in designs.items():
+        instance(f"designs[{name!r}]", controller, Controller, "a Controller")
+    masses = finite_array("mass_ratios", mass_ratios, ravel=True)
+    drags = finite_array("drag_ratios", drag_ratios, ravel=True)
     for name, ratios in (("mass_ratios", masses), ("drag_ratios", drags)):
         if ratios.size == 0 or np.any(ratios <= 0):
             raise ValueError(f"{name} must be non-empty and > 0; got {ratios.tolist()}")
+    depth = check_distance("depth", depth, signed=True)
+    t_final = positive("t_final", t_final, "s")
+    grid_size("t_final", t_final / _BATCH_DT, f"the batch steps every {_BATCH_DT} s; shorten t_final")
+    disturbance = number("disturbance", disturbance, "N")
+    spec = PAPER_SPECIFICATION if specification is None else instance("specification", specification, Specification,
+                                                                      "a Specification or None")
     plants, controllers = [], []
     for controller in designs.values():
         for a in masses:
             for b in drags:
                 plants.append(mismatched_plant(controller.model, float(a), float(b)))
                 controllers.append(controller)
-    spec = PAPER_SPECIFICATION if specification is None else specification
-    batch = simulate_batch(plants, controllers, depth, t_final, disturbance=disturbance, output_dt=t_final,
-                           band=spec.band, hold=spec.hold)
+    batch = simulate_batch(plants, controllers, depth, t_final, disturbance=disturbance, dt=_BATCH_DT,
+                           output_dt=t_final, band=spec.band, hold=spec.hold)
     metrics = batch.metrics()
     broken = [_clauses(messages) for messages in metrics.violations(spec)]
     met = np.array([not b for b in broken], dtype=bool)
@@ -174,13 +188,27 @@ def plot_atlas(atlases: Sequence[Atlas], metrics: Sequence[str] = tuple(_PANELS)
     Raises
     ------
     ValueError
-        If `atlases` is empty or a metric is unknown.
+        If `atlases` or `metrics` is empty or a metric is unknown.
+    TypeError
+        If `atlases` is not a sequence of Atlas, `metrics` not a sequence of names, or `title` not a string.
     """
+    if isinstance(atlases, (str, bytes, Atlas, Mapping)) or not hasattr(atlases, "__iter__"):
+        raise TypeError(f"atlases must be a sequence of Atlas; got {atlases!r} ({type(atlases).__name__})")
+    atlases = tuple(atlases)
     if len(atlases) == 0:
         raise ValueError("atlases must not be empty")
+    if isinstance(metrics, (str, bytes, Mapping)) or not hasattr(metrics, "__iter__"):
+        raise TypeError(f"metrics must be a sequence of names among {sorted(_PANELS)}; got {metrics!r}")
+    metrics = tuple(metrics)
+    if len(metrics) == 0:
+        raise ValueError(f"metrics must name at least one of {sorted(_PANELS)}")
     for metric in metrics:
         if metric not in _PANELS:
             raise ValueError(f"metrics must be among {sorted(_PANELS)}; got {metric!r}")
+    if title is not None:
+        instance("title", title, str, "a string or None")
+    for i, atlas in enumerate(atlases):
+        instance(f"atlases[{i}]", atlas, Atlas, "an Atlas (from robustness_atlases)")
     with plt.rc_context({**STYLE, "axes.grid": False}):
         fig, axes = plt.subplots(len(metrics), len(atlases), figsize=(2.1 * len(atlases) + 1.2,
                                  2.0 * len(metrics) + 0.6), sharex=True, sharey=True, layout="constrained",
@@ -196,11 +224,13 @@ def plot_atlas(atlases: Sequence[Atlas], metrics: Sequence[str] = tuple(_PANELS)
             mesh = ax.pcolormesh(atlas.drag_ratios, atlas.mass_ratios, value, cmap=cmap, vmin=low, vmax=high,
                                  shading="nearest")
             level = atlas.model.speed_max if limit == "speed_max" else limit
-            if level is not None and np.nanmin(value) < level < np.nanmax(value):
+            surface = min(value.shape) >= 2          # a contour needs a grid of at least 2 x 2
+            if surface and level is not None and np.nanmin(value) < level < np.nanmax(value):
                 ax.contour(atlas.drag_ratios, atlas.mass_ratios, value, levels=[level], colors="white",
                            linestyles="--", linewidths=1.2)
-            ax.contourf(atlas.drag_ratios, atlas.mass_ratios, (~atlas.met).astype(float), levels=[0.5, 1.5],
-                        colors="none", hatches=["///"])
+            if surface:
+                ax.contourf(atlas.drag_ratios, atlas.mass_ratios, (~atlas.met).astype(float), levels=[0.5, 1.5],
+                            colors="none", hatches=["///"])
             ax.plot(1.0, 1.0, marker="+", color="white", markersize=10, markeredgewidth=2)
             if row == 0:
                 ax.set_title(atlas.name, fontsize=10)

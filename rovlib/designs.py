@@ -18,7 +18,7 @@ import control
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ._validate import finite_array, flc_gain, integer, positive
+from ._validate import distance as check_distance, finite_array, flc_gain, integer, number, positive
 from .laws import PID, LawCoefficients, StateFeedback
 from .vehicles import get_vehicle
 
@@ -380,13 +380,13 @@ def bryson_weights(vehicle: Vehicle | str, speed_rate: float, integral_rate: flo
     vehicle : Vehicle or str
         The vehicle; its `thrust_max` scales R.
     speed_rate : float
-        a > 0 [1/s].
+        a [1/s], in `POLE_RANGE` ([1e-8, 1e4]): it becomes a closed-loop pole.
     integral_rate : float
-        eps > 0 [1/s].
+        eps [1/s], in `POLE_RANGE`.
     rho : float, optional
-        State-to-input weight ratio, > 0; default 1.
+        State-to-input weight ratio, in [1e-100, 1e100]; default 1.
     depth : float, optional
-        Step size Z > 0 [m]; default 8, the paper's test.
+        Step size Z in [1e-9, 1e5] m; default 8, the paper's test.
 
     Returns
     -------
@@ -398,7 +398,7 @@ def bryson_weights(vehicle: Vehicle | str, speed_rate: float, integral_rate: flo
     Raises
     ------
     ValueError
-        If a rate, `rho` or `depth` is not a finite number > 0, or the vehicle is unknown.
+        If a rate, `rho` or `depth` is out of range, or the vehicle is unknown.
 
     Examples
     --------
@@ -407,10 +407,10 @@ def bryson_weights(vehicle: Vehicle | str, speed_rate: float, integral_rate: flo
     >>> design = rl.lqr(rl.SIRI, 0.1, Q, R)
     """
     vehicle = get_vehicle(vehicle)
-    a = positive("speed_rate", speed_rate, "1/s")
-    eps = positive("integral_rate", integral_rate, "1/s")
-    rho = positive("rho", rho)
-    depth = positive("depth", depth, "m")
+    a = number("speed_rate", speed_rate, "1/s", low=POLE_RANGE[0], high=POLE_RANGE[1])
+    eps = number("integral_rate", integral_rate, "1/s", low=POLE_RANGE[0], high=POLE_RANGE[1])
+    rho = number("rho", rho, low=1e-100, high=1e100)
+    depth = check_distance("depth", depth)
     return rho * np.array([1.0, 1.0 / a**2, eps**2]) / depth**2, 1.0 / vehicle.thrust_max**2
 
 

@@ -23,14 +23,26 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validate import nonnegative, positive
+from ._validate import finite_array, nonnegative, number, positive
 from .laws import Controller
 from .references import Reference, step
 from .simulation import Response, _heave_step
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["sampled_loop", "largest_sample_time", "SpeedFilter", "speed_filter", "simulate_estimated",
-           "deadband_describing_function", "LimitCycle", "predict_limit_cycle", "simulate_thruster"]
+           "deadband_describing_function", "LimitCycle", "predict_limit_cycle", "simulate_thruster",
+           "SAMPLE_TIME_RANGE", "TRACKING_INDEX_RANGE"]
+
+SAMPLE_TIME_RANGE = (1e-6, 1e4)
+"""Allowed sample times [s] of the sampled-loop functions: from a microsecond to about three hours."""
+
+TRACKING_INDEX_RANGE = (1e-8, 1e6)
+"""Allowed tracking index ``acceleration_std T**2 / noise_std`` of `speed_filter`, where `control.dlqe` gives the
+steady-state gain to better than 1e-8 (checked against the closed form of the alpha-beta filter)."""
+
+
+def _sample_time(name: str, value) -> float:
+    return number(name, value, "s", low=SAMPLE_TIME_RANGE[0], high=SAMPLE_TIME_RANGE[1])
 
 
 def _law(controller):
@@ -49,7 +61,7 @@ def sampled_loop(controller: Controller, plant: Vehicle | None = None, *, sample
     plant : Vehicle, optional
         The true plant (only its mass enters); default the controller's model.
     sample_time : float
-        Sample time T > 0 [s]; the thrust is held in between (zero-order hold).
+        Sample time T in `SAMPLE_TIME_RANGE` ([1e-6, 1e4] s); the thrust is held in between (zero-order hold).
 
     Returns
     -------
@@ -63,11 +75,11 @@ def sampled_loop(controller: Controller, plant: Vehicle | None = None, *, sample
     TypeError
         If `controller` is not a Controller.
     ValueError
-        If `sample_time` is not > 0.
+        If `sample_time` is out of range.
     """
     law = _law(controller)
-    plant = controller.model if plant is None else get_vehicle(plant)
-    T = positive("sample_time", sample_time, "s")
+    plant = controller.model if plant is None else get_vehicle(plant, "plant")
+    T = _sample_time("sample_time", sample_time)
     m = plant.mass
     gain = np.array([-law.k_error, -law.k_speed, law.k_integral])
     phi = np.array([[1.0, T, 0.0], [0.0, 1.0, 0.0], [-T, 0.0, 1.0]])
@@ -85,7 +97,7 @@ def largest_sample_time(controller: Controller, plant: Vehicle | None = None, *,
     plant : Vehicle, optional
         The true plant; default the controller's model.
     upper : float, optional
-        Largest sample time searched, > 0 [s]; default 10.
+        Largest sample time searched, in [1e-4, 1e4] s; default 10.
 
     Returns
     -------
@@ -97,9 +109,11 @@ def largest_sample_time(controller: Controller, plant: Vehicle | None = None, *,
     Raises
     ------
     ValueError
-        If the loop is unstable for every T (the continuous loop itself is unstable) or `upper` is not > 0.
+        If the loop is unstable for every T (the continuous loop itself is unstable) or `upper` is out of range.
     """
-    upper = positive("upper", upper, "s")
+    upper = number("upper", upper, "s", low=1e-4, high=SAMPLE_TIME_RANGE[1])
+    if plant is not None:
+        plant = get_vehicle(plant, "plant")
     states = 3 if _law(controller).k_integral != 0 else 2  # without integral action its state is not fed back
 
     def radius(T):
@@ -149,6 +163,31 @@ class SpeedFilter:
         """Eigenvalues of the estimation error ``(I - L C) A``."""
         return np.linalg.eigvals((np.eye(2) - np.outer(self.gain, self.C)) @ self.A)
 
+    def check_sample_time(self, sample_time: float) -> float:
+        """Return `sample_time` if the filter was designed for it, or raise: its matrices and gain hold only there.
+
+        Parameters
+        ----------
+        sample_time : float
+            The sample time of the loop the filter is to run in [s].
+
+        Returns
+        -------
+        float
+
+        Raises
+        ------
+        ValueError
+            If `sample_time` differs from the filter's `sample_time` (relative tolerance 1e-9).
+        TypeError
+            If `sample_time` is not a real number.
+        """
+        T = positive("sample_time", sample_time, "s")
+        if not math.isclose(T, self.sample_time, rel_tol=1e-9):
+            raise ValueError(f"sample_time: the speed filter was designed for a sample time of {self.sample_time:g} "
+                             f"s; got {T:g} s. Design one for this loop: speed_filter(model, {T:g}, noise_std)")
+        return T
+
 
 def speed_filter(model: Vehicle | str, sample_time: float, noise_std: float,
                  acceleration_std: float = 0.01) -> SpeedFilter:
@@ -159,7 +198,7 @@ def speed_filter(model: Vehicle | str, sample_time: float, noise_std: float,
     model : Vehicle or str
         The model (its mass).
     sample_time : float
-        Sample time, > 0 [s].
+        Sample time T in `SAMPLE_TIME_RANGE` ([1e-6, 1e4] s).
     noise_std : float
         Standard deviation of the depth measurement, > 0 [m].
     acceleration_std : float, optional
@@ -172,7 +211,8 @@ def speed_filter(model: Vehicle | str, sample_time: float, noise_std: float,
     Raises
     ------
     ValueError
-        If an argument is not > 0.
+        If an argument is out of range, or the tracking index ``acceleration_std T**2 / noise_std`` is outside
+        `TRACKING_INDEX_RANGE`.
 
     Notes
     -----
@@ -180,10 +220,16 @@ def speed_filter(model: Vehicle | str, sample_time: float, noise_std: float,
     ``G = [T^2/2, T]``, and the measurement covariance ``noise_std**2``. `control.dlqe` returns the predictor gain
     ``A M``; the filter here updates the prediction with the innovation gain ``M``.
     """
-    model = get_vehicle(model)
-    T = positive("sample_time", sample_time, "s")
+    model = get_vehicle(model, "model")
+    T = _sample_time("sample_time", sample_time)
     noise_std = positive("noise_std", noise_std, "m")
     acceleration_std = positive("acceleration_std", acceleration_std, "m/s^2")
+    index = acceleration_std * T**2 / noise_std
+    low, high = TRACKING_INDEX_RANGE
+    if not low <= index <= high:
+        raise ValueError(f"sample_time, noise_std, acceleration_std: the tracking index acceleration_std T**2 / "
+                         f"noise_std = {index:.3g} is outside [{low:g}, {high:g}], where the steady-state Kalman "
+                         f"gain cannot be computed accurately")
     A = np.array([[1.0, T], [0.0, 1.0]])
     B = np.array([T**2 / (2 * model.mass), T / model.mass])
     C = np.array([1.0, 0.0])
@@ -310,11 +356,13 @@ def deadband_describing_function(amplitude, width: float):
     Raises
     ------
     ValueError
-        If `width` is not > 0 or an amplitude is negative.
+        If `width` is not > 0 or an amplitude is negative or not finite.
+    TypeError
+        If `amplitude` is not an array of real numbers or `width` not a real number.
     """
     width = positive("width", width, "N")
-    A = np.asarray(amplitude, dtype=float)
-    if np.any(A < 0) or not np.all(np.isfinite(A)):
+    A = finite_array("amplitude", amplitude, unit="N")
+    if np.any(A < 0):
         raise ValueError(f"amplitude must be finite and >= 0 [N]; got {amplitude!r}")
     x = np.minimum(width / np.maximum(A, 1e-300), 1.0)
     value = np.where(A > width, 1.0 - (2.0 / np.pi) * (np.arcsin(x) + x * np.sqrt(1.0 - x * x)), 0.0)
@@ -349,7 +397,7 @@ class LimitCycle:
 
 def _thruster_loop(controller, plant, lag):
     law = _law(controller)
-    m = (controller.model if plant is None else get_vehicle(plant)).mass
+    m = (controller.model if plant is None else get_vehicle(plant, "plant")).mass
     K = control.tf([law.k_speed, law.k_error, law.k_integral], [1.0, 0.0])
     L = K * control.tf([1.0], [m, 0.0, 0.0]) * control.tf([1.0], [lag, 1.0])
     return K, L
@@ -371,9 +419,9 @@ def predict_limit_cycle(controller: Controller, plant: Vehicle | None = None, *,
     plant : Vehicle, optional
         The true plant (its mass); default the controller's model.
     deadband : float
-        Deadband half-width, > 0 [N].
+        Deadband half-width, in [1e-12, 1e12] N.
     lag : float
-        Thruster time constant, > 0 [s].
+        Thruster time constant, in [1e-9, 1e6] s.
 
     Returns
     -------
@@ -383,10 +431,10 @@ def predict_limit_cycle(controller: Controller, plant: Vehicle | None = None, *,
     Raises
     ------
     ValueError
-        If `deadband` or `lag` is not > 0.
+        If `deadband` or `lag` is out of range.
     """
-    deadband = positive("deadband", deadband, "N")
-    lag = positive("lag", lag, "s")
+    deadband = number("deadband", deadband, "N", low=1e-12, high=1e12)
+    lag = number("lag", lag, "s", low=1e-9, high=1e6)
     K, L = _thruster_loop(controller, plant, lag)
     omega = np.logspace(-6, 3, 200001)
     response = L(1j * omega)
@@ -398,8 +446,8 @@ def predict_limit_cycle(controller: Controller, plant: Vehicle | None = None, *,
         if magnitude <= 1.0:
             continue
         target = 1.0 / magnitude
-        A = brentq(lambda a: deadband_describing_function(a, deadband) - target, deadband * (1 + 1e-12),
-                   deadband * 1e9, xtol=1e-12 * deadband)
+        ratio = brentq(lambda x: deadband_describing_function(x, 1.0) - target, 1.0 + 1e-12, 1e9, xtol=1e-12)
+        A = ratio * deadband                                      # N(A) depends on A / deadband only
         cycles.append(LimitCycle(frequency=w, period=2 * math.pi / w, command_amplitude=A,
                                  depth_amplitude=A / abs(complex(K(1j * w))), gain=target))
     return cycles

@@ -68,7 +68,14 @@ class LawCoefficients:
     k_integral : float
         Gain on ``int(r - z) dt`` [N/(m s)].
     k_antiwindup : float
-        Back-calculation gain of the integrator [m/N] (0 without anti-windup).
+        Back-calculation gain of the integrator, >= 0 [m/N] (0 without anti-windup).
+
+    Raises
+    ------
+    ValueError
+        If a coefficient is not finite, or `k_antiwindup` is negative.
+    TypeError
+        If a coefficient is not a real number.
 
     Examples
     --------
@@ -85,6 +92,12 @@ class LawCoefficients:
     k_speed: float = 0.0
     k_integral: float = 0.0
     k_antiwindup: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, unit in (("constant", "N"), ("c_hat", "kg/m"), ("m_hat", "kg"), ("k_error", "N/m"),
+                           ("k_speed", "N s/m"), ("k_integral", "N/(m s)")):
+            object.__setattr__(self, name, number(name, getattr(self, name), unit))
+        object.__setattr__(self, "k_antiwindup", nonnegative("k_antiwindup", self.k_antiwindup, "m/N"))
 
     def thrust_command(self, z, w, integral, r, r_dot=0.0, r_ddot=0.0):
         """Thrust the law asks for, before saturation [N].

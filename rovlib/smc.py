@@ -32,7 +32,7 @@ import numpy as np
 import sympy as sp
 from scipy.integrate import ODEintWarning, odeint
 
-from ._validate import nonnegative, positive
+from ._validate import nonnegative, positive, real_sequence
 from .references import Reference, step
 from .simulation import Response, _heave_step
 from .vehicles import KGF, Vehicle, get_vehicle
@@ -41,11 +41,8 @@ __all__ = ["SlidingMode", "sliding_mode", "simulate_smc", "SlidingDerivation", "
 
 
 def _range(name: str, value) -> tuple[float, float]:
-    try:
-        low, high = (float(x) for x in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a pair (low, high) of true/model ratios; got {value!r}") from None
-    if not (0 < low <= 1 <= high and math.isfinite(high)):
+    low, high = real_sequence(name, value, "true/model ratio", min_length=2, max_length=2)
+    if not (0 < low <= 1 <= high):
         raise ValueError(f"{name} must satisfy 0 < low <= 1 <= high (finite); got {value!r}")
     return low, high
 
@@ -99,7 +96,7 @@ class SlidingMode:
     k_integral: float = 0.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "model", get_vehicle(self.model))
+        object.__setattr__(self, "model", get_vehicle(self.model, "model"))
         object.__setattr__(self, "lam", positive("lam", self.lam, "1/s"))
         object.__setattr__(self, "cruise_speed", positive("cruise_speed", self.cruise_speed, "m/s"))
         object.__setattr__(self, "boundary_layer", positive("boundary_layer", self.boundary_layer, "m/s"))
@@ -208,6 +205,8 @@ def sliding_mode(vehicle: Vehicle | str, *, mass_range=(0.8, 1.2), drag_range=(0
     mass_range, drag_range = _range("mass_range", mass_range), _range("drag_range", drag_range)
     boundary_layer = positive("boundary_layer", boundary_layer, "m/s")
     integral_ratio = nonnegative("integral_ratio", integral_ratio)
+    disturbance_max = nonnegative("disturbance_max", disturbance_max, "N")
+    eta = positive("eta", eta, "m/s^2")
     drag_max, drag_min = vehicle.drag * drag_range[1], vehicle.drag * drag_range[0]
     cruise = min(0.95 * vehicle.speed_max - boundary_layer, math.sqrt(0.6 * vehicle.thrust_max / drag_max))
     if cruise <= 0:

@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from ._validate import finite_array, flc_gain, positive
+from ._validate import distance as check_distance, finite_array, flc_gain, positive
 from .designs import bryson_weights, lqr, pole_placement, ziegler_nichols
 from .laws import PID, Controller, StateFeedback
 from .metrics import step_metrics
@@ -119,7 +119,7 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
     parameters : array_like
         Parameters to try (finite, at most 10 000).
     depth : float, optional
-        Step size, > 0 [m]; default 8, the paper's test.
+        Step size in [1e-9, 1e5] m; default 8, the paper's test.
     t_final : float, optional
         Length of each run, > 0 [s]; default 300.
     specification : Specification, optional
@@ -148,7 +148,7 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
     values = finite_array("parameters", parameters, ravel=True)
     if values.size == 0 or values.size > 10_000:
         raise ValueError(f"parameters must hold between 1 and 10 000 values; got {values.size}")
-    depth = positive("depth", depth, "m")
+    depth = check_distance("depth", depth)
     t_final = positive("t_final", t_final, "s")
     dt = positive("dt", dt, "s")
     reference = step(depth)
@@ -264,7 +264,7 @@ def pole_scale_bounds(vehicle: Vehicle | str, depth: float = 8.0, pair=(1.0, 1.0
     vehicle : Vehicle or str
         The vehicle (its mass [kg], thrust limit [N] and speed limit [m/s]).
     depth : float, optional
-        Step size R, > 0 [m]; default 8.
+        Step size R in [1e-9, 1e5] m; default 8.
     pair : array_like, shape (2,), optional
         Ratios ``(a, b)`` > 0 of the fast pair to s; default ``(1, 1.05)``, the book's shape.
 
@@ -290,7 +290,7 @@ def pole_scale_bounds(vehicle: Vehicle | str, depth: float = 8.0, pair=(1.0, 1.0
     (0.17, 0.305)
     """
     vehicle = get_vehicle(vehicle)
-    depth = positive("depth", depth, "m")
+    depth = check_distance("depth", depth)
     a, b = finite_array("pair", pair, shape=(2,), ravel=True)
     if a <= 0 or b <= 0:
         raise ValueError(f"pair must be two ratios > 0; got {[float(a), float(b)]}")
@@ -317,8 +317,15 @@ def lqr_family(vehicle: Vehicle | str, lam: float, speed_rate: float,
     -------
     callable
         Maps log10(rho) to an `rovlib.LQRDesign`.
+
+    Raises
+    ------
+    ValueError
+        If `lam` or a rate is out of range (`rovlib.bryson_weights`), or the vehicle is unknown.
     """
     vehicle = get_vehicle(vehicle)
+    lam = flc_gain(lam)
+    bryson_weights(vehicle, speed_rate, integral_rate)          # checks the rates now, not at the first call
     return lambda x: lqr(vehicle, lam, *bryson_weights(vehicle, speed_rate, integral_rate, 10.0**x))
 
 
