@@ -13,7 +13,7 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validate import fraction, nonnegative, number, positive
+from ._validate import flc_gain, fraction, nonnegative, number, positive
 from .simulation import Response
 
 __all__ = ["StepMetrics", "step_metrics", "reach_time", "rms_deviation", "critically_damped_settling_time"]
@@ -231,7 +231,7 @@ def critically_damped_settling_time(lam: float, band: float = 0.02) -> float:
     Parameters
     ----------
     lam : float
-        FLC gain lambda > 0 [1/s].
+        FLC gain lambda in [1e-6, 100] [1/s].
     band : float, optional
         Settling band as a fraction of the step, 0 < band < 1; default 0.02.
 
@@ -243,13 +243,13 @@ def critically_damped_settling_time(lam: float, band: float = 0.02) -> float:
     Raises
     ------
     ValueError
-        If `lam` is not > 0 or `band` is not in (0, 1).
+        If `lam` is not in [1e-6, 100] or `band` is not in (0, 1).
 
     Examples
     --------
     >>> round(critically_damped_settling_time(0.1), 1)
     58.3
     """
-    lam = positive("lam", lam, "1/s")
+    lam = flc_gain(lam)
     band = fraction("band", band, "fraction of the step")
     return brentq(lambda x: (1.0 + x) * np.exp(-x) - band, 0.0, 1e3) / lam

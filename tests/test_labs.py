@@ -460,7 +460,7 @@ def test_two_dof_lab_mismatches_are_rovlibs_plants_in_order():
 
 @pytest.mark.parametrize("bad, message", [({"thrust_margin": 1.0}, "thrust_margin"),
                                           ({"speed_margin": -0.1}, "speed_margin"),
-                                          ({"lam": 0.0}, "lam"), ({"step": -1.0}, "distance"),
+                                          ({"lam": 0.0}, "lam"), ({"step": -1.0}, "step"),
                                           ({"mismatch": "m x2, c x1"}, "mismatch")])
 def test_two_dof_design_refuses_bad_values_naming_the_parameter(bad, message):
     with pytest.raises(ValueError, match=message):

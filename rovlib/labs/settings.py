@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 
 from .. import twodof
+from .._validate import boolean, distance, flc_gain, instance, integer, nonnegative, number, positive
 from ..designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from ..laws import PID, Controller
 from ..optimal import minimum_time
@@ -243,7 +244,13 @@ def closed_loop_poles(controller: Controller) -> np.ndarray:
     -------
     ndarray of complex
         The poles of `rovlib.closed_loop_transfer` of the controller's model, lambda and outer loop.
+
+    Raises
+    ------
+    TypeError
+        If `controller` is not a Controller.
     """
+    instance("controller", controller, Controller, "a Controller")
     return closed_loop_transfer(controller.model, controller.lam, controller.outer).poles()
 
 
@@ -259,12 +266,19 @@ def run_length(controller: Controller, step: float) -> float:
     controller : Controller
         The lab's controller; its model is the simulated vehicle.
     step : float
-        Step size [m].
+        Step size [m], of size in [1e-9, 1e5] (either sign).
 
     Returns
     -------
     float
         One of `RUN_LADDER` [s].
+
+    Raises
+    ------
+    ValueError
+        If `step` is out of range (NaN, infinite or zero).
+    TypeError
+        If `controller` is not a Controller or `step` not a real number.
 
     Examples
     --------
@@ -272,6 +286,7 @@ def run_length(controller: Controller, step: float) -> float:
     120.0
     """
     poles = closed_loop_poles(controller)
+    step = distance("step", step, signed=True)
     travel = TRAVEL_FACTOR * abs(step) / controller.model.terminal_speed
     stable = poles[poles.real < 0]
     slowest = float(np.min(-stable.real)) if len(stable) == len(poles) else controller.lam
@@ -287,13 +302,21 @@ def step_design(controller: Controller, step: float) -> LabDesign:
     controller : Controller
         The lab's controller.
     step : float
-        Step size [m].
+        Step size [m], of size in [1e-9, 1e5] (either sign).
 
     Returns
     -------
     LabDesign
+
+    Raises
+    ------
+    ValueError
+        If `step` is out of range (NaN, infinite or zero).
+    TypeError
+        If `controller` is not a Controller or `step` not a real number.
     """
-    return LabDesign(controller, run_length(controller, step), step, (controller.model,), (controller.model.name,))
+    t_final = run_length(controller, step)
+    return LabDesign(controller, t_final, float(step), (controller.model,), (controller.model.name,))
 
 
 def pair_poles(omega_n: float, zeta: float, integral_pole: float) -> list[complex | float]:
@@ -313,11 +336,19 @@ def pair_poles(omega_n: float, zeta: float, integral_pole: float) -> list[comple
     list
         Three poles [1/s]: the pair (real when ``zeta >= 1``) and ``-integral_pole``.
 
+    Raises
+    ------
+    ValueError
+        If `omega_n` or `integral_pole` is not a finite number > 0, or `zeta` is not in [-1e3, 1e3].
+
     Examples
     --------
     >>> pair_poles(0.5, 1.0, 2.0)
     [-0.5, -0.5, -2.0]
     """
+    omega_n = positive("omega_n", omega_n, "rad/s")
+    zeta = number("zeta", zeta, low=-1e3, high=1e3)
+    integral_pole = positive("integral_pole", integral_pole, "1/s")
     root = omega_n * np.sqrt(complex(zeta**2 - 1.0))
     pair = [-zeta * omega_n + root, -zeta * omega_n - root]
     if zeta >= 1:
@@ -339,11 +370,21 @@ def weight_stops(low_exponent: int, high_exponent: int, *, zero: bool) -> tuple[
     -------
     tuple of float
 
+    Raises
+    ------
+    ValueError
+        If an exponent is outside [-300, 300] or `high_exponent` is not above `low_exponent`.
+    TypeError
+        If an exponent is not an integer or `zero` not a bool.
+
     Examples
     --------
     >>> weight_stops(-1, 1, zero=True)
     (0.0, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)
     """
+    low_exponent = integer("low_exponent", low_exponent, low=-300, high=299)
+    high_exponent = integer("high_exponent", high_exponent, low=low_exponent + 1, high=300)
+    zero = boolean("zero", zero)
     stops = [float(f"{m}e{k}") for k in range(low_exponent, high_exponent) for m in (1, 2, 5)]
     return (*([0.0] if zero else []), *stops, float(f"1e{high_exponent}"))
 
@@ -365,6 +406,7 @@ def _lam(high: float) -> Parameter:
 # --- FLC alone --------------------------------------------------------------------------------------------------
 
 def _flc_design(lam: float, step: float, vehicle: str) -> LabDesign:
+    step = distance("step", step, signed=True)
     return step_design(Controller(get_vehicle(vehicle), lam), step)
 
 
@@ -374,7 +416,6 @@ FLC_LAB = LabSettings(name="flc", title="FLC alone", parameters=(_lam(1.0), STEP
 
 # --- FLC + PID --------------------------------------------------------------------------------------------------
 
-@lru_cache(maxsize=64)
 def ziegler_nichols_pid(vehicle: str, lam: float) -> PID:
     """The classic Ziegler-Nichols PID of a vehicle, cached: the PID lab's readout shows it on every change.
 
@@ -389,7 +430,17 @@ def ziegler_nichols_pid(vehicle: str, lam: float) -> PID:
     -------
     PID
         ``rovlib.ziegler_nichols(vehicle, lam).pid``.
+
+    Raises
+    ------
+    ValueError
+        If the vehicle is unknown or `lam` out of range.
     """
+    return _ziegler_nichols_pid(get_vehicle(vehicle).name, flc_gain(lam))
+
+
+@lru_cache(maxsize=64)
+def _ziegler_nichols_pid(vehicle: str, lam: float) -> PID:
     return ziegler_nichols(vehicle, lam).pid
 
 
@@ -400,6 +451,7 @@ def _pid_initial(vehicle: Vehicle) -> dict:
 
 def _pid_design(kp: float, ki: float, kd: float, lam: float, step: float, vehicle: str,
                 anti_windup: bool) -> LabDesign:
+    step = distance("step", step, signed=True)
     return step_design(Controller(get_vehicle(vehicle), lam, PID(kp, ki, kd), anti_windup=anti_windup), step)
 
 
@@ -425,6 +477,7 @@ PID_LAB = LabSettings(
 def _pole_placement_design(omega_n: float, zeta: float, integral_pole: float, step: float,
                            vehicle: str) -> LabDesign:
     vehicle = get_vehicle(vehicle)
+    step = distance("step", step, signed=True)
     outer = pole_placement(vehicle, LAM, pair_poles(omega_n, zeta, integral_pole))  # ValueError if not placeable
     return step_design(Controller(vehicle, LAM, outer), step)
 
@@ -445,7 +498,10 @@ POLE_PLACEMENT_LAB = LabSettings(
 def _lqr_design(q_depth: float, q_speed: float, q_integral: float, R: float, step: float,
                 vehicle: str) -> LabDesign:
     vehicle = get_vehicle(vehicle)
-    return step_design(Controller(vehicle, LAM, lqr(vehicle, LAM, [q_depth, q_speed, q_integral], R)), step)
+    step = distance("step", step, signed=True)
+    weights = [nonnegative(name, value, unit) for name, value, unit in (
+        ("q_depth", q_depth, "1/m^2"), ("q_speed", q_speed, "s^2/m^2"), ("q_integral", q_integral, "1/(m s)^2"))]
+    return step_design(Controller(vehicle, LAM, lqr(vehicle, LAM, weights, R)), step)
 
 
 def _weight(name: str, label: str, unit: str, low: int, high: int, default: float, zero: bool) -> Parameter:
@@ -474,6 +530,8 @@ MISMATCHES = tuple(f"m x{km:g}, c x{kc:g}" for km in twodof.MASS_FACTORS for kc 
 def _two_dof_design(thrust_margin: float, speed_margin: float, lam: float, step: float, vehicle: str,
                     mismatch: str, robust: bool) -> LabDesign:
     vehicle = get_vehicle(vehicle)
+    step = distance("step", step)
+    robust = boolean("robust", robust)
     if mismatch not in MISMATCHES:
         raise ValueError(f"mismatch must be one of {list(MISMATCHES)}; got {mismatch!r}")
     controller = twodof.two_dof_controller(vehicle, lam)
