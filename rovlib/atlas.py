@@ -18,7 +18,7 @@ from .batch import simulate_batch
 from .laws import Controller
 from .plotting import COLORS, STYLE
 from .specification import PAPER_SPECIFICATION, Specification
-from .vehicles import Vehicle, mismatched_plant
+from .vehicles import FACTOR_RANGE, Vehicle, mismatched_plant
 
 __all__ = ["Atlas", "robustness_atlases", "plot_atlas"]
 
@@ -120,9 +120,10 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
         instance(f"designs[{name!r}]", controller, Controller, "a Controller")
     masses = finite_array("mass_ratios", mass_ratios, ravel=True)
     drags = finite_array("drag_ratios", drag_ratios, ravel=True)
+    low, high = FACTOR_RANGE
     for name, ratios in (("mass_ratios", masses), ("drag_ratios", drags)):
-        if ratios.size == 0 or np.any(ratios <= 0):
-            raise ValueError(f"{name} must be non-empty and > 0; got {ratios.tolist()}")
+        if ratios.size == 0 or np.any(ratios < low) or np.any(ratios > high):
+            raise ValueError(f"{name} must be non-empty, each in [{low:g}, {high:g}]; got {ratios.tolist()}")
     depth = check_distance("depth", depth, signed=True)
     t_final = positive("t_final", t_final, "s")
     grid_size("t_final", t_final / _BATCH_DT, f"the batch steps every {_BATCH_DT} s; shorten t_final")

@@ -1,12 +1,23 @@
-"""Bad input gets a clear error naming the parameter and its range, raised before any work (issue 8, section 8)."""
+"""Bad input gets a clear error naming the parameter and its range, raised before any work; edge cases get the right
+answer, checked against an independent one."""
 
 import math
 
+import control
 import numpy as np
 import pytest
 
 import rovlib as rl
+import rovlib.atlas
+import rovlib.digital
+import rovlib.frequency
+import rovlib.labs.settings
+import rovlib.optimal
 import rovlib.paper
+import rovlib.prose
+import rovlib.smc
+import rovlib.tuning
+import rovlib.twodof
 
 LAM = 0.1
 
@@ -59,7 +70,7 @@ def test_bad_staircases():
         rl.staircase([])
 
 
-# --- issue 8, section 8, one test per bullet ------------------------------------------------------------------
+# --- tolerances, grids and types of the simulator --------------------------------------------------------------
 
 def test_nan_tolerances_are_refused():
     for name in ("rtol", "atol"):
@@ -253,10 +264,290 @@ def test_tuning_refuses_bad_scans():
     (lambda: rl.paper.compare_designs([rl.PID(1.0)], LAM), TypeError, "designs must be a mapping"),
     (lambda: rl.paper.closed_loop(rl.SIRI, "0.1", rl.PID(1.0)), TypeError, "lam must be a real number"),
     (lambda: rl.augment(None), TypeError, "sys must be a control.StateSpace"),
-    (lambda: rl.bryson_weights(rl.SIRI, 0.0, 1e-4), ValueError, "speed_rate must be a finite number > 0"),
+    (lambda: rl.bryson_weights(rl.SIRI, 0.0, 1e-4), ValueError,
+     r"speed_rate must be a finite number in \[1e-08, 10000\]"),
     (lambda: rl.book_designs(rl.SIRI, lam=math.nan), ValueError, "lam must be a finite number"),
     (lambda: rl.get_vehicle(None), TypeError, "vehicle must be a Vehicle or one of the names"),
 ])
 def test_paper_designs_and_lookup_refuse_bad_input(call, error, match):
     with pytest.raises(error, match=match):
         call()
+
+
+# --- hangs and huge allocations: one cap on the work of a grid -------------------------------------------------
+
+MOVE = rl.minimum_time(rl.SIRI, 8.0)
+
+
+@pytest.mark.parametrize("kwargs", [{"dt": 1e-9}, {"t_final": 1e12}])
+def test_minimum_time_response_grids_are_capped(kwargs):
+    with pytest.raises(ValueError, match=r"t_final / dt: this run needs .* more than the limit of 2,000,000; raise dt"):
+        MOVE.response(**kwargs)
+
+
+def test_sampling_a_move_is_capped_and_refuses_nan():
+    with pytest.raises(ValueError, match=r"t: this run needs 1e\+07 time samples"):
+        MOVE.sample(np.zeros(10**7))
+    with pytest.raises(ValueError, match="t must contain only finite numbers"):
+        MOVE.sample([1.0, math.nan])
+    with pytest.raises(TypeError, match="t must be an array of"):
+        MOVE.acceleration("20")
+
+
+@pytest.mark.parametrize("vehicle", list(rl.VEHICLES.values()))
+def test_vectorised_move_matches_an_integration_of_its_own_thrust(vehicle):
+    from scipy.integrate import solve_ivp
+
+    move = rl.minimum_time(vehicle, 8.0)
+    ends = [0.0, move.accelerate_time, move.accelerate_time + move.cruise_time, move.duration]
+    thrusts = [vehicle.thrust_max, vehicle.drag * move.peak_speed**2, -vehicle.thrust_max]
+    state, times, depths, speeds = [0.0, 0.0], [], [], []
+    for (start, stop), u in zip(zip(ends[:-1], ends[1:]), thrusts):
+        if stop <= start:
+            continue
+        grid = np.linspace(start, stop, 50)
+        arc = solve_ivp(lambda t, y: [y[1], (u - vehicle.drag * y[1] * abs(y[1])) / vehicle.mass], (start, stop),
+                        state, method="DOP853", rtol=1e-12, atol=1e-12, t_eval=grid)
+        times.append(grid), depths.append(arc.y[0]), speeds.append(arc.y[1])
+        state = arc.y[:, -1]
+    t = np.concatenate(times)
+    z, w, _ = move.sample(t)
+    assert np.max(np.abs(z - np.concatenate(depths))) < 1e-8
+    assert np.max(np.abs(w - np.concatenate(speeds))) < 1e-9
+    scalar = np.array([move.as_reference()(float(s)) for s in t])       # the simulator's scalar path
+    assert np.max(np.abs(scalar - z)) < 1e-12
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    ({"intervals": 100000}, ValueError, r"intervals must be an integer in \[10, 200\]"),
+    ({"substeps": 10**9}, ValueError, r"substeps must be an integer in \[\d+, \d+\]"),
+    ({"substeps": 1}, ValueError, r"substeps must be an integer in \[2, 40\].*diverge"),
+    ({"intervals": math.nan}, ValueError, "intervals must be an integer"),
+    ({"substeps": None, "intervals": None}, TypeError, "intervals must be an integer"),
+])
+def test_direct_transcription_work_is_bounded(kwargs, error, match):
+    with pytest.raises(error, match=match):
+        rl.optimal.direct_transcription("SIRI", 8.0, **kwargs)
+
+
+def test_a_long_transcription_is_refused_not_returned_diverged():
+    # 500 m: the fixed RK4 step of the default grid would be 5 s, far above the speed's time constant (0.74 s).
+    with pytest.raises(ValueError, match=r"distance: this run needs .* transcribe a shorter move"):
+        rl.optimal.direct_transcription("SIRI", 500.0)
+
+
+def test_a_tiny_transcription_finds_the_double_integrator_time():
+    # D = 1 nm: drag is negligible, so T = 2 sqrt(D m / thrust_max), the bang-bang of the double integrator.
+    numeric = rl.optimal.direct_transcription("SIRI", 1e-9, intervals=20)
+    expected = 2.0 * math.sqrt(1e-9 * rl.SIRI.mass / rl.SIRI.thrust_max)
+    assert numeric.success and numeric.duration == pytest.approx(expected, rel=1e-6)
+
+
+def test_an_unconverged_transcription_raises(monkeypatch):
+    from scipy.optimize import OptimizeResult
+
+    def gives_up(fun, x0, **_):
+        return OptimizeResult(x=np.asarray(x0, dtype=float), success=False, message="Iteration limit reached")
+
+    monkeypatch.setattr(rl.optimal, "minimize", gives_up)
+    with pytest.raises(RuntimeError, match="SLSQP did not converge .*Iteration limit reached"):
+        rl.optimal.direct_transcription("SIRI", 8.0, intervals=10)
+
+
+def test_atlas_run_length_is_capped():
+    with pytest.raises(ValueError, match=r"t_final: this run needs 1e\+07 time samples"):
+        rl.atlas.robustness_atlases({"FLC": flc()}, [1.0], [1.0], t_final=1e6)
+
+
+def test_frequency_grid_size_is_capped_and_typed():
+    L = rl.frequency.loop_transfer(flc())
+    with pytest.raises(ValueError, match=r"points: this run needs 1e\+09 time samples"):
+        rl.frequency.frequency_grid(L, 10**9)
+    with pytest.raises(TypeError, match="points must be an integer"):
+        rl.frequency.frequency_grid(L, "20")
+    with pytest.raises(TypeError, match="loop must be a SISO control.TransferFunction"):
+        rl.frequency.frequency_grid(None)
+
+
+def test_a_huge_format_width_is_refused():
+    with pytest.raises(ValueError, match="spec must ask for a width and a precision of at most 100"):
+        rl.prose.format_value(1.0, "2000000000.2f")
+    assert rl.prose.format_value(1.0, ">8.2f") == "    1.00"
+
+
+# --- silent wrong answers ----------------------------------------------------------------------------------------
+
+def _dense_peaks(L):
+    S, T = rl.frequency.sensitivity_functions(L)
+    w = np.logspace(-9, 9, 200001)
+    return float(np.abs(S(1j * w)).max()), w, np.abs(T(1j * w))
+
+
+def test_margins_find_a_crossover_far_above_the_poles_and_zeros():
+    # k_speed = 1005 N s/m on 123 kg: the crossover is at 8.15 rad/s, the loop's only nonzero corner at 5e-5 rad/s.
+    L = rl.frequency.loop_transfer(rl.Controller(rl.SIRI, 0.02, rl.PID(0.0, 0.0, 1000.0)))
+    m = rl.frequency.margins(L)
+    law = rl.Controller(rl.SIRI, 0.02, rl.PID(0.0, 0.0, 1000.0)).law
+    assert m.gain_crossover == pytest.approx(law.k_speed / rl.SIRI.mass, rel=1e-6)
+    dense, w, t_mag = _dense_peaks(L)
+    assert 1.0 <= m.sensitivity_peak and m.sensitivity_peak >= dense * (1 - 1e-12)
+    first_below = w[np.argmax(t_mag < 1 / math.sqrt(2))]
+    assert math.isfinite(m.bandwidth) and m.bandwidth == pytest.approx(first_below, rel=1e-3)
+    assert m.bandwidth == pytest.approx(control.bandwidth(control.feedback(L, 1), dbdrop=20 * math.log10(0.5**0.5)),
+                                        rel=1e-6)
+
+
+def test_margins_of_random_loops_against_python_control_and_a_dense_grid():
+    rng = np.random.default_rng(7)
+    checked = 0
+    while checked < 25:
+        vehicle = rl.Vehicle("v", 10 ** rng.uniform(0, 3), 10.0, 100.0, 1.0)
+        gains = 10 ** rng.uniform(-3, 3, 3) * (rng.random(3) < 0.8)
+        L = rl.frequency.loop_transfer(rl.Controller(vehicle, 10 ** rng.uniform(-2, 0.5), rl.PID(*gains)))
+        try:
+            m = rl.frequency.margins(L)
+        except ValueError:                     # an unstable closed loop has no margins
+            continue
+        checked += 1
+        dense, _, _ = _dense_peaks(L)
+        _, _, sm, _, _, _ = control.stability_margins(L, returnall=True)
+        oracle = max(1.0 / np.min(sm), 1.0) if len(sm) else 1.0   # no stationary point: sup |S| = |S(j inf)| = 1
+        assert m.sensitivity_peak >= 1.0
+        assert m.sensitivity_peak == pytest.approx(oracle, rel=1e-8)
+        assert m.sensitivity_peak >= dense * (1 - 1e-12)
+        T = control.feedback(L, 1)
+        assert math.isfinite(m.bandwidth)
+        assert m.bandwidth == pytest.approx(control.bandwidth(T, dbdrop=20 * math.log10(0.5**0.5)), rel=1e-6)
+
+
+def _mp_minimum_time(vehicle, distance):
+    """The single-model bang-bang duration at 40 digits: cosh(2y) = exp(2 c D / m), T = (y + atan(tanh y)) / k."""
+    mpmath = pytest.importorskip("mpmath")
+    mpmath.mp.dps = 40
+    m, c, u, D = (mpmath.mpf(x) for x in (vehicle.mass, vehicle.drag, vehicle.thrust_max, distance))
+    y = mpmath.acosh(mpmath.e ** (2 * c * D / m)) / 2
+    return float((y + mpmath.atan(mpmath.tanh(y))) / (c * mpmath.sqrt(u / c) / m))
+
+
+@pytest.mark.parametrize("vehicle, distance", [
+    (rl.Vehicle("light", 1000.0, 1e-9, 10.0, 100.0), 0.01),   # c D / m = 1e-14
+    (rl.Vehicle("light", 1000.0, 1e-9, 10.0, 100.0), 10.0),   # c D / m = 1e-11
+    (rl.SIRI, 1e-9),
+    (rl.SIRI, 1e-5),
+])
+def test_minimum_time_of_short_moves_is_accurate(vehicle, distance):
+    move = rl.minimum_time(vehicle, distance)
+    assert move.kind == "bang-bang"
+    assert move.duration == pytest.approx(_mp_minimum_time(vehicle, distance), rel=1e-12)
+    assert move.duration == pytest.approx(2 * math.sqrt(distance * vehicle.mass / vehicle.thrust_max), rel=1e-5)
+
+
+def test_a_speed_filter_refuses_another_sample_time():
+    speed_filter = rl.digital.speed_filter(rl.SIRI, 0.05, 0.01)
+    assert speed_filter.check_sample_time(0.05) == 0.05
+    with pytest.raises(ValueError, match=r"sample_time: the speed filter was designed for a sample time of 0.05 s"):
+        speed_filter.check_sample_time(0.1)
+
+
+@pytest.mark.parametrize("field", ["constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup"])
+def test_law_coefficients_refuse_nan(field):
+    with pytest.raises(ValueError, match=rf"{field} must be a finite number"):
+        rl.LawCoefficients(**{field: math.nan})
+    with pytest.raises(TypeError, match=rf"{field} must be a real number"):
+        rl.LawCoefficients(**{field: True})
+
+
+@pytest.mark.parametrize("lab", ["flc", "pid", "pole_placement", "lqr", "two_dof"])
+@pytest.mark.parametrize("step", [math.nan, math.inf, 0.0])
+def test_lab_designs_refuse_a_nan_infinite_or_zero_step(lab, step):
+    settings = rl.labs.settings.LABS[lab]
+    with pytest.raises(ValueError, match="step must be a finite depth change"):
+        settings.design(**{**settings.defaults(), "step": step})
+
+
+def test_margin_scan_validates_before_work_even_on_an_empty_grid():
+    with pytest.raises(ValueError, match="lam must be"):
+        rl.margin_scan("SIRI", thrust_margins=[], speed_margins=[0.1], lam=-1.0)
+    with pytest.raises(ValueError, match="thrust_margins must hold at least one margin"):
+        rl.margin_scan("SIRI", thrust_margins=[], speed_margins=[0.1])
+    with pytest.raises(ValueError, match=r"speed_margins\[1\] must be a finite number in \[0, 1\)"):
+        rl.margin_scan("SIRI", thrust_margins=[0.1], speed_margins=[0.1, 1.5])
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: rl.critically_damped_settling_time(1e-320), r"lam must be a finite number in \[1e-06, 100\]"),
+    (lambda: rl.Vehicle("X", 1e300, 1.0, 1.0, 1.0), r"mass must be a finite number in \[1e-06, 1e\+09\] \[kg\]"),
+    (lambda: rl.Vehicle("X", 100.0, 1e-320, 1.0, 1.0), r"drag must be a finite number in \[1e-12, 1e\+09\]"),
+    (lambda: rl.Vehicle("X", 100.0, 1.0, 1e300, 1.0), r"thrust_max must be a finite number in"),
+    (lambda: rl.mismatched_plant("SIRI", 1e300, 1.0), r"mass_factor must be a finite number in \[0.001, 1000\]"),
+    (lambda: rl.ziegler_nichols(rl.SIRI, 1e-320), r"lam must be a finite number in \[1e-06, 100\]"),
+    (lambda: rl.flc_step_limits(rl.SIRI, 1e-320), r"lam must be a finite number in \[1e-06, 100\]"),
+])
+def test_extremes_that_overflowed_to_inf_are_refused(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
+
+
+def test_critically_damped_settling_time_against_its_closed_form():
+    lam = 1e-6                                     # the smallest gain: the answer is finite and scales as 1 / lam
+    t = rl.critically_damped_settling_time(lam)
+    x = lam * t
+    assert (1 + x) * math.exp(-x) == pytest.approx(0.02, rel=1e-10) and math.isfinite(t)
+
+
+# --- errors that name the parameter ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda: rl.mismatched_plants("SIRI", 1.2), TypeError, "mass_factors must be a sequence of real numbers"),
+    (lambda: rl.mismatched_plants("SIRI", (1.0,), [math.nan]), ValueError, r"drag_factors\[0\] must be a finite"),
+    (lambda: rl.twodof.shaped_move("SIRI", 8.0, 0.1, 0.1, plants=[]), ValueError, "plants must hold at least one"),
+    (lambda: rl.twodof.shaped_move("SIRI", 8.0, 0.1, 0.1, plants=1.0), TypeError, "plants must be a sequence"),
+    (lambda: rl.frequency.margins(rl.frequency.loop_transfer(flc()), []), ValueError,
+     "omega must hold at least two frequencies"),
+    (lambda: rl.frequency.margins(rl.frequency.loop_transfer(flc()), 3.0), ValueError,
+     "omega must hold at least two frequencies"),
+    (lambda: rl.frequency.loop_transfer(None), TypeError, "controller must be a Controller"),
+    (lambda: rl.frequency.noise_to_thrust("SIRI"), TypeError, "controller must be a Controller"),
+    (lambda: rl.atlas.robustness_atlases([flc()], [1.0], [1.0]), TypeError, "designs must be a mapping"),
+    (lambda: rl.atlas.robustness_atlases({"FLC": rl.PID(1.0)}, [1.0], [1.0]), TypeError,
+     r"designs\['FLC'\] must be a Controller"),
+    (lambda: rl.atlas.robustness_atlases({"FLC": flc()}, [1.0], [1.0], depth="20"), TypeError,
+     "depth must be a real number"),
+    (lambda: rl.twodof.two_dof_controller("SIRI", lam=1e300), ValueError, "lam must be a finite number in"),
+    (lambda: rl.bryson_weights(rl.SIRI, 1e-200, 1e-4), ValueError, r"speed_rate must be a finite number in \[1e-08"),
+    (lambda: rl.digital.speed_filter(rl.SIRI, 1e-300, 0.01), ValueError,
+     r"sample_time must be a finite number in \[1e-06, 10000\]"),
+    (lambda: rl.digital.speed_filter(rl.SIRI, 0.1, 1e-12, 1e3), ValueError, "tracking index"),
+    (lambda: rl.digital.speed_filter(None, 0.1, 0.01), TypeError, "model must be a Vehicle"),
+    (lambda: rl.digital.sampled_loop(flc(), 3.0, sample_time=0.1), TypeError, "plant must be a Vehicle"),
+    (lambda: rl.digital.deadband_describing_function(True, 1.0), TypeError, "amplitude must be an array"),
+    (lambda: rl.minimum_time("SIRI", 8.0, brake_model="xyz"), ValueError, "brake_model must be one of"),
+    (lambda: rl.smc.SlidingMode(rl.SIRI, 0.5, 0.4, 0.05, mass_range=(True, 2)), TypeError,
+     r"mass_range\[0\] must be a real number"),
+    (lambda: rl.smc.SlidingMode(rl.SIRI, 0.5, 0.4, 0.05, mass_range=1.2), TypeError,
+     "mass_range must be a sequence of real numbers"),
+    (lambda: rl.smc.SlidingMode("ROV", 0.5, 0.4, 0.05), ValueError, "model must be one of"),
+    (lambda: rl.smc.sliding_mode(rl.SIRI, eta=None), TypeError, "eta must be a real number"),
+    (lambda: rl.smc.sliding_mode(rl.SIRI, disturbance_max=math.nan), ValueError, "disturbance_max must be"),
+    (lambda: rl.tuning.lqr_family(rl.SIRI, math.nan, 0.4), ValueError, "lam must be"),
+    (lambda: rl.labs.settings.weight_stops(0, 10**9, zero=True), ValueError, r"high_exponent must be an integer"),
+    (lambda: rl.labs.settings.pair_poles(0.5, 1e300, 2.0), ValueError, r"zeta must be a finite number in"),
+    (lambda: rl.labs.settings.run_length(None, 8.0), TypeError, "controller must be a Controller"),
+    (lambda: rl.labs.settings.ziegler_nichols_pid([], 0.1), TypeError, "vehicle must be a Vehicle"),
+    (lambda: rl.labs.settings.LQR_LAB.design(**{**rl.labs.settings.LQR_LAB.defaults(), "q_depth": -1.0}),
+     ValueError, "q_depth must be a finite number >= 0"),
+    (lambda: rl.labs.settings.TWO_DOF_LAB.design(**{**rl.labs.settings.TWO_DOF_LAB.defaults(), "robust": 1.0}),
+     TypeError, "robust must be True or False"),
+    (lambda: rl.atlas.plot_atlas([object()]), TypeError, r"atlases\[0\] must be an Atlas"),
+])
+def test_errors_name_the_parameter_the_caller_passed(call, error, match):
+    with pytest.raises(error, match=match):
+        call()
+
+
+def test_a_fast_two_dof_design_chooses_its_own_output_grid():
+    # lam = 6 1/s asks for a grid finer than simulate's default 0.05 s; the design picks it instead of failing.
+    design = rl.twodof.two_dof_design("SIRI", 8.0, thrust_margin=0.1, speed_margin=0.1, lam=6.0)
+    check = rl.step_metrics(rl.simulate(rl.SIRI, design.controller, design.reference, design.t_final, dt=0.01))
+    assert design.metrics[0].settling_time == pytest.approx(check.settling_time, abs=0.05)
+    assert design.metrics[0].peak_speed == pytest.approx(check.peak_speed, rel=1e-3)

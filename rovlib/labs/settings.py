@@ -478,7 +478,12 @@ def _pole_placement_design(omega_n: float, zeta: float, integral_pole: float, st
                            vehicle: str) -> LabDesign:
     vehicle = get_vehicle(vehicle)
     step = distance("step", step, signed=True)
-    outer = pole_placement(vehicle, LAM, pair_poles(omega_n, zeta, integral_pole))  # ValueError if not placeable
+    try:
+        outer = pole_placement(vehicle, LAM, pair_poles(omega_n, zeta, integral_pole))
+    except ValueError as err:
+        if str(err).startswith(("omega_n", "zeta", "integral_pole")):
+            raise
+        raise ValueError(f"omega_n, zeta, integral_pole: {err}") from None
     return step_design(Controller(vehicle, LAM, outer), step)
 
 
@@ -501,7 +506,13 @@ def _lqr_design(q_depth: float, q_speed: float, q_integral: float, R: float, ste
     step = distance("step", step, signed=True)
     weights = [nonnegative(name, value, unit) for name, value, unit in (
         ("q_depth", q_depth, "1/m^2"), ("q_speed", q_speed, "s^2/m^2"), ("q_integral", q_integral, "1/(m s)^2"))]
-    return step_design(Controller(vehicle, LAM, lqr(vehicle, LAM, weights, R)), step)
+    try:
+        outer = lqr(vehicle, LAM, weights, R)
+    except ValueError as err:
+        if str(err).startswith("R must"):
+            raise
+        raise ValueError(f"q_depth, q_speed, q_integral, R: {err}") from None
+    return step_design(Controller(vehicle, LAM, outer), step)
 
 
 def _weight(name: str, label: str, unit: str, low: int, high: int, default: float, zero: bool) -> Parameter:
