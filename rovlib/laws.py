@@ -68,7 +68,14 @@ class LawCoefficients:
     k_integral : float
         Gain on ``int(r - z) dt`` [N/(m s)].
     k_antiwindup : float
-        Back-calculation gain of the integrator [m/N] (0 without anti-windup).
+        Back-calculation gain of the integrator, >= 0 [m/N] (0 without anti-windup).
+
+    Raises
+    ------
+    ValueError
+        If a coefficient is not finite, or `k_antiwindup` is negative.
+    TypeError
+        If a coefficient is not a real number.
 
     Examples
     --------
@@ -85,6 +92,12 @@ class LawCoefficients:
     k_speed: float = 0.0
     k_integral: float = 0.0
     k_antiwindup: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, unit in (("constant", "N"), ("c_hat", "kg/m"), ("m_hat", "kg"), ("k_error", "N/m"),
+                           ("k_speed", "N s/m"), ("k_integral", "N/(m s)")):
+            object.__setattr__(self, name, number(name, getattr(self, name), unit))
+        object.__setattr__(self, "k_antiwindup", nonnegative("k_antiwindup", self.k_antiwindup, "m/N"))
 
     def thrust_command(self, z, w, integral, r, r_dot=0.0, r_ddot=0.0):
         """Thrust the law asks for, before saturation [N].
@@ -230,7 +243,7 @@ class Controller:
         The controller's model of the vehicle: the mass and drag the FLC cancels (``m_hat``, ``c_hat``). The plant
         is the first argument of `rovlib.simulate`; pass another vehicle there to study model mismatch.
     lam : float
-        FLC gain lambda in (0, 100] [1/s]: both error poles sit at ``-lam``.
+        FLC gain lambda in [1e-6, 100] [1/s]: both error poles sit at ``-lam``.
     outer : PID, StateFeedback or None, optional
         Outer loop whose output v [N] is added to the FLC thrust.
     anti_windup : bool, optional
@@ -249,7 +262,7 @@ class Controller:
     Raises
     ------
     ValueError
-        If `lam` is not in (0, 100], `sign` is unknown, or a vehicle name is unknown.
+        If `lam` is not in [1e-6, 100], `sign` is unknown, or a vehicle name is unknown.
     TypeError
         If `outer` is of an unknown type, `model` is neither a Vehicle nor a name, or `anti_windup` is not a bool.
 
