@@ -3,7 +3,7 @@
 The companion library of the book. Data flows one way; each arrow is an import::
 
     vehicles -> laws <- designs              (designs return the outer loops that laws define)
-    references, laws -> simulation -> metrics -> specification
+    references, laws, parts -> simulation -> metrics -> specification
     designs, simulation, metrics, specification -> tuning, paper
     tables, prose, plotting                   (presentation: they format the results they are given)
     labs                                      (the interactive front end: designs, simulates, presents)
@@ -24,6 +24,7 @@ from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_
                       error_model, flc_step_limits, lqr, pole_placement, ziegler_nichols)
 from .laws import PID, Controller, LawCoefficients, OpenLoop, StateFeedback
 from .optimal import MinimumTimeMove, minimum_time
+from .parts import DifferenceSpeed, KalmanSpeed, Law, Sensor, Thruster
 from .prose import Prose
 from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
 from .references import Reference, Staircase, Trajectory, staircase, step, trajectory
@@ -40,7 +41,8 @@ __all__ = [
     "LawCoefficients", "PID", "StateFeedback", "Controller", "OpenLoop",
     "error_model", "augment", "ZieglerNichols", "ziegler_nichols", "pole_placement", "LQRDesign", "lqr",
     "bryson_weights", "FLCStepLimits", "flc_step_limits", "closed_loop_transfer",
-    "Response", "simulate", "BatchMetrics", "BatchResponse", "simulate_batch",
+    "Response", "simulate", "Law", "Sensor", "KalmanSpeed", "DifferenceSpeed", "Thruster",
+    "BatchMetrics", "BatchResponse", "simulate_batch",
     "StepMetrics", "step_metrics", "critically_damped_settling_time",
     "Specification", "PAPER_SPECIFICATION",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",

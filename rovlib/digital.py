@@ -5,19 +5,20 @@ computes a thrust and holds it until the next sample. Linearized at rest (the dr
 is a linear recursion on ``x = [z - r, z', int(r - z) dt]``; `sampled_loop` builds its matrix and
 `largest_sample_time` finds where it stops being stable.
 
-The thruster is not ideal either: `simulate_thruster` adds a first-order lag and a deadband between the command and
-the thrust, and `predict_limit_cycle` predicts the oscillation they cause by harmonic balance with the describing
-function of the deadband (`deadband_describing_function`).
+The thruster is not ideal either: `simulate_thruster` runs the loop through a `rovlib.Thruster` with a first-order
+lag and a deadband between the command and the thrust, and `predict_limit_cycle` predicts the oscillation they
+cause by harmonic balance with the describing function of the deadband (`deadband_describing_function`).
 
 The paper assumes the speed is measured. `simulate_estimated` closes the same loop on a speed *estimated* from the
 noisy depth, either by a steady-state Kalman filter on the heave model linearized at rest (`speed_filter`, from
-`control.dlqe`) or by a finite difference, with the same exact plant step and noise model as `rovlib.simulate`.
+`control.dlqe`, read by a `rovlib.KalmanSpeed` sensor) or by a finite difference (`rovlib.DifferenceSpeed`). Both
+are `rovlib.simulate` with another part.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import control
 import numpy as np
@@ -25,8 +26,9 @@ from scipy.optimize import brentq
 
 from ._validate import nonnegative, positive
 from .laws import Controller
-from .references import Reference, step
-from .simulation import Response, _heave_step
+from .parts import DifferenceSpeed, KalmanSpeed, Sensor, Thruster
+from .references import Reference
+from .simulation import Response, simulate
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["sampled_loop", "largest_sample_time", "SpeedFilter", "speed_filter", "simulate_estimated",
@@ -197,7 +199,7 @@ def speed_filter(model: Vehicle | str, sample_time: float, noise_std: float,
 def simulate_estimated(plant: Vehicle | str, controller: Controller, reference: Reference | float, t_final: float,
                        *, sample_time: float, noise_std: float, estimator: str | SpeedFilter = "kalman",
                        seed: int | None = None, disturbance: float = 0.0) -> Response:
-    """Sampled closed loop with the speed estimated from the noisy depth.
+    """Sampled closed loop with the speed estimated from the noisy depth: `rovlib.simulate` with a sensor part.
 
     Parameters
     ----------
@@ -206,22 +208,23 @@ def simulate_estimated(plant: Vehicle | str, controller: Controller, reference: 
     controller : Controller
         The controller; its law receives the estimated depth and speed.
     reference : Reference or float
-        Piecewise-constant reference; a number is a step at t = 0 [m].
+        Depth reference, steps or a smooth trajectory (fed forward); a number is a step at t = 0 [m].
     t_final : float
         Run length, > 0 [s].
     sample_time : float
-        Controller sample time, > 0 [s].
+        Controller sample time, > 0 [s], at most ``min(t_final/20, 1/lam)``.
     noise_std : float
         Standard deviation of the depth noise, >= 0 [m].
     estimator : {"kalman", "difference", "measured"} or SpeedFilter, optional
         ``"kalman"`` (default): `speed_filter` on the controller's model, tuned for `noise_std` (at least 1 mm),
-        predicting with the thrust minus the model's drag ``c_hat w|w|`` at the estimated speed;
-        ``"difference"``: ``(z_k - z_{k-1}) / T`` on the measured depth, which is used as it is;
-        ``"measured"``: the true speed and the measured depth, as `rovlib.simulate` does; or a `SpeedFilter`.
+        predicting with the thrust minus the model's drag ``c_hat w|w|`` at the estimated speed
+        (`rovlib.KalmanSpeed`); ``"difference"``: ``(z_k - z_{k-1}) / T`` on the measured depth, which is used as
+        it is (`rovlib.DifferenceSpeed`); ``"measured"``: the true speed and the measured depth, as
+        `rovlib.simulate` does; or a `SpeedFilter` designed for `sample_time`.
     seed : int, optional
         Seed of the noise generator.
-    disturbance : float, optional
-        Constant disturbance force [N].
+    disturbance : float or callable, optional
+        Disturbance force [N], as in `rovlib.simulate`.
 
     Returns
     -------
@@ -233,61 +236,24 @@ def simulate_estimated(plant: Vehicle | str, controller: Controller, reference: 
     TypeError
         If `controller` is not a Controller.
     ValueError
-        If an argument is out of range or `estimator` is unknown.
+        If an argument is out of range, `estimator` is unknown, or a filter was designed for another sample time.
     """
-    plant = get_vehicle(plant)
     law = _law(controller)
-    t_final = positive("t_final", t_final, "s")
-    T = positive("sample_time", sample_time, "s")
+    sample_time = positive("sample_time", sample_time, "s")
     noise_std = nonnegative("noise_std", noise_std, "m")
-    if not isinstance(reference, Reference):
-        reference = step(float(reference))
     if isinstance(estimator, SpeedFilter):
-        kalman = estimator
+        sensor = KalmanSpeed(noise_std, seed, filter=estimator, drag=law.c_hat)
     elif estimator == "kalman":
-        kalman = speed_filter(controller.model, T, max(noise_std, 1e-3))
-    elif estimator in ("difference", "measured"):
-        kalman = None
+        sensor = KalmanSpeed(noise_std, seed, filter=speed_filter(controller.model, sample_time, max(noise_std, 1e-3)),
+                             drag=law.c_hat)
+    elif estimator == "difference":
+        sensor = DifferenceSpeed(noise_std, seed)
+    elif estimator == "measured":
+        sensor = Sensor(noise_std, seed)
     else:
         raise ValueError(f"estimator must be 'kalman', 'difference', 'measured' or a SpeedFilter; got {estimator!r}")
-    m, c, umax = plant.mass, plant.drag, plant.thrust_max
-    grid = T * np.arange(int(math.floor(t_final / T * (1.0 + 1e-12))) + 1)
-    noise = np.random.default_rng(seed).normal(0.0, noise_std, len(grid)) if noise_std > 0 else np.zeros(len(grid))
-    r = np.asarray(reference(grid), dtype=float).tolist()
-    z, w, integral, u_cmd, used = (np.zeros(len(grid)) for _ in range(5))
-    z_k = w_k = integral_k = 0.0
-    estimate = np.zeros(2)
-    previous, u_previous = 0.0, 0.0
-    for k in range(len(grid)):
-        z[k], w[k], integral[k] = z_k, w_k, integral_k
-        y = z_k + float(noise[k])
-        if kalman is not None:
-            # Predict with the model's own drag, as the FLC cancels it: the force is u - c_hat w|w|.
-            force = u_previous - law.c_hat * estimate[1] * abs(estimate[1])
-            predicted = kalman.A @ estimate + kalman.B * force if k else estimate
-            estimate = predicted + kalman.gain * (y - predicted[0])
-            z_used, w_used = float(estimate[0]), float(estimate[1])
-        elif estimator == "difference":
-            z_used, w_used = y, (y - previous) / T if k else 0.0
-        else:
-            z_used, w_used = y, w_k
-        previous = y
-        used[k] = z_used
-        command = law.thrust_command(z_used, w_used, integral_k, r[k])
-        u_cmd[k] = command
-        u = min(max(command, -umax), umax)
-        u_previous = u
-        if k + 1 == len(grid):
-            break
-        dz, w_k = _heave_step(w_k, u - disturbance, m, c, T)
-        z_k += dz
-        integral_k += T * ((r[k] - z_used) + law.k_antiwindup * (u - command))
-    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w))):
-        raise ValueError("the simulation produced non-finite values; the sampled loop is probably unstable")
-    values = dict(t=grid, z=z, w=w, u=np.clip(u_cmd, -umax, umax), u_cmd=u_cmd, r=np.array(r), z_measured=used,
-                  integral=integral, vehicle=plant, sample_time=T, reference=reference)
-    names = {f.name for f in fields(Response)}
-    return Response(**{k: v for k, v in values.items() if k in names})
+    return simulate(plant, controller, reference, t_final, sample_time=sample_time, sensor=sensor,
+                    disturbance=disturbance)
 
 
 def deadband_describing_function(amplitude, width: float):
@@ -408,7 +374,8 @@ def predict_limit_cycle(controller: Controller, plant: Vehicle | None = None, *,
 def simulate_thruster(plant: Vehicle | str, controller: Controller, reference: Reference | float, t_final: float,
                       *, sample_time: float, deadband: float = 0.0, lag: float = 0.0, substeps: int = 10,
                       disturbance: float = 0.0) -> Response:
-    """Sampled closed loop through a thruster with a deadband and a first-order lag.
+    """Sampled closed loop through a thruster with a deadband and a first-order lag: `rovlib.simulate` with a
+    `rovlib.Thruster`.
 
     The command ``u_cmd`` (held over each sample) passes a deadband, ``0`` for ``|u_cmd| <= deadband`` and
     ``u_cmd - deadband sign(u_cmd)`` beyond, is clipped to the thrust limit, and the thrust follows it with
@@ -420,21 +387,22 @@ def simulate_thruster(plant: Vehicle | str, controller: Controller, reference: R
     plant : Vehicle or str
         The true plant.
     controller : Controller
-        The controller; depth and speed are measured exactly.
+        The controller; depth and speed are measured exactly. Its anti-windup (if any) compares the command with
+        its clip to the thrust limit.
     reference : Reference or float
-        Piecewise-constant reference; a number is a step at t = 0 [m].
+        Depth reference, steps or a smooth trajectory (fed forward); a number is a step at t = 0 [m].
     t_final : float
         Run length, > 0 [s].
     sample_time : float
-        Controller sample time, > 0 [s].
+        Controller sample time, > 0 [s], at most ``min(t_final/20, 1/lam)``.
     deadband : float, optional
         Deadband half-width, >= 0 [N]; default 0.
     lag : float, optional
         Thruster time constant, >= 0 [s]; default 0 (the thrust follows at once).
     substeps : int, optional
-        Substeps per hold, >= 1; default 10.
-    disturbance : float, optional
-        Constant disturbance force [N].
+        Substeps per hold with a lag, in [1, 10 000]; default 10.
+    disturbance : float or callable, optional
+        Disturbance force [N], as in `rovlib.simulate`.
 
     Returns
     -------
@@ -448,43 +416,6 @@ def simulate_thruster(plant: Vehicle | str, controller: Controller, reference: R
     ValueError
         If an argument is out of range.
     """
-    plant = get_vehicle(plant)
-    law = _law(controller)
-    t_final = positive("t_final", t_final, "s")
-    T = positive("sample_time", sample_time, "s")
-    deadband = nonnegative("deadband", deadband, "N")
-    lag = nonnegative("lag", lag, "s")
-    if int(substeps) != substeps or substeps < 1:
-        raise ValueError(f"substeps must be an integer >= 1; got {substeps!r}")
-    substeps = int(substeps)
-    if not isinstance(reference, Reference):
-        reference = step(float(reference))
-    m, c, umax = plant.mass, plant.drag, plant.thrust_max
-    h = T / substeps
-    decay = math.exp(-h / lag) if lag > 0 else 0.0
-    # Mean of the thrust over a substep, as a fraction of the step from its start value to the target.
-    mean_fraction = 1.0 - lag / h * (1.0 - decay) if lag > 0 else 1.0
-    grid = T * np.arange(int(math.floor(t_final / T * (1.0 + 1e-12))) + 1)
-    r = np.asarray(reference(grid), dtype=float).tolist()
-    z, w, integral, u_cmd, thrust = (np.zeros(len(grid)) for _ in range(5))
-    z_k = w_k = integral_k = u_k = 0.0
-    for k in range(len(grid)):
-        z[k], w[k], integral[k], thrust[k] = z_k, w_k, integral_k, u_k
-        command = law.thrust_command(z_k, w_k, integral_k, r[k])
-        u_cmd[k] = command
-        if k + 1 == len(grid):
-            break
-        target = 0.0 if abs(command) <= deadband else command - math.copysign(deadband, command)
-        target = min(max(target, -umax), umax)
-        for _ in range(substeps):
-            mean = u_k + (target - u_k) * mean_fraction
-            dz, w_k = _heave_step(w_k, mean - disturbance, m, c, h)
-            z_k += dz
-            u_k = target + (u_k - target) * decay
-        integral_k += T * (r[k] - z[k])
-    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w))):
-        raise ValueError("the simulation produced non-finite values")
-    values = dict(t=grid, z=z, w=w, u=thrust, u_cmd=u_cmd, r=np.array(r), z_measured=z.copy(), integral=integral,
-                  vehicle=plant, sample_time=T, reference=reference)
-    names = {f.name for f in fields(Response)}
-    return Response(**{k: v for k, v in values.items() if k in names})
+    _law(controller)
+    return simulate(plant, controller, reference, t_final, sample_time=sample_time, disturbance=disturbance,
+                    actuator=Thruster(deadband, lag, substeps))

@@ -109,6 +109,23 @@ class LawCoefficients:
         return (self.constant + self.c_hat * w * abs(w) + self.m_hat * r_ddot + self.k_error * (r - z)
                 + self.k_speed * (r_dot - w) + self.k_integral * integral)
 
+    def integral_rate(self, z, w, integral, r, u_cmd, u):
+        """Rate of the integral state, ``(r - z) + k_antiwindup (u - u_cmd)`` [m].
+
+        Parameters
+        ----------
+        z, w, integral, r : float or array_like
+            Measured depth [m], speed [m/s], integral [m s] and reference depth [m].
+        u_cmd, u : float or array_like
+            The command and the command clipped to the thrust limit [N].
+
+        Returns
+        -------
+        float or ndarray
+            ``d/dt int(r - z) dt`` [m].
+        """
+        return (r - z) + self.k_antiwindup * (u - u_cmd)
+
 
 @dataclass(frozen=True)
 class PID:

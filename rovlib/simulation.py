@@ -1,11 +1,16 @@
-"""Closed-loop simulation of the ROV heave model under a depth controller.
+"""Closed-loop simulation of the ROV heave model: the one driver of the depth loop.
 
 The plant is the paper's Eq. 2 with neutral buoyancy (g = 0)::
 
-    m z'' + c z'|z'| + d(t) = u,    u = clip(u_cmd, -thrust_max, thrust_max)
+    m z'' + c z'|z'| + d(t) = u
 
-with depth z positive downwards, starting at rest at z = 0. By default the controller is continuous, as in the
-paper; with ``sample_time`` it is digital, with a zero-order hold and optional Gaussian noise on the depth it measures.
+with depth z positive downwards, starting at rest at z = 0. `simulate` closes the loop in continuous time, as in
+the paper, or with ``sample_time`` as a digital controller with a zero-order hold. The parts it takes are those of
+`rovlib.parts`: the law (`rovlib.LawCoefficients` of a `rovlib.Controller` or `rovlib.OpenLoop`, or a
+`rovlib.smc.SlidingMode`), the sensor (exact, noisy, a Kalman speed filter, a finite difference), the thruster
+(ideal, or with a deadband and a lag), a disturbance and any `rovlib.Reference`, whose r' and r'' are fed forward
+in every mode. The wrappers `rovlib.smc.simulate_smc`, `rovlib.digital.simulate_estimated` and
+`rovlib.digital.simulate_thruster` only choose parts.
 """
 
 from __future__ import annotations
@@ -19,8 +24,9 @@ import numpy as np
 from scipy.integrate import ODEintWarning, odeint
 
 from . import _validate
-from ._validate import nonnegative, number, positive
-from .laws import Controller, OpenLoop
+from ._validate import number, positive
+from .laws import Controller, LawCoefficients, OpenLoop
+from .parts import Law, Sensor, Thruster
 from .references import Reference, Staircase, step
 from .vehicles import get_vehicle
 
@@ -41,13 +47,14 @@ class Response:
     z, w : ndarray
         Depth [m] (positive downwards) and vertical speed z' [m/s].
     u, u_cmd : ndarray
-        Applied (saturated) thrust and the controller's command before saturation [N].
+        Thrust the thruster delivers at each sample (in a sampled loop, the thrust held from it on) and the
+        controller's command before saturation [N].
     r : ndarray
         Reference depth [m].
     z_measured : ndarray
-        Depth the controller measured [m]: `z` plus noise (equal to `z` in continuous time).
+        Depth the law used [m]: `z` plus noise, or the estimate of a `rovlib.KalmanSpeed` (`z` in continuous time).
     integral : ndarray
-        Controller integral state, int(r - z) dt [m s].
+        The law's integral state, int(r - z) dt [m s] (the conditional integral of a sliding mode law).
     vehicle : Vehicle
         The simulated plant, for its limits.
     sample_time : float or None
@@ -55,6 +62,13 @@ class Response:
     reference : Reference or None
         The reference simulated (its `final_depth` is the default target of `rovlib.step_metrics`); None for a
         response built by hand.
+    acceleration_after, acceleration_before : ndarray or None
+        z'' just after and just before each sample [m/s^2], the right and left limits: they differ where the thrust
+        jumps, at every sample of a zero-order hold (the hold from t_k applies u_k, so ``acceleration_before[k+1]``
+        uses u_k with the state at t_(k+1)) and at a break of the reference in continuous time. By convention
+        ``acceleration_before[0] = acceleration_after[0]`` and ``acceleration_after[-1] = acceleration_before[-1]``.
+        With a lagging thruster both use the thrust it delivers at that instant. None for a response built by
+        hand.
     """
 
     t: np.ndarray
@@ -68,6 +82,8 @@ class Response:
     vehicle: Vehicle
     sample_time: float | None = None
     reference: Reference | None = None
+    acceleration_after: np.ndarray | None = None
+    acceleration_before: np.ndarray | None = None
 
 
 class _ConstantForce:
@@ -109,11 +125,18 @@ def _disturbance_function(disturbance):
     return _ConstantForce(number("disturbance", disturbance, "N"))
 
 
-def _time_scale(plant: Vehicle, controller: Controller | OpenLoop) -> tuple[float, str]:
-    """The loop's time constant the output grid must resolve [s], and what it is, for error messages."""
+def _law_and_scale(plant: Vehicle, controller) -> tuple[Law, float, str]:
+    """The controller's law, and the loop's time constant the samples must resolve [s] with its name."""
     if isinstance(controller, Controller):
-        return 1.0 / controller.lam, "1/lam"
-    return plant.mass / math.sqrt(plant.drag * plant.thrust_max), "the plant's speed time constant m/sqrt(c u_max)"
+        return controller.law, 1.0 / controller.lam, "1/lam"
+    if isinstance(controller, OpenLoop):
+        return (controller.law, plant.mass / math.sqrt(plant.drag * plant.thrust_max),
+                "the plant's speed time constant m/sqrt(c u_max)")
+    law, scale = getattr(controller, "law", None), getattr(controller, "time_scale", None)
+    if not isinstance(law, Law) or not _validate._is_real_scalar(scale):
+        raise TypeError(f"controller must be a Controller, an OpenLoop or a SlidingMode (an object with a `law` "
+                        f"and a `time_scale` [s]); got {type(controller).__name__}")
+    return law, positive("controller.time_scale", scale, "s"), f"the {type(controller).__name__}'s time_scale"
 
 
 MIN_SAMPLES = 20
@@ -123,42 +146,51 @@ MAX_SAMPLES = 200_000
 """Most samples of a digital (sampled) run: ``t_final / sample_time`` must not exceed it."""
 
 
-def simulate(plant: Vehicle | str, controller: Controller | OpenLoop, reference: Reference | float,
-             t_final: float, *, sample_time: float | None = None, noise_std: float = 0.0, seed: int | None = None,
-             disturbance: float | Callable[[float], float] = 0.0, dt: float = 0.05,
-             rtol: float = 1e-10, atol: float = 1e-10) -> Response:
-    """Simulate the heave plant under a controller.
+def simulate(plant: Vehicle | str, controller, reference: Reference | float, t_final: float, *,
+             sample_time: float | None = None, noise_std: float = 0.0, seed: int | None = None,
+             disturbance: float | Callable[[float], float] = 0.0, dt: float = 0.05, rtol: float = 1e-10,
+             atol: float = 1e-10, sensor: Sensor | None = None, actuator: Thruster | None = None) -> Response:
+    """Simulate the heave plant under a controller: the one closed loop of rovlib.
 
     Parameters
     ----------
     plant : Vehicle or str
         The plant (its true mass, drag and thrust limit). The controller's `model` may differ (model mismatch).
-    controller : Controller or OpenLoop
-        The control law; the simulator reads its `law`.
+    controller : Controller, OpenLoop or SlidingMode
+        The controller; the simulator calls its `law` (a `rovlib.parts.Law`). Any object with a `law` and a
+        `time_scale` [s] (the loop's time constant) will do.
     reference : Reference or float
-        Depth reference; a number is a step to that depth at t = 0 [m]. A smooth `rovlib.trajectory` is fed
-        forward (its rate and acceleration enter the law).
+        Depth reference; a number is a step to that depth at t = 0 [m]. The rate and acceleration of a smooth
+        `rovlib.trajectory` enter the law in continuous and in sampled time.
     t_final : float
         Length of the run, > 0 [s].
     sample_time : float, optional
-        If given, the controller is digital: it samples the state every `sample_time` [s], holds its thrust in
+        If given, the controller is digital: it samples the sensor every `sample_time` [s], holds its command in
         between, and integrates with forward Euler. At most ``t_final / 20`` and at most the loop's time constant
         (``1/lam``), and ``t_final / sample_time`` at most 200 000. The samples ``k sample_time <= t_final`` are
         the output grid (the run does not go past `t_final`). Default None: continuous time.
     noise_std : float, optional
-        Standard deviation of Gaussian noise on the measured depth [m], >= 0; needs `sample_time`.
+        Standard deviation of Gaussian noise on the measured depth [m], >= 0; needs `sample_time`. Shorthand for
+        ``sensor=rl.Sensor(noise_std, seed)``.
     seed : int, optional
-        Seed of the noise generator, an integer >= 0 (or None).
+        Seed of the noise generator, an integer >= 0 (or None), checked even without noise.
     disturbance : float or callable, optional
-        Disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: a constant or a function of t [s] returning one
-        real number.
+        Disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: a constant or a continuous function of t [s]
+        returning one real number.
     dt : float, optional
-        Output grid spacing in continuous time [s]; default 0.05. At most ``t_final / 20`` and ``1/(4 lam)`` so
-        that the metrics read on the grid resolve the response, and ``t_final / dt`` at most 2 000 000. Ignored
-        with `sample_time`, whose samples are the grid.
+        Output grid spacing in continuous time [s]; default 0.05. At most ``t_final / 20`` and a quarter of the
+        loop's time constant (``1/(4 lam)``) so that the metrics read on the grid resolve the response, and
+        ``t_final / dt`` at most 2 000 000. Ignored with `sample_time`, whose samples are the grid.
     rtol, atol : float, optional
         Integrator tolerances (LSODA via `scipy.integrate.odeint`), in [1e-13, 1e-3] (`atol` in [m], [m/s],
         [m s]). Each jump of the reference must be at least ``1e4 atol``.
+    sensor : Sensor, optional
+        What the law reads (`rovlib.Sensor`, `rovlib.KalmanSpeed`, `rovlib.DifferenceSpeed`); default
+        ``Sensor(noise_std, seed)``. With a sensor, leave `noise_std` and `seed` at their defaults. Continuous time
+        takes only the exact ``Sensor()``.
+    actuator : Thruster, optional
+        Between the command and the thrust (`rovlib.Thruster`); default ``Thruster()``, the command clipped to
+        the plant's thrust limit.
 
     Returns
     -------
@@ -167,25 +199,26 @@ def simulate(plant: Vehicle | str, controller: Controller | OpenLoop, reference:
     Raises
     ------
     ValueError
-        If a number is out of its range above (with what to change), noise is asked for without a sample time,
-        or the integration fails.
+        If a number is out of its range above (with what to change), noise or an estimator is asked for without a
+        sample time, the law refuses the reference, or the integration fails.
     TypeError
-        If `plant`, `controller`, `reference`, `seed` or `disturbance` has the wrong type, or a number is not a
-        real number.
+        If `plant`, `controller`, `reference`, `seed`, `disturbance`, `sensor` or `actuator` has the wrong type, or
+        a number is not a real number.
 
     Notes
     -----
     The integration restarts at every break of the reference (`Reference.breaks`), so the solver never steps
     across a discontinuity. For a step or a staircase the right-hand side holds r constant between breaks; for a
-    smooth reference it evaluates r, r' and r'' at each time. With `sample_time` and a constant disturbance, each
-    hold interval is advanced exactly: under constant thrust the heave equation has closed-form ``tanh``, ``coth``
-    and ``tan`` solutions; a time-varying disturbance uses odeint. In continuous time with an exact model and no
-    saturation, the depth error is exactly critically damped; the tests compare the result with the analytic
-    response and with a tight `scipy.integrate.solve_ivp` reference.
+    smooth reference it evaluates r, r' and r'' at each time. A lagging thruster adds its thrust as a fourth state.
+    With `sample_time` and a constant disturbance, each hold is advanced exactly: under constant thrust the heave
+    equation has closed-form ``tanh``, ``coth`` and ``tan`` solutions (a lagging thrust is advanced in substeps at
+    their mean thrust); a time-varying disturbance uses odeint over each hold. The integral's anti-windup compares
+    the command with its clip to the thrust limit, whatever the thruster. In continuous time with an exact model
+    and no saturation, the depth error is exactly critically damped; the tests compare the result with the
+    analytic response and with a tight `scipy.integrate.solve_ivp` reference.
     """
     plant = get_vehicle(plant, "plant")
-    if not isinstance(controller, (Controller, OpenLoop)):
-        raise TypeError(f"controller must be a Controller or an OpenLoop; got {type(controller).__name__}")
+    law, scale, scale_name = _law_and_scale(plant, controller)
     if isinstance(reference, Reference):
         pass
     elif _validate._is_real_scalar(reference):
@@ -195,44 +228,59 @@ def simulate(plant: Vehicle | str, controller: Controller | OpenLoop, reference:
                         f"got {reference!r}")
     t_final = positive("t_final", t_final, "s")
     dt = positive("dt", dt, "s")
-    noise_std = nonnegative("noise_std", noise_std, "m")
-    seed = _validate.seed("seed", seed)
+    if sensor is None:
+        sensor = Sensor(noise_std, seed)
+    else:
+        if not isinstance(sensor, Sensor):
+            raise TypeError(f"sensor must be a rovlib Sensor (rl.Sensor, rl.KalmanSpeed, rl.DifferenceSpeed); got "
+                            f"{type(sensor).__name__}")
+        if number("noise_std", noise_std, "m") != 0.0 or _validate.seed("seed", seed) is not None:
+            raise ValueError("noise_std and seed belong to the sensor when a sensor is given: pass "
+                             "rl.Sensor(noise_std, seed) (or KalmanSpeed, DifferenceSpeed) alone")
+    if actuator is None:
+        actuator = Thruster()
+    elif not isinstance(actuator, Thruster):
+        raise TypeError(f"actuator must be a rl.Thruster; got {type(actuator).__name__}")
     rtol = number("rtol", rtol, low=1e-13, high=1e-3)
     atol = number("atol", atol, low=1e-13, high=1e-3)
-    scale, scale_name = _time_scale(plant, controller)
     if sample_time is not None:
         sample_time = positive("sample_time", sample_time, "s")
         limit = min(t_final / MIN_SAMPLES, scale)
         if sample_time > limit:
             raise ValueError(f"sample_time must be <= min(t_final/{MIN_SAMPLES}, {scale_name}) = {limit:.4g} s "
                              f"so that the samples resolve the response; got {sample_time!r}")
-        _validate.grid_size("sample_time", t_final / sample_time, "raise sample_time or shorten t_final",
-                            MAX_SAMPLES)
+        samples = _validate.grid_size("sample_time", t_final / sample_time, "raise sample_time or shorten t_final",
+                                      MAX_SAMPLES)
+        if actuator.lag > 0:
+            _validate.grid_size("substeps", samples * actuator.substeps, "lower the thruster's substeps, raise "
+                                "sample_time or shorten t_final")
     else:
         limit = min(t_final / MIN_SAMPLES, scale / 4)
         if dt > limit:
             raise ValueError(f"dt must be <= min(t_final/{MIN_SAMPLES}, {scale_name}/4) = {limit:.4g} s so that "
                              f"the output grid resolves the response; got {dt!r}")
         _validate.grid_size("dt", t_final / dt, "raise dt or shorten t_final")
-    if noise_std > 0 and sample_time is None:
-        raise ValueError("noise_std > 0 needs a sample_time > 0 [s]: measurement noise is sampled by a digital "
-                         "controller")
+        if sensor.noise_std > 0:
+            raise ValueError("noise_std > 0 needs a sample_time > 0 [s]: measurement noise is sampled by a digital "
+                             "controller")
+        if not sensor.exact:
+            raise ValueError(f"sensor: a {type(sensor).__name__} estimates from samples; it needs a sample_time "
+                             f"> 0 [s]")
+    check = getattr(law, "check_reference", None)
+    if check is not None:
+        check(reference)
     _check_resolution(reference, atol)
     force = _disturbance_function(disturbance)
-    law = controller.law
     with warnings.catch_warnings():
         warnings.simplefilter("error", ODEintWarning)
         try:
             if sample_time is None:
-                response = _continuous(plant, law, reference, t_final, dt, force, rtol, atol)
-            else:
-                response = _sampled(plant, law, reference, t_final, sample_time, noise_std, seed, force, rtol,
-                                    atol)
+                return _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol)
+            return _sampled(plant, law, sensor, actuator, reference, t_final, sample_time, force, rtol, atol)
         except ODEintWarning as err:
             raise ValueError(f"the integration failed ({err}); the loop is probably unstable or its gains too "
                              f"large for rtol = {rtol:g}, atol = {atol:g}: check the controller gains and the "
                              f"disturbance") from None
-    return response
 
 
 def _check_resolution(reference: Reference, atol: float) -> None:
@@ -254,46 +302,77 @@ def _grid(t_final: float, dt: float) -> np.ndarray:
     return np.append(np.arange(0.0, t_final, dt), t_final)
 
 
-def _continuous(plant, law, reference, t_final, dt, force, rtol, atol) -> Response:
+def _right_hand_side(plant, law, actuator, reference, force):
+    """The closed loop's ``f(y, t, level)`` for odeint; `level` is the set point of a piecewise-constant reference."""
     m, c, umax = plant.mass, plant.drag, plant.thrust_max
-    k_aw = law.k_antiwindup
-    thrust = law.thrust_command
-    constant_force = force.constant
+    d0 = force.constant
+    steps = isinstance(reference, Staircase)
+    if isinstance(law, LawCoefficients) and actuator.ideal and steps:
+        # The bench's path: the law's command and integral rate written out on Python floats (no method calls).
+        k0, ch, ke, ks, ki, kaw = law.constant, law.c_hat, law.k_error, law.k_speed, law.k_integral, law.k_antiwindup
 
-    def rhs_staircase(y, t, r):
-        z, w, integral = y.tolist()
-        u_cmd = thrust(z, w, integral, r)
-        u = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
-        d = constant_force if constant_force is not None else force(t)
-        return (w, (u - c * w * (w if w >= 0.0 else -w) - d) / m, (r - z) + k_aw * (u - u_cmd))
+        def rhs_steps(y, t, r):
+            z, w, integral = y.tolist()
+            drag = w * (w if w >= 0.0 else -w)
+            e = r - z
+            u_cmd = k0 + ch * drag + ke * e - ks * w + ki * integral
+            u = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
+            return (w, (u - c * drag - (d0 if d0 is not None else force(t))) / m, e + kaw * (u - u_cmd))
 
+        return rhs_steps
+    thrust, integral_rate, target, lag = law.thrust_command, law.integral_rate, actuator.target, actuator.lag
+    ideal = actuator.ideal
     position, rate, acceleration = reference, reference.rate, reference.acceleration
 
-    def rhs_smooth(y, t, _):
-        z, w, integral = y.tolist()
-        r = float(position(t))
-        u_cmd = thrust(z, w, integral, r, float(rate(t)), float(acceleration(t)))
-        u = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
-        d = constant_force if constant_force is not None else force(t)
-        return (w, (u - c * w * (w if w >= 0.0 else -w) - d) / m, (r - z) + k_aw * (u - u_cmd))
+    def rhs(y, t, level):
+        if lag:
+            z, w, integral, u = y.tolist()
+        else:
+            z, w, integral = y.tolist()
+        if steps:
+            r, r_dot, r_ddot = level, 0.0, 0.0
+        else:
+            r, r_dot, r_ddot = float(position(t)), float(rate(t)), float(acceleration(t))
+        u_cmd = thrust(z, w, integral, r, r_dot, r_ddot)
+        u_limited = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
+        d = d0 if d0 is not None else force(t)
+        if lag:
+            return (w, (u - c * w * abs(w) - d) / m, integral_rate(z, w, integral, r, u_cmd, u_limited),
+                    (target(u_cmd, umax) - u) / lag)
+        u = u_limited if ideal else target(u_cmd, umax)
+        return (w, (u - c * w * abs(w) - d) / m, integral_rate(z, w, integral, r, u_cmd, u_limited))
 
-    staircase_reference = isinstance(reference, Staircase)
-    rhs = rhs_staircase if staircase_reference else rhs_smooth
+    return rhs
+
+
+def _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol) -> Response:
+    rhs = _right_hand_side(plant, law, actuator, reference, force)
+    steps = isinstance(reference, Staircase)
     grid = _grid(t_final, dt)
     edges = [0.0, *(t for t in reference.breaks if 0.0 < t < t_final), t_final]
-    states = np.empty((len(grid), 3))
-    state = np.zeros(3)
+    states = np.empty((len(grid), 4 if actuator.lag else 3))
+    state = np.zeros(states.shape[1])
     for start, stop in zip(edges[:-1], edges[1:]):
         mask = (grid >= start) & ((grid < stop) | (stop == t_final))
         times = np.unique(np.concatenate(([start], grid[mask], [stop])))
-        level = float(reference(start)) if staircase_reference else 0.0
+        level = float(reference(start)) if steps else 0.0
         path = odeint(rhs, state, times, args=(level,), rtol=rtol, atol=atol, mxstep=50000, tcrit=[stop])
         states[mask] = path[np.searchsorted(times, grid[mask])]
         state = path[-1]
-    z, w, integral = states.T
-    r, r_dot, r_ddot = reference(grid), reference.rate(grid), reference.acceleration(grid)
-    u_cmd = thrust(z, w, integral, r, r_dot, r_ddot)
-    return _response(grid, z, w, u_cmd, r, z, integral, plant, None, reference)
+    z, w, integral = states[:, 0], states[:, 1], states[:, 2]
+    r = reference(grid)
+    u_cmd = law.thrust_command(z, w, integral, r, reference.rate(grid), reference.acceleration(grid))
+    thrust = states[:, 3] if actuator.lag else actuator.target(u_cmd, plant.thrust_max)
+    d = _force_values(force, grid)
+    after = _acceleration(plant, thrust, w, d)
+    before = after.copy()
+    if not actuator.lag:  # without a lag the thrust jumps with the command at a break of the reference
+        left = np.nextafter(grid[1:], -np.inf)
+        command = law.thrust_command(z[1:], w[1:], integral[1:], reference(left), reference.rate(left),
+                                     reference.acceleration(left))
+        before[1:] = _acceleration(plant, actuator.target(command, plant.thrust_max), w[1:], d[1:])
+    after[-1] = before[-1]
+    return _response(grid, z, w, thrust, u_cmd, r, z, integral, plant, None, reference, after, before)
 
 
 def _log_cosh_ratio(x1: float, x0: float) -> float:
@@ -344,45 +423,114 @@ def _heave_step(w0: float, force: float, mass: float, drag: float, h: float) -> 
     return dz + v * h, v
 
 
-def _sampled(plant, law, reference, t_final, sample_time, noise_std, seed, force, rtol, atol) -> Response:
+def _hold(plant, actuator, force, sample_time, grid, rtol, atol):
+    """``advance(z, w, thrust, target, k) -> (z, w, thrust)`` over the hold from sample k, or None for the exact
+    constant-thrust step under a constant disturbance (which the loop calls directly)."""
+    m, c = plant.mass, plant.drag
+    d0, lag = force.constant, actuator.lag
+    if not lag and d0 is not None:
+        return None
+    if not lag:
+        def plant_rhs(y, t, u):
+            w = y[1].item()
+            return (w, (u - c * w * (w if w >= 0.0 else -w) - force(t)) / m)
+
+        def advance(z, w, thrust, target, k):
+            z, w = odeint(plant_rhs, [z, w], (grid[k], grid[k + 1]), args=(target,), rtol=rtol, atol=atol,
+                          mxstep=50000)[-1].tolist()
+            return z, w, target
+
+        return advance
+    if d0 is None:
+        def lagged_rhs(y, t, target):
+            _, w, u = y.tolist()
+            return (w, (u - c * w * (w if w >= 0.0 else -w) - force(t)) / m, (target - u) / lag)
+
+        def advance(z, w, thrust, target, k):
+            return tuple(odeint(lagged_rhs, [z, w, thrust], (grid[k], grid[k + 1]), args=(target,), rtol=rtol,
+                                atol=atol, mxstep=50000)[-1].tolist())
+
+        return advance
+    substeps = actuator.substeps
+    h = sample_time / substeps
+    decay = math.exp(-h / lag)
+    # Mean of the thrust over a substep, as a fraction of the step from its start value to the target.
+    mean_fraction = 1.0 - lag / h * (1.0 - decay)
+
+    def advance(z, w, thrust, target, k):
+        for _ in range(substeps):
+            dz, w = _heave_step(w, thrust + (target - thrust) * mean_fraction - d0, m, c, h)
+            z += dz
+            thrust = target + (thrust - target) * decay
+        return z, w, thrust
+
+    return advance
+
+
+def _sampled(plant, law, sensor, actuator, reference, t_final, sample_time, force, rtol, atol) -> Response:
     m, c, umax = plant.mass, plant.drag, plant.thrust_max
-    constant_force = force.constant
-    thrust, k_aw = law.thrust_command, law.k_antiwindup
-
-    def plant_rhs(y, t, u):
-        w = y[1].item()
-        return (w, (u - c * w * (w if w >= 0.0 else -w) - force(t)) / m)
-
-    grid = sample_time * np.arange(int(math.floor(t_final / sample_time * (1.0 + 1e-12))) + 1)
-    noise = np.random.default_rng(seed).normal(0.0, noise_std, len(grid)) if noise_std > 0 else np.zeros(len(grid))
-    measured = np.zeros(len(grid))
+    n = int(math.floor(t_final / sample_time * (1.0 + 1e-12))) + 1
+    grid = sample_time * np.arange(n)
+    noise = sensor.depth_noise(n).tolist()
+    estimate = sensor.estimator(sample_time)
+    thrust_command, integral_rate = law.thrust_command, law.integral_rate
+    target_of, ideal, lag = actuator.target, actuator.ideal, actuator.lag
+    advance = _hold(plant, actuator, force, sample_time, grid, rtol, atol)
+    d0 = force.constant
     r, r_dot, r_ddot = (np.asarray(x, dtype=float).tolist() for x in
                         (reference(grid), reference.rate(grid), reference.acceleration(grid)))
-    z, w, integral, u_cmd = (np.zeros(len(grid)) for _ in range(4))
-    z_k, w_k, integral_k = 0.0, 0.0, 0.0
-    for k in range(len(grid)):
+    z, w, integral, u_cmd, measured, thrust, thrust_end = ([0.0] * n for _ in range(7))
+    z_k = w_k = integral_k = thrust_k = u_previous = 0.0
+    for k in range(n):
         z[k], w[k], integral[k] = z_k, w_k, integral_k
-        measured_k = z_k + float(noise[k])
-        measured[k] = measured_k
-        command = thrust(measured_k, w_k, integral_k, r[k], r_dot[k], r_ddot[k])
+        if estimate is None:
+            z_used, w_used = z_k + noise[k], w_k
+        else:
+            z_used, w_used = estimate(k, z_k + noise[k], w_k, u_previous)
+        measured[k] = z_used
+        command = thrust_command(z_used, w_used, integral_k, r[k], r_dot[k], r_ddot[k])
         u_cmd[k] = command
-        u = min(max(command, -umax), umax)
-        if k + 1 == len(grid):
+        u_previous = umax if command > umax else (-umax if command < -umax else command)
+        target = u_previous if ideal else target_of(command, umax)
+        if not lag:
+            thrust_k = target
+        thrust[k] = thrust_k
+        if k + 1 == n:
             break
-        if constant_force is not None:
-            dz, w_k = _heave_step(w_k, u - constant_force, m, c, sample_time)
+        if advance is None:
+            dz, w_k = _heave_step(w_k, target - d0, m, c, sample_time)
             z_k += dz
         else:
-            z_k, w_k = odeint(plant_rhs, [z_k, w_k], (grid[k], grid[k + 1]), args=(u,), rtol=rtol, atol=atol,
-                              mxstep=50000)[-1].tolist()
-        integral_k += sample_time * ((r[k] - measured_k) + k_aw * (u - command))
-    return _response(grid, z, w, u_cmd, np.array(r), measured, integral, plant, sample_time, reference)
+            z_k, w_k, thrust_k = advance(z_k, w_k, thrust_k, target, k)
+        thrust_end[k] = thrust_k
+        integral_k += sample_time * integral_rate(z_used, w_used, integral_k, r[k], command, u_previous)
+    w, thrust, d = np.array(w), np.array(thrust), _force_values(force, grid)
+    after = _acceleration(plant, thrust, w, d)
+    before = after.copy()
+    before[1:] = _acceleration(plant, np.array(thrust_end[:-1]), w[1:], d[1:])
+    after[-1] = before[-1]
+    return _response(grid, np.array(z), w, thrust, np.array(u_cmd), np.array(r), np.array(measured),
+                     np.array(integral), plant, sample_time, reference, after, before)
 
 
-def _response(t, z, w, u_cmd, r, z_measured, integral, plant, sample_time, reference) -> Response:
-    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w)) and np.all(np.isfinite(u_cmd))):
+def _force_values(force, grid: np.ndarray) -> np.ndarray:
+    """The disturbance on the grid [N]."""
+    if force.constant is not None:
+        return np.full(grid.shape, force.constant)
+    return np.array([force(t) for t in grid.tolist()])
+
+
+def _acceleration(plant, thrust, w, d) -> np.ndarray:
+    """``z'' = (u - c w|w| - d) / m`` [m/s^2]."""
+    return (thrust - plant.drag * w * np.abs(w) - d) / plant.mass
+
+
+def _response(t, z, w, u, u_cmd, r, z_measured, integral, plant, sample_time, reference, after,
+              before) -> Response:
+    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w)) and np.all(np.isfinite(u_cmd))
+            and np.all(np.isfinite(integral))):
         raise ValueError("the simulation produced non-finite values; the loop is probably unstable: check the "
                          "controller gains and the disturbance")
-    u = np.clip(u_cmd, -plant.thrust_max, plant.thrust_max)
     return Response(t=t, z=z, w=w, u=u, u_cmd=u_cmd, r=r, z_measured=z_measured, integral=integral,
-                    vehicle=plant, sample_time=sample_time, reference=reference)
+                    vehicle=plant, sample_time=sample_time, reference=reference, acceleration_after=after,
+                    acceleration_before=before)

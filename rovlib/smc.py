@@ -17,24 +17,22 @@ with ``c_hat, m_hat`` the centres of the ranges and ``dc, dm`` their half-widths
 ``s s' <= -eta |s|``: s reaches the layer in finite time and stays in it. `sliding_derivation` shows this with sympy.
 
 The law is nonlinear in the state (the saturations, the state-dependent gain), so it cannot be written as
-`rovlib.laws.LawCoefficients`; `simulate_smc` runs it on the same plant as `rovlib.simulate`, in continuous time or
-sampled with a zero-order hold (the exact constant-thrust step of `rovlib.simulation`), with the same noise model,
-and returns a `rovlib.Response`, so `step_metrics` and the plotting functions take it unchanged.
+`rovlib.laws.LawCoefficients`; it is a `rovlib.parts.Law` of its own, which `rovlib.simulate` calls like any other
+(continuous, or sampled with a zero-order hold, with any sensor and thruster). `simulate_smc` is that call, and the
+result is a `rovlib.Response`, so `step_metrics` and the plotting functions take it unchanged.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 import sympy as sp
-from scipy.integrate import ODEintWarning, odeint
 
 from ._validate import nonnegative, positive
-from .references import Reference, step
-from .simulation import Response, _heave_step
+from .references import Reference, Staircase
+from .simulation import Response, simulate
 from .vehicles import KGF, Vehicle, get_vehicle
 
 __all__ = ["SlidingMode", "sliding_mode", "simulate_smc", "SlidingDerivation", "sliding_derivation"]
@@ -108,6 +106,10 @@ class SlidingMode:
         object.__setattr__(self, "disturbance_max", nonnegative("disturbance_max", self.disturbance_max, "N"))
         object.__setattr__(self, "eta", positive("eta", self.eta, "m/s^2"))
         object.__setattr__(self, "k_integral", nonnegative("k_integral", self.k_integral, "1/s^2"))
+        # The numbers the law multiplies by, computed once (the command runs at every step of the integrator).
+        object.__setattr__(self, "_numbers", (self.lam, self.k_integral, self.cruise_speed, self.boundary_layer,
+                                              self.c_hat, self.m_hat, self.drag_spread, self.mass_spread,
+                                              self.disturbance_max + self.eta * self.mass_max))
 
     @property
     def m_hat(self) -> float:
@@ -139,6 +141,16 @@ class SlidingMode:
         """Depth error below which the surface is linear, ``cruise_speed / lam`` [m] (without integral)."""
         return self.cruise_speed / self.lam
 
+    @property
+    def law(self) -> SlidingMode:
+        """The law `rovlib.simulate` calls: the controller itself (a `rovlib.parts.Law`)."""
+        return self
+
+    @property
+    def time_scale(self) -> float:
+        """Time constant of the error on the surface, ``1/lam`` [s]: what the samples must resolve."""
+        return 1.0 / self.lam
+
     def command(self, z, w, sigma, r):
         """Thrust command and the surface quantities at one state.
 
@@ -156,18 +168,58 @@ class SlidingMode:
         (u_cmd, s, sigma_rate) : tuple of float
             Thrust before saturation [N], sliding variable [m/s] and ``d sigma/dt`` [m].
         """
+        lam, k_integral, cruise, layer, c_hat, m_hat, drag_spread, mass_spread, floor = self._numbers
         e = r - z
-        v = self.lam * e + self.k_integral * sigma
-        linear = abs(v) < self.cruise_speed
-        w_des = v if linear else math.copysign(self.cruise_speed, v)
-        a_des = (self.k_integral * e - self.lam * w) if linear else 0.0
+        v = lam * e + k_integral * sigma
+        linear = abs(v) < cruise
+        w_des = v if linear else math.copysign(cruise, v)
+        a_des = (k_integral * e - lam * w) if linear else 0.0
         s = w - w_des
-        gain = (self.drag_spread * w * w + self.mass_spread * abs(a_des) + self.disturbance_max
-                + self.eta * self.mass_max)
-        switching = s / self.boundary_layer
-        switching = max(-1.0, min(1.0, switching))
-        u = self.c_hat * w * abs(w) + self.m_hat * a_des - gain * switching
+        gain = drag_spread * w * w + mass_spread * abs(a_des) + floor
+        switching = s / layer
+        switching = -1.0 if switching < -1.0 else (1.0 if switching > 1.0 else switching)
+        u = c_hat * w * abs(w) + m_hat * a_des - gain * switching
         return u, s, (e if linear else 0.0)
+
+    def thrust_command(self, z, w, integral, r, r_dot=0.0, r_ddot=0.0):
+        """Thrust before saturation [N], the `rovlib.parts.Law` method; `r_dot` and `r_ddot` must be zero.
+
+        Parameters
+        ----------
+        z, w : float or array_like
+            Measured depth [m] and speed [m/s].
+        integral : float or array_like
+            Conditional integral sigma [m s].
+        r, r_dot, r_ddot : float or array_like
+            Reference depth [m], rate [m/s] and acceleration [m/s^2] (a piecewise-constant reference has none).
+
+        Returns
+        -------
+        float or ndarray
+            ``u_cmd`` [N], an array for array arguments.
+        """
+        if isinstance(w, float):
+            return self.command(z, w, integral, r)[0]
+        arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (z, w, integral, r)))
+        return np.array([self.command(*x)[0] for x in zip(*(a.ravel().tolist() for a in arrays))]).reshape(
+            arrays[0].shape)
+
+    def integral_rate(self, z, w, integral, r, u_cmd, u):
+        """``d sigma/dt`` [m]: the error while the surface is linear, 0 while the speed is capped."""
+        e = r - z
+        return e if abs(self.lam * e + self.k_integral * integral) < self.cruise_speed else 0.0
+
+    def check_reference(self, reference: Reference) -> None:
+        """Refuse a reference the law cannot follow: it has no feedforward of r' and r''.
+
+        Raises
+        ------
+        ValueError
+            If `reference` is not piecewise constant (a step or a staircase).
+        """
+        if not isinstance(reference, Staircase):
+            raise ValueError(f"reference must be piecewise constant (rl.step or rl.staircase) for a SlidingMode, "
+                             f"whose surface has no feedforward of r' and r''; got a {type(reference).__name__}")
 
 
 def sliding_mode(vehicle: Vehicle | str, *, mass_range=(0.8, 1.2), drag_range=(0.7, 1.3),
@@ -223,15 +275,10 @@ def sliding_mode(vehicle: Vehicle | str, *, mass_range=(0.8, 1.2), drag_range=(0
                        k_integral=integral_ratio * lam**2)
 
 
-def _response(**values) -> Response:
-    names = {f.name for f in fields(Response)}
-    return Response(**{k: v for k, v in values.items() if k in names})
-
-
 def simulate_smc(vehicle: Vehicle | str, controller: SlidingMode, reference: Reference | float, t_final: float,
                  *, sample_time: float | None = None, noise_std: float = 0.0, seed: int | None = None,
                  disturbance: float = 0.0, dt: float = 0.05) -> Response:
-    """Simulate the heave plant under a sliding mode controller.
+    """Simulate the heave plant under a sliding mode controller: `rovlib.simulate` with the SMC as the law.
 
     Parameters
     ----------
@@ -240,20 +287,20 @@ def simulate_smc(vehicle: Vehicle | str, controller: SlidingMode, reference: Ref
     controller : SlidingMode
         The controller.
     reference : Reference or float
-        Piecewise-constant depth reference; a number is a step at t = 0 [m].
+        Piecewise-constant depth reference (a step or a staircase); a number is a step at t = 0 [m].
     t_final : float
         Run length, > 0 [s].
     sample_time : float, optional
-        If given (> 0 [s]), the controller samples every `sample_time` and holds its thrust; the plant is advanced
-        exactly over each hold. Default None: continuous time.
+        If given (> 0 [s], at most ``min(t_final/20, 1/lam)``), the controller samples every `sample_time` and
+        holds its thrust; the plant is advanced exactly over each hold. Default None: continuous time.
     noise_std : float, optional
         Standard deviation of Gaussian noise on the measured depth [m], >= 0; needs `sample_time`.
     seed : int, optional
         Seed of the noise generator.
-    disturbance : float, optional
-        Constant disturbance force d [N].
+    disturbance : float or callable, optional
+        Disturbance force d [N], as in `rovlib.simulate`.
     dt : float, optional
-        Output grid spacing in continuous time, > 0 [s]; default 0.05.
+        Output grid spacing in continuous time, > 0 [s], at most ``min(t_final/20, 1/(4 lam))``; default 0.05.
 
     Returns
     -------
@@ -269,96 +316,12 @@ def simulate_smc(vehicle: Vehicle | str, controller: SlidingMode, reference: Ref
 
     Notes
     -----
-    In continuous time the closed loop is integrated with LSODA (`scipy.integrate.odeint`, tolerances 1e-9) and
-    restarted at every break of the reference; the boundary layer keeps the law continuous in s. The sampled loop
-    is the one of `rovlib.simulate`: the same exact constant-thrust step of the heave equation and the same noise
-    model (seeded Gaussian noise on the measured depth; the speed is measured without noise).
+    In continuous time the loop is integrated at tolerances 1e-9 (the boundary layer keeps the law continuous in s).
     """
-    vehicle = get_vehicle(vehicle)
     if not isinstance(controller, SlidingMode):
         raise TypeError(f"controller must be a SlidingMode; got {type(controller).__name__}")
-    t_final = positive("t_final", t_final, "s")
-    dt = positive("dt", dt, "s")
-    noise_std = nonnegative("noise_std", noise_std, "m")
-    disturbance = float(disturbance)
-    if not math.isfinite(disturbance):
-        raise ValueError(f"disturbance must be a finite force [N]; got {disturbance!r}")
-    if sample_time is not None:
-        sample_time = positive("sample_time", sample_time, "s")
-    if noise_std > 0 and sample_time is None:
-        raise ValueError("noise_std > 0 needs a sample_time > 0 [s]")
-    if not isinstance(reference, Reference):
-        reference = step(float(reference))
-    breaks = tuple(getattr(reference, "breaks", getattr(reference, "times", ())))
-    probe = np.linspace(0.0, t_final, 101)
-    rate = getattr(reference, "rate", None)
-    if rate is not None and np.any(np.asarray(rate(probe)) != 0):
-        raise ValueError("reference must be piecewise constant (a step or a staircase) for simulate_smc")
-    if sample_time is None:
-        result = _continuous(vehicle, controller, reference, breaks, t_final, dt, disturbance)
-    else:
-        result = _sampled(vehicle, controller, reference, t_final, sample_time, noise_std, seed, disturbance)
-    t, z, w, u_cmd, measured, sigma = result
-    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w))):
-        raise ValueError("the simulation produced non-finite values; check the controller and the disturbance")
-    u = np.clip(u_cmd, -vehicle.thrust_max, vehicle.thrust_max)
-    return _response(t=t, z=z, w=w, u=u, u_cmd=u_cmd, r=reference(t), z_measured=measured, integral=sigma,
-                     vehicle=vehicle, sample_time=sample_time, reference=reference)
-
-
-def _continuous(vehicle, controller, reference, breaks, t_final, dt, disturbance):
-    m, c, umax = vehicle.mass, vehicle.drag, vehicle.thrust_max
-
-    def rhs(y, t, r):
-        z, w, sigma = y.tolist()
-        u_cmd, _, sigma_rate = controller.command(z, w, sigma, r)
-        u = min(max(u_cmd, -umax), umax)
-        return (w, (u - c * w * abs(w) - disturbance) / m, sigma_rate)
-
-    n = int(round(t_final / dt))
-    grid = np.linspace(0.0, n * dt, n + 1) if abs(n * dt - t_final) < 1e-9 * t_final else \
-        np.append(np.arange(0.0, t_final, dt), t_final)
-    edges = [0.0, *(b for b in breaks if 0.0 < b < t_final), t_final]
-    states = np.empty((len(grid), 3))
-    state = np.zeros(3)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", ODEintWarning)
-        for start, stop in zip(edges[:-1], edges[1:]):
-            mask = (grid >= start) & ((grid < stop) | (stop == t_final))
-            times = np.unique(np.concatenate(([start], grid[mask], [stop])))
-            try:
-                path = odeint(rhs, state, times, args=(float(reference(start)),), rtol=1e-9, atol=1e-9,
-                              mxstep=200000)
-            except ODEintWarning as err:
-                raise ValueError(f"the integration failed ({err}); check the controller and the disturbance") \
-                    from None
-            states[mask] = path[np.searchsorted(times, grid[mask])]
-            state = path[-1]
-    z, w, sigma = states.T
-    r = reference(grid)
-    u_cmd = np.array([controller.command(*x, rk)[0] for x, rk in zip(states, r)])
-    return grid, z, w, u_cmd, z.copy(), sigma
-
-
-def _sampled(vehicle, controller, reference, t_final, sample_time, noise_std, seed, disturbance):
-    m, c, umax = vehicle.mass, vehicle.drag, vehicle.thrust_max
-    grid = sample_time * np.arange(int(math.floor(t_final / sample_time * (1.0 + 1e-12))) + 1)
-    noise = np.random.default_rng(seed).normal(0.0, noise_std, len(grid)) if noise_std > 0 else np.zeros(len(grid))
-    r = np.asarray(reference(grid), dtype=float).tolist()
-    z, w, sigma, u_cmd, measured = (np.zeros(len(grid)) for _ in range(5))
-    z_k = w_k = sigma_k = 0.0
-    for k in range(len(grid)):
-        z[k], w[k], sigma[k] = z_k, w_k, sigma_k
-        measured[k] = z_k + float(noise[k])
-        command, _, sigma_rate = controller.command(measured[k], w_k, sigma_k, r[k])
-        u_cmd[k] = command
-        if k + 1 == len(grid):
-            break
-        u = min(max(command, -umax), umax)
-        dz, w_k = _heave_step(w_k, u - disturbance, m, c, sample_time)
-        z_k += dz
-        sigma_k += sample_time * sigma_rate
-    return grid, z, w, u_cmd, measured, sigma
+    return simulate(vehicle, controller, reference, t_final, sample_time=sample_time, noise_std=noise_std,
+                    seed=seed, disturbance=disturbance, dt=dt, rtol=1e-9, atol=1e-9)
 
 
 @dataclass(frozen=True)

@@ -56,7 +56,7 @@ def test_continuous_simulation_matches_tight_solve_ivp(name):
     smc = sliding_mode(vehicle)
     plant = rl.Vehicle("plant", 1.15 * vehicle.mass, 0.75 * vehicle.drag, vehicle.thrust_max, vehicle.speed_max)
     force = 0.2 * rl.KGF
-    response = simulate_smc(plant, smc, 8.0, 120.0, disturbance=force, dt=0.5)
+    response = simulate_smc(plant, smc, 8.0, 120.0, disturbance=force, dt=0.25)
     sol = solve_ivp(written_out(plant, smc, 8.0, force), (0, 120.0), [0, 0, 0], method="DOP853", rtol=1e-11,
                     atol=1e-11, t_eval=response.t, max_step=0.01)
     assert np.max(np.abs(sol.y[0] - response.z)) < 1e-5
@@ -104,8 +104,8 @@ def test_integral_removes_a_constant_disturbance():
     plain = SlidingMode(rl.SIRI, smc.lam, smc.cruise_speed, smc.boundary_layer, smc.mass_range, smc.drag_range,
                         smc.disturbance_max, smc.eta, 0.0)
     force = 0.3 * rl.KGF
-    with_integral = simulate_smc(rl.SIRI, smc, 8.0, 400.0, disturbance=force, dt=1.0)
-    without = simulate_smc(rl.SIRI, plain, 8.0, 400.0, disturbance=force, dt=1.0)
+    with_integral = simulate_smc(rl.SIRI, smc, 8.0, 400.0, disturbance=force, dt=0.25)
+    without = simulate_smc(rl.SIRI, plain, 8.0, 400.0, disturbance=force, dt=0.25)
     assert abs(8.0 - with_integral.z[-1]) < 1e-3
     # Without it the layer leaves e = phi d / (K lam), K = D + eta m_max at rest.
     gain = plain.disturbance_max + plain.eta * plain.mass_max
