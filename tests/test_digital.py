@@ -8,7 +8,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import rovlib as rl
-from rovlib import digital
+from rovlib import digital, twodof
 
 LAM = 0.1
 
@@ -168,3 +168,72 @@ def test_simulated_limit_cycle_amplitude_is_near_the_describing_function():
     late = run.z[run.t > 1500]
     amplitude = (late.max() - late.min()) / 2
     assert amplitude == pytest.approx(cycle.depth_amplitude, rel=0.15)
+
+
+def test_anti_windup_acts_under_the_thruster():
+    # Oracle: the held target, the lag and the plant integrated together by DOP853 over each sample, with the
+    # back-calculation term k_aw (clip(u_cmd) - u_cmd) in the integral. The old copy of the loop left it out.
+    controller = rl.Controller(rl.NEROV, LAM, rl.ziegler_nichols(rl.NEROV, LAM).pid, anti_windup=True)
+    law, T, lag, deadband = controller.law, 0.1, 0.3, 0.5
+    m, c, umax = rl.NEROV.mass, rl.NEROV.drag, rl.NEROV.thrust_max
+    run = digital.simulate_thruster(rl.NEROV, controller, 8.0, 60.0, sample_time=T, deadband=deadband, lag=lag)
+    state, integral, z, windup = np.zeros(3), 0.0, [0.0], 0.0
+    for _ in run.t[1:]:
+        command = law.thrust_command(state[0], state[1], integral, 8.0)
+        target = 0.0 if abs(command) <= deadband else command - math.copysign(deadband, command)
+        target = min(max(target, -umax), umax)
+        sol = solve_ivp(lambda t, y: [y[1], (y[2] - c * y[1] * abs(y[1])) / m, (target - y[2]) / lag], (0, T),
+                        state, method="DOP853", rtol=1e-11, atol=1e-12)
+        correction = law.k_antiwindup * (min(max(command, -umax), umax) - command)
+        windup = min(windup, correction)
+        integral += T * ((8.0 - state[0]) + correction)
+        state = sol.y[:, -1]
+        z.append(state[0])
+    assert windup < -1.0  # the term acted
+    np.testing.assert_allclose(run.z, z, atol=1e-5)
+
+
+def minimum_time_move():
+    return rl.minimum_time(rl.SIRI, 8.0).as_reference()
+
+
+def test_estimated_loop_feeds_a_smooth_reference_forward():
+    # The issue's case: without r' and r'' the measured-speed sampled loop lagged this move by 0.84 m; with them it
+    # stays as close as rl.simulate in continuous time.
+    controller = twodof.two_dof_controller(rl.SIRI)
+    reference = minimum_time_move()
+    run = digital.simulate_estimated(rl.SIRI, controller, reference, 60.0, sample_time=0.05, noise_std=0,
+                                     estimator="measured")
+    continuous = rl.simulate(rl.SIRI, controller, reference, 60.0)
+    assert np.max(np.abs(continuous.z - continuous.r)) < 0.03
+    assert np.max(np.abs(run.z - run.r)) < 0.03
+    np.testing.assert_allclose(run.r, reference(run.t))
+
+
+def test_thruster_loop_feeds_a_smooth_reference_forward():
+    controller = twodof.two_dof_controller(rl.SIRI)
+    run = digital.simulate_thruster(rl.SIRI, controller, minimum_time_move(), 60.0, sample_time=0.05)
+    assert np.max(np.abs(run.z - run.r)) < 0.03
+
+
+@pytest.mark.parametrize("call", [
+    lambda **k: digital.simulate_estimated(rl.SIRI, controllers()[0], noise_std=0.01, **k),
+    lambda **k: digital.simulate_thruster(rl.SIRI, controllers()[0], deadband=1.0, lag=0.5, **k),
+])
+def test_wrappers_share_the_drivers_validation(call):
+    with pytest.raises(ValueError, match="sample_time"):  # the cap on the samples of a run
+        call(reference=8.0, t_final=1e7, sample_time=0.1)
+    with pytest.raises(TypeError, match="reference"):  # a bool is not a depth
+        call(reference=True, t_final=100.0, sample_time=0.1)
+    with pytest.raises(ValueError, match="sample_time"):  # the loop's time constant
+        call(reference=8.0, t_final=1000.0, sample_time=20.0)
+
+
+def test_a_kalman_filter_designed_for_another_sample_time_is_refused():
+    f = digital.speed_filter(rl.SIRI, 0.2, 0.01)
+    with pytest.raises(ValueError, match="sensor.*sample_time"):
+        digital.simulate_estimated(rl.SIRI, controllers()[0], 8.0, 100.0, sample_time=0.1, noise_std=0.01,
+                                   estimator=f)
+    with pytest.raises(TypeError, match="seed"):  # checked with zero noise too
+        digital.simulate_estimated(rl.SIRI, controllers()[0], 8.0, 100.0, sample_time=0.1, noise_std=0.0,
+                                   seed=1.5)

@@ -7,6 +7,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import rovlib as rl
+from rovlib import digital
 
 LAM = 0.1
 
@@ -304,3 +305,197 @@ def test_sampled_run_ends_at_t_final():
     response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), 1.0, 100.0, sample_time=3.0)
     assert response.t[-1] == pytest.approx(99.0) and np.all(response.t <= 100.0)
     assert len(response.t) == 34
+
+
+def dense_loop(plant, law, reference, t_final, thrust_of=None):
+    """The continuous loop written out for solve_ivp (DOP853, 1e-12) with dense output, one solution per segment
+    between the reference's breaks; `thrust_of(u_cmd)` is the actuator (default the clip)."""
+    m, c, umax = plant.mass, plant.drag, plant.thrust_max
+    thrust_of = thrust_of or (lambda u: min(max(u, -umax), umax))
+
+    def rhs(t, y, start):
+        t = max(t, start)
+        z, w, integral = y
+        r, rd, rdd = float(reference(t)), float(reference.rate(t)), float(reference.acceleration(t))
+        u_cmd = (law.c_hat * w * abs(w) + law.m_hat * rdd + law.k_error * (r - z) + law.k_speed * (rd - w)
+                 + law.k_integral * integral)
+        u = thrust_of(u_cmd)
+        return [w, (u - c * w * abs(w)) / m, (r - z) + law.k_antiwindup * (min(max(u_cmd, -umax), umax) - u_cmd)]
+
+    edges = [0.0, *(b for b in reference.breaks if 0.0 < b < t_final), t_final]
+    segments, state = [], [0.0, 0.0, 0.0]
+    for start, stop in zip(edges[:-1], edges[1:]):
+        sol = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True,
+                        max_step=0.05, args=(start,))
+        segments.append((start, stop, sol.sol))
+        state = sol.sol(stop)
+    return segments
+
+
+def one_sided_slopes(segments, t, h=1e-4):
+    """Second-order one-sided differences of the speed: z'' just after and just before t [m/s^2]."""
+    after, before = np.empty(len(t)), np.empty(len(t))
+    for k, tk in enumerate(t):
+        right = next(s for start, stop, s in segments if start <= tk < stop) if tk < segments[-1][1] else None
+        left = next(s for start, stop, s in segments if start < tk <= stop) if tk > 0 else None
+        if right is not None:
+            after[k] = (-3 * right(tk)[1] + 4 * right(tk + h)[1] - right(tk + 2 * h)[1]) / (2 * h)
+        if left is not None:
+            before[k] = (3 * left(tk)[1] - 4 * left(tk - h)[1] + left(tk - 2 * h)[1]) / (2 * h)
+    after[-1], before[0] = before[-1], after[0]
+    return after, before
+
+
+def test_continuous_accelerations_are_the_one_sided_slopes_of_a_dense_solution():
+    # A staircase whose second step lies on the grid: the command jumps there, so the left and right limits differ.
+    reference = rl.staircase([(0.0, 2.0), (40.0, 3.0)])
+    controller = rl.Controller(rl.SIRI, LAM, rl.PID(2.0, 0.1, 3.0))
+    response = rl.simulate(rl.SIRI, controller, reference, 80.0, dt=0.5)
+    after, before = one_sided_slopes(dense_loop(rl.SIRI, controller.law, reference, 80.0), response.t)
+    np.testing.assert_allclose(response.acceleration_after, after, atol=1e-6)
+    np.testing.assert_allclose(response.acceleration_before, before, atol=1e-6)
+    jump = np.flatnonzero(response.t == 40.0)[0]
+    assert response.acceleration_after[jump] - response.acceleration_before[jump] > 1e-3
+
+
+def test_sampled_accelerations_are_the_one_sided_slopes_of_each_hold():
+    # Oracle: each hold integrated by DOP853 with the thrust the law held; z'' differs at every sample.
+    controller = rl.Controller(rl.SIRI, LAM, rl.pole_placement(rl.SIRI, LAM, [-0.2, -0.25, -0.3]))
+    law, T, m, c, umax = controller.law, 0.5, rl.SIRI.mass, rl.SIRI.drag, rl.SIRI.thrust_max
+    response = rl.simulate(rl.SIRI, controller, 8.0, 60.0, sample_time=T)
+    holds = []
+    for k, tk in enumerate(response.t[:-1]):
+        u = min(max(law.thrust_command(response.z[k], response.w[k], response.integral[k], 8.0), -umax), umax)
+        sol = solve_ivp(lambda t, y, u=u: [y[1], (u - c * y[1] * abs(y[1])) / m], (tk, tk + T),
+                        [response.z[k], response.w[k]], method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+        holds.append((tk, tk + T, sol.sol))
+        assert sol.y[0, -1] == pytest.approx(response.z[k + 1], abs=1e-9)
+    after, before = one_sided_slopes(holds, response.t)
+    np.testing.assert_allclose(response.acceleration_after, after, atol=1e-6)
+    np.testing.assert_allclose(response.acceleration_before, before, atol=1e-6)
+    assert np.max(np.abs(after - before)) > 1e-3
+
+
+def test_continuous_lagging_thruster_matches_a_four_state_solve_ivp():
+    # The thrust as a fourth state: lag u' = clip(deadband(u_cmd)) - u, integrated by DOP853 at 1e-12.
+    controller = rl.Controller(rl.NEROV, LAM, rl.ziegler_nichols(rl.NEROV, LAM).pid, anti_windup=True)
+    law, m, c, umax = controller.law, rl.NEROV.mass, rl.NEROV.drag, rl.NEROV.thrust_max
+    deadband, lag = 1.0, 0.8
+
+    def rhs(t, y):
+        z, w, integral, u = y
+        u_cmd = law.c_hat * w * abs(w) + law.k_error * (8.0 - z) - law.k_speed * w + law.k_integral * integral
+        target = 0.0 if abs(u_cmd) <= deadband else u_cmd - math.copysign(deadband, u_cmd)
+        target = min(max(target, -umax), umax)
+        clipped = min(max(u_cmd, -umax), umax)
+        return [w, (u - c * w * abs(w)) / m, (8.0 - z) + law.k_antiwindup * (clipped - u_cmd), (target - u) / lag]
+
+    response = rl.simulate(rl.NEROV, controller, 8.0, 150.0, actuator=rl.Thruster(deadband, lag))
+    sol = solve_ivp(rhs, (0, 150.0), [0, 0, 0, 0], method="DOP853", rtol=1e-12, atol=1e-12, t_eval=response.t,
+                    max_step=0.05)
+    assert np.any(np.abs(response.u_cmd) > umax)
+    np.testing.assert_allclose(response.z, sol.y[0], atol=1e-6)
+    np.testing.assert_allclose(response.u, sol.y[3], atol=1e-5)
+    np.testing.assert_allclose(response.acceleration_after, (sol.y[3] - c * sol.y[1] * np.abs(sol.y[1])) / m,
+                               atol=1e-6)
+    np.testing.assert_array_equal(response.acceleration_after, response.acceleration_before)
+
+
+def test_sampled_lagging_thruster_under_a_time_varying_disturbance_matches_solve_ivp():
+    # With a callable disturbance each hold is integrated with the lag as a state; the oracle does the same by
+    # DOP853, the law written out.
+    controller = rl.Controller(rl.SIRI, LAM, rl.PID(2.0, 0.2, 4.0))
+    law, m, c, umax, T, lag = controller.law, rl.SIRI.mass, rl.SIRI.drag, rl.SIRI.thrust_max, 0.2, 0.5
+    wave = lambda t: 3.0 * math.sin(0.3 * t)  # noqa: E731
+    response = rl.simulate(rl.SIRI, controller, 4.0, 60.0, sample_time=T, disturbance=wave,
+                           actuator=rl.Thruster(lag=lag))
+    state, integral = [0.0, 0.0, 0.0], 0.0
+    for k, tk in enumerate(response.t[:-1]):
+        assert response.z[k] == pytest.approx(state[0], abs=1e-8)
+        u_cmd = law.c_hat * state[1] * abs(state[1]) + law.k_error * (4.0 - state[0]) - law.k_speed * state[1] \
+            + law.k_integral * integral
+        target = min(max(u_cmd, -umax), umax)
+        sol = solve_ivp(lambda t, y: [y[1], (y[2] - c * y[1] * abs(y[1]) - wave(t)) / m, (target - y[2]) / lag],
+                        (tk, tk + T), state, method="DOP853", rtol=1e-12, atol=1e-12)
+        integral += T * (4.0 - state[0])
+        state = sol.y[:, -1].tolist()
+
+
+def test_the_generic_law_path_reproduces_the_written_out_one():
+    # A law the driver does not recognise goes through the Law protocol's methods; same loop, same numbers.
+    class Wrapped:
+        def __init__(self, law):
+            self.inner = law
+
+        def thrust_command(self, *args):
+            return self.inner.thrust_command(*args)
+
+        def integral_rate(self, *args):
+            return self.inner.integral_rate(*args)
+
+    controller = rl.Controller(rl.NEROV, LAM, rl.ziegler_nichols(rl.NEROV, LAM).pid, anti_windup=True)
+    wrapped = type("WrappedController", (), {"law": Wrapped(controller.law), "time_scale": 1 / LAM})()
+    assert isinstance(wrapped.law, rl.Law)
+    a = rl.simulate(rl.NEROV, controller, 8.0, 150.0, disturbance=2.0)
+    b = rl.simulate(rl.NEROV, wrapped, 8.0, 150.0, disturbance=2.0)
+    assert np.any(np.abs(a.u_cmd) > rl.NEROV.thrust_max)
+    np.testing.assert_allclose(a.z, b.z, atol=1e-8)
+    np.testing.assert_allclose(a.integral, b.integral, atol=1e-7)
+
+
+def test_kalman_sensor_replays_an_independent_filter():
+    # Replay the run: the same seeded noise on the recorded depth, a filter written out in numpy with the recorded
+    # clipped commands, must give the depth the law used and its command.
+    controller = rl.Controller(rl.SIRI, LAM, rl.pole_placement(rl.SIRI, LAM, [-0.2, -0.25, -0.3]))
+    law, T, std, umax = controller.law, 0.1, 0.02, rl.SIRI.thrust_max
+    f = digital.speed_filter(rl.SIRI, T, std)
+    sensor = rl.KalmanSpeed(std, 5, filter=f, drag=rl.SIRI.drag)
+    run = rl.simulate(rl.SIRI, controller, 8.0, 100.0, sample_time=T, sensor=sensor)
+    y = run.z + np.random.default_rng(5).normal(0.0, std, len(run.t))
+    x = np.zeros(2)
+    for k in range(len(run.t)):
+        if k:
+            u = np.clip(run.u_cmd[k - 1], -umax, umax)
+            x = f.A @ x + f.B * (u - rl.SIRI.drag * x[1] * abs(x[1]))
+        x = x + f.gain * (y[k] - x[0])
+        assert run.z_measured[k] == pytest.approx(x[0], abs=1e-9)
+        assert run.u_cmd[k] == pytest.approx(law.thrust_command(x[0], x[1], run.integral[k], 8.0), abs=1e-7)
+
+
+def test_difference_sensor_feeds_the_backward_difference():
+    controller = rl.Controller(rl.SIRI, LAM, rl.PID(1.0, 0.05, 2.0))
+    T, std = 0.1, 0.005
+    run = rl.simulate(rl.SIRI, controller, 4.0, 50.0, sample_time=T, sensor=rl.DifferenceSpeed(std, 2))
+    y = run.z + np.random.default_rng(2).normal(0.0, std, len(run.t))
+    speed = np.concatenate(([0.0], np.diff(y) / T))
+    np.testing.assert_allclose(run.z_measured, y, atol=1e-12)
+    np.testing.assert_allclose(run.u_cmd, controller.law.thrust_command(y, speed, run.integral, 4.0), atol=1e-9)
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    ({"sensor": rl.Sensor(0.01, 1)}, ValueError, "noise_std"),  # noise in continuous time
+    ({"sensor": rl.DifferenceSpeed()}, ValueError, "sensor"),  # an estimator in continuous time
+    ({"sensor": rl.Sensor(), "noise_std": 0.1, "sample_time": 0.1}, ValueError, "noise_std"),
+    ({"sensor": "exact"}, TypeError, "sensor"),
+    ({"actuator": 1.0}, TypeError, "actuator"),
+    ({"seed": -1, "sample_time": 0.1}, ValueError, "seed"),
+])
+def test_parts_are_checked_before_any_work(kwargs, error, match):
+    with pytest.raises(error, match=match):
+        rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), 2.0, 100.0, **kwargs)
+
+
+def test_thruster_and_sensor_parameters_are_validated():
+    with pytest.raises(ValueError, match="deadband"):
+        rl.Thruster(deadband=-1.0)
+    with pytest.raises(TypeError, match="substeps"):
+        rl.Thruster(substeps=2.5j)
+    with pytest.raises(ValueError, match="substeps"):
+        rl.Thruster(lag=0.1, substeps=0)
+    with pytest.raises(TypeError, match="seed"):
+        rl.Sensor(0.0, seed="1")
+    with pytest.raises(TypeError, match="filter"):
+        rl.KalmanSpeed(0.01, filter=None)
+    with pytest.raises(ValueError, match="substeps"):  # the work of a run is capped, substeps included
+        rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), 2.0, 20000.0, sample_time=0.1,
+                    actuator=rl.Thruster(lag=0.5, substeps=10_000))

@@ -123,3 +123,36 @@ def test_rejects_bad_input():
         simulate_smc(rl.SIRI, rl.Controller(rl.SIRI, 0.1), 8.0, 10.0)
     with pytest.raises(ValueError, match="noise_std"):
         simulate_smc(rl.SIRI, sliding_mode(rl.SIRI), 8.0, 10.0, noise_std=0.01)
+
+
+def test_validation_is_the_drivers():
+    controller = sliding_mode(rl.SIRI)
+    with pytest.raises(TypeError, match="seed"):  # checked with zero noise too
+        simulate_smc(rl.SIRI, controller, 8.0, 20.0, sample_time=0.1, seed="7")
+    with pytest.raises(TypeError, match="reference"):
+        simulate_smc(rl.SIRI, controller, True, 20.0)
+    with pytest.raises(ValueError, match="reference"):  # no feedforward of r' and r''
+        simulate_smc(rl.SIRI, controller, rl.minimum_time(rl.SIRI, 8.0).as_reference(), 60.0)
+    for kwargs, name in (({"t_final": 1e12}, "dt"), ({"t_final": 100.0, "dt": 1e-9}, "dt"),
+                         ({"t_final": 100.0, "sample_time": 1e-7}, "sample_time")):
+        with pytest.raises(ValueError, match=name):
+            simulate_smc(rl.SIRI, controller, 8.0, **kwargs)
+
+
+def test_the_law_runs_through_a_lagging_thruster_in_the_one_driver():
+    # The SMC is a law like the others: rl.simulate takes it with any part. Oracle: the written-out loop with the
+    # thrust as a fourth state, lag u' = clip(u_cmd) - u.
+    vehicle, lag = rl.SIRI, 0.3
+    smc = sliding_mode(vehicle)
+    closed = written_out(vehicle, smc, 8.0, 0.0)
+
+    def rhs(t, y):
+        z, w, sigma, u = y
+        # The written-out law's clipped thrust, recovered from its acceleration at the same state.
+        u_target = closed(t, [z, w, sigma])[1] * vehicle.mass + vehicle.drag * w * abs(w)
+        return [w, (u - vehicle.drag * w * abs(w)) / vehicle.mass, closed(t, [z, w, sigma])[2], (u_target - u) / lag]
+
+    run = rl.simulate(vehicle, smc, 8.0, 60.0, dt=0.1, actuator=rl.Thruster(lag=lag), rtol=1e-9, atol=1e-9)
+    sol = solve_ivp(rhs, (0, 60.0), [0, 0, 0, 0], method="DOP853", rtol=1e-11, atol=1e-11, t_eval=run.t,
+                    max_step=0.01)
+    assert np.max(np.abs(sol.y[0] - run.z)) < 1e-5
