@@ -3,7 +3,9 @@
 The loop is the FLC plus pole placement on SIRI, an 8 m step over 200 s, with the thrust saturated for part of
 the run. Both are checked against a tight solve_ivp reference (DOP853, rtol = atol = 1e-12). For python-control
 every solve_ivp method is tried at the loosest tolerance that still reaches 1e-6 m, and the fastest is the peer.
-Prints medians of repeated runs and the ratio, measured in the same process. Run: make bench.
+Prints the best and the median of repeated runs and the ratios, measured in the same process: the best (as
+`timeit` reports) is the one that a loaded machine disturbs least. It then times the other paths of the one
+simulator (sampled, noisy, estimated speed, thruster, sliding mode), to compare with earlier runs. Run: make bench.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import rovlib as rl
+from rovlib import digital, smc
 
 VEHICLE, LAM, DEPTH, T_FINAL = rl.SIRI, 0.1, 8.0, 200.0
 POLES = [-0.3, -0.35, -1.0]
@@ -39,13 +42,32 @@ def closed_loop_rhs(controller):
     return rhs
 
 
-def median_time(run, repeats=REPEATS):
+def timed(run, repeats=REPEATS):
+    """(best, median) of `repeats` runs [s], and the last result."""
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         result = run()
         times.append(time.perf_counter() - start)
-    return statistics.median(times), result
+    return (min(times), statistics.median(times)), result
+
+
+def other_paths():
+    pp = rl.Controller(VEHICLE, LAM, rl.pole_placement(VEHICLE, LAM, [-0.2, -0.25, -0.3]))
+    sliding = smc.sliding_mode(VEHICLE)
+    return {
+        "sampled, 0.1 s": lambda: rl.simulate(VEHICLE, pp, DEPTH, T_FINAL, sample_time=0.1),
+        "sampled, noisy depth": lambda: rl.simulate(VEHICLE, pp, DEPTH, T_FINAL, sample_time=0.1, noise_std=0.02,
+                                                    seed=1),
+        "Kalman speed": lambda: digital.simulate_estimated(VEHICLE, pp, DEPTH, T_FINAL, sample_time=0.1,
+                                                           noise_std=0.02, seed=1),
+        "difference speed": lambda: digital.simulate_estimated(VEHICLE, pp, DEPTH, T_FINAL, sample_time=0.1,
+                                                               noise_std=0.02, estimator="difference", seed=1),
+        "thruster, 0.05 s, lag": lambda: digital.simulate_thruster(VEHICLE, pp, DEPTH, T_FINAL, sample_time=0.05,
+                                                                   deadband=1.0, lag=0.5),
+        "sliding mode": lambda: smc.simulate_smc(VEHICLE, sliding, DEPTH, T_FINAL),
+        "sliding mode, sampled": lambda: smc.simulate_smc(VEHICLE, sliding, DEPTH, T_FINAL, sample_time=0.1),
+    }
 
 
 def main() -> None:
@@ -55,8 +77,8 @@ def main() -> None:
     reference = solve_ivp(rhs, (0, T_FINAL), [0.0, 0.0, 0.0], method="DOP853", rtol=1e-12, atol=1e-12,
                           t_eval=grid, max_step=0.05).y[0]
 
-    ours_time, response = median_time(lambda: rl.simulate(VEHICLE, controller, rl.step(DEPTH), T_FINAL),
-                                      repeats=3 * REPEATS)
+    ours_time, response = timed(lambda: rl.simulate(VEHICLE, controller, rl.step(DEPTH), T_FINAL),
+                                repeats=5 * REPEATS)
     ours_error = float(np.max(np.abs(response.z - reference)))
     saturated = float(np.mean(np.abs(response.u_cmd) > VEHICLE.thrust_max))
 
@@ -74,20 +96,25 @@ def main() -> None:
                 break
             error = float(np.max(np.abs(z - reference)))
             if error <= TOLERANCE:
-                seconds, _ = median_time(run, repeats=5)
+                seconds, _ = timed(run, repeats=5)
                 peers.append((seconds, method, tol, error))
                 break
     peer_time, peer_method, peer_tol, peer_error = min(peers)
 
     print(f"closed loop: FLC (lam = {LAM}) + pole placement {POLES} on {VEHICLE.name}, {DEPTH:g} m step, "
           f"{T_FINAL:g} s; thrust saturated {100 * saturated:.1f} % of the run")
-    print(f"{'':34s} {'median [ms]':>12s} {'max |z - z_ref| [m]':>20s}")
-    print(f"{'rl.simulate (odeint/LSODA)':34s} {1e3 * ours_time:12.2f} {ours_error:20.1e}")
+    print(f"{'':38s} {'best [ms]':>10s} {'median [ms]':>12s} {'max |z - z_ref| [m]':>20s}")
+    print(f"{'rl.simulate (odeint/LSODA)':38s} {1e3 * ours_time[0]:10.2f} {1e3 * ours_time[1]:12.2f} "
+          f"{ours_error:20.1e}")
     for seconds, method, tol, error in sorted(peers):
         label = f"control.input_output_response {method}"
-        print(f"{label:34s} {1e3 * seconds:12.2f} {error:20.1e}   (rtol = atol = {tol:g})")
-    print(f"speed-up against the fastest python-control solver ({peer_method}): {peer_time / ours_time:.1f}x "
-          f"(target >= 10x at <= {TOLERANCE:g} m)")
+        print(f"{label:38s} {1e3 * seconds[0]:10.2f} {1e3 * seconds[1]:12.2f} {error:20.1e}   (rtol = atol = {tol:g})")
+    print(f"speed-up against the fastest python-control solver ({peer_method}): best {peer_time[0] / ours_time[0]:.1f}x, "
+          f"median {peer_time[1] / ours_time[1]:.1f}x (target >= 50x at <= {TOLERANCE:g} m)")
+    print(f"other paths of rl.simulate, {T_FINAL:g} s, {DEPTH:g} m step on {VEHICLE.name}:")
+    for label, run in other_paths().items():
+        (best, median), _ = timed(run)
+        print(f"  {label:36s} {1e3 * best:10.2f} {1e3 * median:12.2f}")
 
 
 if __name__ == "__main__":

@@ -272,4 +272,4 @@ class Thruster:
         u_cmd = np.asarray(u_cmd, dtype=float)
         if d:
             u_cmd = np.where(np.abs(u_cmd) <= d, 0.0, u_cmd - np.copysign(d, u_cmd))
-        return np.clip(u_cmd, -thrust_max, thrust_max)
+        return np.minimum(np.maximum(u_cmd, -thrust_max), thrust_max)

@@ -134,7 +134,7 @@ def _law_and_scale(plant: Vehicle, controller) -> tuple[Law, float, str]:
                 "the plant's speed time constant m/sqrt(c u_max)")
     law, scale = getattr(controller, "law", None), getattr(controller, "time_scale", None)
     if not isinstance(law, Law) or not _validate._is_real_scalar(scale):
-        raise TypeError(f"controller must be a Controller, an OpenLoop or a SlidingMode (an object with a `law` "
+        raise TypeError(f"controller must be a Controller or an OpenLoop, or a SlidingMode (any object with a `law` "
                         f"and a `time_scale` [s]); got {type(controller).__name__}")
     return law, positive("controller.time_scale", scale, "s"), f"the {type(controller).__name__}'s time_scale"
 
@@ -286,12 +286,12 @@ def simulate(plant: Vehicle | str, controller, reference: Reference | float, t_f
 def _check_resolution(reference: Reference, atol: float) -> None:
     """Refuse reference changes the integrator cannot resolve at `atol`."""
     if isinstance(reference, Staircase):
-        jumps = np.abs(np.diff(np.concatenate(([0.0], reference.depths))))
-        jumps = jumps[jumps > 0]
+        levels = (0.0, *reference.depths)
+        jumps = [abs(b - a) for a, b in zip(levels[:-1], levels[1:]) if b != a]
     else:
-        jumps = np.array([abs(reference.final_depth)]) if reference.final_depth != 0 else np.zeros(0)
-    if jumps.size and jumps.min() < 1e4 * atol:
-        raise ValueError(f"reference: a depth change of {jumps.min():.3g} m is below 1e4 * atol = {1e4 * atol:.3g} m, "
+        jumps = [abs(reference.final_depth)] if reference.final_depth != 0 else []
+    if jumps and min(jumps) < 1e4 * atol:
+        raise ValueError(f"reference: a depth change of {min(jumps):.3g} m is below 1e4 * atol = {1e4 * atol:.3g} m, "
                          f"which the integrator cannot resolve; use a larger step or a smaller atol (>= 1e-13)")
 
 
@@ -303,62 +303,81 @@ def _grid(t_final: float, dt: float) -> np.ndarray:
 
 
 def _right_hand_side(plant, law, actuator, reference, force):
-    """The closed loop's ``f(y, t, level)`` for odeint; `level` is the set point of a piecewise-constant reference."""
+    """``make(level)``: the closed loop's ``f(y, t)`` for odeint, `level` the set point of a piecewise-constant
+    reference over the segment integrated (unused for a smooth reference)."""
     m, c, umax = plant.mass, plant.drag, plant.thrust_max
     d0 = force.constant
     steps = isinstance(reference, Staircase)
+    out = np.zeros(4 if actuator.lag else 3)  # odeint copies the returned derivative: one array serves every call
     if isinstance(law, LawCoefficients) and actuator.ideal and steps:
         # The bench's path: the law's command and integral rate written out on Python floats (no method calls).
         k0, ch, ke, ks, ki, kaw = law.constant, law.c_hat, law.k_error, law.k_speed, law.k_integral, law.k_antiwindup
 
-        def rhs_steps(y, t, r):
-            z, w, integral = y.tolist()
-            drag = w * (w if w >= 0.0 else -w)
-            e = r - z
-            u_cmd = k0 + ch * drag + ke * e - ks * w + ki * integral
-            u = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
-            return (w, (u - c * drag - (d0 if d0 is not None else force(t))) / m, e + kaw * (u - u_cmd))
+        def make_steps(r):
+            def rhs_steps(y, t):
+                z, w, integral = y.tolist()
+                drag = w * (w if w >= 0.0 else -w)
+                e = r - z
+                u_cmd = k0 + ch * drag + ke * e - ks * w + ki * integral
+                u = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
+                out[0] = w
+                out[1] = (u - c * drag - (d0 if d0 is not None else force(t))) / m
+                out[2] = e + kaw * (u - u_cmd)
+                return out
 
-        return rhs_steps
+            return rhs_steps
+
+        return make_steps
     thrust, integral_rate, target, lag = law.thrust_command, law.integral_rate, actuator.target, actuator.lag
     ideal = actuator.ideal
     position, rate, acceleration = reference, reference.rate, reference.acceleration
 
-    def rhs(y, t, level):
-        if lag:
-            z, w, integral, u = y.tolist()
-        else:
-            z, w, integral = y.tolist()
-        if steps:
-            r, r_dot, r_ddot = level, 0.0, 0.0
-        else:
-            r, r_dot, r_ddot = float(position(t)), float(rate(t)), float(acceleration(t))
-        u_cmd = thrust(z, w, integral, r, r_dot, r_ddot)
-        u_limited = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
-        d = d0 if d0 is not None else force(t)
-        if lag:
-            return (w, (u - c * w * abs(w) - d) / m, integral_rate(z, w, integral, r, u_cmd, u_limited),
-                    (target(u_cmd, umax) - u) / lag)
-        u = u_limited if ideal else target(u_cmd, umax)
-        return (w, (u - c * w * abs(w) - d) / m, integral_rate(z, w, integral, r, u_cmd, u_limited))
+    def make(level):
+        def rhs(y, t):
+            if lag:
+                z, w, integral, u = y.tolist()
+            else:
+                z, w, integral = y.tolist()
+            if steps:
+                r, r_dot, r_ddot = level, 0.0, 0.0
+            else:
+                r, r_dot, r_ddot = float(position(t)), float(rate(t)), float(acceleration(t))
+            u_cmd = thrust(z, w, integral, r, r_dot, r_ddot)
+            u_limited = umax if u_cmd > umax else (-umax if u_cmd < -umax else u_cmd)
+            d = d0 if d0 is not None else force(t)
+            if lag:
+                out[3] = (target(u_cmd, umax) - u) / lag
+            else:
+                u = u_limited if ideal else target(u_cmd, umax)
+            out[0] = w
+            out[1] = (u - c * w * abs(w) - d) / m
+            out[2] = integral_rate(z, w, integral, r, u_cmd, u_limited)
+            return out
 
-    return rhs
+        return rhs
+
+    return make
 
 
 def _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol) -> Response:
-    rhs = _right_hand_side(plant, law, actuator, reference, force)
+    make = _right_hand_side(plant, law, actuator, reference, force)
     steps = isinstance(reference, Staircase)
     grid = _grid(t_final, dt)
-    edges = [0.0, *(t for t in reference.breaks if 0.0 < t < t_final), t_final]
-    states = np.empty((len(grid), 4 if actuator.lag else 3))
+    n = len(grid)
+    states = np.empty((n, 4 if actuator.lag else 3))
     state = np.zeros(states.shape[1])
+    edges = [0.0, *(t for t in reference.breaks if 0.0 < t < t_final), t_final]
+    first = 0
     for start, stop in zip(edges[:-1], edges[1:]):
-        mask = (grid >= start) & ((grid < stop) | (stop == t_final))
-        times = np.unique(np.concatenate(([start], grid[mask], [stop])))
-        level = float(reference(start)) if steps else 0.0
-        path = odeint(rhs, state, times, args=(level,), rtol=rtol, atol=atol, mxstep=50000, tcrit=[stop])
-        states[mask] = path[np.searchsorted(times, grid[mask])]
+        last = n if stop == t_final else int(np.searchsorted(grid, stop))  # the samples in [start, stop)
+        inside = grid[first:last]
+        head, tail = (inside.size == 0 or inside[0] != start), stop != t_final
+        times = np.concatenate(([start] if head else [], inside, [stop] if tail else []))
+        rhs = make(float(reference(start)) if steps else 0.0)
+        path = odeint(rhs, state, times, rtol=rtol, atol=atol, mxstep=50000, tcrit=[stop])
+        states[first:last] = path[int(head):len(path) - int(tail)]
         state = path[-1]
+        first = last
     z, w, integral = states[:, 0], states[:, 1], states[:, 2]
     r = reference(grid)
     u_cmd = law.thrust_command(z, w, integral, r, reference.rate(grid), reference.acceleration(grid))
@@ -366,11 +385,14 @@ def _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol)
     d = _force_values(force, grid)
     after = _acceleration(plant, thrust, w, d)
     before = after.copy()
-    if not actuator.lag:  # without a lag the thrust jumps with the command at a break of the reference
-        left = np.nextafter(grid[1:], -np.inf)
-        command = law.thrust_command(z[1:], w[1:], integral[1:], reference(left), reference.rate(left),
+    breaks = [t for t in reference.breaks if 0.0 < t <= t_final]
+    on_grid = [k for k, t in zip(np.searchsorted(grid, breaks).tolist(), breaks) if k < n and grid[k] == t]
+    if on_grid and not actuator.lag:  # without a lag the thrust jumps with the command at a break on the grid
+        k = np.array(on_grid)
+        left = np.nextafter(grid[k], -np.inf)
+        command = law.thrust_command(z[k], w[k], integral[k], reference(left), reference.rate(left),
                                      reference.acceleration(left))
-        before[1:] = _acceleration(plant, actuator.target(command, plant.thrust_max), w[1:], d[1:])
+        before[k] = _acceleration(plant, actuator.target(command, plant.thrust_max), w[k], d[k])
     after[-1] = before[-1]
     return _response(grid, z, w, thrust, u_cmd, r, z, integral, plant, None, reference, after, before)
 
@@ -527,8 +549,8 @@ def _acceleration(plant, thrust, w, d) -> np.ndarray:
 
 def _response(t, z, w, u, u_cmd, r, z_measured, integral, plant, sample_time, reference, after,
               before) -> Response:
-    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w)) and np.all(np.isfinite(u_cmd))
-            and np.all(np.isfinite(integral))):
+    if not (np.isfinite(z).all() and np.isfinite(w).all() and np.isfinite(u_cmd).all()
+            and np.isfinite(integral).all()):
         raise ValueError("the simulation produced non-finite values; the loop is probably unstable: check the "
                          "controller gains and the disturbance")
     return Response(t=t, z=z, w=w, u=u, u_cmd=u_cmd, r=r, z_measured=z_measured, integral=integral,
