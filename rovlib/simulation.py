@@ -413,17 +413,18 @@ def _heave_step(w0: float, force: float, mass: float, drag: float, h: float) -> 
     Returns the depth change and the final speed. With F > 0, ``v = sqrt(F/c)`` and ``a = c v/m``: moving up
     (w < 0) the speed follows ``-v cot(psi + a t)``, ``psi = atan(v/|w0|)``, until it reaches 0; moving down it
     follows ``v tanh(atanh(w0/v) + a t)`` below v and ``v coth(atanh(v/w0) + a t)`` above it. F < 0 mirrors
-    F > 0. Every angle is formed from the ratio of the smaller speed to the larger, so a force far below the drag
-    ``c w0^2`` (a tiny v) loses no digits and the result tends to the free coast F = 0.
+    F > 0 (solved for -w0, -F and the result negated). Every angle is formed from the ratio of the smaller speed to
+    the larger, so a force far below the drag ``c w0^2`` (a tiny v) loses no digits and the result tends to the
+    free coast F = 0.
     """
+    sign = 1.0
     if force < 0.0:
-        dz, w = _heave_step(-w0, -force, mass, drag, h)
-        return -dz, -w
+        sign, w0, force = -1.0, -w0, -force
     if force == 0.0:
         if w0 == 0.0:
             return 0.0, 0.0
         k = drag * abs(w0) / mass
-        return math.copysign(mass / drag * math.log1p(k * h), w0), w0 / (1.0 + k * h)
+        return sign * math.copysign(mass / drag * math.log1p(k * h), w0), sign * w0 / (1.0 + k * h)
     v = math.sqrt(force / drag)
     a = drag * v / mass
     scale = mass / drag
@@ -434,15 +435,15 @@ def _heave_step(w0: float, force: float, mass: float, drag: float, h: float) -> 
         if a * h <= to_stop:
             left = to_stop - a * h
             w = -v * math.tan(left) if left < 0.25 * math.pi else -v / math.tan(psi + a * h)
-            return scale * math.log(math.sin(psi) / math.sin(psi + a * h)), w
+            return sign * scale * math.log(math.sin(psi) / math.sin(psi + a * h)), sign * w
         dz, h, w0 = scale * math.log(math.sin(psi)), h - to_stop / a, 0.0
     if w0 < v:
         phi = math.atanh(w0 / v)
-        return dz + scale * _log_cosh_ratio(phi + a * h, phi), v * math.tanh(phi + a * h)
+        return sign * (dz + scale * _log_cosh_ratio(phi + a * h, phi)), sign * v * math.tanh(phi + a * h)
     if w0 > v:
         phi = math.atanh(v / w0)
-        return dz + scale * _log_sinh_ratio(phi + a * h, phi), v / math.tanh(phi + a * h)
-    return dz + v * h, v
+        return sign * (dz + scale * _log_sinh_ratio(phi + a * h, phi)), sign * v / math.tanh(phi + a * h)
+    return sign * (dz + v * h), sign * v
 
 
 def _hold(plant, actuator, force, sample_time, grid, rtol, atol):
@@ -489,13 +490,29 @@ def _hold(plant, actuator, force, sample_time, grid, rtol, atol):
     return advance
 
 
+def _scalar_law(law: Law):
+    """The law's two methods on floats; a `LawCoefficients` written out (no attribute look-ups per sample)."""
+    if not isinstance(law, LawCoefficients):
+        return law.thrust_command, law.integral_rate
+    k0, ch, mh, ke, ks, ki, kaw = (law.constant, law.c_hat, law.m_hat, law.k_error, law.k_speed, law.k_integral,
+                                   law.k_antiwindup)
+
+    def thrust_command(z, w, integral, r, r_dot, r_ddot):
+        return k0 + ch * w * (w if w >= 0.0 else -w) + mh * r_ddot + ke * (r - z) + ks * (r_dot - w) + ki * integral
+
+    def integral_rate(z, w, integral, r, u_cmd, u):
+        return (r - z) + kaw * (u - u_cmd)
+
+    return thrust_command, integral_rate
+
+
 def _sampled(plant, law, sensor, actuator, reference, t_final, sample_time, force, rtol, atol) -> Response:
     m, c, umax = plant.mass, plant.drag, plant.thrust_max
     n = int(math.floor(t_final / sample_time * (1.0 + 1e-12))) + 1
     grid = sample_time * np.arange(n)
     noise = sensor.depth_noise(n).tolist()
     estimate = sensor.estimator(sample_time)
-    thrust_command, integral_rate = law.thrust_command, law.integral_rate
+    thrust_command, integral_rate = _scalar_law(law)
     target_of, ideal, lag = actuator.target, actuator.ideal, actuator.lag
     advance = _hold(plant, actuator, force, sample_time, grid, rtol, atol)
     d0 = force.constant
