@@ -367,14 +367,20 @@ def _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol)
     states = np.empty((n, 4 if actuator.lag else 3))
     state = np.zeros(states.shape[1])
     edges = [0.0, *(t for t in reference.breaks if 0.0 < t < t_final), t_final]
+    # Closer than this, a sample and a break are one instant (LSODA refuses output times a few ulps apart).
+    eps = max(1e-9 * dt, 1e-12 * t_final)
+    levels = np.asarray(reference(np.array(edges[:-1])), dtype=float).tolist() if steps else [0.0] * (len(edges) - 1)
     first = 0
-    for start, stop in zip(edges[:-1], edges[1:]):
-        last = n if stop == t_final else int(np.searchsorted(grid, stop))  # the samples in [start, stop)
+    for start, stop, level in zip(edges[:-1], edges[1:], levels):
+        last = n if stop == t_final else int(np.searchsorted(grid, stop - eps))  # the samples of this segment
         inside = grid[first:last]
-        head, tail = (inside.size == 0 or inside[0] != start), stop != t_final
+        head, tail = (inside.size == 0 or inside[0] >= start + eps), stop != t_final
         times = np.concatenate(([start] if head else [], inside, [stop] if tail else []))
-        rhs = make(float(reference(start)) if steps else 0.0)
-        path = odeint(rhs, state, times, rtol=rtol, atol=atol, mxstep=50000, tcrit=[stop])
+        if len(times) > 1 and times[-1] - times[0] >= eps:
+            rhs = make(level)
+            path = odeint(rhs, state, times, rtol=rtol, atol=atol, mxstep=50000, tcrit=[stop])
+        else:
+            path = np.repeat(state[None, :], len(times), axis=0)
         states[first:last] = path[int(head):len(path) - int(tail)]
         state = path[-1]
         first = last

@@ -499,3 +499,19 @@ def test_thruster_and_sensor_parameters_are_validated():
     with pytest.raises(ValueError, match="substeps"):  # the work of a run is capped, substeps included
         rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), 2.0, 20000.0, sample_time=0.1,
                     actuator=rl.Thruster(lag=0.5, substeps=10_000))
+
+
+def test_a_staircase_of_twenty_thousand_set_points_is_the_superposition_of_steps():
+    # FLC alone, exact model, no saturation: the loop is linear, so the response to a staircase is the sum of the
+    # critically damped step responses s(t) = 1 - (1 + lam t) exp(-lam t) of its jumps. One solver restart per
+    # jump; this run once took about 20 s (the set point looked up in the whole staircase at every restart).
+    n = 20_000
+    reference = rl.staircase([(k * 20.0 / n, 1.0 + (k % 2)) for k in range(n)])
+    response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), reference, 20.0, dt=0.01)
+    assert np.all(np.abs(response.u_cmd) < rl.SIRI.thrust_max)
+    times = np.asarray(reference.times)
+    jumps = np.diff(np.concatenate(([0.0], reference.depths)))
+    for k in range(0, len(response.t), 40):
+        tau = response.t[k] - times[times <= response.t[k]]
+        expected = np.sum(jumps[: len(tau)] * (1.0 - (1.0 + LAM * tau) * np.exp(-LAM * tau)))
+        assert response.z[k] == pytest.approx(expected, abs=1e-6)
