@@ -7,7 +7,7 @@ thrust limits in kilogram-force; they are converted to newtons here, once, with 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ._validate import positive
 
@@ -33,13 +33,20 @@ class Vehicle:
         Largest vertical thrust the thrusters give, in either direction [N].
     speed_max : float
         Largest allowed vertical speed, a design specification [m/s].
+    mass_factor, drag_factor : float, optional
+        True mass and drag over those of `nominal`, each > 0; default 1. Set by `mismatched_plant`.
+    nominal : Vehicle, optional
+        The model this vehicle is a mismatched version of (the controller's model); default None, a vehicle that is
+        its own model. Set by `mismatched_plant`.
 
     Raises
     ------
     ValueError
-        If `mass`, `drag`, `thrust_max` or `speed_max` is not a finite number > 0, or `name` is empty.
+        If `mass`, `drag`, `thrust_max` or `speed_max` is not a finite number > 0, or `name` is empty; if a factor
+        differs from 1 without a `nominal`, or the mass and drag are not the nominal's times the factors.
     TypeError
-        If `name` is not a string, or a parameter is not a real number (``True`` is not a mass).
+        If `name` is not a string, a parameter is not a real number (``True`` is not a mass), or `nominal` is not a
+        Vehicle.
 
     Examples
     --------
@@ -53,19 +60,42 @@ class Vehicle:
     drag: float
     thrust_max: float
     speed_max: float
+    mass_factor: float = 1.0
+    drag_factor: float = 1.0
+    nominal: Vehicle | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str):
             raise TypeError(f"name must be a string; got {self.name!r} ({type(self.name).__name__})")
         if not self.name.strip():
             raise ValueError("name must be a non-empty string")
-        for field, unit in (("mass", "kg"), ("drag", "kg/m"), ("thrust_max", "N"), ("speed_max", "m/s")):
-            object.__setattr__(self, field, positive(field, getattr(self, field), unit))
+        for name, unit in (("mass", "kg"), ("drag", "kg/m"), ("thrust_max", "N"), ("speed_max", "m/s"),
+                           ("mass_factor", ""), ("drag_factor", "")):
+            object.__setattr__(self, name, positive(name, getattr(self, name), unit))
+        if self.nominal is None:
+            if (self.mass_factor, self.drag_factor) != (1.0, 1.0):
+                raise ValueError("mass_factor and drag_factor must be 1 for a vehicle without a nominal model; "
+                                 "use mismatched_plant")
+        elif not isinstance(self.nominal, Vehicle):
+            raise TypeError(f"nominal must be a Vehicle or None; got {type(self.nominal).__name__}")
+        elif not (math.isclose(self.mass, self.mass_factor * self.nominal.mass, rel_tol=1e-12)
+                  and math.isclose(self.drag, self.drag_factor * self.nominal.drag, rel_tol=1e-12)):
+            raise ValueError("mass and drag must be the nominal model's times mass_factor and drag_factor")
 
     @property
     def terminal_speed(self) -> float:
         """Steady vertical speed under full thrust, ``sqrt(thrust_max / drag)`` [m/s]."""
         return math.sqrt(self.thrust_max / self.drag)
+
+    @property
+    def model(self) -> Vehicle:
+        """The controller's model of this vehicle: `nominal`, or the vehicle itself if it has none."""
+        return self if self.nominal is None else self.nominal
+
+    @property
+    def is_nominal(self) -> bool:
+        """Whether the vehicle's mass and drag are its model's (both factors 1)."""
+        return self.mass_factor == 1.0 and self.drag_factor == 1.0
 
 
 # The numbers are the paper's (Sec. 2): SIRI from ARMTEC Tecnologia em Robótica, RRC from its ref. [7], NEROV from
@@ -123,7 +153,7 @@ def mismatched_plant(model: Vehicle | str, mass_factor: float, drag_factor: floa
     Returns
     -------
     Vehicle
-        Named like ``"SIRI (m x1.2, c x0.7)"``.
+        Named like ``"SIRI (m x1.2, c x0.7)"``, with `mass_factor`, `drag_factor` and `nominal` (the model) set.
 
     Raises
     ------
@@ -135,9 +165,11 @@ def mismatched_plant(model: Vehicle | str, mass_factor: float, drag_factor: floa
     >>> plant = mismatched_plant("SIRI", 1.2, 0.7)
     >>> plant.name, round(plant.mass / SIRI.mass, 2), plant.thrust_max == SIRI.thrust_max
     ('SIRI (m x1.2, c x0.7)', 1.2, True)
+    >>> plant.mass_factor, plant.drag_factor, plant.nominal is SIRI
+    (1.2, 0.7, True)
     """
     model = get_vehicle(model, "model")
     km = positive("mass_factor", mass_factor)
     kc = positive("drag_factor", drag_factor)
     return Vehicle(f"{model.name} (m x{km:g}, c x{kc:g})", km * model.mass, kc * model.drag, model.thrust_max,
-                   model.speed_max)
+                   model.speed_max, mass_factor=km, drag_factor=kc, nominal=model)

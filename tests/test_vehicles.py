@@ -47,3 +47,22 @@ def test_nonpositive_parameters_rejected(field, value):
 def test_unknown_vehicle_name():
     with pytest.raises(ValueError, match=r"vehicle must be one of \['NEROV', 'RRC', 'SIRI'\]"):
         rl.get_vehicle("ROV-X")
+
+
+def test_mismatched_plant_knows_its_factors_and_model():
+    plant = rl.mismatched_plant(rl.NEROV, 0.8, 1.3)
+    assert (plant.mass_factor, plant.drag_factor) == (0.8, 1.3)
+    assert plant.nominal is rl.NEROV and plant.model is rl.NEROV and rl.NEROV.model is rl.NEROV
+    assert plant.mass == pytest.approx(0.8 * 180.0) and plant.drag == pytest.approx(1.3 * 150.0)
+    assert not plant.is_nominal and rl.mismatched_plant(rl.NEROV, 1.0, 1.0).is_nominal and rl.NEROV.is_nominal
+
+
+def test_mismatch_factors_need_a_consistent_nominal():
+    with pytest.raises(ValueError, match="mass_factor and drag_factor must be 1"):
+        rl.Vehicle("X", 100.0, 50.0, 40.0, 0.5, mass_factor=1.2)
+    with pytest.raises(ValueError, match="nominal model's times"):
+        rl.Vehicle("X", 100.0, 50.0, 40.0, 0.5, mass_factor=1.2, nominal=rl.SIRI)
+    with pytest.raises(TypeError, match="nominal must be a Vehicle"):
+        rl.Vehicle("X", 100.0, 50.0, 40.0, 0.5, nominal="SIRI")
+    with pytest.raises(ValueError, match="drag_factor must be a finite number > 0"):
+        rl.Vehicle("X", 100.0, 50.0, 40.0, 0.5, drag_factor=0.0, nominal=rl.SIRI)
