@@ -10,7 +10,8 @@ speed) and ``k = c v / m``,
 * braking from ``w0 > 0`` (thrust and drag both oppose the motion), ``z' = v tan(atan(w0 / v) - k t)``, which stops
   after ``atan(w0 / v) / k`` having covered ``(m / 2c) log(1 + w0**2 / v**2)``.
 
-`minimum_time` joins these arcs. `direct_transcription` solves the same problem numerically (trapezoidal collocation
+`minimum_time` joins these arcs; `settling_bound` uses them to bound the 2 % settling time of any controller under an
+overshoot limit. `direct_transcription` solves the same problem numerically (trapezoidal collocation
 with a free final time, scipy's SLSQP), as an independent check of the closed form.
 """
 
@@ -22,12 +23,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize
 
-from ._validate import integer, positive
+from ._validate import fraction, integer, nonnegative, positive
 from .references import Reference, trajectory
 from .simulation import Response
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["MinimumTimeMove", "minimum_time", "TranscribedMove", "direct_transcription"]
+__all__ = ["MinimumTimeMove", "minimum_time", "settling_bound", "TranscribedMove", "direct_transcription"]
 
 
 def _log_cosh(x: float) -> float:
@@ -269,6 +270,59 @@ def minimum_time(vehicle: Vehicle | str, distance: float, *, brake_model: Vehicl
     brake = math.atan(peak / v_b) / k_b
     return MinimumTimeMove(a, b, distance, duration=y / k_a + brake, accelerate_time=y / k_a, cruise_time=0.0,
                            brake_time=brake, peak_speed=peak)
+
+
+def settling_bound(vehicle: Vehicle | str, distance: float, *, overshoot: float = 0.01, band: float = 0.02
+                   ) -> float:
+    """The shortest settling time any controller can reach on the heave model without breaking an overshoot limit.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The plant ``m z'' + c z'|z'| = u`` with its `thrust_max` and `speed_max`.
+    distance : float
+        Depth change D > 0, downwards [m].
+    overshoot : float, optional
+        Largest overshoot allowed, a fraction >= 0 of `distance`; default 0.01 (the paper's 1 %).
+    band : float, optional
+        Half-width of the settling band, a fraction in (0, 1) of `distance`; default 0.02 (2 %).
+
+    Returns
+    -------
+    float
+        The time [s] at which the minimum-time move over ``(1 + overshoot) D`` passes ``(1 - band) D``: no
+        response from rest that keeps ``|u| <= thrust_max``, ``|z'| <= speed_max`` and ``z <= (1 + overshoot) D``
+        enters the band earlier, so none settles earlier.
+
+    Raises
+    ------
+    ValueError
+        If `distance` is not > 0, `overshoot` is negative or `band` is not in (0, 1), or the vehicle is unknown.
+
+    Notes
+    -----
+    T_min (`minimum_time`) is the time to *arrive at rest* at D; a settling time only asks the depth to enter the
+    band and stay there, and the overshoot limit lets it pass D. At any depth x an admissible move's speed is at most
+    the smallest of three envelopes: the speed reached by full thrust from rest over x, the speed limit, and the
+    speed from which full reverse thrust stops the vehicle at ``(1 + overshoot) D`` (faster, and it overshoots).
+    The time to reach ``(1 - band) D`` is the integral of ``dx / z'``, so it is shortest for the move that rides the
+    envelope, the minimum-time move to ``(1 + overshoot) D``.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> from rovlib.optimal import settling_bound
+    >>> round(settling_bound(rl.NEROV, 8.0), 2), round(rl.minimum_time(rl.NEROV, 8.0).duration, 2)
+    (19.65, 21.13)
+    """
+    a = get_vehicle(vehicle)
+    distance = positive("distance", distance, "m")
+    overshoot = nonnegative("overshoot", overshoot, "fraction of distance")
+    band = fraction("band", band, "fraction of distance")
+    move = minimum_time(a, (1.0 + overshoot) * distance)
+    target = (1.0 - band) * distance
+    return float(brentq(lambda t: move._point(t)[0] - target, 0.0, move.duration, xtol=1e-12,
+                        rtol=4 * np.finfo(float).eps, maxiter=500))
 
 
 @dataclass(frozen=True)

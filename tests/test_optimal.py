@@ -164,3 +164,77 @@ def test_bad_vehicle_and_intervals_are_refused():
         rl.minimum_time("ALVIN", 8.0)
     with pytest.raises(ValueError, match="intervals"):
         direct_transcription(rl.SIRI, 8.0, intervals=3)
+
+
+def _oracle_settling_bound(vehicle, distance, overshoot, band):
+    """Full thrust until the speed limit (if it is reached), a cruise there of length tau, then full reverse thrust
+    until the vehicle stops; tau (or, without a cruise, the switch time) found by brentq so that it stops at
+    (1 + overshoot) D, and the time read where the depth passes (1 - band) D. DOP853 at rtol 1e-12, with events."""
+    from scipy.optimize import brentq
+
+    m, c, u, w_max = vehicle.mass, vehicle.drag, vehicle.thrust_max, vehicle.speed_max
+    stop_at, enter_at = (1 + overshoot) * distance, (1 - band) * distance
+    tight = {"method": "DOP853", "rtol": 1e-12, "atol": 1e-13, "dense_output": True}
+
+    def arc(thrust, state, t0, span, events=None):
+        return solve_ivp(lambda t, y: [y[1], (thrust - c * y[1] * abs(y[1])) / m], (t0, t0 + span), state,
+                         events=events, **tight)
+
+    def at_speed_limit(t, y):
+        return y[1] - w_max
+    at_speed_limit.terminal = True
+
+    def stopped(t, y):
+        return y[1]
+    stopped.terminal, stopped.direction = True, -1
+
+    def run(switch):
+        """The three arcs for a switch parameter: cruise length if the limit is reached, else the switch time."""
+        if cruise:
+            up = arc(u, [0.0, 0.0], 0.0, 1e4, [at_speed_limit])
+            t1, y1 = up.t_events[0][0], up.y_events[0][0]
+            flat = arc(c * w_max**2, y1, t1, switch)
+            pieces = [up, flat]
+        else:
+            up = arc(u, [0.0, 0.0], 0.0, switch)
+            pieces = [up]
+        last = pieces[-1]
+        down = arc(-u, last.y[:, -1], last.t[-1], 1e4, [stopped])
+        return [*pieces, down]
+
+    probe = arc(u, [0.0, 0.0], 0.0, 1e4, [at_speed_limit])
+    cruise = len(probe.t_events[0]) > 0
+    high = 2 * distance / w_max if cruise else 2 * distance * 50
+    switch = brentq(lambda s: run(s)[-1].y[0, -1] - stop_at, 1e-6, high, xtol=1e-13)
+    for piece in run(switch):
+        if piece.y[0, -1] >= enter_at:
+            return brentq(lambda t: piece.sol(t)[0] - enter_at, piece.t[0], piece.t[-1], xtol=1e-12)
+    raise AssertionError("the move never entered the band")
+
+
+@pytest.mark.parametrize("plant", [rl.mismatched_plant(rl.NEROV, 1.2, 1.3), rl.mismatched_plant(rl.NEROV, 1.2, 1.5),
+                                   rl.SIRI, rl.RRC], ids=["NEROV heavy", "NEROV heavy 1.5", "SIRI", "RRC"])
+def test_settling_bound_against_a_simulated_envelope_move(plant):
+    from rovlib.optimal import settling_bound
+
+    expected = _oracle_settling_bound(plant, 8.0, 0.01, 0.02)
+    assert settling_bound(plant, 8.0) == pytest.approx(expected, abs=1e-6)
+    assert settling_bound(plant, 8.0) < rl.minimum_time(plant, 8.0).duration
+
+
+def test_settling_bound_is_never_beaten_by_a_fast_closed_loop():
+    # The fastest nominal 2-DOF design settles after the bound, not before (its response is admissible).
+    from rovlib.optimal import settling_bound
+
+    for vehicle in rl.VEHICLES.values():
+        design = rl.fastest_design(vehicle)
+        assert design.metrics[0].settling_time >= settling_bound(vehicle, 8.0) - 0.05
+
+
+def test_settling_bound_rejects_bad_fractions():
+    from rovlib.optimal import settling_bound
+
+    with pytest.raises(ValueError, match="band must be a finite number in \\(0, 1\\)"):
+        settling_bound(rl.SIRI, 8.0, band=1.0)
+    with pytest.raises(ValueError, match="overshoot must be a finite number >= 0"):
+        settling_bound(rl.SIRI, 8.0, overshoot=-0.01)
