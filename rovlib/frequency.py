@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+from scipy.optimize import brentq
 
 from .laws import PID, StateFeedback
 from .vehicles import Vehicle
@@ -207,7 +208,8 @@ class Margins:
     complementary_peak : float
         ``Mt = max |T(jw)|``.
     bandwidth : float
-        Frequency where ``|T|`` first falls below ``1/sqrt(2)`` [rad/s].
+        Frequency where ``|T|`` first falls to ``1/sqrt(2)`` [rad/s], found by root-finding between the two grid
+        frequencies that bracket it.
     """
 
     gain_margin: float
@@ -262,7 +264,13 @@ def margins(loop: control.TransferFunction, omega=None) -> Margins:
     s_mag = np.abs(S(1j * omega))
     t_mag = np.abs(T(1j * omega))
     below = np.flatnonzero(t_mag < 1 / math.sqrt(2))
-    bandwidth = float(omega[below[0]]) if below.size else math.nan
+    bandwidth = math.nan
+    if below.size and below[0] > 0:
+        k = below[0]
+        bandwidth = float(brentq(lambda w: abs(T(1j * w)) - 1 / math.sqrt(2), omega[k - 1], omega[k], xtol=1e-14,
+                                 rtol=1e-12))
+    elif below.size:
+        bandwidth = float(omega[0])
     dm = float(dm)
     low_high = ((1 - dm / 2) / (1 + dm / 2), (1 + dm / 2) / (1 - dm / 2)) if dm < 2 else (0.0, math.inf)
     return Margins(

@@ -20,9 +20,11 @@ if TYPE_CHECKING:
     from .designs import ZieglerNichols
     from .metrics import StepMetrics
     from .simulation import Response
+    from .twodof import TwoDofDesign
 
 __all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
-           "plot_poles", "plot_block_diagram", "plot_open_loop", "plot_metric_sweep", "plot_tracking"]
+           "plot_poles", "plot_block_diagram", "plot_open_loop", "plot_metric_sweep", "plot_tracking",
+           "plot_margin_frontier"]
 
 COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
 """Okabe-Ito colours, blue first."""
@@ -481,6 +483,63 @@ def plot_tracking(responses: dict, *, title: str | None = None):
     axes[0, 0].set_ylabel("depth z [m]")
     axes[1, 0].set_ylabel("thrust u [N]")
     axes[0, 0].legend(loc="lower right", fontsize=7)
+    if title:
+        fig.suptitle(title, fontsize=11)
+    return fig
+
+
+def plot_margin_frontier(frontier: Sequence[TwoDofDesign], *, best: TwoDofDesign | None = None,
+                         search_cap: float | None = None, title: str | None = None):
+    """Plot the frontier of feasible 2-DOF margins and the worst settling ratio along it.
+
+    Parameters
+    ----------
+    frontier : sequence of TwoDofDesign
+        The designs of `rovlib.margin_frontier` (or any designs), one per thrust margin.
+    best : TwoDofDesign, optional
+        A design to mark in both panels (e.g. `rovlib.fastest_design`'s).
+    search_cap : float, optional
+        Largest thrust margin the search tried, drawn as a vertical line.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Left: the smallest feasible speed margin against the thrust margin, the feasible region (above) shaded.
+        Right: the worst ``t_s / T_min`` of those designs against the thrust margin.
+
+    Raises
+    ------
+    ValueError
+        If `frontier` is empty.
+    """
+    if not frontier:
+        raise ValueError("frontier must be a non-empty sequence of TwoDofDesign")
+    thrust = np.array([d.thrust_margin for d in frontier])
+    speed = np.array([d.speed_margin for d in frontier])
+    ratio = np.array([np.nan if d.settling_ratio is None else d.settling_ratio for d in frontier])
+    fig, (ax_m, ax_r) = _subplots(1, 2, sharex=True, figsize=(7.5, 3.4))
+    top = max(float(speed.max()) * 1.4, float(speed.max()) + 0.02)
+    ax_m.fill_between(thrust, speed, top, step="mid", color=COLORS[2], alpha=0.15, linewidth=0,
+                      label="feasible: every plant meets the spec")
+    ax_m.plot(thrust, speed, marker="o", markersize=4, color=COLORS[0], drawstyle="steps-mid",
+              label="smallest feasible speed margin")
+    ax_r.plot(thrust, ratio, marker="o", markersize=4, color=COLORS[0], label="worst t_s / T_min on the frontier")
+    if best is not None:
+        for ax, y in ((ax_m, best.speed_margin), (ax_r, best.settling_ratio)):
+            ax.plot([best.thrust_margin], [y], marker="*", markersize=13, color=COLORS[1], linestyle="none",
+                    label="fastest design")
+    if search_cap is not None:
+        for ax in (ax_m, ax_r):
+            ax.axvline(search_cap, **LIMIT, label="end of the search")
+    ax_m.set_ylim(0.0, top)
+    ax_m.set_xlabel("thrust margin")
+    ax_m.set_ylabel("speed margin")
+    ax_r.set_xlabel("thrust margin")
+    ax_r.set_ylabel("worst t_s / T_min")
+    ax_m.legend(loc="upper right", fontsize=7)
+    ax_r.legend(loc="upper right", fontsize=7)
     if title:
         fig.suptitle(title, fontsize=11)
     return fig

@@ -65,7 +65,8 @@ class Table:
     headers : sequence of str
         Column headers.
     rows : sequence of sequence
-        Cell values; numbers are formatted with `formats`, None shows as an em dash, anything else with `str`.
+        Cell values; numbers are formatted with `formats`, None and NaN (a missing value) show as an em dash,
+        anything else with `str`.
     formats : sequence of str, optional
         A format spec per column (``".3g"``, ``".1f"``, ``""``); default ``".4g"`` for numbers.
     caption : str, optional
@@ -118,7 +119,7 @@ class Table:
 
 
 def _format(value, spec: str) -> str:
-    if value is None:
+    if value is None or (isinstance(value, (float, np.floating)) and math.isnan(value)):
         return "—"
     if isinstance(value, bool):
         return "yes" if value else "no"

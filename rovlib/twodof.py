@@ -24,7 +24,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ._validate import boolean, number, positive
+from ._validate import boolean, fraction, number, positive
 from .laws import PID, Controller
 from .metrics import StepMetrics, step_metrics
 from .optimal import MinimumTimeMove, minimum_time
@@ -216,6 +216,20 @@ class TwoDofDesign:
         worst = self.worst_settling_time
         return None if worst is None else worst / self.minimum_time
 
+    @property
+    def nominal_metrics(self) -> StepMetrics:
+        """Step metrics of the run on the nominal plant, the one with the model's own mass and drag."""
+        for plant, metrics in zip(self.plants, self.metrics):
+            if (plant.mass, plant.drag) == (self.vehicle.mass, self.vehicle.drag):
+                return metrics
+        raise ValueError(f"the design's plants do not include the nominal plant {self.vehicle.name}")
+
+    @property
+    def nominal_settling_ratio(self) -> float | None:
+        """Settling time on the nominal plant over `minimum_time`; None if that run has not settled."""
+        settling = self.nominal_metrics.settling_time
+        return None if settling is None else settling / self.minimum_time
+
 
 def _reference(move: MinimumTimeMove) -> Reference:
     return move.as_reference()
@@ -311,9 +325,10 @@ def _extreme_plants(vehicle: Vehicle, robust: bool) -> list[Vehicle]:
 
 
 @lru_cache(maxsize=64)
-def _frontier(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> tuple[TwoDofDesign, ...]:
+def _frontier(vehicle: Vehicle, distance: float, robust: bool, lam: float, max_thrust: float = _MAX_MARGIN
+              ) -> tuple[TwoDofDesign, ...]:
     top = int(round(_MAX_SPEED_MARGIN / MARGIN_STEP))
-    last = int(round(_MAX_MARGIN / MARGIN_STEP))
+    last = int(round(max_thrust / MARGIN_STEP))
     plants, controller = _extreme_plants(vehicle, robust), _controller(vehicle, lam)
     everything = mismatched_plants(vehicle) if robust else (vehicle,)
     t_min = minimum_time(vehicle, distance).duration
@@ -374,7 +389,7 @@ def _frontier(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> tu
 
 
 def margin_frontier(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bool = False,
-                    lam: float = LAM) -> tuple[TwoDofDesign, ...]:
+                    lam: float = LAM, max_thrust_margin: float = MAX_THRUST_MARGIN) -> tuple[TwoDofDesign, ...]:
     """For each thrust margin, the feasible 2-DOF design with the smallest speed margin.
 
     Parameters
@@ -387,18 +402,21 @@ def margin_frontier(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bo
         Check the nine `mismatched_plants` (True) or only the nominal plant (default).
     lam : float, optional
         FLC gain > 0 [1/s]; default `LAM`.
+    max_thrust_margin : float, optional
+        Largest thrust margin tried, a fraction in (0, 1); default `MAX_THRUST_MARGIN` (50 %).
 
     Returns
     -------
     tuple of TwoDofDesign
         Feasible designs in order of increasing thrust margin, each with the smallest feasible speed margin on the
-        grid of `MARGIN_STEP`: every 5 % from 0 to 50 %, and every `MARGIN_STEP` around the fastest of those.
-        Thrust margins with no feasible speed margin up to 50 % are left out.
+        grid of `MARGIN_STEP`: every 5 % from 0 to `max_thrust_margin`, and every `MARGIN_STEP` around the fastest
+        of those (not beyond `max_thrust_margin`). Thrust margins with no feasible speed margin up to
+        `MAX_SPEED_MARGIN` are left out.
 
     Raises
     ------
     ValueError
-        If `distance` or `lam` is not > 0.
+        If `distance` or `lam` is not > 0, or `max_thrust_margin` is not in (0, 1).
     TypeError
         If `robust` is not a bool.
 
@@ -412,11 +430,12 @@ def margin_frontier(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bo
     vehicle = get_vehicle(vehicle)
     distance = positive("distance", distance, "m")
     lam = positive("lam", lam, "1/s")
-    return _frontier(vehicle, distance, boolean("robust", robust), lam)
+    max_thrust = fraction("max_thrust_margin", max_thrust_margin)
+    return _frontier(vehicle, distance, boolean("robust", robust), lam, max_thrust)
 
 
 def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bool = False,
-                   lam: float = LAM) -> TwoDofDesign:
+                   lam: float = LAM, max_thrust_margin: float = MAX_THRUST_MARGIN) -> TwoDofDesign:
     """The fastest 2-DOF design that meets the paper's specification, with its margins found by computation.
 
     Parameters
@@ -430,6 +449,8 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
         times the model's, true drag 0.7, 1.0 and 1.3 times); default False (the nominal plant).
     lam : float, optional
         FLC gain > 0 [1/s]; default `LAM`.
+    max_thrust_margin : float, optional
+        Largest thrust margin the search tries, a fraction in (0, 1); default `MAX_THRUST_MARGIN` (50 %).
 
     Returns
     -------
@@ -440,7 +461,8 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
     Raises
     ------
     ValueError
-        If `distance` or `lam` is not > 0, or no margins up to 50 % give a feasible design.
+        If `distance` or `lam` is not > 0, `max_thrust_margin` is not in (0, 1), or no margins up to
+        `max_thrust_margin` (thrust) and `MAX_SPEED_MARGIN` (speed) give a feasible design.
     TypeError
         If `robust` is not a bool.
 
@@ -461,19 +483,21 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
     vehicle = get_vehicle(vehicle)
     distance = positive("distance", distance, "m")
     lam = positive("lam", lam, "1/s")
-    return _fastest(vehicle, distance, boolean("robust", robust), lam)
+    max_thrust = fraction("max_thrust_margin", max_thrust_margin)
+    return _fastest(vehicle, distance, boolean("robust", robust), lam, max_thrust)
 
 
 @lru_cache(maxsize=64)
-def _fastest(vehicle: Vehicle, distance: float, robust: bool, lam: float) -> TwoDofDesign:
-    frontier = sorted(_frontier(vehicle, distance, robust, lam),
+def _fastest(vehicle: Vehicle, distance: float, robust: bool, lam: float, max_thrust: float = _MAX_MARGIN
+             ) -> TwoDofDesign:
+    frontier = sorted(_frontier(vehicle, distance, robust, lam, max_thrust),
                       key=lambda d: (d.settling_ratio, d.thrust_margin + d.speed_margin))
     for candidate in frontier:
         design = two_dof_design(vehicle, distance, thrust_margin=candidate.thrust_margin,
                                 speed_margin=candidate.speed_margin, lam=lam, robust=robust)
         if design.feasible:
             return design
-    raise ValueError(f"no margins (thrust up to {_MAX_MARGIN:.0%}, speed up to {_MAX_SPEED_MARGIN:.0%}) make the "
+    raise ValueError(f"no margins (thrust up to {max_thrust:.0%}, speed up to {_MAX_SPEED_MARGIN:.0%}) make the "
                      f"2-DOF design meet the specification for {vehicle.name} at lam = {lam:g} 1/s")
 
 

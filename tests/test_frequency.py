@@ -109,3 +109,10 @@ def test_rejects_bad_input():
         margins(control.tf([1.0], [1.0, -1.0, -2.0]))
     with pytest.raises(ValueError, match="SISO"):
         margins(np.ones(3))
+
+
+def test_bandwidth_of_the_flc_alone_is_exact():
+    # T = (2 lam s + lam^2) / (s + lam)^2: |T(j w)|^2 = 1/2 at (w / lam)^2 = 3 + sqrt(10).
+    controller = rl.book_designs(rl.SIRI)["FLC"]
+    found = margins(loop_transfer(controller)).bandwidth
+    assert found == pytest.approx(controller.lam * math.sqrt(3 + math.sqrt(10)), rel=1e-9)

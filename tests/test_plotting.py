@@ -159,3 +159,24 @@ def test_block_diagram_labels_every_signal():
     fig = plotting.plot_block_diagram()
     texts = {text.get_text() for text in fig.axes[0].texts}
     assert {"r", "v", "u", "z", "$u_{FL}$", "+"} <= texts
+
+
+def test_plot_margin_frontier_draws_the_margins_and_ratios_it_is_given():
+    from types import SimpleNamespace
+
+    designs = [SimpleNamespace(thrust_margin=t, speed_margin=s, settling_ratio=r)
+               for t, s, r in ((0.0, 0.11, 1.08), (0.25, 0.09, 1.07), (0.5, 0.05, 1.05))]
+    fig = plotting.plot_margin_frontier(designs, best=designs[2], search_cap=0.5, title="t")
+    left, right = fig.axes
+    frontier = [line for line in left.lines if line.get_label() == "smallest feasible speed margin"][0]
+    np.testing.assert_array_equal(frontier.get_xdata(), [0.0, 0.25, 0.5])
+    np.testing.assert_array_equal(frontier.get_ydata(), [0.11, 0.09, 0.05])
+    ratios = [line for line in right.lines if line.get_label().startswith("worst")][0]
+    np.testing.assert_array_equal(ratios.get_ydata(), [1.08, 1.07, 1.05])
+    star = [line for line in right.lines if line.get_label() == "fastest design"][0]
+    assert (star.get_xdata()[0], star.get_ydata()[0]) == (0.5, 1.05)
+    cap = [line for line in left.lines if line.get_label() == "end of the search"][0]
+    assert cap.get_xdata()[0] == 0.5
+    plt.close(fig)
+    with pytest.raises(ValueError, match="frontier must be a non-empty"):
+        plotting.plot_margin_frontier([])

@@ -227,3 +227,8 @@ def test_design_results_table_shows_each_simulated_design_with_its_limits():
     assert pp[4] == bool(np.all(np.linalg.eigvals(system.A - system.B @ K[np.newaxis, :]).real < 0))
     with pytest.raises(ValueError, match="one entry per result"):
         tables.design_results_table(results, printed_settling=[1.0])
+
+
+def test_a_missing_value_shows_as_a_dash_whether_none_or_nan():
+    table = Table(("a", "b", "c"), [(None, math.nan, np.float64("nan"))], (".1f", ".1f", ".1f"))
+    assert table.cells() == [["—", "—", "—"]]

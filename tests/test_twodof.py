@@ -151,3 +151,18 @@ def test_bad_fastest_design_input_is_refused():
         rl.fastest_design(rl.SIRI, robust="yes")
     with pytest.raises(ValueError, match="mass_factors"):
         rl.mismatched_plants(rl.SIRI, mass_factors=(0.0,))
+
+
+def test_a_design_knows_its_nominal_plant_run():
+    design = twodof.two_dof_design(rl.SIRI, thrust_margin=0.3, speed_margin=0.1, robust=True)
+    direct = rl.step_metrics(rl.simulate(rl.SIRI, design.controller, design.reference, design.t_final))
+    assert design.nominal_metrics.settling_time == pytest.approx(direct.settling_time)
+    assert design.nominal_metrics.peak_speed == pytest.approx(direct.peak_speed, rel=1e-9)
+    assert design.nominal_settling_ratio == pytest.approx(direct.settling_time / design.minimum_time)
+
+
+def test_the_margin_search_stops_where_it_is_told():
+    frontier = rl.margin_frontier(rl.SIRI, max_thrust_margin=0.2)
+    assert frontier and max(d.thrust_margin for d in frontier) <= 0.2 + 1e-12
+    with pytest.raises(ValueError, match="max_thrust_margin must be a finite number in \\(0, 1\\)"):
+        rl.margin_frontier(rl.SIRI, max_thrust_margin=1.0)
