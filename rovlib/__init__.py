@@ -20,6 +20,7 @@ The companion library of the book. Data flows one way; each arrow is an import::
 """
 
 from .batch import BatchMetrics, BatchResponse, simulate_batch
+from .cycles import LateSpread, MeasuredCycle, late_spread, limit_cycle
 from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_weights, closed_loop_transfer,
                       error_model, flc_step_limits, lqr, pole_placement, ziegler_nichols)
 from .laws import PID, Controller, LawCoefficients, OpenLoop, StateFeedback
@@ -42,6 +43,7 @@ __all__ = [
     "bryson_weights", "FLCStepLimits", "flc_step_limits", "closed_loop_transfer",
     "Response", "simulate", "BatchMetrics", "BatchResponse", "simulate_batch",
     "StepMetrics", "step_metrics", "critically_damped_settling_time",
+    "LateSpread", "late_spread", "MeasuredCycle", "limit_cycle",
     "Specification", "PAPER_SPECIFICATION",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",
     "MinimumTimeMove", "minimum_time",
