@@ -3,7 +3,8 @@
 `rovlib.simulate` with a `sample_time` runs the book's controllers as a real vehicle would: the controller samples,
 computes a thrust and holds it until the next sample. Linearized at rest (the drag has zero slope there) that loop
 is a linear recursion on ``x = [z - r, z', int(r - z) dt]``; `sampled_loop` builds its matrix and
-`largest_sample_time` finds where it stops being stable.
+`largest_sample_time` finds where it stops being stable. `sampled_loop_with_lag` and `largest_sample_time_with_lag`
+do the same with a first-order thruster lag in the loop (the thrust becomes a fourth state).
 
 The thruster is not ideal either: `simulate_thruster` adds a first-order lag and a deadband between the command and
 the thrust, and `predict_limit_cycle` predicts the oscillation they cause by harmonic balance with the describing
@@ -21,6 +22,7 @@ from dataclasses import dataclass, fields
 
 import control
 import numpy as np
+from scipy.linalg import expm
 from scipy.optimize import brentq
 
 from ._validate import nonnegative, positive
@@ -29,7 +31,8 @@ from .references import Reference, step
 from .simulation import Response, _heave_step
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["sampled_loop", "largest_sample_time", "SpeedFilter", "speed_filter", "simulate_estimated",
+__all__ = ["sampled_loop", "largest_sample_time", "sampled_loop_with_lag", "largest_sample_time_with_lag",
+           "SpeedFilter", "speed_filter", "simulate_estimated",
            "deadband_describing_function", "LimitCycle", "predict_limit_cycle", "simulate_thruster"]
 
 
@@ -106,6 +109,11 @@ def largest_sample_time(controller: Controller, plant: Vehicle | None = None, *,
         A = sampled_loop(controller, plant, sample_time=T)[:states, :states]
         return float(np.max(np.abs(np.linalg.eigvals(A))))
 
+    return _stability_limit(radius, upper)
+
+
+def _stability_limit(radius, upper: float) -> float:
+    """The smallest sample time in [1e-4, upper] s where ``radius(T)`` reaches 1 (bisection to 1e-9), or `upper`."""
     grid = np.geomspace(1e-4, upper, 400)
     stable = np.array([radius(T) < 1.0 for T in grid])
     if not stable[0]:
@@ -118,6 +126,99 @@ def largest_sample_time(controller: Controller, plant: Vehicle | None = None, *,
         middle = 0.5 * (low + high)
         low, high = (middle, high) if radius(middle) < 1.0 else (low, middle)
     return float(high)
+
+
+def sampled_loop_with_lag(controller: Controller, plant: Vehicle | None = None, *, sample_time: float,
+                          lag: float) -> np.ndarray:
+    """Matrix of the sampled closed loop through a lagging thruster, linearized at rest: ``x[k+1] = A x[k]``.
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller (its `law`).
+    plant : Vehicle, optional
+        The true plant (only its mass enters); default the controller's model.
+    sample_time : float
+        Sample time T > 0 [s]; the command is held in between (zero-order hold).
+    lag : float
+        Time constant of the thruster, > 0 [s]: the thrust follows the held command with ``lag u' = u_cmd - u``.
+
+    Returns
+    -------
+    ndarray, shape (4, 4)
+        On ``x = [z - r, z', int(r - z) dt, u]``: the plant ``m z'' = u`` and the lag advanced exactly over T
+        (matrix exponential) under the held command ``u_cmd = -k_error x0 - k_speed x1 + k_integral x2``, the
+        integral by forward Euler, as `simulate_thruster` does without a deadband.
+
+    Raises
+    ------
+    TypeError
+        If `controller` is not a Controller.
+    ValueError
+        If `sample_time` or `lag` is not > 0.
+
+    See Also
+    --------
+    sampled_loop : the same loop with a thruster that follows at once (the limit ``lag -> 0``).
+    """
+    law = _law(controller)
+    plant = controller.model if plant is None else get_vehicle(plant)
+    T = positive("sample_time", sample_time, "s")
+    lag = positive("lag", lag, "s")
+    m = plant.mass
+    continuous = np.zeros((5, 5))                    # [z - r, z', integral, u | u_cmd]
+    continuous[0, 1], continuous[1, 3], continuous[3, 3], continuous[3, 4] = 1.0, 1.0 / m, -1.0 / lag, 1.0 / lag
+    exact = expm(continuous * T)
+    phi, gamma = exact[:4, :4].copy(), exact[:4, 4]
+    phi[2, 0] -= T                                   # the integral of r - z over the hold, by forward Euler
+    gain = np.array([-law.k_error, -law.k_speed, law.k_integral, 0.0])
+    return phi + np.outer(gamma, gain)
+
+
+def largest_sample_time_with_lag(controller: Controller, plant: Vehicle | None = None, *, lag: float,
+                                 upper: float = 10.0) -> float:
+    """The sample time at which the sampled loop through a lagging thruster loses stability [s].
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller.
+    plant : Vehicle, optional
+        The true plant; default the controller's model.
+    lag : float
+        Thruster time constant, > 0 [s].
+    upper : float, optional
+        Largest sample time searched, > 0 [s]; default 10.
+
+    Returns
+    -------
+    float
+        The smallest T at which the spectral radius of `sampled_loop_with_lag` reaches 1 (to 1e-9 relative), or
+        `upper` if it stays below 1 up to there. Without integral action the integral state is left out, as in
+        `largest_sample_time`.
+
+    Raises
+    ------
+    ValueError
+        If the loop is unstable for every T (the continuous loop with the lag is itself unstable), or `lag` or
+        `upper` is not > 0.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> fast = rl.Controller(rl.SIRI, 0.1, rl.pole_placement(rl.SIRI, 0.1, [-0.625, -0.675, -38.2]))
+    >>> round(largest_sample_time(fast), 4), round(largest_sample_time_with_lag(fast, lag=0.1), 4)
+    (0.0506, 0.0472)
+    """
+    upper = positive("upper", upper, "s")
+    lag = positive("lag", lag, "s")
+    states = [0, 1, 2, 3] if _law(controller).k_integral != 0 else [0, 1, 3]
+
+    def radius(T):
+        A = sampled_loop_with_lag(controller, plant, sample_time=T, lag=lag)[np.ix_(states, states)]
+        return float(np.max(np.abs(np.linalg.eigvals(A))))
+
+    return _stability_limit(radius, upper)
 
 
 @dataclass(frozen=True)
