@@ -22,7 +22,6 @@ from dataclasses import dataclass, fields
 
 import control
 import numpy as np
-from scipy.linalg import expm
 from scipy.optimize import brentq
 
 from ._validate import nonnegative, positive
@@ -147,7 +146,7 @@ def sampled_loop_with_lag(controller: Controller, plant: Vehicle | None = None, 
     -------
     ndarray, shape (4, 4)
         On ``x = [z - r, z', int(r - z) dt, u]``: the plant ``m z'' = u`` and the lag advanced exactly over T
-        (matrix exponential) under the held command ``u_cmd = -k_error x0 - k_speed x1 + k_integral x2``, the
+        (in closed form) under the held command ``u_cmd = -k_error x0 - k_speed x1 + k_integral x2``, the
         integral by forward Euler, as `simulate_thruster` does without a deadband.
 
     Raises
@@ -165,12 +164,16 @@ def sampled_loop_with_lag(controller: Controller, plant: Vehicle | None = None, 
     plant = controller.model if plant is None else get_vehicle(plant)
     T = positive("sample_time", sample_time, "s")
     lag = positive("lag", lag, "s")
-    m = plant.mass
-    continuous = np.zeros((5, 5))                    # [z - r, z', integral, u | u_cmd]
-    continuous[0, 1], continuous[1, 3], continuous[3, 3], continuous[3, 4] = 1.0, 1.0 / m, -1.0 / lag, 1.0 / lag
-    exact = expm(continuous * T)
-    phi, gamma = exact[:4, :4].copy(), exact[:4, 4]
-    phi[2, 0] -= T                                   # the integral of r - z over the hold, by forward Euler
+    m, x = plant.mass, T / lag
+    decay = math.exp(-x)
+    # Over the hold the thrust is u_cmd + (u0 - u_cmd) exp(-t/lag); integrated once and twice:
+    once = -lag * math.expm1(-x)                                                  # lag (1 - exp(-T/lag))
+    twice = lag * (x * x / 2 - x**3 / 6 + x**4 / 24) if x < 1e-3 else T + lag * math.expm1(-x)
+    phi = np.array([[1.0, T, 0.0, lag * twice / m],
+                    [0.0, 1.0, 0.0, once / m],
+                    [-T, 0.0, 1.0, 0.0],                     # the integral of r - z over the hold, forward Euler
+                    [0.0, 0.0, 0.0, decay]])
+    gamma = np.array([(T * T / 2 - lag * twice) / m, (T - once) / m, 0.0, 1.0 - decay])
     gain = np.array([-law.k_error, -law.k_speed, law.k_integral, 0.0])
     return phi + np.outer(gamma, gain)
 

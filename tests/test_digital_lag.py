@@ -13,9 +13,10 @@ def paper_poles():
     return rl.Controller(rl.SIRI, 0.1, rl.pole_placement(rl.SIRI, 0.1, [-0.625, -0.675, -38.2]))
 
 
-def test_matrix_matches_c2d_of_plant_and_lag():
+@pytest.mark.parametrize("T, lag", [(0.03, 0.2), (2e-4, 1.0), (0.5, 0.05)])
+def test_matrix_matches_c2d_of_plant_and_lag(T, lag):
     # Oracle: control.c2d (zero-order hold) of [z, z', u] with m z'' = u, lag u' = u_cmd - u.
-    controller, T, lag = paper_poles(), 0.03, 0.2
+    controller = paper_poles()
     law, m = controller.law, controller.model.mass
     plant = control.c2d(control.ss([[0, 1, 0], [0, 0, 1 / m], [0, 0, -1 / lag]], [[0], [0], [1 / lag]],
                                    np.eye(3), 0), T, method="zoh")
