@@ -79,6 +79,18 @@ def format_value(value: Any, spec: str = "") -> str:
     return fmt(float(value), spec)
 
 
+def _glue(name: str, text: str) -> None:
+    """Glue `text` under `name` with myst-nb, if it is installed.
+
+    Without myst-nb (rovlib installed alone, Colab) there is no book to glue for: the text stays in the `Prose`.
+    """
+    try:
+        from myst_nb import glue  # a dependency of the book, not of rovlib
+    except ImportError:
+        return
+    glue(name, text, display=False)
+
+
 class Prose:
     """The texts of the numbers one chapter states, by name.
 
@@ -90,7 +102,8 @@ class Prose:
     ----------
     glue : bool, optional
         Whether each text is also glued with myst-nb (default True, as the chapters do; False outside a
-        notebook, for instance in a doctest).
+        notebook, for instance in a doctest). Where myst-nb is not installed, nothing is glued and the texts are
+        kept all the same.
 
     Examples
     --------
@@ -115,9 +128,7 @@ class Prose:
         text = format_value(value, spec)
         self._texts[name] = text
         if self._glue:
-            from myst_nb import glue  # a dependency of the book, not of rovlib
-
-            glue(name, text, display=False)
+            _glue(name, text)
 
     def __getattr__(self, name: str) -> str:
         texts = object.__getattribute__(self, "_texts")
