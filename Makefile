@@ -19,7 +19,7 @@ WM := node_modules/@jupyter-widgets/html-manager
 # Without npm there is nothing to vendor: the build falls back to the CDN defaults and says so in one line.
 VENDOR_DEP := $(if $(shell command -v npm),$(VENDOR_STAMP))
 
-.PHONY: book test test-browser lab notebooks bench clean student test-student pdf
+.PHONY: book test test-browser test-install lab notebooks bench clean student test-student pdf tex-check tex-packages
 
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -65,6 +65,14 @@ test: $(STAMP) $(HTML)
 test-browser: $(STAMP) $(HTML)
 	$(BIN)/pytest tests/browser
 
+## make test-install: the doors a reader uses, each in a fresh throwaway venv (a few minutes; CI runs it): every chapter
+## with only `pip install .`, a chapter as Colab opens it, and repo2docker's dry run of binder/ (tests/test_install.py,
+## tests/test_binder.py)
+test-install: $(STAMP)
+	@set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
+	  $(PYTHON) -m venv "$$tmp/r2d"; "$$tmp/r2d/bin/pip" install --quiet --disable-pip-version-check jupyter-repo2docker; \
+	  ROVLIB_INSTALL_TESTS=1 REPO2DOCKER="$$tmp/r2d/bin/repo2docker" $(BIN)/pytest tests/test_install.py tests/test_binder.py
+
 ## make lab: open the notebooks live in JupyterLab (jupyterlab-myst renders their prose as the book does)
 lab: $(STAMP)
 	$(BIN)/jupyter lab notebooks
@@ -81,18 +89,21 @@ bench: $(STAMP) $(HTML)
 	$(BIN)/python bench/labs.py
 	$(BIN)/python bench/weblab.py
 
-# --- Editions: the student edition (no solutions) and the PDF (branch i12) -----------------------------------------
+# --- Editions: the student edition (no solutions) and the PDF ------------------------------------------------------
 STUDENT_CONFIG := _config-student.yml
 STUDENT_HTML := _build/student/html
 PDF := _build/latex/book.pdf
 
-# _config-student.yml is _config.yml with sphinx-exercise's hide_solutions true and html_copy_source false (the copied
-# sources hold the solutions), nothing else; it is committed so that plain `jupyter-book build` can use it.
+# _config-student.yml is _config.yml with sphinx-exercise's hide_solutions true, html_copy_source false (the copied
+# sources hold the solutions) and the theme's download buttons off (they would offer those sources), nothing else; it
+# is committed so that plain `jupyter-book build` can use it.
 $(STUDENT_CONFIG): _config.yml
 	sed -e '1i # GENERATED from _config.yml by `make student`: no solutions, no copied sources. Edit _config.yml.' \
 	  -e 's/^    hide_solutions: false$$/    hide_solutions: true/' \
-	  -e 's/^    html_copy_source: true$$/    html_copy_source: false/' _config.yml > $@
-	grep -q '^    hide_solutions: true$$' $@ && grep -q '^    html_copy_source: false$$' $@
+	  -e 's/^    html_copy_source: true$$/    html_copy_source: false/' \
+	  -e 's/^      use_download_button: true$$/      use_download_button: false/' _config.yml > $@
+	grep -q '^    hide_solutions: true$$' $@ && grep -q '^    html_copy_source: false$$' $@ \
+	  && grep -q '^      use_download_button: false$$' $@
 
 ## make student: the student edition, every solution left out of the HTML files, into _build/student/html
 student: $(STAMP) $(VENDOR_DEP) $(STUDENT_CONFIG)
@@ -104,11 +115,25 @@ student: $(STAMP) $(VENDOR_DEP) $(STUDENT_CONFIG)
 test-student: $(STAMP)
 	BOOK_HTML=$(STUDENT_HTML) $(BIN)/pytest tests/browser
 
-## make pdf: the whole book as one PDF, _build/latex/book.pdf (XeLaTeX; the TeX Live packages are in the README)
-pdf: $(STAMP)
-	$(BIN)/jupyter-book build . --builder pdflatex --all --warningiserror --keep-going
+# What `make pdf` needs besides the book's environment (Debian packages; .ci/run installs them when missing)
+TEX_PACKAGES := texlive-xetex texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended fonts-freefont-otf \
+	latexmk poppler-utils
+
+tex-packages:
+	@echo $(TEX_PACKAGES)
+
+tex-check:
+	@command -v xelatex >/dev/null 2>&1 && command -v latexmk >/dev/null 2>&1 || { \
+	  echo "make pdf needs XeLaTeX and latexmk, which are not installed. On Debian or Ubuntu:"; \
+	  echo "  sudo apt-get install --no-install-recommends $(TEX_PACKAGES)"; exit 1; }
+
+## make pdf: the whole book as one PDF, _build/latex/book.pdf (XeLaTeX: checked first, the packages are above). It
+## reuses the executed chapters of the HTML build (built first if stale; they share _build/.doctrees), so the
+## chapters run once for both.
+pdf: tex-check $(STAMP) $(HTML)
+	$(BIN)/jupyter-book build . --builder pdflatex --warningiserror --keep-going
 	test -s $(PDF)
-	@# the glued values this PDF shows, for tests/browser/test_pdf.py (the next HTML build re-executes the notebooks)
+	@# the glued values this PDF shows (those of the HTML build's execution), for tests/browser/test_pdf.py
 	rm -rf _build/latex/glue && mkdir -p _build/latex/glue
 	cd _build/jupyter_execute && find . -name '*.glue.json' -exec cp --parents {} ../latex/glue/ \;
 # --- end of the editions block --------------------------------------------------------------------------------------

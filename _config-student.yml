@@ -26,11 +26,13 @@ repository:
   path_to_book: .
   branch: main
 
-# Launch buttons open a chapter on a live kernel. An instructor sets jupyterhub_url to the course's own hub.
+# Launch buttons open a chapter on a live kernel: Binder builds binder/ (the pinned environment); Colab runs the
+# chapter's first cell, which installs rovlib from repository.url above (tools/colab_cell.py writes that cell).
+# A course sets jupyterhub_url to its own hub (with nbgitpuller; README: "Teaching with it"); empty, no hub button.
 launch_buttons:
   notebook_interface: jupyterlab
   binderhub_url: https://mybinder.org
-  jupyterhub_url: https://hub.example.edu
+  jupyterhub_url: ""
   colab_url: https://colab.research.google.com
 
 # The PDF (`make pdf`, `jupyter-book build . --builder pdflatex`; sphinx-jupyterbook-latex typesets it with XeLaTeX):
@@ -45,6 +47,9 @@ html:
   use_edit_page_button: false
 
 sphinx:
+  # config's dictionaries add to those Jupyter Book builds from this file (html_theme_options below adds to the
+  # theme options of html: and launch_buttons:) instead of replacing them
+  recursive_update: true
   # Offline: `make book` copies MathJax, require.js and the widget manager from the pinned npm packages into
   # _vendor/ (see the Makefile); the paths below are relative to _static/ in the built HTML. If _vendor/ is
   # incomplete (no npm), book/_ext/offline_assets.py restores the CDN defaults and says so in one line.
@@ -58,11 +63,14 @@ sphinx:
     - sphinx.ext.napoleon
     - sphinx_exercise
   config:
-    # Student edition: sphinx-exercise leaves every {solution} out of the built files, and no page source (which holds
-    # the solutions) is copied. _config-student.yml is this file with these two values flipped (make student
-    # regenerates it; tests/browser/test_editions.py checks that nothing else differs).
+    # Student edition: sphinx-exercise leaves every {solution} out of the built files, no page source (which holds
+    # the solutions) is copied and no page offers one for download. _config-student.yml is this file with these three
+    # values flipped (make student regenerates it; tests/browser/test_editions.py checks that nothing else differs).
     hide_solutions: true
     html_copy_source: false
+    # the theme's download buttons (.ipynb, .md: the copied sources); the student edition has no sources to offer
+    html_theme_options:
+      use_download_button: false
     html_static_path: [_vendor, book/_ext/static]
     html_css_files: [rov-book.css]
     # the browser asks every page for an icon; without one it logs a 404 in the console

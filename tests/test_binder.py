@@ -3,7 +3,7 @@
 repo2docker's own detection decides: its dry run (``repo2docker --no-build --debug``, no Docker needed) on a copy of
 the repository's files prints the Dockerfile, which must build the Python 3.11 environment and install
 ``binder/requirements.txt`` once the repository is in place; that file must ask pip for exactly ``environment.txt``
-(the pins, rovlib from the repository and jupyterlab-myst). The dry run needs repo2docker, which is not part of the
+(the pins, rovlib from the repository and jupyterlab-myst) and nbgitpuller (for a hub's launch button). The dry run needs repo2docker, which is not part of the
 book's environment: ``make test-install`` (run by CI) installs it into a throwaway venv and names it in
 ``REPO2DOCKER``. Without it the dry run skips, unless ``ROVLIB_INSTALL_TESTS`` is set, which makes the skip a failure.
 """
@@ -40,7 +40,7 @@ def test_binder_asks_for_python_3_11_and_exactly_the_pinned_environment():
     assert (BINDER / "runtime.txt").read_text(encoding="utf-8").strip() == "python-3.11"
     asked = requirements(BINDER / "requirements.txt")
     pinned = requirements(ROOT / "environment.txt")
-    assert asked == pinned
+    assert asked == pinned + ["nbgitpuller==1.3.0"], "environment.txt, and nbgitpuller for a hub's launch button"
     names = {re.split(r"[=<>!~ ]", line)[0].lower() for line in asked}
     assert {"jupyterlab", "jupyterlab-myst", "myst-nb", "ipywidgets", "-e"} <= names
     assert "-e ." in asked
