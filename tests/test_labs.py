@@ -27,7 +27,7 @@ from scipy.integrate import solve_ivp
 
 import rovlib as rl
 from rovlib import labs, twodof
-from rovlib.labs import readout, settings
+from rovlib.labs import controls, readout, settings
 from rovlib.labs.render import Renderer, encode_png
 
 BUILDERS = [labs.flc_lab, labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab]
@@ -482,3 +482,24 @@ def test_two_dof_figure_draws_both_runs_and_blits_like_a_full_redraw():
     assert np.mean(np.any(blitted != renderer.full_redraw(), axis=2)) < 0.005
     lines = renderer.figure.others[0]
     np.testing.assert_array_equal(lines[0].get_ydata(), lab.responses[1].z)
+
+
+@pytest.mark.parametrize("lab", [s for s in vars(settings).values() if isinstance(s, settings.LabSettings)],
+                         ids=lambda s: s.name)
+def test_every_label_fits_its_control(lab):
+    """Measured in DejaVu Sans (wider than JupyterLab's usual sans-serif fonts), each control's label fits the width
+    its style gives it, with half an em for the label's padding; a label sized to its text ("initial") fits by
+    construction, and a checkbox so labelled puts its label after the box (no indent)."""
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextPath
+
+    font = FontProperties(family="DejaVu Sans")
+    for name, widget in controls.controls(lab.parameters).items():
+        width = widget.style.description_width
+        if width == "initial":
+            assert not isinstance(widget, widgets.Checkbox) or widget.indent is False
+            continue
+        text = TextPath((0, 0), widget.description, size=1, prop=font).get_extents().width
+        assert text + 0.5 <= float(width.removesuffix("em")), f"{lab.name}: {name!r} label cut off"
+        if isinstance(widget, (widgets.FloatSlider, widgets.FloatLogSlider, widgets.SelectionSlider)):
+            assert float(widget.layout.width.removesuffix("em")) - float(width.removesuffix("em")) >= 20
