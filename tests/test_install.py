@@ -63,7 +63,8 @@ with client.setup_kernel():
     probe = nbformat.v4.new_code_cell(
         "import importlib.util, sys, rovlib\\n"
         "print(sys.executable); print(rovlib.__file__); print(importlib.util.find_spec('myst_nb') is not None)")
-    client.execute_cell(probe, len(nb.cells))
+    nb.cells.append(probe)
+    client.execute_cell(probe, len(nb.cells) - 1)
 executable, rovlib_file, myst_nb = "".join(o.get("text", "") for o in probe.outputs).split()
 with open(report, "w") as f:
     json.dump({"roles": roles, "executable": executable, "rovlib": rovlib_file, "myst_nb": myst_nb == "True"}, f)
@@ -90,6 +91,9 @@ def make_venv(path: Path, *packages: str) -> Path:
     """A fresh venv at `path` with `packages` installed by pip; its python."""
     venv.EnvBuilder(with_pip=True, clear=True).create(path)
     python = path / "bin" / "python"
+    # a current pip, as Colab has: the pip that venv bundles with Python 3.11 rejects git+file:/// requirements
+    subprocess.run([python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--upgrade", "pip"],
+                   check=True, env=clean_env(path), cwd=path)
     subprocess.run([python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", *packages],
                    check=True, env=clean_env(path), cwd=path)
     return python
@@ -151,7 +155,9 @@ def test_every_chapter_runs_with_only_pip_install_of_the_repository(tmp_path):
 def test_a_chapter_opened_as_colab_opens_it_installs_rovlib_from_the_repository(tmp_path):
     colab_cell = load_colab_cell()
     clone = tmp_path / "clone"
-    subprocess.run(["git", "clone", "--quiet", "--depth", "1", f"file://{ROOT}", clone], check=True)
+    subprocess.run(["git", "clone", "--quiet", f"file://{ROOT}", clone], check=True)
+    # pip clones with --filter=blob:none; a full clone that allows filters serves it (a shallow one makes git loop)
+    subprocess.run(["git", "-C", clone, "config", "uploadpack.allowFilter", "true"], check=True)
     url = f"git+file://{clone}"
     chapter = CHAPTERS[0]
     nb = json.loads(chapter.read_text(encoding="utf-8"))
