@@ -128,12 +128,12 @@ tex-check:
 	  echo "  sudo apt-get install --no-install-recommends $(TEX_PACKAGES)"; exit 1; }
 
 ## make pdf: the whole book as one PDF, _build/latex/book.pdf (XeLaTeX: checked first, the packages are above). It
-## reuses the executed chapters of the HTML build (built first if stale; they share _build/.doctrees), so the
-## chapters run once for both.
-pdf: tex-check $(STAMP) $(HTML)
-	$(BIN)/jupyter-book build . --builder pdflatex --warningiserror --keep-going
+## executes the chapters itself: the LaTeX builder's extension sets numfig_secnum_depth, so Sphinx cannot reuse the
+## HTML build's environment.
+pdf: tex-check $(STAMP)
+	$(BIN)/jupyter-book build . --builder pdflatex --all --warningiserror --keep-going
 	test -s $(PDF)
-	@# the glued values this PDF shows (those of the HTML build's execution), for tests/browser/test_pdf.py
+	@# the glued values this PDF shows, for tests/browser/test_pdf.py (the next HTML build re-executes the notebooks)
 	rm -rf _build/latex/glue && mkdir -p _build/latex/glue
 	cd _build/jupyter_execute && find . -name '*.glue.json' -exec cp --parents {} ../latex/glue/ \;
 # --- end of the editions block --------------------------------------------------------------------------------------
