@@ -426,12 +426,13 @@ def _heave_step(w0: float, force: float, mass: float, drag: float, h: float) -> 
     sign = 1.0
     if force < 0.0:
         sign, w0, force = -1.0, -w0, -force
-    if force == 0.0:
+    v = math.sqrt(force / drag)
+    if v <= 1e-8 * abs(w0) or force == 0.0:
+        # A push this small changes the free coast by a relative (v/w0)**2 < 1e-16 (and v may have underflowed).
         if w0 == 0.0:
             return 0.0, 0.0
         k = drag * abs(w0) / mass
         return sign * math.copysign(mass / drag * math.log1p(k * h), w0), sign * w0 / (1.0 + k * h)
-    v = math.sqrt(force / drag)
     a = drag * v / mass
     scale = mass / drag
     dz = 0.0

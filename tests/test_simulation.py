@@ -194,12 +194,13 @@ def test_exact_hold_step_matches_tight_solve_ivp():
         assert w == pytest.approx(sol.y[1, -1], abs=1e-9)
 
 
-@pytest.mark.parametrize("force", [1e-300, 1e-40, 1e-30, 1e-20, 1e-16, 1e-12])
-@pytest.mark.parametrize("w0", [3.0, 0.5, -0.5, -3.0])
+@pytest.mark.parametrize("force", [5e-324, 1.7e-322, 1e-300, 1e-40, 1e-30, 1e-20, 1e-16, 1e-12])
+@pytest.mark.parametrize("w0", [3.0, 0.5, 2.37e-5, -2.37e-5, -0.5, -3.0])
 def test_exact_hold_step_with_a_tiny_force_is_the_free_coast(w0, force):
     # A force far below the drag c w0^2 leaves the coast m w' = -c w|w| unchanged to rounding, whose solution is
     # w = w0 / (1 + k t), z = sign(w0) m/c log(1 + k t) with k = c|w0|/m. The tan/tanh/coth forms divide by the
-    # tiny limit speed sqrt(F/c), where rounding once lost every digit or raised a math domain error.
+    # tiny limit speed sqrt(F/c), where rounding once lost every digit or raised a math domain error; a subnormal
+    # force (a lagging thrust decaying through a long coast) makes sqrt(F/c) underflow to zero.
     from rovlib.simulation import _heave_step
 
     m, c, h = rl.SIRI.mass, rl.SIRI.drag, 0.7
