@@ -335,8 +335,15 @@ def margins(loop: control.TransferFunction, omega=None) -> Margins:
     below = np.flatnonzero(t_mag < 1 / math.sqrt(2))
     if below.size and below[0] > 0:
         i = int(below[0])
-        bandwidth = brentq(lambda w: abs(complex(T(1j * w))) - 1 / math.sqrt(2), omega[i - 1], omega[i],
-                           xtol=1e-14 * omega[i], rtol=1e-12)
+
+        def excess(w):
+            return abs(complex(T(1j * w))) - 1 / math.sqrt(2)
+
+        # The grid holds the root itself, where rounding may give either sign: take an end that is already on it.
+        low, high = float(omega[i - 1]), float(omega[i])
+        f_low, f_high = excess(low), excess(high)
+        bandwidth = low if f_low <= 0 else high if f_high >= 0 else brentq(excess, low, high, xtol=1e-14 * high,
+                                                                             rtol=1e-12)
     dm = float(dm)
     low_high = ((1 - dm / 2) / (1 + dm / 2), (1 + dm / 2) / (1 - dm / 2)) if dm < 2 else (0.0, math.inf)
     return Margins(
