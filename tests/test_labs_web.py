@@ -73,10 +73,44 @@ def test_config_script_sets_the_global(config: dict) -> None:
     assert match and json.loads(match.group(1)) == config
 
 
+def mismatches(stored, now, where: str = "config") -> list[str]:
+    """Where two JSON values differ: floats beyond a relative 1e-9 (the last digits move with the BLAS kernel),
+    anything else (strings, ints, bools, None, keys, lengths) at all."""
+    if isinstance(stored, float) or isinstance(now, float):
+        same = (isinstance(stored, (int, float)) and isinstance(now, (int, float))
+                and not isinstance(stored, bool) and not isinstance(now, bool)
+                and math.isclose(stored, now, rel_tol=1e-9, abs_tol=1e-300))
+        return [] if same else [f"{where}: {stored!r} != {now!r}"]
+    if isinstance(stored, dict) and isinstance(now, dict):
+        if list(stored) != list(now):
+            return [f"{where}: keys {list(stored)} != {list(now)}"]
+        return [d for key in stored for d in mismatches(stored[key], now[key], f"{where}[{key!r}]")]
+    if isinstance(stored, list) and isinstance(now, list):
+        if len(stored) != len(now):
+            return [f"{where}: {len(stored)} items != {len(now)}"]
+        return [d for k, (a, b) in enumerate(zip(stored, now)) for d in mismatches(a, b, f"{where}[{k}]")]
+    return [] if type(stored) is type(now) and stored == now else [f"{where}: {stored!r} != {now!r}"]
+
+
+def test_mismatches_allow_last_digits_only() -> None:
+    assert mismatches({"L": 2.8171817379380695, "n": 4001}, {"L": 2.8171817379380686, "n": 4001}) == []
+    assert mismatches({"L": 2.81718}, {"L": 2.81719}) and mismatches({"n": 4001}, {"n": 4002})
+    assert mismatches({"a": "x"}, {"a": "y"}) and mismatches([1.0], [1.0, 2.0]) and mismatches({"a": 1}, {"b": 1})
+    assert mismatches({"t": True}, {"t": 1}) and mismatches({"v": None}, {"v": 0.0})
+
+
+def metric_close(now, stored) -> bool:
+    """A simulated metric is current to 1e-6 of its size (1e-9 absolute near zero): its last digits move with
+    the gains' BLAS kernel and the integrator's rtol of 1e-10 over long saturated runs, and the Node tests compare
+    the engine with these numbers at 0.5 %."""
+    return now is not None and stored is not None and math.isclose(now, stored, rel_tol=1e-6, abs_tol=1e-9)
+
+
 def test_fixtures_are_current(config: dict) -> None:
     """weblab/fixtures.json holds today's configuration and today's rovlib numbers (rerun make_fixtures.py)."""
     fixtures = json.loads(FIXTURES.read_text(encoding="utf-8"))
-    assert fixtures["config"] == config, "weblab/fixtures.json is stale: run python weblab/make_fixtures.py"
+    stale = mismatches(fixtures["config"], config)
+    assert not stale, "weblab/fixtures.json is stale (run python weblab/make_fixtures.py): " + "; ".join(stale[:5])
     for name, rows in fixtures["points"].items():
         for row in [r for r in rows if "metrics" in r][:2]:
             controller, t_final = settings.LABS[name].design(**row["values"])
@@ -85,7 +119,7 @@ def test_fixtures_are_current(config: dict) -> None:
                                             dt=web.DT))
             for key, value in row["metrics"].items():
                 now = getattr(m, key)
-                assert (now is None and value is None) or math.isclose(now, value, rel_tol=1e-9, abs_tol=1e-12)
+                assert (now is None and value is None) or metric_close(now, value), (key, now, value)
 
 
 def test_node_tests_pass() -> None:
@@ -124,7 +158,7 @@ def test_two_dof_fixtures_are_current() -> None:
                                             dt=design.dt))
             for key, value in expected.items():
                 now = getattr(m, key)
-                assert (now is None and value is None) or math.isclose(now, value, rel_tol=1e-9, abs_tol=1e-12)
+                assert (now is None and value is None) or metric_close(now, value), (key, now, value)
     for case in fixtures["minimum_time"][:6]:
         if case["brake"] is None:
             assert rl.minimum_time(case["vehicle"], case["distance"]).duration == case["duration"]
