@@ -28,7 +28,7 @@ from .prose import Prose
 from .metrics import StepMetrics, critically_damped_settling_time, step_metrics
 from .references import Reference, Staircase, Trajectory, staircase, step, trajectory
 from .simulation import Response, simulate
-from .specification import PAPER_SPECIFICATION, Specification
+from .specification import PAPER_SPECIFICATION, Clause, Specification, Violation
 from .twodof import (MarginScan, TwoDofDesign, fastest_design, margin_frontier, margin_scan,
                      mismatched_plants)
 from .tuning import Candidate, Tuning, book_designs, book_tunings, fastest_feasible
@@ -42,7 +42,7 @@ __all__ = [
     "bryson_weights", "FLCStepLimits", "flc_step_limits", "closed_loop_transfer",
     "Response", "simulate", "BatchMetrics", "BatchResponse", "simulate_batch",
     "StepMetrics", "step_metrics", "critically_damped_settling_time",
-    "Specification", "PAPER_SPECIFICATION",
+    "Specification", "PAPER_SPECIFICATION", "Clause", "Violation",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",
     "MinimumTimeMove", "minimum_time",
     "Prose",

@@ -16,7 +16,7 @@ import numpy as np
 from ._validate import finite_array
 from .batch import simulate_batch
 from .plotting import COLORS, STYLE
-from .specification import PAPER_SPECIFICATION
+from .specification import PAPER_SPECIFICATION, Clause
 from .vehicles import Vehicle, mismatched_plant
 
 __all__ = ["Atlas", "robustness_atlases", "plot_atlas"]
@@ -40,8 +40,8 @@ class Atlas:
     met : ndarray of bool
         Whether the specification holds at each grid point.
     failures : ndarray of object
-        At each grid point, the tuple of clauses it breaks (``"overshoot"``, ``"speed"``, ``"saturation"``,
-        ``"steady-state error"``, ``"settling"``); empty where `met`.
+        At each grid point, the tuple of `rovlib.Clause` it breaks, in the order of `rovlib.Clause`; empty where
+        `met`.
     """
 
     name: str
@@ -56,10 +56,10 @@ class Atlas:
     met: np.ndarray
     failures: np.ndarray
 
-    def failed_clauses(self) -> tuple[str, ...]:
-        """The clauses broken anywhere on the grid, in the specification's order."""
+    def failed_clauses(self) -> tuple[Clause, ...]:
+        """The clauses broken anywhere on the grid, in the order of `rovlib.Clause`."""
         broken = {clause for point in self.failures.flat for clause in point}
-        return tuple(c for c in _CLAUSES if c in broken)
+        return tuple(c for c in Clause if c in broken)
 
     def worst(self, metric: str) -> tuple[float, float, float]:
         """Largest value of `metric` on the grid and where: ``(value, mass_ratio, drag_ratio)``.
@@ -72,11 +72,9 @@ class Atlas:
         return float(values[i, j]), float(self.mass_ratios[i]), float(self.drag_ratios[j])
 
 
-_CLAUSES = ("overshoot", "speed", "saturation", "steady-state error", "settling")
-
-
-def _clauses(messages) -> tuple[str, ...]:
-    return tuple(c for c in _CLAUSES if any(m.startswith(c) for m in messages))
+def _clauses(violations) -> tuple[Clause, ...]:
+    broken = {v.clause for v in violations}
+    return tuple(c for c in Clause if c in broken)
 
 
 def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, *, depth: float = 8.0,
@@ -124,7 +122,7 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
     batch = simulate_batch(plants, controllers, depth, t_final, disturbance=disturbance, output_dt=t_final,
                            band=spec.band, hold=spec.hold)
     metrics = batch.metrics()
-    broken = [_clauses(messages) for messages in metrics.violations(spec)]
+    broken = [_clauses(violations) for violations in metrics.violations(spec)]
     met = np.array([not b for b in broken], dtype=bool)
     failures = np.empty(len(broken), dtype=object)
     failures[:] = broken

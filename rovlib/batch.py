@@ -19,9 +19,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ._validate import nonnegative, positive
+from ._validate import MAX_GRID_POINTS, finite_array, fraction, grid_size, nonnegative, number, positive
 from .laws import Controller, OpenLoop
-from .metrics import StepMetrics, _settled
+from .metrics import StepMetrics, _Measure
 from .references import Reference, step
 from .vehicles import Vehicle
 
@@ -38,28 +38,29 @@ _STABLE_STEP = 0.5
 class BatchMetrics:
     """Step metrics of every run of a batch, as arrays of shape (n_runs,).
 
-    The fields mean what they mean in `rovlib.metrics.StepMetrics`; where a run has no value (not settled, 90 %
-    never reached) the array holds NaN. Index it (``metrics[i]``) for the `StepMetrics` of run ``i``.
+    The fields mean what they mean in `rovlib.metrics.StepMetrics`, measured by the same code; where a run has no
+    value (not settled, 90 % never reached) the array holds NaN, as `StepMetrics` does. Index it (``metrics[i]``)
+    for the `StepMetrics` of run ``i``.
 
     Attributes
     ----------
     overshoot_pct : ndarray
         Peak beyond the target, in percent of the step size.
     settling_time : ndarray
-        Time after which the depth stays within the band [s]; NaN unless the depth has been inside the band for
-        more than `hold` when the run ends.
+        Time from which on the depth stays inside the band [s]; NaN unless the depth has been inside the band
+        for more than `hold` when the run ends.
     rise_time : ndarray
         Time from 10 % to 90 % of the step [s]; NaN if the depth never reaches 90 %.
     steady_state_error : ndarray
         Target minus the final depth [m].
     peak_speed : ndarray
-        Largest ``|z'|`` [m/s].
+        Largest ``|z'|`` of the continuous response [m/s].
     speed_limit_exceeded : ndarray of bool
         Whether `peak_speed` exceeds the plant's `speed_max`.
     peak_thrust : ndarray
-        Largest applied ``|u|`` [N].
+        Largest applied ``|u|`` over the `dt` samples [N].
     saturated_fraction : ndarray
-        Fraction of the output samples at which the command exceeds `thrust_max`, in [0, 1].
+        Fraction of the run during which the command exceeds `thrust_max`, in [0, 1].
     speed_max, thrust_max : ndarray
         The plants' speed limit [m/s] and thrust limit [N].
     band : float
@@ -88,19 +89,15 @@ class BatchMetrics:
         return len(self.overshoot_pct)
 
     def __getitem__(self, index: int) -> StepMetrics:
-        """The `StepMetrics` of run `index` (None where the array holds NaN)."""
+        """The `StepMetrics` of run `index` (NaN where a value is missing, as in the arrays)."""
         values = {}
         for name in (f.name for f in fields(StepMetrics)):
             value = getattr(self, name)
-            if isinstance(value, np.ndarray):
-                value = value[index].item()
-            if name in ("settling_time", "rise_time") and math.isnan(value):
-                value = None
-            values[name] = value
+            values[name] = value[index].item() if isinstance(value, np.ndarray) else value
         return StepMetrics(**values)
 
-    def violations(self, specification=None) -> list[list[str]]:
-        """What each run breaks, in words (``specification.violations`` of its `StepMetrics`).
+    def violations(self, specification=None) -> list:
+        """What each run breaks (``specification.violations`` of its `StepMetrics`).
 
         Parameters
         ----------
@@ -109,7 +106,7 @@ class BatchMetrics:
 
         Returns
         -------
-        list of list of str
+        list of list of Violation
             One list per run; empty where the run meets the specification.
         """
         if specification is None:
@@ -221,10 +218,10 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
         Constant disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: one number for all runs or one per run.
         Default None: no disturbance.
     dt : float, optional
-        Spacing of the grid on which the metrics are measured (the settling band on a grid of ``dt / 2``), > 0 [s];
-        default 0.1. The RK4 integration step is
-        `dt`, or `dt` divided by the smallest whole number that keeps ``step * |pole|`` <= 0.5 for the fastest pole
-        of every run's loop linearized at rest.
+        Spacing of the grid on which the metrics are measured, > 0 [s]; default 0.1. The RK4 integration step is
+        `dt`, or `dt` divided by the smallest whole number that keeps ``step * |pole|`` <= 0.5 for the fastest
+        pole of every run's loop linearized at rest. A run may take at most `rovlib._validate.MAX_GRID_POINTS`
+        integration steps.
     output_dt : float, optional
         Spacing of the stored trajectories [s], a whole multiple of `dt`; default `dt`. A coarser spacing keeps
         large batches within `MAX_STORED_SAMPLES` without changing the metrics.
@@ -241,33 +238,31 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     Raises
     ------
     TypeError
-        If `plants` or `controllers` is not a sequence of vehicles or of `Controller` / `OpenLoop`.
+        If `plants` or `controllers` is not a sequence of vehicles or of `Controller` / `OpenLoop`, or a number
+        (`reference`, `t_final`, `dt`, `output_dt`, `band`, `hold`, `disturbance`) is a bool, a string or not real.
     ValueError
         If the sequences differ in length or are empty, `t_final`, `dt` or `output_dt` is not > 0 or not on the
         grid, `band` is not in (0, 1), `hold` is negative, `disturbance` has the wrong shape or is not finite, a
-        reference break is off the grid, the stored samples would exceed `MAX_STORED_SAMPLES`, the step size is
-        zero, or a run diverges.
+        reference break is off the grid, the integration would take more than `MAX_GRID_POINTS` steps, the stored
+        samples would exceed `MAX_STORED_SAMPLES`, the step size is zero, or a run diverges.
 
     See Also
     --------
     rovlib.simulate : one run, with sampling and noise as well.
-    rovlib.step_metrics : the metric definitions reproduced here.
+    rovlib.step_metrics : the metric definitions, and the code that measures here.
 
     Notes
     -----
     Every run starts at rest at the surface. The integrator is the classical fixed-step Runge-Kutta method on all
     runs at once, with numpy operations in place; the reference, its rate and acceleration are read at the stage
-    times (the left limit at the end of a step, so a jump takes effect at its break). The metrics are updated at
-    every `dt` sample with the definitions of `step_metrics` (which uses `control.step_info`): overshoot from the
-    peak, rise time between the first samples at or beyond 10 % and 90 % of the step, saturated fraction as the
-    share of samples whose command exceeds the limit. The settling band is also checked half-way through every
-    step, at the depth given by cubic Hermite interpolation of z and z' at its ends, so with the default `dt` the
-    band is watched on the same 0.05 s grid as `rovlib.simulate` uses; the settling time is then interpolated
-    linearly between the last sample outside the band and the next one. `step_metrics` reports that next sample
-    itself, so it is later than the batch's value by less than 0.05 s.
+    times (the left limit at the end of a step, so a jump takes effect at its break). The metrics are measured
+    with `rovlib.step_metrics`' code on the `dt` grid, fed in blocks of samples as the integration proceeds, with
+    the accelerations the integrator evaluates at each sample (right limits, and left limits at the breaks), so
+    that the peaks and the settling time are those of the continuous response: the depth and the speed between
+    samples are cubic Hermite curves, and the times do not depend on `dt` beyond their fourth-order error.
 
-    The default `dt` of 0.1 s is twice that of `rovlib.simulate`: on the book's designs both agree within
-    micrometres in depth, and the batch runs twice as fast. The tests compare sampled runs, saturated and
+    The default `dt` of 0.1 s is twice the output grid of `rovlib.simulate`: on the book's designs both agree
+    within micrometres in depth, and the batch runs twice as fast. The tests compare sampled runs, saturated and
     mismatched ones included, with `rovlib.simulate` and with `scipy.integrate.solve_ivp`.
 
     Examples
@@ -289,12 +284,11 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     t_final = positive("t_final", t_final, "s")
     dt = positive("dt", dt, "s")
     output_dt = dt if output_dt is None else positive("output_dt", output_dt, "s")
-    band = positive("band", band, "fraction of the step")
-    if band >= 1:
-        raise ValueError(f"band must be in (0, 1), a fraction of the step size; got {band!r}")
+    band = fraction("band", band, "fraction of the step")
     hold = nonnegative("hold", hold, "s")
     if not isinstance(reference, Reference):
-        reference = step(float(reference))
+        reference = step(number("reference", reference, "m"))
+    grid_size("t_final / dt", t_final / dt, "raise dt or shorten t_final")
     n_steps = _grid_count("t_final", t_final, dt)
     stride = _grid_count("output_dt", output_dt, dt)
     if n_steps % stride:
@@ -310,17 +304,16 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     if disturbance is None:
         force = np.zeros(n_runs)
     else:
-        try:
-            force = np.broadcast_to(np.asarray(disturbance, dtype=float), (n_runs,)).copy()
-        except (TypeError, ValueError):
-            raise ValueError(f"disturbance must be a force [N] or one per run ({n_runs}); got "
-                             f"{disturbance!r}") from None
-        if not np.all(np.isfinite(force)):
-            raise ValueError("disturbance must contain only finite forces [N]")
+        values = finite_array("disturbance", disturbance, unit="N", ravel=True)
+        if values.size not in (1, n_runs):
+            raise ValueError(f"disturbance must be a force [N] or one per run ({n_runs}); got {values.size} values")
+        force = np.broadcast_to(values, (n_runs,)).copy()
     target = float(reference(t_final))
     if target == 0:
         raise ValueError("reference: the step size (final reference depth minus the initial 0 m) must be nonzero")
-    return _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, target, band, hold)
+    substeps = _substeps(plants, laws, dt, n_steps)
+    return _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, force, target, band, hold,
+                      {int(round(b / dt)) for b in breaks})
 
 
 def _breaks(reference: Reference) -> tuple:
@@ -349,8 +342,8 @@ class _ReferenceStages:
             np.broadcast_to(acceleration, times.shape)
 
 
-def _fastest_pole(mass, k_error, k_speed, k_integral, k_antiwindup) -> float:
-    """Largest |eigenvalue| over the runs of the loop linearized at rest (plus the back-calculation rate)."""
+def _fastest_poles(mass, k_error, k_speed, k_integral, k_antiwindup) -> np.ndarray:
+    """|eigenvalue| of each run's loop linearized at rest, or its back-calculation rate if larger [1/s]."""
     a = np.zeros((len(mass), 3, 3))
     a[:, 0, 1] = 1.0
     a[:, 1, 0] = -k_error / mass
@@ -358,10 +351,30 @@ def _fastest_pole(mass, k_error, k_speed, k_integral, k_antiwindup) -> float:
     a[:, 1, 2] = k_integral / mass
     a[:, 2, 0] = -1.0
     poles = np.abs(np.linalg.eigvals(a)).max(axis=1)
-    return float(np.max(np.maximum(poles, k_antiwindup * np.maximum(k_integral, 0.0))))
+    return np.maximum(poles, k_antiwindup * np.maximum(k_integral, 0.0))
 
 
-def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, target, band, hold) -> BatchResponse:
+def _substeps(plants, laws, dt: float, n_steps: int) -> int:
+    """RK4 steps per `dt` that keep ``step |pole|`` <= `_STABLE_STEP` on every run, within `MAX_GRID_POINTS`."""
+    mass = np.array([p.mass for p in plants])
+    k_e, k_w, k_i, k_aw = (_column(laws, k) for k in ("k_error", "k_speed", "k_integral", "k_antiwindup"))
+    poles = _fastest_poles(mass, k_e, k_w, k_i, k_aw)
+    fastest = int(np.argmax(poles))
+    wanted = dt * float(poles[fastest]) / _STABLE_STEP
+    if not wanted * n_steps <= MAX_GRID_POINTS:
+        raise ValueError(f"controllers[{fastest}]: its fastest pole, {float(poles[fastest]):.3g} 1/s, needs "
+                         f"{wanted:.3g} RK4 steps per dt = {dt:g} s, {wanted * n_steps:.3g} in all, more than the "
+                         f"limit of {MAX_GRID_POINTS:,}; lower its gains (or its anti-windup gain) or shorten "
+                         f"t_final")
+    return max(1, math.ceil(wanted - 1e-12))
+
+
+_BLOCK_SAMPLES = 100_000
+"""Samples (runs x times) of each block of the `dt` grid handed to the metrics: small enough to stay in cache."""
+
+
+def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, force, target, band, hold,
+               break_samples) -> BatchResponse:
     n = len(plants)
     mass = np.array([p.mass for p in plants])
     drag = np.array([p.drag for p in plants])
@@ -369,18 +382,14 @@ def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, targe
     speed_max = np.array([p.speed_max for p in plants])
     constant, c_hat, m_hat = (_column(laws, k) for k in ("constant", "c_hat", "m_hat"))
     k_e, k_w, k_i, k_aw = (_column(laws, k) for k in ("k_error", "k_speed", "k_integral", "k_antiwindup"))
-    with_antiwindup = bool(np.any(k_aw != 0))
-    substeps = max(1, math.ceil(dt * _fastest_pole(mass, k_e, k_w, k_i, k_aw) / _STABLE_STEP - 1e-12))
     h = dt / substeps
     # The loop runs in units of force per plant mass [m/s^2]: u / m is what the acceleration needs.
     inv_m = 1.0 / mass
-    constant_m, c_hat_m, m_hat_m = constant * inv_m, c_hat * inv_m, m_hat * inv_m
-    k_e_m, k_w_m, k_i_m, drag_m, force_m = k_e * inv_m, k_w * inv_m, k_i * inv_m, drag * inv_m, force * inv_m
-    limit_m = u_max * inv_m
-    k_aw_mass = k_aw * mass
-    floor_m = -limit_m
-    with_force = bool(np.any(force != 0))
-    with_antiwindup = bool(np.any(k_aw != 0))
+    constant_m, m_hat_m, k_e_m, k_w_m = constant * inv_m, m_hat * inv_m, k_e * inv_m, k_w * inv_m
+    gains = np.stack([-k_e_m, -k_w_m, k_i * inv_m, c_hat * inv_m])   # u_cmd / m on [z, w, I, w|w|], less offset
+    drag_m, force_m, limit_m = drag * inv_m, force * inv_m, u_max * inv_m
+    floor_m, k_aw_mass = -limit_m, k_aw * mass
+    with_force, with_antiwindup = bool(np.any(force != 0)), bool(np.any(k_aw != 0))
     stages = _ReferenceStages(reference)
     # Stage times of every integration step: start, middle, and the left limit of the end.
     starts = np.arange(n_steps * substeps) * h
@@ -391,13 +400,11 @@ def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, targe
     grid = np.arange(n_steps + 1) * dt
     r_end, rd_end, rdd_end = stages.at(grid[-1:])
 
-    # Work arrays, reused in place.
-    z, w, integral = np.zeros(n), np.zeros(n), np.zeros(n)
-    zs, ws, i_s = np.empty(n), np.empty(n), np.empty(n)
-    ww, tmp, u, u_cmd, offset = (np.empty(n) for _ in range(5))
-    acc = [np.empty(n) for _ in range(4)]
-    d_int = [np.empty(n) for _ in range(4)]
-    z_out, w_out, u_out = np.empty((n, n_out)), np.empty((n, n_out)), np.empty((n, n_out))
+    # State [z, w, I] with a fourth row for w|w|; stage states; stage slopes [w, a, dI/dt].
+    y, ys = np.zeros((4, n)), np.zeros((4, n))
+    slopes = [np.empty((3, n)) for _ in range(4)]
+    products, tmp3 = np.empty((4, n)), np.empty((3, n))
+    u_cmd, u, tmp = np.empty(n), np.empty(n), np.empty(n)
     cache = {}
 
     def reference_offset(r, r_dot, r_ddot) -> np.ndarray:
@@ -410,156 +417,99 @@ def _integrate(plants, laws, reference, n_steps, dt, stride, n_out, force, targe
                 cache[key] = value
         return value
 
-    def rhs(z_, w_, i_, r, r_dot, r_ddot, a_out, di_out) -> None:
-        """Acceleration and integrator rate; leaves u / m and u_cmd / m of this state in `u`, `u_cmd`."""
-        np.abs(w_, out=ww)
-        np.multiply(ww, w_, out=ww)
-        np.multiply(c_hat_m, ww, out=u_cmd)
+    def rhs(state, r, r_dot, r_ddot, out) -> None:
+        """Slopes of `state`; leaves u_cmd / m and u / m in `u_cmd`, `u`."""
+        np.abs(state[1], out=state[3])
+        np.multiply(state[3], state[1], out=state[3])
+        np.multiply(gains, state, out=products)
+        np.add(products[0], products[1], out=u_cmd)
+        np.add(u_cmd, products[2], out=u_cmd)
+        np.add(u_cmd, products[3], out=u_cmd)
         np.add(u_cmd, reference_offset(r, r_dot, r_ddot), out=u_cmd)
-        np.multiply(k_e_m, z_, out=tmp)
-        np.subtract(u_cmd, tmp, out=u_cmd)
-        np.multiply(k_w_m, w_, out=tmp)
-        np.subtract(u_cmd, tmp, out=u_cmd)
-        np.multiply(k_i_m, i_, out=tmp)
-        np.add(u_cmd, tmp, out=u_cmd)
         np.minimum(u_cmd, limit_m, out=u)
         np.maximum(u, floor_m, out=u)
-        np.multiply(drag_m, ww, out=tmp)
-        np.subtract(u, tmp, out=a_out)
+        out[0] = state[1]
+        np.multiply(drag_m, state[3], out=out[1])
+        np.subtract(u, out[1], out=out[1])
         if with_force:
-            np.subtract(a_out, force_m, out=a_out)
-        np.subtract(r, z_, out=di_out)
+            np.subtract(out[1], force_m, out=out[1])
+        np.subtract(r, state[0], out=out[2])
         if with_antiwindup:
             np.subtract(u, u_cmd, out=tmp)
             np.multiply(tmp, k_aw_mass, out=tmp)
-            np.add(di_out, tmp, out=di_out)
+            np.add(out[2], tmp, out=out[2])
 
-    # Streaming step metrics (the definitions of step_metrics / control.step_info on the dt grid; the settling band
-    # also at the middle of every step).
-    sign = 1.0 if target > 0 else -1.0
-    size = abs(target)
-    peak_depth = np.full(n, -np.inf)
-    peak_speed, peak_thrust = np.zeros(n), np.zeros(n)
-    below_10, below_90 = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
-    saturated = np.zeros(n, dtype=np.int64)
-    last_outside = np.full(n, -1, dtype=np.int64)
-    deviation, outside_deviation, after_deviation = np.empty(n), np.zeros(n), np.zeros(n)
-    outside, was_outside = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
-    flag = np.empty(n, dtype=bool)
-    threshold = band * size
+    # Blocks of the dt grid for the metrics: depth, speed, u_cmd / m and the acceleration after each sample.
+    block = max(1, min(n_steps, _BLOCK_SAMPLES // n - 1))
+    buffer = np.empty((block + 1, 4, n))
+    before = {}
+    z_out, w_out, u_out = np.empty((n, n_out)), np.empty((n, n_out)), np.empty((n, n_out))
+    measure = _Measure(target, np.zeros(n), band, u_max, speed_max)
 
-    def band_sample(depth: np.ndarray, index: int) -> None:
-        """Settling band bookkeeping for one sample of the half-step grid (index in units of dt / 2)."""
-        nonlocal outside, was_outside
-        np.subtract(depth, target, out=deviation)
-        np.abs(deviation, out=deviation)
-        outside, was_outside = was_outside, outside
-        np.greater_equal(deviation, threshold, out=outside)
-        np.copyto(last_outside, index, where=outside)
-        np.copyto(outside_deviation, deviation, where=outside)
-        np.copyto(after_deviation, deviation, where=was_outside)
+    def record(j: int) -> None:
+        buffer[j, 0:2] = y[0:2]
+        buffer[j, 2] = u_cmd
+        buffer[j, 3] = slopes[0][1]
 
-    def measure_middle() -> None:
-        """The depth half-way through the step just taken, by cubic Hermite interpolation (z' = w at both ends)."""
-        np.add(z_start, z, out=middle)
-        np.multiply(middle, 0.5, out=middle)
-        np.subtract(w_start, w, out=tmp)
-        np.multiply(tmp, dt / 8.0, out=tmp)
-        np.add(middle, tmp, out=middle)
-
-    def measure(k: int) -> None:
-        """Update the metrics with sample k: z, w and this state's u / m, u_cmd / m."""
-        np.multiply(z, sign, out=tmp)
-        np.maximum(peak_depth, tmp, out=peak_depth)
-        np.less(peak_depth, 0.1 * size, out=flag)
-        np.add(below_10, flag, out=below_10)
-        np.less(peak_depth, 0.9 * size, out=flag)
-        np.add(below_90, flag, out=below_90)
-        band_sample(z, 2 * k)
-        np.abs(w, out=tmp)
-        np.maximum(peak_speed, tmp, out=peak_speed)
-        np.abs(u, out=tmp)
-        np.maximum(peak_thrust, tmp, out=peak_thrust)
-        np.not_equal(u, u_cmd, out=flag)
-        np.add(saturated, flag, out=saturated)
-        if k % stride == 0:
-            j = k // stride
-            z_out[:, j], w_out[:, j], u_out[:, j] = z, w, u * mass
+    def flush(first: int, count: int) -> None:
+        """Measure samples first .. first + count - 1 of the grid (buffer rows 0 .. count - 1)."""
+        rows = buffer[:count]
+        z, w, after = rows[:, 0], rows[:, 1], rows[:, 3]
+        commanded = rows[:, 2] * mass
+        applied = np.minimum(commanded, u_max)
+        np.maximum(applied, -u_max, out=applied)
+        left = after
+        inside = [k for k in before if first <= k < first + count]
+        if inside:
+            left = after.copy()
+            for k in inside:
+                left[k - first] = before.pop(k)
+        measure.add(grid[first:first + count], z, w, applied, commanded, after, left)
+        taken = np.arange(first + (-first) % stride, first + count, stride)
+        z_out[:, taken // stride], w_out[:, taken // stride] = z[taken - first].T, w[taken - first].T
+        u_out[:, taken // stride] = applied[taken - first].T
 
     half, sixth = 0.5 * h, h / 6.0
-    step_index = 0
-    z_start, w_start, middle = np.empty(n), np.empty(n), np.empty(n)
+    index, first, j = 0, 0, 0
     for k in range(n_steps):
-        np.copyto(z_start, z)
-        np.copyto(w_start, w)
         for s in range(substeps):
-            rhs(z, w, integral, r0[step_index], rd0[step_index], rdd0[step_index], acc[0], d_int[0])
+            k1, k2, k3, k4 = slopes
+            rhs(y, r0[index], rd0[index], rdd0[index], k1)
             if s == 0:
-                measure(k)  # sample k: its state and the command at its own (right-continuous) reference
-            for j, (factor, r, rd, rdd) in enumerate(((half, r1, rd1, rdd1), (half, r1, rd1, rdd1),
-                                                      (h, r2, rd2, rdd2)), start=1):
-                np.multiply(w if j == 1 else ws, factor, out=zs)
-                np.add(zs, z, out=zs)
-                np.multiply(acc[j - 1], factor, out=ws)
-                np.add(ws, w, out=ws)
-                np.multiply(d_int[j - 1], factor, out=i_s)
-                np.add(i_s, integral, out=i_s)
-                rhs(zs, ws, i_s, r[step_index], rd[step_index], rdd[step_index], acc[j], d_int[j])
-            _combine(z, w, integral, acc, d_int, ws, h, sixth, tmp, offset)
-            step_index += 1
-        measure_middle()
-        band_sample(middle, 2 * k + 1)
-    rhs(z, w, integral, r_end[0], rd_end[0], rdd_end[0], acc[0], d_int[0])
-    measure(n_steps)
-    if not (np.all(np.isfinite(z)) and np.all(np.isfinite(w))):
-        bad = int(np.flatnonzero(~(np.isfinite(z) & np.isfinite(w)))[0])
+                record(j)  # sample k: its state, command and acceleration at its own (right-continuous) reference
+                j += 1
+            for factor, source, target_slope, r, rd, rdd in ((half, k1, k2, r1, rd1, rdd1),
+                                                             (half, k2, k3, r1, rd1, rdd1),
+                                                             (h, k3, k4, r2, rd2, rdd2)):
+                np.multiply(source, factor, out=tmp3)
+                np.add(y[:3], tmp3, out=ys[:3])
+                rhs(ys, r[index], rd[index], rdd[index], target_slope)
+            np.add(k2, k3, out=tmp3)
+            np.multiply(tmp3, 2.0, out=tmp3)
+            np.add(tmp3, k1, out=tmp3)
+            np.add(tmp3, k4, out=tmp3)
+            np.multiply(tmp3, sixth, out=tmp3)
+            np.add(y[:3], tmp3, out=y[:3])
+            index += 1
+        if k + 1 in break_samples:
+            rhs(y, r2[index - 1], rd2[index - 1], rdd2[index - 1], tmp3)   # the left limit at the break
+            before[k + 1] = tmp3[1].copy()
+        if j == block + 1:
+            flush(first, j)
+            buffer[0] = buffer[j - 1]
+            first, j = first + j - 1, 1
+    rhs(y, r_end[0], rd_end[0], rdd_end[0], slopes[0])
+    record(j)
+    flush(first, j + 1)
+    if not (np.all(np.isfinite(y[0])) and np.all(np.isfinite(y[1]))):
+        bad = int(np.flatnonzero(~(np.isfinite(y[0]) & np.isfinite(y[1])))[0])
         raise ValueError(f"run {bad} produced non-finite values; check its disturbance and controller gains")
-    crossing = (outside_deviation - threshold) / np.where(outside_deviation > after_deviation,
-                                                          outside_deviation - after_deviation, np.inf)
-    return _response(grid, stride, z_out, w_out, u_out, dt, h, target, z, sign, size, band, peak_depth,
-                     peak_speed, peak_thrust * mass, below_10, below_90, saturated, last_outside,
-                     np.clip(crossing, 0.0, 1.0), speed_max, u_max, hold)
-
-
-def _combine(z, w, integral, acc, d_int, w_stage4, h, sixth, tmp, offset) -> None:
-    """RK4 update. z uses z' = w: ``z += h w + h/6 (h/2 a1 ... )`` written with the stage speeds."""
-    # k_z of stages: w, w2, w3, w4 (w_stage4 holds w4 = w + h a3); k_w: acc; k_I: d_int.
-    # z_{n+1} = z + h w + h^2/6 (a1 + a2 + a3)
-    np.add(acc[0], acc[1], out=tmp)
-    np.add(tmp, acc[2], out=tmp)
-    np.multiply(tmp, h * sixth, out=tmp)
-    np.multiply(w, h, out=offset)
-    np.add(offset, tmp, out=offset)
-    np.add(z, offset, out=z)
-    _rk4_sum(w, acc, sixth, tmp)
-    _rk4_sum(integral, d_int, sixth, tmp)
-
-
-def _rk4_sum(y, slopes, sixth, tmp) -> None:
-    """In place ``y += h/6 (k1 + 2 k2 + 2 k3 + k4)`` for the four stage slopes; `sixth` is h/6, `tmp` scratch."""
-    np.add(slopes[1], slopes[2], out=tmp)
-    np.multiply(tmp, 2.0, out=tmp)
-    np.add(tmp, slopes[0], out=tmp)
-    np.add(tmp, slopes[3], out=tmp)
-    np.multiply(tmp, sixth, out=tmp)
-    np.add(y, tmp, out=y)
-
-
-def _response(grid, stride, z_out, w_out, u_out, dt, h, target, z_final, sign, size, band, peak_depth,
-              peak_speed, peak_thrust, below_10, below_90, saturated, last_outside, crossing, speed_max, u_max,
-              hold):
-    n_t = len(grid)
-    peak = peak_depth - size
-    overshoot = np.where(peak > 0, 100.0 * peak / size, 0.0)
-    reached = below_90 < n_t
-    rise = np.where(reached, (np.minimum(below_90, n_t - 1) - np.minimum(below_10, n_t - 1)) * dt, np.nan)
-    # On the half-step grid: the last sample outside the band, plus the linearly interpolated way to its edge.
-    settling = np.where(last_outside >= 0, (last_outside + crossing) * dt / 2, 0.0)
-    settling = np.where(reached & _settled(settling, grid[-1], hold), settling, np.nan)
-    overshoot = np.where(reached, overshoot, 0.0)
-    metrics = BatchMetrics(
-        overshoot_pct=overshoot, settling_time=settling, rise_time=rise, steady_state_error=target - z_final,
-        peak_speed=peak_speed, speed_limit_exceeded=peak_speed > speed_max, peak_thrust=peak_thrust,
-        saturated_fraction=saturated / n_t, speed_max=speed_max, thrust_max=u_max, band=band,
-        step_size=sign * size, hold=hold)
+    values = measure.finish(float(grid[-1]), hold)
+    values.update(steady_state_error=target - y[0].copy(), step_size=target)
+    metrics = BatchMetrics(**{name: values[name] for name in _METRIC_FIELDS})
     return BatchResponse(t=grid[::stride], z=z_out, w=w_out, u=u_out, dt=dt, step=h, _metrics=metrics)
+
+
+_METRIC_FIELDS = ("overshoot_pct", "settling_time", "rise_time", "steady_state_error", "peak_speed",
+                  "speed_limit_exceeded", "peak_thrust", "saturated_fraction", "speed_max", "thrust_max", "band",
+                  "step_size", "hold")

@@ -421,7 +421,7 @@ def plot_metric_sweep(parameters, metrics: Sequence[StepMetrics], *, xlabel: str
     x = np.ravel(np.asarray(parameters, dtype=float))
     if len(x) != len(metrics) or len(x) == 0:
         raise ValueError("parameters and metrics must be non-empty and of the same length")
-    settling = [np.nan if m.settling_time is None else m.settling_time for m in metrics]
+    settling = [m.settling_time for m in metrics]
     panels = (("settling time [s]", settling), ("overshoot [%]", [m.overshoot_pct for m in metrics]),
               ("peak thrust [N]", [m.peak_thrust for m in metrics]),
               ("saturated time [%]", [100 * m.saturated_fraction for m in metrics]))

@@ -55,6 +55,18 @@ class Response:
     reference : Reference or None
         The reference simulated (its `final_depth` is the default target of `rovlib.step_metrics`); None for a
         response built by hand.
+    acceleration_after, acceleration_before : ndarray or None
+        z'' just after and just before each sample [m/s^2] (right and left limits; they differ where the
+        reference or the thrust jumps), from which `rovlib.step_metrics` finds the speed's peaks between samples;
+        None for a response built by hand (the peak speed is then read at the samples).
+
+    Raises
+    ------
+    ValueError
+        If the arrays do not all have the length of `t`, hold fewer than 2 samples or a non-finite value, or `t`
+        is not strictly increasing; each message names the field.
+    TypeError
+        If `vehicle` is not a `Vehicle`.
     """
 
     t: np.ndarray
@@ -68,6 +80,27 @@ class Response:
     vehicle: Vehicle
     sample_time: float | None = None
     reference: Reference | None = None
+    acceleration_after: np.ndarray | None = None
+    acceleration_before: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        from .vehicles import Vehicle
+
+        if not isinstance(self.vehicle, Vehicle):
+            raise TypeError(f"vehicle must be a Vehicle; got {type(self.vehicle).__name__}")
+        names = ["t", "z", "w", "u", "u_cmd", "r", "z_measured", "integral", "acceleration_after",
+                 "acceleration_before"]
+        for name in names:
+            value = getattr(self, name)
+            if value is None and name.startswith("acceleration"):
+                continue
+            array = _validate.finite_array(name, value, ravel=False)
+            if array.ndim != 1 or len(array) != len(np.ravel(self.t)) or len(array) < 2:
+                raise ValueError(f"{name} must be a 1-D array of at least 2 samples, one per time of t "
+                                 f"({np.size(self.t)}); got shape {array.shape}")
+            object.__setattr__(self, name, array)
+        if not np.all(np.diff(self.t) > 0):
+            raise ValueError("t must be strictly increasing [s]")
 
 
 class _ConstantForce:

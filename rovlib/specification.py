@@ -8,12 +8,51 @@ two-degree-of-freedom designs and the batch runs all apply `PAPER_SPECIFICATION`
 
 from __future__ import annotations
 
+import enum
+import math
 from dataclasses import dataclass
 
 from ._validate import boolean, fraction, nonnegative, number
 from .metrics import StepMetrics
 
-__all__ = ["Specification", "PAPER_SPECIFICATION"]
+__all__ = ["Clause", "Violation", "Specification", "PAPER_SPECIFICATION"]
+
+
+class Clause(enum.Enum):
+    """The clauses of a `Specification`, in the order `Specification.violations` reports them.
+
+    Each value is the clause's name as the messages and the readouts write it.
+    """
+
+    OVERSHOOT = "overshoot"
+    SPEED = "speed"
+    SATURATION = "saturation"
+    STEADY_STATE_ERROR = "steady-state error"
+    SETTLING = "settling"
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One broken clause of a `Specification`.
+
+    Attributes
+    ----------
+    clause : Clause
+        The clause broken; readers of a verdict read this, never the message.
+    value : float
+        What was measured: overshoot [%], peak speed [m/s], saturated fraction of the run, steady-state error
+        [m], or the settling time [s] (NaN: not settled in the run). NaN wherever the metric is missing.
+    limit : float
+        The clause's limit in the same unit: the largest overshoot [%], the plant's speed limit [m/s], 0 (no
+        saturation), the largest ``|error|`` [m], or the settling hold [s].
+    message : str
+        The verdict for people, starting with the clause's name (``clause.value``).
+    """
+
+    clause: Clause
+    value: float
+    limit: float
+    message: str
 
 
 @dataclass(frozen=True)
@@ -49,7 +88,7 @@ class Specification:
     --------
     >>> import rovlib as rl
     >>> m = rl.step_metrics(rl.simulate(rl.RRC, rl.Controller(rl.RRC, 0.1), 8.0, 300.0))
-    >>> [v.split(":")[0] for v in rl.PAPER_SPECIFICATION.violations(m)]
+    >>> [v.clause.value for v in rl.PAPER_SPECIFICATION.violations(m)]
     ['speed']
     """
 
@@ -67,11 +106,13 @@ class Specification:
         object.__setattr__(self, "band", fraction("band", self.band, "fraction of the step"))
         object.__setattr__(self, "hold", nonnegative("hold", self.hold, "s"))
 
-    def violations(self, metrics: StepMetrics) -> list[str]:
-        """What `metrics` breaks, in words; empty when the specification is met.
+    def violations(self, metrics: StepMetrics) -> list[Violation]:
+        """What `metrics` breaks; empty when the specification is met.
 
-        Each message starts with the clause it breaks: ``"overshoot"``, ``"speed"``, ``"saturation"``,
-        ``"steady-state error"`` or ``"settling"`` (not settled in the run), in that order.
+        One `Violation` per broken clause, in the order of `Clause`: overshoot, speed, saturation, steady-state
+        error, settling (not settled in the run). A metric that is NaN (missing) breaks its clause: a NaN
+        overshoot, peak speed or steady-state error, a NaN saturated fraction or peak thrust (saturation, even
+        when saturation is allowed), a NaN settling time.
 
         Parameters
         ----------
@@ -80,7 +121,7 @@ class Specification:
 
         Returns
         -------
-        list of str
+        list of Violation
 
         Raises
         ------
@@ -95,21 +136,28 @@ class Specification:
             raise ValueError(f"metrics were measured with band = {metrics.band:g}, the specification's band is "
                              f"{self.band:g}: measure with rl.step_metrics(response, band={self.band:g})")
         if metrics.hold != self.hold:
-            raise ValueError(f"metrics were measured with hold = {metrics.hold:g} s, the specification's hold is "
-                             f"{self.hold:g} s: measure with rl.step_metrics(response, hold={self.hold:g})")
-        broken = []
-        if not metrics.overshoot_pct <= self.overshoot_max_pct:
-            broken.append(f"overshoot {metrics.overshoot_pct:.3g} % > {self.overshoot_max_pct:g} %")
-        if metrics.peak_speed > metrics.speed_max:
-            broken.append(f"speed: peak {metrics.peak_speed:.3g} m/s > limit {metrics.speed_max:g} m/s")
-        if not self.allow_saturation and metrics.saturated_fraction > 0:
-            broken.append(f"saturation: thrust saturated {100 * metrics.saturated_fraction:.3g} % of the run "
-                          f"(limit {metrics.thrust_max:.3g} N)")
-        if not abs(metrics.steady_state_error) <= self.error_max:
-            broken.append(f"steady-state error {metrics.steady_state_error:.3g} m, |error| > {self.error_max:g} m")
-        if metrics.settling_time is None:
+            raise ValueError(f"metrics were measured with hold = {metrics.hold!r} s, the specification's hold is "
+                             f"{self.hold!r} s: measure with rl.step_metrics(response, hold={self.hold!r})")
+        m, broken = metrics, []
+        if not m.overshoot_pct <= self.overshoot_max_pct:
+            broken.append(Violation(Clause.OVERSHOOT, m.overshoot_pct, self.overshoot_max_pct,
+                                    f"overshoot {m.overshoot_pct:.3g} % > {self.overshoot_max_pct:g} %"))
+        if not m.peak_speed <= m.speed_max:
+            broken.append(Violation(Clause.SPEED, m.peak_speed, m.speed_max,
+                                    f"speed: peak {m.peak_speed:.4g} m/s > limit {m.speed_max:g} m/s"))
+        unknown = math.isnan(m.saturated_fraction) or math.isnan(m.peak_thrust)
+        if unknown or (not self.allow_saturation and m.saturated_fraction > 0):
+            broken.append(Violation(Clause.SATURATION, m.saturated_fraction, 0.0,
+                                    f"saturation: thrust saturated {100 * m.saturated_fraction:.3g} % of the run "
+                                    f"(limit {m.thrust_max:.3g} N)" if not unknown else
+                                    "saturation: the thrust is not known (NaN)"))
+        if not abs(m.steady_state_error) <= self.error_max:
+            broken.append(Violation(Clause.STEADY_STATE_ERROR, m.steady_state_error, self.error_max,
+                                    f"steady-state error {m.steady_state_error:.3g} m, |error| > {self.error_max:g} m"))
+        if math.isnan(m.settling_time):
             held = f" for more than {self.hold:g} s" if self.hold > 0 else ""
-            broken.append(f"settling: not within the {100 * self.band:g} % band{held} by the end of the run")
+            broken.append(Violation(Clause.SETTLING, m.settling_time, self.hold,
+                                    f"settling: not within the {100 * self.band:g} % band{held} by the end of the run"))
         return broken
 
     def met(self, metrics: StepMetrics) -> bool:

@@ -118,7 +118,7 @@ class Table:
 
 
 def _format(value, spec: str) -> str:
-    if value is None:
+    if value is None or (isinstance(value, (float, np.floating)) and math.isnan(value)):
         return "—"
     if isinstance(value, bool):
         return "yes" if value else "no"
@@ -357,7 +357,7 @@ def step_limits_table(limits: Mapping[str, FLCStepLimits], metrics: Mapping[str,
         m = metrics[name]
         rows.append((name, s.speed_limited_depth, s.thrust_limited_depth, s.largest_depth, s.binding,
                      s.largest_depth >= claimed_depth, m.peak_speed,
-                     "; ".join(specification.violations(m)) or "none"))
+                     "; ".join(v.message for v in specification.violations(m)) or "none"))
     step = fmt(abs(next(iter(metrics.values())).step_size), "g") if metrics else ""
     return Table(("vehicle", "speed-limited R [m]", "thrust-limited R [m]", "largest R [m]", "binds first",
                   f"{fmt(claimed_depth, 'g')} m holds", f"{step} m step: peak speed [m/s]",
@@ -412,7 +412,7 @@ def candidates_table(tuning: Tuning, *, parameter: str = "parameter", caption: s
     rows = []
     for c in tuning.candidates:
         m = c.metrics
-        verdict = "; ".join(c.violations) or "meets the spec"
+        verdict = c.error or "; ".join(v.message for v in c.violations) or "meets the spec"
         if m is None:
             rows.append((c.parameter, None, None, None, None, None, verdict))
             continue

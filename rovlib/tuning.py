@@ -25,7 +25,7 @@ from .laws import PID, Controller, StateFeedback
 from .metrics import step_metrics
 from .references import step
 from .simulation import simulate
-from .specification import PAPER_SPECIFICATION, Specification
+from .specification import PAPER_SPECIFICATION, Specification, Violation
 from .vehicles import get_vehicle
 
 if TYPE_CHECKING:
@@ -50,15 +50,18 @@ class Candidate:
         Its outer loop (None for the FLC alone or when the family could not build the design).
     metrics : StepMetrics or None
         Metrics of the step response (None when the design could not be built).
-    violations : tuple of str
-        What the candidate breaks; empty when feasible (or the design error, when it could not be built).
+    violations : tuple of Violation
+        What the candidate breaks of the specification; empty when feasible or not built.
+    error : str
+        Why the family could not build the design; empty when it could.
     """
 
     parameter: float
     controller: Controller | None
     outer: PID | StateFeedback | None
     metrics: StepMetrics | None
-    violations: tuple[str, ...]
+    violations: tuple[Violation, ...]
+    error: str = ""
 
     @property
     def feasible(self) -> bool:
@@ -92,8 +95,7 @@ class Tuning:
     @property
     def settling_times(self) -> np.ndarray:
         """Settling time of each candidate [s] (NaN when unsettled or not built)."""
-        return np.array([np.nan if c.metrics is None or c.metrics.settling_time is None else c.metrics.settling_time
-                         for c in self.candidates])
+        return np.array([np.nan if c.metrics is None else c.metrics.settling_time for c in self.candidates])
 
     @property
     def feasible(self) -> np.ndarray:
@@ -157,7 +159,7 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
         try:
             design = family(float(value))
         except ValueError as err:
-            candidates.append(Candidate(float(value), None, None, None, (str(err),)))
+            candidates.append(Candidate(float(value), None, None, None, (), str(err)))
             continue
         if isinstance(design, Controller):
             controller = design

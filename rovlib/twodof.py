@@ -30,7 +30,7 @@ from .metrics import StepMetrics, step_metrics
 from .optimal import MinimumTimeMove, minimum_time
 from .references import Reference
 from .simulation import simulate
-from .specification import PAPER_SPECIFICATION
+from .specification import PAPER_SPECIFICATION, Clause, Violation
 from .vehicles import Vehicle, get_vehicle, mismatched_plant
 
 __all__ = ["LAM", "INTEGRAL_RATIO", "RUN_TIME_CONSTANTS", "MARGIN_STEP", "MAX_THRUST_MARGIN", "MAX_SPEED_MARGIN",
@@ -176,7 +176,7 @@ class TwoDofDesign:
         The plants simulated: the nominal vehicle, or the nine mismatched ones.
     metrics : tuple of StepMetrics
         Step metrics of each plant's run.
-    violations : tuple of tuple of str
+    violations : tuple of tuple of Violation
         What each plant's run breaks in `rovlib.PAPER_SPECIFICATION` (empty when it meets it).
     """
 
@@ -192,7 +192,7 @@ class TwoDofDesign:
     minimum_time: float
     plants: tuple[Vehicle, ...]
     metrics: tuple[StepMetrics, ...]
-    violations: tuple[tuple[str, ...], ...]
+    violations: tuple[tuple[Violation, ...], ...]
 
     @property
     def lam(self) -> float:
@@ -205,16 +205,15 @@ class TwoDofDesign:
         return not any(self.violations)
 
     @property
-    def worst_settling_time(self) -> float | None:
-        """Largest 2 % settling time over the plants [s]; None if a run has not settled."""
-        times = [m.settling_time for m in self.metrics]
-        return None if any(t is None for t in times) else max(times)
+    def worst_settling_time(self) -> float:
+        """Largest 2 % settling time over the plants [s]; NaN if a run has not settled."""
+        return float(np.max([m.settling_time for m in self.metrics]))
 
     @property
-    def settling_ratio(self) -> float | None:
-        """`worst_settling_time` over `minimum_time`: how far the design is from the physical limit."""
-        worst = self.worst_settling_time
-        return None if worst is None else worst / self.minimum_time
+    def settling_ratio(self) -> float:
+        """`worst_settling_time` over `minimum_time`: how far the design is from the physical limit (NaN if a run
+        has not settled)."""
+        return self.worst_settling_time / self.minimum_time
 
 
 def _reference(move: MinimumTimeMove) -> Reference:
@@ -292,13 +291,10 @@ def two_dof_design(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_marg
                         violations)
 
 
-_KINDS = ("overshoot", "speed", "saturation", "steady-state error", "settling")
-
-
-def _kinds(design: TwoDofDesign) -> set[str]:
-    """The kinds of violation (the first words of the specification's messages) over all plants."""
-    return {kind for messages in design.violations for message in messages for kind in _KINDS
-            if message.startswith(kind)}
+def _kinds(design: TwoDofDesign) -> tuple[Clause, ...]:
+    """The clauses broken over all plants, in the order of `rovlib.Clause`."""
+    broken = {v.clause for violations in design.violations for v in violations}
+    return tuple(c for c in Clause if c in broken)
 
 
 def _extreme_plants(vehicle: Vehicle, robust: bool) -> list[Vehicle]:
@@ -487,9 +483,9 @@ class MarginScan:
         The grid's axes (fractions of the limits).
     settling_ratio : ndarray, shape (len(thrust_margins), len(speed_margins))
         Worst settling time over the plants divided by T_min; NaN where the design is infeasible.
-    violations : tuple of tuple of str
-        For each grid point (row-major), the distinct kinds of violation over the plants ("saturation", "speed",
-        "overshoot", ...); empty where feasible.
+    violations : tuple of tuple of Clause
+        For each grid point (row-major), the clauses broken over the plants, in the order of `rovlib.Clause`;
+        empty where feasible.
     robust : bool
         Whether the nine mismatched plants were checked.
     """
@@ -497,7 +493,7 @@ class MarginScan:
     thrust_margins: np.ndarray
     speed_margins: np.ndarray
     settling_ratio: np.ndarray
-    violations: tuple[tuple[str, ...], ...]
+    violations: tuple[tuple[Clause, ...], ...]
     robust: bool
 
     @property
@@ -548,8 +544,7 @@ def margin_scan(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_margins
         for j, speed in enumerate(speeds):
             design = two_dof_design(vehicle, distance, thrust_margin=thrust, speed_margin=speed, lam=lam,
                                     robust=robust)
-            broken = sorted(_kinds(design))
-            kinds.append(tuple(broken))
+            kinds.append(_kinds(design))
             if design.feasible:
                 ratio[i, j] = design.settling_ratio
     return MarginScan(thrusts, speeds, ratio, tuple(kinds), bool(robust))

@@ -37,10 +37,11 @@ def test_settling_time_of_critically_damped_flc(lam, band):
     assert metrics.saturated_fraction == 0.0
 
 
-def test_not_settled_and_not_risen_give_none():
+def test_not_settled_and_not_risen_give_nan():
     t = np.linspace(0, 10, 101)
     metrics = rl.step_metrics(response_from(t, 0.5 * t / 10))
-    assert metrics.settling_time is None and metrics.rise_time is None
+    assert math.isnan(metrics.settling_time) and math.isnan(metrics.rise_time)
+    assert not rl.PAPER_SPECIFICATION.met(metrics)
     assert metrics.steady_state_error == pytest.approx(0.5)
 
 
@@ -65,37 +66,78 @@ def test_the_default_target_is_the_references_final_depth():
 
 
 def critically_damped(lam, t_end, dt=0.05, band=0.02):
-    """The FLC step 1 - (1 + lam t) exp(-lam t) on a dt grid to t_end, and the first grid time inside the band,
-    from the analytic settling time x / lam, (1 + x) exp(-x) = band."""
+    """The FLC step 1 - (1 + lam t) exp(-lam t) (with its exact speed) on a dt grid to t_end, its analytic
+    settling time x / lam, (1 + x) exp(-x) = band, and the first grid time inside the band."""
     t = dt * np.arange(round(t_end / dt) + 1)
-    t_in = dt * math.ceil(brentq(lambda x: (1 + x) * math.exp(-x) - band, 1.0, 20.0) / lam / dt)
-    return response_from(t, 1.0 - (1.0 + lam * t) * np.exp(-lam * t)), t_in
+    t_s = brentq(lambda x: (1 + x) * math.exp(-x) - band, 1.0, 20.0, xtol=1e-14) / lam
+    z, w = 1.0 - (1.0 + lam * t) * np.exp(-lam * t), lam**2 * t * np.exp(-lam * t)
+    return response_from(t, z, w=w), t_s, dt * math.ceil(t_s / dt)
 
 
-def test_entering_the_band_at_the_last_sample_is_not_settling():
+def test_settling_is_the_crossing_of_the_band_and_needs_the_last_sample_inside():
     lam = 0.1
-    _, t_in = critically_damped(lam, 100.0)
-    at_last, _ = critically_damped(lam, t_in)
-    assert rl.step_metrics(at_last).settling_time is None
-    one_more, _ = critically_damped(lam, t_in + 0.05)
-    assert rl.step_metrics(one_more).settling_time == pytest.approx(t_in)
+    _, t_s, t_in = critically_damped(lam, 100.0)
+    assert rl.step_metrics(critically_damped(lam, 100.0)[0]).settling_time == pytest.approx(t_s, abs=1e-6)
+    # the last sample outside the band: not settled; the next sample inside: settled at the crossing
+    assert math.isnan(rl.step_metrics(critically_damped(lam, t_in - 0.05)[0]).settling_time)
+    assert rl.step_metrics(critically_damped(lam, t_in)[0]).settling_time == pytest.approx(t_s, abs=1e-6)
+
+
+@pytest.mark.parametrize("dt", [0.01, 0.05, 0.25])
+def test_times_do_not_depend_on_the_sample_spacing(dt):
+    # rise time of 1 - (1 + x) exp(-x), x = lam t: from 10 % to 90 % of the way, each solved in closed form
+    lam = 0.1
+    response, t_s, _ = critically_damped(lam, 100.0, dt=dt)
+    levels = [brentq(lambda x: (1 + x) * math.exp(-x) - (1 - f), 0.01, 20.0, xtol=1e-14) / lam for f in (0.1, 0.9)]
+    metrics = rl.step_metrics(response)
+    assert metrics.settling_time == pytest.approx(t_s, abs=1e-4 * dt)
+    assert metrics.rise_time == pytest.approx(levels[1] - levels[0], abs=1e-4 * dt)
 
 
 @pytest.mark.parametrize("margin", [-0.02, 0.02])
 def test_settled_means_inside_the_band_for_more_than_hold(margin):
-    # The monotone response enters the band once, at t_in, and stays: it has settled iff t_end - t_in > hold.
-    response, t_in = critically_damped(0.1, 70.0)
-    hold = 70.0 - t_in + margin
+    # The monotone response enters the band once, at t_s, and stays: it has settled iff t_end - t_s > hold.
+    response, t_s, _ = critically_damped(0.1, 70.0)
+    hold = 70.0 - t_s + margin
     metrics = rl.step_metrics(response, hold=hold)
     assert metrics.hold == hold
-    assert metrics.settling_time == (None if margin > 0 else pytest.approx(t_in))
-    assert rl.step_metrics(response, hold=0.0).settling_time == pytest.approx(t_in)
+    assert math.isnan(metrics.settling_time) if margin > 0 else metrics.settling_time == pytest.approx(t_s)
+    assert rl.step_metrics(response, hold=0.0).settling_time == pytest.approx(t_s)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_from_the_settling_time_on_the_depth_stays_inside_the_band(seed):
+    """The docstring's claims on random wobbly responses with their exact speeds (at most one turning point an
+    interval: the grid resolves them), checked on the cubic Hermite sampled 2000 times finer: inside the band
+    after the settling time, on its edge there, and the overshoot its true peak."""
+    rng = np.random.default_rng(seed)
+    dt, n = rng.uniform(0.02, 0.5), int(rng.integers(40, 200))
+    t = dt * np.arange(n)
+    decay, omega, amplitude = rng.uniform(0.05, 0.5), rng.uniform(0.1, 2.0), rng.uniform(0.0, 0.8)
+    envelope, wave = np.exp(-decay * t), 1 - amplitude * np.sin(omega * t)
+    z = 1.0 - envelope * wave
+    w = envelope * (decay * wave + amplitude * omega * np.cos(omega * t))
+    band = rng.uniform(0.01, 0.1)
+    metrics = rl.step_metrics(response_from(t, z, w=w), band=band)
+    s = np.linspace(0.0, 1.0, 2001)[None, :]
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, 3 * s**2 - 2 * s**3, s**3 - s**2
+    fine_t = (t[:-1, None] + s * dt).ravel()
+    fine = (h00 * z[:-1, None] + h10 * dt * w[:-1, None] + h01 * z[1:, None] + h11 * dt * w[1:, None]).ravel()
+    if fine.max() < 0.9 or z.max() < 0.9:
+        return
+    assert metrics.overshoot_pct == pytest.approx(max(0.0, 100 * (fine.max() - 1.0)), abs=1e-4)
+    if math.isnan(metrics.settling_time):
+        assert abs(z[-1] - 1.0) >= band
+    else:
+        after = fine_t > metrics.settling_time + 1e-9
+        assert np.all(np.abs(fine[after] - 1.0) < band)
+        assert np.any(np.abs(fine[fine_t < metrics.settling_time + 0.01 * dt] - 1.0) >= band * (1 - 1e-6))
 
 
 @pytest.mark.parametrize("hold, error, match", [(-1.0, ValueError, r"hold must be a finite number >= 0 \[s\]"),
                                                  (math.nan, ValueError, "hold"), ("1", TypeError, "hold")])
 def test_bad_hold(hold, error, match):
-    response, _ = critically_damped(0.1, 70.0)
+    response, _, _ = critically_damped(0.1, 70.0)
     with pytest.raises(error, match=match):
         rl.step_metrics(response, hold=hold)
 
@@ -123,9 +165,9 @@ def test_analytic_settling_time_matches_simulation(lam):
 
 def test_reach_time_is_the_first_sample_past_the_fraction_of_the_step():
     # 1 - (1 + lam t) exp(-lam t) >= 0.98 from the first grid sample past the analytic 2 % time on.
-    response, t_in = critically_damped(0.1, 100.0)
+    response, _, t_in = critically_damped(0.1, 100.0)
     assert rl.metrics.reach_time(response, 0.98) == pytest.approx(t_in)
-    assert rl.metrics.reach_time(response, 1.5) is None
+    assert math.isnan(rl.metrics.reach_time(response, 1.5))
 
 
 def test_reach_time_of_a_step_upwards():

@@ -4,17 +4,18 @@ A step lab's readout (`readout_html`) shows one run; the 2-DOF lab's (`plants_ht
 side by side, with the settling time over T_min.
 
 The readout lists overshoot, steady-state error, peak speed, 2 % settling time, peak thrust and the saturated
-share of the run, marks each clause of the lab's `rovlib.Specification` pass or fail from the specification's own
-``violations`` (one message per broken clause, starting with the clause's name), and states the verdict with the
-messages themselves. A warning (an infeasible setting, an unstable linear loop) shows in red above it.
+share of the run, marks each clause of the lab's `rovlib.Specification` pass or fail from the clauses of the
+specification's own ``violations`` (`rovlib.Violation`), and states the verdict with their messages. A warning (an infeasible setting, an unstable linear loop) shows in red above it.
 """
 
 from __future__ import annotations
 
 import html
+import math
 from typing import TYPE_CHECKING, Sequence
 
 from ..laws import PID, StateFeedback
+from ..specification import Clause
 from ..tables import format_poles
 
 if TYPE_CHECKING:
@@ -22,7 +23,7 @@ if TYPE_CHECKING:
 
     from ..laws import Controller
     from ..metrics import StepMetrics
-    from ..specification import Specification
+    from ..specification import Specification, Violation
     from ..vehicles import Vehicle
     from .settings import LabDesign
 
@@ -32,11 +33,11 @@ __all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_
 PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 """Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
 
-CLAUSES = ("overshoot", "steady-state error", "speed", "settling", "saturation")
-"""The first words of the specification's violation messages, one per clause, in the readout's row order."""
+CLAUSES = (Clause.OVERSHOOT, Clause.STEADY_STATE_ERROR, Clause.SPEED, Clause.SETTLING, Clause.SATURATION)
+"""The specification's clauses in the readout's row order."""
 
 
-def specification_limits(specification: Specification, vehicle: Vehicle) -> dict[str, str]:
+def specification_limits(specification: Specification, vehicle: Vehicle) -> dict[Clause, str]:
     """The limit of each clause of `specification`, as the readout shows it.
 
     Parameters
@@ -48,26 +49,26 @@ def specification_limits(specification: Specification, vehicle: Vehicle) -> dict
 
     Returns
     -------
-    dict of str to str
-        HTML by clause of `CLAUSES`; ``"saturation"`` only when the specification forbids it.
+    dict of Clause to str
+        HTML by clause of `CLAUSES`; `Clause.SATURATION` only when the specification forbids it.
     """
     s = specification
-    limits = {"overshoot": f"&le; {s.overshoot_max_pct:g} %",
-              "steady-state error": f"|e<sub>ss</sub>| &le; {100 * s.error_max:g} cm",
-              "speed": f"&le; {vehicle.speed_max:g} m/s ({vehicle.name} limit)",
-              "settling": f"within the {100 * s.band:g} % band by the end of the run"}
+    limits = {Clause.OVERSHOOT: f"&le; {s.overshoot_max_pct:g} %",
+              Clause.STEADY_STATE_ERROR: f"|e<sub>ss</sub>| &le; {100 * s.error_max:g} cm",
+              Clause.SPEED: f"&le; {vehicle.speed_max:g} m/s ({vehicle.name} limit)",
+              Clause.SETTLING: f"within the {100 * s.band:g} % band by the end of the run"}
     if not s.allow_saturation:
-        limits["saturation"] = "never"
+        limits[Clause.SATURATION] = "never"
     return limits
 
 
-def _mark(clause: str, violations: Sequence[str]) -> str:
-    if any(message.startswith(clause) for message in violations):
+def _mark(clause: Clause, violations: Sequence[Violation]) -> str:
+    if any(v.clause is clause for v in violations):
         return f'<b style="color:{FAIL_COLOR}">&#10007; fail</b>'
     return f'<b style="color:{PASS_COLOR}">&#10003; pass</b>'
 
 
-def readout_html(*, metrics: StepMetrics | None, violations: Sequence[str], limits: dict[str, str],
+def readout_html(*, metrics: StepMetrics | None, violations: Sequence[Violation], limits: dict[Clause, str],
                  vehicle: Vehicle | None, step: float | None, t_final: float | None, message: str = "",
                  summary: str = "") -> str:
     """The readout as HTML.
@@ -76,9 +77,9 @@ def readout_html(*, metrics: StepMetrics | None, violations: Sequence[str], limi
     ----------
     metrics : StepMetrics or None
         Metrics of the run shown; None when the setting was infeasible (only `message` and `summary` show).
-    violations : sequence of str
-        ``specification.violations(metrics)``; each message starts with one of `CLAUSES`.
-    limits : dict of str to str
+    violations : sequence of Violation
+        ``specification.violations(metrics)``.
+    limits : dict of Clause to str
         The specification's limit per clause of `CLAUSES`, as HTML (`specification_limits`); a clause missing
         from it is shown without a limit and without a mark.
     vehicle : Vehicle or None
@@ -102,15 +103,15 @@ def readout_html(*, metrics: StepMetrics | None, violations: Sequence[str], limi
         parts.append(f'<p style="color:{ERROR_COLOR}"><b>&#9888; {html.escape(message)}</b></p>')
     if metrics is not None:
         m = metrics
-        settling = (f"{m.settling_time:.1f} s" if m.settling_time is not None
+        settling = (f"{m.settling_time:.1f} s" if not math.isnan(m.settling_time)
                     else f"not settled within {t_final:.0f} s")
         saturated = f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never"
-        rows = [("overshoot", "overshoot", f"{m.overshoot_pct:.2f} %"),
-                ("steady-state error", "steady-state error", f"{100 * m.steady_state_error:.2f} cm"),
-                ("peak speed", "speed", f"{m.peak_speed:.3f} m/s"),
-                ("2 % settling time", "settling", settling),
+        rows = [("overshoot", Clause.OVERSHOOT, f"{m.overshoot_pct:.2f} %"),
+                ("steady-state error", Clause.STEADY_STATE_ERROR, f"{100 * m.steady_state_error:.2f} cm"),
+                ("peak speed", Clause.SPEED, f"{m.peak_speed:.3f} m/s"),
+                ("2 % settling time", Clause.SETTLING, settling),
                 ("peak thrust", None, f"{m.peak_thrust:.1f} N"),
-                ("thrust saturated", "saturation", saturated)]
+                ("thrust saturated", Clause.SATURATION, saturated)]
         cells = []
         for label, clause, value in rows:
             if clause is None:
@@ -121,7 +122,8 @@ def readout_html(*, metrics: StepMetrics | None, violations: Sequence[str], limi
             cells.append(f"<tr><td>{label}</td><td style='text-align:right'>{value}</td><td>{limit}</td>"
                          f"<td>{mark}</td></tr>")
         verdict = ("Meets the paper's specification." if not violations
-                   else "Fails the paper's specification: " + "; ".join(html.escape(v) for v in violations) + ".")
+                   else "Fails the paper's specification: " + "; ".join(html.escape(v.message) for v in violations)
+                   + ".")
         parts.append(f"<p><b>{verdict}</b> {vehicle.name}, {step:g} m step, run of {t_final:.0f} s.</p>")
         parts.append("<table style='border-collapse:collapse;font-size:90%'><tr><th style='text-align:left'>"
                      "metric</th><th>value</th><th style='text-align:left'>paper's specification</th><th></th></tr>"
@@ -171,12 +173,13 @@ def design_summary(controller: Controller, poles: np.ndarray, initial_thrust: fl
     return " ".join(parts)
 
 
-def _ratio(value: float | None, limit: float) -> str:
-    return "&ndash;" if value is None else f"{value / limit:.3f}"
+def _ratio(value: float, limit: float) -> str:
+    return "&ndash;" if math.isnan(value) else f"{value / limit:.3f}"
 
 
-def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics], violations: Sequence[Sequence[str]],
-                limits: dict[str, str], message: str = "", summary: str = "") -> str:
+def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics],
+                violations: Sequence[Sequence[Violation]], limits: dict[Clause, str], message: str = "",
+                summary: str = "") -> str:
     """The readout of a lab that runs one reference on several plants (the 2-DOF lab), as HTML.
 
     One column per plant: t_s / T_min, 2 % settling time, overshoot, peak speed over its limit, peak thrust over
@@ -190,9 +193,9 @@ def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics], vio
         (only `message` and `summary` show).
     metrics : sequence of StepMetrics
         Metrics of each plant's run, in the order of ``design.plants``; empty when infeasible.
-    violations : sequence of sequence of str
+    violations : sequence of sequence of Violation
         ``specification.violations(m)`` for each of `metrics`.
-    limits : dict of str to str
+    limits : dict of Clause to str
         The specification's limit per clause of `CLAUSES` (`specification_limits`).
     message : str, optional
         A warning, plain text (it is escaped); default none.
@@ -211,18 +214,19 @@ def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics], vio
         t_min = design.minimum_time
         rows = [("t<sub>s</sub> / T<sub>min</sub>", None, "as small as possible",
                  [_ratio(m.settling_time, t_min) for m in metrics]),
-                ("2 % settling time", "settling", limits.get("settling", ""),
-                 [f"{m.settling_time:.2f} s" if m.settling_time is not None else "not settled" for m in metrics]),
-                ("overshoot", "overshoot", limits.get("overshoot", ""),
+                ("2 % settling time", Clause.SETTLING, limits.get(Clause.SETTLING, ""),
+                 [f"{m.settling_time:.2f} s" if not math.isnan(m.settling_time) else "not settled"
+                  for m in metrics]),
+                ("overshoot", Clause.OVERSHOOT, limits.get(Clause.OVERSHOOT, ""),
                  [f"{m.overshoot_pct:.2f} %" for m in metrics]),
-                ("peak speed / limit", "speed", limits.get("speed", ""),
+                ("peak speed / limit", Clause.SPEED, limits.get(Clause.SPEED, ""),
                  [f"{m.peak_speed / m.speed_max:.3f} ({m.peak_speed:.3f} m/s)" for m in metrics]),
                 ("peak thrust / limit", None, f"thrust limit {design.plants[0].thrust_max:.1f} N",
                  [f"{m.peak_thrust / m.thrust_max:.3f}" for m in metrics]),
-                ("thrust saturated", "saturation", limits.get("saturation", "allowed"),
+                ("thrust saturated", Clause.SATURATION, limits.get(Clause.SATURATION, "allowed"),
                  [f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never"
                   for m in metrics]),
-                ("final error", "steady-state error", limits.get("steady-state error", ""),
+                ("final error", Clause.STEADY_STATE_ERROR, limits.get(Clause.STEADY_STATE_ERROR, ""),
                  [f"{100 * m.steady_state_error:.2f} cm" for m in metrics])]
         head = "".join(f"<th>{html.escape(label)}</th>" for label in design.labels)
         cells = []
@@ -234,7 +238,7 @@ def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics], vio
         verdicts = []
         for label, v in zip(design.labels, violations):
             verdict = ("meets the paper's specification" if not v
-                       else "fails it: " + "; ".join(html.escape(x) for x in v))
+                       else "fails it: " + "; ".join(html.escape(x.message) for x in v))
             verdicts.append(f"{html.escape(label)} {verdict}.")
         parts.append(f"<p><b>{' '.join(verdicts)}</b> {design.plants[0].name}, {design.step:g} m move, "
                      f"T<sub>min</sub> = {t_min:.2f} s, run of {design.t_final:.0f} s.</p>")
