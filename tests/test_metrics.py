@@ -1,9 +1,11 @@
 """Step metrics against analytic second-order responses."""
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import rovlib as rl
@@ -191,3 +193,98 @@ def test_rms_deviation_of_an_offset_and_of_a_sine():
         rl.metrics.rms_deviation(wobble, response_from(t[:-1], base.z[:-1]))
     with pytest.raises(TypeError, match="baseline must be a Response"):
         rl.metrics.rms_deviation(wobble, base.z)
+
+
+def dense_run(plant, controller, reference, t_final, dt=0.05, with_breaks=False):
+    """The closed loop written out from its law and solved by DOP853 at rtol 1e-12 between the reference's breaks:
+    a `Response` sampled every `dt` (and, `with_breaks`, at the breaks) with z'' from the ODE just after and just
+    before each sample, and the dense solution (a function of t giving z, w) for the true peaks."""
+    law, m, c, u_max = controller.law, plant.mass, plant.drag, plant.thrust_max
+
+    def derivatives(t, y, at=None):
+        z, w, integral = y
+        tau = t if at is None else at
+        r, rd, rdd = (float(f(tau)) for f in (reference, reference.rate, reference.acceleration))
+        u_cmd = (law.constant + law.c_hat * w * abs(w) + law.m_hat * rdd + law.k_error * (r - z)
+                 + law.k_speed * (rd - w) + law.k_integral * integral)
+        u = min(max(u_cmd, -u_max), u_max)
+        return np.array([w, (u - c * w * abs(w)) / m, (r - z) + law.k_antiwindup * (u - u_cmd)]), u_cmd
+
+    edges = [0.0, *(b for b in reference.breaks if 0.0 < b < t_final), t_final]
+    pieces, y = [], np.zeros(3)
+    for start, stop in zip(edges[:-1], edges[1:]):
+        inner = (np.nextafter(start, stop), np.nextafter(stop, start))   # the reference of this arc only
+        sol = solve_ivp(lambda t, y: derivatives(t, y, at=min(max(t, inner[0]), inner[1]))[0], (start, stop), y,
+                        method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+        pieces.append((start, stop, sol.sol))
+        y = sol.y[:, -1]
+
+    def state(t):
+        t = np.atleast_1d(t)
+        out = np.empty((3, t.size))
+        for start, stop, sol in pieces:
+            mask = (t >= start) & (t <= stop)
+            out[:, mask] = sol(t[mask])
+        return out
+
+    t = np.union1d(dt * np.arange(math.floor(t_final / dt * (1 + 1e-12)) + 1), [t_final])
+    if with_breaks:
+        t = np.union1d(t, edges)
+    z, w, integral = state(t)
+    after, before, u_cmd = (np.empty_like(t) for _ in range(3))
+    for k, tk in enumerate(t):
+        yk = np.array([z[k], w[k], integral[k]])
+        d_after, u_cmd[k] = derivatives(tk, yk)
+        d_before, _ = derivatives(tk, yk, at=np.nextafter(tk, -np.inf) if tk > 0 else tk)
+        after[k], before[k] = d_after[1], d_before[1]
+    response = rl.Response(t=t, z=z, w=w, u=np.clip(u_cmd, -u_max, u_max), u_cmd=u_cmd, r=reference(t),
+                           z_measured=z, integral=integral, vehicle=plant, reference=reference,
+                           acceleration_after=after, acceleration_before=before)
+    return response, state
+
+
+def test_the_rrc_robust_design_breaks_its_speed_limit_between_samples():
+    """RRC's robust 2-DOF design (margins 0.48, 0.06, lam 1) on the plant of mass x0.8 and drag x0.7: the dense
+    solution peaks at 1.0045 x the speed limit at t = 1.221 s, between samples that read below it. The peak is at
+    the move's first break (the end of its acceleration arc), where z'' jumps: the measure sees it when the
+    break is a sample; inside an interval the end accelerations cannot place a kink, and the cubic reads 1.0009."""
+    from rovlib import twodof
+
+    design = twodof.two_dof_design(rl.RRC, 8.0, thrust_margin=0.48, speed_margin=0.06, lam=1.0, robust=True)
+    plant = rl.mismatched_plant(rl.RRC, 0.8, 0.7)
+    fine = np.arange(0.0, design.t_final, 1e-4)
+    on_grid, state = dense_run(plant, design.controller, design.reference, design.t_final)
+    speeds = np.abs(state(fine)[1])
+    true_peak = float(speeds.max())
+    assert true_peak / plant.speed_max == pytest.approx(1.0045, abs=2e-4)
+    assert float(fine[np.argmax(speeds)]) == pytest.approx(design.move.accelerate_time, abs=2e-4)
+    assert np.max(np.abs(on_grid.w)) < plant.speed_max       # the 0.05 s samples miss it
+    assert plant.speed_max < rl.step_metrics(on_grid).peak_speed < true_peak
+    response, _ = dense_run(plant, design.controller, design.reference, design.t_final, with_breaks=True)
+    metrics = rl.step_metrics(response)
+    assert metrics.peak_speed == pytest.approx(true_peak, rel=1e-6)
+    assert metrics.speed_limit_exceeded
+    (violation,) = [v for v in rl.PAPER_SPECIFICATION.violations(metrics) if v.clause is rl.Clause.SPEED]
+    assert violation.value == metrics.peak_speed and violation.limit == plant.speed_max
+    assert violation.message.startswith("speed")
+    # without the accelerations (a response built by hand) the speed is read at the samples
+    bare = dataclasses.replace(on_grid, acceleration_after=None, acceleration_before=None)
+    assert rl.step_metrics(bare).peak_speed == np.max(np.abs(on_grid.w))
+
+
+@pytest.mark.parametrize("plant, controller", [
+    (rl.SIRI, rl.Controller(rl.SIRI, 0.3, rl.PID(2.0, 0.5, 0.0))),
+    (rl.mismatched_plant(rl.RRC, 1.2, 0.7), rl.Controller(rl.RRC, 0.5, rl.PID(1.0, 0.2, 0.5))),
+    (rl.NEROV, rl.Controller(rl.NEROV, 0.5, rl.PID(20.0, 5.0, 0.0), anti_windup=True)),
+])
+def test_peaks_are_those_of_the_dense_solution(plant, controller):
+    """Overshoot and peak speed of steps sampled at 0.05 s against the DOP853 solution maximised on 1e-4 s (to
+    1e-5 of the speed: a saturation switch inside an interval is a kink the cubic smooths)."""
+    response, state = dense_run(plant, controller, rl.step(8.0), 60.0)
+    fine = np.arange(0.0, 60.0, 1e-4)
+    z, w, _ = state(fine)
+    metrics = rl.step_metrics(response)
+    assert metrics.overshoot_pct == pytest.approx(max(0.0, 100 * (z.max() - 8.0) / 8.0), abs=1e-6)
+    assert metrics.peak_speed == pytest.approx(np.abs(w).max(), rel=1e-5)
+    if z.max() > 8.0:
+        assert metrics.overshoot_pct > 100 * (response.z.max() - 8.0) / 8.0 + 1e-6   # above the samples' peak
