@@ -53,12 +53,11 @@ def test_batch_run_agrees_with_simulate(batch, index):
     assert np.max(np.abs(single.z[::every] - batch.z[index])) < 1e-3
     np.testing.assert_allclose(batch.u[index], single.u[::every], atol=1e-2 * plant.thrust_max)
     expected, got = rl.step_metrics(single), batch.metrics()[index]
-    if expected.settling_time is None:
-        assert got.settling_time is None
+    # one measuring code: the band crossing of the continuous depth, whatever the grid (0.05 s against 0.1 s)
+    if math.isnan(expected.settling_time):
+        assert math.isnan(got.settling_time)
     else:
-        # step_metrics reports the first 0.05 s sample inside the band; the batch interpolates the crossing.
-        assert got.settling_time is not None
-        assert expected.settling_time - 0.05 - 1e-6 <= got.settling_time <= expected.settling_time + 1e-6
+        assert got.settling_time == pytest.approx(expected.settling_time, abs=0.01)
     assert got.overshoot_pct == pytest.approx(expected.overshoot_pct, abs=0.05)
     assert got.peak_speed == pytest.approx(expected.peak_speed, abs=1e-3)
     assert got.peak_thrust == pytest.approx(expected.peak_thrust, abs=0.01 * plant.thrust_max)
@@ -114,9 +113,9 @@ def test_batch_settled_means_inside_the_band_for_more_than_hold(margin):
     runs = simulate_batch([rl.SIRI], [rl.Controller(rl.SIRI, LAM)], rl.step(2.0), 70.0, hold=hold)
     one = runs.metrics()[0]
     assert one.hold == hold
-    assert one.settling_time == (None if margin > 0 else pytest.approx(settling, abs=1e-3))
-    clauses = [v.split(":")[0] for v in rl.Specification(hold=hold).violations(one)]
-    assert ("settling" in clauses) == (margin > 0)
+    assert math.isnan(one.settling_time) if margin > 0 else one.settling_time == pytest.approx(settling, abs=1e-3)
+    clauses = [v.clause for v in rl.Specification(hold=hold).violations(one)]
+    assert (rl.Clause.SETTLING in clauses) == (margin > 0)
 
 
 def test_staircase_reference_restarts_at_its_break():

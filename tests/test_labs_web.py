@@ -119,7 +119,7 @@ def test_fixtures_are_current(config: dict) -> None:
                                             dt=web.DT))
             for key, value in row["metrics"].items():
                 now = getattr(m, key)
-                assert (now is None and value is None) or metric_close(now, value), (key, now, value)
+                assert (math.isnan(now) and value is None) or metric_close(now, value), (key, now, value)
 
 
 def test_node_tests_pass() -> None:
@@ -158,7 +158,7 @@ def test_two_dof_fixtures_are_current() -> None:
                                             dt=design.dt))
             for key, value in expected.items():
                 now = getattr(m, key)
-                assert (now is None and value is None) or metric_close(now, value), (key, now, value)
+                assert (math.isnan(now) and value is None) or metric_close(now, value), (key, now, value)
     for case in fixtures["minimum_time"][:6]:
         if case["brake"] is None:
             assert rl.minimum_time(case["vehicle"], case["distance"]).duration == case["duration"]

@@ -315,44 +315,81 @@ export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-
     t[i] = target; z[i] = y[0]; w[i] = y[1]; integral[i] = y[2];
   }
   const uCmd = new Float64Array(n + 1), u = new Float64Array(n + 1), ref = new Float64Array(n + 1).fill(r);
+  const acceleration = new Float64Array(n + 1);
   for (let i = 0; i <= n; i++) {
     uCmd[i] = constant + c_hat * w[i] * Math.abs(w[i]) + k_error * (r - z[i]) - k_speed * w[i]
       + k_integral * integral[i];
     u[i] = Math.min(Math.max(uCmd[i], -umax), umax);
+    acceleration[i] = (u[i] - c * w[i] * Math.abs(w[i])) / m;
     if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) {
       throw new RangeError("the simulation produced non-finite values");
     }
   }
-  return {t, z, w, u, u_cmd: uCmd, r: ref, integral, calls: control.calls, steps: control.steps};
+  return {t, z, w, u, u_cmd: uCmd, r: ref, integral, acceleration, calls: control.calls, steps: control.steps};
 }
 
 // --- metrics and the specification ---------------------------------------------------------------------------------
 
-/** rovlib.step_metrics of a step response from the surface: overshoot [%], settling time [s] (null unless the
- *  depth has been inside the band for more than its last sample: hold 0), peak speed [m/s], peak thrust [N],
- *  saturated fraction, the steady-state error [m]. Overshoot and settling as control.step_info computes them on
- *  the sampled depth. */
+/** The cubic Hermite through (0, y0), (h, y1) with slopes d0, d1 at t = s h (rovlib.metrics._hermite). */
+function hermite(y0, y1, d0, d1, h, s) {
+  const s2 = s * s, s3 = s2 * s;
+  return (2 * s3 - 3 * s2 + 1) * y0 + (s3 - 2 * s2 + s) * h * d0 + (3 * s2 - 2 * s3) * y1 + (s3 - s2) * h * d1;
+}
+
+/** Where in (0, 1) the cubic's slope vanishes, on an interval whose end slopes have opposite signs, or -1. */
+function turningPoint(y0, y1, d0, d1, h) {
+  if (!(d0 * d1 < 0)) return -1;
+  const a = 6 * (y0 - y1) + 3 * h * (d0 + d1), b = 6 * (y1 - y0) - h * (4 * d0 + 2 * d1), c = h * d0;
+  const root = Math.sqrt(Math.max(b * b - 4 * a * c, 0)), q = -0.5 * (b + (b >= 0 ? root : -root));
+  const first = q / a;
+  return Math.min(1, Math.max(0, first > 0 && first < 1 ? first : c / q));
+}
+
+/** rovlib.step_metrics of a step response from the surface, with its definitions: the depth between samples is
+ *  the cubic Hermite with slopes w, the speed the cubic Hermite with slopes `response.acceleration` (z'' at each
+ *  sample) when given. Overshoot [%] from the largest depth, turning points included; settling time [s], the
+ *  crossing of the band after the last sample or turning point outside it (null unless the last sample is
+ *  inside: hold 0); peak speed [m/s]; peak thrust [N] and saturated fraction at the samples; the steady-state
+ *  error [m]. */
 export function stepMetrics(response, plant, band) {
-  const {t, z, w, u, u_cmd: uCmd} = response, n = t.length;
-  const size = response.r[n - 1] - z[0], sign = Math.sign(size);
-  let reached = false;
-  for (let i = 0; i < n; i++) if (sign * ((z[i] - z[0]) - 0.9 * size) >= 0) { reached = true; break; }
+  const {t, z, w, u, u_cmd: uCmd} = response, n = t.length, a = response.acceleration;
+  const size = response.r[n - 1] - z[0], sign = Math.sign(size), target = response.r[n - 1];
+  const threshold = band * Math.abs(size), outside = depth => Math.abs(depth - target) >= threshold;
+  let reached = false, peak = -Infinity, last = null;   // last: [interval, s] of the last point outside
+  for (let i = 0; i < n; i++) {
+    if (sign * ((z[i] - z[0]) - 0.9 * size) >= 0) reached = true;
+    peak = Math.max(peak, sign * (z[i] - z[0]));
+    if (i < n - 1) {
+      if (outside(z[i])) last = [i, 0];
+      const s = turningPoint(z[i], z[i + 1], w[i], w[i + 1], t[i + 1] - t[i]);
+      if (s >= 0) {
+        const depth = hermite(z[i], z[i + 1], w[i], w[i + 1], t[i + 1] - t[i], s);
+        peak = Math.max(peak, sign * (depth - z[0]));
+        if (sign * (depth - z[0]) >= 0.9 * Math.abs(size)) reached = true;
+        if (outside(depth)) last = [i, s];
+      }
+    }
+  }
   let overshoot = 0, settling = null;
   if (reached) {
-    let peak = -Infinity, lastOutside = -1;
-    for (let i = 0; i < n; i++) {
-      const y = z[i] - z[0];
-      if (sign * y > peak) peak = sign * y;
-      if (Math.abs(y / size - 1) >= band) lastOutside = i;
+    overshoot = peak > Math.abs(size) ? 100 * (peak - Math.abs(size)) / Math.abs(size) : 0;
+    if (!outside(z[n - 1])) {
+      const [i, from] = last, h = t[i + 1] - t[i];
+      let lo = from, hi = 1;
+      for (let k = 0; k < 60; k++) {
+        const mid = 0.5 * (lo + hi);
+        if (outside(hermite(z[i], z[i + 1], w[i], w[i + 1], h, mid))) lo = mid; else hi = mid;
+      }
+      settling = t[i] + 0.5 * (lo + hi) * h;
     }
-    const excess = Math.abs(peak) - Math.abs(size);
-    overshoot = excess > 0 ? Math.abs(100 * excess / size) : 0;
-    const settled = lastOutside + 1;
-    settling = settled < n - 1 ? t[settled] : null;
   }
   let peakSpeed = 0, peakThrust = 0, saturated = 0, total = 0;
   for (let i = 0; i < n; i++) {
     peakSpeed = Math.max(peakSpeed, Math.abs(w[i]));
+    if (a && i < n - 1) {
+      const h = t[i + 1] - t[i], s = turningPoint(w[i], w[i + 1], a[i], a[i + 1], h);
+      if (s >= 0) peakSpeed = Math.max(peakSpeed, Math.abs(hermite(w[i], w[i + 1], a[i], a[i + 1], h, s)));
+    }
     peakThrust = Math.max(peakThrust, Math.abs(u[i]));
     // np.gradient(t): one-sided at the ends, central inside
     const weight = i === 0 ? t[1] - t[0] : (i === n - 1 ? t[n - 1] - t[n - 2] : 0.5 * (t[i + 1] - t[i - 1]));
@@ -365,40 +402,32 @@ export function stepMetrics(response, plant, band) {
   };
 }
 
-/** Python's "%.3g" and "%g" formats, for messages worded as rovlib's. */
-function g3(x) {
-  if (!Number.isFinite(x)) return String(x);
-  const text = x.toPrecision(3);
-  const exponential = Math.abs(x) < 1e-4 || Math.abs(x) >= 1e3;
-  return String(exponential ? Number(text).toExponential().replace(/e([+-])(\d)$/, "e$10$2") : Number(text));
-}
+const digits = (x, n = 3) => (Number.isFinite(x) ? String(Number(x.toPrecision(n))) : String(x));
 
-/** The clause a violation message breaks: overshoot, speed, saturation, steady-state error or settling. */
-export function violationKind(message) {
-  return (message.match(/^(overshoot|speed|saturation|steady-state error|settling)/) || [""])[0];
-}
-
-/** rovlib.Specification.violations: what the metrics break, worded as rovlib words it, in the same order;
- *  [] when `spec` (config.specification) is met. The speed limit is the plant's. */
+/** rovlib.Specification.violations: one {clause, value, limit, message} per broken clause, in the order of
+ *  `spec.clauses` (config.specification: rovlib.Clause's values and the limits); [] when `spec` is met. The
+ *  speed limit is the plant's. A missing metric (null, NaN) breaks its clause. Readers read `clause`; the
+ *  message is for people. */
 export function violations(spec, metrics, vehicle) {
-  const broken = [];
-  if (!(metrics.overshoot_pct <= spec.overshoot_max_pct)) {
-    broken.push(`overshoot ${g3(metrics.overshoot_pct)} % > ${spec.overshoot_max_pct} %`);
-  }
-  if (metrics.peak_speed > vehicle.speed_max) {
-    broken.push(`speed: peak ${g3(metrics.peak_speed)} m/s > limit ${vehicle.speed_max} m/s`);
-  }
-  if (!spec.allow_saturation && metrics.saturated_fraction > 0) {
-    broken.push(`saturation: thrust saturated ${g3(100 * metrics.saturated_fraction)} % of the run ` +
-      `(limit ${g3(vehicle.thrust_max)} N)`);
-  }
-  if (!(Math.abs(metrics.steady_state_error) <= spec.error_max)) {
-    broken.push(`steady-state error ${g3(metrics.steady_state_error)} m, |error| > ${spec.error_max} m`);
-  }
-  if (metrics.settling_time === null) {
-    broken.push(`settling: not within the ${100 * spec.band} % band by the end of the run`);
-  }
-  return broken;
+  const m = metrics, missing = x => x === null || Number.isNaN(x);
+  const checks = {
+    "overshoot": [!(m.overshoot_pct <= spec.overshoot_max_pct), m.overshoot_pct, spec.overshoot_max_pct,
+      () => `overshoot ${digits(m.overshoot_pct)} % > ${spec.overshoot_max_pct} %`],
+    "speed": [!(m.peak_speed <= vehicle.speed_max), m.peak_speed, vehicle.speed_max,
+      () => `speed: peak ${digits(m.peak_speed, 4)} m/s > limit ${vehicle.speed_max} m/s`],
+    "saturation": [missing(m.saturated_fraction) || missing(m.peak_thrust) ||
+      (!spec.allow_saturation && m.saturated_fraction > 0), m.saturated_fraction, 0,
+    () => `saturation: thrust saturated ${digits(100 * m.saturated_fraction)} % of the run ` +
+      `(limit ${digits(vehicle.thrust_max)} N)`],
+    "steady-state error": [!(Math.abs(m.steady_state_error) <= spec.error_max), m.steady_state_error,
+      spec.error_max, () => `steady-state error ${digits(m.steady_state_error)} m, |error| > ${spec.error_max} m`],
+    "settling": [missing(m.settling_time), m.settling_time, spec.hold,
+      () => `settling: not within the ${100 * spec.band} % band by the end of the run`],
+  };
+  return spec.clauses.filter(clause => checks[clause][0]).map(clause => {
+    const [, value, limit, message] = checks[clause];
+    return {clause, value, limit, message: message()};
+  });
 }
 
 // --- the step labs ----------------------------------------------------------------------------------------------
@@ -635,16 +664,18 @@ export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol =
     }
   }
   const uCmd = new Float64Array(n), u = new Float64Array(n), r = new Float64Array(n);
+  const acceleration = new Float64Array(n);
   for (let i = 0; i < n; i++) {
     const p = movePoint(move, grid[i]);
     r[i] = p[0];
     uCmd[i] = command(z[i], w[i], integral[i], p);
     u[i] = Math.min(Math.max(uCmd[i], -umax), umax);
+    acceleration[i] = (u[i] - c * w[i] * Math.abs(w[i])) / m;
     if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) {
       throw new RangeError("the simulation produced non-finite values");
     }
   }
-  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, calls: control.calls, steps: control.steps};
+  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, acceleration, calls: control.calls, steps: control.steps};
 }
 
 /** The 2-DOF lab (rovlib.labs.settings.TWO_DOF_LAB) at `values`: the shaped move (for the nominal plant, or for

@@ -6,7 +6,7 @@ import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import {
   augmentedModel, closedLoopPolynomial, lawCoefficients, lqr, lyapunovCost, polePlacement, polynomialRoots,
-  runLab, simulate, stateFeedbackGains, stepMetrics, violationKind, zieglerNichols,
+  runLab, simulate, stateFeedbackGains, stepMetrics, violations, zieglerNichols,
 } from "./engine.js";
 
 const fixtures = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8"));
@@ -15,6 +15,24 @@ const LABS = ["flc", "pid", "pole_placement", "lqr"];
 
 // The issue's tolerances: 0.5 % relative (or 0.05 s / 1e-3 absolute near zero), 0.02 percentage points of
 // overshoot, 0.005 of saturated fraction, and the same verdict.
+const clauseOf = v => v.clause;
+
+test("verdicts name the configuration's clauses, in its order, with rovlib's limits", () => {
+  const spec = config.specification, vehicle = config.vehicles.SIRI;
+  assert.deepEqual(spec.clauses, ["overshoot", "speed", "saturation", "steady-state error", "settling"]);
+  const good = {overshoot_pct: 0.5, peak_speed: 0.4, peak_thrust: 10, saturated_fraction: 0, steady_state_error: 0,
+    settling_time: 50};
+  assert.deepEqual(violations(spec, good, vehicle), []);
+  const bad = {overshoot_pct: 2, peak_speed: 0.6, peak_thrust: 10, saturated_fraction: 0.1, steady_state_error: 0.5,
+    settling_time: null};
+  const found = violations(spec, bad, vehicle);
+  assert.deepEqual(found.map(clauseOf), spec.clauses);
+  assert.deepEqual(found.map(v => v.limit), [spec.overshoot_max_pct, vehicle.speed_max, 0, spec.error_max, spec.hold]);
+  found.forEach(v => assert.ok(v.message.startsWith(v.clause), v.message));
+  // a missing (NaN) metric never passes
+  assert.deepEqual(violations(spec, {...good, peak_speed: NaN}, vehicle).map(clauseOf), ["speed"]);
+});
+
 function close(actual, expected, {rel = 0.005, abs = 1e-3} = {}) {
   return Math.abs(actual - expected) <= Math.max(rel * Math.abs(expected), abs);
 }
@@ -74,7 +92,7 @@ for (const lab of LABS) {
       if (result.meets !== (row.violations.length === 0)) {
         failures.push(`${where}: meets ${result.meets} vs ${row.violations}`);
       }
-      const kinds = result.violations.map(violationKind), expected = row.violations.map(violationKind);
+      const kinds = result.violations.map(clauseOf), expected = row.violations.map(clauseOf);
       if (kinds.join() !== expected.join()) failures.push(`${where}: violations ${kinds} vs ${expected}`);
       if ((result.message.startsWith("Unstable")) !== row.unstable) failures.push(`${where}: unstable flag`);
     }
@@ -166,9 +184,9 @@ test("polynomial roots: cubic and quadratic, real and complex", () => {
   sorted(polynomialRoots([1, 2, 1])).forEach(([re]) => assert.ok(Math.abs(re + 1) < 1e-7));
 });
 
-test("settling needs more than the last sample inside the band, as rovlib.step_metrics", () => {
-  // The FLC step 1 - (1 + lam t) exp(-lam t) on a 0.05 s grid enters the 2 % band once, at the first sample
-  // past the analytic x / lam, (1 + x) exp(-x) = 0.02, found here by bisection.
+test("settling is the band crossing and needs the last sample inside the band, as rovlib.step_metrics", () => {
+  // The FLC step 1 - (1 + lam t) exp(-lam t) on a 0.05 s grid, with its exact speed, enters the 2 % band once,
+  // at the analytic x / lam, (1 + x) exp(-x) = 0.02, found here by bisection.
   const lam = 0.1, dt = 0.05, f = x => (1 + x) * Math.exp(-x) - 0.02;
   let lo = 1, hi = 20;
   for (let i = 0; i < 100; i++) [lo, hi] = f((lo + hi) / 2) > 0 ? [(lo + hi) / 2, hi] : [lo, (lo + hi) / 2];
@@ -176,10 +194,11 @@ test("settling needs more than the last sample inside the band, as rovlib.step_m
   const run = n => {
     const t = Array.from({length: n + 1}, (_, i) => i * dt);
     const z = t.map(s => 1 - (1 + lam * s) * Math.exp(-lam * s));
+    const w = t.map(s => lam * lam * s * Math.exp(-lam * s));
     const zeros = t.map(() => 0);
-    return {t, z, w: zeros, u: zeros, u_cmd: zeros, r: t.map(() => 1)};
+    return {t, z, w, u: zeros, u_cmd: zeros, r: t.map(() => 1)};
   };
   const plant = {thrust_max: 100};
-  assert.equal(stepMetrics(run(first), plant, 0.02).settling_time, null);
-  assert.ok(Math.abs(stepMetrics(run(first + 1), plant, 0.02).settling_time - first * dt) < 1e-9);
+  assert.equal(stepMetrics(run(first - 1), plant, 0.02).settling_time, null);
+  assert.ok(Math.abs(stepMetrics(run(first), plant, 0.02).settling_time - lo / lam) < 1e-6);
 });

@@ -9,8 +9,9 @@ What it holds:
 * ``config``: `rovlib.labs.web.config()`;
 * ``points``: per lab at least 24 parameter points spread over the sliders' ranges and the three vehicles (seeded
   random draws, log-uniform on the logarithmic sliders, plus heavy saturation, an unstable and an infeasible
-  setting), each with rovlib's design (the law's coefficients), run length, `step_metrics` and the verdict of
-  `rovlib.PAPER_SPECIFICATION`, or the message of an infeasible setting;
+  setting), each with rovlib's design (the law's coefficients), run length, `step_metrics` (null where NaN) and
+  the verdict of `rovlib.PAPER_SPECIFICATION` (clause, value, limit, message), or the message of an infeasible
+  setting;
 * ``traces``: a few full responses (depth, speed, commanded thrust on the lab's grid) for the integrator;
 * ``lqr``: gains and Riccati solutions of `rovlib.lqr` (`control.lqr`) over the weight sliders' stops;
 * ``ziegler_nichols``: `rovlib.ziegler_nichols` at several lambda;
@@ -89,8 +90,18 @@ def _law(controller: rl.Controller) -> dict:
             ("constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup")}
 
 
+def _json(x: float) -> float | None:
+    """A metric for JSON, which has no NaN: a missing value (NaN) is null."""
+    return None if math.isnan(x) else float(x)
+
+
+def _violations(violations) -> list[dict]:
+    return [{"clause": v.clause.value, "value": _json(v.value), "limit": v.limit, "message": v.message}
+            for v in violations]
+
+
 def _metrics(m) -> dict:
-    return {"overshoot_pct": float(m.overshoot_pct), "settling_time": m.settling_time,
+    return {"overshoot_pct": float(m.overshoot_pct), "settling_time": _json(m.settling_time),
             "peak_speed": float(m.peak_speed), "peak_thrust": float(m.peak_thrust),
             "saturated_fraction": float(m.saturated_fraction), "steady_state_error": float(m.steady_state_error)}
 
@@ -115,7 +126,7 @@ def lab_points(rng: np.random.Generator) -> tuple[dict, list]:
             metrics = rl.step_metrics(response)
             poles = rl.closed_loop_transfer(controller.model, controller.lam, controller.outer).poles()
             row.update(law=_law(controller), t_final=t_final, metrics=_metrics(metrics),
-                       violations=rl.PAPER_SPECIFICATION.violations(metrics),
+                       violations=_violations(rl.PAPER_SPECIFICATION.violations(metrics)),
                        unstable=bool(np.any(poles.real >= 0)))
             rows.append(row)
             if k < 2:
@@ -203,7 +214,7 @@ def two_dof_points(rng: np.random.Generator) -> tuple[list, list]:
                      "metrics": [_metrics(m) for m in metrics],
                      "command_excess": [float(np.max(np.abs(run.u_cmd))) / run.vehicle.thrust_max - 1.0
                                         for run in runs],
-                     "violations": [rl.PAPER_SPECIFICATION.violations(m) for m in metrics]})
+                     "violations": [_violations(rl.PAPER_SPECIFICATION.violations(m)) for m in metrics]})
         if k < 2:
             traces.append({"values": values, "t_final": design.t_final,
                            **{key: [[float(f"{x:.12g}") for x in getattr(run, key)] for run in runs]

@@ -8,7 +8,7 @@
 // the metrics. The 2-DOF lab runs two plants, the nominal one and a chosen mismatch: its panels draw both runs
 // and its readout sets them side by side. mountAll(document, config, uPlot) mounts every lab of a page.
 
-import {formatPole, runLab, violationKind, zieglerNichols} from "./engine.js";
+import {formatPole, runLab, zieglerNichols} from "./engine.js";
 
 const NICE = [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10];
 
@@ -210,7 +210,7 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
   const runs = result.plantMetrics, spec = config.specification;
   if (runs && runs.length) {
     const tMin = result.minimumTime;
-    const failed = result.plantViolations.map(v => new Set(v.map(violationKind)));
+    const failed = result.plantViolations.map(v => new Set(v.map(x => x.clause)));
     const cell = (k, text, clause) => `${text}${clause ? " " + mark(!failed[k].has(clause)) : ""}`;
     const rows = [
       ["t<sub>s</sub> / T<sub>min</sub>", "as small as possible",
@@ -238,7 +238,7 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
       "</tbody></table>");
     const verdicts = labels.map((label, k) => result.plantViolations[k].length === 0
       ? `${label}: meets the paper\u2019s specification.`
-      : `${label}: fails it: ${result.plantViolations[k].join("; ")}.`);
+      : `${label}: fails it: ${result.plantViolations[k].map(x => x.message).join("; ")}.`);
     parts.push(`<p class="rov-lab-verdict">${verdicts.join(" ")}</p>`);
   }
   const d = result.design;
@@ -260,7 +260,7 @@ function readoutHtml(labName, values, result, vehicle, config) {
   if (result.message) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
   const m = result.metrics, spec = config.specification;
   if (m) {
-    const failed = new Set(result.violations.map(violationKind));
+    const failed = new Set(result.violations.map(x => x.clause));
     const settling = m.settling_time !== null ? `${m.settling_time.toFixed(1)} s`
       : `not settled within ${result.tFinal} s`;
     const rows = [
@@ -282,7 +282,7 @@ function readoutHtml(labName, values, result, vehicle, config) {
         `<tr><th scope="row">${name}</th><td>${value}</td><td>${limit}</td><td>${verdict}</td></tr>`).join("") +
       "</tbody></table>");
     parts.push(`<p class="rov-lab-verdict">${result.meets ? "Meets the paper\u2019s specification."
-      : "Fails the paper\u2019s specification: " + result.violations.join("; ") + "."}</p>`);
+      : "Fails the paper\u2019s specification: " + result.violations.map(x => x.message).join("; ") + "."}</p>`);
   }
   parts.push(`<p class="rov-lab-summary">${summary(labName, values, result, vehicle, config)}</p>`);
   return parts.join("");

@@ -6,7 +6,7 @@ import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import {
   lawCoefficients, minimumTime, mismatchedPlants, movePoint, outputGrid, runLab, shapedMove, simulateMove,
-  violationKind,
+
 } from "./engine.js";
 
 const fixtures = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8"));
@@ -115,7 +115,7 @@ test("the 2-DOF lab matches rovlib at every fixture point: move, law, run length
         failures.push(`${where}: saturated, ${k}`);
       }
       if (Math.abs(m.steady_state_error - py.steady_state_error) > 1e-7) failures.push(`${where}: error, ${k}`);
-      const kinds = result.plantViolations[k].map(violationKind), expected = row.violations[k].map(violationKind);
+      const kinds = result.plantViolations[k].map(v => v.clause), expected = row.violations[k].map(v => v.clause);
       if (kinds.join() !== expected.join() && !onEdge(row, k, plant)) {
         failures.push(`${where}: violations ${kinds} vs ${expected}, plant ${k}`);
       }

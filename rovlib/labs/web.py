@@ -20,7 +20,7 @@ import json
 
 from .. import plotting, twodof
 from ..designs import ziegler_nichols
-from ..specification import PAPER_SPECIFICATION
+from ..specification import PAPER_SPECIFICATION, Clause
 from ..vehicles import VEHICLES
 from . import settings
 
@@ -79,7 +79,8 @@ def config() -> dict:
     -------
     dict
         ``vehicles`` (name to mass [kg], drag [kg/m], thrust_max [N], speed_max [m/s]), ``specification``
-        (overshoot_max_pct [%], error_max [m], allow_saturation, band), ``dt`` [s], ``solver`` (rtol, atol),
+        (overshoot_max_pct [%], error_max [m], allow_saturation, band, hold [s], and ``clauses``: the values of
+        `rovlib.Clause` in their order, which the JavaScript verdicts name), ``dt`` [s], ``solver`` (rtol, atol),
         ``run_length`` (time_constants, travel_factor, ladder [s]), ``ziegler_nichols`` (see above),
         ``palette`` (`rovlib.plotting.COLORS`, limit and saturation styles) and ``labs``: for each lab its
         ``title``, ``design`` (the family the JavaScript designs), ``lam`` [1/s] (fixed lambda of the
@@ -106,7 +107,8 @@ def config() -> dict:
         "vehicles": {v.name: {"name": v.name, "mass": v.mass, "drag": v.drag, "thrust_max": v.thrust_max,
                               "speed_max": v.speed_max} for v in VEHICLES.values()},
         "specification": {"overshoot_max_pct": spec.overshoot_max_pct, "error_max": spec.error_max,
-                          "allow_saturation": spec.allow_saturation, "band": spec.band},
+                          "allow_saturation": spec.allow_saturation, "band": spec.band, "hold": spec.hold,
+                          "clauses": [clause.value for clause in Clause]},
         "dt": settings.DT,
         "solver": dict(SOLVER),
         "run_length": {"time_constants": settings.TIME_CONSTANTS, "travel_factor": settings.TRAVEL_FACTOR,

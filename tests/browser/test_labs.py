@@ -163,7 +163,7 @@ def test_set_returns_rovlib_metrics(pages: dict[str, Page], lab: str) -> None:
             assert math.isclose(got[key], expected[key], rel_tol=0.005, abs_tol=1e-3), (key, values, got, expected)
             attribute = {"peak_speed": "peakSpeed", "peak_thrust": "peakThrust"}[key]
             assert math.isclose(float(readout[attribute]), got[key], rel_tol=1e-12)
-        if expected["settling_time"] is None:
+        if math.isnan(expected["settling_time"]):
             assert got["settling_time"] is None and readout["settlingTime"] == "", (values, got)
         else:
             assert math.isclose(got["settling_time"], expected["settling_time"], rel_tol=0.005, abs_tol=0.05)
