@@ -61,6 +61,6 @@ def test_failures_name_the_broken_clauses(atlases):
     designs, maps = atlases
     atlas = maps["FLC"]
     plant = mismatched_plant(rl.SIRI, 0.8, 0.7)
-    messages = rl.PAPER_SPECIFICATION.violations(rl.step_metrics(rl.simulate(plant, designs["FLC"], 8.0, 150.0)))
-    assert atlas.failures[0, 0] == tuple(m.split(" ")[0] if not m.startswith("steady") else "steady-state error"
-                                         for m in messages)
+    violations = rl.PAPER_SPECIFICATION.violations(rl.step_metrics(rl.simulate(plant, designs["FLC"], 8.0, 150.0)))
+    assert atlas.failures[0, 0] == tuple(v.clause for v in violations)
+    assert all(isinstance(c, rl.Clause) for c in atlas.failed_clauses())

@@ -175,3 +175,50 @@ def test_memory_cap_names_output_dt():
     n = MAX_STORED_SAMPLES // 2001 + 1
     with pytest.raises(ValueError, match="output_dt"):
         simulate_batch([rl.SIRI] * n, [rl.Controller(rl.SIRI, LAM)] * n, DEPTH, T_FINAL)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"t_final": 1e12, "output_dt": 1e12}, "t_final / dt: this run needs 1e\\+13 time samples"),
+    ({"t_final": 10.0, "dt": 1e-9}, "t_final / dt: this run needs 1e\\+10 time samples.*raise dt"),
+])
+def test_grids_too_large_are_refused_before_any_work(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        simulate_batch([rl.SIRI], [rl.Controller(rl.SIRI, LAM)], DEPTH, **kwargs)
+
+
+def test_a_pole_that_needs_too_many_substeps_is_refused_with_what_to_change():
+    stiff = rl.Controller(rl.SIRI, LAM, rl.PID(1e12))
+    with pytest.raises(ValueError, match=r"controllers\[1\]: its fastest pole.*RK4 steps per dt.*lower its gains"):
+        simulate_batch([rl.SIRI, rl.SIRI], [rl.Controller(rl.SIRI, LAM), stiff], DEPTH, 200.0)
+
+
+@pytest.mark.parametrize("name, value, error", [
+    ("t_final", True, TypeError), ("t_final", "10", TypeError), ("dt", True, TypeError), ("dt", "0.1", TypeError),
+    ("output_dt", False, TypeError), ("band", True, TypeError), ("hold", "0", TypeError),
+    ("disturbance", True, TypeError), ("disturbance", "1", TypeError), ("disturbance", [True], TypeError),
+    ("disturbance", [math.nan], ValueError), ("reference", True, TypeError), ("reference", "8", TypeError),
+])
+def test_bools_and_strings_are_not_numbers(name, value, error):
+    kwargs = {"reference": DEPTH, "t_final": 10.0, name: value}
+    with pytest.raises(error, match=name):
+        simulate_batch([rl.SIRI], [rl.Controller(rl.SIRI, LAM)], **kwargs)
+
+
+def test_batch_peaks_and_settling_are_those_of_the_continuous_response():
+    """An underdamped PID step: the batch on its 0.1 s grid and a tight solve_ivp maximised on 1e-4 s agree on the
+    overshoot and the peak speed (which lie between samples), and step_metrics of rl.simulate on the settling."""
+    plant, controller = rl.SIRI, rl.Controller(rl.SIRI, 0.3, rl.PID(2.0, 0.5, 0.0))
+    runs = simulate_batch([plant], [controller], rl.step(DEPTH), 150.0)
+    fine = np.arange(0.0, 150.0, 1e-4)
+    sol = solve_ivp(closed_loop(plant, controller.law, DEPTH, 0.0), (0.0, 150.0), [0.0, 0.0, 0.0], method="DOP853",
+                    rtol=1e-12, atol=1e-12, dense_output=True)
+    z, w, _ = sol.sol(fine)
+    got = runs.metrics()[0]
+    assert got.overshoot_pct == pytest.approx(100 * (z.max() - DEPTH) / DEPTH, abs=5e-4)   # RK4 at 0.1 s
+    assert got.overshoot_pct >= 100 * (runs.z[0].max() - DEPTH) / DEPTH
+    assert got.peak_speed == pytest.approx(np.abs(w).max(), rel=1e-5)
+    outside = np.flatnonzero(np.abs(z - DEPTH) >= 0.02 * DEPTH)
+    if math.isnan(got.settling_time):
+        assert abs(sol.sol(150.0)[0] - DEPTH) >= 0.02 * DEPTH
+    else:
+        assert got.settling_time == pytest.approx(fine[outside[-1]], abs=1e-3)   # RK4 at 0.1 s

@@ -58,14 +58,14 @@ def _assert_readout_consistent(lab):
     assert f"{m.overshoot_pct:.2f} %" in html
     assert f"{m.peak_speed:.3f} m/s" in html
     assert f"{m.peak_thrust:.1f} N" in html
-    assert (f"{m.settling_time:.1f} s" if m.settling_time is not None else "not settled") in html
+    assert (f"{m.settling_time:.1f} s" if not math.isnan(m.settling_time) else "not settled") in html
     assert (f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never") in html
     violations = lab.specification.violations(m)
     assert lab.passed == (not violations)
     assert ("Meets the paper's specification" in html) == lab.passed
-    for message in violations:
-        assert message.replace(">", "&gt;") in html
-    broken = {c for c in readout.CLAUSES if any(v.startswith(c) for v in violations)}
+    for violation in violations:
+        assert violation.message.replace(">", "&gt;") in html and violation.clause in readout.CLAUSES
+    broken = {v.clause for v in violations}
     assert html.count("&#10007; fail") == len(broken)
     assert html.count("&#10003; pass") == len(readout.CLAUSES) - len(broken)
     assert m.peak_thrust <= lab.response.vehicle.thrust_max + 1e-9
@@ -108,11 +108,11 @@ def test_flc_lab_verdict_matches_the_analytic_response(vehicle):
         expected = _flc_oracle(vehicle, lam, depth, lab.t_final)
         if expected["saturation"]:
             # Saturated, the analytic response no longer holds; only the saturation itself is known.
-            assert any(v.startswith("saturation") for v in lab.specification.violations(lab.metrics))
+            assert rl.Clause.SATURATION in [v.clause for v in lab.specification.violations(lab.metrics)]
             assert not lab.passed
             continue
         checked += 1
-        broken = {c for c in expected if any(v.startswith(c) for v in lab.specification.violations(lab.metrics))}
+        broken = {v.clause.value for v in lab.specification.violations(lab.metrics)} & set(expected)
         assert broken == {c for c, fails in expected.items() if fails}, (vehicle.name, lam, depth)
         assert lab.passed == (not any(expected.values()))
         # Sampled on the lab's 0.2 s grid: the peak at t = 1/lam may fall between samples.
@@ -412,7 +412,7 @@ def test_two_dof_lab_runs_rovlibs_design_on_both_plants(values):
     for m in expected:
         assert f"{m.overshoot_pct:.2f} %" in html
         assert f"{m.peak_speed / m.speed_max:.3f} ({m.peak_speed:.3f} m/s)" in html
-        if m.settling_time is not None:
+        if not math.isnan(m.settling_time):
             assert f"{m.settling_time / design.minimum_time:.3f}" in html
     verdicts = [not rl.PAPER_SPECIFICATION.violations(m) for m in expected]
     assert lab.passed == all(verdicts)

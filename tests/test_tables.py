@@ -144,7 +144,7 @@ def test_candidates_table_lists_every_candidate_with_its_verdict():
     assert table.rows[0][1:6] == (None,) * 5 and table.rows[0][6] == "negative scale"
     for row, candidate in zip(table.rows[1:], tuning.candidates[1:]):
         assert row[1] == candidate.metrics.settling_time
-        assert row[6] == ("; ".join(candidate.violations) or "meets the spec")
+        assert row[6] == ("; ".join(v.message for v in candidate.violations) or "meets the spec")
     assert table.rows[2][6].startswith(("overshoot", "speed", "saturation"))
 
 

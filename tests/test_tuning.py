@@ -37,7 +37,7 @@ def test_speed_limit_binds_for_rrc():
     limited = [c for c in tuning.candidates if c.metrics.speed_limit_exceeded]
     assert limited, "fast pole scales must break RRC's speed limit"
     for candidate in limited:
-        assert not candidate.feasible and any(v.startswith("speed") for v in candidate.violations)
+        assert not candidate.feasible and rl.Clause.SPEED in [v.clause for v in candidate.violations]
     assert tuning.best is not None, "a slow enough pole scale must be feasible"
     assert tuning.best.metrics.peak_speed <= rl.RRC.speed_max
     assert tuning.best.parameter < min(c.parameter for c in limited)
@@ -45,7 +45,8 @@ def test_speed_limit_binds_for_rrc():
 
 def test_family_errors_become_infeasible_candidates():
     tuning = fastest_feasible(rl.SIRI, LAM, lambda s: rl.pole_placement(rl.SIRI, LAM, [s, -1, -2]), [0.5, -0.5])
-    assert not tuning.candidates[0].feasible and "negative real part" in tuning.candidates[0].violations[0]
+    assert not tuning.candidates[0].feasible and "negative real part" in tuning.candidates[0].error
+    assert tuning.candidates[0].violations == ()
     assert tuning.candidates[1].metrics is not None
 
 
@@ -90,8 +91,7 @@ def test_book_designs_meet_the_specification_in_an_independent_simulation(vehicl
         assert abs(8.0 - z[-1]) <= 0.01, name
         assert settling == pytest.approx(tunings[name].best.metrics.settling_time, abs=0.06), name
         faster = [c for c in tunings[name].candidates
-                  if c.metrics is not None and c.metrics.settling_time is not None
-                  and c.metrics.settling_time < tunings[name].best.metrics.settling_time]
+                  if c.metrics is not None and c.metrics.settling_time < tunings[name].best.metrics.settling_time]
         assert all(not c.feasible for c in faster), name
     assert rl.book_designs(vehicle) is not designs and rl.book_designs(vehicle) == designs  # cached tunings
 
