@@ -148,8 +148,9 @@ class _Measure:
     * between samples the depth is the cubic Hermite through the samples with slopes ``w`` and, when the
       accelerations are given, the speed is the cubic Hermite with slopes ``acceleration_after[k]`` and
       ``acceleration_before[k + 1]``. On an interval whose end slopes have opposite signs the curve's turning
-      point is found in closed form and counts in the peaks (an interval holding two turning points, which the
-      grid cannot resolve, counts its ends only);
+      point is found in closed form and counts in the peaks. An interval holding two turning points, which the
+      grid cannot resolve, or a break of the reference (where z'' jumps, a kink no cubic follows) counts its ends
+      only;
     * overshoot from the largest ``y``; rise time between the first crossings of 10 % and 90 % of the step;
     * settling time: the last time the depth is on or outside the band, ``|z - target| >= band size``, found by
       bisection on the cubic between the last sample or turning point outside the band and the next sample.
@@ -177,24 +178,34 @@ class _Measure:
         self.last = None
         self._buffer = None
 
-    def _sign_changes(self, slopes, later=None):
-        """(interval, run) indices where the slope at an interval's start and at its end have opposite signs."""
-        later = slopes if later is None else later
+    def _sign_changes(self, slopes, later, kinked):
+        """(interval, run) indices where the slope at an interval's start and at its end have opposite signs, on
+        the intervals that hold no break (`kinked`: None or a bool per interval)."""
         product = np.multiply(slopes[:-1], later[1:], out=self._scratch(slopes.shape[0] - 1))
-        flat = np.flatnonzero(product < 0)
-        return np.divmod(flat, self.n)
+        j, runs = np.divmod(np.flatnonzero(product < 0), self.n)
+        if kinked is not None:
+            keep = ~kinked[j]
+            j, runs = j[keep], runs[keep]
+        return j, runs
 
     def _scratch(self, rows: int) -> np.ndarray:
         if self._buffer is None or self._buffer.shape[0] < rows:
             self._buffer = np.empty((rows, self.n))
         return self._buffer[:rows]
 
-    def add(self, t, z, w, u, u_cmd, acceleration_after=None, acceleration_before=None) -> None:
-        """Measure a block of samples: times `t` (n_t,), the other arrays (n_t, n_runs)."""
+    def add(self, t, z, w, u, u_cmd, acceleration_after=None, acceleration_before=None, breaks=()) -> None:
+        """Measure a block of samples: times `t` (n_t,), the other arrays (n_t, n_runs); `breaks` [s] are the
+        reference's, inside whose intervals the curves are not refined."""
         t = np.asarray(t, dtype=float)
         n_t, steps = len(t), np.diff(t)
+        kinked = None
+        inside = [b for b in breaks if t[0] < b < t[-1]]
+        if inside:
+            at = np.searchsorted(t, inside) - 1
+            kinked = np.zeros(n_t - 1, dtype=bool)
+            kinked[at[t[at + 1] > inside]] = True
         # the depth's turning points inside the intervals
-        j, runs = self._sign_changes(w)
+        j, runs = self._sign_changes(w, w, kinked)
         args = (z[j, runs], z[j + 1, runs], w[j, runs], w[j + 1, runs], steps[j])
         s = _turning_point(*args)
         turns = _hermite(*args, s)
@@ -206,7 +217,7 @@ class _Measure:
         np.maximum(self.peak_speed, np.maximum(w.max(axis=0), -w.min(axis=0)), out=self.peak_speed)
         if acceleration_after is not None:
             before = acceleration_after if acceleration_before is None else acceleration_before
-            j_s, r_s = self._sign_changes(acceleration_after, before)
+            j_s, r_s = self._sign_changes(acceleration_after, before, kinked)
             speed = (w[j_s, r_s], w[j_s + 1, r_s], acceleration_after[j_s, r_s], before[j_s + 1, r_s], steps[j_s])
             np.maximum.at(self.peak_speed, r_s, np.abs(_hermite(*speed, _turning_point(*speed))))
         np.maximum(self.peak_thrust, np.maximum(u.max(axis=0), -u.min(axis=0)) + 0.0, out=self.peak_thrust)
@@ -331,7 +342,9 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     simulator), the speed is the cubic Hermite with those slopes: overshoot, rise and settling times and the peak
     speed are read off these curves, the turning points in closed form and the crossings of the band and of
     10 % and 90 % of the step by bisection. So a peak between two samples counts, and the times do not depend on
-    the sample spacing beyond the interpolation's fourth-order error. Without the accelerations (a response built
+    the sample spacing beyond the interpolation's fourth-order error. On an interval that holds a break of the
+    reference (`Reference.breaks`: z'' jumps there) the curves are not refined, and the peaks are those of its
+    ends: a peak at a break counts only if the break is a sample. Without the accelerations (a response built
     by hand) the peak speed is the largest sample of ``|w|``. The thrust is read at the samples: the peak thrust
     is the largest sampled ``|u|`` and the saturated fraction weights each sample's ``|u_cmd| > thrust_max`` by
     its share of the time grid (`numpy.gradient`). `rovlib.simulate_batch` measures with the same code.
@@ -353,7 +366,8 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     column = [None if x is None else np.asarray(x, dtype=float)[:, None] for x in
            (response.z, response.w, response.u, response.u_cmd, response.acceleration_after,
             response.acceleration_before)]
-    measure.add(response.t, *column)
+    breaks = () if response.reference is None else tuple(response.reference.breaks)
+    measure.add(response.t, *column, breaks=breaks)
     values = measure.finish(float(response.t[-1]), hold)
     values["steady_state_error"] = target - float(response.z[-1])
     return StepMetrics(**{name: _scalar(values[name]) for name in _FIELDS})

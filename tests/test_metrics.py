@@ -247,7 +247,7 @@ def test_the_rrc_robust_design_breaks_its_speed_limit_between_samples():
     """RRC's robust 2-DOF design (margins 0.48, 0.06, lam 1) on the plant of mass x0.8 and drag x0.7: the dense
     solution peaks at 1.0045 x the speed limit at t = 1.221 s, between samples that read below it. The peak is at
     the move's first break (the end of its acceleration arc), where z'' jumps: the measure sees it when the
-    break is a sample; inside an interval the end accelerations cannot place a kink, and the cubic reads 1.0009."""
+    break is a sample; inside an interval no cubic follows the kink, and the measure reads the interval's ends."""
     from rovlib import twodof
 
     design = twodof.two_dof_design(rl.RRC, 8.0, thrust_margin=0.48, speed_margin=0.06, lam=1.0, robust=True)
@@ -259,7 +259,7 @@ def test_the_rrc_robust_design_breaks_its_speed_limit_between_samples():
     assert true_peak / plant.speed_max == pytest.approx(1.0045, abs=2e-4)
     assert float(fine[np.argmax(speeds)]) == pytest.approx(design.move.accelerate_time, abs=2e-4)
     assert np.max(np.abs(on_grid.w)) < plant.speed_max       # the 0.05 s samples miss it
-    assert plant.speed_max < rl.step_metrics(on_grid).peak_speed < true_peak
+    assert rl.step_metrics(on_grid).peak_speed == np.max(np.abs(on_grid.w))   # a break inside: its ends only
     response, _ = dense_run(plant, design.controller, design.reference, design.t_final, with_breaks=True)
     metrics = rl.step_metrics(response)
     assert metrics.peak_speed == pytest.approx(true_peak, rel=1e-6)

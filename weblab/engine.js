@@ -353,6 +353,11 @@ function turningPoint(y0, y1, d0, d1, h) {
  *  error [m]. */
 export function stepMetrics(response, plant, band) {
   const {t, z, w, u, u_cmd: uCmd} = response, n = t.length, a = response.acceleration;
+  // an interval holding a break of the reference (z'' jumps there) is not refined: its ends only
+  const kinked = new Uint8Array(n);
+  for (const b of response.breaks || []) {
+    for (let i = 0; i < n - 1; i++) if (t[i] < b && b < t[i + 1]) kinked[i] = 1;
+  }
   const size = response.r[n - 1] - z[0], sign = Math.sign(size), target = response.r[n - 1];
   const threshold = band * Math.abs(size), outside = depth => Math.abs(depth - target) >= threshold;
   let reached = false, peak = -Infinity, last = null;   // last: [interval, s] of the last point outside
@@ -361,7 +366,7 @@ export function stepMetrics(response, plant, band) {
     peak = Math.max(peak, sign * (z[i] - z[0]));
     if (i < n - 1) {
       if (outside(z[i])) last = [i, 0];
-      const s = turningPoint(z[i], z[i + 1], w[i], w[i + 1], t[i + 1] - t[i]);
+      const s = kinked[i] ? -1 : turningPoint(z[i], z[i + 1], w[i], w[i + 1], t[i + 1] - t[i]);
       if (s >= 0) {
         const depth = hermite(z[i], z[i + 1], w[i], w[i + 1], t[i + 1] - t[i], s);
         peak = Math.max(peak, sign * (depth - z[0]));
@@ -386,7 +391,7 @@ export function stepMetrics(response, plant, band) {
   let peakSpeed = 0, peakThrust = 0, saturated = 0, total = 0;
   for (let i = 0; i < n; i++) {
     peakSpeed = Math.max(peakSpeed, Math.abs(w[i]));
-    if (a && i < n - 1) {
+    if (a && i < n - 1 && !kinked[i]) {
       const h = t[i + 1] - t[i], s = turningPoint(w[i], w[i + 1], a[i], a[i + 1], h);
       if (s >= 0) peakSpeed = Math.max(peakSpeed, Math.abs(hermite(w[i], w[i + 1], a[i], a[i + 1], h, s)));
     }
@@ -436,6 +441,11 @@ export function formatPole(p) {
   const g = x => Number(x.toPrecision(3)).toString().replace("-", "\u2212");
   if (Math.abs(p.im) < 1e-12 * Math.max(1, Math.abs(p.re))) return g(p.re);
   return `${g(p.re)} ${p.im < 0 ? "\u2212" : "+"} ${g(Math.abs(p.im))}j`;
+}
+
+/** The response as rovlib measures it: with its accelerations when config.speed_between_samples, else without. */
+function measured(config, response) {
+  return config.speed_between_samples ? response : {...response, acceleration: null};
 }
 
 /** The designs of the labs by config.labs[lab].design: values (physical, by parameter name) and the lab's
@@ -494,7 +504,7 @@ export function runLab(config, labName, values) {
     return {design, law, poles, tFinal, response: null, metrics: null, violations: [], meets: false,
       message: `${message} Simulation failed: ${err.message}`.trim()};
   }
-  const metrics = stepMetrics(response, vehicle, config.specification.band);
+  const metrics = stepMetrics(measured(config, response), vehicle, config.specification.band);
   const unmet = violations(config.specification, metrics, vehicle);
   return {design, law, poles, tFinal, response, metrics, violations: unmet, meets: unmet.length === 0, message};
 }
@@ -675,7 +685,8 @@ export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol =
       throw new RangeError("the simulation produced non-finite values");
     }
   }
-  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, acceleration, calls: control.calls, steps: control.steps};
+  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, acceleration, breaks: moveBreaks(move), calls: control.calls,
+    steps: control.steps};
 }
 
 /** The 2-DOF lab (rovlib.labs.settings.TWO_DOF_LAB) at `values`: the shaped move (for the nominal plant, or for
@@ -712,7 +723,7 @@ export function runTwoDof(config, lab, values) {
     if (!(err instanceof RangeError)) throw err;
     return {...empty(`Simulation failed: ${err.message}`), law, poles, tFinal};
   }
-  const plantMetrics = responses.map((r, i) => stepMetrics(r, runs[i], config.specification.band));
+  const plantMetrics = responses.map((r, i) => stepMetrics(measured(config, r), runs[i], config.specification.band));
   const plantViolations = plantMetrics.map((m, i) => violations(config.specification, m, runs[i]));
   const design = {lam: values.lam, gains, move, minimumTime: minimum, plants: runs, labels, robust: !!values.robust};
   return {design, law, poles, tFinal, response: responses[0], metrics: plantMetrics[0], responses, plantMetrics,

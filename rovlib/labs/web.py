@@ -72,6 +72,15 @@ def _ziegler_nichols() -> dict:
     return {"lam": settings.LAM, "points": points, "identified": out}
 
 
+def _speed_between_samples() -> bool:
+    """Whether `rovlib.simulate` reports the accelerations at its samples, from which `rovlib.step_metrics` finds
+    the speed's peaks between samples; the JavaScript measures as rovlib does."""
+    from ..laws import Controller
+    from ..simulation import simulate
+
+    return simulate(VEHICLES["SIRI"], Controller("SIRI", 0.1), 1.0, 2.0, dt=0.1).acceleration_after is not None
+
+
 def config() -> dict:
     """The configuration of the static labs, as JSON-ready data.
 
@@ -81,7 +90,9 @@ def config() -> dict:
         ``vehicles`` (name to mass [kg], drag [kg/m], thrust_max [N], speed_max [m/s]), ``specification``
         (overshoot_max_pct [%], error_max [m], allow_saturation, band, hold [s], and ``clauses``: the values of
         `rovlib.Clause` in their order, which the JavaScript verdicts name), ``dt`` [s], ``solver`` (rtol, atol),
-        ``run_length`` (time_constants, travel_factor, ladder [s]), ``ziegler_nichols`` (see above),
+        ``speed_between_samples`` (whether the measure refines the speed between samples, as `rovlib.step_metrics`
+        does when `rovlib.simulate` reports its accelerations), ``run_length`` (time_constants, travel_factor,
+        ladder [s]), ``ziegler_nichols`` (see above),
         ``palette`` (`rovlib.plotting.COLORS`, limit and saturation styles) and ``labs``: for each lab its
         ``title``, ``design`` (the family the JavaScript designs), ``lam`` [1/s] (fixed lambda of the
         state-feedback labs) and ``parameters`` (name, label, unit, description, default, kind ``linear``,
@@ -111,6 +122,7 @@ def config() -> dict:
                           "clauses": [clause.value for clause in Clause]},
         "dt": settings.DT,
         "solver": dict(SOLVER),
+        "speed_between_samples": _speed_between_samples(),
         "run_length": {"time_constants": settings.TIME_CONSTANTS, "travel_factor": settings.TRAVEL_FACTOR,
                        "ladder": list(settings.RUN_LADDER)},
         "ziegler_nichols": _ziegler_nichols(),
