@@ -53,12 +53,11 @@ def test_batch_run_agrees_with_simulate(batch, index):
     assert np.max(np.abs(single.z[::every] - batch.z[index])) < 1e-3
     np.testing.assert_allclose(batch.u[index], single.u[::every], atol=1e-2 * plant.thrust_max)
     expected, got = rl.step_metrics(single), batch.metrics()[index]
-    if expected.settling_time is None:
-        assert got.settling_time is None
+    # one measuring code: the band crossing of the continuous depth, whatever the grid (0.05 s against 0.1 s)
+    if math.isnan(expected.settling_time):
+        assert math.isnan(got.settling_time)
     else:
-        # step_metrics reports the first 0.05 s sample inside the band; the batch interpolates the crossing.
-        assert got.settling_time is not None
-        assert expected.settling_time - 0.05 - 1e-6 <= got.settling_time <= expected.settling_time + 1e-6
+        assert got.settling_time == pytest.approx(expected.settling_time, abs=0.01)
     assert got.overshoot_pct == pytest.approx(expected.overshoot_pct, abs=0.05)
     assert got.peak_speed == pytest.approx(expected.peak_speed, abs=1e-3)
     assert got.peak_thrust == pytest.approx(expected.peak_thrust, abs=0.01 * plant.thrust_max)
@@ -114,9 +113,9 @@ def test_batch_settled_means_inside_the_band_for_more_than_hold(margin):
     runs = simulate_batch([rl.SIRI], [rl.Controller(rl.SIRI, LAM)], rl.step(2.0), 70.0, hold=hold)
     one = runs.metrics()[0]
     assert one.hold == hold
-    assert one.settling_time == (None if margin > 0 else pytest.approx(settling, abs=1e-3))
-    clauses = [v.split(":")[0] for v in rl.Specification(hold=hold).violations(one)]
-    assert ("settling" in clauses) == (margin > 0)
+    assert math.isnan(one.settling_time) if margin > 0 else one.settling_time == pytest.approx(settling, abs=1e-3)
+    clauses = [v.clause for v in rl.Specification(hold=hold).violations(one)]
+    assert (rl.Clause.SETTLING in clauses) == (margin > 0)
 
 
 def test_staircase_reference_restarts_at_its_break():
@@ -176,3 +175,50 @@ def test_memory_cap_names_output_dt():
     n = MAX_STORED_SAMPLES // 2001 + 1
     with pytest.raises(ValueError, match="output_dt"):
         simulate_batch([rl.SIRI] * n, [rl.Controller(rl.SIRI, LAM)] * n, DEPTH, T_FINAL)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"t_final": 1e12, "output_dt": 1e12}, "t_final / dt: this run needs 1e\\+13 time samples"),
+    ({"t_final": 10.0, "dt": 1e-9}, "t_final / dt: this run needs 1e\\+10 time samples.*raise dt"),
+])
+def test_grids_too_large_are_refused_before_any_work(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        simulate_batch([rl.SIRI], [rl.Controller(rl.SIRI, LAM)], DEPTH, **kwargs)
+
+
+def test_a_pole_that_needs_too_many_substeps_is_refused_with_what_to_change():
+    stiff = rl.Controller(rl.SIRI, LAM, rl.PID(1e12))
+    with pytest.raises(ValueError, match=r"controllers\[1\]: its fastest pole.*RK4 steps per dt.*lower its gains"):
+        simulate_batch([rl.SIRI, rl.SIRI], [rl.Controller(rl.SIRI, LAM), stiff], DEPTH, 200.0)
+
+
+@pytest.mark.parametrize("name, value, error", [
+    ("t_final", True, TypeError), ("t_final", "10", TypeError), ("dt", True, TypeError), ("dt", "0.1", TypeError),
+    ("output_dt", False, TypeError), ("band", True, TypeError), ("hold", "0", TypeError),
+    ("disturbance", True, TypeError), ("disturbance", "1", TypeError), ("disturbance", [True], TypeError),
+    ("disturbance", [math.nan], ValueError), ("reference", True, TypeError), ("reference", "8", TypeError),
+])
+def test_bools_and_strings_are_not_numbers(name, value, error):
+    kwargs = {"reference": DEPTH, "t_final": 10.0, name: value}
+    with pytest.raises(error, match=name):
+        simulate_batch([rl.SIRI], [rl.Controller(rl.SIRI, LAM)], **kwargs)
+
+
+def test_batch_peaks_and_settling_are_those_of_the_continuous_response():
+    """An underdamped PID step: the batch on its 0.1 s grid and a tight solve_ivp maximised on 1e-4 s agree on the
+    overshoot and the peak speed (which lie between samples), and step_metrics of rl.simulate on the settling."""
+    plant, controller = rl.SIRI, rl.Controller(rl.SIRI, 0.3, rl.PID(2.0, 0.5, 0.0))
+    runs = simulate_batch([plant], [controller], rl.step(DEPTH), 150.0)
+    fine = np.arange(0.0, 150.0, 1e-4)
+    sol = solve_ivp(closed_loop(plant, controller.law, DEPTH, 0.0), (0.0, 150.0), [0.0, 0.0, 0.0], method="DOP853",
+                    rtol=1e-12, atol=1e-12, dense_output=True)
+    z, w, _ = sol.sol(fine)
+    got = runs.metrics()[0]
+    assert got.overshoot_pct == pytest.approx(100 * (z.max() - DEPTH) / DEPTH, abs=5e-4)   # RK4 at 0.1 s
+    assert got.overshoot_pct >= 100 * (runs.z[0].max() - DEPTH) / DEPTH
+    assert got.peak_speed == pytest.approx(np.abs(w).max(), rel=1e-5)
+    outside = np.flatnonzero(np.abs(z - DEPTH) >= 0.02 * DEPTH)
+    if math.isnan(got.settling_time):
+        assert abs(sol.sol(150.0)[0] - DEPTH) >= 0.02 * DEPTH
+    else:
+        assert got.settling_time == pytest.approx(fine[outside[-1]], abs=1e-3)   # RK4 at 0.1 s

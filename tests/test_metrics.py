@@ -1,9 +1,11 @@
 """Step metrics against analytic second-order responses."""
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import rovlib as rl
@@ -37,10 +39,11 @@ def test_settling_time_of_critically_damped_flc(lam, band):
     assert metrics.saturated_fraction == 0.0
 
 
-def test_not_settled_and_not_risen_give_none():
+def test_not_settled_and_not_risen_give_nan():
     t = np.linspace(0, 10, 101)
     metrics = rl.step_metrics(response_from(t, 0.5 * t / 10))
-    assert metrics.settling_time is None and metrics.rise_time is None
+    assert math.isnan(metrics.settling_time) and math.isnan(metrics.rise_time)
+    assert not rl.PAPER_SPECIFICATION.met(metrics)
     assert metrics.steady_state_error == pytest.approx(0.5)
 
 
@@ -65,37 +68,78 @@ def test_the_default_target_is_the_references_final_depth():
 
 
 def critically_damped(lam, t_end, dt=0.05, band=0.02):
-    """The FLC step 1 - (1 + lam t) exp(-lam t) on a dt grid to t_end, and the first grid time inside the band,
-    from the analytic settling time x / lam, (1 + x) exp(-x) = band."""
+    """The FLC step 1 - (1 + lam t) exp(-lam t) (with its exact speed) on a dt grid to t_end, its analytic
+    settling time x / lam, (1 + x) exp(-x) = band, and the first grid time inside the band."""
     t = dt * np.arange(round(t_end / dt) + 1)
-    t_in = dt * math.ceil(brentq(lambda x: (1 + x) * math.exp(-x) - band, 1.0, 20.0) / lam / dt)
-    return response_from(t, 1.0 - (1.0 + lam * t) * np.exp(-lam * t)), t_in
+    t_s = brentq(lambda x: (1 + x) * math.exp(-x) - band, 1.0, 20.0, xtol=1e-14) / lam
+    z, w = 1.0 - (1.0 + lam * t) * np.exp(-lam * t), lam**2 * t * np.exp(-lam * t)
+    return response_from(t, z, w=w), t_s, dt * math.ceil(t_s / dt)
 
 
-def test_entering_the_band_at_the_last_sample_is_not_settling():
+def test_settling_is_the_crossing_of_the_band_and_needs_the_last_sample_inside():
     lam = 0.1
-    _, t_in = critically_damped(lam, 100.0)
-    at_last, _ = critically_damped(lam, t_in)
-    assert rl.step_metrics(at_last).settling_time is None
-    one_more, _ = critically_damped(lam, t_in + 0.05)
-    assert rl.step_metrics(one_more).settling_time == pytest.approx(t_in)
+    _, t_s, t_in = critically_damped(lam, 100.0)
+    assert rl.step_metrics(critically_damped(lam, 100.0)[0]).settling_time == pytest.approx(t_s, abs=1e-6)
+    # the last sample outside the band: not settled; the next sample inside: settled at the crossing
+    assert math.isnan(rl.step_metrics(critically_damped(lam, t_in - 0.05)[0]).settling_time)
+    assert rl.step_metrics(critically_damped(lam, t_in)[0]).settling_time == pytest.approx(t_s, abs=1e-6)
+
+
+@pytest.mark.parametrize("dt", [0.01, 0.05, 0.25])
+def test_times_do_not_depend_on_the_sample_spacing(dt):
+    # rise time of 1 - (1 + x) exp(-x), x = lam t: from 10 % to 90 % of the way, each solved in closed form
+    lam = 0.1
+    response, t_s, _ = critically_damped(lam, 100.0, dt=dt)
+    levels = [brentq(lambda x: (1 + x) * math.exp(-x) - (1 - f), 0.01, 20.0, xtol=1e-14) / lam for f in (0.1, 0.9)]
+    metrics = rl.step_metrics(response)
+    assert metrics.settling_time == pytest.approx(t_s, abs=1e-4 * dt)
+    assert metrics.rise_time == pytest.approx(levels[1] - levels[0], abs=1e-4 * dt)
 
 
 @pytest.mark.parametrize("margin", [-0.02, 0.02])
 def test_settled_means_inside_the_band_for_more_than_hold(margin):
-    # The monotone response enters the band once, at t_in, and stays: it has settled iff t_end - t_in > hold.
-    response, t_in = critically_damped(0.1, 70.0)
-    hold = 70.0 - t_in + margin
+    # The monotone response enters the band once, at t_s, and stays: it has settled iff t_end - t_s > hold.
+    response, t_s, _ = critically_damped(0.1, 70.0)
+    hold = 70.0 - t_s + margin
     metrics = rl.step_metrics(response, hold=hold)
     assert metrics.hold == hold
-    assert metrics.settling_time == (None if margin > 0 else pytest.approx(t_in))
-    assert rl.step_metrics(response, hold=0.0).settling_time == pytest.approx(t_in)
+    assert math.isnan(metrics.settling_time) if margin > 0 else metrics.settling_time == pytest.approx(t_s)
+    assert rl.step_metrics(response, hold=0.0).settling_time == pytest.approx(t_s)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_from_the_settling_time_on_the_depth_stays_inside_the_band(seed):
+    """The docstring's claims on random wobbly responses with their exact speeds (at most one turning point an
+    interval: the grid resolves them), checked on the cubic Hermite sampled 2000 times finer: inside the band
+    after the settling time, on its edge there, and the overshoot its true peak."""
+    rng = np.random.default_rng(seed)
+    dt, n = rng.uniform(0.02, 0.5), int(rng.integers(40, 200))
+    t = dt * np.arange(n)
+    decay, omega, amplitude = rng.uniform(0.05, 0.5), rng.uniform(0.1, 2.0), rng.uniform(0.0, 0.8)
+    envelope, wave = np.exp(-decay * t), 1 - amplitude * np.sin(omega * t)
+    z = 1.0 - envelope * wave
+    w = envelope * (decay * wave + amplitude * omega * np.cos(omega * t))
+    band = rng.uniform(0.01, 0.1)
+    metrics = rl.step_metrics(response_from(t, z, w=w), band=band)
+    s = np.linspace(0.0, 1.0, 2001)[None, :]
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, 3 * s**2 - 2 * s**3, s**3 - s**2
+    fine_t = (t[:-1, None] + s * dt).ravel()
+    fine = (h00 * z[:-1, None] + h10 * dt * w[:-1, None] + h01 * z[1:, None] + h11 * dt * w[1:, None]).ravel()
+    if fine.max() < 0.9 or z.max() < 0.9:
+        return
+    assert metrics.overshoot_pct == pytest.approx(max(0.0, 100 * (fine.max() - 1.0)), abs=1e-4)
+    if math.isnan(metrics.settling_time):
+        assert abs(z[-1] - 1.0) >= band
+    else:
+        after = fine_t > metrics.settling_time + 1e-9
+        assert np.all(np.abs(fine[after] - 1.0) < band)
+        assert np.any(np.abs(fine[fine_t < metrics.settling_time + 0.01 * dt] - 1.0) >= band * (1 - 1e-6))
 
 
 @pytest.mark.parametrize("hold, error, match", [(-1.0, ValueError, r"hold must be a finite number >= 0 \[s\]"),
                                                  (math.nan, ValueError, "hold"), ("1", TypeError, "hold")])
 def test_bad_hold(hold, error, match):
-    response, _ = critically_damped(0.1, 70.0)
+    response, _, _ = critically_damped(0.1, 70.0)
     with pytest.raises(error, match=match):
         rl.step_metrics(response, hold=hold)
 
@@ -123,9 +167,9 @@ def test_analytic_settling_time_matches_simulation(lam):
 
 def test_reach_time_is_the_first_sample_past_the_fraction_of_the_step():
     # 1 - (1 + lam t) exp(-lam t) >= 0.98 from the first grid sample past the analytic 2 % time on.
-    response, t_in = critically_damped(0.1, 100.0)
+    response, _, t_in = critically_damped(0.1, 100.0)
     assert rl.metrics.reach_time(response, 0.98) == pytest.approx(t_in)
-    assert rl.metrics.reach_time(response, 1.5) is None
+    assert math.isnan(rl.metrics.reach_time(response, 1.5))
 
 
 def test_reach_time_of_a_step_upwards():
@@ -149,3 +193,98 @@ def test_rms_deviation_of_an_offset_and_of_a_sine():
         rl.metrics.rms_deviation(wobble, response_from(t[:-1], base.z[:-1]))
     with pytest.raises(TypeError, match="baseline must be a Response"):
         rl.metrics.rms_deviation(wobble, base.z)
+
+
+def dense_run(plant, controller, reference, t_final, dt=0.05, with_breaks=False):
+    """The closed loop written out from its law and solved by DOP853 at rtol 1e-12 between the reference's breaks:
+    a `Response` sampled every `dt` (and, `with_breaks`, at the breaks) with z'' from the ODE just after and just
+    before each sample, and the dense solution (a function of t giving z, w) for the true peaks."""
+    law, m, c, u_max = controller.law, plant.mass, plant.drag, plant.thrust_max
+
+    def derivatives(t, y, at=None):
+        z, w, integral = y
+        tau = t if at is None else at
+        r, rd, rdd = (float(f(tau)) for f in (reference, reference.rate, reference.acceleration))
+        u_cmd = (law.constant + law.c_hat * w * abs(w) + law.m_hat * rdd + law.k_error * (r - z)
+                 + law.k_speed * (rd - w) + law.k_integral * integral)
+        u = min(max(u_cmd, -u_max), u_max)
+        return np.array([w, (u - c * w * abs(w)) / m, (r - z) + law.k_antiwindup * (u - u_cmd)]), u_cmd
+
+    edges = [0.0, *(b for b in reference.breaks if 0.0 < b < t_final), t_final]
+    pieces, y = [], np.zeros(3)
+    for start, stop in zip(edges[:-1], edges[1:]):
+        inner = (np.nextafter(start, stop), np.nextafter(stop, start))   # the reference of this arc only
+        sol = solve_ivp(lambda t, y: derivatives(t, y, at=min(max(t, inner[0]), inner[1]))[0], (start, stop), y,
+                        method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+        pieces.append((start, stop, sol.sol))
+        y = sol.y[:, -1]
+
+    def state(t):
+        t = np.atleast_1d(t)
+        out = np.empty((3, t.size))
+        for start, stop, sol in pieces:
+            mask = (t >= start) & (t <= stop)
+            out[:, mask] = sol(t[mask])
+        return out
+
+    t = np.union1d(dt * np.arange(math.floor(t_final / dt * (1 + 1e-12)) + 1), [t_final])
+    if with_breaks:
+        t = np.union1d(t, edges)
+    z, w, integral = state(t)
+    after, before, u_cmd = (np.empty_like(t) for _ in range(3))
+    for k, tk in enumerate(t):
+        yk = np.array([z[k], w[k], integral[k]])
+        d_after, u_cmd[k] = derivatives(tk, yk)
+        d_before, _ = derivatives(tk, yk, at=np.nextafter(tk, -np.inf) if tk > 0 else tk)
+        after[k], before[k] = d_after[1], d_before[1]
+    response = rl.Response(t=t, z=z, w=w, u=np.clip(u_cmd, -u_max, u_max), u_cmd=u_cmd, r=reference(t),
+                           z_measured=z, integral=integral, vehicle=plant, reference=reference,
+                           acceleration_after=after, acceleration_before=before)
+    return response, state
+
+
+def test_the_rrc_robust_design_breaks_its_speed_limit_between_samples():
+    """RRC's robust 2-DOF design (margins 0.48, 0.06, lam 1) on the plant of mass x0.8 and drag x0.7: the dense
+    solution peaks at 1.0045 x the speed limit at t = 1.221 s, between samples that read below it. The peak is at
+    the move's first break (the end of its acceleration arc), where z'' jumps: the measure sees it when the
+    break is a sample; inside an interval no cubic follows the kink, and the measure reads the interval's ends."""
+    from rovlib import twodof
+
+    design = twodof.two_dof_design(rl.RRC, 8.0, thrust_margin=0.48, speed_margin=0.06, lam=1.0, robust=True)
+    plant = rl.mismatched_plant(rl.RRC, 0.8, 0.7)
+    fine = np.arange(0.0, design.t_final, 1e-4)
+    on_grid, state = dense_run(plant, design.controller, design.reference, design.t_final)
+    speeds = np.abs(state(fine)[1])
+    true_peak = float(speeds.max())
+    assert true_peak / plant.speed_max == pytest.approx(1.0045, abs=2e-4)
+    assert float(fine[np.argmax(speeds)]) == pytest.approx(design.move.accelerate_time, abs=2e-4)
+    assert np.max(np.abs(on_grid.w)) < plant.speed_max       # the 0.05 s samples miss it
+    assert rl.step_metrics(on_grid).peak_speed == np.max(np.abs(on_grid.w))   # a break inside: its ends only
+    response, _ = dense_run(plant, design.controller, design.reference, design.t_final, with_breaks=True)
+    metrics = rl.step_metrics(response)
+    assert metrics.peak_speed == pytest.approx(true_peak, rel=1e-6)
+    assert metrics.speed_limit_exceeded
+    (violation,) = [v for v in rl.PAPER_SPECIFICATION.violations(metrics) if v.clause is rl.Clause.SPEED]
+    assert violation.value == metrics.peak_speed and violation.limit == plant.speed_max
+    assert violation.message.startswith("speed")
+    # without the accelerations (a response built by hand) the speed is read at the samples
+    bare = dataclasses.replace(on_grid, acceleration_after=None, acceleration_before=None)
+    assert rl.step_metrics(bare).peak_speed == np.max(np.abs(on_grid.w))
+
+
+@pytest.mark.parametrize("plant, controller", [
+    (rl.SIRI, rl.Controller(rl.SIRI, 0.3, rl.PID(2.0, 0.5, 0.0))),
+    (rl.mismatched_plant(rl.RRC, 1.2, 0.7), rl.Controller(rl.RRC, 0.5, rl.PID(1.0, 0.2, 0.5))),
+    (rl.NEROV, rl.Controller(rl.NEROV, 0.5, rl.PID(20.0, 5.0, 0.0), anti_windup=True)),
+])
+def test_peaks_are_those_of_the_dense_solution(plant, controller):
+    """Overshoot and peak speed of steps sampled at 0.05 s against the DOP853 solution maximised on 1e-4 s (to
+    1e-5 of the speed: a saturation switch inside an interval is a kink the cubic smooths)."""
+    response, state = dense_run(plant, controller, rl.step(8.0), 60.0)
+    fine = np.arange(0.0, 60.0, 1e-4)
+    z, w, _ = state(fine)
+    metrics = rl.step_metrics(response)
+    assert metrics.overshoot_pct == pytest.approx(max(0.0, 100 * (z.max() - 8.0) / 8.0), abs=1e-6)
+    assert metrics.peak_speed == pytest.approx(np.abs(w).max(), rel=1e-5)
+    if z.max() > 8.0:
+        assert metrics.overshoot_pct > 100 * (response.z.max() - 8.0) / 8.0 + 1e-6   # above the samples' peak

@@ -20,7 +20,7 @@ import json
 
 from .. import plotting, twodof
 from ..designs import ziegler_nichols
-from ..specification import PAPER_SPECIFICATION
+from ..specification import PAPER_SPECIFICATION, Clause
 from ..vehicles import VEHICLES
 from . import settings
 
@@ -72,6 +72,15 @@ def _ziegler_nichols() -> dict:
     return {"lam": settings.LAM, "points": points, "identified": out}
 
 
+def _speed_between_samples() -> bool:
+    """Whether `rovlib.simulate` reports the accelerations at its samples, from which `rovlib.step_metrics` finds
+    the speed's peaks between samples; the JavaScript measures as rovlib does."""
+    from ..laws import Controller
+    from ..simulation import simulate
+
+    return simulate(VEHICLES["SIRI"], Controller("SIRI", 0.1), 1.0, 2.0, dt=0.1).acceleration_after is not None
+
+
 def config() -> dict:
     """The configuration of the static labs, as JSON-ready data.
 
@@ -79,8 +88,11 @@ def config() -> dict:
     -------
     dict
         ``vehicles`` (name to mass [kg], drag [kg/m], thrust_max [N], speed_max [m/s]), ``specification``
-        (overshoot_max_pct [%], error_max [m], allow_saturation, band), ``dt`` [s], ``solver`` (rtol, atol),
-        ``run_length`` (time_constants, travel_factor, ladder [s]), ``ziegler_nichols`` (see above),
+        (overshoot_max_pct [%], error_max [m], allow_saturation, band, hold [s], and ``clauses``: the values of
+        `rovlib.Clause` in their order, which the JavaScript verdicts name), ``dt`` [s], ``solver`` (rtol, atol),
+        ``speed_between_samples`` (whether the measure refines the speed between samples, as `rovlib.step_metrics`
+        does when `rovlib.simulate` reports its accelerations), ``run_length`` (time_constants, travel_factor,
+        ladder [s]), ``ziegler_nichols`` (see above),
         ``palette`` (`rovlib.plotting.COLORS`, limit and saturation styles) and ``labs``: for each lab its
         ``title``, ``design`` (the family the JavaScript designs), ``lam`` [1/s] (fixed lambda of the
         state-feedback labs) and ``parameters`` (name, label, unit, description, default, kind ``linear``,
@@ -106,9 +118,11 @@ def config() -> dict:
         "vehicles": {v.name: {"name": v.name, "mass": v.mass, "drag": v.drag, "thrust_max": v.thrust_max,
                               "speed_max": v.speed_max} for v in VEHICLES.values()},
         "specification": {"overshoot_max_pct": spec.overshoot_max_pct, "error_max": spec.error_max,
-                          "allow_saturation": spec.allow_saturation, "band": spec.band},
+                          "allow_saturation": spec.allow_saturation, "band": spec.band, "hold": spec.hold,
+                          "clauses": [clause.value for clause in Clause]},
         "dt": settings.DT,
         "solver": dict(SOLVER),
+        "speed_between_samples": _speed_between_samples(),
         "run_length": {"time_constants": settings.TIME_CONSTANTS, "travel_factor": settings.TRAVEL_FACTOR,
                        "ladder": list(settings.RUN_LADDER)},
         "ziegler_nichols": _ziegler_nichols(),
