@@ -43,7 +43,10 @@ def test_config_vehicles_specification_and_run_length_are_rovlibs(config: dict) 
                                              "thrust_max": v.thrust_max, "speed_max": v.speed_max}
     spec = rl.PAPER_SPECIFICATION
     assert config["specification"] == {"overshoot_max_pct": spec.overshoot_max_pct, "error_max": spec.error_max,
-                                       "allow_saturation": spec.allow_saturation, "band": spec.band}
+                                       "allow_saturation": spec.allow_saturation, "band": spec.band,
+                                       "hold": spec.hold, "clauses": [c.value for c in rl.Clause]}
+    run = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, 0.1), 1.0, 2.0, dt=0.1)
+    assert config["speed_between_samples"] == (run.acceleration_after is not None)
     rule = config["run_length"]
     # the rule as data reproduces settings.run_length (poles of the FLC alone: -lam twice)
     for vehicle in rl.VEHICLES.values():
