@@ -55,9 +55,9 @@ def main() -> None:
     for i, single in zip(sample, singles):
         depth_error = max(depth_error, float(np.max(np.abs(single.z[::every] - batch.z[i]))))
         expected, got = rl.step_metrics(single).settling_time, metrics[i].settling_time
-        if (expected is None) != (got is None):
+        if np.isnan(expected) != np.isnan(got):
             settling_error = np.inf
-        elif expected is not None:
+        elif not np.isnan(expected):
             settling_error = max(settling_error, abs(expected - got))
 
     saturated = int(np.sum(metrics.saturated_fraction > 0))
@@ -66,7 +66,7 @@ def main() -> None:
     print(f"{n} closed loops (SIRI PP design, mass x0.6-1.4, drag x0.5-1.5), {DEPTH:g} m step over {T_FINAL:g} s;"
           f" {saturated} of them saturate")
     print(f"simulate_batch: {batch_time:.2f} s (median of {REPEATS}; integration step {batch.step:g} s, metrics on "
-          f"a {batch.dt:g} s grid, the settling band on {batch.dt / 2:g} s)")
+          f"a {batch.dt:g} s grid in continuous time, as rl.step_metrics)")
     print(f"looping rl.simulate: {loop_time:.0f} s for {n} runs, scaled from {SUBSAMPLE} random runs of the same set")
     print(f"speed-up: {loop_time / batch_time:.0f}x")
     print(f"agreement on the {SUBSAMPLE} runs: depth {1e3 * depth_error:.2g} mm (target 1 mm), settling time "
