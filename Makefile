@@ -14,7 +14,7 @@ BOOK_SOURCES := _config.yml _toc.yml $(filter-out book/_ext,$(wildcard book/*)) 
 	$(wildcard notebooks/*.ipynb) $(wildcard rovlib/*.py) $(wildcard rovlib/labs/*.py) $(wildcard weblab/*.js) \
 	weblab/page.css package-lock.json
 JB_BUILD = $(BIN)/jupyter-book build . --all --warningiserror --keep-going && touch $(HTML)
-MJ := node_modules/mathjax/es5
+MJ := node_modules/mathjax-full/es5
 WM := node_modules/@jupyter-widgets/html-manager
 # Without npm there is nothing to vendor: the build falls back to the CDN defaults and says so in one line.
 VENDOR_DEP := $(if $(shell command -v npm),$(VENDOR_STAMP))
@@ -27,19 +27,18 @@ $(STAMP): environment.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet -r environment.txt
 	touch $(STAMP)
 
-# Only the files the pages load: MathJax's TeX-to-CHTML component, its fonts and the TeX extensions it autoloads;
-# the widget manager's AMD bundle, its icon fonts and a shim (book/_ext/widgets-offline.js); require.js; uPlot's
-# classic-script build and its style sheet for the static labs (book/_ext/weblab.py serves them with weblab/).
+# Only the files the pages load: MathJax's CommonHTML fonts (the math is typeset at build time by
+# book/_ext/build_math.py with mathjax-full in Node, so no page loads MathJax itself); the widget manager's AMD
+# bundle, its icon fonts and a shim (book/_ext/widgets-offline.js); require.js; uPlot's classic-script build and its
+# style sheet for the static labs (book/_ext/weblab.py serves them with weblab/).
 # book/_ext/offline_assets.py checks they are there.
 $(VENDOR_STAMP): package.json package-lock.json book/_ext/widgets-offline.js
 	@set -e; \
 	  npm ci --no-audit --no-fund --ignore-scripts --loglevel=error; \
 	  rm -rf $(VENDOR); \
-	  mkdir -p $(VENDOR)/mathjax/output/chtml/fonts $(VENDOR)/mathjax/input/tex $(VENDOR)/html-manager \
-	    $(VENDOR)/requirejs $(VENDOR)/uplot; \
-	  cp $(MJ)/tex-chtml.js node_modules/mathjax/LICENSE $(VENDOR)/mathjax/; \
+	  mkdir -p $(VENDOR)/mathjax/output/chtml/fonts $(VENDOR)/html-manager $(VENDOR)/requirejs $(VENDOR)/uplot; \
+	  cp node_modules/mathjax-full/LICENSE $(VENDOR)/mathjax/; \
 	  cp -r $(MJ)/output/chtml/fonts/woff-v2 $(VENDOR)/mathjax/output/chtml/fonts/; \
-	  cp -r $(MJ)/input/tex/extensions $(VENDOR)/mathjax/input/tex/; \
 	  cp $(WM)/dist/embed-amd.js $(WM)/dist/*.woff2 $(WM)/dist/*.woff $(VENDOR)/html-manager/; \
 	  cp book/_ext/widgets-offline.js $(VENDOR)/html-manager/widgets-offline.js; \
 	  cp node_modules/requirejs/require.js $(VENDOR)/requirejs/; \

@@ -18,12 +18,49 @@ export function niceUp(value) {
   return NICE.find(n => n >= mantissa * (1 - 1e-12)) * 10 ** exponent;
 }
 
+const minus = text => text.replace(/^-/, "\u2212");
 const fmt = (x, digits = 3) => {
   if (x === null || x === undefined || !Number.isFinite(x)) return String(x);
   const text = Math.abs(x) >= 1e-3 && Math.abs(x) < 1e5 ? String(Number(x.toPrecision(digits)))
     : x === 0 ? "0" : x.toExponential(digits - 1).replace("e+", "e");
-  return text.replace(/^-/, "\u2212");
+  return minus(text);
 };
+/** x with `decimals` decimals and a true minus sign. */
+const fixed = (x, decimals) => minus(x.toFixed(decimals));
+
+/** The decimals that show how `value` compares with `limit`: at least `decimals`, more while the rounded value
+ *  would look equal to the limit or land on its other side (0.50003 against 0.5 shows as 0.50003, not 0.500), at
+ *  most 12. `fails` says whether the value breaks the limit (value > limit for an upper limit). */
+export function decisiveDecimals(value, limit, decimals, fails = value > limit) {
+  let k = decimals;
+  while (k < 12) {
+    const shown = Number(value.toFixed(k));
+    if (fails ? shown > limit : shown <= limit) break;
+    k += 1;
+  }
+  return k;
+}
+
+/** value.toFixed with the decimals that show its comparison with `limit` (decisiveDecimals). */
+export function decisive(value, limit, decimals, fails = value > limit) {
+  return fixed(value, decisiveDecimals(value, limit, decimals, fails));
+}
+
+/** Text with TeX-like subscripts ("k_p", "\u03c9_n") as DOM nodes: k<sub>p</sub>, which a screen reader reads as
+ *  "k p" instead of "k underscore p". */
+export function subscripted(text) {
+  const nodes = [];
+  let rest = text;
+  for (let m = rest.match(/_(\w+)/); m; m = rest.match(/_(\w+)/)) {
+    if (m.index) nodes.push(document.createTextNode(rest.slice(0, m.index)));
+    const sub = document.createElement("sub");
+    sub.textContent = m[1];
+    nodes.push(sub);
+    rest = rest.slice(m.index + m[0].length);
+  }
+  if (rest) nodes.push(document.createTextNode(rest));
+  return nodes;
+}
 
 // --- controls ---------------------------------------------------------------------------------------------------
 
@@ -73,6 +110,44 @@ function element(tag, attributes = {}, ...children) {
 
 let labCount = 0;
 
+/** Milliseconds after the last change before the lab's one-line summary is announced. */
+export const ANNOUNCE_MS = 500;
+
+function watchTheme(charts) {
+  // the theme's colour-mode switch sets data-theme on <html>: redraw with the new ink, and restyle the legend
+  // markers, which uPlot colours once
+  const repaint = () => {
+    for (const chart of charts) {
+      const markers = chart.root.querySelectorAll(".u-legend .u-series .u-marker");
+      chart.series.forEach((series, i) => {
+        if (i > 0 && markers[i] && series.width > 0) markers[i].style.borderColor = series.stroke(chart, i);
+      });
+      chart.redraw(false, true);
+    }
+  };
+  if (typeof MutationObserver !== "undefined") {
+    new MutationObserver(repaint).observe(document.documentElement, {attributes: true, attributeFilter: ["data-theme"]});
+  }
+  repaint();
+}
+
+function printable(root, charts) {
+  // Printed, a lab is its figure at the current setting: each plot's canvas as an image that scales to the paper
+  // (the sliders are hidden by page.css's print rules), with a line saying where the live lab is.
+  window.addEventListener("beforeprint", () => {
+    for (const chart of charts) {
+      const wrap = chart.root.querySelector(".u-wrap");
+      const image = element("img", {class: "rov-lab-print-figure", alt: "", src: chart.ctx.canvas.toDataURL()});
+      wrap.after(image);
+    }
+    root.classList.add("rov-lab-printing");
+  });
+  window.addEventListener("afterprint", () => {
+    root.classList.remove("rov-lab-printing");
+    for (const image of root.querySelectorAll(".rov-lab-print-figure")) image.remove();
+  });
+}
+
 function buildControl(parameter, id, value, config) {
   const wrap = element("div", {class: `rov-lab-control rov-lab-${parameter.kind}`});
   if (parameter.kind === "choice") {
@@ -83,14 +158,14 @@ function buildControl(parameter, id, value, config) {
         `thrust \u2264 ${fmt(v.thrust_max, 3)} N, speed \u2264 ${fmt(v.speed_max)} m/s)` : option}));
     }
     select.value = value;
-    wrap.append(element("label", {for: id, text: parameter.description}), select);
+    wrap.append(element("label", {for: id}, ...subscripted(parameter.description)), select);
     return {wrap, input: select, read: () => select.value, write: v => { select.value = v; }};
   }
   if (parameter.kind === "toggle") {
     const box = element("input", {type: "checkbox", id, name: parameter.name});
     box.checked = !!value;
     const hint = parameter.name === "anti_windup" ? " (back-calculation)" : "";
-    wrap.append(box, element("label", {for: id, text: ` ${parameter.description}${hint}`}));
+    wrap.append(box, element("label", {for: id}, ...subscripted(` ${parameter.description}${hint}`)));
     return {wrap, input: box, read: () => box.checked, write: v => { box.checked = !!v; }};
   }
   const range = element("input", {type: "range", id, name: parameter.name});
@@ -102,7 +177,7 @@ function buildControl(parameter, id, value, config) {
     range.min = parameter.low; range.max = parameter.high; range.step = parameter.step;
   }
   const output = element("output", {for: id, "aria-hidden": "true"});
-  const label = element("label", {for: id, text: parameter.description});
+  const label = element("label", {for: id}, ...subscripted(parameter.description));
   wrap.append(label, range, output);
   const show = v => {
     output.textContent = valueText(parameter, v);
@@ -135,43 +210,65 @@ function limitsFor(responses, vehicle, tFinal) {
   return {x: [0, tFinal], z: [zLow - pad, zHigh + pad], w: [-wMax, wMax], u: [-uMax, uMax]};
 }
 
+/** The page's colour for a CSS custom property of the theme, read when a plot draws (light or dark mode). */
+function themeColor(name, fallback) {
+  const value = typeof getComputedStyle === "function"
+    ? getComputedStyle(document.documentElement).getPropertyValue(name).trim() : "";
+  return value || fallback;
+}
+
+const isDark = () => document.documentElement.dataset.theme === "dark";
+// Ink for axes, tick labels and the reference line, a faint grid, and the limit lines: the theme's text colour and
+// greys that keep 3:1 or more against the page in either mode.
+const ink = () => themeColor("--pst-color-text-base", isDark() ? "#ced6dd" : "#222832");
+const grid = () => (isDark() ? "rgba(206, 214, 221, 0.16)" : "rgba(0, 0, 0, 0.08)");
+
 function makeCharts(uPlot, container, palette, width, view, labels = null) {
   // view: {limits, thrustMax}, read by the scales' ranges and the saturation fill on every redraw; `labels`
-  // names two runs (the 2-DOF lab: nominal plant, mismatch), drawn as rovlib's lab figure draws them
-  const [blue, vermillion] = palette.colors, black = palette.colors[6], green = palette.colors[2];
-  const second = labels ? [labels[1]] : [];
-  const other = {stroke: green, dash: [6, 3]};
+  // names two runs (the 2-DOF lab: nominal plant, mismatch), drawn as rovlib's lab figure draws them: the
+  // mismatched run first (dashed, under), the nominal run over it, the reference on top. Each series has a `data`
+  // key that draw() fills: "r" (reference), "run" with `run` (0 nominal, 1 mismatch), "limit+", "limit-", "sat".
+  const [blue, vermillion] = palette.colors, green = palette.colors[2];
+  const limitColor = () => (isDark() ? "#a3acb5" : palette.limit);
+  const runs = labels ? [1, 0] : [0];
+  const runStyle = run => (run === 1 ? {stroke: green, dash: [6, 3]} : {stroke: blue});
+  const runLabel = (prefix, plain, run) => (labels ? `${prefix}, ${labels[run]}` : plain);
   const limitDash = [5, 3], thrustDash = [6, 2, 1, 2], hidden = "rov-lab-nolegend";
+  const axis = label => ({label, stroke: ink, grid: {stroke: grid, width: 1}, ticks: {stroke: grid, width: 1},
+    labelSize: 14});
   const chart = (title, yLabel, key, series, dir = 1) => {
     const target = element("div", {class: "rov-lab-plot", role: "img", "aria-label": `${title}: live plot`});
     container.append(target);
-    return new uPlot({
+    const plot = new uPlot({
       width, height: 150, title, legend: {show: true, live: false},
       cursor: {show: false}, select: {show: false},
       scales: {x: {time: false, range: () => view.limits.x}, y: {range: () => view.limits[key], dir}},
-      axes: [{label: "time t [s]", size: 34, labelSize: 14}, {label: yLabel, size: 58, labelSize: 14}],
+      axes: [{...axis("time t [s]"), size: 34}, {...axis(yLabel), size: 58}],
       series: [{label: "t", class: hidden}, ...series],
     }, [[0, 1], ...series.map(() => [0, 0])], target);
+    plot.rovTarget = target;
+    plot.rovSeries = series.map(s => s.data);
+    return plot;
   };
   const depth = chart("Depth (positive down)", "depth z [m]", "z", [
-    {label: "reference r", stroke: black, dash: [2, 2], width: 1},
-    {label: labels ? `depth z, ${labels[0]}` : "depth z", stroke: blue, width: 2},
-    ...second.map(label => ({label: `depth z, ${label}`, ...other, width: 2})),
+    ...runs.map(run => ({label: runLabel("depth z", "depth z", run), ...runStyle(run), width: 2,
+      data: {run}})),
+    {label: "reference r", stroke: ink, dash: [2, 2], width: 1.2, data: "r"},
   ], -1);
   const speed = chart("Vertical speed", "speed z\u2032 [m/s]", "w", [
-    {label: labels ? `speed, ${labels[0]}` : "speed z\u2032", stroke: blue, width: 1.6},
-    ...second.map(label => ({label: `speed, ${label}`, ...other, width: 1.6})),
-    {label: "speed limit", stroke: palette.limit, dash: limitDash, width: 1},
-    {label: "speed limit", stroke: palette.limit, dash: limitDash, width: 1, class: hidden},
+    ...runs.map(run => ({label: runLabel("speed", "speed z\u2032", run), ...runStyle(run), width: 1.6,
+      data: {run}})),
+    {label: "speed limit", stroke: limitColor, dash: limitDash, width: 1, data: "limit+"},
+    {label: "speed limit", stroke: limitColor, dash: limitDash, width: 1, class: hidden, data: "limit-"},
   ]);
   const alpha = Math.round(255 * palette.saturation_alpha).toString(16).padStart(2, "0");
   const thrust = chart("Thrust", "thrust u [N]", "u", [
     {label: "saturated", stroke: palette.saturation + alpha, width: 0, fill: palette.saturation + alpha,
-      fillTo: () => -view.thrustMax, spanGaps: false, points: {show: false}},
-    {label: labels ? `thrust, ${labels[0]}` : "applied thrust u", stroke: blue, width: 1.6},
-    ...second.map(label => ({label: `thrust, ${label}`, ...other, width: 1.6})),
-    {label: "thrust limit", stroke: vermillion, dash: thrustDash, width: 1},
-    {label: "thrust limit", stroke: vermillion, dash: thrustDash, width: 1, class: hidden},
+      fillTo: () => -view.thrustMax, spanGaps: false, points: {show: false}, data: "sat"},
+    ...runs.map(run => ({label: runLabel("thrust", "applied thrust u", run), ...runStyle(run), width: 1.6,
+      data: {run}})),
+    {label: "thrust limit", stroke: vermillion, dash: thrustDash, width: 1, data: "limit+"},
+    {label: "thrust limit", stroke: vermillion, dash: thrustDash, width: 1, class: hidden, data: "limit-"},
   ]);
   return {depth, speed, thrust};
 }
@@ -180,6 +277,41 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
 
 function mark(ok) {
   return ok ? '<b class="rov-lab-pass">\u2713 pass</b>' : '<b class="rov-lab-fail">\u2717 fail</b>';
+}
+
+const NO_RUN = "\u2013";
+
+/** What a violation (engine.js's message, read by its kind) breaks, with the digits that show it: the value and
+ *  the limit it passes. Returns {text, sentence}: `text` for the readout, `sentence` a short spoken clause. */
+export function brokenClause(kind, metrics, spec, vehicle) {
+  const m = metrics;
+  if (kind === "overshoot") {
+    const v = decisive(m.overshoot_pct, spec.overshoot_max_pct, 2);
+    return {text: `overshoot ${v} % > ${spec.overshoot_max_pct} %`, sentence: `overshoot ${v} %`};
+  }
+  if (kind === "speed") {
+    const v = decisive(m.peak_speed, vehicle.speed_max, 3);
+    return {text: `peak speed ${v} m/s > limit ${vehicle.speed_max} m/s`, sentence: `peak speed ${v} m/s`};
+  }
+  if (kind === "saturation") {
+    const v = decisive(100 * m.saturated_fraction, 0, 1);
+    return {text: `thrust saturated ${v} % of the run (limit ${fixed(vehicle.thrust_max, 1)} N)`,
+      sentence: `thrust saturated ${v} % of the run`};
+  }
+  if (kind === "steady-state error") {
+    const v = decisive(Math.abs(100 * m.steady_state_error), 100 * spec.error_max, 2);
+    const signed = m.steady_state_error < 0 ? `\u2212${v}` : v;
+    return {text: `steady-state error ${signed} cm, |e| > ${100 * spec.error_max} cm`,
+      sentence: `final error ${signed} cm`};
+  }
+  if (kind === "settling") {
+    return {text: `not within the ${100 * spec.band} % band by the end of the run`, sentence: "not settled"};
+  }
+  return {text: kind, sentence: kind};
+}
+
+function clauses(violations, metrics, spec, vehicle) {
+  return violations.map(v => brokenClause(violationKind(v), metrics, spec, vehicle));
 }
 
 function summary(labName, values, result, vehicle, config) {
@@ -204,42 +336,54 @@ function summary(labName, values, result, vehicle, config) {
 }
 
 function twoDofReadoutHtml(values, result, vehicle, config) {
-  // rovlib.labs.readout.plants_html: the two runs side by side, each clause marked pass or fail
+  // rovlib.labs.readout.plants_html: the two runs side by side, each clause marked pass or fail; the same rows
+  // with dashes when the setting is infeasible, so that the layout stays
   const parts = [];
-  if (result.message) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
-  const runs = result.plantMetrics, spec = config.specification;
-  if (runs && runs.length) {
-    const tMin = result.minimumTime;
-    const failed = result.plantViolations.map(v => new Set(v.map(violationKind)));
-    const cell = (k, text, clause) => `${text}${clause ? " " + mark(!failed[k].has(clause)) : ""}`;
-    const rows = [
-      ["t<sub>s</sub> / T<sub>min</sub>", "as small as possible",
-        runs.map(m => m.settling_time === null ? "\u2013" : (m.settling_time / tMin).toFixed(3)), null],
-      ["2 % settling time", `within the ${100 * spec.band} % band by the end of the run`,
-        runs.map(m => m.settling_time === null ? "not settled" : `${m.settling_time.toFixed(2)} s`), "settling"],
-      ["overshoot", `\u2264 ${spec.overshoot_max_pct} %`, runs.map(m => `${m.overshoot_pct.toFixed(2)} %`),
-        "overshoot"],
-      ["peak speed / limit", `\u2264 ${vehicle.speed_max} m/s (${vehicle.name} limit)`,
-        runs.map(m => `${(m.peak_speed / vehicle.speed_max).toFixed(3)} (${m.peak_speed.toFixed(3)} m/s)`), "speed"],
-      ["peak thrust / limit", `thrust limit ${vehicle.thrust_max.toFixed(1)} N`,
-        runs.map(m => (m.peak_thrust / vehicle.thrust_max).toFixed(3)), null],
-      ["thrust saturated", spec.allow_saturation ? "allowed" : "never",
-        runs.map(m => m.saturated_fraction > 0 ? `${(100 * m.saturated_fraction).toFixed(1)} % of the run` : "never"),
-        spec.allow_saturation ? null : "saturation"],
-      ["final error", `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`,
-        runs.map(m => `${(100 * m.steady_state_error).toFixed(2)} cm`), "steady-state error"],
-    ];
-    const labels = result.labels;
-    parts.push('<table class="rov-lab-table rov-lab-plants"><thead><tr><th scope="col">metric</th>' +
-      '<th scope="col">paper\u2019s specification</th>' +
-      labels.map(l => `<th scope="col">${l}</th>`).join("") + "</tr></thead><tbody>" +
-      rows.map(([name, limit, texts, clause]) => `<tr><th scope="row">${name}</th><td>${limit}</td>` +
-        texts.map((text, k) => `<td>${cell(k, text, clause)}</td>`).join("") + "</tr>").join("") +
-      "</tbody></table>");
+  const spec = config.specification;
+  const labels = result.labels && result.labels.length ? result.labels
+    : config.labs.two_dof.legend || ["nominal plant", "mismatch"];
+  const runs = result.plantMetrics && result.plantMetrics.length ? result.plantMetrics : null;
+  const tMin = result.minimumTime;
+  const failed = runs ? result.plantViolations.map(v => new Set(v.map(violationKind))) : null;
+  const cell = (k, text, clause) => `${text}${clause && runs ? " " + mark(!failed[k].has(clause)) : ""}`;
+  const each = f => (runs ? runs.map(f) : labels.map(() => NO_RUN));
+  const speedMax = vehicle.speed_max;
+  const rows = [
+    ["t<sub>s</sub> / T<sub>min</sub>", "as small as possible",
+      each(m => (m.settling_time === null ? NO_RUN : (m.settling_time / tMin).toFixed(3))), null],
+    ["2 % settling time", `within the ${100 * spec.band} % band by the end of the run`,
+      each(m => (m.settling_time === null ? "not settled" : `${m.settling_time.toFixed(2)} s`)), "settling"],
+    ["overshoot", `\u2264 ${spec.overshoot_max_pct} %`,
+      each(m => `${decisive(m.overshoot_pct, spec.overshoot_max_pct, 2)} %`), "overshoot"],
+    ["peak speed / limit", `\u2264 ${speedMax} m/s (${vehicle.name} limit)`,
+      each(m => {
+        const k = decisiveDecimals(m.peak_speed, speedMax, 3);
+        return `${decisive(m.peak_speed / speedMax, 1, 3, m.peak_speed > speedMax)} ` +
+          `(${fixed(m.peak_speed, k)}\u00a0m/s)`;
+      }), "speed"],
+    ["peak thrust / limit", `thrust limit ${fixed(vehicle.thrust_max, 1)} N`,
+      each(m => fixed(m.peak_thrust / vehicle.thrust_max, 3)), null],
+    ["thrust saturated", spec.allow_saturation ? "allowed" : "never",
+      each(m => (m.saturated_fraction > 0 ? `${decisive(100 * m.saturated_fraction, 0, 1)} % of the run` : "never")),
+      spec.allow_saturation ? null : "saturation"],
+    ["final error", `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`,
+      each(m => `${decisive(100 * m.steady_state_error, 100 * spec.error_max, 2,
+        Math.abs(m.steady_state_error) > spec.error_max)} cm`), "steady-state error"],
+  ];
+  parts.push('<div class="rov-lab-scroll"><table class="rov-lab-table rov-lab-plants"><thead><tr>' +
+    '<th scope="col">metric</th><th scope="col">paper\u2019s specification</th>' +
+    labels.map(l => `<th scope="col">${l}</th>`).join("") + "</tr></thead><tbody>" +
+    rows.map(([name, limit, texts, clause]) => `<tr><th scope="row">${name}</th><td>${limit}</td>` +
+      texts.map((text, k) => `<td>${cell(k, text, clause)}</td>`).join("") + "</tr>").join("") +
+    "</tbody></table></div>");
+  if (runs) {
     const verdicts = labels.map((label, k) => result.plantViolations[k].length === 0
       ? `${label}: meets the paper\u2019s specification.`
-      : `${label}: fails it: ${result.plantViolations[k].join("; ")}.`);
+      : `${label}: fails it: ${clauses(result.plantViolations[k], runs[k], spec, vehicle)
+        .map(c => c.text).join("; ")}.`);
     parts.push(`<p class="rov-lab-verdict">${verdicts.join(" ")}</p>`);
+  } else {
+    parts.push(`<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`);
   }
   const d = result.design;
   if (d) {
@@ -250,6 +394,8 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
       `thrust \u2264 ${move.model.thrust_max.toFixed(1)} N, speed \u2264 ${move.model.speed_max.toFixed(3)} m/s. ` +
       `Feedback: FLC \u03bb = ${fmt(values.lam)} 1/s with an integral k<sub>i</sub> = ${fmt(d.gains.ki)} ` +
       "N/(m s).</p>");
+  } else {
+    parts.push('<p class="rov-lab-summary"></p>');
   }
   return parts.join("");
 }
@@ -257,35 +403,61 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
 function readoutHtml(labName, values, result, vehicle, config) {
   if (labName === "two_dof") return twoDofReadoutHtml(values, result, vehicle, config);
   const parts = [];
-  if (result.message) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
   const m = result.metrics, spec = config.specification;
+  if (result.message && m) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
+  const failed = new Set(result.violations.map(violationKind));
+  const verdict = ok => (m ? mark(ok) : NO_RUN);
+  const shown = f => (m ? f(m) : NO_RUN);
+  const rows = [
+    ["overshoot", shown(x => `${decisive(x.overshoot_pct, spec.overshoot_max_pct, 2)} %`),
+      `\u2264 ${spec.overshoot_max_pct} %`, verdict(!failed.has("overshoot"))],
+    ["steady-state error", shown(x => `${decisive(100 * x.steady_state_error, 100 * spec.error_max, 2,
+      Math.abs(x.steady_state_error) > spec.error_max)} cm`),
+    `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`, verdict(!failed.has("steady-state error"))],
+    ["peak speed", shown(x => `${decisive(x.peak_speed, vehicle.speed_max, 3)} m/s`),
+      `\u2264 ${vehicle.speed_max} m/s (${vehicle.name} limit)`, verdict(!failed.has("speed"))],
+    ["2 % settling time", shown(x => (x.settling_time !== null ? `${x.settling_time.toFixed(1)} s`
+      : `not settled within ${result.tFinal} s`)), "as short as possible",
+    m && m.settling_time === null ? mark(false) : ""],
+    ["peak thrust", shown(x => `${fixed(x.peak_thrust, 1)} N`), `thrust limit ${fixed(vehicle.thrust_max, 1)} N`, ""],
+    ["thrust saturated", shown(x => (x.saturated_fraction > 0
+      ? `${decisive(100 * x.saturated_fraction, 0, 1)} % of the run` : "never")),
+    spec.allow_saturation ? "allowed" : "never", spec.allow_saturation ? "" : verdict(!failed.has("saturation"))],
+  ];
+  parts.push('<div class="rov-lab-scroll"><table class="rov-lab-table"><thead><tr><th scope="col">metric</th>' +
+    '<th scope="col">value</th><th scope="col">paper\u2019s specification</th><th scope="col">verdict</th></tr>' +
+    "</thead><tbody>" + rows.map(([name, value, limit, v]) =>
+    `<tr><th scope="row">${name}</th><td>${value}</td><td>${limit}</td><td>${v}</td></tr>`).join("") +
+    "</tbody></table></div>");
   if (m) {
-    const failed = new Set(result.violations.map(violationKind));
-    const settling = m.settling_time !== null ? `${m.settling_time.toFixed(1)} s`
-      : `not settled within ${result.tFinal} s`;
-    const rows = [
-      ["overshoot", `${m.overshoot_pct.toFixed(2)} %`, `\u2264 ${spec.overshoot_max_pct} %`,
-        mark(!failed.has("overshoot"))],
-      ["steady-state error", `${(100 * m.steady_state_error).toFixed(2)} cm`,
-        `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`, mark(!failed.has("steady-state error"))],
-      ["peak speed", `${m.peak_speed.toFixed(3)} m/s`, `\u2264 ${vehicle.speed_max} m/s (${vehicle.name} limit)`,
-        mark(!failed.has("speed"))],
-      ["2 % settling time", settling, "as short as possible", m.settling_time === null ? mark(false) : ""],
-      ["peak thrust", `${m.peak_thrust.toFixed(1)} N`, `thrust limit ${vehicle.thrust_max.toFixed(1)} N`, ""],
-      ["thrust saturated",
-        m.saturated_fraction > 0 ? `${(100 * m.saturated_fraction).toFixed(1)} % of the run` : "never",
-        spec.allow_saturation ? "allowed" : "never", spec.allow_saturation ? "" : mark(!failed.has("saturation"))],
-    ];
-    parts.push('<table class="rov-lab-table"><thead><tr><th scope="col">metric</th><th scope="col">value</th>' +
-      '<th scope="col">paper\u2019s specification</th><th scope="col">verdict</th></tr></thead><tbody>' +
-      rows.map(([name, value, limit, verdict]) =>
-        `<tr><th scope="row">${name}</th><td>${value}</td><td>${limit}</td><td>${verdict}</td></tr>`).join("") +
-      "</tbody></table>");
     parts.push(`<p class="rov-lab-verdict">${result.meets ? "Meets the paper\u2019s specification."
-      : "Fails the paper\u2019s specification: " + result.violations.join("; ") + "."}</p>`);
+      : "Fails the paper\u2019s specification: " + clauses(result.violations, m, spec, vehicle).map(c => c.text)
+        .join("; ") + "."}</p>`);
+  } else {
+    parts.push(`<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`);
   }
   parts.push(`<p class="rov-lab-summary">${summary(labName, values, result, vehicle, config)}</p>`);
   return parts.join("");
+}
+
+/** The one line a screen reader hears after the reader pauses: the verdict and what failed, at most two
+ *  sentences (one per plant in the 2-DOF lab). */
+export function announcement(labName, result, vehicle, config) {
+  const spec = config.specification;
+  const firstSentence = text => (text.match(/^.*?[.!?](?=\s+[A-Z]|$)/) || [text])[0];
+  if (result.plantMetrics && result.plantMetrics.length) {
+    return result.labels.map((label, k) => {
+      const broken = clauses(result.plantViolations[k], result.plantMetrics[k], spec, vehicle);
+      return broken.length ? `${label[0].toUpperCase()}${label.slice(1)} fails: ` +
+        `${broken.map(c => c.sentence).join(", ")}.` : `${label[0].toUpperCase()}${label.slice(1)} meets the ` +
+        "specification.";
+    }).join(" ");
+  }
+  if (!result.metrics) return `No run: ${firstSentence(result.message || "infeasible setting.")}`;
+  const broken = clauses(result.violations, result.metrics, spec, vehicle);
+  const verdict = broken.length ? `Fails: ${broken.map(c => c.sentence).join(", ")}.`
+    : "Meets the specification.";
+  return result.message ? `Unstable linear loop. ${verdict}` : verdict;
 }
 
 function publicMetrics(result) {
@@ -332,19 +504,65 @@ export function mountLab(root, config, uPlot) {
   }
   let classic = null;
   if (lab.design === "pid") {
-    classic = element("button", {type: "button", class: "rov-lab-button",
-      text: "Set k_p, k_i, k_d to the Ziegler\u2013Nichols gains of this vehicle and \u03bb"});
+    classic = element("button", {type: "button", class: "rov-lab-button"},
+      ...subscripted("Set k_p, k_i, k_d to the Ziegler\u2013Nichols gains of this vehicle and \u03bb"));
     form.append(classic);
   }
   const plots = element("div", {class: "rov-lab-plots"});
-  const readout = element("div", {class: "rov-lab-readout", "aria-live": "polite", role: "status",
+  const overlay = element("p", {class: "rov-lab-overlay", "aria-hidden": "true"});
+  plots.append(overlay);
+  // the readout is not live (a screen reader would read all of it on every change); a separate, visually hidden
+  // polite region gets one short line after the reader pauses (ANNOUNCE_MS)
+  const readout = element("div", {class: "rov-lab-readout"});
+  const announcer = element("p", {class: "rov-lab-announce", role: "status", "aria-live": "polite",
     "aria-atomic": "true"});
-  root.append(heading, form, plots, readout);
+  const printNote = element("p", {class: "rov-lab-print-note"});
+  root.append(heading, form, plots, readout, announcer, printNote);
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1]}, thrustMax: 1};
   const twoRuns = lab.design === "two_dof";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
   let result = null;
+
+  function setting() {
+    // the run's setting in words, for the plots' names and the printed figure's caption
+    return lab.parameters.map(p => {
+      const v = values[p.name];
+      if (p.kind === "toggle") return `${p.label} ${v ? "on" : "off"}`;
+      if (p.kind === "choice") return p.name === "vehicle" ? v : `${p.name} ${v}`;
+      return `${p.label.replace(/_(\w+)/g, "$1")} = ${valueText(p, v)}`;
+    }).join(", ");
+  }
+
+  function describe(vehicle, tFinal) {
+    const run = setting();
+    const named = (chart, text) => chart.rovTarget.setAttribute("aria-label", text);
+    if (!result.response) {
+      for (const [chart, title] of [[charts.depth, "Depth"], [charts.speed, "Vertical speed"],
+        [charts.thrust, "Thrust"]]) named(chart, `${title}: no run at ${run} (${result.message})`);
+      return;
+    }
+    if (twoRuns) {
+      const [a, b] = result.plantMetrics, name = result.labels[1];
+      const ts = x => (x.settling_time === null ? "not settled" : `settling ${x.settling_time.toFixed(2)} s`);
+      named(charts.depth, `Depth against the shaped reference over ${tFinal.toFixed(0)} s, ${run}: nominal plant ` +
+        `${ts(a)}, overshoot ${fixed(a.overshoot_pct, 2)} %; ${name} ${ts(b)}, overshoot ` +
+        `${fixed(b.overshoot_pct, 2)} %`);
+      named(charts.speed, `Vertical speed, ${run}: peak ${fixed(a.peak_speed, 3)} m/s (nominal) and ` +
+        `${fixed(b.peak_speed, 3)} m/s (${name}) against the limit ${vehicle.speed_max} m/s`);
+      named(charts.thrust, `Thrust, ${run}: saturated ${fixed(100 * a.saturated_fraction, 1)} % (nominal) and ` +
+        `${fixed(100 * b.saturated_fraction, 1)} % (${name}) of the run, limit ${fixed(vehicle.thrust_max, 1)} N`);
+      return;
+    }
+    const m = result.metrics;
+    const settled = m.settling_time === null ? "not settled" : `settling ${m.settling_time.toFixed(1)} s`;
+    named(charts.depth, `Depth against the reference over ${tFinal} s, ${run}: overshoot ` +
+      `${fixed(m.overshoot_pct, 2)} %, ${settled}`);
+    named(charts.speed, `Vertical speed over ${tFinal} s, ${run}: peak ${fixed(m.peak_speed, 3)} m/s against ` +
+      `the limit ${vehicle.speed_max} m/s`);
+    named(charts.thrust, `Thrust over ${tFinal} s, ${run}: peak ${fixed(m.peak_thrust, 1)} N, limit ` +
+      `${fixed(vehicle.thrust_max, 1)} N, saturated ${fixed(100 * m.saturated_fraction, 1)} % of the run`);
+  }
 
   function draw(runs, vehicle, tFinal) {
     const {t, r} = runs[0], n = t.length;
@@ -353,38 +571,50 @@ export function mountLab(root, config, uPlot) {
     const filled = value => new Float64Array(n).fill(value);
     const saturated = Array.from(t, (_, i) => (runs.some(run => Math.abs(run.u_cmd[i]) > vehicle.thrust_max)
       ? vehicle.thrust_max : null));
-    charts.depth.setData([t, r, ...runs.map(run => run.z)]);
-    charts.speed.setData([t, ...runs.map(run => run.w), filled(vehicle.speed_max), filled(-vehicle.speed_max)]);
-    charts.thrust.setData([t, saturated, ...runs.map(run => run.u), filled(vehicle.thrust_max),
-      filled(-vehicle.thrust_max)]);
-    if (twoRuns) {
-      const [a, b] = result.plantMetrics, name = result.labels[1];
-      const ts = x => (x.settling_time === null ? "none" : `${x.settling_time.toFixed(2)} s`);
-      charts.depth.root.setAttribute("aria-label", `Depth against the shaped reference over ${tFinal.toFixed(0)} s` +
-        `: nominal plant settling ${ts(a)}, overshoot ${a.overshoot_pct.toFixed(2)} %; ${name} settling ${ts(b)}, ` +
-        `overshoot ${b.overshoot_pct.toFixed(2)} %`);
-      charts.speed.root.setAttribute("aria-label", `Vertical speed: peak ${a.peak_speed.toFixed(3)} m/s (nominal) ` +
-        `and ${b.peak_speed.toFixed(3)} m/s (${name}) against the limit ${vehicle.speed_max} m/s`);
-      charts.thrust.root.setAttribute("aria-label", `Thrust: saturated ${(100 * a.saturated_fraction).toFixed(1)}` +
-        ` % (nominal) and ${(100 * b.saturated_fraction).toFixed(1)} % (${name}) of the run, limit ` +
-        `${vehicle.thrust_max.toFixed(1)} N`);
-      return;
-    }
-    const m = result.metrics;
-    charts.depth.root.setAttribute("aria-label", `Depth against the reference over ${tFinal} s: step ` +
-      `${fmt(values.step)} m, overshoot ${m.overshoot_pct.toFixed(2)} %, settling ${m.settling_time ?? "none"} s`);
-    charts.speed.root.setAttribute("aria-label", `Vertical speed over ${tFinal} s: peak ${m.peak_speed.toFixed(3)}` +
-      ` m/s against the limit ${vehicle.speed_max} m/s`);
-    charts.thrust.root.setAttribute("aria-label", `Thrust over ${tFinal} s: peak ${m.peak_thrust.toFixed(1)} N, ` +
-      `limit ${vehicle.thrust_max.toFixed(1)} N, saturated ${(100 * m.saturated_fraction).toFixed(1)} % of the run`);
+    const columns = (chart, quantity, limit) => [t, ...chart.rovSeries.map(key => (
+      key === "r" ? r : key === "sat" ? saturated : key === "limit+" ? filled(limit)
+        : key === "limit-" ? filled(-limit) : runs[key.run][quantity]))];
+    charts.depth.setData(columns(charts.depth, "z", 0));
+    charts.speed.setData(columns(charts.speed, "w", vehicle.speed_max));
+    charts.thrust.setData(columns(charts.thrust, "u", vehicle.thrust_max));
   }
 
-  function update() {
+  function clear() {
+    // an infeasible setting: no lines (the axes stay), and the message over the plots
+    for (const chart of Object.values(charts)) chart.setData([[], ...chart.rovSeries.map(() => [])]);
+  }
+
+  let readoutHeight = 0;
+  function holdLayout() {
+    // the readout never shrinks while the reader moves the sliders (an infeasible setting has fewer lines)
+    readout.style.minHeight = "";
+    readoutHeight = Math.max(readoutHeight, readout.offsetHeight);
+    if (readoutHeight) readout.style.minHeight = `${readoutHeight}px`;
+  }
+
+  let announceTimer = null;
+  function announceLater(vehicle) {
+    if (announceTimer !== null) clearTimeout(announceTimer);
+    const line = announcement(labName, result, vehicle, config);
+    announceTimer = setTimeout(() => {
+      announceTimer = null;
+      announcer.textContent = line;
+    }, ANNOUNCE_MS);
+  }
+
+  function update(announce = true) {
     const start = performance.now();
     const vehicle = config.vehicles[values.vehicle];
     result = runLab(config, labName, values);
     if (result.response) draw(result.responses || [result.response], vehicle, result.tFinal);
+    else clear();
+    overlay.textContent = result.response ? "" : `No run: ${result.message}`;
+    describe(vehicle, result.tFinal);
     readout.innerHTML = readoutHtml(labName, values, result, vehicle, config);
+    holdLayout();
+    printNote.textContent = `Printed at ${setting()}. The live lab, with its sliders, is on this page of the ` +
+      `HTML book: ${location.href.split("#")[0]}`;
+    if (announce) announceLater(vehicle);
     const m = publicMetrics(result);
     const data = {overshootPct: m.overshoot_pct, settlingTime: m.settling_time, peakSpeed: m.peak_speed,
       peakThrust: m.peak_thrust, saturatedFraction: m.saturated_fraction};
@@ -460,7 +690,10 @@ export function mountLab(root, config, uPlot) {
     for (const chart of Object.values(charts)) if (chart.width !== w) chart.setSize({width: w, height: 150});
   };
   if (typeof ResizeObserver !== "undefined") new ResizeObserver(resize).observe(plots);
-  update();
+  window.addEventListener("resize", () => { readoutHeight = 0; holdLayout(); });
+  watchTheme(Object.values(charts));
+  printable(root, Object.values(charts));
+  update(false);
   return api;
 }
 

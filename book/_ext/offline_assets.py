@@ -1,4 +1,4 @@
-"""Serve MathJax, require.js and the widget manager from the book itself, so that it works offline.
+"""Serve MathJax's fonts, require.js and the widget manager from the book itself, so that it works offline.
 
 ``make book`` installs the pinned npm packages (``package.json``, ``package-lock.json``) with ``npm ci`` and copies
 the few files the pages use into ``_vendor/`` (ignored by git). ``_config.yml`` points Sphinx at them:
@@ -38,8 +38,13 @@ def _name(entry: Any) -> str:
 
 def configure_offline_assets(app: Sphinx, config: Config) -> None:
     """Check the vendored files; fall back to the CDN defaults when they are missing."""
+    import build_math
+
     vendor = Path(app.confdir) / VENDOR
-    wanted = [config.mathjax_path, *config.nb_ipywidgets_js]
+    # with the math typeset at build time (build_math) no page loads MathJax: only its fonts are vendored
+    mathjax = [build_math.FONTS.removeprefix("_static/") + "/MathJax_Main-Regular.woff"
+               if build_math.available(app) else config.mathjax_path]
+    wanted = [*mathjax, *config.nb_ipywidgets_js]
     local = [name for name in wanted if "://" not in name]
     missing = [name for name in local if not (vendor / name).is_file()]
     if missing:
@@ -75,9 +80,12 @@ def drop_duplicate_scripts(app: Sphinx, pagename: str, templatename: str, contex
 def setup(app: Sphinx) -> dict[str, Any]:
     """Register the configuration check (before Sphinx validates ``html_static_path``) and the script dedup.
 
-    Also loads the sibling extension ``weblab`` (book/_ext/weblab.py), which serves the static labs.
+    Also loads the sibling extensions ``weblab`` (book/_ext/weblab.py), which serves the static labs,
+    ``build_math`` (the math typeset at build time), ``light_pages`` (the theme's icons inline, the search scripts on
+    the search page only) and ``bib_labels`` (the bibliography's author-year labels).
     """
-    app.setup_extension("weblab")
+    for extension in ("weblab", "build_math", "light_pages", "bib_labels"):
+        app.setup_extension(extension)
     app.connect("config-inited", configure_offline_assets, priority=400)
     app.connect("html-page-context", drop_duplicate_scripts, priority=900)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

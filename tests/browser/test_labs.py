@@ -245,8 +245,8 @@ def test_controls_are_labelled_with_units_and_focus_shows(pages: dict[str, Page]
       const controls = [...root.querySelectorAll('input, select')].map(i => ({{
         name: i.name, label: (document.querySelector(`label[for="${{i.id}}"]`) || {{}}).textContent || '',
         valuetext: i.getAttribute('aria-valuetext'), type: i.type}}));
-      const readout = root.querySelector('.rov-lab-readout');
-      return {{controls, live: readout.getAttribute('aria-live')}};
+      const announcer = root.querySelector('.rov-lab-announce');
+      return {{controls, live: announcer.getAttribute('aria-live')}};
     }}""")
     units = {p.name: p.unit for p in LABS[lab].parameters}
     for control in info["controls"]:

@@ -8,7 +8,7 @@
 (function () {
   "use strict";
   const SCROLLERS = ".bd-article .cell_output .output, .bd-article .cell_output table, .bd-article span.math, " +
-    ".bd-article div.math, .bd-article .pst-scrollable-table-container";
+    ".bd-article div.math, .bd-article .pst-scrollable-table-container, .bd-article .rov-lab-scroll";
   const LAB_FIGURE_ALT = "The lab's figure for the setting of its sliders: depth, vertical speed and thrust " +
     "against time, with their limits";
 
@@ -16,7 +16,8 @@
     const table = element.matches("table") ? element : element.querySelector("table");
     if (table) {
       const caption = table.caption ? table.caption.textContent.trim() : "";
-      return (caption || "Table") + " (scrolls sideways)";
+      const lab = element.closest(".rov-lab") ? "The lab's readout table" : "Table";
+      return (caption || lab) + " (scrolls sideways)";
     }
     return "Formula (scrolls sideways)";
   }
@@ -42,14 +43,37 @@
       if (scrolls && !element.classList.contains("rov-scrolls")) {
         element.classList.add("rov-scrolls");
         element.tabIndex = 0;
-        element.setAttribute("role", "region");
-        element.setAttribute("aria-label", regionName(element));
+        // an element with a role of its own (a lab's live region, say) keeps it: only the name is added
+        if (!element.hasAttribute("role")) {
+          element.setAttribute("role", "region");
+          element.dataset.rovRegion = "";
+        }
+        if (!element.hasAttribute("aria-label")) {
+          element.setAttribute("aria-label", regionName(element));
+          element.dataset.rovLabel = "";
+        }
       } else if (!scrolls && element.classList.contains("rov-scrolls")) {
         element.classList.remove("rov-scrolls");
         element.removeAttribute("tabindex");
-        element.removeAttribute("role");
-        element.removeAttribute("aria-label");
+        if ("rovRegion" in element.dataset) {
+          element.removeAttribute("role");
+          delete element.dataset.rovRegion;
+        }
+        if ("rovLabel" in element.dataset) {
+          element.removeAttribute("aria-label");
+          delete element.dataset.rovLabel;
+        }
       }
+    }
+  }
+
+  // A table cell that holds one number or word (no space) never breaks across lines: on a phone its table scrolls
+  // sideways instead (rov-book.css), so that 0.00302 never reads as 0.003 / 02.
+  function keepTokensWhole() {
+    for (const cell of document.querySelectorAll(".bd-article table td:not(.rov-token), " +
+      ".bd-article table th:not(.rov-token)")) {
+      const text = cell.textContent.trim();
+      if (text && !/\s/.test(text)) cell.classList.add("rov-token");
     }
   }
 
@@ -75,6 +99,7 @@
     pending = window.requestAnimationFrame(() => {
       pending = null;
       nameWidgets();
+      keepTokensWhole();
       markScrollers();
     });
   }
