@@ -8,25 +8,29 @@ waits for). Then the same run starts a Jupyter kernel and times the ipywidgets l
 and prints both medians; it also prints the engine's agreement with rovlib over the Node fixtures
 (weblab/agreement.mjs) and each chapter's page weight.
 
-Run: ``.venv/bin/python bench/weblab.py`` (about a minute). Target: median at most 16 ms per change (one frame).
+The book is served as a static host serves it, text files gzipped (tests/browser/slowline.py), so the page weights
+are bytes on the wire. Each chapter with a lab is also opened on emulated slow 4G (400 ms latency, 1.6 Mbit/s) with
+a 4x slower CPU (Chromium's DevTools Protocol), timing how long after navigation its lab answers a key press.
+
+Run: ``.venv/bin/python bench/weblab.py`` (about two minutes). Targets: median at most 16 ms per change (one
+frame); a chapter with a lab at most 800 kB gzipped, and its lab answering at most 6 s after navigation on slow 4G.
 """
 
 from __future__ import annotations
 
 import argparse
-import functools
-import http.server
 import os
 import re
 import statistics
 import subprocess
 import sys
-import threading
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
 TARGET_MS = 16.0
+WEIGHT_MAX = 800_000
+SLOW_LINE_MAX_MS = 6000.0
 CHAPTERS = {"flc": "02-feedback-linearization", "pid": "03-ziegler-nichols", "pole_placement": "04-pole-placement",
             "lqr": "05-lqr", "two_dof": "08-two-degree-of-freedom"}
 PLAIN = ["01-heave-model", "06-comparison"]
@@ -58,32 +62,26 @@ PAGE_JS = """async n => {
 }"""
 
 
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args) -> None:
-        pass
-
-
 def median_ms(values) -> float:
     return float(statistics.median(values))
 
 
-def browser_bench(changes: int, html: Path = HTML, labs: bool = True) -> tuple[dict, dict]:
+def browser_bench(changes: int, html: Path = HTML, labs: bool = True) -> tuple[dict, dict, dict]:
     from playwright.sync_api import sync_playwright
 
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(html)))
-    threading.Thread(target=server.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{server.server_address[1]}/notebooks/"
-    times, weights = {}, {}
-    try:
+    sys.path.insert(0, str(ROOT))
+    from tests.browser.slowline import serve_gzip, slow_line_visit
+
+    times, weights, slow = {}, {}, {}
+    with serve_gzip(html) as root:
+        base = root + "notebooks/"
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=os.environ.get("CHROMIUM", "/usr/bin/chromium"),
                                         args=["--headless", "--no-sandbox", "--disable-gpu"])
             for name in [*CHAPTERS.values(), *PLAIN]:
                 page = browser.new_page(viewport={"width": 1280, "height": 900})
                 page.goto(base + name + ".html", wait_until="load")
-                page.evaluate("async () => { if (window.MathJax && MathJax.startup && MathJax.startup.promise)"
-                              " await MathJax.startup.promise; await document.fonts.ready; }")
-                try:  # the last fonts; a loaded machine may never give 500 ms of network quiet
+                try:  # the last fonts and images; a loaded machine may never give 500 ms of network quiet
                     page.wait_for_load_state("networkidle", timeout=10_000)
                 except Exception:  # noqa: BLE001 - then weigh what has loaded
                     pass
@@ -94,18 +92,29 @@ def browser_bench(changes: int, html: Path = HTML, labs: bool = True) -> tuple[d
                     page.evaluate(PAGE_JS, 3)  # warm up the JIT as a reader's first moves do
                     times[lab] = page.evaluate(PAGE_JS, changes)
                 page.close()
+                if lab:
+                    slow[name] = slow_line_visit(browser, base + name + ".html")
             browser.close()
-    finally:
-        server.shutdown()
-    return times, weights
+    return times, weights, slow
 
 
-def print_weights(weights: dict) -> None:
+def print_weights(weights: dict, slow: dict | None = None) -> bool:
+    """Print each chapter's weight (and its slow-line time); True when the chapters with labs meet the targets."""
     plain = min(weights[name]["bytes"] for name in PLAIN)
-    print("page weight (the page and every file it loads, encoded bytes, resource timing):")
+    slow = slow or {}
+    print("page weight (the page and every file it loads, gzipped bytes on the wire, resource timing); lab answers "
+          "a key press after navigation on slow 4G with a 4x slower CPU:")
+    ok = True
     for name, w in weights.items():
-        print(f"  {name:28s} {w['bytes'] / 1e6:6.2f} MB {w['requests']:4d} requests  {w['bytes'] / plain:4.2f} x "
-              "the lighter chapter without labs")
+        line = (f"  {name:28s} {w['bytes'] / 1e3:7.0f} kB {w['requests']:4d} requests  {w['bytes'] / plain:4.2f} x "
+                "the lighter chapter without labs")
+        if name in slow:
+            line += f"; lab mounted {slow[name].mounted_ms / 1e3:4.1f} s, answered {slow[name].responded_ms / 1e3:4.1f} s"
+            ok = ok and w["bytes"] <= WEIGHT_MAX and slow[name].responded_ms <= SLOW_LINE_MAX_MS
+        print(line)
+    print(f"target: a chapter with a lab <= {WEIGHT_MAX / 1e3:.0f} kB gzipped and answering <= "
+          f"{SLOW_LINE_MAX_MS / 1e3:.0f} s on slow 4G -> {'meets' if ok else 'MISSES'} it")
+    return ok
 
 
 def kernel_bench(changes: int) -> list[float]:
@@ -126,13 +135,13 @@ def main(argv=None) -> int:
                         help="only print the page weights of the book built in HTML (e.g. an older build)")
     args = parser.parse_args(argv)
     if args.weights:
-        _, weights = browser_bench(0, args.weights, labs=False)
-        print_weights(weights)
+        _, weights, slow = browser_bench(0, args.weights, labs=False)
+        print_weights(weights, slow)
         return 0
     if not (HTML / "index.html").is_file():
         print(f"no built book at {HTML}: run `make book` first")
         return 2
-    times, weights = browser_bench(args.changes)
+    times, weights, slow = browser_bench(args.changes)
     print(f"Static labs in headless Chromium ({os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}); "
           f"{args.changes} positions per slider, ends included; a change = rovLab.set: design, simulate, "
           "metrics, readout, redraw")
@@ -149,12 +158,12 @@ def main(argv=None) -> int:
         kernel = kernel_bench(args.changes)
         print(f"kernel ipywidgets labs, same run: {len(kernel)} changes, median {median_ms(kernel):.1f} ms "
               f"({median_ms(kernel) / overall:.0f} times the static labs' median)")
-    print_weights(weights)
+    light = print_weights(weights, slow)
     agreement = subprocess.run(["node", str(ROOT / "weblab" / "agreement.mjs")], capture_output=True, text=True)
     print(agreement.stdout.strip())
     verdict = "meets" if overall <= TARGET_MS else "MISSES"
     print(f"target: median <= {TARGET_MS:.0f} ms per change -> {verdict} it ({overall:.2f} ms)")
-    return 0 if overall <= TARGET_MS else 1
+    return 0 if overall <= TARGET_MS and light else 1
 
 
 if __name__ == "__main__":

@@ -118,9 +118,10 @@ function watchTheme(charts) {
   // markers, which uPlot colours once
   const repaint = () => {
     for (const chart of charts) {
-      const markers = chart.root.querySelectorAll(".u-legend .u-series .u-marker");
+      const rows = chart.root.querySelectorAll(".u-legend .u-series");
       chart.series.forEach((series, i) => {
-        if (i > 0 && markers[i] && series.width > 0) markers[i].style.borderColor = series.stroke(chart, i);
+        const marker = rows[i] && rows[i].querySelector(".u-marker");
+        if (i > 0 && marker && series.width > 0) marker.style.borderColor = series.stroke(chart, i);
       });
       chart.redraw(false, true);
     }
@@ -548,8 +549,9 @@ export function mountLab(root, config, uPlot) {
       named(charts.depth, `Depth against the shaped reference over ${tFinal.toFixed(0)} s, ${run}: nominal plant ` +
         `${ts(a)}, overshoot ${fixed(a.overshoot_pct, 2)} %; ${name} ${ts(b)}, overshoot ` +
         `${fixed(b.overshoot_pct, 2)} %`);
-      named(charts.speed, `Vertical speed, ${run}: peak ${fixed(a.peak_speed, 3)} m/s (nominal) and ` +
-        `${fixed(b.peak_speed, 3)} m/s (${name}) against the limit ${vehicle.speed_max} m/s`);
+      const speed = x => decisive(x.peak_speed, vehicle.speed_max, 3);
+      named(charts.speed, `Vertical speed, ${run}: peak ${speed(a)} m/s (nominal) and ${speed(b)} m/s (${name}) ` +
+        `against the limit ${vehicle.speed_max} m/s`);
       named(charts.thrust, `Thrust, ${run}: saturated ${fixed(100 * a.saturated_fraction, 1)} % (nominal) and ` +
         `${fixed(100 * b.saturated_fraction, 1)} % (${name}) of the run, limit ${fixed(vehicle.thrust_max, 1)} N`);
       return;
@@ -558,7 +560,8 @@ export function mountLab(root, config, uPlot) {
     const settled = m.settling_time === null ? "not settled" : `settling ${m.settling_time.toFixed(1)} s`;
     named(charts.depth, `Depth against the reference over ${tFinal} s, ${run}: overshoot ` +
       `${fixed(m.overshoot_pct, 2)} %, ${settled}`);
-    named(charts.speed, `Vertical speed over ${tFinal} s, ${run}: peak ${fixed(m.peak_speed, 3)} m/s against ` +
+    named(charts.speed, `Vertical speed over ${tFinal} s, ${run}: peak ${decisive(m.peak_speed, vehicle.speed_max, 3)}` +
+      ` m/s against ` +
       `the limit ${vehicle.speed_max} m/s`);
     named(charts.thrust, `Thrust over ${tFinal} s, ${run}: peak ${fixed(m.peak_thrust, 1)} N, limit ` +
       `${fixed(vehicle.thrust_max, 1)} N, saturated ${fixed(100 * m.saturated_fraction, 1)} % of the run`);

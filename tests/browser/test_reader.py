@@ -8,7 +8,6 @@ rovlib run here, the announcements counted by a MutationObserver, the bytes and 
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Iterator
 from pathlib import Path
@@ -352,7 +351,7 @@ r => ({state: r.dataset.state, overlay: r.querySelector('.rov-lab-overlay').text
 
 
 @pytest.mark.parametrize(("lab", "bad", "why"), [
-    ("pole_placement", {"zeta": -0.2}, "zeta"),
+    ("pole_placement", {"zeta": -0.2}, "negative real part"),
     ("lqr", {"q_integral": 0.0}, "no stabilizing"),
 ])
 def test_infeasible_settings_clear_the_plots_and_keep_the_layout(labs: dict[str, Page], lab: str, bad: dict,
