@@ -45,8 +45,9 @@ html:
   use_edit_page_button: false
 
 sphinx:
-  # Offline: `make book` copies MathJax, require.js and the widget manager from the pinned npm packages into
-  # _vendor/ (see the Makefile); the paths below are relative to _static/ in the built HTML. If _vendor/ is
+  # Offline: `make book` copies MathJax's fonts, require.js and the widget manager from the pinned npm packages into
+  # _vendor/ (see the Makefile); the paths below are relative to _static/ in the built HTML. The math is typeset at
+  # build time (book/_ext/build_math.py, MathJax in Node), so no page loads mathjax_path. If _vendor/ is
   # incomplete (no npm), book/_ext/offline_assets.py restores the CDN defaults and says so in one line.
   local_extensions:
     offline_assets: book/_ext
@@ -71,9 +72,9 @@ sphinx:
     # MathJax also typesets $$...$$ in HTML outputs (python-control's transfer functions), as Jupyter does
     myst_mathjax_classes: "tex2jax_process|mathjax_process|math|output_area|text_html"
     mathjax_path: mathjax/tex-chtml.js
-    # the theme starts in light mode (no console error about an empty mode); readers can still switch
+    # the theme follows the reader's system colour mode (prefers-color-scheme); readers can still switch
     html_context:
-      default_mode: light
+      default_mode: auto
     nb_ipywidgets_js:
       requirejs/require.js: {}
       html-manager/widgets-offline.js: {}
@@ -86,6 +87,8 @@ sphinx:
     nb_eval_name_regex: '^prose\.[A-Za-z_][A-Za-z0-9_]*$'
     nb_merge_streams: true
     bibtex_reference_style: author_year
+    # the bibliography labels its entries as the text cites them, "Author, year" (book/_ext/bib_labels.py)
+    bibtex_default_style: author_year_labels
     napoleon_google_docstring: false
     napoleon_numpy_docstring: true
     napoleon_use_ivar: true

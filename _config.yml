@@ -86,6 +86,8 @@ sphinx:
     nb_eval_name_regex: '^prose\.[A-Za-z_][A-Za-z0-9_]*$'
     nb_merge_streams: true
     bibtex_reference_style: author_year
+    # the bibliography labels its entries as the text cites them, "Author, year" (book/_ext/bib_labels.py)
+    bibtex_default_style: author_year_labels
     napoleon_google_docstring: false
     napoleon_numpy_docstring: true
     napoleon_use_ivar: true

@@ -14,6 +14,10 @@ const {RegisterHTMLHandler} = require("mathjax-full/js/handlers/html.js");
 const {AssistiveMmlHandler} = require("mathjax-full/js/a11y/assistive-mml.js");
 const {AllPackages} = require("mathjax-full/js/input/tex/AllPackages.js");
 
+// The browser's MathJax scales each formula to the x-height of the text around it; in Node there is no text to
+// measure, so the scale is that of the book's system-ui text (x-height 0.53 em on the common system fonts)
+// against MathJax's TeX font (0.442 em).
+const SCALE = 0.53 / 0.442;
 const adaptor = liteAdaptor();
 AssistiveMmlHandler(RegisterHTMLHandler(adaptor));
 const packages = AllPackages.filter(name => !["bussproofs", "autoload", "require", "noundefined"].includes(name));
@@ -27,7 +31,7 @@ function startPage(fontURL) {
 function answer(request) {
   if (request.page !== undefined) { startPage(request.page); return {ok: true}; }
   if (request.css) return {css: adaptor.textContent(output.styleSheet(doc))};
-  const node = doc.convert(request.tex, {display: !!request.display, em: 16, ex: 8, containerWidth: 1280});
+  const node = doc.convert(request.tex, {display: !!request.display, em: 16, ex: 8.5, scale: SCALE, containerWidth: 1280});
   const error = adaptor.tags(node, "mjx-merror")[0];
   if (error) return {error: adaptor.getAttribute(error, "data-mjx-error") || adaptor.textContent(error)};
   return {html: adaptor.outerHTML(node)};

@@ -91,17 +91,23 @@ def settle(page: Any) -> None:
 
 _SPLIT_TOKENS_JS = r"""
 () => {
-  // a cell whose text is one token (no white space) must sit on one line: the line boxes of its text, read from
-  // a Range over its contents, all start at the same height
+  // a cell whose text is one token (no white space) must sit on one line: the boxes of its text nodes (from a
+  // Range over each) and of its formulas (a typeset formula is one inline box) all sit on the same line
   const split = [];
   for (const cell of document.querySelectorAll('.bd-article table td, .bd-article table th')) {
     const text = cell.textContent.trim();
     if (!text || /\s/.test(text) || cell.getBoundingClientRect().width === 0) continue;
-    const range = document.createRange();
-    range.selectNodeContents(cell);
-    const tops = new Set([...range.getClientRects()].filter(r => r.width > 0)
-      .map(r => Math.round((r.top + r.bottom) / 2 / 4)));
-    if (tops.size > 1) split.push(text.slice(0, 30));
+    const boxes = [...cell.querySelectorAll('mjx-container')].map(m => m.getBoundingClientRect());
+    const walker = document.createTreeWalker(cell, NodeFilter.SHOW_TEXT);
+    while (walker.nextNode()) {
+      const node = walker.currentNode;
+      if (!node.textContent.trim() || node.parentElement.closest('mjx-container')) continue;
+      const range = document.createRange();
+      range.selectNodeContents(node);
+      boxes.push(...range.getClientRects());
+    }
+    const lines = boxes.filter(r => r.width > 0).map(r => (r.top + r.bottom) / 2);
+    if (lines.length && Math.max(...lines) - Math.min(...lines) > 6) split.push(text.slice(0, 30));
   }
   return split;
 }
