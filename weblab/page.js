@@ -28,12 +28,14 @@ const fmt = (x, digits = 3) => {
 /** x with `decimals` decimals and a true minus sign. */
 const fixed = (x, decimals) => minus(x.toFixed(decimals));
 
+const EXTRA_DECIMALS = 4;
+
 /** The decimals that show how `value` compares with `limit`: at least `decimals`, more while the rounded value
  *  would look equal to the limit or land on its other side (0.50003 against 0.5 shows as 0.50003, not 0.500), at
- *  most 12. `fails` says whether the value breaks the limit (value > limit for an upper limit). */
+ *  most `decimals` + 4. `fails` says whether the value breaks the limit (value > limit for an upper limit). */
 export function decisiveDecimals(value, limit, decimals, fails = value > limit) {
   let k = decimals;
-  while (k < 12) {
+  while (k < decimals + EXTRA_DECIMALS) {
     const shown = Number(value.toFixed(k));
     if (fails ? shown > limit : shown <= limit) break;
     k += 1;
@@ -41,9 +43,15 @@ export function decisiveDecimals(value, limit, decimals, fails = value > limit) 
   return k;
 }
 
-/** value.toFixed with the decimals that show its comparison with `limit` (decisiveDecimals). */
+/** value.toFixed with the decimals that show its comparison with `limit` (decisiveDecimals). A failing value
+ *  closer to the limit than 4 more decimals can show is written as the limit plus its excess:
+ *  "0.500 + 1.1e\u221216" (a run at the limit, over it by rounding). */
 export function decisive(value, limit, decimals, fails = value > limit) {
-  return fixed(value, decisiveDecimals(value, limit, decimals, fails));
+  const k = decisiveDecimals(value, limit, decimals, fails);
+  const text = fixed(value, k);
+  if (!fails || Number(value.toFixed(k)) > limit) return text;
+  const excess = (value - limit).toExponential(1).replace("e-", "e\u2212").replace("e+", "e");
+  return `${fixed(limit, decimals)}\u00a0+\u00a0${excess}`;
 }
 
 /** Text with TeX-like subscripts ("k_p", "\u03c9_n") as DOM nodes: k<sub>p</sub>, which a screen reader reads as
@@ -357,11 +365,8 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
     ["overshoot", `\u2264 ${spec.overshoot_max_pct} %`,
       each(m => `${decisive(m.overshoot_pct, spec.overshoot_max_pct, 2)} %`), "overshoot"],
     ["peak speed / limit", `\u2264 ${speedMax} m/s (${vehicle.name} limit)`,
-      each(m => {
-        const k = decisiveDecimals(m.peak_speed, speedMax, 3);
-        return `${decisive(m.peak_speed / speedMax, 1, 3, m.peak_speed > speedMax)} ` +
-          `(${fixed(m.peak_speed, k)}\u00a0m/s)`;
-      }), "speed"],
+      each(m => `${decisive(m.peak_speed / speedMax, 1, 3, m.peak_speed > speedMax)} ` +
+        `(${decisive(m.peak_speed, speedMax, 3)}\u00a0m/s)`), "speed"],
     ["peak thrust / limit", `thrust limit ${fixed(vehicle.thrust_max, 1)} N`,
       each(m => fixed(m.peak_thrust / vehicle.thrust_max, 3)), null],
     ["thrust saturated", spec.allow_saturation ? "allowed" : "never",

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import html
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -83,14 +84,7 @@ def typeset_body(body: str, typeset: Any, where: str) -> tuple[str, int]:
     return _DISPLAY.sub(display, body), count
 
 
-def typeset_page(app: Sphinx, pagename: str, templatename: str, context: dict[str, Any], doctree: Any) -> None:
-    """Typeset the page's formulas, add their style sheet, drop the MathJax script."""
-    state = getattr(app, "_build_math", None)
-    if state is None or not isinstance(context.get("body"), str):
-        return
-    fonts = context["pathto"](FONTS, 1)
-    state.ask(page=fonts)
-
+def _typesetter(state: Typesetter) -> Any:
     def typeset(tex: str, display: bool, where: str) -> str:
         answer = state.ask(tex=tex, display=display)
         if "error" in answer:
@@ -98,7 +92,16 @@ def typeset_page(app: Sphinx, pagename: str, templatename: str, context: dict[st
             return html.escape(tex)
         return answer["html"]
 
-    body, count = typeset_body(context["body"], typeset, pagename)
+    return typeset
+
+
+def typeset_page(app: Sphinx, pagename: str, templatename: str, context: dict[str, Any], doctree: Any) -> None:
+    """Typeset the page's formulas, add their style sheet, drop the MathJax script."""
+    state = getattr(app, "_build_math", None)
+    if state is None or not isinstance(context.get("body"), str):
+        return
+    state.ask(page=context["pathto"](FONTS, 1))
+    body, count = typeset_body(context["body"], _typesetter(state), pagename)
     context["body"] = body
     if count:
         css = state.ask(css=True)["css"]
@@ -109,6 +112,25 @@ def typeset_page(app: Sphinx, pagename: str, templatename: str, context: dict[st
         scripts[:] = [s for s in scripts if not (
             str(getattr(s, "filename", s) or "").endswith(mathjax)
             or (getattr(s, "attributes", {}).get("body") or "").startswith("window.MathJax"))]
+
+
+def typeset_frames(app: Sphinx, exception: Exception | None) -> None:
+    """Typeset the formulas left in the written pages: those of section titles in the theme's frame (the page's
+    table of contents, the navigation), which the templates add around the body."""
+    state = getattr(app, "_build_math", None)
+    if exception is not None or state is None:
+        return
+    out = Path(app.builder.outdir)
+    for page in out.rglob("*.html"):
+        text = page.read_text(encoding="utf-8")
+        if "\\(" not in text and "\\[" not in text:
+            continue
+        state.ask(page=os.path.relpath(out / FONTS, page.parent).replace(os.sep, "/"))
+        new, count = typeset_body(text, _typesetter(state), str(page.relative_to(out)))
+        if count:
+            css = state.ask(css=True)["css"]
+            new = new.replace("</head>", f'<style id="MJX-CHTML-frame-styles">{css}</style>\n</head>', 1)
+            page.write_text(new, encoding="utf-8")
 
 
 def start(app: Sphinx) -> None:
@@ -132,5 +154,6 @@ def setup(app: Sphinx) -> dict[str, Any]:
     """Start the typesetter with the builder, typeset each page after Sphinx added MathJax (priority 500)."""
     app.connect("builder-inited", start)
     app.connect("html-page-context", typeset_page, priority=850)
+    app.connect("build-finished", typeset_frames, priority=400)
     app.connect("build-finished", stop)
     return {"parallel_read_safe": True, "parallel_write_safe": False}
