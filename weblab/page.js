@@ -126,9 +126,11 @@ function watchTheme(charts) {
   // markers, which uPlot colours once
   const repaint = () => {
     for (const chart of charts) {
-      const rows = chart.root.querySelectorAll(".u-legend .u-series");
+      const rows = [...chart.root.querySelectorAll(".u-legend .u-series")];
       chart.series.forEach((series, i) => {
-        const marker = rows[i] && rows[i].querySelector(".u-marker");
+        // the legend's rows, found by their labels (uPlot writes no row for the x series here)
+        const row = rows.find(r => r.querySelector(".u-label")?.textContent === series.label);
+        const marker = row && row.querySelector(".u-marker");
         if (i > 0 && marker && series.width > 0) marker.style.borderColor = series.stroke(chart, i);
       });
       chart.redraw(false, true);

@@ -189,7 +189,9 @@ _PLOT_COLOURS_JS = r"""
     resolve({background, axis: chart.axes[1].stroke(chart, 1), ticks: chart.axes[0].stroke(chart, 0),
              reference: reference.stroke(chart, chart.series.indexOf(reference)),
              grid: chart.axes[1].grid.stroke(chart, 1), image: canvas.toDataURL(),
-             opaque: pixels.filter((v, i) => i % 4 === 3 && v > 0).length});
+             opaque: pixels.filter((v, i) => i % 4 === 3 && v > 0).length,
+             marker: getComputedStyle([...chart.root.querySelectorAll('.u-legend .u-series')]
+               .find(r => r.textContent.trim() === 'reference r').querySelector('.u-marker')).borderTopColor});
   }, 150));
 }
 """
@@ -203,7 +205,7 @@ def test_plots_are_legible_in_light_and_dark_mode(labs: dict[str, Page]) -> None
     for theme in ("light", "dark", "light"):
         colours = page.evaluate(_PLOT_COLOURS_JS, theme)
         background = parse_color(colours["background"])
-        for key, least in (("axis", 4.5), ("ticks", 4.5), ("reference", 3.0)):
+        for key, least in (("axis", 4.5), ("ticks", 4.5), ("reference", 3.0), ("marker", 3.0)):
             ratio = contrast(parse_color(colours[key], background), background)
             assert ratio >= least, f"{theme} mode: {key} {colours[key]} on {colours['background']}: {ratio:.2f}:1"
         seen.setdefault(theme, colours["image"])
