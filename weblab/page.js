@@ -49,9 +49,15 @@ export function decisiveDecimals(value, limit, decimals, fails = value > limit) 
 export function decisive(value, limit, decimals, fails = value > limit) {
   const k = decisiveDecimals(value, limit, decimals, fails);
   const text = fixed(value, k);
-  if (!fails || Number(value.toFixed(k)) > limit) return text;
+  if (!fails || !(value > limit) || Number(value.toFixed(k)) > limit) return text;
   const excess = (value - limit).toExponential(1).replace("e-", "e\u2212").replace("e+", "e");
   return `${fixed(limit, decimals)}\u00a0+\u00a0${excess}`;
+}
+
+/** decisive() for a limit on the magnitude (|e| <= limit): the sign, then the magnitude's decisive digits. */
+export function decisiveMagnitude(value, limit, decimals) {
+  const text = decisive(Math.abs(value), limit, decimals);
+  return value < 0 && Number(text.split("\u00a0")[0]) !== 0 ? `\u2212${text}` : text;
 }
 
 /** Text with TeX-like subscripts ("k_p", "\u03c9_n") as DOM nodes: k<sub>p</sub>, which a screen reader reads as
@@ -310,8 +316,7 @@ export function brokenClause(kind, metrics, spec, vehicle) {
       sentence: `thrust saturated ${v} % of the run`};
   }
   if (kind === "steady-state error") {
-    const v = decisive(Math.abs(100 * m.steady_state_error), 100 * spec.error_max, 2);
-    const signed = m.steady_state_error < 0 ? `\u2212${v}` : v;
+    const signed = decisiveMagnitude(100 * m.steady_state_error, 100 * spec.error_max, 2);
     return {text: `steady-state error ${signed} cm, |e| > ${100 * spec.error_max} cm`,
       sentence: `final error ${signed} cm`};
   }
@@ -375,8 +380,8 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
       each(m => (m.saturated_fraction > 0 ? `${decisive(100 * m.saturated_fraction, 0, 1)} % of the run` : "never")),
       spec.allow_saturation ? null : "saturation"],
     ["final error", `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`,
-      each(m => `${decisive(100 * m.steady_state_error, 100 * spec.error_max, 2,
-        Math.abs(m.steady_state_error) > spec.error_max)} cm`), "steady-state error"],
+      each(m => `${decisiveMagnitude(100 * m.steady_state_error, 100 * spec.error_max, 2)} cm`),
+      "steady-state error"],
   ];
   parts.push('<div class="rov-lab-scroll"><table class="rov-lab-table rov-lab-plants"><thead><tr>' +
     '<th scope="col">metric</th><th scope="col">paper\u2019s specification</th>' +
@@ -419,8 +424,7 @@ function readoutHtml(labName, values, result, vehicle, config) {
   const rows = [
     ["overshoot", shown(x => `${decisive(x.overshoot_pct, spec.overshoot_max_pct, 2)} %`),
       `\u2264 ${spec.overshoot_max_pct} %`, verdict(!failed.has("overshoot"))],
-    ["steady-state error", shown(x => `${decisive(100 * x.steady_state_error, 100 * spec.error_max, 2,
-      Math.abs(x.steady_state_error) > spec.error_max)} cm`),
+    ["steady-state error", shown(x => `${decisiveMagnitude(100 * x.steady_state_error, 100 * spec.error_max, 2)} cm`),
     `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`, verdict(!failed.has("steady-state error"))],
     ["peak speed", shown(x => `${decisive(x.peak_speed, vehicle.speed_max, 3)} m/s`),
       `\u2264 ${vehicle.speed_max} m/s (${vehicle.name} limit)`, verdict(!failed.has("speed"))],

@@ -35,6 +35,9 @@ FONTS = "_static/mathjax/output/chtml/fonts/woff-v2"
 _CLASS = r'class="(?=[^"]*\bmath notranslate nohighlight\b)[^"]*"'
 _INLINE = re.compile(r"(<span " + _CLASS + r"[^>]*>)\\\((.*?)\\\)(</span>)", re.DOTALL)
 _DISPLAY = re.compile(r"(<div " + _CLASS + r"[^>]*>)(.*?)(</div>)", re.DOTALL)
+_HTML_OUTPUT = re.compile(r'<div class="output text_html">')
+_DIV_TAG = re.compile(r"<div\b|</div>")
+_OUTPUT_TEX = re.compile(r"\$\$(.+?)\$\$|\\\((.+?)\\\)", re.DOTALL)
 _DISPLAY_TEX = re.compile(r"\\\[(.*?)\\\]|(\\begin\{(\w+\*?)\}.*?\\end\{\3\})", re.DOTALL)
 
 
@@ -65,8 +68,26 @@ def available(app: Sphinx) -> bool:
     return shutil.which("node") is not None and (ROOT / "node_modules" / "mathjax-full" / "js").is_dir()
 
 
+def _html_outputs(body: str) -> list[tuple[int, int]]:
+    """The spans of ``body`` inside notebook HTML outputs (``<div class="output text_html">`` to its ``</div>``)."""
+    spans = []
+    for start in _HTML_OUTPUT.finditer(body):
+        depth, position = 1, start.end()
+        for tag in _DIV_TAG.finditer(body, start.end()):
+            depth += -1 if tag.group(0).startswith("</") else 1
+            position = tag.start()
+            if depth == 0:
+                break
+        spans.append((start.end(), position))
+    return spans
+
+
 def typeset_body(body: str, typeset: Any, where: str) -> tuple[str, int]:
-    """Replace each formula's TeX in ``body`` by ``typeset(tex, display)``; returns the body and the count."""
+    """Replace each formula's TeX in ``body`` by ``typeset(tex, display)``; returns the body and the count.
+
+    Formulas are Sphinx's math spans and divs, and ``$$...$$`` or ``\\(...\\)`` in the notebooks' HTML outputs
+    (python-control's transfer functions), which the browser's MathJax typeset there as Jupyter does.
+    """
     count = 0
 
     def one(tex: str, display: bool) -> str:
@@ -74,6 +95,13 @@ def typeset_body(body: str, typeset: Any, where: str) -> tuple[str, int]:
         count += 1
         return typeset(html.unescape(tex), display, where)
 
+    pieces, last = [], 0
+    for start, end in _html_outputs(body):
+        pieces.append(body[last:start])
+        pieces.append(_OUTPUT_TEX.sub(lambda m: one(m.group(1) if m.group(1) is not None else m.group(2),
+                                                  m.group(1) is not None), body[start:end]))
+        last = end
+    body = "".join(pieces) + body[last:]
     body = _INLINE.sub(lambda m: m.group(1) + one(m.group(2), False) + m.group(3), body)
 
     def display(m: re.Match[str]) -> str:
@@ -116,14 +144,15 @@ def typeset_page(app: Sphinx, pagename: str, templatename: str, context: dict[st
 
 def typeset_frames(app: Sphinx, exception: Exception | None) -> None:
     """Typeset the formulas left in the written pages: those of section titles in the theme's frame (the page's
-    table of contents, the navigation), which the templates add around the body."""
+    table of contents, the navigation), which the templates add around the body, and those of pages that this
+    build did not rewrite."""
     state = getattr(app, "_build_math", None)
     if exception is not None or state is None:
         return
     out = Path(app.builder.outdir)
     for page in out.rglob("*.html"):
         text = page.read_text(encoding="utf-8")
-        if "\\(" not in text and "\\[" not in text:
+        if "\\(" not in text and "\\[" not in text and "$$" not in text:
             continue
         state.ask(page=os.path.relpath(out / FONTS, page.parent).replace(os.sep, "/"))
         new, count = typeset_body(text, _typesetter(state), str(page.relative_to(out)))

@@ -11,7 +11,9 @@ After the build, this extension rewrites each HTML page:
 - each ``<i class="... fa-NAME ...">`` becomes the inline ``<svg>`` that Font Awesome's script would have put there
   (same classes plus ``svg-inline--fa``, the same path taken from the theme's own ``fontawesome.js``), and the page
   no longer loads that script; ``rov-book.css`` has the few rules of Font Awesome's style sheet that the icons use;
-- pages other than ``search.html`` no longer load the three search scripts.
+- pages other than ``search.html`` no longer load the three search scripts;
+- images load when the reader scrolls near them (``loading="lazy"``), so that a chapter's figures do not share a
+  slow line with the lab's scripts at first.
 
 An icon that the theme's script does not have is a build warning (an error with ``-W``).
 """
@@ -35,6 +37,7 @@ _PACK = re.compile(r'var p=\{(?P<body>.*?)\};.{0,400}?d\("(?P<prefix>fa[brs])",p
 _FA_SCRIPT = re.compile(r'\s*<script defer src="[^"]*_static/scripts/fontawesome\.js[^"]*"></script>')
 _SEARCH_SCRIPTS = re.compile(r'\s*<script src="[^"]*(?:_static/searchtools\.js|_static/language_data\.js|'
                              r'searchindex\.js)"></script>')
+_EAGER_IMG = re.compile(r"<img (?![^>]*\bloading=)")
 _STYLE_CLASSES = {"fa", "fas", "far", "fab", "fa-solid", "fa-regular", "fa-brands", "fa-fw", "fa-lg", "fa-xs",
                   "fa-sm", "fa-xl", "fa-2xs", "fa-2xl", "fa-spin", "fa-pulse", *(f"fa-{n}x" for n in range(1, 11))}
 _PREFIX = {"fab": "fab", "fa-brands": "fab", "far": "far", "fa-regular": "far"}
@@ -91,6 +94,7 @@ def lighten(app: Sphinx, exception: Exception | None) -> None:
             new = _FA_SCRIPT.sub("", inline_icons(new, packs, str(page.relative_to(out))))
         if page != out / "search.html":
             new = _SEARCH_SCRIPTS.sub("", new)
+        new = _EAGER_IMG.sub('<img loading="lazy" ', new)
         if new != text:
             page.write_text(new, encoding="utf-8")
 

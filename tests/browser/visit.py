@@ -70,8 +70,16 @@ _LAYOUT_JS = r"""
 () => {
   const article = document.querySelector('article, .bd-article') || document.body;
   const limit = article.getBoundingClientRect().right + 1;
+  // an element inside a box that scrolls sideways within the column (a wide table's region) is reachable there
+  const scrolledInside = e => {
+    for (let p = e.parentElement; p && p !== article; p = p.parentElement) {
+      if (['auto', 'scroll'].includes(getComputedStyle(p).overflowX)) return p.getBoundingClientRect().right <= limit;
+    }
+    return false;
+  };
   const wide = [...article.querySelectorAll('table, img, mjx-container, .cell_output, .output')]
-    .filter(e => e.getBoundingClientRect().right > limit && e.getBoundingClientRect().width > 0)
+    .filter(e => e.getBoundingClientRect().right > limit && e.getBoundingClientRect().width > 0 &&
+            !scrolledInside(e))
     .map(e => e.tagName.toLowerCase() + (typeof e.className === 'string' && e.className
                 ? '.' + e.className.split(' ')[0] : ''));
   // Wide tables scroll inside the column by design (rov-book.css); an equation that scrolls is cut off.
