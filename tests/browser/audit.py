@@ -138,7 +138,9 @@ def audit_page(browser: Any, base_url: str, docname: str, axe: str, *, mode: str
         except PlaywrightTimeout:  # a heuristic: on a loaded machine the widget manager may still be fetching
             pass
         page.evaluate("async () => { if (window.MathJax && MathJax.startup && MathJax.startup.promise)"
-                      " await MathJax.startup.promise; await document.fonts.ready; }")
+                      " await MathJax.startup.promise; await document.fonts.ready;"
+                      # the book's script (rov-book.js) marks the scrolling boxes in the frame after the fonts
+                      " await new Promise(r => setTimeout(r, 200)); }")
         if printing:
             page.emulate_media(media="print")
             record.printed = page.evaluate(_PRINT_JS)

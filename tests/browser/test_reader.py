@@ -148,7 +148,8 @@ def test_phone_wide_tables_and_formulas_scroll_with_a_cue(phone_pages: Any, docn
     found = phone_pages(docname).evaluate(r"""() => {
       const bad = [];
       const boxes = document.querySelectorAll('.bd-article .pst-scrollable-table-container, ' +
-        '.bd-article .cell_output table, .bd-article div.math, .bd-article .rov-lab-scroll');
+        '.bd-article .cell_output table, .bd-article div.math, .bd-article div.math > mjx-container, ' +
+        '.bd-article .rov-lab-scroll');
       for (const box of boxes) {
         if (box.scrollWidth <= box.clientWidth + 1) continue;
         const style = getComputedStyle(box);

@@ -8,7 +8,8 @@
 (function () {
   "use strict";
   const SCROLLERS = ".bd-article .cell_output .output, .bd-article .cell_output table, .bd-article span.math, " +
-    ".bd-article div.math, .bd-article .pst-scrollable-table-container, .bd-article .rov-lab-scroll";
+    ".bd-article div.math, .bd-article div.math > mjx-container[display='true'], " +
+    ".bd-article .pst-scrollable-table-container, .bd-article .rov-lab-scroll";
   const LAB_FIGURE_ALT = "The lab's figure for the setting of its sliders: depth, vertical speed and thrust " +
     "against time, with their limits";
 
@@ -107,6 +108,11 @@
   function start() {
     update();
     if (window.MathJax && MathJax.startup && MathJax.startup.promise) MathJax.startup.promise.then(update);
+    // the formulas come typeset in the page (book/_ext/build_math.py); they take their width when their fonts load
+    if (document.fonts) {
+      document.fonts.ready.then(update);
+      document.fonts.addEventListener("loadingdone", update);
+    }
     const article = document.querySelector(".bd-article");
     if (article) new MutationObserver(update).observe(article, {childList: true, subtree: true});
     window.addEventListener("resize", update);
