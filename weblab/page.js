@@ -373,7 +373,7 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
       each(m => `${decisive(m.overshoot_pct, spec.overshoot_max_pct, 2)} %`), "overshoot"],
     ["peak speed / limit", `\u2264 ${speedMax} m/s (${vehicle.name} limit)`,
       each(m => `${decisive(m.peak_speed / speedMax, 1, 3, m.peak_speed > speedMax)} ` +
-        `(${decisive(m.peak_speed, speedMax, 3)}\u00a0m/s)`), "speed"],
+        `(${decisive(m.peak_speed, speedMax, 3)} m/s)`), "speed"],
     ["peak thrust / limit", `thrust limit ${fixed(vehicle.thrust_max, 1)} N`,
       each(m => fixed(m.peak_thrust / vehicle.thrust_max, 3)), null],
     ["thrust saturated", spec.allow_saturation ? "allowed" : "never",

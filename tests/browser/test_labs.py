@@ -1,5 +1,5 @@
 """The static labs of chapters 2-5 and 8 in headless Chromium: every control works, the numbers are rovlib's, and the pages
-stay light and fit a phone.
+fit a phone (their weight on a slow line: test_reader.py).
 
 Each chapter with a lab is loaded offline (requests to other hosts are blocked and recorded) from the built book,
 served on 127.0.0.1 and also opened from ``file://``. The oracle of the numbers is rovlib itself, run here: the lab's
@@ -26,7 +26,7 @@ from .visit import TIMEOUT_MS, _is_local
 CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-ziegler-nichols",
             "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr",
             "two_dof": "notebooks/08-two-degree-of-freedom"}
-WITHOUT_LABS = ["notebooks/01-heave-model", "notebooks/06-comparison"]
+
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
   // bytes of the page and of everything it loaded (fresh context: nothing cached), and the number of requests
@@ -295,14 +295,3 @@ def test_labs_run_from_file_urls(browser: Any, html_dir: Any) -> None:
         assert not [e for e in page.errors if "rov-lab" in e or "uncaught" in e], page.errors
     finally:
         page.close()
-
-
-def test_page_weight(browser: Any, base_url: str, pages: dict[str, Page]) -> None:
-    """No chapter with a lab weighs more than 1.2 times the lighter chapter without labs (all bytes loaded)."""
-    plain = []
-    for doc in WITHOUT_LABS:
-        page = Page(browser, f"{base_url}{doc}.html")
-        plain.append(page.bytes)
-        page.close()
-    heavy = {lab: p.bytes for lab, p in pages.items() if p.bytes > 1.2 * min(plain)}
-    assert not heavy, f"chapters heavier than 1.2 x {min(plain)} bytes: {heavy}"
