@@ -104,7 +104,12 @@ class Response:
             value = getattr(self, name)
             if value is None and name.startswith("acceleration"):
                 continue
-            array = _validate.finite_array(name, value, ravel=False)
+            try:
+                array = _validate.finite_array(name, value, ravel=False)
+            except ValueError:
+                bad = np.flatnonzero(~np.isfinite(np.ravel(np.asarray(value, dtype=float))))
+                raise ValueError(f"{name} must contain only finite numbers; sample {bad[0]} of {np.size(value)} is "
+                                 f"{float(np.ravel(value)[bad[0]])!r}") from None
             if array.ndim != 1 or len(array) != len(np.ravel(self.t)) or len(array) < 2:
                 raise ValueError(f"{name} must be a 1-D array of at least 2 samples, one per time of t "
                                  f"({np.size(self.t)}); got shape {array.shape}")

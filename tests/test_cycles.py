@@ -98,8 +98,8 @@ def test_bad_input(function):
         function(run, since=99.5)
     z = 8.0 + np.sin(t)
     z[60] = math.nan
-    with pytest.raises(ValueError, match="response.z must be finite"):
-        function(_run(t, z), since=0.0)
+    with pytest.raises(ValueError, match="z must contain only finite numbers; sample 60 of 100 is nan"):
+        _run(t, z)  # a Response refuses a non-finite sample before any measure sees it
 
 
 def test_limit_cycle_needs_a_whole_cycle():
