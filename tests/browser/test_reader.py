@@ -18,14 +18,13 @@ import pytest
 import rovlib as rl
 from rovlib.labs.settings import LABS
 
-from .slowline import serve_gzip, slow_line_visit, weigh
+from .slowline import serve_gzip, weigh
 from .test_labs import CHAPTERS, PHONE, Page
 from .test_offline_book import PAGES
 from .visit import TIMEOUT_MS, _is_local
 
 DESKTOP = {"width": 1280, "height": 900}
 WEIGHT_MAX = 800_000   # bytes on the wire, gzipped, of a chapter with a lab and everything it loads
-RESPONSE_MAX_MS = 6000  # from navigation to the lab's answer to a key press, on slow 4G with a 4x slower CPU
 
 # --- helpers ----------------------------------------------------------------------------------------------------
 
@@ -426,16 +425,14 @@ def gzip_url(html_dir: Path) -> Iterator[str]:
 
 
 @pytest.mark.parametrize("lab", list(CHAPTERS))
-def test_chapter_with_a_lab_is_light_and_answers_fast_on_slow_4g(browser: Any, gzip_url: str, lab: str) -> None:
+def test_chapter_with_a_lab_is_light_on_a_slow_line(browser: Any, gzip_url: str, lab: str) -> None:
+    # The weight is a property of the pages; the time until the lab answers on a throttled line is measured in
+    # bench/weblab.py (a timing depends on the machine, so it is a benchmark, not a test).
     url = f"{gzip_url}{CHAPTERS[lab]}.html"
     weight = weigh(browser, url)
     files = [name for name, _ in weight["files"]]
     assert weight["bytes"] <= WEIGHT_MAX, f"{lab}: {weight['bytes']} bytes gzipped; largest: {weight['files']}"
     assert not [f for f in files if re.search(r"fontawesome|tex-chtml|searchindex|searchtools", f)], files
-    visit = slow_line_visit(browser, url)
-    assert visit.responded_ms <= RESPONSE_MAX_MS, (
-        f"{lab}: the lab answered {visit.responded_ms:.0f} ms after navigation on slow 4G with a 4x slower CPU "
-        f"(mounted at {visit.mounted_ms:.0f} ms)")
 
 
 def test_search_page_still_searches(browser: Any, base_url: str) -> None:
