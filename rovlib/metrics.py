@@ -233,10 +233,9 @@ class _Measure:
         for level, reached in self.reached.items():
             if reached.all():
                 continue
-            first = np.full(self.n, np.inf)
             goal = self.z0 + self.sign * level * self.size
-            for i in range(n_t - 1, 0, -1):
-                np.copyto(first, float(i), where=(z[i] - goal) * self.sign >= 0)
+            beyond = (z[1:] - goal) * self.sign >= 0
+            first = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
             hit = y_turn >= level * self.size[runs]
             np.minimum.at(first, runs[hit], (j + s)[hit])
             new = np.flatnonzero(~reached & np.isfinite(first))
@@ -249,8 +248,8 @@ class _Measure:
         # the last sample (but the block's last, seen by the next block or `finish`) or turning point outside
         last = np.full(self.n, -np.inf)
         if np.any(top - self.target >= self.threshold) or np.any(self.target - bottom >= self.threshold):
-            for i in range(n_t - 1):
-                np.copyto(last, float(i), where=np.abs(z[i] - self.target) >= self.threshold)
+            outside = (np.abs(z[-2::-1] - self.target) >= self.threshold)
+            last = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
         out = np.abs(turns - self.target) >= self.threshold[runs]
         np.maximum.at(last, runs[out], (j + s)[out])
         new = np.flatnonzero(np.isfinite(last))

@@ -208,7 +208,7 @@ class MinimumTimeMove:
 
         def column(index: int):
             def evaluate(t):
-                if np.ndim(t) == 0:
+                if isinstance(t, float) or np.ndim(t) == 0:
                     s = float(t)
                     if s != last[0]:
                         last[0], last[1] = s, self._point(s)

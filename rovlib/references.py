@@ -127,6 +127,8 @@ class Trajectory(Reference):
 
 
 def _evaluate(function, t):
+    if isinstance(t, float):                  # the solvers' path: one time, many calls
+        return float(function(t))
     t = np.asarray(t, dtype=float)
     return np.broadcast_to(np.asarray(function(t), dtype=float), t.shape)
 
