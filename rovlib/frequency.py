@@ -253,7 +253,7 @@ class Margins:
         ``Ms = sup |S(jw)|`` (>= 1 for a strictly proper loop); ``1 / Ms`` is the distance of the Nyquist curve
         from -1.
     sensitivity_peak_frequency : float
-        Where Ms occurs [rad/s] (inf when |S| only approaches its supremum at high frequency).
+        Where Ms occurs [rad/s] (inf when ``|S|`` only approaches its supremum at high frequency).
     complementary_peak : float
         ``Mt = sup |T(jw)|``.
     bandwidth : float
