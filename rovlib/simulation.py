@@ -240,7 +240,8 @@ def simulate(plant: Vehicle | str, controller, reference: Reference | float, t_f
     Notes
     -----
     The integration restarts at every break of the reference (`Reference.breaks`), so the solver never steps
-    across a discontinuity. For a step or a staircase the right-hand side holds r constant between breaks; for a
+    across a discontinuity. In continuous time the response is sampled on the `dt` grid and at every break inside
+    the run, where z'' jumps, so that `rovlib.step_metrics` can follow the response between any two samples. For a step or a staircase the right-hand side holds r constant between breaks; for a
     smooth reference it evaluates r, r' and r'' at each time. A lagging thruster adds its thrust as a fourth state.
     With `sample_time` and a constant disturbance, each hold is advanced exactly: under constant thrust the heave
     equation has closed-form ``tanh``, ``coth`` and ``tan`` solutions (a lagging thrust is advanced in substeps at
@@ -334,6 +335,17 @@ def _grid(t_final: float, dt: float) -> np.ndarray:
     return np.append(np.arange(0.0, t_final, dt), t_final)
 
 
+def _with_breaks(grid: np.ndarray, breaks, eps: float) -> np.ndarray:
+    """The grid with the reference's breaks inside it added as samples (those within `eps` of a sample are that
+    sample): the response then holds the state at each kink of r'', where the measure's cubics meet."""
+    inside = np.array([b for b in breaks if grid[0] < b < grid[-1]], dtype=float)
+    if inside.size == 0:
+        return grid
+    k = np.searchsorted(grid, inside)
+    off = (inside - grid[k - 1] >= eps) & (grid[k] - inside >= eps)
+    return np.insert(grid, k[off], inside[off]) if off.any() else grid
+
+
 def _right_hand_side(plant, law, actuator, reference, force):
     """``make(level)``: the closed loop's ``f(y, t)`` for odeint, `level` the set point of a piecewise-constant
     reference over the segment integrated (unused for a smooth reference)."""
@@ -394,13 +406,13 @@ def _right_hand_side(plant, law, actuator, reference, force):
 def _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol) -> Response:
     make = _right_hand_side(plant, law, actuator, reference, force)
     steps = isinstance(reference, Staircase)
-    grid = _grid(t_final, dt)
+    # Closer than this, a sample and a break are one instant (LSODA refuses output times a few ulps apart).
+    eps = max(1e-9 * dt, 1e-12 * t_final)
+    grid = _with_breaks(_grid(t_final, dt), reference.breaks, eps)
     n = len(grid)
     states = np.empty((n, 4 if actuator.lag else 3))
     state = np.zeros(states.shape[1])
     edges = [0.0, *(t for t in reference.breaks if 0.0 < t < t_final), t_final]
-    # Closer than this, a sample and a break are one instant (LSODA refuses output times a few ulps apart).
-    eps = max(1e-9 * dt, 1e-12 * t_final)
     levels = np.asarray(reference(np.array(edges[:-1])), dtype=float).tolist() if steps else [0.0] * (len(edges) - 1)
     first = 0
     for start, stop, level in zip(edges[:-1], edges[1:], levels):

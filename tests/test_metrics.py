@@ -288,3 +288,34 @@ def test_peaks_are_those_of_the_dense_solution(plant, controller):
     assert metrics.peak_speed == pytest.approx(np.abs(w).max(), rel=1e-5)
     if z.max() > 8.0:
         assert metrics.overshoot_pct > 100 * (response.z.max() - 8.0) / 8.0 + 1e-6   # above the samples' peak
+
+
+def test_peak_speed_at_a_break_of_the_reference_matches_a_dense_solve_ivp():
+    """The robust 2-DOF move of RRC on its lightest, least-draggy plant peaks in speed exactly where the move stops
+    accelerating (a break: z'' jumps there). The response holds a sample at each break, so the measure follows the
+    speed up to it; the oracle is a tight DOP853 run, restarted at each break and read on a 20 001-point grid."""
+    vehicle = rl.RRC
+    controller = rl.twodof.two_dof_controller(vehicle, 1.0)
+    plants = rl.twodof.mismatched_plants(vehicle)
+    move = rl.twodof.shaped_move(vehicle, 8.0, 0.45, 0.05, plants=plants)
+    reference, plant, t_final = move.as_reference(), plants[0], move.duration + 20.0
+    run = rl.simulate(plant, controller, reference, t_final)
+    inside = [b for b in reference.breaks if 0.0 < b < t_final]
+    assert all(np.min(np.abs(run.t - b)) == 0.0 for b in inside)
+    law, state, peak = controller.law, np.zeros(3), 0.0
+    for start, stop in zip([0.0, *inside], [*inside, t_final]):
+        def rhs(t, y):
+            z, w, integral = y
+            u_cmd = law.thrust_command(z, w, integral, float(reference(t)), float(reference.rate(t)),
+                                       float(reference.acceleration(t)))
+            u = min(max(u_cmd, -plant.thrust_max), plant.thrust_max)
+            return [w, (u - plant.drag * w * abs(w)) / plant.mass,
+                    float(reference(t)) - z + law.k_antiwindup * (u - u_cmd)]
+        sol = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+        peak = max(peak, float(np.max(np.abs(sol.sol(np.linspace(start, stop, 20001))[1]))))
+        state = sol.y[:, -1]
+    measured = rl.step_metrics(run).peak_speed
+    assert measured == pytest.approx(peak, rel=1e-7)
+    assert peak > vehicle.speed_max            # this move breaks the limit, by a margin the samples alone miss
+    samples = float(np.max(np.abs(run.w[np.isin(run.t, inside, invert=True)])))
+    assert samples < peak * (1 - 1e-4)

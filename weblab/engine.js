@@ -347,12 +347,14 @@ function turningPoint(y0, y1, d0, d1, h) {
 
 /** rovlib.step_metrics of a step response from the surface, with its definitions: the depth between samples is
  *  the cubic Hermite with slopes w, the speed the cubic Hermite with slopes `response.acceleration` (z'' at each
- *  sample) when given. Overshoot [%] from the largest depth, turning points included; settling time [s], the
+ *  sample, its right limit) and `response.acceleration_before` (left limits; default the same) when given.
+ *  Overshoot [%] from the largest depth, turning points included; settling time [s], the
  *  crossing of the band after the last sample or turning point outside it (null unless the last sample is
  *  inside: hold 0); peak speed [m/s]; peak thrust [N] and saturated fraction at the samples; the steady-state
  *  error [m]. */
 export function stepMetrics(response, plant, band) {
   const {t, z, w, u, u_cmd: uCmd} = response, n = t.length, a = response.acceleration;
+  const ab = response.acceleration_before || a;   // left limits of z'' (they differ from a at a break)
   // an interval holding a break of the reference (z'' jumps there) is not refined: its ends only
   const kinked = new Uint8Array(n);
   for (const b of response.breaks || []) {
@@ -392,8 +394,8 @@ export function stepMetrics(response, plant, band) {
   for (let i = 0; i < n; i++) {
     peakSpeed = Math.max(peakSpeed, Math.abs(w[i]));
     if (a && i < n - 1 && !kinked[i]) {
-      const h = t[i + 1] - t[i], s = turningPoint(w[i], w[i + 1], a[i], a[i + 1], h);
-      if (s >= 0) peakSpeed = Math.max(peakSpeed, Math.abs(hermite(w[i], w[i + 1], a[i], a[i + 1], h, s)));
+      const h = t[i + 1] - t[i], s = turningPoint(w[i], w[i + 1], a[i], ab[i + 1], h);
+      if (s >= 0) peakSpeed = Math.max(peakSpeed, Math.abs(hermite(w[i], w[i + 1], a[i], ab[i + 1], h, s)));
     }
     peakThrust = Math.max(peakThrust, Math.abs(u[i]));
     // np.gradient(t): one-sided at the ends, central inside
@@ -624,13 +626,21 @@ export function shapedMove(vehicle, distance, thrustMargin, speedMargin, plants 
   return minimumTime(accelerate, distance, brake);
 }
 
-/** rovlib's output grid of a continuous-time run: 0, dt, 2 dt, ... and t_final (simulation._grid). */
-export function outputGrid(tFinal, dt) {
+/** rovlib's output grid of a continuous-time run: 0, dt, 2 dt, ... and t_final (simulation._grid), with the
+ *  `breaks` inside the run added as samples, those within rovlib's eps of a sample being that sample
+ *  (simulation._with_breaks). */
+export function outputGrid(tFinal, dt, breaks = []) {
   const n = Math.round(tFinal / dt);
-  if (Math.abs(n * dt - tFinal) < 1e-9 * tFinal) return Float64Array.from({length: n + 1}, (_, i) => i * tFinal / n);
-  const count = Math.ceil(tFinal / dt);
-  const grid = Array.from({length: count}, (_, i) => i * dt).filter(t => t < tFinal);
-  return Float64Array.from([...grid, tFinal]);
+  let grid;
+  if (Math.abs(n * dt - tFinal) < 1e-9 * tFinal) {
+    grid = Array.from({length: n + 1}, (_, i) => i * tFinal / n);
+  } else {
+    const count = Math.ceil(tFinal / dt);
+    grid = [...Array.from({length: count}, (_, i) => i * dt).filter(t => t < tFinal), tFinal];
+  }
+  const eps = Math.max(1e-9 * dt, 1e-12 * tFinal);
+  const off = breaks.filter(b => b > 0 && b < tFinal && grid.every(t => Math.abs(t - b) >= eps));
+  return Float64Array.from([...grid, ...off].sort((x, y) => x - y));
 }
 
 /** Simulate `plant` under `law` following the shaped `move` as reference (r, r', r'' fed forward) for `tFinal`
@@ -651,7 +661,7 @@ export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol =
     out[1] = (u - c * w * Math.abs(w)) / m;
     out[2] = (p[0] - z) + k_antiwindup * (u - uCmd);
   };
-  const grid = outputGrid(tFinal, dt), n = grid.length;
+  const grid = outputGrid(tFinal, dt, moveBreaks(move)), n = grid.length;
   const edges = [...moveBreaks(move).filter(b => b > 0 && b < tFinal), tFinal];
   const z = new Float64Array(n), w = new Float64Array(n), integral = new Float64Array(n);
   const k = Array.from({length: 7}, () => new Float64Array(3));
@@ -674,19 +684,29 @@ export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol =
     }
   }
   const uCmd = new Float64Array(n), u = new Float64Array(n), r = new Float64Array(n);
-  const acceleration = new Float64Array(n);
+  const acceleration = new Float64Array(n), before = new Float64Array(n);
+  const breaks = moveBreaks(move);
+  const accelerationOn = (i, p) => {
+    const thrust = Math.min(Math.max(command(z[i], w[i], integral[i], p), -umax), umax);
+    return (thrust - c * w[i] * Math.abs(w[i])) / m;
+  };
   for (let i = 0; i < n; i++) {
     const p = movePoint(move, grid[i]);
     r[i] = p[0];
     uCmd[i] = command(z[i], w[i], integral[i], p);
     u[i] = Math.min(Math.max(uCmd[i], -umax), umax);
     acceleration[i] = (u[i] - c * w[i] * Math.abs(w[i])) / m;
+    // at a break r'' jumps: the left limit of z'' is on the arc that ends there (rovlib's acceleration_before)
+    const at = breaks.indexOf(grid[i]);
+    before[i] = at > 0 ? accelerationOn(i, movePoint(move, grid[i], movePhase(move,
+      0.5 * (breaks[at - 1] + grid[i])))) : acceleration[i];
     if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) {
       throw new RangeError("the simulation produced non-finite values");
     }
   }
-  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, acceleration, breaks: moveBreaks(move), calls: control.calls,
-    steps: control.steps};
+  acceleration[n - 1] = before[n - 1];
+  return {t: grid, z, w, u, u_cmd: uCmd, r, integral, acceleration, acceleration_before: before, breaks,
+    calls: control.calls, steps: control.steps};
 }
 
 /** The 2-DOF lab (rovlib.labs.settings.TWO_DOF_LAB) at `values`: the shaped move (for the nominal plant, or for

@@ -5,7 +5,7 @@ import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import {
-  lawCoefficients, minimumTime, mismatchedPlants, movePoint, outputGrid, runLab, shapedMove, simulateMove,
+  lawCoefficients, minimumTime, mismatchedPlants, moveBreaks, movePoint, outputGrid, runLab, shapedMove, simulateMove,
 
 } from "./engine.js";
 
@@ -55,9 +55,13 @@ test("the move's arcs join: depth and speed continuous, at rest at both ends, th
   assert.throws(() => shapedMove(config.vehicles.SIRI, 8, 0, -0.1), /speed_margin/);
 });
 
-test("the output grid is rovlib's, a final sample at t_final included", () => {
+test("the output grid is rovlib's, with the move's breaks and a final sample at t_final", () => {
   for (const c of cases.traces) {
-    const grid = outputGrid(c.t_final, lab.two_dof.dt);
+    const values = c.values, vehicle = config.vehicles[values.vehicle];
+    const plants = mismatchedPlants(vehicle, lab.two_dof.mass_factors, lab.two_dof.drag_factors);
+    const move = shapedMove(vehicle, values.step, values.thrust_margin, values.speed_margin,
+      values.robust ? plants : [vehicle]);
+    const grid = outputGrid(c.t_final, lab.two_dof.dt, moveBreaks(move));
     assert.equal(grid.length, c.t[0].length);
     grid.forEach((t, i) => assert.ok(Math.abs(t - c.t[0][i]) <= 1e-9, `${i}`));
   }
