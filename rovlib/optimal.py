@@ -109,7 +109,7 @@ class MinimumTimeMove:
     def _point(self, t: float) -> tuple[float, float, float, float]:
         """Depth [m], speed [m/s], acceleration [m/s^2] and thrust [N] at one time t [s]."""
         a, b = self.vehicle, self.brake_model
-        if t <= 0.0:
+        if t < 0.0:
             return 0.0, 0.0, 0.0, 0.0
         if t >= self.duration:
             return self.distance, 0.0, 0.0, 0.0
@@ -141,7 +141,7 @@ class MinimumTimeMove:
         theta0 = math.atan(self.peak_speed / v_b)
         out = np.zeros(t.shape + (4,))
         out[t >= self.duration, 0] = self.distance
-        inside = (t > 0.0) & (t < self.duration)
+        inside = (t >= 0.0) & (t < self.duration)
         arcs = (inside & (t < self.accelerate_time), inside & (t >= self.accelerate_time) & (t < cruise_end),
                 inside & (t >= cruise_end))
         s = t[arcs[0]]
@@ -202,7 +202,8 @@ class MinimumTimeMove:
         -------
         Reference
             ``r(t)``, ``r'(t)`` and ``r''(t)`` of the move; ``r''`` jumps at 0, at the `switch_times` and at
-            `duration`, which are the reference's `breaks`.
+            `duration`, which are the reference's `breaks`. At a break the values are those of the arc that
+            starts there (right limits): at t = 0 the move already pushes at full thrust.
         """
         last = [math.nan, None]               # the solver asks for r, r' and r'' at the same t: compute once
 

@@ -238,3 +238,21 @@ def test_settling_bound_rejects_bad_fractions():
         settling_bound(rl.SIRI, 8.0, band=1.0)
     with pytest.raises(ValueError, match="overshoot must be a finite number >= 0"):
         settling_bound(rl.SIRI, 8.0, overshoot=-0.01)
+
+
+def test_move_reference_is_right_continuous_at_its_start():
+    """At t = 0 the move's acceleration is the accelerating arc's, thrust_max / m (a direct transcription of the
+    heave equation from rest), so that a 2-DOF run's first sample carries the feedforward m r''(0+): the thrust
+    there is the run's peak on a lighter plant."""
+    vehicle = rl.SIRI
+    move = rl.minimum_time(vehicle, 8.0)
+    reference = move.as_reference()
+    assert float(reference.acceleration(0.0)) == pytest.approx(vehicle.thrust_max / vehicle.mass, rel=1e-12)
+    assert float(reference.acceleration(np.array([0.0]))[0]) == pytest.approx(vehicle.thrust_max / vehicle.mass,
+                                                                             rel=1e-12)
+    assert float(reference.acceleration(-1e-9)) == 0.0
+    controller = rl.twodof.two_dof_controller(vehicle, 1.0)
+    light = rl.twodof.mismatched_plants(vehicle)[0]
+    run = rl.simulate(light, controller, reference, move.duration + 10.0)
+    # error, speed and integral are zero at 0+: the command is the model's mass times r''(0+), the thrust limit
+    assert rl.step_metrics(run).peak_thrust == pytest.approx(vehicle.thrust_max, rel=1e-9)

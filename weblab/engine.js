@@ -560,7 +560,7 @@ export function minimumTime(model, distance, brakeModel = model) {
 
 /** The move's phase at time t [s]: 0 at rest before, 1 accelerating, 2 cruising, 3 braking, 4 at rest after. */
 export function movePhase(move, t) {
-  if (t <= 0) return 0;
+  if (t < 0) return 0;
   if (t >= move.duration) return 4;
   if (t < move.accelerate_time) return 1;
   return t < move.accelerate_time + move.cruise_time ? 2 : 3;
