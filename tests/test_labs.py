@@ -301,6 +301,8 @@ def test_settings_are_consistent_data(lab):
         assert controller.model.name == vehicle and design.plants[0] is controller.model
         if lab.readout == "step":
             assert t_final in settings.RUN_LADDER and design.reference == design.step
+        elif lab.readout == "sliding_mode":
+            assert t_final == settings.SMC_T_FINAL and len(design.runs) == len(design.plants) == 2
         else:
             assert t_final == pytest.approx(design.move.duration + 40.0 / controller.lam, rel=1e-12)
 
@@ -503,3 +505,69 @@ def test_every_label_fits_its_control(lab):
         assert text + 0.5 <= float(width.removesuffix("em")), f"{lab.name}: {name!r} label cut off"
         if isinstance(widget, (widgets.FloatSlider, widgets.FloatLogSlider, widgets.SelectionSlider)):
             assert float(widget.layout.width.removesuffix("em")) - float(width.removesuffix("em")) >= 20
+
+
+# --- the sliding mode lab (chapter 11) ------------------------------------------------------------------------------
+
+def test_sliding_mode_lab_at_the_designs_own_numbers_is_rovlibs_sliding_mode():
+    # at lambda and K0 of smc.sliding_mode's design, the lab's controller is that design
+    for vehicle in rl.VEHICLES.values():
+        design = rl.smc.sliding_mode(vehicle)
+        gain = design.disturbance_max + design.eta * design.mass_max
+        lab = settings.smc_controller(vehicle, design.lam, gain, design.boundary_layer, 0.2, 0.3)
+        for name in ("lam", "cruise_speed", "boundary_layer", "eta", "k_integral", "disturbance_max"):
+            assert getattr(lab, name) == pytest.approx(getattr(design, name), rel=1e-12), name
+        assert lab.mass_range == pytest.approx(design.mass_range) and lab.drag_range == pytest.approx(design.drag_range)
+
+
+def test_sliding_mode_lab_runs_both_designs_on_the_true_plant_with_the_same_noise():
+    lab = labs.sliding_mode_lab()
+    lab.controls["mass_factor"].value = 1.2
+    lab.controls["drag_factor"].value = 0.7
+    plant = rl.mismatched_plant(rl.SIRI, 1.2, 0.7)
+    smc = settings.smc_controller(rl.SIRI, 0.73, 10.5, 0.03, 0.2, 0.3)
+    # the SMC run is rl.smc.simulate_smc's, the comparison the 2-DOF lab's design at its default margins
+    expected = rl.smc.simulate_smc(plant, smc, 8.0, 200.0, sample_time=0.1, noise_std=0.02, seed=1)
+    np.testing.assert_allclose(lab.responses[0].z, expected.z, rtol=1e-12, atol=1e-12)
+    move = twodof.shaped_move(rl.SIRI, 8.0, 0.1, 0.1)
+    comparison = rl.simulate(plant, twodof.two_dof_controller(rl.SIRI), move.as_reference(), 200.0,
+                             sample_time=0.1, noise_std=0.02, seed=1)
+    np.testing.assert_allclose(lab.responses[1].z, comparison.z, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(lab.responses[0].z_measured - lab.responses[0].z,
+                               lab.responses[1].z_measured - lab.responses[1].z, rtol=0, atol=1e-14)
+    assert lab.passed == all(not lab.specification.violations(m) for m in lab.plant_metrics)
+
+
+def test_sliding_variable_is_the_speed_minus_the_capped_surface_speed():
+    lab = labs.sliding_mode_lab()
+    run, smc = lab.responses[0], lab.controller
+    v = smc.lam * (run.r - run.z_measured) + smc.k_integral * run.integral
+    w_des = np.clip(v, -smc.cruise_speed, smc.cruise_speed)
+    np.testing.assert_allclose(lab.sliding.s, run.w - w_des, rtol=0, atol=1e-12)
+    inside = np.abs(run.w - w_des) <= smc.boundary_layer
+    assert lab.sliding.reach_time == run.t[np.argmax(inside)]
+    late = run.t >= 100.0
+    assert lab.sliding.thrust_std[0] == pytest.approx(np.std(run.u[late]), rel=1e-12)
+    assert "Sliding variable" in lab.readout.value and "chattering" in lab.readout.value
+
+
+def test_sliding_mode_lab_chatters_with_a_thin_layer_and_noise_and_not_without_noise():
+    lab = labs.sliding_mode_lab()
+    lab.controls["noise_std"].value = 0.0
+    quiet = lab.sliding.thrust_std[0]
+    lab.controls["noise_std"].value = 0.02
+    noisy = lab.sliding.thrust_std[0]
+    lab.controls["boundary_layer"].value = 0.3
+    thick = lab.sliding.thrust_std[0]
+    assert quiet < 1e-3 < thick < noisy
+
+
+@pytest.mark.parametrize("name, value, message", [("gain", 5.0, "gain must exceed eta m_max"),
+                                                  ("boundary_layer", 0.3, "boundary_layer must be below")])
+def test_sliding_mode_lab_infeasible_settings_say_why_and_recover(name, value, message):
+    lab = labs.sliding_mode_lab("RRC")
+    lab.controls[name].value = value
+    assert lab.message.startswith("Infeasible setting") and message in lab.message and not lab.plant_metrics
+    assert message in lab.readout.value
+    lab.controls[name].value = lab.settings.defaults()[name]
+    assert lab.message == "" and len(lab.plant_metrics) == 2

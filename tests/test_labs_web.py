@@ -10,9 +10,11 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import rovlib as rl
+from rovlib import twodof
 from rovlib.labs import settings, web
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -167,3 +169,33 @@ def test_two_dof_fixtures_are_current() -> None:
         if case["brake"] is None:
             assert rl.minimum_time(case["vehicle"], case["distance"]).duration == pytest.approx(case["duration"],
                                                                                                 rel=1e-12)
+
+
+# --- the sampled labs' noise and the sliding mode lab -------------------------------------------------------------
+
+def test_noise_is_the_seeded_sensors_bit_for_bit(config: dict) -> None:
+    unit = np.array(config["noise"]["unit"])
+    seed = config["noise"]["seed"]
+    for std in (0.002, 0.02, 0.0371):
+        drawn = rl.Sensor(std, seed).depth_noise(len(unit))
+        np.testing.assert_array_equal(std * unit, drawn)
+        # a shorter run reads a prefix
+        np.testing.assert_array_equal(std * unit[:100], rl.Sensor(std, seed).depth_noise(100))
+
+
+def test_sliding_mode_config_is_rovlibs(config: dict) -> None:
+    rule = config["labs"]["sliding_mode"]["sliding_mode"]
+    design = rl.smc.sliding_mode(rl.SIRI)
+    assert rule["eta"] == design.eta and rule["integral_ratio"] == pytest.approx(design.k_integral / design.lam**2)
+    assert (rule["step"], rule["t_final"], rule["sample_time"]) == (8.0, 200.0, 0.1)
+    assert rule["lam_2dof"] == twodof.two_dof_controller(rl.SIRI).lam
+    assert config["labs"]["sliding_mode"]["legend"] == ["sliding mode", "2-DOF"]
+    assert len(config["noise"]["unit"]) == round(rule["t_final"] / rule["sample_time"]) + 1
+
+
+def test_sliding_mode_fixtures_are_current(config: dict) -> None:
+    fixtures = json.loads(FIXTURES.read_text(encoding="utf-8"))
+    assert fixtures["config"]["labs"]["sliding_mode"] == config["labs"]["sliding_mode"]
+    assert fixtures["config"]["noise"] == config["noise"]
+    row = fixtures["sliding_mode"]["points"][0]
+    assert row["values"] == settings.SLIDING_MODE_LAB.defaults()

@@ -353,6 +353,8 @@ function turningPoint(y0, y1, d0, d1, h) {
  *  error [m]. */
 export function stepMetrics(response, plant, band) {
   const {t, z, w, u, u_cmd: uCmd} = response, n = t.length, a = response.acceleration;
+  // z'' just before each sample, where a sampled loop's thrust jumps (rovlib's acceleration_before); else a
+  const before = response.accelerationBefore || a;
   // an interval holding a break of the reference (z'' jumps there) is not refined: its ends only
   const kinked = new Uint8Array(n);
   for (const b of response.breaks || []) {
@@ -392,8 +394,8 @@ export function stepMetrics(response, plant, band) {
   for (let i = 0; i < n; i++) {
     peakSpeed = Math.max(peakSpeed, Math.abs(w[i]));
     if (a && i < n - 1 && !kinked[i]) {
-      const h = t[i + 1] - t[i], s = turningPoint(w[i], w[i + 1], a[i], a[i + 1], h);
-      if (s >= 0) peakSpeed = Math.max(peakSpeed, Math.abs(hermite(w[i], w[i + 1], a[i], a[i + 1], h, s)));
+      const h = t[i + 1] - t[i], s = turningPoint(w[i], w[i + 1], a[i], before[i + 1], h);
+      if (s >= 0) peakSpeed = Math.max(peakSpeed, Math.abs(hermite(w[i], w[i + 1], a[i], before[i + 1], h, s)));
     }
     peakThrust = Math.max(peakThrust, Math.abs(u[i]));
     // np.gradient(t): one-sided at the ends, central inside
@@ -445,7 +447,7 @@ export function formatPole(p) {
 
 /** The response as rovlib measures it: with its accelerations when config.speed_between_samples, else without. */
 function measured(config, response) {
-  return config.speed_between_samples ? response : {...response, acceleration: null};
+  return config.speed_between_samples ? response : {...response, acceleration: null, accelerationBefore: null};
 }
 
 /** The designs of the labs by config.labs[lab].design: values (physical, by parameter name) and the lab's
@@ -480,6 +482,7 @@ export function runLab(config, labName, values) {
   const vehicle = config.vehicles[values.vehicle];
   if (!vehicle) throw new RangeError(`vehicle must be one of ${Object.keys(config.vehicles).join(", ")}`);
   if (lab.design === "two_dof") return runTwoDof(config, lab, values);
+  if (lab.design === "sliding_mode") return runSlidingMode(config, lab, values);
   let design;
   try {
     design = DESIGNS[lab.design](values, vehicle, lab, config);
@@ -729,4 +732,305 @@ export function runTwoDof(config, lab, values) {
   return {design, law, poles, tFinal, response: responses[0], metrics: plantMetrics[0], responses, plantMetrics,
     plantViolations, violations: plantViolations[0], meets: plantViolations.every(v => v.length === 0),
     message: "", move, minimumTime: minimum, labels, plants: runs};
+}
+
+// === the one loop: a sampled controller with pluggable parts (rovlib.simulation._sampled, rovlib.parts) ==========
+// rovlib.simulate with a sample_time: at each sample k the sensor reads the depth plus the seeded noise rovlib drew
+// (written into the configuration), an estimator may replace depth and speed (rovlib.KalmanSpeed,
+// rovlib.DifferenceSpeed), the law gives the command, the thruster (rovlib.Thruster) turns it into a target thrust
+// (deadband, limit) that a first-order lag may follow, the plant is advanced exactly over the hold, and the law's
+// integral by forward Euler. A law is {thrustCommand(z, w, integral, r, rDot, rDdot), integralRate(z, w,
+// integral, r, uCmd, u)}, as rovlib.parts.Law; a reference is {at(t) -> [r, r', r''], breaks, finalDepth}.
+
+function logCoshRatio(x1, x0) {
+  return x1 - x0 + Math.log1p(Math.exp(-2 * x1)) - Math.log1p(Math.exp(-2 * x0));
+}
+
+function logSinhRatio(x1, x0) {
+  return x1 - x0 + Math.log(Math.expm1(-2 * x1) / Math.expm1(-2 * x0));
+}
+
+/** The exact solution of m w' = F - c w|w| over a hold of length h [s] with F constant [N] (rovlib's
+ *  simulation._heave_step): returns [depth change [m], final speed [m/s]]. */
+export function heaveStep(w0, force, mass, drag, h) {
+  let sign = 1;
+  if (force < 0) { sign = -1; w0 = -w0; force = -force; }
+  const v = Math.sqrt(force / drag);
+  if (v <= 1e-8 * Math.abs(w0) || force === 0) {
+    if (w0 === 0) return [0, 0];
+    const k = drag * Math.abs(w0) / mass;
+    return [sign * Math.sign(w0) * mass / drag * Math.log1p(k * h), sign * w0 / (1 + k * h)];
+  }
+  const a = drag * v / mass, scale = mass / drag;
+  let dz = 0;
+  if (w0 < 0) {
+    const toStop = Math.atan2(-w0, v), psi = Math.atan2(v, -w0);
+    if (a * h <= toStop) {
+      const left = toStop - a * h;
+      const w = left < 0.25 * Math.PI ? -v * Math.tan(left) : -v / Math.tan(psi + a * h);
+      return [sign * scale * Math.log(Math.sin(psi) / Math.sin(psi + a * h)), sign * w];
+    }
+    dz = scale * Math.log(Math.sin(psi));
+    h -= toStop / a;
+    w0 = 0;
+  }
+  if (w0 < v) {
+    const phi = Math.atanh(w0 / v);
+    return [sign * (dz + scale * logCoshRatio(phi + a * h, phi)), sign * v * Math.tanh(phi + a * h)];
+  }
+  if (w0 > v) {
+    const phi = Math.atanh(v / w0);
+    return [sign * (dz + scale * logSinhRatio(phi + a * h, phi)), sign * v / Math.tanh(phi + a * h)];
+  }
+  return [sign * (dz + v * h), sign * v];
+}
+
+/** The thrust a command asks of the thruster {deadband [N], lag [s], substeps}: the deadband, then the limit
+ *  (rovlib.Thruster.target). */
+export function thrusterTarget(actuator, uCmd, umax) {
+  const d = actuator.deadband;
+  if (d) uCmd = Math.abs(uCmd) <= d ? 0 : uCmd - Math.sign(uCmd) * d;
+  return uCmd > umax ? umax : (uCmd < -umax ? -umax : uCmd);
+}
+
+/** A fresh estimator for one run of `sensor` ({estimator: "measured" | "difference" | "kalman", filter, drag}),
+ *  or null when the law reads the noisy depth and the true speed (rovlib.Sensor.estimator). The Kalman filter is
+ *  {A, B, gain} as rovlib.digital.speed_filter designs it (written into the configuration). */
+export function estimatorFor(sensor, sampleTime) {
+  if (!sensor || !sensor.estimator || sensor.estimator === "measured") return null;
+  if (sensor.estimator === "difference") {
+    let previous = 0;
+    return (k, depth) => {
+      const rate = k ? (depth - previous) / sampleTime : 0;
+      previous = depth;
+      return [depth, rate];
+    };
+  }
+  if (sensor.estimator === "kalman") {
+    const [[a00, a01], [a10, a11]] = sensor.filter.A, [b0, b1] = sensor.filter.B, [g0, g1] = sensor.filter.gain;
+    const drag = sensor.drag || 0;
+    let z = 0, w = 0;
+    return (k, depth, speed, thrust) => {
+      if (k) {
+        const force = thrust - drag * w * Math.abs(w);
+        [z, w] = [a00 * z + a01 * w + b0 * force, a10 * z + a11 * w + b1 * force];
+      }
+      const innovation = depth - z;
+      z += g0 * innovation;
+      w += g1 * innovation;
+      return [z, w];
+    };
+  }
+  throw new RangeError(`sensor.estimator must be measured, difference or kalman; got ${sensor.estimator}`);
+}
+
+/** The law of rovlib.LawCoefficients (lawCoefficients) as a rovlib.parts.Law. */
+export function coefficientLaw(law) {
+  const {constant, c_hat, m_hat, k_error, k_speed, k_integral, k_antiwindup} = law;
+  return {
+    thrustCommand: (z, w, integral, r, rDot, rDdot) => constant + c_hat * w * (w >= 0 ? w : -w) + m_hat * rDdot
+      + k_error * (r - z) + k_speed * (rDot - w) + k_integral * integral,
+    integralRate: (z, w, integral, r, uCmd, u) => (r - z) + k_antiwindup * (u - uCmd),
+  };
+}
+
+/** A step to `depth` [m] at t = 0 (rovlib.step). */
+export function stepReference(depth) {
+  return {at: () => [depth, 0, 0], breaks: [0], finalDepth: depth};
+}
+
+/** The shaped move as a reference with r' and r'' (rovlib.MinimumTimeMove.as_reference). */
+export function moveReference(move) {
+  return {at: t => movePoint(move, t), breaks: moveBreaks(move), finalDepth: move.distance};
+}
+
+/** rovlib.simulate(plant, law, reference, tFinal, sample_time, sensor, actuator) with a constant disturbance:
+ *  the one sampled loop. `options.noise` is the depth noise at each sample [m] (rovlib.Sensor.depth_noise; at
+ *  least as many values as samples, or null for none), `options.sensor` the estimator (estimatorFor),
+ *  `options.actuator` {deadband, lag, substeps} (default ideal), `options.disturbance` d [N]. Returns {t, z, w,
+ *  u, u_cmd, r, z_measured, w_measured, integral, acceleration, accelerationBefore, breaks}: the samples
+ *  k sampleTime <= tFinal, the thrust delivered at each, z'' just after and just before each sample. */
+export function simulateSampled(plant, law, reference, tFinal, sampleTime, options = {}) {
+  const {noise = null, sensor = null, actuator = {deadband: 0, lag: 0, substeps: 10}, disturbance = 0} = options;
+  if (!(sampleTime > 0) || !(sampleTime <= tFinal / 20)) {
+    throw new RangeError(`sample_time must be > 0 and <= t_final/20 = ${tFinal / 20} s; got ${sampleTime}`);
+  }
+  const m = plant.mass, c = plant.drag, umax = plant.thrust_max;
+  const n = Math.floor(tFinal / sampleTime * (1 + 1e-12)) + 1;
+  if (noise && noise.length < n) throw new RangeError(`noise: ${noise.length} samples for a run of ${n}`);
+  const estimate = estimatorFor(sensor, sampleTime);
+  const ideal = !actuator.deadband && !actuator.lag, lag = actuator.lag || 0;
+  const substeps = actuator.substeps || 10, hSub = sampleTime / substeps;
+  const decay = lag ? Math.exp(-hSub / lag) : 0, meanFraction = lag ? 1 - lag / hSub * (1 - decay) : 0;
+  const t = new Float64Array(n), z = new Float64Array(n), w = new Float64Array(n), u = new Float64Array(n);
+  const uCmd = new Float64Array(n), r = new Float64Array(n), zUsed = new Float64Array(n);
+  const wUsed = new Float64Array(n), integral = new Float64Array(n), thrustEnd = new Float64Array(n);
+  let zk = 0, wk = 0, ik = 0, thrust = 0, previous = 0;
+  for (let k = 0; k < n; k++) {
+    const time = sampleTime * k, [rk, rDot, rDdot] = reference.at(time);
+    t[k] = time; r[k] = rk; z[k] = zk; w[k] = wk; integral[k] = ik;
+    const depth = zk + (noise ? noise[k] : 0);
+    let used = [depth, wk];
+    if (estimate) used = estimate(k, depth, wk, previous);
+    zUsed[k] = used[0]; wUsed[k] = used[1];
+    const command = law.thrustCommand(used[0], used[1], ik, rk, rDot, rDdot);
+    uCmd[k] = command;
+    previous = command > umax ? umax : (command < -umax ? -umax : command);
+    const target = ideal ? previous : thrusterTarget(actuator, command, umax);
+    if (!lag) thrust = target;
+    u[k] = thrust;
+    if (k + 1 === n) break;
+    if (!lag) {
+      const [dz, w1] = heaveStep(wk, target - disturbance, m, c, sampleTime);
+      zk += dz; wk = w1;
+    } else {
+      for (let s = 0; s < substeps; s++) {
+        const [dz, w1] = heaveStep(wk, thrust + (target - thrust) * meanFraction - disturbance, m, c, hSub);
+        zk += dz; wk = w1;
+        thrust = target + (thrust - target) * decay;
+      }
+    }
+    thrustEnd[k] = thrust;
+    ik += sampleTime * law.integralRate(used[0], used[1], ik, rk, command, previous);
+    if (!Number.isFinite(zk) || !Number.isFinite(wk) || !Number.isFinite(ik) || !Number.isFinite(command)) {
+      throw new RangeError("the simulation produced non-finite values; the loop is probably unstable");
+    }
+  }
+  const after = new Float64Array(n), before = new Float64Array(n);
+  for (let k = 0; k < n; k++) after[k] = (u[k] - c * w[k] * Math.abs(w[k]) - disturbance) / m;
+  before[0] = after[0];
+  for (let k = 1; k < n; k++) before[k] = (thrustEnd[k - 1] - c * w[k] * Math.abs(w[k]) - disturbance) / m;
+  after[n - 1] = before[n - 1];
+  return {t, z, w, u, u_cmd: uCmd, r, z_measured: zUsed, w_measured: wUsed, integral, acceleration: after,
+    accelerationBefore: before, breaks: reference.breaks};
+}
+
+/** Standard deviation (numpy.std, population) of `values` at the samples t >= since [s]
+ *  (rovlib.late_spread's thrust_std for the applied thrust). */
+export function lateStd(t, values, since) {
+  let count = 0, sum = 0;
+  for (let i = 0; i < t.length; i++) if (t[i] >= since) { count++; sum += values[i]; }
+  const mean = sum / count;
+  let squares = 0;
+  for (let i = 0; i < t.length; i++) if (t[i] >= since) squares += (values[i] - mean) ** 2;
+  return Math.sqrt(squares / count);
+}
+
+// --- the sliding mode law (rovlib.smc.SlidingMode) ------------------------------------------------------------------
+
+/** The lab's sliding mode controller (rovlib.labs.settings.smc_controller, rovlib.smc.sliding_mode's cruise
+ *  rule): lam [1/s], gain K0 = D + eta m_max [N], boundary layer phi [m/s], ranges 1 -+ spread, with `rule`
+ *  {eta, integral_ratio} from the configuration. Returns {lam, cruise_speed, boundary_layer, c_hat, m_hat,
+ *  drag_spread, mass_spread, floor, k_integral, mass_max, disturbance_max, ...}; throws RangeError for a setting
+ *  rovlib refuses. */
+export function smcController(vehicle, values, rule) {
+  const {lam, gain, boundary_layer: layer, mass_spread: dm, drag_spread: dc} = values;
+  if (!(lam > 0)) throw new RangeError(`lam must be a finite number > 0 [1/s]; got ${lam}`);
+  if (!(layer > 0)) throw new RangeError(`boundary_layer must be a finite number > 0 [m/s]; got ${layer}`);
+  for (const [name, x] of [["mass_spread", dm], ["drag_spread", dc]]) {
+    if (!(x >= 0 && x <= 0.95)) throw new RangeError(`${name} must be in [0, 0.95]; got ${x}`);
+  }
+  const massRange = [1 - dm, 1 + dm], dragRange = [1 - dc, 1 + dc];
+  const massMax = vehicle.mass * massRange[1], eta = rule.eta;
+  const floor = eta * massMax;
+  if (!(gain > floor)) {
+    throw new RangeError(`gain must exceed eta m_max = ${Number(floor.toPrecision(3))} N (the reaching rate times ` +
+      `the heaviest mass); got ${gain}`);
+  }
+  const disturbanceMax = gain - floor;
+  const dragMax = vehicle.drag * dragRange[1], dragMin = vehicle.drag * dragRange[0];
+  const cruise = Math.min(0.95 * vehicle.speed_max - layer, Math.sqrt(0.6 * vehicle.thrust_max / dragMax));
+  if (!(cruise > 0)) {
+    throw new RangeError(`boundary_layer must be below 95 % of the speed limit (${vehicle.speed_max} m/s); got ` +
+      `${layer}`);
+  }
+  const spare = vehicle.thrust_max - disturbanceMax - eta * massMax;
+  if (!(0.5 * (spare + dragMin * cruise ** 2) / (massMax * cruise) > 0)) {
+    throw new RangeError("disturbance_max and eta leave no thrust to brake with; lower them");
+  }
+  return {lam, cruise_speed: cruise, boundary_layer: layer, mass_range: massRange, drag_range: dragRange,
+    c_hat: vehicle.drag * (dragRange[0] + dragRange[1]) / 2, m_hat: vehicle.mass * (massRange[0] + massRange[1]) / 2,
+    drag_spread: vehicle.drag * (dragRange[1] - dragRange[0]) / 2,
+    mass_spread: vehicle.mass * (massRange[1] - massRange[0]) / 2, mass_max: massMax, eta,
+    disturbance_max: disturbanceMax, floor: disturbanceMax + eta * massMax, k_integral: rule.integral_ratio * lam ** 2};
+}
+
+/** rovlib.smc.SlidingMode.command: [u_cmd [N], s [m/s], sigma' [m]] at the measured state. */
+export function smcCommand(smc, z, w, sigma, r) {
+  const {lam, k_integral: ki, cruise_speed: cruise, boundary_layer: layer, c_hat, m_hat, drag_spread,
+    mass_spread, floor} = smc;
+  const e = r - z, v = lam * e + ki * sigma, linear = Math.abs(v) < cruise;
+  const wDes = linear ? v : Math.sign(v) * cruise;
+  const aDes = linear ? ki * e - lam * w : 0;
+  const s = w - wDes;
+  const gain = drag_spread * w * w + mass_spread * Math.abs(aDes) + floor;
+  let switching = s / layer;
+  switching = switching < -1 ? -1 : (switching > 1 ? 1 : switching);
+  return [c_hat * w * Math.abs(w) + m_hat * aDes - gain * switching, s, linear ? e : 0];
+}
+
+/** The sliding mode controller as a rovlib.parts.Law. */
+export function slidingModeLaw(smc) {
+  return {
+    thrustCommand: (z, w, integral, r) => smcCommand(smc, z, w, integral, r)[0],
+    integralRate: (z, w, integral, r) => smcCommand(smc, z, w, integral, r)[2],
+  };
+}
+
+/** The sliding mode lab (rovlib.labs.settings.SLIDING_MODE_LAB) at `values`: the SMC on a step and the 2-DOF
+ *  design on its shaped move, both sampled on the same true plant with the same noise (lab.sliding_mode: step,
+ *  t_final, sample_time, late, margins, lam_2dof, integral_ratio_2dof, eta, integral_ratio; config.noise.unit,
+ *  rovlib's seeded unit-normal samples, scaled by values.noise_std). Returns runTwoDof's fields, `late` [s] and
+ *  `sliding` {s, reachTime, inLayerPct, thrustStd}. */
+export function runSlidingMode(config, lab, values) {
+  const vehicle = config.vehicles[values.vehicle], rule = lab.sliding_mode;
+  const labels = lab.legend;
+  const empty = message => ({design: null, law: null, poles: null, tFinal: null, response: null, metrics: null,
+    responses: [], plantMetrics: [], plantViolations: [], violations: [], meets: false, message, labels,
+    sliding: null, late: rule.late});
+  let smc, move;
+  try {
+    smc = smcController(vehicle, values, rule);
+    for (const [name, x] of [["mass_factor", values.mass_factor], ["drag_factor", values.drag_factor]]) {
+      if (!(x > 0)) throw new RangeError(`${name} must be a finite number > 0; got ${x}`);
+    }
+    if (!(values.noise_std >= 0)) throw new RangeError(`noise_std must be >= 0 [m]; got ${values.noise_std}`);
+    move = shapedMove(vehicle, rule.step, rule.margins[0], rule.margins[1]);
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return empty(`Infeasible setting: ${err.message}.`);
+  }
+  const plant = {...vehicle, name: `${vehicle.name} (m x${values.mass_factor}, c x${values.drag_factor})`,
+    mass: values.mass_factor * vehicle.mass, drag: values.drag_factor * vehicle.drag};
+  const gains = {kp: 0, kd: 0, ki: rule.integral_ratio_2dof * vehicle.mass * rule.lam_2dof ** 3};
+  const twoDof = lawCoefficients(vehicle, rule.lam_2dof, gains);
+  const noise = values.noise_std > 0 ? config.noise.unit.map(x => values.noise_std * x) : null;
+  const minimum = minimumTime(vehicle, rule.step).duration;
+  let responses;
+  try {
+    responses = [
+      simulateSampled(plant, slidingModeLaw(smc), stepReference(rule.step), rule.t_final, rule.sample_time, {noise}),
+      simulateSampled(plant, coefficientLaw(twoDof), moveReference(move), rule.t_final, rule.sample_time, {noise}),
+    ];
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return {...empty(`Simulation failed: ${err.message}`), law: smc};
+  }
+  const plantMetrics = responses.map(r => stepMetrics(measured(config, r), plant, config.specification.band));
+  const plantViolations = plantMetrics.map(m => violations(config.specification, m, plant));
+  const first = responses[0], n = first.t.length, s = new Float64Array(n);
+  let reach = null, late = 0, inside = 0;
+  for (let i = 0; i < n; i++) {
+    s[i] = smcCommand(smc, first.z_measured[i], first.w[i], first.integral[i], first.r[i])[1];
+    const within = Math.abs(s[i]) <= smc.boundary_layer;
+    if (within && reach === null) reach = first.t[i];
+    if (first.t[i] >= rule.late) { late++; if (within) inside++; }
+  }
+  const sliding = {s, reachTime: reach, inLayerPct: 100 * inside / late,
+    thrustStd: responses.map(r => lateStd(r.t, r.u, rule.late))};
+  const design = {smc, move, minimumTime: minimum, plants: [plant, plant], labels, gains};
+  return {design, law: smc, poles: null, tFinal: rule.t_final, response: responses[0], metrics: plantMetrics[0],
+    responses, plantMetrics, plantViolations, violations: plantViolations[0],
+    meets: plantViolations.every(v => v.length === 0), message: "", move, minimumTime: minimum, labels,
+    plants: [plant, plant], sliding, late: rule.late};
 }

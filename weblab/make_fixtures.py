@@ -19,7 +19,10 @@ What it holds:
 * ``two_dof``: the 2-DOF lab at 24 points (its shaped move's arcs, T_min, the law, run length, and each plant's
   metrics and verdict from `rovlib.simulate` of `rovlib.twodof.two_dof_design`'s controller and reference), two
   traces, and ``minimum_time``: `rovlib.minimum_time` (with and without a brake model) over the vehicles and
-  distances, bang-bang and bang-cruise-bang.
+  distances, bang-bang and bang-cruise-bang;
+* ``sliding_mode``: the sliding mode lab at 24 points (the SMC's cruise speed, gain and integral gain, each run's
+  metrics and verdict from `rovlib.simulate` of the lab's two runs, the sliding variable's summary), two traces,
+  and ``heave_steps``: rovlib's exact constant-thrust step of the sampled loop over all its branches.
 """
 
 from __future__ import annotations
@@ -236,6 +239,66 @@ def minimum_time_cases() -> list[dict]:
     return cases
 
 
+# --- the sliding mode lab and the sampled loop (chapter 11) -----------------------------------------------------
+
+def heave_step_cases() -> list[dict]:
+    """`rovlib.simulation._heave_step` over every branch: up and down, below, at and above the force's terminal
+    speed, stopping within the hold or not, a negative force, no force, a tiny force."""
+    from rovlib.simulation import _heave_step
+
+    cases = []
+    for w0 in (-0.8, -0.3, -0.01, 0.0, 0.2, 0.6, 1.5):
+        for force in (-90.0, -5.0, 0.0, 1e-20, 3.0, 40.0, 96.0):
+            for h in (0.01, 0.1, 1.0, 5.0):
+                dz, w = _heave_step(w0, force, 123.275, 72.5, h)
+                cases.append({"w0": w0, "force": force, "mass": 123.275, "drag": 72.5, "h": h, "dz": dz, "w": w})
+    return cases
+
+
+def _sliding_special() -> list[dict]:
+    default = LABS["sliding_mode"].defaults()
+    return [default, {**default, "noise_std": 0.0}, {**default, "gain": 5.0},
+            {**default, "boundary_layer": 0.3, "vehicle": "RRC"},
+            {**default, "boundary_layer": 0.003, "noise_std": 0.05},
+            {**default, "mass_factor": 0.8, "drag_factor": 0.4, "noise_std": 0.0},
+            {**default, "lam": 2.0, "gain": 40.0, "vehicle": "NEROV"},
+            {**default, "mass_spread": 0.0, "drag_spread": 0.0, "mass_factor": 1.5, "drag_factor": 1.7}]
+
+
+def sliding_mode_points(rng: np.random.Generator) -> tuple[list, list]:
+    """The sliding mode lab: its design at each point and both runs as `rovlib.labs.Lab` runs them."""
+    from rovlib.labs.settings import SMC_LATE, sliding_summary
+
+    lab = LABS["sliding_mode"]
+    special = _sliding_special()
+    drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB - len(special))]
+    _vehicle_cycle(drawn)
+    spec = rl.PAPER_SPECIFICATION
+    rows, traces = [], []
+    for k, values in enumerate(special + drawn):
+        try:
+            design = lab.design(**values)
+        except ValueError as err:
+            rows.append({"values": values, "error": str(err)})
+            continue
+        c = design.controller
+        runs = [rl.simulate(r.plant, r.controller, r.reference, design.t_final, sample_time=r.sample_time,
+                            sensor=r.sensor) for r in design.runs]
+        metrics = [rl.step_metrics(run, band=spec.band, hold=spec.hold) for run in runs]
+        sliding = sliding_summary(c, runs)
+        rows.append({"values": values, "cruise_speed": c.cruise_speed, "k_integral": c.k_integral,
+                     "gain": c.disturbance_max + c.eta * c.mass_max, "minimum_time": design.minimum_time,
+                     "metrics": [_metrics(m) for m in metrics],
+                     "violations": [_violations(spec.violations(m)) for m in metrics],
+                     "reach_time": _json(sliding.reach_time), "in_layer_pct": sliding.in_layer_pct,
+                     "thrust_std": list(sliding.thrust_std), "late": SMC_LATE})
+        if k < 2:
+            traces.append({"values": values, **{key: [[float(x) for x in getattr(run, key)] for run in runs]
+                                                for key in ("t", "z", "w", "u", "u_cmd", "integral")},
+                           "s": sliding.s.tolist()})
+    return rows, traces
+
+
 def main() -> None:
     rng = np.random.default_rng(20261215)
     points, traces = lab_points(rng)
@@ -244,6 +307,8 @@ def main() -> None:
                 "traces": traces, "lqr": lqr_cases(), "ziegler_nichols": zn_cases(),
                 "pole_placement": pole_placement_cases(),
                 "two_dof": {"points": two_dof, "traces": two_dof_traces, "minimum_time": minimum_time_cases()}}
+    sliding, sliding_traces = sliding_mode_points(np.random.default_rng(20261218))
+    fixtures["sliding_mode"] = {"points": sliding, "traces": sliding_traces, "heave_steps": heave_step_cases()}
     OUT.write_text(json.dumps(fixtures, separators=(",", ":")) + "\n", encoding="utf-8")
     counts = {name: len(rows) for name, rows in points.items()}
     print(f"wrote {OUT.relative_to(ROOT)}: points {counts}, two_dof {len(two_dof)}, {len(traces)} + "

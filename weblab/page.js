@@ -354,13 +354,13 @@ function summary(labName, values, result, vehicle, config) {
     `R = ${fmt(values.R)}; LQR poles ${poles} 1/s; ${gains}.`;
 }
 
-function twoDofReadoutHtml(values, result, vehicle, config) {
+function twoDofReadoutHtml(values, result, vehicle, config, labName = "two_dof") {
   // rovlib.labs.readout.plants_html: the two runs side by side, each clause marked pass or fail; the same rows
   // with dashes when the setting is infeasible, so that the layout stays
   const parts = [];
   const spec = config.specification;
   const labels = result.labels && result.labels.length ? result.labels
-    : config.labs.two_dof.legend || ["nominal plant", "mismatch"];
+    : config.labs[labName].legend || ["nominal plant", "mismatch"];
   const runs = result.plantMetrics && result.plantMetrics.length ? result.plantMetrics : null;
   const tMin = result.minimumTime;
   const failed = runs ? result.plantViolations.map(v => new Set(v.map(violationKind))) : null;
@@ -402,7 +402,9 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
     parts.push(`<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`);
   }
   const d = result.design;
-  if (d) {
+  if (labName === "sliding_mode") {
+    parts.push(`<p class="rov-lab-summary">${d ? slidingSummary(result) : ""}</p>`);
+  } else if (d) {
     const move = d.move;
     parts.push(`<p class="rov-lab-summary">${vehicle.name}, ${fmt(values.step)} m move, T<sub>min</sub> = ` +
       `${result.minimumTime.toFixed(2)} s, run of ${result.tFinal.toFixed(0)} s. Reference: the ${move.kind} move ` +
@@ -416,8 +418,53 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
   return parts.join("");
 }
 
+// --- the sliding mode lab: its summary line and the sliding variable's panel (rovlib.labs.readout) ------------------
+
+function slidingSummary(result) {
+  // rovlib.labs.readout.sliding_mode_summary
+  const c = result.design.smc, sliding = result.sliding;
+  const parts = [`SMC: \u03bb = ${fmt(c.lam)} 1/s, cruise v<sub>c</sub> = ${c.cruise_speed.toFixed(3)} m/s, ` +
+    `\u03c6 = ${fmt(c.boundary_layer)} m/s, K<sub>0</sub> = ${fmt(c.floor)} N, noise gain ` +
+    `\u03bbK<sub>0</sub>/\u03c6 = ${(c.lam * c.floor / c.boundary_layer).toFixed(0)} N/m; designed for mass ` +
+    `\u00d7${c.mass_range[0].toFixed(2)}\u2013${c.mass_range[1].toFixed(2)}, drag ` +
+    `\u00d7${c.drag_range[0].toFixed(2)}\u2013${c.drag_range[1].toFixed(2)}.`];
+  if (sliding) {
+    const reach = sliding.reachTime === null ? "never" : `at ${sliding.reachTime.toFixed(1)} s`;
+    parts.push(`Sliding variable: in the layer |s| \u2264 \u03c6 first ${reach}, ` +
+      `${sliding.inLayerPct.toFixed(0)} % of the time after ${result.late} s. Thrust std after ${result.late} s ` +
+      `(chattering): ${sliding.thrustStd[0].toFixed(3)} N (SMC), ${sliding.thrustStd[1].toFixed(3)} N (2-DOF).`);
+  }
+  return parts.join(" ");
+}
+
+function slidingChart(uPlot, container, palette, width, view) {
+  // the SMC run's sliding variable s = w - w_des against the boundary layer +-phi; the axis spans a few layers,
+  // so the chattering inside the layer shows (the reaching phase runs off the axis)
+  const target = element("div", {class: "rov-lab-plot", role: "img", "aria-label": "Sliding variable: live plot"});
+  container.append(target);
+  const axis = label => ({label, stroke: ink, grid: {stroke: grid, width: 1}, ticks: {stroke: grid, width: 1},
+    labelSize: 14});
+  const series = [
+    {label: "sliding variable s", stroke: palette.colors[0], width: 1.4, data: "s"},
+    {label: "boundary layer \u00b1\u03c6", stroke: palette.colors[1], dash: [6, 2, 1, 2], width: 1, data: "phi+"},
+    {label: "boundary layer", stroke: palette.colors[1], dash: [6, 2, 1, 2], width: 1, class: "rov-lab-nolegend",
+      data: "phi-"},
+  ];
+  const plot = new uPlot({
+    width, height: 150, title: "Sliding variable (SMC run)", legend: {show: true, live: false},
+    cursor: {show: false}, select: {show: false},
+    scales: {x: {time: false, range: () => view.limits.x}, y: {range: () => view.limits.s}},
+    axes: [{...axis("time t [s]"), size: 34}, {...axis("s [m/s]"), size: 58}],
+    series: [{label: "t", class: "rov-lab-nolegend"}, ...series],
+  }, [[0, 1], ...series.map(() => [0, 0])], target);
+  plot.rovTarget = target;
+  plot.rovSeries = series.map(x => x.data);
+  return plot;
+}
+
 function readoutHtml(labName, values, result, vehicle, config) {
   if (labName === "two_dof") return twoDofReadoutHtml(values, result, vehicle, config);
+  if (labName === "sliding_mode") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   const parts = [];
   const m = result.metrics, spec = config.specification;
   if (result.message && m) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
@@ -493,6 +540,14 @@ function publicMetrics(result) {
       violations: result.plantViolations[k].slice()}));
     metrics.settling_ratio = metrics.plants.length ? metrics.plants[0].settling_ratio : null;
   }
+  if (result.sliding !== undefined) {
+    // the sliding mode lab: the SMC run's sliding variable and both runs' chattering (rovlib's lab.sliding)
+    const s = result.sliding;
+    metrics.reach_time = s ? s.reachTime : null;
+    metrics.in_layer_pct = s ? s.inLayerPct : null;
+    metrics.thrust_std = s ? s.thrustStd.slice() : null;
+    metrics.cruise_speed = result.design ? result.design.smc.cruise_speed : null;
+  }
   return metrics;
 }
 
@@ -534,9 +589,10 @@ export function mountLab(root, config, uPlot) {
   const printNote = element("p", {class: "rov-lab-print-note"});
   root.append(heading, form, plots, readout, announcer, printNote);
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
-  const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1]}, thrustMax: 1};
-  const twoRuns = lab.design === "two_dof";
+  const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1], s: [-1, 1]}, thrustMax: 1};
+  const twoRuns = lab.design === "two_dof" || lab.design === "sliding_mode";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
+  if (lab.design === "sliding_mode") charts.sliding = slidingChart(uPlot, plots, config.palette, width(), view);
   let result = null;
 
   function setting() {
@@ -554,7 +610,24 @@ export function mountLab(root, config, uPlot) {
     const named = (chart, text) => chart.rovTarget.setAttribute("aria-label", text);
     if (!result.response) {
       for (const [chart, title] of [[charts.depth, "Depth"], [charts.speed, "Vertical speed"],
-        [charts.thrust, "Thrust"]]) named(chart, `${title}: no run at ${run} (${result.message})`);
+        [charts.thrust, "Thrust"], [charts.sliding, "Sliding variable"]]) {
+        if (chart) named(chart, `${title}: no run at ${run} (${result.message})`);
+      }
+      return;
+    }
+    if (charts.sliding) {
+      const s = result.sliding, [a, b] = result.plantMetrics, [sa, sb] = s.thrustStd;
+      const ts = x => (x.settling_time === null ? "not settled" : `settling ${x.settling_time.toFixed(1)} s`);
+      named(charts.depth, `Depth over ${tFinal.toFixed(0)} s, ${run}: sliding mode ${ts(a)}, overshoot ` +
+        `${fixed(a.overshoot_pct, 2)} %; 2-DOF ${ts(b)}, overshoot ${fixed(b.overshoot_pct, 2)} %`);
+      named(charts.speed, `Vertical speed, ${run}: peak ${decisive(a.peak_speed, vehicle.speed_max, 3)} m/s ` +
+        `(sliding mode) and ${decisive(b.peak_speed, vehicle.speed_max, 3)} m/s (2-DOF) against the limit ` +
+        `${vehicle.speed_max} m/s`);
+      named(charts.thrust, `Thrust, ${run}: standard deviation after ${result.late} s ${sa.toFixed(2)} N ` +
+        `(sliding mode) and ${sb.toFixed(2)} N (2-DOF), saturated ${fixed(100 * a.saturated_fraction, 1)} % and ` +
+        `${fixed(100 * b.saturated_fraction, 1)} % of the run`);
+      named(charts.sliding, `Sliding variable of the sliding mode run, ${run}: inside the layer ` +
+        `\u00b1${fmt(values.boundary_layer)} m/s ${s.inLayerPct.toFixed(0)} % of the time after ${result.late} s`);
       return;
     }
     if (twoRuns) {
@@ -594,6 +667,11 @@ export function mountLab(root, config, uPlot) {
     charts.depth.setData(columns(charts.depth, "z", 0));
     charts.speed.setData(columns(charts.speed, "w", vehicle.speed_max));
     charts.thrust.setData(columns(charts.thrust, "u", vehicle.thrust_max));
+    if (charts.sliding) {
+      const phi = values.boundary_layer;
+      view.limits.s = [-niceUp(5 * phi), niceUp(5 * phi)];
+      charts.sliding.setData([t, result.sliding.s, filled(phi), filled(-phi)]);
+    }
   }
 
   function clear() {

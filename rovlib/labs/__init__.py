@@ -19,10 +19,10 @@ The package's modules:
 
 from __future__ import annotations
 
-from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, TWO_DOF_LAB
+from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB
 from .widget import Lab
 
-__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab"]
+__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab", "sliding_mode_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:
@@ -130,3 +130,31 @@ def two_dof_lab(vehicle: str = "SIRI") -> Lab:
     Lab
     """
     return Lab(TWO_DOF_LAB, vehicle)
+
+
+# --- sliding mode (chapter 11) ------------------------------------------------------------------------------------
+
+def sliding_mode_lab(vehicle: str = "SIRI") -> Lab:
+    """Sliding mode control of chapter 11 against chapter 8's 2-DOF design, on a true plant with depth noise.
+
+    Controls: ``lam`` (the surface's slope, 0.05 to 2 1/s), ``gain`` (the switching gain at rest
+    ``K0 = D + eta m_max``, 1 to 40 N), ``boundary_layer`` (phi, 0.003 to 0.3 m/s, log), ``mass_spread`` and
+    ``drag_spread`` (the ranges ``1 -+ spread`` the SMC is designed for, 0 to 0.5), ``noise_std`` (depth noise,
+    0 to 5 cm), ``mass_factor`` and ``drag_factor`` (the true plant over the model, 0.5 to 1.5 and 0.3 to 1.7) and
+    ``vehicle``. The cruise speed follows `rovlib.smc.sliding_mode`'s rule (`rovlib.labs.settings.smc_controller`).
+    Both runs are `rovlib.simulate` of an 8 m step over 200 s, sampled every 0.1 s with the same seeded noise on the
+    same plant: the SMC on a step, the 2-DOF design (margins 0.1, lambda 1 1/s) on its shaped move. The readout
+    gives both runs' metrics against `rovlib.PAPER_SPECIFICATION`, the sliding variable (when it first enters the
+    layer, how much of the late run it stays there; ``lab.sliding``) and the thrust's standard deviation after
+    100 s, the chattering. ``lab.passed`` is True when both runs meet the specification.
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(SLIDING_MODE_LAB, vehicle)

@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from .settings import LabDesign
 
 __all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
-           "design_summary", "plants_html", "two_dof_summary"]
+           "design_summary", "plants_html", "two_dof_summary", "sliding_mode_summary"]
 
 PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 """Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
@@ -268,3 +268,32 @@ def two_dof_summary(design: LabDesign) -> str:
             f"{move.vehicle.thrust_max:.1f} N, speed &le; {move.vehicle.speed_max:.3f} m/s. Feedback: FLC "
             f"&lambda; = {controller.lam:.3g} 1/s with an integral k<sub>i</sub> = {controller.outer.ki:.3g} "
             f"N/(m s).")
+
+
+def sliding_mode_summary(design: LabDesign, sliding) -> str:
+    """The design line of the sliding mode lab: the SMC's numbers, its sliding variable and both runs' chattering.
+
+    Parameters
+    ----------
+    design : LabDesign
+        The sliding mode lab's design (its `controller`, a SlidingMode).
+    sliding : SlidingSummary or None
+        The runs' summary (`rovlib.labs.settings.sliding_summary`); None when the runs failed.
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    c = design.controller
+    gain = c.disturbance_max + c.eta * c.mass_max
+    parts = [f"SMC: &lambda; = {c.lam:.3g} 1/s, cruise v<sub>c</sub> = {c.cruise_speed:.3f} m/s, &phi; = "
+             f"{c.boundary_layer:.3g} m/s, K<sub>0</sub> = {gain:.3g} N, noise gain &lambda;K<sub>0</sub>/&phi; = "
+             f"{c.lam * gain / c.boundary_layer:.0f} N/m; designed for mass &times;{c.mass_range[0]:.2f}&ndash;"
+             f"{c.mass_range[1]:.2f}, drag &times;{c.drag_range[0]:.2f}&ndash;{c.drag_range[1]:.2f}."]
+    if sliding is not None:
+        reach = "never" if math.isnan(sliding.reach_time) else f"at {sliding.reach_time:.1f} s"
+        parts.append(f"Sliding variable: in the layer |s| &le; &phi; first {reach}, "
+                     f"{sliding.in_layer_pct:.0f} % of the time after 100 s. Thrust std after 100 s "
+                     f"(chattering): {sliding.thrust_std[0]:.3f} N (SMC), {sliding.thrust_std[1]:.3f} N (2-DOF).")
+    return " ".join(parts)

@@ -17,9 +17,11 @@ from __future__ import annotations
 
 import inspect
 import json
+import math
 
-from .. import plotting, twodof
+from .. import plotting, smc, twodof
 from ..designs import ziegler_nichols
+from ..parts import Sensor
 from ..specification import PAPER_SPECIFICATION, Clause
 from ..vehicles import VEHICLES
 from . import settings
@@ -33,6 +35,7 @@ SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 """Tolerances of the JavaScript integrator: those of `rovlib.simulate`."""
 
 _DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
+_DESIGNS["sliding_mode"] = "sliding_mode"  # chapter 11's lab
 
 
 def _two_dof() -> dict:
@@ -41,6 +44,32 @@ def _two_dof() -> dict:
     return {"integral_ratio": twodof.INTEGRAL_RATIO, "run_time_constants": twodof.RUN_TIME_CONSTANTS,
             "dt": settings.TWO_DOF_DT, "mass_factors": list(twodof.MASS_FACTORS),
             "drag_factors": list(twodof.DRAG_FACTORS)}
+
+
+# --- the sampled labs: the seeded noise and the sliding mode lab's rules --------------------------------------------
+
+def _noise_samples() -> int:
+    """Samples of the longest sampled run of a static lab: how much of the seeded noise sequence they read."""
+    return int(math.floor(settings.SMC_T_FINAL / settings.SMC_SAMPLE_TIME * (1.0 + 1e-12))) + 1
+
+
+def _noise() -> dict:
+    """The depth noise the sampled labs add, as `rovlib.Sensor` draws it: ``seed`` and ``unit``, the first samples of
+    ``numpy.random.default_rng(seed).normal(0, 1, n)``. `rovlib.Sensor(noise_std, seed)` draws
+    ``normal(0, noise_std, n)``, which is ``noise_std`` times these, bit for bit, and a shorter run reads a
+    prefix of them."""
+    return {"seed": settings.SMC_SEED, "unit": Sensor(1.0, settings.SMC_SEED).depth_noise(_noise_samples()).tolist()}
+
+
+def _sliding_mode() -> dict:
+    """What the JavaScript sliding mode lab needs beyond its sliders: the run (`rovlib.labs.settings`'s SMC_*),
+    the SMC design's eta and integral ratio (`rovlib.smc.sliding_mode`'s defaults), and the 2-DOF comparison's
+    margins, lambda and integral ratio (`rovlib.twodof`)."""
+    defaults = inspect.signature(smc.sliding_mode).parameters
+    return {"step": settings.SMC_STEP, "t_final": settings.SMC_T_FINAL, "sample_time": settings.SMC_SAMPLE_TIME,
+            "late": settings.SMC_LATE, "eta": defaults["eta"].default,
+            "integral_ratio": defaults["integral_ratio"].default, "margins": list(settings.SMC_COMPARISON_MARGINS),
+            "lam_2dof": twodof.LAM, "integral_ratio_2dof": twodof.INTEGRAL_RATIO}
 
 
 def _parameter(parameter: settings.Parameter) -> dict:
@@ -99,7 +128,9 @@ def config() -> dict:
         ``log``, ``stops``, ``choice`` or ``toggle``, with low, high, step or options), with the defaults of
         the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle; the 2-DOF lab adds
         ``legend`` (the names of its two runs in the plots) and ``two_dof`` (integral_ratio, run_time_constants,
-        dt [s], mass_factors, drag_factors).
+        dt [s], mass_factors, drag_factors), the sliding mode lab ``legend`` and ``sliding_mode`` (step [m],
+        t_final, sample_time, late [s], eta [m/s^2], integral_ratio, margins, lam_2dof [1/s], integral_ratio_2dof);
+        and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs scale by their noise_std).
     """
     spec = PAPER_SPECIFICATION
     labs = {}
@@ -112,6 +143,8 @@ def config() -> dict:
             entry["legend"] = list(lab.legend)
         if name == "two_dof":
             entry["two_dof"] = _two_dof()
+        if name == "sliding_mode":
+            entry["sliding_mode"] = _sliding_mode()
         labs[name] = entry
     return {
         "version": 1,
@@ -129,6 +162,7 @@ def config() -> dict:
         "palette": {"colors": list(plotting.COLORS), "limit": plotting.LIMIT["color"],
                     "saturation": plotting.SATURATION["color"], "saturation_alpha": plotting.SATURATION["alpha"]},
         "labs": labs,
+        "noise": _noise(),
     }
 
 

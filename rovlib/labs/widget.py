@@ -25,10 +25,11 @@ from ..tables import format_poles
 from . import readout
 from .controls import controls as make_controls
 from .render import Renderer, nice_up
-from .settings import closed_loop_poles
+from .settings import closed_loop_poles, sliding_summary
+
+from ..laws import Controller
 
 if TYPE_CHECKING:
-    from ..laws import Controller
     from ..metrics import StepMetrics
     from ..simulation import Response
     from ..specification import Specification
@@ -75,6 +76,8 @@ class Lab(widgets.VBox):
         The latest responses, one per plant of the design (empty when infeasible).
     plant_metrics : tuple of StepMetrics
         Their metrics, in the same order.
+    sliding : SlidingSummary or None
+        The sliding mode lab's sliding variable and thrust activity of the latest runs; None in the other labs.
     message : str
         The latest warning or error ("" if none).
     image : ipywidgets.Image
@@ -97,6 +100,7 @@ class Lab(widgets.VBox):
         self.metrics: StepMetrics | None = None
         self.responses: tuple[Response, ...] = ()
         self.plant_metrics: tuple[StepMetrics, ...] = ()
+        self.sliding = None
         self.message = ""
         self._renderer: Renderer | None = None
         super().__init__(children=[*self.controls.values(), self.image, self.readout])
@@ -123,6 +127,7 @@ class Lab(widgets.VBox):
         values = self.values
         self.design = self.controller = self.t_final = self.poles = self.response = self.metrics = None
         self.responses, self.plant_metrics = (), ()
+        self.sliding = None
         self.message = ""
         try:
             design = self.settings.design(**values)
@@ -131,13 +136,18 @@ class Lab(widgets.VBox):
             return
         self.design = design
         self.controller, self.t_final = design
-        self.poles = closed_loop_poles(self.controller)
-        if np.any(self.poles.real >= 0):
+        self.poles = closed_loop_poles(self.controller) if isinstance(self.controller, Controller) else None
+        if self.poles is not None and np.any(self.poles.real >= 0):
             self.message = (f"Unstable linear loop: closed-loop poles {format_poles(self.poles)} 1/s (Re ≥ 0). "
                             "The figure shows the saturated nonlinear simulation.")
         try:
-            responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt)
-                              for plant in design.plants)
+            if design.runs:
+                responses = tuple(simulate(run.plant, run.controller, run.reference, self.t_final,
+                                           sample_time=run.sample_time, sensor=run.sensor, actuator=run.actuator)
+                                  for run in design.runs)
+            else:
+                responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt)
+                                  for plant in design.plants)
             spec = self.specification
             metrics = tuple(step_metrics(r, band=spec.band, hold=spec.hold) for r in responses)
         except ValueError as err:
@@ -145,6 +155,8 @@ class Lab(widgets.VBox):
             return
         self.responses, self.plant_metrics = responses, metrics
         self.response, self.metrics = responses[0], metrics[0]
+        if self.settings.readout == "sliding_mode":
+            self.sliding = sliding_summary(self.controller, responses)
         if self._renderer is None:
             self._renderer = Renderer(responses, self.settings.title, self.settings.legend or None)
         # a shaped move's run length varies with every slider: its time axis ends at a round time instead, so
@@ -155,7 +167,7 @@ class Lab(widgets.VBox):
 
     def _report(self, values: dict, message: str) -> None:
         self.message = message
-        if self.settings.readout == "plants":
+        if self.settings.readout in ("plants", "sliding_mode"):
             self._report_plants(message)
             return
         summary = ""
@@ -174,6 +186,12 @@ class Lab(widgets.VBox):
         design = self.design
         violations = [self.specification.violations(m) for m in self.plant_metrics]
         limits = readout.specification_limits(self.specification, design.plants[0]) if design is not None else {}
+        if design is None:
+            summary = ""
+        elif self.settings.readout == "sliding_mode":
+            summary = readout.sliding_mode_summary(design, self.sliding)
+        else:
+            summary = readout.two_dof_summary(design)
         self.readout.value = readout.plants_html(
             design=design, metrics=self.plant_metrics, violations=violations, limits=limits, message=message,
-            summary=readout.two_dof_summary(design) if design is not None else "")
+            summary=summary)
