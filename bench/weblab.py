@@ -33,6 +33,7 @@ WEIGHT_MAX = 800_000
 SLOW_LINE_MAX_MS = 6000.0
 CHAPTERS = {"flc": "02-feedback-linearization", "pid": "03-ziegler-nichols", "pole_placement": "04-pole-placement",
             "lqr": "05-lqr", "two_dof": "08-two-degree-of-freedom"}
+CHAPTERS["sliding_mode"] = "11-sliding-mode"  # chapter 11's lab
 PLAIN = ["01-heave-model", "06-comparison"]
 
 WEIGHT_JS = """() => {

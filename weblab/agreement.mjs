@@ -60,3 +60,34 @@ console.log(`2-DOF lab vs rovlib over ${fixtures.two_dof.points.length} fixture 
   `|d settling| ${twoDof.settling_time.toExponential(1)} s, peak speed ${twoDof.peak_speed.toExponential(1)} rel; ` +
   `verdict agrees ${agreeRuns}/${runs}; run in Node (two plants) median ` +
   `${twoDofTimes[twoDofTimes.length >> 1].toFixed(2)} ms, max ${twoDofTimes[twoDofTimes.length - 1].toFixed(2)} ms`);
+
+// --- the sliding mode lab (chapter 11): the same worst cases over its fixture points, both runs ------------------
+const smc = {overshoot_pct: 0, settling_time: 0, peak_speed: 0, peak_thrust: 0, thrust_std: 0};
+let smcRuns = 0, smcAgree = 0;
+const smcTimes = [];
+for (const row of fixtures.sliding_mode.points) {
+  const start = performance.now();
+  const result = runLab(fixtures.config, "sliding_mode", row.values);
+  smcTimes.push(performance.now() - start);
+  if (row.error) continue;
+  result.plantMetrics.forEach((m, k) => {
+    const py = row.metrics[k];
+    smcRuns++;
+    if ((result.plantViolations[k].length === 0) === (row.violations[k].length === 0)) smcAgree++;
+    smc.overshoot_pct = Math.max(smc.overshoot_pct, Math.abs(m.overshoot_pct - py.overshoot_pct));
+    for (const key of ["peak_speed", "peak_thrust"]) {
+      smc[key] = Math.max(smc[key], Math.abs(m[key] - py[key]) / py[key]);
+    }
+    if (m.settling_time !== null && py.settling_time !== null) {
+      smc.settling_time = Math.max(smc.settling_time, Math.abs(m.settling_time - py.settling_time));
+    }
+    smc.thrust_std = Math.max(smc.thrust_std, Math.abs(result.sliding.thrustStd[k] - row.thrust_std[k]) /
+      Math.max(row.thrust_std[k], 1e-9));
+  });
+}
+smcTimes.sort((a, b) => a - b);
+console.log(`sliding mode lab vs rovlib over ${fixtures.sliding_mode.points.length} fixture points (${smcRuns} runs): ` +
+  `|d overshoot| ${smc.overshoot_pct.toExponential(1)} pp, |d settling| ${smc.settling_time.toExponential(1)} s, ` +
+  `peak speed ${smc.peak_speed.toExponential(1)} rel, peak thrust ${smc.peak_thrust.toExponential(1)} rel, thrust ` +
+  `std ${smc.thrust_std.toExponential(1)} rel; verdict agrees ${smcAgree}/${smcRuns}; run in Node (two sampled ` +
+  `runs) median ${smcTimes[smcTimes.length >> 1].toFixed(2)} ms, max ${smcTimes[smcTimes.length - 1].toFixed(2)} ms`);

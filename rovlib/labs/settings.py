@@ -45,7 +45,7 @@ __all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "LAM", "DT", "TWO_
            "TRAVEL_FACTOR", "MISMATCHES", "closed_loop_poles", "run_length", "step_design", "pair_poles",
            "weight_stops", "ziegler_nichols_pid", "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB",
            "TWO_DOF_LAB", "LABS", "SMC_STEP", "SMC_T_FINAL", "SMC_SAMPLE_TIME", "SMC_SEED", "SMC_COMPARISON_MARGINS",
-           "SMC_LATE", "smc_controller", "sliding_variable", "SlidingSummary", "sliding_summary",
+           "SMC_LATE", "simulate_runs", "smc_controller", "sliding_variable", "SlidingSummary", "sliding_summary",
            "SLIDING_MODE_LAB"]
 
 LAM = 0.1
@@ -749,6 +749,29 @@ def sliding_summary(controller, responses) -> SlidingSummary:
     reach = float(first.t[np.argmax(inside)]) if inside.any() else math.nan
     return SlidingSummary(s, reach, float(100.0 * np.mean(inside[late])),
                           tuple(late_spread(r, SMC_LATE).thrust_std for r in responses))
+
+
+def simulate_runs(design: LabDesign) -> tuple:
+    """`rovlib.simulate` of each of a design's `LabDesign.runs`, as the lab runs them.
+
+    Parameters
+    ----------
+    design : LabDesign
+        A design that lists its runs.
+
+    Returns
+    -------
+    tuple of Response
+
+    Raises
+    ------
+    ValueError
+        If a run fails (`rovlib.simulate`'s message).
+    """
+    from ..simulation import simulate
+
+    return tuple(simulate(run.plant, run.controller, run.reference, design.t_final, sample_time=run.sample_time,
+                          sensor=run.sensor, actuator=run.actuator) for run in design.runs)
 
 
 def _sliding_mode_design(lam: float, gain: float, boundary_layer: float, mass_spread: float, drag_spread: float,

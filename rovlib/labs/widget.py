@@ -25,7 +25,7 @@ from ..tables import format_poles
 from . import readout
 from .controls import controls as make_controls
 from .render import Renderer, nice_up
-from .settings import closed_loop_poles, sliding_summary
+from .settings import closed_loop_poles, simulate_runs, sliding_summary
 
 from ..laws import Controller
 
@@ -142,9 +142,7 @@ class Lab(widgets.VBox):
                             "The figure shows the saturated nonlinear simulation.")
         try:
             if design.runs:
-                responses = tuple(simulate(run.plant, run.controller, run.reference, self.t_final,
-                                           sample_time=run.sample_time, sensor=run.sensor, actuator=run.actuator)
-                                  for run in design.runs)
+                responses = simulate_runs(design)
             else:
                 responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt)
                                   for plant in design.plants)

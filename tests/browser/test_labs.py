@@ -26,6 +26,7 @@ from .visit import TIMEOUT_MS, _is_local
 CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-ziegler-nichols",
             "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr",
             "two_dof": "notebooks/08-two-degree-of-freedom"}
+CHAPTERS["sliding_mode"] = "notebooks/11-sliding-mode"  # chapter 11's lab (tests at the end of this file)
 
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
@@ -295,3 +296,85 @@ def test_labs_run_from_file_urls(browser: Any, html_dir: Any) -> None:
         assert not [e for e in page.errors if "rov-lab" in e or "uncaught" in e], page.errors
     finally:
         page.close()
+
+
+# --- the sliding mode lab (chapter 11) ------------------------------------------------------------------------------
+
+def _sliding_mode_points(count: int, seed: int) -> list[dict]:
+    """Seeded random settings of the sliding mode lab (each slider uniform over its range, log-uniform on a
+    logarithmic one, a vehicle each), the default first."""
+    import numpy as np
+
+    lab = LABS["sliding_mode"]
+    rng = np.random.default_rng(seed)
+    points = [lab.defaults()]
+    for k in range(count):
+        values = {}
+        for p in lab.parameters:
+            if p.options:
+                values[p.name] = p.options[k % len(p.options)]
+            elif p.log:
+                values[p.name] = float(10.0 ** rng.uniform(math.log10(p.low), math.log10(p.high)))
+            else:
+                values[p.name] = float(rng.uniform(p.low, p.high))
+        points.append(values)
+    return points
+
+
+def _rovlib_sliding_mode(values: dict) -> dict | str:
+    """The kernel lab's runs at `values` (`rovlib.labs.settings`: the design, its runs, step_metrics), or the
+    infeasible setting's message."""
+    from rovlib.labs import settings
+
+    try:
+        design = LABS["sliding_mode"].design(**values)
+    except ValueError as err:
+        return str(err)
+    runs = settings.simulate_runs(design)
+    return {"metrics": [rl.step_metrics(r) for r in runs], "sliding": settings.sliding_summary(design.controller, runs)}
+
+
+@pytest.mark.parametrize("values", _sliding_mode_points(5, 20261218), ids=lambda v: v["vehicle"])
+def test_sliding_mode_set_returns_rovlib_runs_at_random_settings(pages: dict[str, Page], values: dict) -> None:
+    page = pages["sliding_mode"].page
+    got = page.evaluate("v => document.querySelector('div.rov-lab[data-lab=sliding_mode]').rovLab.set(v)", values)
+    expected = _rovlib_sliding_mode(values)
+    text = page.locator("div.rov-lab[data-lab=sliding_mode] .rov-lab-readout").inner_text()
+    if isinstance(expected, str):
+        assert got["meets"] is False and got["overshoot_pct"] is None, (values, got)
+        assert got["message"].startswith("Infeasible setting") and expected.split(" must")[0] in got["message"]
+        assert expected.split(" must")[0] in text
+        assert page.locator("div.rov-lab[data-lab=sliding_mode]").evaluate("r => r.dataset.state") == "infeasible"
+        return
+    assert [run["label"] for run in got["plants"]] == ["sliding mode", "2-DOF"]
+    for run, m in zip(got["plants"], expected["metrics"]):
+        assert run["meets"] == (not rl.PAPER_SPECIFICATION.violations(m)), (values, run, m)
+        assert abs(run["overshoot_pct"] - m.overshoot_pct) <= 0.02, (values, run, m)
+        for key in ("peak_speed", "peak_thrust"):
+            assert math.isclose(run[key], getattr(m, key), rel_tol=0.005), (key, values, run, m)
+        assert (run["settling_time"] is None) == math.isnan(m.settling_time), (values, run, m)
+        if run["settling_time"] is not None:
+            assert math.isclose(run["settling_time"], m.settling_time, rel_tol=0.005, abs_tol=0.05)
+    assert got["meets"] == all(run["meets"] for run in got["plants"])
+    sliding = expected["sliding"]
+    for k in range(2):
+        assert math.isclose(got["thrust_std"][k], sliding.thrust_std[k], rel_tol=0.005, abs_tol=1e-6)
+    assert abs(got["in_layer_pct"] - sliding.in_layer_pct) <= 1.0
+    assert "chattering" in text and f"{sliding.thrust_std[1]:.3f} N (2-DOF)" in text
+    assert not pages["sliding_mode"].errors, pages["sliding_mode"].errors
+
+
+def test_sliding_mode_draws_the_sliding_variable_and_says_why_when_infeasible(pages: dict[str, Page]) -> None:
+    page = pages["sliding_mode"].page
+    root = page.locator("div.rov-lab[data-lab=sliding_mode]")
+    root.evaluate("r => r.rovLab.set({gain: 10.5, vehicle: 'SIRI', boundary_layer: 0.03, noise_std: 0.02})")
+    titles = root.evaluate("r => [...r.querySelectorAll('.u-title')].map(t => t.textContent)")
+    assert titles[-1] == "Sliding variable (SMC run)" and len(titles) == 4, titles
+    plot = root.evaluate("r => r.rovLab.charts.sliding.data.map(d => d.length)")
+    assert len(set(plot)) == 1 and plot[0] == 2001, plot
+    named = root.evaluate("r => r.querySelectorAll('.rov-lab-plot')[3].getAttribute('aria-label')")
+    assert "inside the layer" in named
+    bad = root.evaluate("r => r.rovLab.set({gain: 1})")
+    assert bad["meets"] is False and "gain must exceed" in bad["message"]
+    assert "gain must exceed" in root.locator(".rov-lab-overlay").inner_text()
+    assert root.evaluate("r => r.rovLab.charts.sliding.data[1].length") == 0

@@ -221,15 +221,20 @@ def test_plots_are_legible_in_light_and_dark_mode(labs: dict[str, Page]) -> None
 def test_plot_names_state_their_run(labs: dict[str, Page], lab: str) -> None:
     page = labs[lab].page
     root = page.locator(f"div.rov-lab[data-lab={lab}]")
-    step = 5.0 if lab != "two_dof" else 6.0
-    metrics = root.evaluate("(r, step) => r.rovLab.set({step})", step)
+    if lab == "sliding_mode":  # no step slider: the depth noise stands for the setting; a fourth panel, s
+        metrics = root.evaluate("r => r.rovLab.set({noise_std: 0.01})")
+        setting, panels = "depth noise \u03c3 = 0.01 m", 4
+    else:
+        step = 5.0 if lab != "two_dof" else 6.0
+        metrics = root.evaluate("(r, step) => r.rovLab.set({step})", step)
+        setting, panels = f"= {step:g} m", 3
     names = root.evaluate("r => [...r.querySelectorAll('[role=img]')].map(e => e.getAttribute('aria-label'))")
-    assert len(names) == 3
+    assert len(names) == panels
     vehicle = root.evaluate("r => r.rovLab.values().vehicle")
     for name in names:
-        assert f"= {step:g} m" in name and vehicle in name, name
+        assert setting in name and vehicle in name, name
     depth, speed = names[0], names[1]
-    if lab == "two_dof":
+    if lab in ("two_dof", "sliding_mode"):
         assert f"{metrics['plants'][0]['overshoot_pct']:.2f} %" in depth, depth
         assert f"{metrics['plants'][1]['peak_speed']:.3f} m/s" in speed, speed
     else:
@@ -483,14 +488,16 @@ def test_a_lab_prints_as_its_figure_on_one_page(browser: Any, base_url: str, lab
                   readout: r.querySelector('.rov-lab-readout').innerText};
         }""")
         assert not got["controls"] and got["sliders"] == 0 and got["canvases"] == 0, got
-        assert got["images"] == 3, got
+        assert got["images"] == (4 if lab == "sliding_mode" else 3), got
         assert "live lab" in got["note"] and CHAPTERS[lab] in got["note"], got["note"]
         values = p.evaluate("() => document.querySelector('div.rov-lab').rovLab.values()")
-        assert f"{values['step']:g} m" in got["note"] and values["vehicle"] in got["note"], got["note"]
+        shown = f"{values['step']:g} m" if "step" in values else f"{values['noise_std']:g} m"
+        assert shown in got["note"] and values["vehicle"] in got["note"], got["note"]
         assert got["breakInside"] == "avoid", got
         # A4 at 96 px per inch less Chromium's default 1 cm margins: 1047 px of height. A lab taller than that
-        # (the 2-DOF lab) may break only between its figure and its readout, each of which fits a page.
-        if lab != "two_dof":
+        # (the 2-DOF and sliding mode labs) may break only between its figure and its readout, each of which fits
+        # a page.
+        if lab not in ("two_dof", "sliding_mode"):
             assert got["height"] <= 1047, f"{lab}: the printed lab is {got['height']:.0f} px high, more than a page"
         for rule, height in got["parts"]:
             assert rule == "avoid" and height <= 1047, (lab, got["parts"])
