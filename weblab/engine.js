@@ -483,6 +483,7 @@ export function runLab(config, labName, values) {
   if (!vehicle) throw new RangeError(`vehicle must be one of ${Object.keys(config.vehicles).join(", ")}`);
   if (lab.design === "two_dof") return runTwoDof(config, lab, values);
   if (lab.design === "sliding_mode") return runSlidingMode(config, lab, values);
+  if (lab.design === "real_vehicle") return runRealVehicle(config, lab, values);
   let design;
   try {
     design = DESIGNS[lab.design](values, vehicle, lab, config);
@@ -1033,4 +1034,105 @@ export function runSlidingMode(config, lab, values) {
     responses, plantMetrics, plantViolations, violations: plantViolations[0],
     meets: plantViolations.every(v => v.length === 0), message: "", move, minimumTime: minimum, labels,
     plants: [plant, plant], sliding, late: rule.late};
+}
+
+// --- the real vehicle lab (rovlib.labs.settings.REAL_VEHICLE_LAB): the sampled loop with every part -------------
+
+/** rovlib.limit_cycle over the samples t >= since [s]: {period [s], depth_amplitude [m], command_amplitude [N],
+ *  centre [m], cycles}, or null when the depth completes no whole cycle (fewer than two upward crossings of its
+ *  centre, the midpoint of its excursion). */
+export function limitCycle(response, since) {
+  const {t, z, u_cmd: uCmd} = response;
+  let first = t.findIndex(x => x >= since);
+  if (first < 0 || t.length - first < 2) return null;
+  let zMax = -Infinity, zMin = Infinity, uMax = -Infinity, uMin = Infinity;
+  for (let i = first; i < t.length; i++) {
+    zMax = Math.max(zMax, z[i]); zMin = Math.min(zMin, z[i]);
+    uMax = Math.max(uMax, uCmd[i]); uMin = Math.min(uMin, uCmd[i]);
+  }
+  const centre = 0.5 * (zMax + zMin), crossings = [];
+  for (let i = first; i < t.length - 1; i++) {
+    const a = z[i] - centre, b = z[i + 1] - centre;
+    if (a < 0 && b >= 0) crossings.push(t[i] - a * (t[i + 1] - t[i]) / (b - a));
+  }
+  if (crossings.length < 2) return null;
+  const cycles = crossings.length - 1;
+  return {period: (crossings[cycles] - crossings[0]) / cycles, depth_amplitude: 0.5 * (zMax - zMin),
+    command_amplitude: 0.5 * (uMax - uMin), centre, cycles};
+}
+
+/** The steady-state Kalman filter of rovlib.digital.speed_filter at sample time T [s] for a model of mass [kg]:
+ *  A = [[1, T], [0, 1]], B = [T^2/(2m), T/m] and the gain rovlib computed (control.dlqe; it depends on T and the
+ *  noise only), from rule.kalman_gains["T|noise"], the noise tuned for at least 1 mm. */
+export function speedFilter(rule, mass, T, noiseStd) {
+  const key = `${T}|${Math.max(noiseStd, 1e-3)}`, gain = rule.kalman_gains[key];
+  if (!gain) throw new RangeError(`no Kalman gain for sample_time ${T} s and noise_std ${noiseStd} m`);
+  return {A: [[1, T], [0, 1]], B: [T * T / (2 * mass), T / mass], gain};
+}
+
+/** The real vehicle lab at `values`: the chosen design of config (its law's coefficients) on its vehicle, sampled
+ *  with the seeded noise, the chosen speed estimate and thruster, measured and judged, and a limit cycle looked
+ *  for when the depth is exact. Returns runLab's fields and `responses` [the run, the controller's view of it
+ *  (the depth and speed it read, its command clipped)], `cycle` (limitCycle, or null) and `labels`. */
+export function runRealVehicle(config, lab, values) {
+  const vehicle = config.vehicles[values.vehicle], rule = lab.real_vehicle, labels = lab.legend;
+  const empty = message => ({design: null, law: null, poles: null, tFinal: null, response: null, metrics: null,
+    violations: [], meets: false, message, labels, cycle: null});
+  const coefficients = rule.designs[values.vehicle][values.design];
+  if (!coefficients) return empty(`Infeasible setting: design must be one of ${Object.keys(rule.designs.SIRI)}.`);
+  const T = values.sample_time, noiseStd = values.noise_std;
+  const tFinal = noiseStd === 0 ? rule.t_final : rule.t_final_noisy;
+  let sensor = null;
+  try {
+    if (!(T > 0 && T <= Math.min(tFinal / 20, 1 / coefficients.lam))) {
+      throw new RangeError(`sample_time must be <= min(t_final/20, 1/lam) = ${Math.min(tFinal / 20,
+        1 / coefficients.lam)} s; got ${T}`);
+    }
+    if (!(noiseStd >= 0)) throw new RangeError(`noise_std must be >= 0 [m]; got ${noiseStd}`);
+    if (!(values.lag >= 0 && values.deadband >= 0)) throw new RangeError("lag and deadband must be >= 0");
+    if (values.estimator === "kalman") {
+      sensor = {estimator: "kalman", filter: speedFilter(rule, vehicle.mass, T, noiseStd), drag: coefficients.c_hat};
+    } else if (values.estimator === "difference" || values.estimator === "measured") {
+      sensor = {estimator: values.estimator};
+    } else {
+      throw new RangeError(`estimator must be measured, difference or kalman; got ${values.estimator}`);
+    }
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return empty(`Infeasible setting: ${err.message}.`);
+  }
+  const poles = polynomialRoots(closedLoopPolynomial(coefficients));
+  let message = "";
+  if (poles.some(p => p.re >= 0)) {
+    message = `Unstable linear loop: closed-loop poles ${poles.map(formatPole).join(", ")} (Re \u2265 0). ` +
+      "The figure shows the saturated nonlinear simulation.";
+  }
+  const noise = noiseStd > 0 ? config.noise.unit.map(x => noiseStd * x) : null;
+  const actuator = {deadband: values.deadband, lag: values.lag, substeps: 10};
+  let run;
+  try {
+    run = simulateSampled(vehicle, coefficientLaw(coefficients), stepReference(rule.step), tFinal, T,
+      {noise, sensor, actuator});
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return {...empty(`${message} Simulation failed: ${err.message}`.trim()), law: coefficients, poles, tFinal};
+  }
+  const metrics = stepMetrics(measured(config, run), vehicle, config.specification.band);
+  const unmet = violations(config.specification, metrics, vehicle);
+  const umax = vehicle.thrust_max;
+  const view = {t: run.t, z: run.z_measured, w: run.w_measured, u_cmd: run.u_cmd, r: run.r,
+    u: run.u_cmd.map(x => (x > umax ? umax : (x < -umax ? -umax : x)))};
+  let cycle = null;
+  if (noiseStd === 0) {
+    const found = limitCycle(run, rule.cycle_since);
+    if (found && found.depth_amplitude >= rule.cycle_min_amplitude) cycle = found;
+  }
+  if (cycle) {
+    message = `${message} Limit cycle: the depth hunts by \u00b1${cycle.depth_amplitude.toFixed(3)} m with a ` +
+      `period of ${cycle.period.toFixed(0)} s.`.trim();
+    message = message.trim();
+  }
+  const design = {name: values.design, lam: coefficients.lam, sensor, actuator, sampleTime: T};
+  return {design, law: coefficients, poles, tFinal, response: run, metrics, violations: unmet,
+    meets: unmet.length === 0, message, responses: [run, view], labels, cycle};
 }

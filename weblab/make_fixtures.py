@@ -22,7 +22,9 @@ What it holds:
   distances, bang-bang and bang-cruise-bang;
 * ``sliding_mode``: the sliding mode lab at 24 points (the SMC's cruise speed, gain and integral gain, each run's
   metrics and verdict from `rovlib.simulate` of the lab's two runs, the sliding variable's summary), two traces,
-  and ``heave_steps``: rovlib's exact constant-thrust step of the sampled loop over all its branches.
+  and ``heave_steps``: rovlib's exact constant-thrust step of the sampled loop over all its branches;
+* ``real_vehicle``: the real vehicle lab at 24 points (the design's law, the run's metrics and verdict, the limit
+  cycle it marks or null) and three traces (one per speed estimate) with the depth and speed the law read.
 """
 
 from __future__ import annotations
@@ -299,6 +301,50 @@ def sliding_mode_points(rng: np.random.Generator) -> tuple[list, list]:
     return rows, traces
 
 
+# --- the real vehicle lab (chapter 10) -----------------------------------------------------------------------------
+
+def _real_vehicle_special() -> list[dict]:
+    default = LABS["real_vehicle"].defaults()
+    hunting = {**default, "design": "PP, integral pole -0.01", "noise_std": 0.0, "deadband": 1.0, "lag": 0.5}
+    return [default, {**default, "estimator": "difference"}, {**default, "estimator": "measured"}, hunting,
+            {**hunting, "sample_time": 2.0, "lag": 0.0}, {**default, "design": "FLC", "noise_std": 0.0,
+                                                          "deadband": 1.0},
+            {**default, "noise_std": 0.05, "estimator": "kalman", "vehicle": "NEROV", "design": "LQR"},
+            {**default, "sample_time": 2.0, "estimator": "difference", "vehicle": "RRC", "design": "PID"}]
+
+
+def real_vehicle_points(rng: np.random.Generator) -> tuple[list, list]:
+    """The real vehicle lab: its run at each point as `rovlib.labs.Lab` runs it, and the limit cycle it marks."""
+    from rovlib.labs.settings import estimated_run, simulate_runs
+
+    lab = LABS["real_vehicle"]
+    special = _real_vehicle_special()
+    drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB - len(special))]
+    _vehicle_cycle(drawn)
+    spec = rl.PAPER_SPECIFICATION
+    rows, traces = [], []
+    for k, values in enumerate(special + drawn):
+        try:
+            design = lab.design(**values)
+            run = simulate_runs(design)[0]
+        except ValueError as err:
+            rows.append({"values": values, "error": str(err)})
+            continue
+        m = rl.step_metrics(run, band=spec.band, hold=spec.hold)
+        view = estimated_run(design.runs[0].sensor, run)
+        cycle = view.cycle
+        rows.append({"values": values, "t_final": design.t_final, "metrics": _metrics(m),
+                     "violations": _violations(spec.violations(m)), "law": _law(design.controller),
+                     "cycle": None if cycle is None else {"period": cycle.period, "depth_amplitude":
+                                                          cycle.depth_amplitude, "command_amplitude":
+                                                          cycle.command_amplitude, "cycles": cycle.cycles}})
+        if k < 3:  # the three speed estimates at the default setting (200 s runs)
+            traces.append({"values": values, **{key: [float(x) for x in getattr(run, key)]
+                                                for key in ("t", "z", "w", "u", "u_cmd")},
+                           "z_used": view.estimate.z.tolist(), "w_used": view.estimate.w.tolist()})
+    return rows, traces
+
+
 def main() -> None:
     rng = np.random.default_rng(20261215)
     points, traces = lab_points(rng)
@@ -309,6 +355,8 @@ def main() -> None:
                 "two_dof": {"points": two_dof, "traces": two_dof_traces, "minimum_time": minimum_time_cases()}}
     sliding, sliding_traces = sliding_mode_points(np.random.default_rng(20261218))
     fixtures["sliding_mode"] = {"points": sliding, "traces": sliding_traces, "heave_steps": heave_step_cases()}
+    vehicle_rows, vehicle_traces = real_vehicle_points(np.random.default_rng(20261219))
+    fixtures["real_vehicle"] = {"points": vehicle_rows, "traces": vehicle_traces}
     OUT.write_text(json.dumps(fixtures, separators=(",", ":")) + "\n", encoding="utf-8")
     counts = {name: len(rows) for name, rows in points.items()}
     print(f"wrote {OUT.relative_to(ROOT)}: points {counts}, two_dof {len(two_dof)}, {len(traces)} + "

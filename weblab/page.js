@@ -350,6 +350,7 @@ function summary(labName, values, result, vehicle, config) {
       `Linear closed-loop poles: ${poles} 1/s.`;
   }
   if (labName === "pole_placement") return `Poles ${d.placed.map(formatPole).join(", ")} 1/s; ${gains}.`;
+  if (labName === "real_vehicle") return realVehicleSummary(values, result, poles);
   return `Q = diag(${fmt(values.q_depth)}, ${fmt(values.q_speed)}, ${fmt(values.q_integral)}), ` +
     `R = ${fmt(values.R)}; LQR poles ${poles} 1/s; ${gains}.`;
 }
@@ -419,6 +420,20 @@ function twoDofReadoutHtml(values, result, vehicle, config, labName = "two_dof")
 }
 
 // --- the sliding mode lab: its summary line and the sliding variable's panel (rovlib.labs.readout) ------------------
+
+// --- the real vehicle lab: its summary line (rovlib.labs.readout.real_vehicle_summary) ---------------------------
+
+function realVehicleSummary(values, result, poles) {
+  const law = result.law, d = result.design, a = d.actuator;
+  const speed = {kalman: "a Kalman estimate", difference: "a finite difference"}[values.estimator] || "measured";
+  const cycle = result.cycle;
+  return `${values.design}: k<sub>error</sub> = ${fmt(law.k_error)} N/m, k<sub>speed</sub> = ${fmt(law.k_speed)} ` +
+    `N s/m, k<sub>integral</sub> = ${fmt(law.k_integral)} N/(m s); linear closed-loop poles ${poles} 1/s. ` +
+    `Sampled every ${fmt(d.sampleTime)} s; depth noise ${fmt(1e3 * values.noise_std)} mm; speed ${speed}; ` +
+    `thruster lag ${fmt(a.lag)} s, deadband ${fmt(a.deadband)} N. ` + (result.response === null ? "" : cycle === null
+    ? "No limit cycle." : `Limit cycle: period ${cycle.period.toFixed(0)} s, depth amplitude ` +
+      `${cycle.depth_amplitude.toFixed(3)} m, command amplitude ${cycle.command_amplitude.toFixed(2)} N.`);
+}
 
 function slidingSummary(result) {
   // rovlib.labs.readout.sliding_mode_summary
@@ -519,6 +534,7 @@ export function announcement(labName, result, vehicle, config) {
   const broken = clauses(result.violations, result.metrics, spec, vehicle);
   const verdict = broken.length ? `Fails: ${broken.map(c => c.sentence).join(", ")}.`
     : "Meets the specification.";
+  if (result.cycle) return `${verdict} Limit cycle, period ${result.cycle.period.toFixed(0)} s.`;
   return result.message ? `Unstable linear loop. ${verdict}` : verdict;
 }
 
@@ -539,6 +555,10 @@ function publicMetrics(result) {
       settling_ratio: p.settling_time === null ? null : p.settling_time / result.minimumTime,
       violations: result.plantViolations[k].slice()}));
     metrics.settling_ratio = metrics.plants.length ? metrics.plants[0].settling_ratio : null;
+  }
+  if (result.cycle !== undefined) {
+    // the real vehicle lab: the limit cycle (rovlib.limit_cycle), null when none appears
+    metrics.limit_cycle = result.cycle ? {...result.cycle} : null;
   }
   if (result.sliding !== undefined) {
     // the sliding mode lab: the SMC run's sliding variable and both runs' chattering (rovlib's lab.sliding)
@@ -645,8 +665,10 @@ export function mountLab(root, config, uPlot) {
     }
     const m = result.metrics;
     const settled = m.settling_time === null ? "not settled" : `settling ${m.settling_time.toFixed(1)} s`;
+    const hunting = result.cycle ? `; limit cycle of \u00b1${result.cycle.depth_amplitude.toFixed(3)} m, period ` +
+      `${result.cycle.period.toFixed(0)} s` : "";
     named(charts.depth, `Depth against the reference over ${tFinal} s, ${run}: overshoot ` +
-      `${fixed(m.overshoot_pct, 2)} %, ${settled}`);
+      `${fixed(m.overshoot_pct, 2)} %, ${settled}${hunting}`);
     named(charts.speed, `Vertical speed over ${tFinal} s, ${run}: peak ${decisive(m.peak_speed, vehicle.speed_max, 3)}` +
       ` m/s against ` +
       `the limit ${vehicle.speed_max} m/s`);

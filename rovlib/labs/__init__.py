@@ -19,10 +19,11 @@ The package's modules:
 
 from __future__ import annotations
 
-from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB
+from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, REAL_VEHICLE_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB
 from .widget import Lab
 
-__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab", "sliding_mode_lab"]
+__all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab", "sliding_mode_lab",
+           "real_vehicle_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:
@@ -158,3 +159,29 @@ def sliding_mode_lab(vehicle: str = "SIRI") -> Lab:
     Lab
     """
     return Lab(SLIDING_MODE_LAB, vehicle)
+
+
+# --- the real vehicle (chapter 10) --------------------------------------------------------------------------------
+
+def real_vehicle_lab(vehicle: str = "SIRI") -> Lab:
+    """One of the book's designs on a real vehicle: a sampled controller, a noisy depth sensor, an estimated speed
+    and a thruster with a lag and a deadband.
+
+    Controls: ``design`` (the book's FLC, PID, PP, LQR and chapter 10's pole placement with an integral pole at
+    -0.01 1/s, `rovlib.labs.settings.real_vehicle_designs`), ``sample_time`` (0.05 to 2 s), ``noise_std`` (0 to
+    5 cm), ``estimator`` (the speed the law reads: ``"measured"``, ``"difference"`` or ``"kalman"``, as
+    `rovlib.digital.simulate_estimated`), ``lag`` (0 to 1 s), ``deadband`` (0 to 3 N) and ``vehicle``. The run is
+    `rovlib.simulate` of an 8 m step for 1800 s with these parts; the figure draws it and, dashed, what the
+    controller read (depth, speed) and asked for (the command), and the readout marks a limit cycle
+    (`rovlib.limit_cycle`, noise-free runs) when one appears (``lab.estimated``).
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(REAL_VEHICLE_LAB, vehicle)

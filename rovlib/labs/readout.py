@@ -28,7 +28,8 @@ if TYPE_CHECKING:
     from .settings import LabDesign
 
 __all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
-           "design_summary", "plants_html", "two_dof_summary", "sliding_mode_summary"]
+           "design_summary", "plants_html", "two_dof_summary", "sliding_mode_summary",
+           "real_vehicle_summary"]
 
 PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 """Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
@@ -296,4 +297,33 @@ def sliding_mode_summary(design: LabDesign, sliding) -> str:
         parts.append(f"Sliding variable: in the layer |s| &le; &phi; first {reach}, "
                      f"{sliding.in_layer_pct:.0f} % of the time after 100 s. Thrust std after 100 s "
                      f"(chattering): {sliding.thrust_std[0]:.3f} N (SMC), {sliding.thrust_std[1]:.3f} N (2-DOF).")
+    return " ".join(parts)
+
+
+def real_vehicle_summary(design: LabDesign, estimated) -> str:
+    """The line the real vehicle lab adds: the run's sampling, sensor and thruster, and its limit cycle.
+
+    Parameters
+    ----------
+    design : LabDesign
+        The real vehicle lab's design (its one run).
+    estimated : EstimatedRun or None
+        The run's view and cycle (`rovlib.labs.settings.estimated_run`); None when the run failed.
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    run = design.runs[0]
+    sensor, actuator = run.sensor, run.actuator
+    speed = {"KalmanSpeed": "a Kalman estimate", "DifferenceSpeed": "a finite difference"}.get(
+        type(sensor).__name__, "measured")
+    parts = [f"Sampled every {run.sample_time:g} s; depth noise {1e3 * sensor.noise_std:g} mm; speed {speed}; "
+             f"thruster lag {actuator.lag:g} s, deadband {actuator.deadband:g} N."]
+    if estimated is not None:
+        cycle = estimated.cycle
+        parts.append("No limit cycle." if cycle is None else
+                     f"Limit cycle: period {cycle.period:.0f} s, depth amplitude {cycle.depth_amplitude:.3f} m, "
+                     f"command amplitude {cycle.command_amplitude:.2f} N.")
     return " ".join(parts)

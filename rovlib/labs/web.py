@@ -36,6 +36,7 @@ SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 
 _DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
 _DESIGNS["sliding_mode"] = "sliding_mode"  # chapter 11's lab
+_DESIGNS["real_vehicle"] = "real_vehicle"  # chapter 10's lab
 
 
 def _two_dof() -> dict:
@@ -49,8 +50,42 @@ def _two_dof() -> dict:
 # --- the sampled labs: the seeded noise and the sliding mode lab's rules --------------------------------------------
 
 def _noise_samples() -> int:
-    """Samples of the longest sampled run of a static lab: how much of the seeded noise sequence they read."""
-    return int(math.floor(settings.SMC_T_FINAL / settings.SMC_SAMPLE_TIME * (1.0 + 1e-12))) + 1
+    """Samples of the longest noisy sampled run of a static lab: how much of the seeded noise sequence they read."""
+    noise_free = min(o for o in _parameter_of("real_vehicle", "sample_time").options)
+    runs = ((settings.SMC_T_FINAL, settings.SMC_SAMPLE_TIME), (settings.RV_T_FINAL_NOISY, noise_free))
+    return max(int(math.floor(t / T * (1.0 + 1e-12))) + 1 for t, T in runs)
+
+
+def _parameter_of(lab: str, name: str) -> settings.Parameter:
+    return next(p for p in settings.LABS[lab].parameters if p.name == name)
+
+
+def _law_numbers(controller) -> dict:
+    law = controller.law
+    return {name: float(getattr(law, name)) for name in
+            ("constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup")}
+
+
+def _real_vehicle() -> dict:
+    """What the JavaScript real vehicle lab needs beyond its sliders: the run (`rovlib.labs.settings`'s RV_*), each
+    vehicle's designs as their laws' coefficients (`rovlib.labs.settings.real_vehicle_designs`: the book's designs
+    come from a tuning search, which the page does not repeat), and the Kalman gains of
+    `rovlib.digital.speed_filter` at each sample time and noise stop (tuned for at least 1 mm), keyed
+    ``"T|noise"``; the filter's A and B follow from T and the model's mass."""
+    from ..digital import speed_filter
+
+    designs = {v: {name: {**_law_numbers(c), "lam": c.lam} for name, c in settings.real_vehicle_designs(v).items()}
+               for v in VEHICLES}
+    gains = {}
+    for T in _parameter_of("real_vehicle", "sample_time").options:
+        for noise in _parameter_of("real_vehicle", "noise_std").options:
+            tuned = max(noise, 1e-3)
+            gains[f"{T:g}|{tuned:g}"] = speed_filter("SIRI", T, tuned).gain.tolist()
+    if settings.RV_SEED != settings.SMC_SEED:
+        raise ValueError("the sampled labs must share their noise's seed: the configuration holds one sequence")
+    return {"step": settings.RV_STEP, "t_final": settings.RV_T_FINAL, "t_final_noisy": settings.RV_T_FINAL_NOISY,
+            "cycle_since": settings.RV_CYCLE_SINCE, "cycle_min_amplitude": settings.RV_CYCLE_MIN_AMPLITUDE,
+            "designs": designs, "kalman_gains": gains}
 
 
 def _noise() -> dict:
@@ -145,6 +180,8 @@ def config() -> dict:
             entry["two_dof"] = _two_dof()
         if name == "sliding_mode":
             entry["sliding_mode"] = _sliding_mode()
+        if name == "real_vehicle":
+            entry["real_vehicle"] = _real_vehicle()
         labs[name] = entry
     return {
         "version": 1,

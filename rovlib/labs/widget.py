@@ -25,7 +25,7 @@ from ..tables import format_poles
 from . import readout
 from .controls import controls as make_controls
 from .render import Renderer, nice_up
-from .settings import closed_loop_poles, simulate_runs, sliding_summary
+from .settings import closed_loop_poles, estimated_run, simulate_runs, sliding_summary
 
 from ..laws import Controller
 
@@ -76,6 +76,8 @@ class Lab(widgets.VBox):
         The latest responses, one per plant of the design (empty when infeasible).
     plant_metrics : tuple of StepMetrics
         Their metrics, in the same order.
+    estimated : EstimatedRun or None
+        The real vehicle lab's view of the latest run (the speed the law read, a limit cycle); None in the others.
     sliding : SlidingSummary or None
         The sliding mode lab's sliding variable and thrust activity of the latest runs; None in the other labs.
     message : str
@@ -100,7 +102,7 @@ class Lab(widgets.VBox):
         self.metrics: StepMetrics | None = None
         self.responses: tuple[Response, ...] = ()
         self.plant_metrics: tuple[StepMetrics, ...] = ()
-        self.sliding = None
+        self.sliding = self.estimated = None
         self.message = ""
         self._renderer: Renderer | None = None
         super().__init__(children=[*self.controls.values(), self.image, self.readout])
@@ -127,7 +129,7 @@ class Lab(widgets.VBox):
         values = self.values
         self.design = self.controller = self.t_final = self.poles = self.response = self.metrics = None
         self.responses, self.plant_metrics = (), ()
-        self.sliding = None
+        self.sliding = self.estimated = None
         self.message = ""
         try:
             design = self.settings.design(**values)
@@ -155,12 +157,21 @@ class Lab(widgets.VBox):
         self.response, self.metrics = responses[0], metrics[0]
         if self.settings.readout == "sliding_mode":
             self.sliding = sliding_summary(self.controller, responses)
+        drawn = responses
+        if self.settings.readout == "real_vehicle":
+            # the run and the controller's view of it (depth and speed it read, the command), drawn as two runs
+            self.estimated = estimated_run(design.runs[0].sensor, responses[0])
+            drawn = (responses[0], self.estimated.estimate)
+            if self.estimated.cycle is not None:
+                cycle = self.estimated.cycle
+                self.message = (f"{self.message} Limit cycle: the depth hunts by ±{cycle.depth_amplitude:.3f} m "
+                                f"with a period of {cycle.period:.0f} s.").strip()
         if self._renderer is None:
-            self._renderer = Renderer(responses, self.settings.title, self.settings.legend or None)
+            self._renderer = Renderer(drawn, self.settings.title, self.settings.legend or None)
         # a shaped move's run length varies with every slider: its time axis ends at a round time instead, so
         # the axes (and the cached backgrounds) hold still
         t_axis = self.t_final if design.move is None else nice_up(self.t_final)
-        self.image.value = self._renderer.render(responses, t_axis)
+        self.image.value = self._renderer.render(drawn, t_axis)
         self._report(values, self.message)
 
     def _report(self, values: dict, message: str) -> None:
@@ -171,13 +182,17 @@ class Lab(widgets.VBox):
         summary = ""
         if self.controller is not None:
             classic = self.settings.classic(**values) if self.settings.classic else None
-            initial = float(self.controller.thrust_command(0.0, 0.0, 0.0, values["step"]))
+            step = values["step"] if "step" in values else self.design.step
+            initial = float(self.controller.thrust_command(0.0, 0.0, 0.0, step))
             summary = readout.design_summary(self.controller, self.poles, initial, classic)
+            if self.settings.readout == "real_vehicle":
+                summary += " " + readout.real_vehicle_summary(self.design, self.estimated)
         violations = self.specification.violations(self.metrics) if self.metrics is not None else []
         vehicle = self.controller.model if self.controller is not None else None
         limits = readout.specification_limits(self.specification, vehicle) if vehicle is not None else {}
         self.readout.value = readout.readout_html(
-            metrics=self.metrics, violations=violations, limits=limits, vehicle=vehicle, step=values["step"],
+            metrics=self.metrics, violations=violations, limits=limits, vehicle=vehicle,
+            step=values["step"] if "step" in values else (self.design.step if self.design else None),
             t_final=self.t_final, message=message, summary=summary)
 
     def _report_plants(self, message: str) -> None:
