@@ -303,6 +303,8 @@ def test_settings_are_consistent_data(lab):
             assert t_final in settings.RUN_LADDER and design.reference == design.step
         elif lab.readout == "sliding_mode":
             assert t_final == settings.SMC_T_FINAL and len(design.runs) == len(design.plants) == 2
+        elif lab.readout == "real_vehicle":
+            assert t_final == settings.RV_T_FINAL_NOISY and len(design.runs) == len(design.plants) == 1
         else:
             assert t_final == pytest.approx(design.move.duration + 40.0 / controller.lam, rel=1e-12)
 
@@ -571,3 +573,65 @@ def test_sliding_mode_lab_infeasible_settings_say_why_and_recover(name, value, m
     assert message in lab.readout.value
     lab.controls[name].value = lab.settings.defaults()[name]
     assert lab.message == "" and len(lab.plant_metrics) == 2
+
+
+# --- the real vehicle lab (chapter 10) ------------------------------------------------------------------------------
+
+def test_real_vehicle_lab_runs_simulate_estimated_and_simulate_thruster():
+    lab = labs.real_vehicle_lab()
+    pp = rl.book_designs(rl.SIRI)["PP"]
+    # the default: PP at 10 Hz, 2 cm of noise, the Kalman speed, an ideal thruster: rovlib.digital's estimated loop
+    expected = rl.digital.simulate_estimated(rl.SIRI, pp, 8.0, 200.0, sample_time=0.1, noise_std=0.02,
+                                             estimator="kalman", seed=1)
+    np.testing.assert_allclose(lab.response.z, expected.z, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(lab.estimated.estimate.z, expected.z_measured, rtol=1e-12, atol=1e-12)
+    # exact depth and speed through a lagging thruster with a deadband: rovlib.digital's thruster loop, 1800 s
+    for name, value in (("noise_std", 0.0), ("estimator", "measured"), ("lag", 0.5), ("deadband", 1.0)):
+        lab.controls[name].value = value
+    expected = rl.digital.simulate_thruster(rl.SIRI, pp, 8.0, 1800.0, sample_time=0.1, deadband=1.0, lag=0.5)
+    np.testing.assert_allclose(lab.response.z, expected.z, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(lab.response.u, expected.u, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(lab.estimated.estimate.w, lab.response.w)   # the speed is measured
+    assert lab.estimated.estimate.u == pytest.approx(np.clip(expected.u_cmd, -rl.SIRI.thrust_max,
+                                                             rl.SIRI.thrust_max))
+
+
+def test_real_vehicle_lab_difference_speed_is_the_backward_difference_of_the_measured_depth():
+    lab = labs.real_vehicle_lab()
+    lab.controls["estimator"].value = "difference"
+    view, run = lab.estimated.estimate, lab.response
+    np.testing.assert_allclose(view.z, run.z_measured, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(view.w[1:], np.diff(view.z) / 0.1, rtol=1e-9, atol=1e-12)
+    assert view.w[0] == 0.0
+    # the depth read is the depth plus rovlib's seeded noise
+    np.testing.assert_allclose(view.z - run.z, rl.Sensor(0.02, 1).depth_noise(len(run.t)), rtol=0, atol=1e-14)
+
+
+def test_real_vehicle_lab_marks_the_deadbands_limit_cycle_and_the_flcs_offset():
+    lab = labs.real_vehicle_lab()
+    for name, value in (("noise_std", 0.0), ("deadband", 1.0), ("lag", 0.5)):
+        lab.controls[name].value = value
+    lab.controls["design"].value = "PP, integral pole -0.01"
+    expected = rl.limit_cycle(lab.response, 600.0)
+    cycle = lab.estimated.cycle
+    assert cycle is not None and cycle.period == pytest.approx(expected.period) and cycle.cycles >= 1
+    assert "Limit cycle" in lab.message and "Limit cycle: period" in lab.readout.value
+    # the FLC alone has no integral: no cycle, but an offset of the order of deadband / k_error (chapter 10: the
+    # vehicle coasts on once its command is inside the deadband), far outside the specification's 1 cm
+    lab.controls["design"].value = "FLC"
+    flc = rl.book_designs(rl.SIRI)["FLC"]
+    assert lab.estimated.cycle is None and "No limit cycle" in lab.readout.value
+    offset = abs(8.0 - lab.response.z[-1])
+    assert 0.5 < offset / (1.0 / flc.law.k_error) < 1.5 and offset > 0.01
+    # with noise no cycle is measured (noise adds crossings of its own)
+    lab.controls["design"].value = "PP, integral pole -0.01"
+    lab.controls["noise_std"].value = 0.002
+    assert lab.estimated.cycle is None and lab.t_final == settings.RV_T_FINAL_NOISY
+
+
+def test_real_vehicle_design_refuses_bad_values_naming_the_parameter():
+    values = settings.REAL_VEHICLE_LAB.defaults()
+    with pytest.raises(ValueError, match="estimator must be"):
+        settings.REAL_VEHICLE_LAB.design(**{**values, "estimator": "psychic"})
+    with pytest.raises(ValueError, match="design must be one of"):
+        settings.REAL_VEHICLE_LAB.design(**{**values, "design": "PD"})

@@ -199,3 +199,18 @@ def test_sliding_mode_fixtures_are_current(config: dict) -> None:
     assert fixtures["config"]["noise"] == config["noise"]
     row = fixtures["sliding_mode"]["points"][0]
     assert row["values"] == settings.SLIDING_MODE_LAB.defaults()
+
+
+def test_real_vehicle_config_is_rovlibs(config: dict) -> None:
+    rule = config["labs"]["real_vehicle"]["real_vehicle"]
+    for vehicle in rl.VEHICLES:
+        for name, controller in settings.real_vehicle_designs(vehicle).items():
+            entry = rule["designs"][vehicle][name]
+            assert entry["k_error"] == controller.law.k_error and entry["lam"] == controller.lam
+    # the Kalman gain does not depend on the model's mass (A, G and C do not): one table serves every vehicle
+    for key, gain in rule["kalman_gains"].items():
+        T, noise = (float(x) for x in key.split("|"))
+        for vehicle in rl.VEHICLES:
+            np.testing.assert_allclose(rl.digital.speed_filter(vehicle, T, noise).gain, gain, rtol=1e-12)
+    assert rule["t_final_noisy"] / min(settings.REAL_VEHICLE_LAB.parameters[1].options) + 1 <= \
+        len(config["noise"]["unit"])

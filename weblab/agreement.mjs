@@ -91,3 +91,32 @@ console.log(`sliding mode lab vs rovlib over ${fixtures.sliding_mode.points.leng
   `peak speed ${smc.peak_speed.toExponential(1)} rel, peak thrust ${smc.peak_thrust.toExponential(1)} rel, thrust ` +
   `std ${smc.thrust_std.toExponential(1)} rel; verdict agrees ${smcAgree}/${smcRuns}; run in Node (two sampled ` +
   `runs) median ${smcTimes[smcTimes.length >> 1].toFixed(2)} ms, max ${smcTimes[smcTimes.length - 1].toFixed(2)} ms`);
+
+// --- the real vehicle lab (chapter 10) ---------------------------------------------------------------------------
+const rv = {overshoot_pct: 0, settling_time: 0, peak_speed: 0, peak_thrust: 0, period: 0};
+let rvRuns = 0, rvAgree = 0;
+const rvTimes = [];
+for (const row of fixtures.real_vehicle.points) {
+  const start = performance.now();
+  const result = runLab(fixtures.config, "real_vehicle", row.values);
+  rvTimes.push(performance.now() - start);
+  if (row.error) continue;
+  const m = result.metrics, py = row.metrics;
+  rvRuns++;
+  if ((result.violations.length === 0) === (row.violations.length === 0) && (result.cycle === null) ===
+    (row.cycle === null)) rvAgree++;
+  rv.overshoot_pct = Math.max(rv.overshoot_pct, Math.abs(m.overshoot_pct - py.overshoot_pct));
+  for (const key of ["peak_speed", "peak_thrust"]) rv[key] = Math.max(rv[key], Math.abs(m[key] - py[key]) / py[key]);
+  if (m.settling_time !== null && py.settling_time !== null) {
+    rv.settling_time = Math.max(rv.settling_time, Math.abs(m.settling_time - py.settling_time));
+  }
+  if (row.cycle && result.cycle) {
+    rv.period = Math.max(rv.period, Math.abs(result.cycle.period - row.cycle.period) / row.cycle.period);
+  }
+}
+rvTimes.sort((a, b) => a - b);
+console.log(`real vehicle lab vs rovlib over ${fixtures.real_vehicle.points.length} fixture points: |d overshoot| ` +
+  `${rv.overshoot_pct.toExponential(1)} pp, |d settling| ${rv.settling_time.toExponential(1)} s, peak speed ` +
+  `${rv.peak_speed.toExponential(1)} rel, peak thrust ${rv.peak_thrust.toExponential(1)} rel, limit-cycle period ` +
+  `${rv.period.toExponential(1)} rel; verdict and limit cycle agree ${rvAgree}/${rvRuns}; run in Node median ` +
+  `${rvTimes[rvTimes.length >> 1].toFixed(2)} ms, max ${rvTimes[rvTimes.length - 1].toFixed(2)} ms`);
