@@ -337,6 +337,7 @@ function summary(labName, values, result, vehicle, config) {
   const d = result.design, law = result.law;
   if (!d) return "";
   const poles = result.poles.map(formatPole).join(", ");
+  if (labName === "real_vehicle") return realVehicleSummary(values, result, poles);
   const gains = `outer-loop gains k<sub>p</sub> = ${fmt(d.gains.kp)} N/m, k<sub>d</sub> = ${fmt(d.gains.kd)} N s/m, ` +
     `k<sub>i</sub> = ${fmt(d.gains.ki)} N/(m s)`;
   if (labName === "flc") {
@@ -350,7 +351,6 @@ function summary(labName, values, result, vehicle, config) {
       `Linear closed-loop poles: ${poles} 1/s.`;
   }
   if (labName === "pole_placement") return `Poles ${d.placed.map(formatPole).join(", ")} 1/s; ${gains}.`;
-  if (labName === "real_vehicle") return realVehicleSummary(values, result, poles);
   return `Q = diag(${fmt(values.q_depth)}, ${fmt(values.q_speed)}, ${fmt(values.q_integral)}), ` +
     `R = ${fmt(values.R)}; LQR poles ${poles} 1/s; ${gains}.`;
 }

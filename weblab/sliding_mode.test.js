@@ -95,17 +95,24 @@ test("sliding mode lab: design, both runs' metrics and verdicts agree with rovli
     assert.ok(near(result.design.smc.k_integral, row.k_integral, 1e-12), where);
     assert.ok(near(result.design.smc.floor, row.gain, 1e-12), where);
     assert.ok(near(result.minimumTime, row.minimum_time, 1e-12), where);
+    // A loop that chatters (sampled beyond its boundary layer's stability limit, T > 2 phi m / K0 with the true
+    // mass: chapter 11's estimate) is a chaotic sequence of thrust switches: last-bit differences of the libm
+    // (tanh, atanh, log1p in the exact hold step) reorder its switches, and with them its overshoot (the peak falls in the chatter), saturated
+    // share and final sample. Its verdict, settling time and peaks agree as required; those three within 0.5
+    // points, 0.02 and its spread. Every other run agrees within the lab's tolerances.
+    const rule = config.labs.sliding_mode.sliding_mode, v = row.values;
+    const beyond = rule.sample_time > 2 * v.boundary_layer * v.mass_factor * config.vehicles[v.vehicle].mass / v.gain;
     row.metrics.forEach((expected, k) => {
-      const got = result.plantMetrics[k];
+      const got = result.plantMetrics[k], chaotic = k === 0 && beyond;
       if (expected.settling_time === null) assert.equal(got.settling_time, null, `${where} run ${k}`);
       else assert.ok(near(got.settling_time, expected.settling_time, 0.005, 0.05), `${where} run ${k}: t_s`);
-      assert.ok(Math.abs(got.overshoot_pct - expected.overshoot_pct) <= 0.02, `${where} run ${k}: overshoot`);
+      assert.ok(Math.abs(got.overshoot_pct - expected.overshoot_pct) <= (chaotic ? 0.5 : 0.02),
+        `${where} run ${k}: overshoot`);
       assert.ok(near(got.peak_speed, expected.peak_speed, 0.005), `${where} run ${k}: peak speed`);
       assert.ok(near(got.peak_thrust, expected.peak_thrust, 0.005), `${where} run ${k}: peak thrust`);
-      assert.ok(Math.abs(got.saturated_fraction - expected.saturated_fraction) <= 0.005, `${where} run ${k}`);
-      // the final error is the last sample's; a loop that chatters (sampled beyond its layer's stability limit,
-      // late thrust std > 1 N) is at a phase of its chatter that last-bit differences of the libm move
-      if (row.thrust_std[k] <= 1) {
+      assert.ok(Math.abs(got.saturated_fraction - expected.saturated_fraction) <= (chaotic ? 0.02 : 0.005),
+        `${where} run ${k}: saturated`);
+      if (!chaotic) {
         assert.ok(Math.abs(got.steady_state_error - expected.steady_state_error) <= 1e-4, `${where} run ${k}`);
       }
       assert.deepEqual(result.plantViolations[k].map(v => v.clause), row.violations[k].map(v => v.clause),
@@ -114,10 +121,13 @@ test("sliding mode lab: design, both runs' metrics and verdicts agree with rovli
     assert.equal(result.meets, row.violations.every(v => v.length === 0), where);
     if (row.reach_time === null) assert.equal(result.sliding.reachTime, null, where);
     else assert.ok(Math.abs(result.sliding.reachTime - row.reach_time) <= 0.11, `${where}: reach time`);
-    // the share of samples in the layer: within 1 percentage point (a chattering loop, as above, moves a few)
-    assert.ok(Math.abs(result.sliding.inLayerPct - row.in_layer_pct) <= 1, `${where}: in layer`);
-    row.thrust_std.forEach((x, k) => assert.ok(near(result.sliding.thrustStd[k], x, 0.005, 1e-6),
-      `${where}: thrust std ${k}`));
+    // the late statistics: within 0.5 percentage point and 0.5 %; of a loop that chatters (sampled beyond its
+    // layer's stability limit, as above) within 3 points and 3 %: its late samples are a chaotic sequence,
+    // which last-bit differences of the libm reorder (its step metrics above still agree as required)
+    const chatters = beyond;
+    assert.ok(Math.abs(result.sliding.inLayerPct - row.in_layer_pct) <= (chatters ? 3 : 0.5), `${where}: in layer`);
+    row.thrust_std.forEach((x, k) => assert.ok(near(result.sliding.thrustStd[k], x, k === 0 && chatters ? 0.03
+      : 0.005, 1e-6), `${where}: thrust std ${k}`));
   }
   assert.ok(feasible >= 15 && infeasible >= 3, `${feasible} feasible, ${infeasible} infeasible`);
 });

@@ -138,9 +138,9 @@ def two_dof_lab(vehicle: str = "SIRI") -> Lab:
 def sliding_mode_lab(vehicle: str = "SIRI") -> Lab:
     """Sliding mode control of chapter 11 against chapter 8's 2-DOF design, on a true plant with depth noise.
 
-    Controls: ``lam`` (the surface's slope, 0.05 to 2 1/s), ``gain`` (the switching gain at rest
-    ``K0 = D + eta m_max``, 1 to 40 N), ``boundary_layer`` (phi, 0.003 to 0.3 m/s, log), ``mass_spread`` and
-    ``drag_spread`` (the ranges ``1 -+ spread`` the SMC is designed for, 0 to 0.5), ``noise_std`` (depth noise,
+    Controls: ``mass_spread`` and ``drag_spread`` (the ranges ``1 -+ spread`` the SMC is designed for, 0 to 0.5),
+    ``lam`` (the surface's slope, 0.05 to 2 1/s), ``gain`` (the switching gain at rest ``K0 = D + eta m_max``,
+    1 to 40 N), ``boundary_layer`` (phi, 0.003 to 0.3 m/s, log), ``noise_std`` (depth noise,
     0 to 5 cm), ``mass_factor`` and ``drag_factor`` (the true plant over the model, 0.5 to 1.5 and 0.3 to 1.7) and
     ``vehicle``. The cruise speed follows `rovlib.smc.sliding_mode`'s rule (`rovlib.labs.settings.smc_controller`).
     Both runs are `rovlib.simulate` of an 8 m step over 200 s, sampled every 0.1 s with the same seeded noise on the

@@ -775,7 +775,7 @@ def simulate_runs(design: LabDesign) -> tuple:
                           sensor=run.sensor, actuator=run.actuator) for run in design.runs)
 
 
-def _sliding_mode_design(lam: float, gain: float, boundary_layer: float, mass_spread: float, drag_spread: float,
+def _sliding_mode_design(mass_spread: float, drag_spread: float, lam: float, gain: float, boundary_layer: float,
                          noise_std: float, mass_factor: float, drag_factor: float, vehicle: str) -> LabDesign:
     from ..parts import Sensor
     from ..references import step
@@ -807,21 +807,21 @@ def _sliding_mode_initial(vehicle: Vehicle) -> dict:
 
 SLIDING_MODE_LAB = LabSettings(
     name="sliding_mode", title="Sliding mode against 2-DOF on a true plant",
-    parameters=(Parameter("lam", "surface slope λ", 0.73, "1/s", low=0.05, high=2.0, step=0.01),
+    parameters=(Parameter("mass_spread", "designed mass range ±", 0.2, low=0.0, high=0.5, step=0.05),
+                Parameter("drag_spread", "designed drag range ±", 0.3, low=0.0, high=0.5, step=0.05),
+                Parameter("lam", "surface slope λ", 0.73, "1/s", low=0.05, high=2.0, step=0.01),
                 Parameter("gain", "switching gain at rest K₀", 10.5, "N", low=1.0, high=40.0, step=0.5),
                 Parameter("boundary_layer", "boundary layer φ", 0.03, "m/s", low=0.003, high=0.3, step=0.05,
                           log=True),
-                Parameter("mass_spread", "designed mass range ±", 0.2, low=0.0, high=0.5, step=0.05),
-                Parameter("drag_spread", "designed drag range ±", 0.3, low=0.0, high=0.5, step=0.05),
                 Parameter("noise_std", "depth noise σ", 0.02, "m", low=0.0, high=0.05, step=0.001),
                 Parameter("mass_factor", "true mass m over the model's", 1.0, low=0.5, high=1.5, step=0.05),
                 Parameter("drag_factor", "true drag c over the model's", 1.0, low=0.3, high=1.7, step=0.05),
                 VEHICLE),
     design=_sliding_mode_design, initial=_sliding_mode_initial, readout="sliding_mode",
     legend=("sliding mode", "2-DOF"))
-"""Sliding mode (chapter 11): the surface's slope, the switching gain at rest ``K0 = D + eta m_max``, the boundary
-layer, the mass and drag ranges the SMC is designed for (``1 -+ spread``), the depth noise, the true plant's mass
-and drag factors and the vehicle. Both runs, the SMC and the 2-DOF design of chapter 8 (`SMC_COMPARISON_MARGINS`,
+"""Sliding mode (chapter 11): the mass and drag ranges the SMC is designed for (``1 -+ spread``), the surface's
+slope, the switching gain at rest ``K0 = D + eta m_max`` and the boundary layer (what it is designed for, then its
+tuning), the depth noise, the true plant's mass and drag factors and the vehicle. Both runs, the SMC and the 2-DOF design of chapter 8 (`SMC_COMPARISON_MARGINS`,
 lambda = `rovlib.twodof.LAM`), are sampled every `SMC_SAMPLE_TIME` with the same seeded noise on the same plant."""
 
 LABS = {**LABS, SLIDING_MODE_LAB.name: SLIDING_MODE_LAB}

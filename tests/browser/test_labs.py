@@ -1,4 +1,4 @@
-"""The static labs of chapters 2-5 and 8 in headless Chromium: every control works, the numbers are rovlib's, and the pages
+"""The static labs of chapters 2-5, 8, 10 and 11 in headless Chromium: every control works, the numbers are rovlib's, and the pages
 fit a phone (their weight on a slow line: test_reader.py).
 
 Each chapter with a lab is loaded offline (requests to other hosts are blocked and recorded) from the built book,
@@ -27,6 +27,7 @@ CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-z
             "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr",
             "two_dof": "notebooks/08-two-degree-of-freedom"}
 CHAPTERS["sliding_mode"] = "notebooks/11-sliding-mode"  # chapter 11's lab (tests at the end of this file)
+CHAPTERS["real_vehicle"] = "notebooks/10-real-vehicle"  # chapter 10's lab (tests at the end of this file)
 
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
@@ -347,9 +348,13 @@ def test_sliding_mode_set_returns_rovlib_runs_at_random_settings(pages: dict[str
         assert page.locator("div.rov-lab[data-lab=sliding_mode]").evaluate("r => r.dataset.state") == "infeasible"
         return
     assert [run["label"] for run in got["plants"]] == ["sliding mode", "2-DOF"]
-    for run, m in zip(got["plants"], expected["metrics"]):
+    # sampled beyond the layer's stability limit (T > 2 phi m / K0, true mass) the SMC chatters chaotically, and
+    # last-bit differences of the libm move its overshoot by tenths of a point (weblab/sliding_mode.test.js)
+    beyond = 0.1 > 2 * values["boundary_layer"] * values["mass_factor"] * rl.get_vehicle(values["vehicle"]).mass / \
+        values["gain"]
+    for k, (run, m) in enumerate(zip(got["plants"], expected["metrics"])):
         assert run["meets"] == (not rl.PAPER_SPECIFICATION.violations(m)), (values, run, m)
-        assert abs(run["overshoot_pct"] - m.overshoot_pct) <= 0.02, (values, run, m)
+        assert abs(run["overshoot_pct"] - m.overshoot_pct) <= (0.5 if beyond and k == 0 else 0.02), (values, run, m)
         for key in ("peak_speed", "peak_thrust"):
             assert math.isclose(run[key], getattr(m, key), rel_tol=0.005), (key, values, run, m)
         assert (run["settling_time"] is None) == math.isnan(m.settling_time), (values, run, m)
@@ -358,8 +363,9 @@ def test_sliding_mode_set_returns_rovlib_runs_at_random_settings(pages: dict[str
     assert got["meets"] == all(run["meets"] for run in got["plants"])
     sliding = expected["sliding"]
     for k in range(2):
-        assert math.isclose(got["thrust_std"][k], sliding.thrust_std[k], rel_tol=0.005, abs_tol=1e-6)
-    assert abs(got["in_layer_pct"] - sliding.in_layer_pct) <= 1.0
+        assert math.isclose(got["thrust_std"][k], sliding.thrust_std[k], rel_tol=0.03 if beyond and k == 0 else 0.005,
+                            abs_tol=1e-6)
+    assert abs(got["in_layer_pct"] - sliding.in_layer_pct) <= (3.0 if beyond else 0.5)
     assert "chattering" in text and f"{sliding.thrust_std[1]:.3f} N (2-DOF)" in text
     assert not pages["sliding_mode"].errors, pages["sliding_mode"].errors
 
@@ -378,3 +384,64 @@ def test_sliding_mode_draws_the_sliding_variable_and_says_why_when_infeasible(pa
     assert bad["meets"] is False and "gain must exceed" in bad["message"]
     assert "gain must exceed" in root.locator(".rov-lab-overlay").inner_text()
     assert root.evaluate("r => r.rovLab.charts.sliding.data[1].length") == 0
+
+
+# --- the real vehicle lab (chapter 10) ------------------------------------------------------------------------------
+
+def _real_vehicle_points(count: int, seed: int) -> list[dict]:
+    """Seeded random settings of the real vehicle lab (a stop or option each, the lag and deadband uniform), the
+    default first, one noise-free hunting setting second."""
+    import numpy as np
+
+    lab = LABS["real_vehicle"]
+    rng = np.random.default_rng(seed)
+    points = [lab.defaults(), {**lab.defaults(), "design": "PP, integral pole -0.01", "noise_std": 0.0,
+                               "deadband": 1.0, "lag": 0.5}]
+    for k in range(count):
+        points.append({p.name: (p.options[int(rng.integers(len(p.options)))] if p.options
+                                else float(rng.uniform(p.low, p.high))) for p in lab.parameters})
+    return points
+
+
+@pytest.mark.parametrize("values", _real_vehicle_points(4, 20261219), ids=lambda v: f"{v['vehicle']}-{v['design']}")
+def test_real_vehicle_set_returns_rovlib_run_and_limit_cycle(pages: dict[str, Page], values: dict) -> None:
+    from rovlib.labs import settings
+
+    design = LABS["real_vehicle"].design(**values)
+    run = settings.simulate_runs(design)[0]
+    m = rl.step_metrics(run)
+    view = settings.estimated_run(design.runs[0].sensor, run)
+    page = pages["real_vehicle"].page
+    got = page.evaluate("v => document.querySelector('div.rov-lab[data-lab=real_vehicle]').rovLab.set(v)", values)
+    text = page.locator("div.rov-lab[data-lab=real_vehicle] .rov-lab-readout").inner_text()
+    assert got["meets"] == (not rl.PAPER_SPECIFICATION.violations(m)), (values, got, m)
+    assert abs(got["overshoot_pct"] - m.overshoot_pct) <= 0.02, (values, got, m)
+    assert abs(got["saturated_fraction"] - m.saturated_fraction) <= 0.005
+    for key in ("peak_speed", "peak_thrust"):
+        assert math.isclose(got[key], getattr(m, key), rel_tol=0.005), (key, values, got, m)
+    assert (got["settling_time"] is None) == math.isnan(m.settling_time)
+    if got["settling_time"] is not None:
+        assert math.isclose(got["settling_time"], m.settling_time, rel_tol=0.005, abs_tol=0.05)
+    assert got["t_final"] == design.t_final
+    if view.cycle is None:
+        assert got["limit_cycle"] is None and "No limit cycle" in text
+    else:
+        assert math.isclose(got["limit_cycle"]["period"], view.cycle.period, rel_tol=1e-6)
+        assert f"period {view.cycle.period:.0f} s" in text and "Limit cycle" in got["message"]
+    assert not pages["real_vehicle"].errors, pages["real_vehicle"].errors
+
+
+def test_real_vehicle_draws_what_the_controller_read_next_to_the_run(pages: dict[str, Page]) -> None:
+    page = pages["real_vehicle"].page
+    root = page.locator("div.rov-lab[data-lab=real_vehicle]")
+    root.evaluate("r => r.rovLab.set({design: 'PP', sample_time: 0.1, noise_std: 0.02, estimator: 'difference', "
+                  "lag: 0, deadband: 0, vehicle: 'SIRI'})")
+    labels = root.evaluate("r => r.rovLab.charts.speed.series.map(s => s.label)")
+    assert any("as the controller reads and asks" in label for label in labels), labels
+    # the dashed speed is the finite difference of the noisy depth: far rougher than the run's own speed
+    spread = root.evaluate("""r => {
+      const [run, view] = r.rovLab.result.responses, d = a => a.slice(1).map((x, i) => x - a[i]);
+      const rms = a => Math.sqrt(a.reduce((s, x) => s + x * x, 0) / a.length);
+      return [rms(d(run.w)), rms(d(view.w))];
+    }""")
+    assert spread[1] > 10 * spread[0], spread

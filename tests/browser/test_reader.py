@@ -221,9 +221,9 @@ def test_plots_are_legible_in_light_and_dark_mode(labs: dict[str, Page]) -> None
 def test_plot_names_state_their_run(labs: dict[str, Page], lab: str) -> None:
     page = labs[lab].page
     root = page.locator(f"div.rov-lab[data-lab={lab}]")
-    if lab == "sliding_mode":  # no step slider: the depth noise stands for the setting; a fourth panel, s
+    if lab in ("sliding_mode", "real_vehicle"):  # no step slider: the depth noise stands for the setting
         metrics = root.evaluate("r => r.rovLab.set({noise_std: 0.01})")
-        setting, panels = "depth noise \u03c3 = 0.01 m", 4
+        setting, panels = "depth noise \u03c3 = 0.01 m", 4 if lab == "sliding_mode" else 3
     else:
         step = 5.0 if lab != "two_dof" else 6.0
         metrics = root.evaluate("(r, step) => r.rovLab.set({step})", step)
