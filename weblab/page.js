@@ -156,6 +156,7 @@ function printable(root, charts) {
   // (the sliders are hidden by page.css's print rules), with a line saying where the live lab is.
   window.addEventListener("beforeprint", () => {
     for (const chart of charts) {
+      if (chart.rovTarget && chart.rovTarget.classList.contains("rov-lab-print-skip")) continue;
       const wrap = chart.root.querySelector(".u-wrap");
       const image = element("img", {class: "rov-lab-print-figure", alt: "", src: chart.ctx.canvas.toDataURL()});
       wrap.after(image);
@@ -455,7 +456,8 @@ function slidingSummary(result) {
 function slidingChart(uPlot, container, palette, width, view) {
   // the SMC run's sliding variable s = w - w_des against the boundary layer +-phi; the axis spans a few layers,
   // so the chattering inside the layer shows (the reaching phase runs off the axis)
-  const target = element("div", {class: "rov-lab-plot", role: "img", "aria-label": "Sliding variable: live plot"});
+  const target = element("div", {class: "rov-lab-plot rov-lab-print-skip", role: "img",
+    "aria-label": "Sliding variable: live plot"});
   container.append(target);
   const axis = label => ({label, stroke: ink, grid: {stroke: grid, width: 1}, ticks: {stroke: grid, width: 1},
     labelSize: 14});

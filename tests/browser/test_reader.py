@@ -488,16 +488,16 @@ def test_a_lab_prints_as_its_figure_on_one_page(browser: Any, base_url: str, lab
                   readout: r.querySelector('.rov-lab-readout').innerText};
         }""")
         assert not got["controls"] and got["sliders"] == 0 and got["canvases"] == 0, got
-        assert got["images"] == (4 if lab == "sliding_mode" else 3), got
+        assert got["images"] == 3, got   # the figure's three panels (the sliding variable's is left out)
         assert "live lab" in got["note"] and CHAPTERS[lab] in got["note"], got["note"]
         values = p.evaluate("() => document.querySelector('div.rov-lab').rovLab.values()")
         shown = f"{values['step']:g} m" if "step" in values else f"{values['noise_std']:g} m"
         assert shown in got["note"] and values["vehicle"] in got["note"], got["note"]
         assert got["breakInside"] == "avoid", got
         # A4 at 96 px per inch less Chromium's default 1 cm margins: 1047 px of height. A lab taller than that
-        # (the 2-DOF and sliding mode labs) may break only between its figure and its readout, each of which fits
-        # a page.
-        if lab not in ("two_dof", "sliding_mode"):
+        # (the 2-DOF, real vehicle and sliding mode labs) may break only between its figure and its readout, each
+        # of which fits a page.
+        if lab not in ("two_dof", "sliding_mode", "real_vehicle"):
             assert got["height"] <= 1047, f"{lab}: the printed lab is {got['height']:.0f} px high, more than a page"
         for rule, height in got["parts"]:
             assert rule == "avoid" and height <= 1047, (lab, got["parts"])
