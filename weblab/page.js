@@ -252,7 +252,11 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
   const [blue, vermillion] = palette.colors, green = palette.colors[2];
   const limitColor = () => (isDark() ? "#a3acb5" : palette.limit);
   const runs = labels ? [1, 0] : [0];
-  const runStyle = run => (run === 1 ? {stroke: green, dash: [6, 3]} : {stroke: blue});
+  // a dashed line costs the canvas far more on a noisy run (every sample a segment of the dash pattern): the
+  // sampled labs (noisy depth) draw their second run solid and thinner
+  const solid = !!(view.solidSecond);
+  const runStyle = run => (run === 1 ? (solid ? {stroke: green, width: 1} : {stroke: green, dash: [6, 3]})
+    : {stroke: blue});
   const runLabel = (prefix, plain, run) => (labels ? `${prefix}, ${labels[run]}` : plain);
   const limitDash = [5, 3], thrustDash = [6, 2, 1, 2], hidden = "rov-lab-nolegend";
   const axis = label => ({label, stroke: ink, grid: {stroke: grid, width: 1}, ticks: {stroke: grid, width: 1},
@@ -611,7 +615,8 @@ export function mountLab(root, config, uPlot) {
   const printNote = element("p", {class: "rov-lab-print-note"});
   root.append(heading, form, plots, readout, announcer, printNote);
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
-  const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1], s: [-1, 1]}, thrustMax: 1};
+  const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1], s: [-1, 1]}, thrustMax: 1,
+    solidSecond: lab.design === "sliding_mode" || lab.design === "real_vehicle"};
   const twoRuns = lab.design === "two_dof" || lab.design === "sliding_mode";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
   if (lab.design === "sliding_mode") charts.sliding = slidingChart(uPlot, plots, config.palette, width(), view);
