@@ -301,6 +301,10 @@ def test_settings_are_consistent_data(lab):
         assert controller.model.name == vehicle and design.plants[0] is controller.model
         if lab.readout == "step":
             assert t_final in settings.RUN_LADDER and design.reference == design.step
+        elif lab.readout == "sliding_mode":
+            assert t_final == settings.SMC_T_FINAL and len(design.runs) == len(design.plants) == 2
+        elif lab.readout == "real_vehicle":
+            assert t_final == settings.RV_T_FINAL_NOISY and len(design.runs) == len(design.plants) == 1
         else:
             assert t_final == pytest.approx(design.move.duration + 40.0 / controller.lam, rel=1e-12)
 
@@ -503,3 +507,131 @@ def test_every_label_fits_its_control(lab):
         assert text + 0.5 <= float(width.removesuffix("em")), f"{lab.name}: {name!r} label cut off"
         if isinstance(widget, (widgets.FloatSlider, widgets.FloatLogSlider, widgets.SelectionSlider)):
             assert float(widget.layout.width.removesuffix("em")) - float(width.removesuffix("em")) >= 20
+
+
+# --- the sliding mode lab (chapter 11) ------------------------------------------------------------------------------
+
+def test_sliding_mode_lab_at_the_designs_own_numbers_is_rovlibs_sliding_mode():
+    # at lambda and K0 of smc.sliding_mode's design, the lab's controller is that design
+    for vehicle in rl.VEHICLES.values():
+        design = rl.smc.sliding_mode(vehicle)
+        gain = design.disturbance_max + design.eta * design.mass_max
+        lab = settings.smc_controller(vehicle, design.lam, gain, design.boundary_layer, 0.2, 0.3)
+        for name in ("lam", "cruise_speed", "boundary_layer", "eta", "k_integral", "disturbance_max"):
+            assert getattr(lab, name) == pytest.approx(getattr(design, name), rel=1e-12), name
+        assert lab.mass_range == pytest.approx(design.mass_range) and lab.drag_range == pytest.approx(design.drag_range)
+
+
+def test_sliding_mode_lab_runs_both_designs_on_the_true_plant_with_the_same_noise():
+    lab = labs.sliding_mode_lab()
+    lab.controls["mass_factor"].value = 1.2
+    lab.controls["drag_factor"].value = 0.7
+    plant = rl.mismatched_plant(rl.SIRI, 1.2, 0.7)
+    smc = settings.smc_controller(rl.SIRI, 0.73, 10.5, 0.03, 0.2, 0.3)
+    # the SMC run is rl.smc.simulate_smc's, the comparison the 2-DOF lab's design at its default margins
+    expected = rl.smc.simulate_smc(plant, smc, 8.0, 200.0, sample_time=0.1, noise_std=0.02, seed=1)
+    np.testing.assert_allclose(lab.responses[0].z, expected.z, rtol=1e-12, atol=1e-12)
+    move = twodof.shaped_move(rl.SIRI, 8.0, 0.1, 0.1)
+    comparison = rl.simulate(plant, twodof.two_dof_controller(rl.SIRI), move.as_reference(), 200.0,
+                             sample_time=0.1, noise_std=0.02, seed=1)
+    np.testing.assert_allclose(lab.responses[1].z, comparison.z, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(lab.responses[0].z_measured - lab.responses[0].z,
+                               lab.responses[1].z_measured - lab.responses[1].z, rtol=0, atol=1e-14)
+    assert lab.passed == all(not lab.specification.violations(m) for m in lab.plant_metrics)
+
+
+def test_sliding_variable_is_the_speed_minus_the_capped_surface_speed():
+    lab = labs.sliding_mode_lab()
+    run, smc = lab.responses[0], lab.controller
+    v = smc.lam * (run.r - run.z_measured) + smc.k_integral * run.integral
+    w_des = np.clip(v, -smc.cruise_speed, smc.cruise_speed)
+    np.testing.assert_allclose(lab.sliding.s, run.w - w_des, rtol=0, atol=1e-12)
+    inside = np.abs(run.w - w_des) <= smc.boundary_layer
+    assert lab.sliding.reach_time == run.t[np.argmax(inside)]
+    late = run.t >= 100.0
+    assert lab.sliding.thrust_std[0] == pytest.approx(np.std(run.u[late]), rel=1e-12)
+    assert "Sliding variable" in lab.readout.value and "chattering" in lab.readout.value
+
+
+def test_sliding_mode_lab_chatters_with_a_thin_layer_and_noise_and_not_without_noise():
+    lab = labs.sliding_mode_lab()
+    lab.controls["noise_std"].value = 0.0
+    quiet = lab.sliding.thrust_std[0]
+    lab.controls["noise_std"].value = 0.02
+    noisy = lab.sliding.thrust_std[0]
+    lab.controls["boundary_layer"].value = 0.3
+    thick = lab.sliding.thrust_std[0]
+    assert quiet < 1e-3 < thick < noisy
+
+
+@pytest.mark.parametrize("name, value, message", [("gain", 5.0, "gain must exceed eta m_max"),
+                                                  ("boundary_layer", 0.3, "boundary_layer must be below")])
+def test_sliding_mode_lab_infeasible_settings_say_why_and_recover(name, value, message):
+    lab = labs.sliding_mode_lab("RRC")
+    lab.controls[name].value = value
+    assert lab.message.startswith("Infeasible setting") and message in lab.message and not lab.plant_metrics
+    assert message in lab.readout.value
+    lab.controls[name].value = lab.settings.defaults()[name]
+    assert lab.message == "" and len(lab.plant_metrics) == 2
+
+
+# --- the real vehicle lab (chapter 10) ------------------------------------------------------------------------------
+
+def test_real_vehicle_lab_runs_simulate_estimated_and_simulate_thruster():
+    lab = labs.real_vehicle_lab()
+    pp = rl.book_designs(rl.SIRI)["PP"]
+    # the default: PP at 10 Hz, 2 cm of noise, the Kalman speed, an ideal thruster: rovlib.digital's estimated loop
+    expected = rl.digital.simulate_estimated(rl.SIRI, pp, 8.0, 200.0, sample_time=0.1, noise_std=0.02,
+                                             estimator="kalman", seed=1)
+    np.testing.assert_allclose(lab.response.z, expected.z, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(lab.estimated.estimate.z, expected.z_measured, rtol=1e-12, atol=1e-12)
+    # exact depth and speed through a lagging thruster with a deadband: rovlib.digital's thruster loop, 1800 s
+    for name, value in (("noise_std", 0.0), ("estimator", "measured"), ("lag", 0.5), ("deadband", 1.0)):
+        lab.controls[name].value = value
+    expected = rl.digital.simulate_thruster(rl.SIRI, pp, 8.0, 1800.0, sample_time=0.1, deadband=1.0, lag=0.5)
+    np.testing.assert_allclose(lab.response.z, expected.z, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(lab.response.u, expected.u, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(lab.estimated.estimate.w, lab.response.w)   # the speed is measured
+    assert lab.estimated.estimate.u == pytest.approx(np.clip(expected.u_cmd, -rl.SIRI.thrust_max,
+                                                             rl.SIRI.thrust_max))
+
+
+def test_real_vehicle_lab_difference_speed_is_the_backward_difference_of_the_measured_depth():
+    lab = labs.real_vehicle_lab()
+    lab.controls["estimator"].value = "difference"
+    view, run = lab.estimated.estimate, lab.response
+    np.testing.assert_allclose(view.z, run.z_measured, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(view.w[1:], np.diff(view.z) / 0.1, rtol=1e-9, atol=1e-12)
+    assert view.w[0] == 0.0
+    # the depth read is the depth plus rovlib's seeded noise
+    np.testing.assert_allclose(view.z - run.z, rl.Sensor(0.02, 1).depth_noise(len(run.t)), rtol=0, atol=1e-14)
+
+
+def test_real_vehicle_lab_marks_the_deadbands_limit_cycle_and_the_flcs_offset():
+    lab = labs.real_vehicle_lab()
+    for name, value in (("noise_std", 0.0), ("deadband", 1.0), ("lag", 0.5)):
+        lab.controls[name].value = value
+    lab.controls["design"].value = "PP, integral pole -0.01"
+    expected = rl.limit_cycle(lab.response, 600.0)
+    cycle = lab.estimated.cycle
+    assert cycle is not None and cycle.period == pytest.approx(expected.period) and cycle.cycles >= 1
+    assert "Limit cycle" in lab.message and "Limit cycle: period" in lab.readout.value
+    # the FLC alone has no integral: no cycle, but an offset of the order of deadband / k_error (chapter 10: the
+    # vehicle coasts on once its command is inside the deadband), far outside the specification's 1 cm
+    lab.controls["design"].value = "FLC"
+    flc = rl.book_designs(rl.SIRI)["FLC"]
+    assert lab.estimated.cycle is None and "No limit cycle" in lab.readout.value
+    offset = abs(8.0 - lab.response.z[-1])
+    assert 0.5 < offset / (1.0 / flc.law.k_error) < 1.5 and offset > 0.01
+    # with noise no cycle is measured (noise adds crossings of its own)
+    lab.controls["design"].value = "PP, integral pole -0.01"
+    lab.controls["noise_std"].value = 0.002
+    assert lab.estimated.cycle is None and lab.t_final == settings.RV_T_FINAL_NOISY
+
+
+def test_real_vehicle_design_refuses_bad_values_naming_the_parameter():
+    values = settings.REAL_VEHICLE_LAB.defaults()
+    with pytest.raises(ValueError, match="estimator must be"):
+        settings.REAL_VEHICLE_LAB.design(**{**values, "estimator": "psychic"})
+    with pytest.raises(ValueError, match="design must be one of"):
+        settings.REAL_VEHICLE_LAB.design(**{**values, "design": "PD"})

@@ -41,10 +41,13 @@ if TYPE_CHECKING:
     from ..references import Reference
     from ..vehicles import Vehicle
 
-__all__ = ["Parameter", "LabDesign", "LabSettings", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER", "TIME_CONSTANTS",
+__all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER", "TIME_CONSTANTS",
            "TRAVEL_FACTOR", "MISMATCHES", "closed_loop_poles", "run_length", "step_design", "pair_poles",
            "weight_stops", "ziegler_nichols_pid", "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB",
-           "TWO_DOF_LAB", "LABS"]
+           "TWO_DOF_LAB", "LABS", "SMC_STEP", "SMC_T_FINAL", "SMC_SAMPLE_TIME", "SMC_SEED", "SMC_COMPARISON_MARGINS",
+           "SMC_LATE", "simulate_runs", "smc_controller", "sliding_variable", "SlidingSummary", "sliding_summary",
+           "SLIDING_MODE_LAB", "RV_STEP", "RV_T_FINAL", "RV_T_FINAL_NOISY", "RV_CYCLE_SINCE", "RV_SEED", "RV_CYCLE_MIN_AMPLITUDE",
+           "real_vehicle_designs", "kalman_sensor", "EstimatedRun", "estimated_run", "REAL_VEHICLE_LAB"]
 
 LAM = 0.1
 """FLC gain of the state-feedback labs, the paper's lambda [1/s]. Their closed-loop poles do not depend on it."""
@@ -134,6 +137,10 @@ class LabDesign:
         T_min of the nominal vehicle over the same distance [s] (2-DOF lab); None for a step lab.
     robust : bool
         Whether the reference is shaped for the nine `rovlib.mismatched_plants` (2-DOF lab).
+    runs : tuple of LabRun
+        The runs when they differ in more than the plant (controller, reference, sample time, sensor, actuator):
+        one `LabRun` per plant, in the order of `plants`. Empty: each plant runs `controller` on `reference` in
+        continuous time.
     """
 
     controller: Controller
@@ -145,6 +152,7 @@ class LabDesign:
     move: MinimumTimeMove | None = None
     minimum_time: float | None = None
     robust: bool = False
+    runs: tuple = ()
 
     def __iter__(self):
         return iter((self.controller, self.t_final))
@@ -153,6 +161,34 @@ class LabDesign:
     def step(self) -> float:
         """The depth change of the runs [m]."""
         return float(self.reference) if isinstance(self.reference, (int, float)) else self.reference.final_depth
+
+
+@dataclass(frozen=True)
+class LabRun:
+    """One run of a lab whose runs differ in more than the plant: what `rovlib.simulate` is called with.
+
+    Attributes
+    ----------
+    controller : Controller or SlidingMode
+        The controller of this run.
+    plant : Vehicle
+        The plant it runs on.
+    reference : Reference
+        Its reference.
+    sample_time : float or None
+        Sample time of a digital controller [s]; None for continuous time.
+    sensor : Sensor or None
+        What the law reads (`rovlib.Sensor`, ...); None for the exact sensor.
+    actuator : Thruster or None
+        The thruster; None for the ideal one.
+    """
+
+    controller: object
+    plant: Vehicle
+    reference: Reference
+    sample_time: float | None = None
+    sensor: object = None
+    actuator: object = None
 
 
 @dataclass(frozen=True)
@@ -572,3 +608,406 @@ nominal one and whether the move is shaped for all nine plants (`rovlib.twodof.s
 
 LABS = {lab.name: lab for lab in (FLC_LAB, PID_LAB, POLE_PLACEMENT_LAB, LQR_LAB, TWO_DOF_LAB)}
 """The labs by name."""
+
+
+# --- sliding mode (chapter 11): the SMC on a true plant, and the 2-DOF design on the same plant -------------------
+
+SMC_STEP = 8.0
+"""Step of the sliding mode lab [m], the chapter's."""
+
+SMC_T_FINAL = 200.0
+"""Run length of the sliding mode lab [s], the chapter's noise and sampling runs."""
+
+SMC_SAMPLE_TIME = 0.1
+"""Sample time of both runs of the sliding mode lab [s], as in the chapter's noise section: the depth noise is
+sampled, and the two runs see the same noise sequence."""
+
+SMC_SEED = 1
+"""Seed of the sliding mode lab's depth noise (`rovlib.Sensor`)."""
+
+SMC_COMPARISON_MARGINS = (0.1, 0.1)
+"""Thrust and speed margins of the 2-DOF comparison run: the 2-DOF lab's defaults."""
+
+
+def smc_controller(vehicle: Vehicle | str, lam: float, gain: float, boundary_layer: float, mass_spread: float,
+                   drag_spread: float):
+    """The lab's sliding mode controller: `rovlib.smc.sliding_mode`'s rules for the cruise speed, with the
+    reader's slope and gain.
+
+    The design's cruise speed follows from the speed limit, the boundary layer and the drag range; the slope is
+    `lam`, the integral gain ``integral_ratio lam**2`` (the design's rule) and the disturbance bound the part of
+    the switching gain at rest, ``K0 = D + eta m_max``, above ``eta m_max``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The model.
+    lam : float
+        Slope of the surface, > 0 [1/s].
+    gain : float
+        Switching gain at rest ``K0 = D + eta m_max`` [N], above ``eta m_max``.
+    boundary_layer : float
+        Boundary layer phi, > 0 [m/s].
+    mass_spread, drag_spread : float
+        Half-widths of the designed ranges as fractions of the model, in [0, 1): ranges ``1 -+ spread``.
+
+    Returns
+    -------
+    SlidingMode
+
+    Raises
+    ------
+    ValueError
+        If a value is out of range, the gain does not exceed ``eta m_max``, or the design has no room (its
+        message).
+    """
+    import inspect
+
+    from .. import smc
+
+    vehicle = get_vehicle(vehicle)
+    lam = positive("lam", lam, "1/s")
+    mass_spread = number("mass_spread", mass_spread, low=0.0, high=0.95)
+    drag_spread = number("drag_spread", drag_spread, low=0.0, high=0.95)
+    defaults = inspect.signature(smc.sliding_mode).parameters
+    eta, ratio = defaults["eta"].default, defaults["integral_ratio"].default
+    mass_range, drag_range = (1.0 - mass_spread, 1.0 + mass_spread), (1.0 - drag_spread, 1.0 + drag_spread)
+    floor = eta * vehicle.mass * mass_range[1]
+    gain = number("gain", gain, "N", low=0.0, high=1e6)
+    if gain <= floor:
+        raise ValueError(f"gain must exceed eta m_max = {floor:.3g} N (the reaching rate times the heaviest "
+                         f"mass); got {gain:g}")
+    design = smc.sliding_mode(vehicle, mass_range=mass_range, drag_range=drag_range, disturbance_max=gain - floor,
+                              boundary_layer=boundary_layer, eta=eta, integral_ratio=ratio)
+    return replace(design, lam=lam, k_integral=ratio * lam**2)
+
+
+def sliding_variable(controller, response) -> np.ndarray:
+    """The sliding variable ``s = w - w_des`` of a sliding mode run at its samples, from what the law read [m/s].
+
+    Parameters
+    ----------
+    controller : SlidingMode
+        The run's controller.
+    response : Response
+        Its run (`z_measured`, `w`, `integral`, `r`).
+
+    Returns
+    -------
+    ndarray
+    """
+    return np.array([controller.command(z, w, i, r)[1] for z, w, i, r in
+                     zip(response.z_measured.tolist(), response.w.tolist(), response.integral.tolist(),
+                         response.r.tolist())])
+
+
+SMC_LATE = 100.0
+"""Start of the window over which the sliding mode lab measures chattering [s] (`rovlib.late_spread`'s default)."""
+
+
+@dataclass(frozen=True)
+class SlidingSummary:
+    """The sliding variable of the lab's SMC run and the thrust activity of both runs.
+
+    Attributes
+    ----------
+    s : ndarray
+        Sliding variable of the SMC run at its samples [m/s] (`sliding_variable`).
+    reach_time : float
+        First sample time with ``|s| <= phi`` [s]; NaN if the run never reaches the layer.
+    in_layer_pct : float
+        Share of the samples from `SMC_LATE` on with ``|s| <= phi`` [%].
+    thrust_std : tuple of float
+        Standard deviation of the applied thrust from `SMC_LATE` on, per run [N] (`rovlib.late_spread`).
+    """
+
+    s: np.ndarray
+    reach_time: float
+    in_layer_pct: float
+    thrust_std: tuple
+
+
+def sliding_summary(controller, responses) -> SlidingSummary:
+    """The `SlidingSummary` of the sliding mode lab's runs (the SMC's first).
+
+    Parameters
+    ----------
+    controller : SlidingMode
+        The SMC of the first run.
+    responses : sequence of Response
+        The lab's runs, the SMC's first.
+
+    Returns
+    -------
+    SlidingSummary
+    """
+    from ..cycles import late_spread
+
+    first = responses[0]
+    s = sliding_variable(controller, first)
+    inside = np.abs(s) <= controller.boundary_layer
+    late = first.t >= SMC_LATE
+    reach = float(first.t[np.argmax(inside)]) if inside.any() else math.nan
+    return SlidingSummary(s, reach, float(100.0 * np.mean(inside[late])),
+                          tuple(late_spread(r, SMC_LATE).thrust_std for r in responses))
+
+
+def simulate_runs(design: LabDesign) -> tuple:
+    """`rovlib.simulate` of each of a design's `LabDesign.runs`, as the lab runs them.
+
+    Parameters
+    ----------
+    design : LabDesign
+        A design that lists its runs.
+
+    Returns
+    -------
+    tuple of Response
+
+    Raises
+    ------
+    ValueError
+        If a run fails (`rovlib.simulate`'s message).
+    """
+    from ..simulation import simulate
+
+    return tuple(simulate(run.plant, run.controller, run.reference, design.t_final, sample_time=run.sample_time,
+                          sensor=run.sensor, actuator=run.actuator) for run in design.runs)
+
+
+def _sliding_mode_design(mass_spread: float, drag_spread: float, lam: float, gain: float, boundary_layer: float,
+                         noise_std: float, mass_factor: float, drag_factor: float, vehicle: str) -> LabDesign:
+    from ..parts import Sensor
+    from ..references import step
+    from ..vehicles import mismatched_plant
+
+    vehicle = get_vehicle(vehicle)
+    controller = smc_controller(vehicle, lam, gain, boundary_layer, mass_spread, drag_spread)
+    plant = mismatched_plant(vehicle, mass_factor, drag_factor)
+    if plant.mass == vehicle.mass and plant.drag == vehicle.drag:
+        plant = vehicle  # the exact model: the nominal vehicle itself
+    sensor = Sensor(nonnegative("noise_std", noise_std, "m"), SMC_SEED)
+    move = twodof.shaped_move(vehicle, SMC_STEP, *SMC_COMPARISON_MARGINS)
+    comparison = twodof.two_dof_controller(vehicle, twodof.LAM)
+    runs = (LabRun(controller, plant, step(SMC_STEP), SMC_SAMPLE_TIME, sensor),
+            LabRun(comparison, plant, move.as_reference(), SMC_SAMPLE_TIME, sensor))
+    return LabDesign(controller, SMC_T_FINAL, SMC_STEP, (plant, plant), ("sliding mode", "2-DOF"), SMC_SAMPLE_TIME,
+                     move, minimum_time(vehicle, SMC_STEP).duration, False, runs)
+
+
+def _sliding_mode_initial(vehicle: Vehicle) -> dict:
+    """The slope and the gain at rest of `rovlib.smc.sliding_mode`'s design of the vehicle, on the sliders' steps
+    (the gain rounded up)."""
+    from .. import smc
+
+    design = smc.sliding_mode(vehicle)
+    return {"lam": round(design.lam, 2), "gain": math.ceil(2.0 * (design.disturbance_max + design.eta *
+                                                                  design.mass_max)) / 2.0}
+
+
+SLIDING_MODE_LAB = LabSettings(
+    name="sliding_mode", title="Sliding mode against 2-DOF on a true plant",
+    parameters=(Parameter("mass_spread", "designed mass range ±", 0.2, low=0.0, high=0.5, step=0.05),
+                Parameter("drag_spread", "designed drag range ±", 0.3, low=0.0, high=0.5, step=0.05),
+                Parameter("lam", "surface slope λ", 0.73, "1/s", low=0.05, high=2.0, step=0.01),
+                Parameter("gain", "switching gain at rest K₀", 10.5, "N", low=1.0, high=40.0, step=0.5),
+                Parameter("boundary_layer", "boundary layer φ", 0.03, "m/s", low=0.003, high=0.3, step=0.05,
+                          log=True),
+                Parameter("noise_std", "depth noise σ", 0.02, "m", low=0.0, high=0.05, step=0.001),
+                Parameter("mass_factor", "true mass m over the model's", 1.0, low=0.5, high=1.5, step=0.05),
+                Parameter("drag_factor", "true drag c over the model's", 1.0, low=0.3, high=1.7, step=0.05),
+                VEHICLE),
+    design=_sliding_mode_design, initial=_sliding_mode_initial, readout="sliding_mode",
+    legend=("sliding mode", "2-DOF"))
+"""Sliding mode (chapter 11): the mass and drag ranges the SMC is designed for (``1 -+ spread``), the surface's
+slope, the switching gain at rest ``K0 = D + eta m_max`` and the boundary layer (what it is designed for, then its
+tuning), the depth noise, the true plant's mass and drag factors and the vehicle. Both runs, the SMC and the 2-DOF design of chapter 8 (`SMC_COMPARISON_MARGINS`,
+lambda = `rovlib.twodof.LAM`), are sampled every `SMC_SAMPLE_TIME` with the same seeded noise on the same plant."""
+
+LABS = {**LABS, SLIDING_MODE_LAB.name: SLIDING_MODE_LAB}
+
+
+# --- the real vehicle (chapter 10): sampling, a noisy depth sensor, a speed estimate and a real thruster ------------
+
+RV_STEP = 8.0
+"""Step of the real vehicle lab [m]."""
+
+RV_T_FINAL = 1800.0
+"""Run length of the real vehicle lab with an exact depth [s]: long enough for a deadband's limit cycle of about ten
+minutes (chapter 10) to complete a whole period after `RV_CYCLE_SINCE`."""
+
+RV_T_FINAL_NOISY = 200.0
+"""Run length of the real vehicle lab with depth noise [s], as chapter 10's noise runs: a limit cycle is measured
+only without noise (noise adds crossings of its own, `rovlib.limit_cycle`), and the seeded noise the static lab
+reads is that of a 200 s run."""
+
+RV_CYCLE_SINCE = 600.0
+"""Start of the window in which the real vehicle lab looks for a limit cycle (`rovlib.limit_cycle`) [s]."""
+
+RV_CYCLE_MIN_AMPLITUDE = 0.005
+"""Smallest depth amplitude the real vehicle lab calls a limit cycle [m], half the specification's 1 cm."""
+
+RV_SEED = 1
+"""Seed of the real vehicle lab's depth noise (`rovlib.Sensor`); the sliding mode lab's."""
+
+RV_FAST_INTEGRAL = "PP, integral pole -0.01"
+"""The real vehicle lab's design that hunts in a deadband: chapter 10's pole placement with the book's two fast
+poles and an integral pole at -0.01 1/s."""
+
+
+@lru_cache(maxsize=8)
+def _real_vehicle_designs(vehicle: str) -> dict:
+    from ..designs import pole_placement as place
+    from ..tuning import book_designs
+
+    vehicle_ = get_vehicle(vehicle)
+    designs = dict(book_designs(vehicle_))
+    pp = designs["PP"]
+    fast = np.sort(closed_loop_transfer(vehicle_, pp.lam, pp.outer).poles().real)[:2]
+    designs[RV_FAST_INTEGRAL] = Controller(vehicle_, pp.lam, place(vehicle_, pp.lam, [*fast, -0.01]))
+    return designs
+
+
+def real_vehicle_designs(vehicle: Vehicle | str) -> dict:
+    """The designs the real vehicle lab offers: `rovlib.book_designs` and chapter 10's `RV_FAST_INTEGRAL`.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle.
+
+    Returns
+    -------
+    dict of str to Controller
+        Cached per vehicle (`rovlib.book_designs` tunes by search, several seconds per vehicle, once per process).
+    """
+    return _real_vehicle_designs(get_vehicle(vehicle).name)
+
+
+def kalman_sensor(controller: Controller, sample_time: float, noise_std: float, seed: int | None):
+    """The Kalman speed sensor of `rovlib.digital.simulate_estimated`'s ``"kalman"`` estimator.
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller (its model's mass, its law's drag).
+    sample_time : float
+        [s].
+    noise_std : float
+        Depth noise [m]; the filter is tuned for at least 1 mm.
+    seed : int or None
+        Seed of the noise.
+
+    Returns
+    -------
+    KalmanSpeed
+    """
+    from ..digital import speed_filter
+    from ..parts import KalmanSpeed
+
+    return KalmanSpeed(noise_std, seed, filter=speed_filter(controller.model, sample_time, max(noise_std, 1e-3)),
+                       drag=controller.law.c_hat)
+
+
+@dataclass(frozen=True)
+class EstimatedRun:
+    """What the real vehicle lab shows beyond the run: the controller's view of it and a limit cycle, if any.
+
+    Attributes
+    ----------
+    estimate : Response
+        The run as the law read and asked for it: `z` the depth it used, `w` the speed it used, `u` its command
+        clipped to the thrust limit (`u` of the run is what the thruster delivered).
+    cycle : MeasuredCycle or None
+        The limit cycle `rovlib.limit_cycle` measures from `RV_CYCLE_SINCE` on, when the run has no noise and it
+        completes a whole period of at least `RV_CYCLE_MIN_AMPLITUDE`; None otherwise.
+    """
+
+    estimate: object
+    cycle: object
+
+
+def estimated_run(sensor, response) -> EstimatedRun:
+    """Re-run the sensor's estimator over a sampled run to recover the speed the law used, and look for a cycle.
+
+    Parameters
+    ----------
+    sensor : Sensor
+        The run's sensor.
+    response : Response
+        A sampled run of `rovlib.simulate` with that sensor.
+
+    Returns
+    -------
+    EstimatedRun
+    """
+    from ..cycles import limit_cycle
+    from ..simulation import Response
+
+    n, umax = len(response.t), response.vehicle.thrust_max
+    noise = sensor.depth_noise(n)
+    estimate = sensor.estimator(response.sample_time)
+    z_used, w_used = np.empty(n), np.empty(n)
+    previous = 0.0
+    for k, (z, w, command) in enumerate(zip(response.z.tolist(), response.w.tolist(), response.u_cmd.tolist())):
+        depth = z + float(noise[k])
+        z_used[k], w_used[k] = (depth, w) if estimate is None else estimate(k, depth, w, previous)
+        previous = min(max(command, -umax), umax)
+    view = Response(t=response.t, z=z_used, w=w_used, u=np.clip(response.u_cmd, -umax, umax), u_cmd=response.u_cmd,
+                    r=response.r, z_measured=z_used, integral=response.integral, vehicle=response.vehicle,
+                    sample_time=response.sample_time, reference=response.reference)
+    cycle = None
+    if sensor.noise_std == 0.0:
+        try:
+            found = limit_cycle(response, RV_CYCLE_SINCE)
+        except ValueError:
+            found = None
+        if found is not None and found.depth_amplitude >= RV_CYCLE_MIN_AMPLITUDE:
+            cycle = found
+    return EstimatedRun(view, cycle)
+
+
+def _real_vehicle_design(design: str, sample_time: float, noise_std: float, estimator: str, lag: float,
+                         deadband: float, vehicle: str) -> LabDesign:
+    from ..parts import DifferenceSpeed, Sensor, Thruster
+    from ..references import step
+
+    vehicle = get_vehicle(vehicle)
+    designs = real_vehicle_designs(vehicle)
+    if design not in designs:
+        raise ValueError(f"design must be one of {list(designs)}; got {design!r}")
+    controller = designs[design]
+    sample_time = positive("sample_time", sample_time, "s")
+    noise_std = nonnegative("noise_std", noise_std, "m")
+    if estimator == "kalman":
+        sensor = kalman_sensor(controller, sample_time, noise_std, RV_SEED)
+    elif estimator == "difference":
+        sensor = DifferenceSpeed(noise_std, RV_SEED)
+    elif estimator == "measured":
+        sensor = Sensor(noise_std, RV_SEED)
+    else:
+        raise ValueError(f"estimator must be 'measured', 'difference' or 'kalman'; got {estimator!r}")
+    actuator = Thruster(deadband, lag)
+    run = LabRun(controller, vehicle, step(RV_STEP), sample_time, sensor, actuator)
+    t_final = RV_T_FINAL if noise_std == 0.0 else RV_T_FINAL_NOISY
+    return LabDesign(controller, t_final, RV_STEP, (vehicle,), (vehicle.name,), sample_time, runs=(run,))
+
+
+REAL_VEHICLE_LAB = LabSettings(
+    name="real_vehicle", title="The real vehicle: sampling, depth noise, speed estimate, thruster",
+    parameters=(Parameter("design", "design", "PP", options=("FLC", "PID", "PP", "LQR", RV_FAST_INTEGRAL)),
+                Parameter("sample_time", "sample time T", 0.1, "s", low=0.1, high=2.0,
+                          options=(0.1, 0.2, 0.5, 1.0, 2.0)),
+                Parameter("noise_std", "depth noise σ", 0.02, "m", low=0.0, high=0.05,
+                          options=(0.0, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05)),
+                Parameter("estimator", "speed the law reads", "kalman", options=("measured", "difference", "kalman")),
+                Parameter("lag", "thruster lag τ", 0.0, "s", low=0.0, high=1.0, step=0.05),
+                Parameter("deadband", "thruster deadband δ", 0.0, "N", low=0.0, high=3.0, step=0.1),
+                VEHICLE),
+    design=_real_vehicle_design, readout="real_vehicle", legend=("vehicle", "as the controller reads and asks"))
+"""The real vehicle (chapter 10): one of the book's designs (`real_vehicle_designs`) on its vehicle's 8 m step,
+sampled every `sample_time` with seeded depth noise, the speed measured, a finite difference or a Kalman estimate
+(`rovlib.digital.simulate_estimated`'s), through a thruster with a lag and a deadband (`rovlib.Thruster`), for
+`RV_T_FINAL` (`RV_T_FINAL_NOISY` with noise); a limit cycle is measured when one appears (`estimated_run`)."""
+
+LABS = {**LABS, REAL_VEHICLE_LAB.name: REAL_VEHICLE_LAB}

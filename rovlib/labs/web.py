@@ -17,9 +17,11 @@ from __future__ import annotations
 
 import inspect
 import json
+import math
 
-from .. import plotting, twodof
+from .. import plotting, smc, twodof
 from ..designs import ziegler_nichols
+from ..parts import Sensor
 from ..specification import PAPER_SPECIFICATION, Clause
 from ..vehicles import VEHICLES
 from . import settings
@@ -33,6 +35,8 @@ SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 """Tolerances of the JavaScript integrator: those of `rovlib.simulate`."""
 
 _DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
+_DESIGNS["sliding_mode"] = "sliding_mode"  # chapter 11's lab
+_DESIGNS["real_vehicle"] = "real_vehicle"  # chapter 10's lab
 
 
 def _two_dof() -> dict:
@@ -41,6 +45,66 @@ def _two_dof() -> dict:
     return {"integral_ratio": twodof.INTEGRAL_RATIO, "run_time_constants": twodof.RUN_TIME_CONSTANTS,
             "dt": settings.TWO_DOF_DT, "mass_factors": list(twodof.MASS_FACTORS),
             "drag_factors": list(twodof.DRAG_FACTORS)}
+
+
+# --- the sampled labs: the seeded noise and the sliding mode lab's rules --------------------------------------------
+
+def _noise_samples() -> int:
+    """Samples of the longest noisy sampled run of a static lab: how much of the seeded noise sequence they read."""
+    noise_free = min(o for o in _parameter_of("real_vehicle", "sample_time").options)
+    runs = ((settings.SMC_T_FINAL, settings.SMC_SAMPLE_TIME), (settings.RV_T_FINAL_NOISY, noise_free))
+    return max(int(math.floor(t / T * (1.0 + 1e-12))) + 1 for t, T in runs)
+
+
+def _parameter_of(lab: str, name: str) -> settings.Parameter:
+    return next(p for p in settings.LABS[lab].parameters if p.name == name)
+
+
+def _law_numbers(controller) -> dict:
+    law = controller.law
+    return {name: float(getattr(law, name)) for name in
+            ("constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup")}
+
+
+def _real_vehicle() -> dict:
+    """What the JavaScript real vehicle lab needs beyond its sliders: the run (`rovlib.labs.settings`'s RV_*), each
+    vehicle's designs as their laws' coefficients (`rovlib.labs.settings.real_vehicle_designs`: the book's designs
+    come from a tuning search, which the page does not repeat), and the Kalman gains of
+    `rovlib.digital.speed_filter` at each sample time and noise stop (tuned for at least 1 mm), keyed
+    ``"T|noise"``; the filter's A and B follow from T and the model's mass."""
+    from ..digital import speed_filter
+
+    designs = {v: {name: {**_law_numbers(c), "lam": c.lam} for name, c in settings.real_vehicle_designs(v).items()}
+               for v in VEHICLES}
+    gains = {}
+    for T in _parameter_of("real_vehicle", "sample_time").options:
+        for noise in _parameter_of("real_vehicle", "noise_std").options:
+            tuned = max(noise, 1e-3)
+            gains[f"{T:g}|{tuned:g}"] = speed_filter("SIRI", T, tuned).gain.tolist()
+    if settings.RV_SEED != settings.SMC_SEED:
+        raise ValueError("the sampled labs must share their noise's seed: the configuration holds one sequence")
+    return {"step": settings.RV_STEP, "t_final": settings.RV_T_FINAL, "t_final_noisy": settings.RV_T_FINAL_NOISY,
+            "cycle_since": settings.RV_CYCLE_SINCE, "cycle_min_amplitude": settings.RV_CYCLE_MIN_AMPLITUDE,
+            "designs": designs, "kalman_gains": gains}
+
+
+def _noise() -> dict:
+    """The depth noise the sampled labs add, as `rovlib.Sensor` draws it: ``seed`` and ``unit``, the first samples of
+    ``numpy.random.default_rng(seed).normal(0, 1, n)``. `rovlib.Sensor(noise_std, seed)` draws
+    ``normal(0, noise_std, n)``, which is ``noise_std`` times these, bit for bit, and a shorter run reads a
+    prefix of them."""
+    return {"seed": settings.SMC_SEED, "unit": Sensor(1.0, settings.SMC_SEED).depth_noise(_noise_samples()).tolist()}
+
+
+def _sliding_mode() -> dict:
+    """What the JavaScript sliding mode lab needs beyond its sliders: the run (`rovlib.labs.settings`'s SMC_*),
+    the SMC design's eta and integral ratio (`rovlib.smc.sliding_mode`'s defaults), and the 2-DOF comparison's
+    margins, lambda and integral ratio (`rovlib.twodof`)."""
+    defaults = inspect.signature(smc.sliding_mode).parameters
+    return {"step": settings.SMC_STEP, "t_final": settings.SMC_T_FINAL, "sample_time": settings.SMC_SAMPLE_TIME,
+            "late": settings.SMC_LATE, "eta": defaults["eta"].default,
+            "integral_ratio": defaults["integral_ratio"].default, "margins": list(settings.SMC_COMPARISON_MARGINS),
+            "lam_2dof": twodof.LAM, "integral_ratio_2dof": twodof.INTEGRAL_RATIO}
 
 
 def _parameter(parameter: settings.Parameter) -> dict:
@@ -99,7 +163,9 @@ def config() -> dict:
         ``log``, ``stops``, ``choice`` or ``toggle``, with low, high, step or options), with the defaults of
         the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle; the 2-DOF lab adds
         ``legend`` (the names of its two runs in the plots) and ``two_dof`` (integral_ratio, run_time_constants,
-        dt [s], mass_factors, drag_factors).
+        dt [s], mass_factors, drag_factors), the sliding mode lab ``legend`` and ``sliding_mode`` (step [m],
+        t_final, sample_time, late [s], eta [m/s^2], integral_ratio, margins, lam_2dof [1/s], integral_ratio_2dof);
+        and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs scale by their noise_std).
     """
     spec = PAPER_SPECIFICATION
     labs = {}
@@ -112,6 +178,10 @@ def config() -> dict:
             entry["legend"] = list(lab.legend)
         if name == "two_dof":
             entry["two_dof"] = _two_dof()
+        if name == "sliding_mode":
+            entry["sliding_mode"] = _sliding_mode()
+        if name == "real_vehicle":
+            entry["real_vehicle"] = _real_vehicle()
         labs[name] = entry
     return {
         "version": 1,
@@ -129,6 +199,7 @@ def config() -> dict:
         "palette": {"colors": list(plotting.COLORS), "limit": plotting.LIMIT["color"],
                     "saturation": plotting.SATURATION["color"], "saturation_alpha": plotting.SATURATION["alpha"]},
         "labs": labs,
+        "noise": _noise(),
     }
 
 
