@@ -503,3 +503,90 @@ def test_every_label_fits_its_control(lab):
         assert text + 0.5 <= float(width.removesuffix("em")), f"{lab.name}: {name!r} label cut off"
         if isinstance(widget, (widgets.FloatSlider, widgets.FloatLogSlider, widgets.SelectionSlider)):
             assert float(widget.layout.width.removesuffix("em")) - float(width.removesuffix("em")) >= 20
+
+
+# --- the minimum-time lab -----------------------------------------------------------------------------------------
+
+def _arcs_oracle(vehicle, distance, thrust, speed):
+    """Duration, arcs and peak speed of the minimum-time move from chapter 7's closed form, written out here: with
+    v = sqrt(thrust / c) and k = c v / m, d_up(w) = -(m/2c) log(1 - w^2/v^2), d_down(w) = (m/2c) log(1 + w^2/v^2);
+    a cruise at `speed` if both arcs fit, else bang-bang at w_p = v sqrt(tanh(c D / m))."""
+    m, c = vehicle.mass, vehicle.drag
+    v = math.sqrt(thrust / c)
+    k = c * v / m
+    d_up = lambda w: -m / (2 * c) * math.log(1 - w**2 / v**2)          # noqa: E731
+    d_down = lambda w: m / (2 * c) * math.log(1 + w**2 / v**2)         # noqa: E731
+    if speed < v and d_up(speed) + d_down(speed) <= distance:
+        peak, cruise = speed, (distance - d_up(speed) - d_down(speed)) / speed
+    else:
+        peak, cruise = v * math.sqrt(math.tanh(c * distance / m)), 0.0
+    accelerate, brake = math.atanh(peak / v) / k, math.atan(peak / v) / k
+    return accelerate, cruise, brake, peak
+
+
+@pytest.mark.parametrize("values", [
+    {},
+    {"thrust_fraction": 0.3, "speed_fraction": 0.99, "distance": 20.0, "vehicle": "RRC"},
+    {"thrust_fraction": 0.99, "speed_fraction": 0.5, "distance": 2.0, "vehicle": "NEROV"},
+    {"thrust_fraction": 0.6, "speed_fraction": 0.2, "distance": 0.5, "vehicle": "SIRI"},
+], ids=["default", "rrc-weak-thrust", "nerov-short", "siri-slow"])
+def test_minimum_time_lab_shows_the_closed_form_move_and_follows_it(values):
+    lab = labs.minimum_time_lab()
+    for name, value in values.items():
+        lab.controls[name].value = value
+    v = lab.values
+    vehicle = rl.get_vehicle(v["vehicle"])
+    thrust, speed = v["thrust_fraction"] * vehicle.thrust_max, v["speed_fraction"] * vehicle.speed_max
+    accelerate, cruise, brake, peak = _arcs_oracle(vehicle, v["distance"], thrust, speed)
+    move = lab.design.move
+    assert move.phase_times == pytest.approx((accelerate, cruise, brake), rel=1e-9, abs=1e-9)
+    assert move.kind == ("bang-cruise-bang" if cruise > 0 else "bang-bang")
+    assert move.switch_times == pytest.approx(sorted({accelerate, accelerate + cruise}), rel=1e-9)
+    full = _arcs_oracle(vehicle, v["distance"], vehicle.thrust_max, vehicle.speed_max)
+    assert lab.design.minimum_time == pytest.approx(sum(full[:3]), rel=1e-9)
+    # the 2-DOF feedback on the exact model follows the move: its depth, peak speed and thrust are the move's
+    run = lab.response
+    z_move, _, _ = move.sample(run.t)
+    assert np.max(np.abs(run.z - z_move)) < 1e-6 * v["distance"]
+    assert lab.metrics.peak_speed == pytest.approx(peak, rel=1e-6)
+    assert lab.metrics.peak_thrust == pytest.approx(thrust, rel=1e-6)
+    assert lab.metrics.saturated_fraction == 0.0 and lab.passed
+    # it settles where the move enters the 2 % band
+    assert move.sample(lab.metrics.settling_time)[0] == pytest.approx(0.98 * v["distance"], rel=1e-5)
+    html = lab.readout.value
+    assert f"{lab.metrics.settling_time / lab.design.minimum_time:.3f}" in html
+    assert f"T<sub>min</sub> = {sum(full[:3]):.2f} s" in html and f"T = {move.duration:.2f} s" in html
+    assert ", ".join(f"{t:.2f}" for t in move.switch_times) + " s" in html and move.kind in html
+
+
+def test_minimum_time_lab_every_control_over_its_range_gives_numbers():
+    lab = labs.minimum_time_lab("NEROV")
+    for name, widget in lab.controls.items():
+        default = widget.value
+        for value in _values(widget):
+            widget.value = value
+            assert lab.message == "" and len(lab.plant_metrics) == 1, (name, value, lab.message)
+            html = lab.readout.value
+            assert "nan" not in html.lower() and "inf" not in html
+            assert lab.passed == (not rl.PAPER_SPECIFICATION.violations(lab.metrics))
+        widget.value = default
+
+
+@pytest.mark.parametrize("bad, message", [({"thrust_fraction": 1.0}, "thrust_fraction"),
+                                          ({"thrust_fraction": 0.0}, "thrust_fraction"),
+                                          ({"speed_fraction": float("nan")}, "speed_fraction"),
+                                          ({"distance": 0.0}, "distance"), ({"vehicle": "ALVIN"}, "vehicle")])
+def test_minimum_time_design_refuses_bad_values_naming_the_parameter(bad, message):
+    with pytest.raises(ValueError, match=message):
+        settings.MINIMUM_TIME_LAB.design(**{**settings.MINIMUM_TIME_LAB.defaults(), **bad})
+
+
+def test_minimum_time_controls_follow_the_settings():
+    lab = labs.minimum_time_lab("RRC")
+    assert list(lab.controls) == [p.name for p in settings.MINIMUM_TIME_LAB.parameters]
+    for p in settings.MINIMUM_TIME_LAB.parameters_for("RRC"):
+        control = lab.controls[p.name]
+        assert control.description == p.description
+        if isinstance(control, widgets.FloatSlider):
+            assert (control.min, control.max, control.step, control.value) == (p.low, p.high, p.step, p.default)
+    assert lab.controls["vehicle"].value == "RRC" and lab.design.plants == (rl.RRC,)

@@ -167,3 +167,40 @@ def test_two_dof_fixtures_are_current() -> None:
         if case["brake"] is None:
             assert rl.minimum_time(case["vehicle"], case["distance"]).duration == pytest.approx(case["duration"],
                                                                                                 rel=1e-12)
+
+
+# --- the minimum-time lab -----------------------------------------------------------------------------------------
+
+def test_minimum_time_config_is_rovlibs(config: dict) -> None:
+    from rovlib import twodof
+
+    entry = config["labs"]["minimum_time"]
+    assert entry["design"] == "minimum_time" and "legend" not in entry
+    assert entry["minimum_time"] == {"lam": twodof.LAM, "integral_ratio": twodof.INTEGRAL_RATIO,
+                                     "run_time_constants": twodof.RUN_TIME_CONSTANTS, "dt": settings.TWO_DOF_DT,
+                                     "max_fraction": settings.MAX_FRACTION}
+    assert [p["name"] for p in entry["parameters"]] == ["thrust_fraction", "speed_fraction", "distance", "vehicle"]
+    assert all(p["high"] == settings.MAX_FRACTION for p in entry["parameters"][:2])
+    design = settings.MINIMUM_TIME_LAB.design(**settings.MINIMUM_TIME_LAB.defaults())
+    assert entry["label"] == design.labels[0]
+    # the rule the JavaScript applies gives rovlib's law
+    ki = entry["minimum_time"]["integral_ratio"] * rl.SIRI.mass * entry["minimum_time"]["lam"] ** 3
+    assert design.controller.law.k_integral == pytest.approx(ki, rel=1e-12)
+
+
+def test_minimum_time_fixtures_are_current() -> None:
+    """The minimum-time fixture points are today's rovlib: the lab's design simulated on the nominal plant."""
+    rows = json.loads(FIXTURES.read_text(encoding="utf-8"))["minimum_time"]
+    for row in [r for r in rows if "metrics" in r][:3]:
+        design = settings.MINIMUM_TIME_LAB.design(**row["values"])
+        assert design.t_final == pytest.approx(row["t_final"], rel=1e-12)
+        assert list(design.move.switch_times) == pytest.approx(row["move"]["switch_times"], rel=1e-12)
+        m = rl.step_metrics(rl.simulate(design.plants[0], design.controller, design.reference, design.t_final,
+                                        dt=design.dt))
+        for key, value in row["metrics"].items():
+            now = getattr(m, key)
+            assert (math.isnan(now) and value is None) or metric_close(now, value), (key, now, value)
+    for row in [r for r in rows if "infeasible" in r]:
+        with pytest.raises(ValueError) as err:
+            settings.MINIMUM_TIME_LAB.design(**row["values"])
+        assert str(err.value) == row["infeasible"]

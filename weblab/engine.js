@@ -480,6 +480,7 @@ export function runLab(config, labName, values) {
   const vehicle = config.vehicles[values.vehicle];
   if (!vehicle) throw new RangeError(`vehicle must be one of ${Object.keys(config.vehicles).join(", ")}`);
   if (lab.design === "two_dof") return runTwoDof(config, lab, values);
+  if (lab.design === "minimum_time") return runMinimumTime(config, lab, values);
   let design;
   try {
     design = DESIGNS[lab.design](values, vehicle, lab, config);
@@ -729,4 +730,54 @@ export function runTwoDof(config, lab, values) {
   return {design, law, poles, tFinal, response: responses[0], metrics: plantMetrics[0], responses, plantMetrics,
     plantViolations, violations: plantViolations[0], meets: plantViolations.every(v => v.length === 0),
     message: "", move, minimumTime: minimum, labels, plants: runs};
+}
+
+// --- the minimum-time lab: the move within fractions of the limits, tracked by the 2-DOF feedback ----------------
+// rovlib.labs.settings.MINIMUM_TIME_LAB: the move is shapedMove with margins 1 - fraction on the nominal plant alone;
+// the feedback is the 2-DOF design's (FLC at config.labs.minimum_time.minimum_time.lam, integral ki = ratio m lam^3).
+
+function checkFraction(name, value, high) {
+  if (!(Number.isFinite(value) && value > 0 && value <= high)) {
+    throw new RangeError(`${name} must be a finite number in (0, ${high}] (fraction of the limit); got ${value}`);
+  }
+  return value;
+}
+
+/** The minimum-time lab at `values` {thrust_fraction, speed_fraction, distance, vehicle}: the move, its switch
+ *  times, the vehicle's T_min at its full limits, and the 2-DOF feedback's run on the nominal plant, measured and
+ *  judged. Returns runTwoDof's fields (one plant) with switchTimes; an infeasible setting gives a message. */
+export function runMinimumTime(config, lab, values) {
+  const vehicle = config.vehicles[values.vehicle], rule = lab.minimum_time;
+  const empty = message => ({design: null, law: null, poles: null, tFinal: null, response: null, metrics: null,
+    responses: [], plantMetrics: [], plantViolations: [], violations: [], meets: false, message,
+    switchTimes: null});
+  let move, minimum;
+  try {
+    checkFraction("thrust_fraction", values.thrust_fraction, rule.max_fraction);
+    checkFraction("speed_fraction", values.speed_fraction, rule.max_fraction);
+    move = shapedMove(vehicle, values.distance, 1 - values.thrust_fraction, 1 - values.speed_fraction);
+    minimum = minimumTime(vehicle, values.distance).duration;
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return empty(`Infeasible setting: ${err.message}.`);
+  }
+  const gains = {kp: 0, kd: 0, ki: rule.integral_ratio * vehicle.mass * rule.lam ** 3};
+  const law = lawCoefficients(vehicle, rule.lam, gains);
+  const poles = polynomialRoots(closedLoopPolynomial(law));
+  const tFinal = move.duration + rule.run_time_constants / rule.lam;
+  const labels = [lab.label];
+  let response;
+  try {
+    response = simulateMove(vehicle, law, move, tFinal, rule.dt, config.solver);
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return {...empty(`Simulation failed: ${err.message}`), law, poles, tFinal};
+  }
+  const metrics = stepMetrics(measured(config, response), vehicle, config.specification.band);
+  const unmet = violations(config.specification, metrics, vehicle);
+  const switchTimes = moveBreaks(move).slice(1, -1);
+  const design = {lam: rule.lam, gains, move, minimumTime: minimum, plants: [vehicle], labels, switchTimes};
+  return {design, law, poles, tFinal, response, metrics, responses: [response], plantMetrics: [metrics],
+    plantViolations: [unmet], violations: unmet, meets: unmet.length === 0, message: "", move, minimumTime: minimum,
+    labels, plants: [vehicle], switchTimes};
 }

@@ -19,7 +19,9 @@ What it holds:
 * ``two_dof``: the 2-DOF lab at 24 points (its shaped move's arcs, T_min, the law, run length, and each plant's
   metrics and verdict from `rovlib.simulate` of `rovlib.twodof.two_dof_design`'s controller and reference), two
   traces, and ``minimum_time``: `rovlib.minimum_time` (with and without a brake model) over the vehicles and
-  distances, bang-bang and bang-cruise-bang.
+  distances, bang-bang and bang-cruise-bang;
+* ``minimum_time``: the minimum-time lab at 24 feasible points and 3 infeasible ones (its move's arcs and switch
+  times, the vehicle's T_min, the law, the run length, the run's metrics and verdict), from rovlib.
 """
 
 from __future__ import annotations
@@ -236,6 +238,38 @@ def minimum_time_cases() -> list[dict]:
     return cases
 
 
+# --- the minimum-time lab -----------------------------------------------------------------------------------------
+
+def minimum_time_points() -> list[dict]:
+    """The minimum-time lab at 24 points (its own seed): rovlib's move (arcs, switch times), the vehicle's T_min, the
+    law, the run length, and the metrics and verdict of `rovlib.simulate` of the design on the nominal plant; plus
+    infeasible settings with rovlib's message."""
+    lab = LABS["minimum_time"]
+    rng = np.random.default_rng(7070)
+    default = lab.defaults()
+    special = [default, {**default, "thrust_fraction": 0.99, "speed_fraction": 0.99},
+               {**default, "thrust_fraction": 0.1, "speed_fraction": 0.99, "distance": 20.0, "vehicle": "RRC"},
+               {**default, "distance": 0.5, "vehicle": "NEROV"}, {**default, "speed_fraction": 0.1},
+               {**default, "thrust_fraction": 1.0}, {**default, "speed_fraction": 0.0}, {**default, "distance": 0.0}]
+    drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB + 3 - len(special))]
+    _vehicle_cycle(drawn)
+    rows = []
+    for values in special + drawn:
+        values = {key: (round(v, 2) if key.endswith("fraction") else v) for key, v in values.items()}
+        try:
+            design = lab.design(**values)
+        except ValueError as err:
+            rows.append({"values": values, "infeasible": str(err)})
+            continue
+        run = rl.simulate(design.plants[0], design.controller, design.reference, design.t_final, dt=design.dt)
+        metrics = rl.step_metrics(run)
+        rows.append({"values": values, "law": _law(design.controller), "t_final": design.t_final,
+                     "move": {**_move(design.move), "switch_times": list(design.move.switch_times)},
+                     "minimum_time": design.minimum_time, "metrics": _metrics(metrics),
+                     "violations": _violations(rl.PAPER_SPECIFICATION.violations(metrics))})
+    return rows
+
+
 def main() -> None:
     rng = np.random.default_rng(20261215)
     points, traces = lab_points(rng)
@@ -244,6 +278,7 @@ def main() -> None:
                 "traces": traces, "lqr": lqr_cases(), "ziegler_nichols": zn_cases(),
                 "pole_placement": pole_placement_cases(),
                 "two_dof": {"points": two_dof, "traces": two_dof_traces, "minimum_time": minimum_time_cases()}}
+    fixtures["minimum_time"] = minimum_time_points()
     OUT.write_text(json.dumps(fixtures, separators=(",", ":")) + "\n", encoding="utf-8")
     counts = {name: len(rows) for name, rows in points.items()}
     print(f"wrote {OUT.relative_to(ROOT)}: points {counts}, two_dof {len(two_dof)}, {len(traces)} + "

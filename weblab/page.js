@@ -354,13 +354,14 @@ function summary(labName, values, result, vehicle, config) {
     `R = ${fmt(values.R)}; LQR poles ${poles} 1/s; ${gains}.`;
 }
 
-function twoDofReadoutHtml(values, result, vehicle, config) {
+function twoDofReadoutHtml(values, result, vehicle, config, labName = "two_dof") {
   // rovlib.labs.readout.plants_html: the two runs side by side, each clause marked pass or fail; the same rows
   // with dashes when the setting is infeasible, so that the layout stays
   const parts = [];
   const spec = config.specification;
   const labels = result.labels && result.labels.length ? result.labels
-    : config.labs.two_dof.legend || ["nominal plant", "mismatch"];
+    : config.labs[labName].legend || (labName === "two_dof" ? ["nominal plant", "mismatch"]
+      : [config.labs[labName].label]);
   const runs = result.plantMetrics && result.plantMetrics.length ? result.plantMetrics : null;
   const tMin = result.minimumTime;
   const failed = runs ? result.plantViolations.map(v => new Set(v.map(violationKind))) : null;
@@ -402,7 +403,9 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
     parts.push(`<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`);
   }
   const d = result.design;
-  if (d) {
+  if (d && labName === "minimum_time") {
+    parts.push(`<p class="rov-lab-summary">${moveSummaryHtml(result, vehicle)}</p>`);
+  } else if (d) {
     const move = d.move;
     parts.push(`<p class="rov-lab-summary">${vehicle.name}, ${fmt(values.step)} m move, T<sub>min</sub> = ` +
       `${result.minimumTime.toFixed(2)} s, run of ${result.tFinal.toFixed(0)} s. Reference: the ${move.kind} move ` +
@@ -418,6 +421,7 @@ function twoDofReadoutHtml(values, result, vehicle, config) {
 
 function readoutHtml(labName, values, result, vehicle, config) {
   if (labName === "two_dof") return twoDofReadoutHtml(values, result, vehicle, config);
+  if (labName === "minimum_time") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   const parts = [];
   const m = result.metrics, spec = config.specification;
   if (result.message && m) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
@@ -493,6 +497,7 @@ function publicMetrics(result) {
       violations: result.plantViolations[k].slice()}));
     metrics.settling_ratio = metrics.plants.length ? metrics.plants[0].settling_ratio : null;
   }
+  if (result.switchTimes !== undefined) moveMetrics(metrics, result);
   return metrics;
 }
 
@@ -536,6 +541,7 @@ export function mountLab(root, config, uPlot) {
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1]}, thrustMax: 1};
   const twoRuns = lab.design === "two_dof";
+  const moveRun = lab.design === "minimum_time";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
   let result = null;
 
@@ -555,6 +561,10 @@ export function mountLab(root, config, uPlot) {
     if (!result.response) {
       for (const [chart, title] of [[charts.depth, "Depth"], [charts.speed, "Vertical speed"],
         [charts.thrust, "Thrust"]]) named(chart, `${title}: no run at ${run} (${result.message})`);
+      return;
+    }
+    if (moveRun) {
+      describeMove(named, charts, result, run, vehicle, tFinal);
       return;
     }
     if (twoRuns) {
@@ -583,7 +593,7 @@ export function mountLab(root, config, uPlot) {
 
   function draw(runs, vehicle, tFinal) {
     const {t, r} = runs[0], n = t.length;
-    view.limits = limitsFor(runs, vehicle, twoRuns ? niceUp(tFinal) : tFinal);  // as rovlib's 2-DOF lab
+    view.limits = limitsFor(runs, vehicle, twoRuns || moveRun ? niceUp(tFinal) : tFinal);  // as rovlib's 2-DOF lab
     view.thrustMax = vehicle.thrust_max;
     const filled = value => new Float64Array(n).fill(value);
     const saturated = Array.from(t, (_, i) => (runs.some(run => Math.abs(run.u_cmd[i]) > vehicle.thrust_max)
@@ -717,4 +727,44 @@ export function mountLab(root, config, uPlot) {
 /** Mount every div.rov-lab of `doc`. */
 export function mountAll(doc, config, uPlot) {
   return [...doc.querySelectorAll("div.rov-lab[data-lab]")].map(root => mountLab(root, config, uPlot));
+}
+
+// --- the minimum-time lab ---------------------------------------------------------------------------------------
+
+/** rovlib.labs.readout.move_summary: the move's arcs, switch times and duration against T_min, the feedback. */
+function moveSummaryHtml(result, vehicle) {
+  const move = result.move, d = result.design, limits = move.model;
+  const arcs = move.cruise_time > 0
+    ? `full thrust for ${move.accelerate_time.toFixed(2)} s, a cruise of ${move.cruise_time.toFixed(2)} s at ` +
+      `${move.peak_speed.toFixed(3)} m/s, full reverse thrust for ${move.brake_time.toFixed(2)} s`
+    : `full thrust for ${move.accelerate_time.toFixed(2)} s up to ${move.peak_speed.toFixed(3)} m/s, full reverse ` +
+      `thrust for ${move.brake_time.toFixed(2)} s`;
+  return `The ${move.kind} move within thrust \u2264 ${limits.thrust_max.toFixed(1)} N ` +
+    `(${(limits.thrust_max / vehicle.thrust_max).toFixed(2)} u<sub>max</sub>) and speed \u2264 ` +
+    `${limits.speed_max.toFixed(3)} m/s (${(limits.speed_max / vehicle.speed_max).toFixed(2)} w<sub>max</sub>): ` +
+    `${arcs}; the thrust switches at t = ${result.switchTimes.map(t => t.toFixed(2)).join(", ")} s. It takes ` +
+    `T = ${move.duration.toFixed(2)} s, ${(move.duration / result.minimumTime).toFixed(3)} T<sub>min</sub> ` +
+    `(T<sub>min</sub> = ${result.minimumTime.toFixed(2)} s at the full limits). Feedback: the 2-DOF design\u2019s ` +
+    `FLC \u03bb = ${fmt(d.lam)} 1/s with an integral k<sub>i</sub> = ${fmt(d.gains.ki)} N/(m s).`;
+}
+
+/** The plots' names of the minimum-time lab: the move, its switch times, the run against it. */
+function describeMove(named, charts, result, run, vehicle, tFinal) {
+  const m = result.metrics, move = result.move;
+  const ts = m.settling_time === null ? "not settled" : `settling ${m.settling_time.toFixed(2)} s`;
+  named(charts.depth, `Depth against the ${move.kind} move of ${move.duration.toFixed(2)} s (T_min ` +
+    `${result.minimumTime.toFixed(2)} s) over ${tFinal.toFixed(0)} s, ${run}: ${ts}, overshoot ` +
+    `${fixed(m.overshoot_pct, 2)} %`);
+  named(charts.speed, `Vertical speed, ${run}: peak ${decisive(m.peak_speed, vehicle.speed_max, 3)} m/s against the ` +
+    `limit ${vehicle.speed_max} m/s`);
+  named(charts.thrust, `Thrust, ${run}: switches at ${result.switchTimes.map(t => t.toFixed(2)).join(", ")} s, ` +
+    `peak ${fixed(m.peak_thrust, 1)} N, limit ${fixed(vehicle.thrust_max, 1)} N, saturated ` +
+    `${fixed(100 * m.saturated_fraction, 1)} % of the run`);
+}
+
+/** The minimum-time lab's own fields of rovLab.set's result: the move's kind, duration and switch times. */
+function moveMetrics(metrics, result) {
+  const move = result.move || null;
+  Object.assign(metrics, {switch_times: move ? result.switchTimes.slice() : null,
+    move_duration: move ? move.duration : null, move_kind: move ? move.kind : null});
 }

@@ -20,9 +20,11 @@ The package's modules:
 from __future__ import annotations
 
 from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, TWO_DOF_LAB
+from .settings import MINIMUM_TIME_LAB
 from .widget import Lab
 
 __all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab"]
+__all__ += ["minimum_time_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:
@@ -130,3 +132,26 @@ def two_dof_lab(vehicle: str = "SIRI") -> Lab:
     Lab
     """
     return Lab(TWO_DOF_LAB, vehicle)
+
+
+def minimum_time_lab(vehicle: str = "SIRI") -> Lab:
+    """The minimum-time move of chapter 7 within fractions of the limits, tracked by the 2-DOF design's feedback.
+
+    Controls: ``thrust_fraction`` and ``speed_fraction`` (0.1 to 0.99), the fractions of the vehicle's thrust and
+    speed limits the move may use; ``distance`` (0.1 to 20 m) and ``vehicle``. The move is `rovlib.minimum_time` of
+    the vehicle with those limits (`rovlib.twodof.shaped_move` with margins ``1 - fraction``): bang-cruise-bang, or
+    bang-bang when the speed limit is out of reach. The run is `rovlib.simulate` of the FLC at `rovlib.twodof.LAM`
+    with its slow integral following the move on the nominal plant. The readout gives the move's arcs, switch
+    times and duration T, the vehicle's T_min at its full limits, and the run's t_s / T_min and metrics against
+    `rovlib.PAPER_SPECIFICATION`.
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(MINIMUM_TIME_LAB, vehicle)

@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from .settings import LabDesign
 
 __all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
-           "design_summary", "plants_html", "two_dof_summary"]
+           "design_summary", "plants_html", "two_dof_summary", "move_summary", "SUMMARIES"]
 
 PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 """Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
@@ -268,3 +268,37 @@ def two_dof_summary(design: LabDesign) -> str:
             f"{move.vehicle.thrust_max:.1f} N, speed &le; {move.vehicle.speed_max:.3f} m/s. Feedback: FLC "
             f"&lambda; = {controller.lam:.3g} 1/s with an integral k<sub>i</sub> = {controller.outer.ki:.3g} "
             f"N/(m s).")
+
+
+# --- the minimum-time lab ---------------------------------------------------------------------------------------
+
+def move_summary(design: LabDesign) -> str:
+    """The design line of the minimum-time lab: the move's arcs, switch times, duration against T_min, the feedback.
+
+    Parameters
+    ----------
+    design : LabDesign
+        The minimum-time lab's design (its `move`, `minimum_time` and `controller`).
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    move, controller, vehicle = design.move, design.controller, design.plants[0]
+    switches = ", ".join(f"{t:.2f}" for t in move.switch_times)
+    arcs = (f"full thrust for {move.accelerate_time:.2f} s, a cruise of {move.cruise_time:.2f} s at "
+            f"{move.peak_speed:.3f} m/s, full reverse thrust for {move.brake_time:.2f} s" if move.cruise_time > 0
+            else f"full thrust for {move.accelerate_time:.2f} s up to {move.peak_speed:.3f} m/s, full reverse "
+                 f"thrust for {move.brake_time:.2f} s")
+    return (f"The {move.kind} move within thrust &le; {move.vehicle.thrust_max:.1f} N "
+            f"({move.vehicle.thrust_max / vehicle.thrust_max:.2f} u<sub>max</sub>) and speed &le; "
+            f"{move.vehicle.speed_max:.3f} m/s ({move.vehicle.speed_max / vehicle.speed_max:.2f} w<sub>max</sub>): "
+            f"{arcs}; the thrust switches at t = {switches} s. It takes T = {move.duration:.2f} s, "
+            f"{move.duration / design.minimum_time:.3f} T<sub>min</sub> (T<sub>min</sub> = "
+            f"{design.minimum_time:.2f} s at the full limits). Feedback: the 2-DOF design's FLC &lambda; = "
+            f"{controller.lam:.3g} 1/s with an integral k<sub>i</sub> = {controller.outer.ki:.3g} N/(m s).")
+
+
+SUMMARIES = {"two_dof": two_dof_summary, "minimum_time": move_summary}
+"""The design line of each lab with a ``"plants"`` readout, by lab name."""

@@ -33,6 +33,7 @@ SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 """Tolerances of the JavaScript integrator: those of `rovlib.simulate`."""
 
 _DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
+_DESIGNS["minimum_time"] = "minimum_time"
 
 
 def _two_dof() -> dict:
@@ -41,6 +42,14 @@ def _two_dof() -> dict:
     return {"integral_ratio": twodof.INTEGRAL_RATIO, "run_time_constants": twodof.RUN_TIME_CONSTANTS,
             "dt": settings.TWO_DOF_DT, "mass_factors": list(twodof.MASS_FACTORS),
             "drag_factors": list(twodof.DRAG_FACTORS)}
+
+
+def _minimum_time() -> dict:
+    """What the JavaScript minimum-time lab needs beyond its sliders: the 2-DOF feedback's lambda and integral rule,
+    the run length, the grid and the largest fraction of the limits (`rovlib.twodof`, `rovlib.labs.settings`)."""
+    return {"lam": twodof.LAM, "integral_ratio": twodof.INTEGRAL_RATIO,
+            "run_time_constants": twodof.RUN_TIME_CONSTANTS, "dt": settings.TWO_DOF_DT,
+            "max_fraction": settings.MAX_FRACTION}
 
 
 def _parameter(parameter: settings.Parameter) -> dict:
@@ -99,7 +108,8 @@ def config() -> dict:
         ``log``, ``stops``, ``choice`` or ``toggle``, with low, high, step or options), with the defaults of
         the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle; the 2-DOF lab adds
         ``legend`` (the names of its two runs in the plots) and ``two_dof`` (integral_ratio, run_time_constants,
-        dt [s], mass_factors, drag_factors).
+        dt [s], mass_factors, drag_factors); the minimum-time lab ``label`` (the name of its run) and
+        ``minimum_time`` (lam [1/s], integral_ratio, run_time_constants, dt [s], max_fraction).
     """
     spec = PAPER_SPECIFICATION
     labs = {}
@@ -112,6 +122,8 @@ def config() -> dict:
             entry["legend"] = list(lab.legend)
         if name == "two_dof":
             entry["two_dof"] = _two_dof()
+        if name == "minimum_time":
+            entry.update(label=lab.design(**lab.defaults()).labels[0], minimum_time=_minimum_time())
         labs[name] = entry
     return {
         "version": 1,

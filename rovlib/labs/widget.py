@@ -176,4 +176,4 @@ class Lab(widgets.VBox):
         limits = readout.specification_limits(self.specification, design.plants[0]) if design is not None else {}
         self.readout.value = readout.plants_html(
             design=design, metrics=self.plant_metrics, violations=violations, limits=limits, message=message,
-            summary=readout.two_dof_summary(design) if design is not None else "")
+            summary=readout.SUMMARIES[self.settings.name](design) if design is not None else "")
