@@ -526,9 +526,9 @@ def _arcs_oracle(vehicle, distance, thrust, speed):
 
 @pytest.mark.parametrize("values", [
     {},
-    {"thrust_fraction": 0.3, "speed_fraction": 0.99, "distance": 20.0, "vehicle": "RRC"},
-    {"thrust_fraction": 0.99, "speed_fraction": 0.5, "distance": 2.0, "vehicle": "NEROV"},
-    {"thrust_fraction": 0.6, "speed_fraction": 0.2, "distance": 0.5, "vehicle": "SIRI"},
+    {"thrust_fraction": 0.3, "speed_fraction": 0.99, "step": 20.0, "vehicle": "RRC"},
+    {"thrust_fraction": 0.99, "speed_fraction": 0.5, "step": 2.0, "vehicle": "NEROV"},
+    {"thrust_fraction": 0.6, "speed_fraction": 0.2, "step": 0.5, "vehicle": "SIRI"},
 ], ids=["default", "rrc-weak-thrust", "nerov-short", "siri-slow"])
 def test_minimum_time_lab_shows_the_closed_form_move_and_follows_it(values):
     lab = labs.minimum_time_lab()
@@ -537,22 +537,22 @@ def test_minimum_time_lab_shows_the_closed_form_move_and_follows_it(values):
     v = lab.values
     vehicle = rl.get_vehicle(v["vehicle"])
     thrust, speed = v["thrust_fraction"] * vehicle.thrust_max, v["speed_fraction"] * vehicle.speed_max
-    accelerate, cruise, brake, peak = _arcs_oracle(vehicle, v["distance"], thrust, speed)
+    accelerate, cruise, brake, peak = _arcs_oracle(vehicle, v["step"], thrust, speed)
     move = lab.design.move
     assert move.phase_times == pytest.approx((accelerate, cruise, brake), rel=1e-9, abs=1e-9)
     assert move.kind == ("bang-cruise-bang" if cruise > 0 else "bang-bang")
     assert move.switch_times == pytest.approx(sorted({accelerate, accelerate + cruise}), rel=1e-9)
-    full = _arcs_oracle(vehicle, v["distance"], vehicle.thrust_max, vehicle.speed_max)
+    full = _arcs_oracle(vehicle, v["step"], vehicle.thrust_max, vehicle.speed_max)
     assert lab.design.minimum_time == pytest.approx(sum(full[:3]), rel=1e-9)
     # the 2-DOF feedback on the exact model follows the move: its depth, peak speed and thrust are the move's
     run = lab.response
     z_move, _, _ = move.sample(run.t)
-    assert np.max(np.abs(run.z - z_move)) < 1e-6 * v["distance"]
+    assert np.max(np.abs(run.z - z_move)) < 1e-6 * v["step"]
     assert lab.metrics.peak_speed == pytest.approx(peak, rel=1e-6)
     assert lab.metrics.peak_thrust == pytest.approx(thrust, rel=1e-6)
     assert lab.metrics.saturated_fraction == 0.0 and lab.passed
     # it settles where the move enters the 2 % band
-    assert move.sample(lab.metrics.settling_time)[0] == pytest.approx(0.98 * v["distance"], rel=1e-5)
+    assert move.sample(lab.metrics.settling_time)[0] == pytest.approx(0.98 * v["step"], rel=1e-5)
     html = lab.readout.value
     assert f"{lab.metrics.settling_time / lab.design.minimum_time:.3f}" in html
     assert f"T<sub>min</sub> = {sum(full[:3]):.2f} s" in html and f"T = {move.duration:.2f} s" in html
@@ -575,7 +575,7 @@ def test_minimum_time_lab_every_control_over_its_range_gives_numbers():
 @pytest.mark.parametrize("bad, message", [({"thrust_fraction": 1.0}, "thrust_fraction"),
                                           ({"thrust_fraction": 0.0}, "thrust_fraction"),
                                           ({"speed_fraction": float("nan")}, "speed_fraction"),
-                                          ({"distance": 0.0}, "distance"), ({"vehicle": "ALVIN"}, "vehicle")])
+                                          ({"step": 0.0}, "step"), ({"vehicle": "ALVIN"}, "vehicle")])
 def test_minimum_time_design_refuses_bad_values_naming_the_parameter(bad, message):
     with pytest.raises(ValueError, match=message):
         settings.MINIMUM_TIME_LAB.design(**{**settings.MINIMUM_TIME_LAB.defaults(), **bad})

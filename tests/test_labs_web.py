@@ -179,7 +179,7 @@ def test_minimum_time_config_is_rovlibs(config: dict) -> None:
     assert entry["minimum_time"] == {"lam": twodof.LAM, "integral_ratio": twodof.INTEGRAL_RATIO,
                                      "run_time_constants": twodof.RUN_TIME_CONSTANTS, "dt": settings.TWO_DOF_DT,
                                      "max_fraction": settings.MAX_FRACTION}
-    assert [p["name"] for p in entry["parameters"]] == ["thrust_fraction", "speed_fraction", "distance", "vehicle"]
+    assert [p["name"] for p in entry["parameters"]] == ["thrust_fraction", "speed_fraction", "step", "vehicle"]
     assert all(p["high"] == settings.MAX_FRACTION for p in entry["parameters"][:2])
     design = settings.MINIMUM_TIME_LAB.design(**settings.MINIMUM_TIME_LAB.defaults())
     assert entry["label"] == design.labels[0]

@@ -743,7 +743,7 @@ function checkFraction(name, value, high) {
   return value;
 }
 
-/** The minimum-time lab at `values` {thrust_fraction, speed_fraction, distance, vehicle}: the move, its switch
+/** The minimum-time lab at `values` {thrust_fraction, speed_fraction, step, vehicle}: the move, its switch
  *  times, the vehicle's T_min at its full limits, and the 2-DOF feedback's run on the nominal plant, measured and
  *  judged. Returns runTwoDof's fields (one plant) with switchTimes; an infeasible setting gives a message. */
 export function runMinimumTime(config, lab, values) {
@@ -755,8 +755,11 @@ export function runMinimumTime(config, lab, values) {
   try {
     checkFraction("thrust_fraction", values.thrust_fraction, rule.max_fraction);
     checkFraction("speed_fraction", values.speed_fraction, rule.max_fraction);
-    move = shapedMove(vehicle, values.distance, 1 - values.thrust_fraction, 1 - values.speed_fraction);
-    minimum = minimumTime(vehicle, values.distance).duration;
+    if (!(Number.isFinite(values.step) && values.step > 0)) {
+      throw new RangeError(`step must be a finite number > 0 (the distance) [m]; got ${values.step}`);
+    }
+    move = shapedMove(vehicle, values.step, 1 - values.thrust_fraction, 1 - values.speed_fraction);
+    minimum = minimumTime(vehicle, values.step).duration;
   } catch (err) {
     if (!(err instanceof RangeError)) throw err;
     return empty(`Infeasible setting: ${err.message}.`);

@@ -248,9 +248,9 @@ def minimum_time_points() -> list[dict]:
     rng = np.random.default_rng(7070)
     default = lab.defaults()
     special = [default, {**default, "thrust_fraction": 0.99, "speed_fraction": 0.99},
-               {**default, "thrust_fraction": 0.1, "speed_fraction": 0.99, "distance": 20.0, "vehicle": "RRC"},
-               {**default, "distance": 0.5, "vehicle": "NEROV"}, {**default, "speed_fraction": 0.1},
-               {**default, "thrust_fraction": 1.0}, {**default, "speed_fraction": 0.0}, {**default, "distance": 0.0}]
+               {**default, "thrust_fraction": 0.1, "speed_fraction": 0.99, "step": 20.0, "vehicle": "RRC"},
+               {**default, "step": 0.5, "vehicle": "NEROV"}, {**default, "speed_fraction": 0.1},
+               {**default, "thrust_fraction": 1.0}, {**default, "speed_fraction": 0.0}, {**default, "step": 0.0}]
     drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB + 3 - len(special))]
     _vehicle_cycle(drawn)
     rows = []

@@ -60,12 +60,13 @@ test("an infeasible minimum-time setting gives rovlib's reason, not numbers", ()
     assert.equal(result.meets, false);
     assert.match(result.message, /^Infeasible setting: /);
     const name = row.infeasible.split(" ")[0];   // rovlib names the parameter first
-    assert.ok(result.message.startsWith(`Infeasible setting: ${name} must be`), `${result.message} / ${row.infeasible}`);
+    assert.ok(result.message.startsWith(`Infeasible setting: ${name} must be`),
+      `${result.message} / ${row.infeasible}`);
   }
 });
 
 test("a run of the minimum-time lab takes a few milliseconds", () => {
-  const values = {thrust_fraction: 0.5, speed_fraction: 0.9, distance: 20, vehicle: "RRC"};
+  const values = {thrust_fraction: 0.5, speed_fraction: 0.9, step: 20, vehicle: "RRC"};
   runLab(config, "minimum_time", values);
   const times = [];
   for (let k = 0; k < 15; k++) {

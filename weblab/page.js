@@ -593,7 +593,8 @@ export function mountLab(root, config, uPlot) {
 
   function draw(runs, vehicle, tFinal) {
     const {t, r} = runs[0], n = t.length;
-    view.limits = limitsFor(runs, vehicle, twoRuns || moveRun ? niceUp(tFinal) : tFinal);  // as rovlib's 2-DOF lab
+    // as rovlib's labs of a shaped move
+    view.limits = limitsFor(runs, vehicle, twoRuns || moveRun ? niceUp(tFinal) : tFinal);
     view.thrustMax = vehicle.thrust_max;
     const filled = value => new Float64Array(n).fill(value);
     const saturated = Array.from(t, (_, i) => (runs.some(run => Math.abs(run.u_cmd[i]) > vehicle.thrust_max)

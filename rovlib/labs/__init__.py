@@ -138,9 +138,9 @@ def minimum_time_lab(vehicle: str = "SIRI") -> Lab:
     """The minimum-time move of chapter 7 within fractions of the limits, tracked by the 2-DOF design's feedback.
 
     Controls: ``thrust_fraction`` and ``speed_fraction`` (0.1 to 0.99), the fractions of the vehicle's thrust and
-    speed limits the move may use; ``distance`` (0.1 to 20 m) and ``vehicle``. The move is `rovlib.minimum_time` of
-    the vehicle with those limits (`rovlib.twodof.shaped_move` with margins ``1 - fraction``): bang-cruise-bang, or
-    bang-bang when the speed limit is out of reach. The run is `rovlib.simulate` of the FLC at `rovlib.twodof.LAM`
+    speed limits the move may use; ``step`` (the distance, 0.1 to 20 m) and ``vehicle``. The move is
+    `rovlib.minimum_time` of the vehicle with those limits (`rovlib.twodof.shaped_move` with margins
+    ``1 - fraction``): bang-cruise-bang, or bang-bang when the speed limit is out of reach. The run is `rovlib.simulate` of the FLC at `rovlib.twodof.LAM`
     with its slow integral following the move on the nominal plant. The readout gives the move's arcs, switch
     times and duration T, the vehicle's T_min at its full limits, and the run's t_s / T_min and metrics against
     `rovlib.PAPER_SPECIFICATION`.

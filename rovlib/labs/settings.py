@@ -31,7 +31,6 @@ import numpy as np
 
 from .. import twodof
 from .._validate import boolean, distance, flc_gain, instance, integer, nonnegative, number, positive
-from .._validate import distance as check_distance
 from ..designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from ..laws import PID, Controller
 from ..optimal import minimum_time
@@ -582,18 +581,17 @@ feedforward alone asks for the limit itself: the feedback has nothing left to co
 saturates or passes the speed limit is decided by the integrator's rounding (by 1e-10 of the limit)."""
 
 
-def _minimum_time_design(thrust_fraction: float, speed_fraction: float, distance: float,
-                         vehicle: str) -> LabDesign:
+def _minimum_time_design(thrust_fraction: float, speed_fraction: float, step: float, vehicle: str) -> LabDesign:
     vehicle = get_vehicle(vehicle)
-    distance = check_distance("distance", distance)
+    step = distance("step", step)
     thrust_fraction = number("thrust_fraction", thrust_fraction, "fraction of thrust_max", low=0.0,
                              high=MAX_FRACTION, low_open=True)
     speed_fraction = number("speed_fraction", speed_fraction, "fraction of speed_max", low=0.0,
                             high=MAX_FRACTION, low_open=True)
     controller = twodof.two_dof_controller(vehicle)
-    move = twodof.shaped_move(vehicle, distance, 1.0 - thrust_fraction, 1.0 - speed_fraction)
+    move = twodof.shaped_move(vehicle, step, 1.0 - thrust_fraction, 1.0 - speed_fraction)
     return LabDesign(controller, move.duration + twodof.RUN_TIME_CONSTANTS / controller.lam, move.as_reference(),
-                     (vehicle,), ("2-DOF feedback",), TWO_DOF_DT, move, minimum_time(vehicle, distance).duration)
+                     (vehicle,), ("2-DOF feedback",), TWO_DOF_DT, move, minimum_time(vehicle, step).duration)
 
 
 MINIMUM_TIME_LAB = LabSettings(
@@ -602,7 +600,7 @@ MINIMUM_TIME_LAB = LabSettings(
                           high=MAX_FRACTION, step=0.01),
                 Parameter("speed_fraction", "speed fraction of w_max", 0.9, low=0.1, high=MAX_FRACTION,
                           step=0.01),
-                Parameter("distance", "distance D", 8.0, "m", low=0.1, high=20.0, step=0.1), VEHICLE),
+                Parameter("step", "distance D", 8.0, "m", low=0.1, high=20.0, step=0.1), VEHICLE),
     design=_minimum_time_design, readout="plants")
 """The minimum-time move of chapter 7 within fractions of the thrust and speed limits (0.1 to `MAX_FRACTION` of
 each), over a distance of 0.1 to 20 m, tracked on the nominal plant by the feedback of the book's 2-DOF design

@@ -1,5 +1,5 @@
-"""The static labs of chapters 2-5 and 8 in headless Chromium: every control works, the numbers are rovlib's, and the pages
-fit a phone (their weight on a slow line: test_reader.py).
+"""The static labs of chapters 2-5, 7 and 8 in headless Chromium: every control works, the numbers are rovlib's,
+and the pages fit a phone (their weight on a slow line: test_reader.py).
 
 Each chapter with a lab is loaded offline (requests to other hosts are blocked and recorded) from the built book,
 served on 127.0.0.1 and also opened from ``file://``. The oracle of the numbers is rovlib itself, run here: the lab's
@@ -26,6 +26,7 @@ from .visit import TIMEOUT_MS, _is_local
 CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-ziegler-nichols",
             "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr",
             "two_dof": "notebooks/08-two-degree-of-freedom"}
+CHAPTERS["minimum_time"] = "notebooks/07-minimum-time"
 
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
@@ -295,3 +296,74 @@ def test_labs_run_from_file_urls(browser: Any, html_dir: Any) -> None:
         assert not [e for e in page.errors if "rov-lab" in e or "uncaught" in e], page.errors
     finally:
         page.close()
+
+
+# --- the minimum-time lab of chapter 7 ----------------------------------------------------------------------------
+
+def _minimum_time_expected(values: dict) -> tuple:
+    """rovlib's minimum-time lab at `values`: the design, and step_metrics of its run on the nominal plant."""
+    design = LABS["minimum_time"].design(**values)
+    run = rl.simulate(design.plants[0], design.controller, design.reference, design.t_final, dt=design.dt)
+    return design, rl.step_metrics(run)
+
+
+def _random_minimum_time_settings(count: int, seed: int) -> list[dict]:
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    lab = LABS["minimum_time"]
+    drawn = []
+    for k in range(count):
+        values = {}
+        for p in lab.parameters:
+            if p.options:
+                values[p.name] = p.options[k % len(p.options)]
+            else:   # a position of the slider, as a reader can set it
+                steps = round((p.high - p.low) / p.step)
+                values[p.name] = round(p.low + p.step * int(rng.integers(steps + 1)), 6)
+        drawn.append(values)
+    return drawn
+
+
+@pytest.mark.parametrize("values", _random_minimum_time_settings(6, 707),
+                         ids=lambda v: "-".join(map(str, v.values())))
+def test_minimum_time_set_returns_rovlibs_move_and_run(pages: dict[str, Page], values: dict) -> None:
+    design, m = _minimum_time_expected(values)
+    page = pages["minimum_time"].page
+    got = page.evaluate("v => document.querySelector('div.rov-lab[data-lab=minimum_time]').rovLab.set(v)", values)
+    assert got["move_kind"] == design.move.kind
+    assert got["switch_times"] == pytest.approx(list(design.move.switch_times), rel=1e-9)
+    assert math.isclose(got["move_duration"], design.move.duration, rel_tol=1e-9)
+    assert math.isclose(got["minimum_time"], design.minimum_time, rel_tol=1e-9)
+    assert got["meets"] == (not rl.PAPER_SPECIFICATION.violations(m)), (values, got, m)
+    assert abs(got["overshoot_pct"] - m.overshoot_pct) <= 0.02
+    assert abs(got["saturated_fraction"] - m.saturated_fraction) <= 0.005
+    for key in ("peak_speed", "peak_thrust"):
+        assert math.isclose(got[key], getattr(m, key), rel_tol=0.005), (key, values, got)
+    assert math.isclose(got["settling_time"], m.settling_time, rel_tol=0.005, abs_tol=0.05)
+    assert math.isclose(got["settling_ratio"], got["settling_time"] / design.minimum_time, rel_tol=1e-12)
+    text = page.locator("div.rov-lab[data-lab=minimum_time] .rov-lab-readout").inner_text()
+    assert design.move.kind in text and f"T = {design.move.duration:.2f} s" in text
+    assert f"{m.settling_time / design.minimum_time:.3f}" in text and f"{m.overshoot_pct:.2f} %" in text
+    assert ", ".join(f"{t:.2f}" for t in design.move.switch_times) in text
+    assert not pages["minimum_time"].errors, pages["minimum_time"].errors
+
+
+def test_minimum_time_values_beyond_the_sliders_are_clamped_not_run(pages: dict[str, Page]) -> None:
+    """Every slider position is a feasible move (the engine's refusals of others are in minimumtime.test.js): a
+    fraction of 0 or above the top is clamped to the slider's range, and the lab runs there."""
+    page = pages["minimum_time"].page
+    root = page.locator("div.rov-lab[data-lab=minimum_time]")
+    clamped = root.evaluate("r => r.rovLab.set({thrust_fraction: 0, speed_fraction: 1.5, step: 8, "
+                            "vehicle: 'SIRI'})")
+    assert root.evaluate("r => r.rovLab.values()") == {"thrust_fraction": pytest.approx(0.1),
+                                                        "speed_fraction": pytest.approx(0.99), "step": 8,
+                                                        "vehicle": "SIRI"}
+    design, m = _minimum_time_expected({"thrust_fraction": 0.1, "speed_fraction": 0.99, "step": 8.0,
+                                        "vehicle": "SIRI"})
+    assert clamped["move_kind"] == design.move.kind == "bang-bang"
+    assert math.isclose(clamped["settling_time"], m.settling_time, rel_tol=0.005, abs_tol=0.05)
+    defaults = LABS["minimum_time"].defaults()
+    back = root.evaluate("(r, v) => r.rovLab.set(v)", defaults)
+    assert back["meets"] is True and back["move_kind"] == "bang-cruise-bang"
+    assert root.evaluate("r => r.dataset.state") == "ready"
