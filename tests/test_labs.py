@@ -301,6 +301,8 @@ def test_settings_are_consistent_data(lab):
         assert controller.model.name == vehicle and design.plants[0] is controller.model
         if lab.readout == "step":
             assert t_final in settings.RUN_LADDER and design.reference == design.step
+        elif design.move is None:   # the robustness lab's step designs
+            assert t_final == settings.ROBUSTNESS_RUN and design.reference == design.step
         else:
             assert t_final == pytest.approx(design.move.duration + 40.0 / controller.lam, rel=1e-12)
 
@@ -590,3 +592,96 @@ def test_minimum_time_controls_follow_the_settings():
         if isinstance(control, widgets.FloatSlider):
             assert (control.min, control.max, control.step, control.value) == (p.low, p.high, p.step, p.default)
     assert lab.controls["vehicle"].value == "RRC" and lab.design.plants == (rl.RRC,)
+
+
+# --- the robustness lab -------------------------------------------------------------------------------------------
+
+def _true_plant_oracle(design, t_final):
+    """The true plant under the design's thrust law, written out here and integrated by solve_ivp (DOP853, rtol
+    1e-12): m z'' + c z'|z'| + d = clip(c_hat w|w| + m_hat r'' + k_error (r - z) + k_speed (r' - w) + k_i I)."""
+    plant, force, law, ref = design.plants[1], design.disturbances[1], design.controller.law, design.reference
+    if isinstance(ref, float):
+        r = lambda t: (ref, 0.0, 0.0)   # noqa: E731
+        breaks = [t_final]
+    else:
+        r = lambda t: (float(ref(t)), float(ref.rate(t)), float(ref.acceleration(t)))   # noqa: E731
+        breaks = [b for b in ref.breaks if 0 < b < t_final] + [t_final]
+
+    def rhs(t, y):
+        z, w, integral = y
+        rz, rw, ra = r(t)
+        command = law.c_hat * w * abs(w) + law.m_hat * ra + law.k_error * (rz - z) + law.k_speed * (rw - w) \
+            + law.k_integral * integral
+        u = min(max(command, -plant.thrust_max), plant.thrust_max)
+        return [w, (u - plant.drag * w * abs(w) - force) / plant.mass, rz - z]
+
+    t, z, w, y0, start = [], [], [], [0.0, 0.0, 0.0], 0.0
+    for end in breaks:   # one piece per arc of the reference, so no step straddles a jump of r''
+        sol = solve_ivp(rhs, (start, end), y0, method="DOP853", rtol=1e-12, atol=1e-12, max_step=0.05)
+        t += list(sol.t)
+        z += list(sol.y[0])
+        w += list(sol.y[1])
+        y0, start = sol.y[:, -1], end
+    return np.array(t), np.array(z), np.array(w)
+
+
+@pytest.mark.parametrize("values", [
+    {},
+    {"design": "LQR", "mass_factor": 1.2, "drag_factor": 1.3, "disturbance": -2.0},
+    {"design": "PID", "mass_factor": 0.6, "drag_factor": 0.5, "disturbance": 1.5, "vehicle": "RRC"},
+    {"design": "2-DOF", "mass_factor": 1.4, "drag_factor": 0.5, "disturbance": 2.0, "step": 5.0},
+], ids=["default-pp", "lqr-heavy", "rrc-pid-light", "two-dof-corner"])
+def test_robustness_lab_runs_the_book_design_on_the_true_plant(values):
+    lab = labs.robustness_lab()
+    for name, value in values.items():
+        lab.controls[name].value = value
+    v = lab.values
+    vehicle = rl.get_vehicle(v["vehicle"])
+    expected = settings.book_design(vehicle, v["design"])
+    assert lab.controller.law == expected.law and lab.design.plants[0] is vehicle
+    plant = lab.design.plants[1]
+    assert (plant.mass, plant.drag) == pytest.approx((v["mass_factor"] * vehicle.mass, v["drag_factor"] * vehicle.drag))
+    assert lab.design.disturbances == (0.0, v["disturbance"])
+    t, z, w = _true_plant_oracle(lab.design, lab.t_final)
+    m = lab.plant_metrics[1]
+    assert m.peak_speed == pytest.approx(np.max(np.abs(w)), rel=1e-4)
+    assert m.overshoot_pct == pytest.approx(max(0.0, 100 * (np.max(z) / v["step"] - 1)), abs=0.01)
+    assert m.steady_state_error == pytest.approx(v["step"] - z[-1], abs=1e-6)
+    verdicts = [not rl.PAPER_SPECIFICATION.violations(x) for x in lab.plant_metrics]
+    assert lab.passed == all(verdicts)
+    html = lab.readout.value
+    assert html.count("meets the paper's specification") == sum(verdicts)
+    assert f"(mass &times;{v['mass_factor']:g}, drag &times;{v['drag_factor']:g})" in html
+    for x in lab.plant_metrics:
+        assert f"{x.overshoot_pct:.2f} %" in html
+
+
+def test_robustness_lab_flc_settles_short_by_the_disturbance_over_its_spring():
+    """Chapter 9: at rest the FLC alone answers a constant force d only with k_error = m_hat lam**2, e = d/k_error."""
+    lab = labs.robustness_lab()
+    for name, value in (("design", "FLC"), ("mass_factor", 1.0), ("drag_factor", 1.0), ("disturbance", 4.0)):
+        lab.controls[name].value = value
+    k_error = rl.SIRI.mass * lab.controller.lam**2
+    assert lab.plant_metrics[1].steady_state_error == pytest.approx(4.0 / k_error, rel=1e-4)
+    assert lab.plant_metrics[0].steady_state_error == pytest.approx(0.0, abs=1e-6)
+
+
+def test_robustness_lab_every_control_over_its_range_gives_numbers():
+    lab = labs.robustness_lab()
+    for name, widget in lab.controls.items():
+        default = widget.value
+        for value in _values(widget) if name != "design" else list(widget.options):
+            widget.value = value
+            assert lab.message == "" and len(lab.plant_metrics) == 2, (name, value, lab.message)
+            html = lab.readout.value
+            assert "nan" not in html.lower()
+            assert lab.passed == (not any(rl.PAPER_SPECIFICATION.violations(m) for m in lab.plant_metrics))
+        widget.value = default
+
+
+@pytest.mark.parametrize("bad, message", [({"design": "MPC"}, "design"), ({"mass_factor": 0.0}, "mass_factor"),
+                                          ({"drag_factor": -1.0}, "drag_factor"),
+                                          ({"disturbance": 1e3}, "disturbance"), ({"step": 0.0}, "step")])
+def test_robustness_design_refuses_bad_values_naming_the_parameter(bad, message):
+    with pytest.raises(ValueError, match=message):
+        settings.ROBUSTNESS_LAB.design(**{**settings.ROBUSTNESS_LAB.defaults(), **bad})

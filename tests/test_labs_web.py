@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -203,4 +204,46 @@ def test_minimum_time_fixtures_are_current() -> None:
     for row in [r for r in rows if "infeasible" in r]:
         with pytest.raises(ValueError) as err:
             settings.MINIMUM_TIME_LAB.design(**row["values"])
+        assert str(err.value) == row["infeasible"]
+
+
+# --- the robustness lab -------------------------------------------------------------------------------------------
+
+def test_robustness_config_holds_rovlibs_tuned_designs(config: dict) -> None:
+    from rovlib import twodof
+
+    entry = config["labs"]["robustness"]
+    rule = entry["robustness"]
+    assert entry["design"] == "robustness" and entry["legend"] == list(settings.ROBUSTNESS_LAB.legend)
+    assert (rule["run"], rule["dt"], rule["two_dof_dt"]) == (settings.ROBUSTNESS_RUN, settings.DT, settings.TWO_DOF_DT)
+    assert rule["mass_factors"] == list(twodof.MASS_FACTORS) and rule["drag_factors"] == list(twodof.DRAG_FACTORS)
+    for vehicle in rl.VEHICLES:
+        assert list(rule["designs"][vehicle]) == list(settings.ROBUSTNESS_DESIGNS)
+        for name, tuned in rule["designs"][vehicle].items():
+            controller = settings.book_design(vehicle, name)
+            assert tuned["lam"] == controller.lam
+            assert tuned["law"] == pytest.approx(dataclasses.asdict(controller.law), rel=1e-12, abs=1e-15)
+        best = rl.fastest_design(vehicle, robust=True)
+        two_dof = rule["designs"][vehicle]["2-DOF"]
+        assert (two_dof["thrust_margin"], two_dof["speed_margin"]) == (best.thrust_margin, best.speed_margin)
+        # the 2-DOF law is the FLC with the slow integral of the design's rule
+        assert two_dof["law"]["k_integral"] == pytest.approx(twodof.INTEGRAL_RATIO * rl.VEHICLES[vehicle].mass
+                                                             * best.lam**3, rel=1e-12)
+
+
+def test_robustness_fixtures_are_current() -> None:
+    """The robustness fixture points are today's rovlib: both runs, the true plant with its disturbance."""
+    rows = json.loads(FIXTURES.read_text(encoding="utf-8"))["robustness"]
+    for row in [r for r in rows if "metrics" in r][:3]:
+        design = settings.ROBUSTNESS_LAB.design(**row["values"])
+        assert design.t_final == pytest.approx(row["t_final"], rel=1e-12)
+        for plant, force, expected in zip(design.plants, design.disturbances, row["metrics"]):
+            m = rl.step_metrics(rl.simulate(plant, design.controller, design.reference, design.t_final,
+                                            dt=design.dt, disturbance=force))
+            for key, value in expected.items():
+                now = getattr(m, key)
+                assert (math.isnan(now) and value is None) or metric_close(now, value), (key, now, value)
+    for row in [r for r in rows if "infeasible" in r]:
+        with pytest.raises(ValueError) as err:
+            settings.ROBUSTNESS_LAB.design(**row["values"])
         assert str(err.value) == row["infeasible"]

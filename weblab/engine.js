@@ -284,12 +284,13 @@ function dormandPrince(rhs, y, k, time, target, control) {
 }
 
 /** Simulate a step of `step` [m] at t = 0 under `law` on `plant` ({mass, drag, thrust_max}) for `tFinal` [s],
- *  sampled every `dt` [s] (rovlib.simulate with a step reference, no disturbance, continuous time).
+ *  sampled every `dt` [s] (rovlib.simulate with a step reference, continuous time; `disturbance` is a constant
+ *  force d [N] in m z'' + c z'|z'| + d = u, default none).
  *
  *  Adaptive Dormand-Prince 5(4) with error control at `rtol`, `atol`, every step ending on the output grid; a
  *  step across a saturation kink of the thrust or the w = 0 kink of the drag fails its error test and is
  *  retried shorter. Returns {t, z, w, u, u_cmd, r, integral} (Float64Arrays) and the number of RHS calls. */
-export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-10} = {}) {
+export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-10, disturbance = 0} = {}) {
   const n = Math.round(tFinal / dt);
   const m = plant.mass, c = plant.drag, umax = plant.thrust_max, r = step;
   const {constant, c_hat, k_error, k_speed, k_integral, k_antiwindup} = law;
@@ -299,7 +300,7 @@ export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-
     const uCmd = constant + c_hat * drag + k_error * (r - z) - k_speed * w + k_integral * y[2];
     const u = uCmd > umax ? umax : (uCmd < -umax ? -umax : uCmd);
     out[0] = w;
-    out[1] = (u - c * drag) / m;
+    out[1] = (u - c * drag - disturbance) / m;
     out[2] = (r - z) + k_antiwindup * (u - uCmd);
   };
   const t = new Float64Array(n + 1), z = new Float64Array(n + 1), w = new Float64Array(n + 1);
@@ -320,7 +321,7 @@ export function simulate(plant, law, step, tFinal, dt, {rtol = 1e-10, atol = 1e-
     uCmd[i] = constant + c_hat * w[i] * Math.abs(w[i]) + k_error * (r - z[i]) - k_speed * w[i]
       + k_integral * integral[i];
     u[i] = Math.min(Math.max(uCmd[i], -umax), umax);
-    acceleration[i] = (u[i] - c * w[i] * Math.abs(w[i])) / m;
+    acceleration[i] = (u[i] - c * w[i] * Math.abs(w[i]) - disturbance) / m;
     if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) {
       throw new RangeError("the simulation produced non-finite values");
     }
@@ -481,6 +482,7 @@ export function runLab(config, labName, values) {
   if (!vehicle) throw new RangeError(`vehicle must be one of ${Object.keys(config.vehicles).join(", ")}`);
   if (lab.design === "two_dof") return runTwoDof(config, lab, values);
   if (lab.design === "minimum_time") return runMinimumTime(config, lab, values);
+  if (lab.design === "robustness") return runRobustness(config, lab, values);
   let design;
   try {
     design = DESIGNS[lab.design](values, vehicle, lab, config);
@@ -637,8 +639,9 @@ export function outputGrid(tFinal, dt) {
 /** Simulate `plant` under `law` following the shaped `move` as reference (r, r', r'' fed forward) for `tFinal`
  *  [s], sampled on rovlib's grid for `dt` [s] (rovlib.simulate with the move's Reference). Dormand-Prince 5(4)
  *  at `rtol`, `atol`; every step ends on the grid and on the move's breaks, and each interval between breaks
- *  holds one arc of the move, so no step straddles a jump of r''. Returns {t, z, w, u, u_cmd, r, integral}. */
-export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol = 1e-10} = {}) {
+ *  holds one arc of the move, so no step straddles a jump of r''; `disturbance` as in `simulate`. Returns
+ *  {t, z, w, u, u_cmd, r, integral}. */
+export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol = 1e-10, disturbance = 0} = {}) {
   const m = plant.mass, c = plant.drag, umax = plant.thrust_max;
   const {constant, c_hat, m_hat, k_error, k_speed, k_integral, k_antiwindup} = law;
   const command = (z, w, integral, p) => constant + c_hat * w * Math.abs(w) + m_hat * p[2] + k_error * (p[0] - z)
@@ -649,7 +652,7 @@ export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol =
     const uCmd = command(z, w, y[2], p);
     const u = uCmd > umax ? umax : (uCmd < -umax ? -umax : uCmd);
     out[0] = w;
-    out[1] = (u - c * w * Math.abs(w)) / m;
+    out[1] = (u - c * w * Math.abs(w) - disturbance) / m;
     out[2] = (p[0] - z) + k_antiwindup * (u - uCmd);
   };
   const grid = outputGrid(tFinal, dt), n = grid.length;
@@ -681,7 +684,7 @@ export function simulateMove(plant, law, move, tFinal, dt, {rtol = 1e-10, atol =
     r[i] = p[0];
     uCmd[i] = command(z[i], w[i], integral[i], p);
     u[i] = Math.min(Math.max(uCmd[i], -umax), umax);
-    acceleration[i] = (u[i] - c * w[i] * Math.abs(w[i])) / m;
+    acceleration[i] = (u[i] - c * w[i] * Math.abs(w[i]) - disturbance) / m;
     if (!Number.isFinite(uCmd[i]) || !Number.isFinite(z[i])) {
       throw new RangeError("the simulation produced non-finite values");
     }
@@ -783,4 +786,66 @@ export function runMinimumTime(config, lab, values) {
   return {design, law, poles, tFinal, response, metrics, responses: [response], plantMetrics: [metrics],
     plantViolations: [unmet], violations: unmet, meets: unmet.length === 0, message: "", move, minimumTime: minimum,
     labels, plants: [vehicle], switchTimes};
+}
+
+// --- the robustness lab: a book design on its nominal plant and on a true plant that is not its model -------------
+// rovlib.labs.settings.ROBUSTNESS_LAB. The designs' laws come tuned from rovlib (config.labs.robustness.robustness
+// .designs); the 2-DOF design follows its move, shaped for the nine plants with the margins rovlib found.
+
+function checkNumber(name, value, unit, low, high) {
+  if (!(Number.isFinite(value) && value >= low && value <= high)) {
+    throw new RangeError(`${name} must be a finite number in [${low}, ${high}] [${unit}]; got ${value}`);
+  }
+  return value;
+}
+
+/** The robustness lab at `values` {design, mass_factor, drag_factor, disturbance, step, vehicle}: the design's law,
+ *  runs on the nominal plant and on the true plant (mass and drag times the factors, the disturbance d [N] upwards
+ *  in m z'' + c z'|z'| + d = u), measured and judged. Returns runTwoDof's fields (two plants) with designName and
+ *  the true plant's factors; meets is true when both runs meet the specification. */
+export function runRobustness(config, lab, values) {
+  const vehicle = config.vehicles[values.vehicle], rule = lab.robustness;
+  const empty = message => ({design: null, law: null, poles: null, tFinal: null, response: null, metrics: null,
+    responses: [], plantMetrics: [], plantViolations: [], violations: [], meets: false, message});
+  const tuned = rule.designs[values.vehicle][values.design];
+  if (!tuned) return empty(`Infeasible setting: design must be one of ${Object.keys(rule.designs[values.vehicle])}.`);
+  let plant, move = null, minimum;
+  try {
+    if (!(Number.isFinite(values.step) && values.step > 0)) {
+      throw new RangeError(`step must be a finite number > 0 [m]; got ${values.step}`);
+    }
+    checkNumber("mass_factor", values.mass_factor, "true/model ratio", 1e-3, 1e3);
+    checkNumber("drag_factor", values.drag_factor, "true/model ratio", 1e-3, 1e3);
+    checkNumber("disturbance", values.disturbance, "N", -vehicle.thrust_max, vehicle.thrust_max);
+    [plant] = mismatchedPlants(vehicle, [values.mass_factor], [values.drag_factor]);
+    if (values.design === "2-DOF") {
+      move = shapedMove(vehicle, values.step, tuned.thrust_margin, tuned.speed_margin,
+        mismatchedPlants(vehicle, rule.mass_factors, rule.drag_factors));
+    }
+    minimum = minimumTime(vehicle, values.step).duration;
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return empty(`Infeasible setting: ${err.message}.`);
+  }
+  const law = tuned.law, poles = polynomialRoots(closedLoopPolynomial(law));
+  const tFinal = move ? move.duration + rule.run_time_constants / tuned.lam : rule.run;
+  const runs = [vehicle, plant], forces = [0, values.disturbance];
+  const labels = ["nominal plant", `true plant (m x${values.mass_factor}, c x${values.drag_factor}, ` +
+    `d = ${values.disturbance} N)`];
+  let responses;
+  try {
+    responses = runs.map((p, k) => (move
+      ? simulateMove(p, law, move, tFinal, rule.two_dof_dt, {...config.solver, disturbance: forces[k]})
+      : simulate(p, law, values.step, tFinal, rule.dt, {...config.solver, disturbance: forces[k]})));
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return {...empty(`Simulation failed: ${err.message}`), law, poles, tFinal};
+  }
+  const plantMetrics = responses.map((r, i) => stepMetrics(measured(config, r), runs[i], config.specification.band));
+  const plantViolations = plantMetrics.map((m, i) => violations(config.specification, m, runs[i]));
+  const design = {lam: tuned.lam, move, minimumTime: minimum, plants: runs, labels, designName: values.design,
+    tuned};
+  return {design, law, poles, tFinal, response: responses[0], metrics: plantMetrics[0], responses, plantMetrics,
+    plantViolations, violations: plantViolations[0], meets: plantViolations.every(v => v.length === 0),
+    message: "", move, minimumTime: minimum, labels, plants: runs};
 }

@@ -21,7 +21,9 @@ What it holds:
   traces, and ``minimum_time``: `rovlib.minimum_time` (with and without a brake model) over the vehicles and
   distances, bang-bang and bang-cruise-bang;
 * ``minimum_time``: the minimum-time lab at 24 feasible points and 3 infeasible ones (its move's arcs and switch
-  times, the vehicle's T_min, the law, the run length, the run's metrics and verdict), from rovlib.
+  times, the vehicle's T_min, the law, the run length, the run's metrics and verdict), from rovlib;
+* ``robustness``: the robustness lab at 30 feasible points and 3 infeasible ones (the law, run length, T_min, and
+  the metrics and verdict of the runs on the nominal and the true plant), from rovlib.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ import rovlib as rl  # noqa: E402
 from rovlib.labs import web  # noqa: E402
 from rovlib import twodof  # noqa: E402
 from rovlib.labs.settings import LABS, LAM, MISMATCHES, TWO_DOF_DT, pair_poles  # noqa: E402
+from rovlib.labs.settings import ROBUSTNESS_DESIGNS  # noqa: E402
 
 OUT = Path(__file__).with_name("fixtures.json")
 POINTS_PER_LAB = 24
@@ -270,6 +273,48 @@ def minimum_time_points() -> list[dict]:
     return rows
 
 
+# --- the robustness lab ---------------------------------------------------------------------------------------------
+
+def robustness_points() -> list[dict]:
+    """The robustness lab at 30 points (its own seed; every design on every vehicle, the map's corners, trim errors
+    both ways): rovlib's law, run length, T_min and, for each of the nominal and the true plant, the metrics and
+    verdict of `rovlib.simulate` with the lab's disturbance; plus infeasible settings with rovlib's message."""
+    lab = LABS["robustness"]
+    rng = np.random.default_rng(9090)
+    default = lab.defaults()
+    special = [default, {**default, "design": "2-DOF"}, {**default, "design": "FLC", "vehicle": "RRC"},
+               {**default, "design": "LQR", "mass_factor": 1.4, "drag_factor": 0.5, "disturbance": -10.0},
+               {**default, "design": "PID", "mass_factor": 0.6, "drag_factor": 1.5, "disturbance": 10.0,
+                "vehicle": "NEROV"},
+               {**default, "design": "2-DOF", "mass_factor": 1.4, "drag_factor": 0.5, "disturbance": 3.0,
+                "step": 20.0, "vehicle": "NEROV"},
+               {**default, "mass_factor": 0.0}, {**default, "disturbance": 1e3}, {**default, "design": "MPC"}]
+    drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(30 + 3 - len(special))]
+    _vehicle_cycle(drawn)
+    for k, values in enumerate(drawn):
+        values["design"] = ROBUSTNESS_DESIGNS[k % len(ROBUSTNESS_DESIGNS)]
+    rows = []
+    for values in special + drawn:
+        values = {key: (round(v, 2) if key in ("mass_factor", "drag_factor") else round(v, 1) if key in (
+            "disturbance", "step") else v) for key, v in values.items()}
+        try:
+            design = lab.design(**values)
+        except ValueError as err:
+            rows.append({"values": values, "infeasible": str(err)})
+            continue
+        runs = [rl.simulate(p, design.controller, design.reference, design.t_final, dt=design.dt, disturbance=d)
+                for p, d in zip(design.plants, design.disturbances)]
+        metrics = [rl.step_metrics(run) for run in runs]
+        rows.append({"values": values, "law": _law(design.controller), "t_final": design.t_final,
+                     "minimum_time": design.minimum_time, "labels": list(design.labels),
+                     "move": _move(design.move) if design.move is not None else None,
+                     "metrics": [_metrics(m) for m in metrics],
+                     "command_excess": [float(np.max(np.abs(run.u_cmd))) / run.vehicle.thrust_max - 1.0
+                                        for run in runs],
+                     "violations": [_violations(rl.PAPER_SPECIFICATION.violations(m)) for m in metrics]})
+    return rows
+
+
 def main() -> None:
     rng = np.random.default_rng(20261215)
     points, traces = lab_points(rng)
@@ -279,6 +324,7 @@ def main() -> None:
                 "pole_placement": pole_placement_cases(),
                 "two_dof": {"points": two_dof, "traces": two_dof_traces, "minimum_time": minimum_time_cases()}}
     fixtures["minimum_time"] = minimum_time_points()
+    fixtures["robustness"] = robustness_points()
     OUT.write_text(json.dumps(fixtures, separators=(",", ":")) + "\n", encoding="utf-8")
     counts = {name: len(rows) for name, rows in points.items()}
     print(f"wrote {OUT.relative_to(ROOT)}: points {counts}, two_dof {len(two_dof)}, {len(traces)} + "

@@ -405,6 +405,8 @@ function twoDofReadoutHtml(values, result, vehicle, config, labName = "two_dof")
   const d = result.design;
   if (d && labName === "minimum_time") {
     parts.push(`<p class="rov-lab-summary">${moveSummaryHtml(result, vehicle)}</p>`);
+  } else if (d && labName === "robustness") {
+    parts.push(`<p class="rov-lab-summary">${robustnessSummaryHtml(values, result, vehicle, config)}</p>`);
   } else if (d) {
     const move = d.move;
     parts.push(`<p class="rov-lab-summary">${vehicle.name}, ${fmt(values.step)} m move, T<sub>min</sub> = ` +
@@ -422,6 +424,7 @@ function twoDofReadoutHtml(values, result, vehicle, config, labName = "two_dof")
 function readoutHtml(labName, values, result, vehicle, config) {
   if (labName === "two_dof") return twoDofReadoutHtml(values, result, vehicle, config);
   if (labName === "minimum_time") return twoDofReadoutHtml(values, result, vehicle, config, labName);
+  if (labName === "robustness") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   const parts = [];
   const m = result.metrics, spec = config.specification;
   if (result.message && m) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
@@ -498,6 +501,7 @@ function publicMetrics(result) {
     metrics.settling_ratio = metrics.plants.length ? metrics.plants[0].settling_ratio : null;
   }
   if (result.switchTimes !== undefined) moveMetrics(metrics, result);
+  if (result.design && result.design.designName) metrics.design = result.design.designName;
   return metrics;
 }
 
@@ -540,7 +544,7 @@ export function mountLab(root, config, uPlot) {
   root.append(heading, form, plots, readout, announcer, printNote);
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1]}, thrustMax: 1};
-  const twoRuns = lab.design === "two_dof";
+  const twoRuns = lab.design === "two_dof" || lab.design === "robustness";
   const moveRun = lab.design === "minimum_time";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
   let result = null;
@@ -565,6 +569,10 @@ export function mountLab(root, config, uPlot) {
     }
     if (moveRun) {
       describeMove(named, charts, result, run, vehicle, tFinal);
+      return;
+    }
+    if (lab.design === "robustness") {
+      describeRobustness(named, charts, result, run, vehicle, tFinal);
       return;
     }
     if (twoRuns) {
@@ -594,7 +602,7 @@ export function mountLab(root, config, uPlot) {
   function draw(runs, vehicle, tFinal) {
     const {t, r} = runs[0], n = t.length;
     // as rovlib's labs of a shaped move
-    view.limits = limitsFor(runs, vehicle, twoRuns || moveRun ? niceUp(tFinal) : tFinal);
+    view.limits = limitsFor(runs, vehicle, (twoRuns || moveRun) && result.move ? niceUp(tFinal) : tFinal);
     view.thrustMax = vehicle.thrust_max;
     const filled = value => new Float64Array(n).fill(value);
     const saturated = Array.from(t, (_, i) => (runs.some(run => Math.abs(run.u_cmd[i]) > vehicle.thrust_max)
@@ -768,4 +776,58 @@ function moveMetrics(metrics, result) {
   const move = result.move || null;
   Object.assign(metrics, {switch_times: move ? result.switchTimes.slice() : null,
     move_duration: move ? move.duration : null, move_kind: move ? move.kind : null});
+}
+
+// --- the robustness lab -------------------------------------------------------------------------------------------
+
+/** rovlib.labs.readout.robustness_summary: the design and its law, the true plant, its point on the mismatch map. */
+function robustnessSummaryHtml(values, result, vehicle, config) {
+  const d = result.design, law = result.law, plant = result.plants[1], rule = config.labs.robustness.robustness;
+  const what = (d.move ? `the book\u2019s robust 2-DOF design, its ${d.move.kind} move shaped for the nine plants, ` +
+    `T = ${d.move.duration.toFixed(2)} s` : `the book\u2019s ${d.designName}`) +
+    `, FLC \u03bb = ${fmt(d.lam)} 1/s; thrust law gains k<sub>error</sub> = ${fmt(law.k_error, 4)} N/m, ` +
+    `k<sub>speed</sub> = ${fmt(law.k_speed, 4)} N s/m, k<sub>integral</sub> = ${fmt(law.k_integral, 4)} N/(m s)`;
+  const force = values.disturbance;
+  const trim = force !== 0 ? `a trim disturbance of ${fixed(force, 1)} N (${force > 0 ? "up" : "down"})`
+    : "no trim disturbance";
+  const span = list => [Math.min(...list), Math.max(...list)];
+  const masses = span(rule.mass_factors), drags = span(rule.drag_factors);
+  const box = values.mass_factor >= masses[0] && values.mass_factor <= masses[1] && values.drag_factor >= drags[0] &&
+    values.drag_factor <= drags[1] ? "inside" : "outside";
+  return `Design: ${what}; its model is the nominal ${vehicle.name} (m = ${fmt(vehicle.mass, 4)} kg, c = ` +
+    `${fmt(vehicle.drag, 4)} kg/m). True plant: m = ${fmt(plant.mass, 4)} kg, c = ${fmt(plant.drag, 4)} kg/m, ` +
+    `${trim}. On chapter 9\u2019s mismatch map this is the point (mass \u00d7${fmt(values.mass_factor)}, drag ` +
+    `\u00d7${fmt(values.drag_factor)}), ${box} the box of the nine plants (mass \u00d7${masses[0]}\u2013` +
+    `${masses[1]}, drag \u00d7${drags[0]}\u2013${drags[1]}).` + mapSvg(values, rule, result.meets, masses, drags);
+}
+
+/** A small picture of chapter 9's mismatch map: its axes (the sliders' ranges), the nine plants' box and the true
+ *  plant's point, marked pass or fail (both runs meet the specification, or not). Decorative: the text says it. */
+function mapSvg(values, rule, meets, masses, drags) {
+  const w = 150, h = 110, pad = 22, [m0, m1] = [0.6, 1.4], [c0, c1] = [0.5, 1.5];
+  const x = km => pad + (km - m0) / (m1 - m0) * (w - pad - 6);
+  const y = kc => h - pad - (kc - c0) / (c1 - c0) * (h - pad - 6);
+  const cls = meets ? "rov-lab-pass" : "rov-lab-fail";
+  return ` <svg class="rov-lab-map" width="${w}" height="${h}" viewBox="0 0 ${w} ${h}" aria-hidden="true">` +
+    `<rect x="${x(m0)}" y="${y(c1)}" width="${x(m1) - x(m0)}" height="${y(c0) - y(c1)}" fill="none" ` +
+    `stroke="currentColor" stroke-width="1"/>` +
+    `<rect x="${x(masses[0])}" y="${y(drags[1])}" width="${x(masses[1]) - x(masses[0])}" ` +
+    `height="${y(drags[0]) - y(drags[1])}" fill="none" stroke="currentColor" stroke-dasharray="3 2"/>` +
+    `<circle class="${cls}" cx="${x(values.mass_factor)}" cy="${y(values.drag_factor)}" r="4" fill="currentColor"/>` +
+    `<text x="${w / 2}" y="${h - 4}" font-size="9" text-anchor="middle" fill="currentColor">mass \u00d7${m0}\u2013` +
+    `${m1}</text><text x="8" y="${(h - pad) / 2}" font-size="9" text-anchor="middle" fill="currentColor" ` +
+    `transform="rotate(-90 8 ${(h - pad) / 2})">drag \u00d7${c0}\u2013${c1}</text></svg>`;
+}
+
+/** The plots' names of the robustness lab: both runs and the true plant. */
+function describeRobustness(named, charts, result, run, vehicle, tFinal) {
+  const [a, b] = result.plantMetrics;
+  const ts = x => (x.settling_time === null ? "not settled" : `settling ${x.settling_time.toFixed(1)} s`);
+  named(charts.depth, `Depth over ${tFinal.toFixed(0)} s, ${run}: nominal plant ${ts(a)}, overshoot ` +
+    `${fixed(a.overshoot_pct, 2)} %; true plant ${ts(b)}, overshoot ${fixed(b.overshoot_pct, 2)} %`);
+  const speed = x => decisive(x.peak_speed, vehicle.speed_max, 3);
+  named(charts.speed, `Vertical speed, ${run}: peak ${speed(a)} m/s (nominal) and ${speed(b)} m/s (true plant) ` +
+    `against the limit ${vehicle.speed_max} m/s`);
+  named(charts.thrust, `Thrust, ${run}: saturated ${fixed(100 * a.saturated_fraction, 1)} % (nominal) and ` +
+    `${fixed(100 * b.saturated_fraction, 1)} % (true plant) of the run, limit ${fixed(vehicle.thrust_max, 1)} N`);
 }

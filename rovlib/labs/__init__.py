@@ -20,11 +20,11 @@ The package's modules:
 from __future__ import annotations
 
 from .settings import FLC_LAB, LQR_LAB, PID_LAB, POLE_PLACEMENT_LAB, TWO_DOF_LAB
-from .settings import MINIMUM_TIME_LAB
+from .settings import MINIMUM_TIME_LAB, ROBUSTNESS_LAB
 from .widget import Lab
 
 __all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab"]
-__all__ += ["minimum_time_lab"]
+__all__ += ["minimum_time_lab", "robustness_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:
@@ -140,10 +140,10 @@ def minimum_time_lab(vehicle: str = "SIRI") -> Lab:
     Controls: ``thrust_fraction`` and ``speed_fraction`` (0.1 to 0.99), the fractions of the vehicle's thrust and
     speed limits the move may use; ``step`` (the distance, 0.1 to 20 m) and ``vehicle``. The move is
     `rovlib.minimum_time` of the vehicle with those limits (`rovlib.twodof.shaped_move` with margins
-    ``1 - fraction``): bang-cruise-bang, or bang-bang when the speed limit is out of reach. The run is `rovlib.simulate` of the FLC at `rovlib.twodof.LAM`
-    with its slow integral following the move on the nominal plant. The readout gives the move's arcs, switch
-    times and duration T, the vehicle's T_min at its full limits, and the run's t_s / T_min and metrics against
-    `rovlib.PAPER_SPECIFICATION`.
+    ``1 - fraction``): bang-cruise-bang, or bang-bang when the speed limit is out of reach. The run is
+    `rovlib.simulate` of the FLC at `rovlib.twodof.LAM` with its slow integral following the move on the nominal
+    plant. The readout gives the move's arcs, switch times and duration T, the vehicle's T_min at its full limits,
+    and the run's t_s / T_min and metrics against `rovlib.PAPER_SPECIFICATION`.
 
     Parameters
     ----------
@@ -155,3 +155,27 @@ def minimum_time_lab(vehicle: str = "SIRI") -> Lab:
     Lab
     """
     return Lab(MINIMUM_TIME_LAB, vehicle)
+
+
+def robustness_lab(vehicle: str = "SIRI") -> Lab:
+    """One of the book's designs on a true plant that is not its model, next to its run on the nominal plant.
+
+    Controls: ``design`` (``"FLC"``, ``"PID"``, ``"PP"``, ``"LQR"``: `rovlib.book_designs`; ``"2-DOF"``: the robust
+    design of `rovlib.fastest_design`), ``mass_factor`` (0.6 to 1.4) and ``drag_factor`` (0.5 to 1.5), the true
+    plant's mass and drag over the model's (chapter 9's atlas ranges), ``disturbance`` (a constant upward force,
+    -10 to 10 N, on the true plant), ``step`` and ``vehicle``. The step designs run for 300 s; the 2-DOF design
+    follows its move, shaped for the nine `rovlib.mismatched_plants` with the margins of its 8 m search. Each run is
+    `rovlib.simulate`; the readout sets them side by side against `rovlib.PAPER_SPECIFICATION`, and says where the
+    true plant sits on chapter 9's mismatch map. ``lab.passed`` is True when both runs meet it. The first use of a
+    vehicle tunes its designs (cached by rovlib; a few seconds).
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(ROBUSTNESS_LAB, vehicle)

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Sequence
 
 from ..laws import PID, StateFeedback
 from ..specification import Clause
+from ..twodof import DRAG_FACTORS, MASS_FACTORS
 from ..tables import format_poles
 
 if TYPE_CHECKING:
@@ -28,7 +29,8 @@ if TYPE_CHECKING:
     from .settings import LabDesign
 
 __all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
-           "design_summary", "plants_html", "two_dof_summary", "move_summary", "SUMMARIES"]
+           "design_summary", "plants_html", "two_dof_summary", "move_summary", "SUMMARIES",
+           "robustness_summary"]
 
 PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 """Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
@@ -300,5 +302,40 @@ def move_summary(design: LabDesign) -> str:
             f"{controller.lam:.3g} 1/s with an integral k<sub>i</sub> = {controller.outer.ki:.3g} N/(m s).")
 
 
-SUMMARIES = {"two_dof": two_dof_summary, "minimum_time": move_summary}
+
+# --- the robustness lab -----------------------------------------------------------------------------------------
+
+def robustness_summary(design: LabDesign) -> str:
+    """The design line of the robustness lab: the design and its gains, the true plant, its point on the map.
+
+    Parameters
+    ----------
+    design : LabDesign
+        The robustness lab's design (its `design_name`, `controller`, `plants`, `disturbances` and `move`).
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    model, plant = design.plants
+    controller, force = design.controller, design.disturbances[1]
+    km, kc = plant.mass_factor, plant.drag_factor
+    law = controller.law
+    what = f"the book's {design.design_name}" if design.move is None else (
+        f"the book's robust 2-DOF design, its {design.move.kind} move shaped for the nine plants, "
+        f"T = {design.move.duration:.2f} s")
+    what += (f", FLC &lambda; = {controller.lam:.3g} 1/s; thrust law gains k<sub>error</sub> = {law.k_error:.4g} N/m, "
+             f"k<sub>speed</sub> = {law.k_speed:.4g} N s/m, k<sub>integral</sub> = {law.k_integral:.4g} N/(m s)")
+    masses, drags = (min(MASS_FACTORS), max(MASS_FACTORS)), (min(DRAG_FACTORS), max(DRAG_FACTORS))
+    box = "inside" if masses[0] <= km <= masses[1] and drags[0] <= kc <= drags[1] else "outside"
+    trim = (f"a trim disturbance of {force:.1f} N ({'up' if force > 0 else 'down'})" if force != 0
+            else "no trim disturbance")
+    return (f"Design: {what}; its model is the nominal {model.name} (m = {model.mass:.4g} kg, c = {model.drag:.4g} "
+            f"kg/m). True plant: m = {plant.mass:.4g} kg, c = {plant.drag:.4g} kg/m, {trim}. On chapter 9's "
+            f"mismatch map this is the point (mass &times;{km:g}, drag &times;{kc:g}), {box} the box of the nine "
+            f"plants (mass &times;{masses[0]:g}&ndash;{masses[1]:g}, drag &times;{drags[0]:g}&ndash;{drags[1]:g}).")
+
+
+SUMMARIES = {"two_dof": two_dof_summary, "minimum_time": move_summary, "robustness": robustness_summary}
 """The design line of each lab with a ``"plants"`` readout, by lab name."""

@@ -34,6 +34,7 @@ SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 
 _DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
 _DESIGNS["minimum_time"] = "minimum_time"
+_DESIGNS["robustness"] = "robustness"
 
 
 def _two_dof() -> dict:
@@ -50,6 +51,28 @@ def _minimum_time() -> dict:
     return {"lam": twodof.LAM, "integral_ratio": twodof.INTEGRAL_RATIO,
             "run_time_constants": twodof.RUN_TIME_CONSTANTS, "dt": settings.TWO_DOF_DT,
             "max_fraction": settings.MAX_FRACTION}
+
+
+_LAW = ("constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup")
+
+
+def _robustness() -> dict:
+    """What the JavaScript robustness lab needs: each vehicle's book designs as the coefficients of their laws
+    (`rovlib.labs.settings.book_design`, tuned here by rovlib once per process), the robust 2-DOF design's margins,
+    the run lengths and grids, and the nine plants' factors its move is shaped for."""
+    designs = {}
+    for vehicle in VEHICLES:
+        designs[vehicle] = {}
+        for name in settings.ROBUSTNESS_DESIGNS:
+            controller = settings.book_design(vehicle, name)
+            entry = {"lam": controller.lam, "law": {key: float(getattr(controller.law, key)) for key in _LAW}}
+            if name == "2-DOF":
+                best = twodof.fastest_design(vehicle, robust=True)
+                entry.update(thrust_margin=best.thrust_margin, speed_margin=best.speed_margin)
+            designs[vehicle][name] = entry
+    return {"designs": designs, "run": settings.ROBUSTNESS_RUN, "dt": settings.DT, "two_dof_dt": settings.TWO_DOF_DT,
+            "run_time_constants": twodof.RUN_TIME_CONSTANTS, "mass_factors": list(twodof.MASS_FACTORS),
+            "drag_factors": list(twodof.DRAG_FACTORS)}
 
 
 def _parameter(parameter: settings.Parameter) -> dict:
@@ -109,7 +132,10 @@ def config() -> dict:
         the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle; the 2-DOF lab adds
         ``legend`` (the names of its two runs in the plots) and ``two_dof`` (integral_ratio, run_time_constants,
         dt [s], mass_factors, drag_factors); the minimum-time lab ``label`` (the name of its run) and
-        ``minimum_time`` (lam [1/s], integral_ratio, run_time_constants, dt [s], max_fraction).
+        ``minimum_time`` (lam [1/s], integral_ratio, run_time_constants, dt [s], max_fraction); the robustness lab
+        ``legend`` and ``robustness`` (``designs``: per vehicle and design its lam [1/s], law coefficients and, for
+        the 2-DOF design, thrust_margin and speed_margin; run [s], dt [s], two_dof_dt [s], run_time_constants,
+        mass_factors, drag_factors).
     """
     spec = PAPER_SPECIFICATION
     labs = {}
@@ -124,6 +150,8 @@ def config() -> dict:
             entry["two_dof"] = _two_dof()
         if name == "minimum_time":
             entry.update(label=lab.design(**lab.defaults()).labels[0], minimum_time=_minimum_time())
+        if name == "robustness":
+            entry["robustness"] = _robustness()
         labs[name] = entry
     return {
         "version": 1,

@@ -136,8 +136,9 @@ class Lab(widgets.VBox):
             self.message = (f"Unstable linear loop: closed-loop poles {format_poles(self.poles)} 1/s (Re ≥ 0). "
                             "The figure shows the saturated nonlinear simulation.")
         try:
-            responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt)
-                              for plant in design.plants)
+            disturbances = design.disturbances or (0.0,) * len(design.plants)
+            responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt,
+                                       disturbance=force) for plant, force in zip(design.plants, disturbances))
             spec = self.specification
             metrics = tuple(step_metrics(r, band=spec.band, hold=spec.hold) for r in responses)
         except ValueError as err:
