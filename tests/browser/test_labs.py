@@ -1,4 +1,4 @@
-"""The static labs of chapters 2-5, 7 and 8 in headless Chromium: every control works, the numbers are rovlib's,
+"""The static labs of chapters 2-5 and 7-9 in headless Chromium: every control works, the numbers are rovlib's,
 and the pages fit a phone (their weight on a slow line: test_reader.py).
 
 Each chapter with a lab is loaded offline (requests to other hosts are blocked and recorded) from the built book,
@@ -27,6 +27,7 @@ CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-z
             "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr",
             "two_dof": "notebooks/08-two-degree-of-freedom"}
 CHAPTERS["minimum_time"] = "notebooks/07-minimum-time"
+CHAPTERS["robustness"] = "notebooks/09-robustness"
 
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
@@ -367,3 +368,77 @@ def test_minimum_time_values_beyond_the_sliders_are_clamped_not_run(pages: dict[
     back = root.evaluate("(r, v) => r.rovLab.set(v)", defaults)
     assert back["meets"] is True and back["move_kind"] == "bang-cruise-bang"
     assert root.evaluate("r => r.dataset.state") == "ready"
+
+
+# --- the robustness lab of chapter 9 ------------------------------------------------------------------------------
+
+def _robustness_expected(values: dict) -> tuple:
+    """rovlib's robustness lab at `values`: the design, and step_metrics of its runs on the nominal and the true
+    plant (the true plant with its disturbance)."""
+    design = LABS["robustness"].design(**values)
+    runs = [rl.simulate(p, design.controller, design.reference, design.t_final, dt=design.dt, disturbance=d)
+            for p, d in zip(design.plants, design.disturbances)]
+    return design, [rl.step_metrics(run) for run in runs]
+
+
+def _random_robustness_settings(count: int, seed: int) -> list[dict]:
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    lab = LABS["robustness"]
+    drawn = []
+    for k in range(count):
+        values = {}
+        for p in lab.parameters:
+            if p.options:
+                values[p.name] = p.options[(k * (2 if p.name == "design" else 1)) % len(p.options)]
+            else:   # a position of the slider, as a reader can set it
+                steps = round((p.high - p.low) / p.step)
+                values[p.name] = round(p.low + p.step * int(rng.integers(steps + 1)), 6)
+        drawn.append(values)
+    return drawn
+
+
+@pytest.mark.parametrize("values", _random_robustness_settings(8, 909),
+                         ids=lambda v: "-".join(map(str, v.values())))
+def test_robustness_set_returns_rovlibs_runs_on_both_plants(pages: dict[str, Page], values: dict) -> None:
+    design, expected = _robustness_expected(values)
+    page = pages["robustness"].page
+    got = page.evaluate("v => document.querySelector('div.rov-lab[data-lab=robustness]').rovLab.set(v)", values)
+    assert got["design"] == values["design"] and len(got["plants"]) == 2
+    assert got["plants"][1]["label"] == design.labels[1]
+    assert math.isclose(got["minimum_time"], design.minimum_time, rel_tol=1e-9)
+    for run, m in zip(got["plants"], expected):
+        assert run["meets"] == (not rl.PAPER_SPECIFICATION.violations(m)), (values, run, m)
+        assert abs(run["overshoot_pct"] - m.overshoot_pct) <= 0.02, (values, run, m)
+        assert abs(run["saturated_fraction"] - m.saturated_fraction) <= 0.005
+        for key in ("peak_speed", "peak_thrust"):
+            assert math.isclose(run[key], getattr(m, key), rel_tol=0.005), (key, values, run)
+        if math.isnan(m.settling_time):
+            assert run["settling_time"] is None, (values, run)
+        else:
+            assert math.isclose(run["settling_time"], m.settling_time, rel_tol=0.005, abs_tol=0.05)
+    assert got["meets"] == all(run["meets"] for run in got["plants"])
+    readout = page.evaluate("s => Object.assign({}, document.querySelector(s).dataset)",
+                            "div.rov-lab[data-lab=robustness] .rov-lab-readout")
+    assert readout["meets"] == str(got["meets"]).lower()
+    assert readout["mismatchMeets"] == str(got["plants"][1]["meets"]).lower()
+    text = page.locator("div.rov-lab[data-lab=robustness] .rov-lab-readout").inner_text()
+    for m in expected:
+        assert f"{m.overshoot_pct:.2f} %" in text
+    assert f"(mass \u00d7{values['mass_factor']:g}, drag \u00d7{values['drag_factor']:g})" in text
+    assert not pages["robustness"].errors, pages["robustness"].errors
+
+
+def test_robustness_map_marks_the_true_plant(pages: dict[str, Page]) -> None:
+    """The map's point moves with the factors and takes the verdict's colour."""
+    root = pages["robustness"].page.locator("div.rov-lab[data-lab=robustness]")
+    spots = []
+    for values in ({"design": "PP", "mass_factor": 0.8, "drag_factor": 0.7}, {"design": "PID", "mass_factor": 1.2,
+                                                                              "drag_factor": 1.3}):
+        got = root.evaluate("(r, v) => r.rovLab.set(v)", {**values, "disturbance": 0, "step": 8, "vehicle": "SIRI"})
+        spot = root.evaluate("r => { const c = r.querySelector('svg.rov-lab-map circle'); "
+                             "return [+c.getAttribute('cx'), +c.getAttribute('cy'), c.getAttribute('class')]; }")
+        assert spot[2] == ("rov-lab-pass" if got["meets"] else "rov-lab-fail"), (values, got["meets"], spot)
+        spots.append(spot)
+    assert spots[1][0] > spots[0][0] and spots[1][1] < spots[0][1]   # heavier: right; more drag: up

@@ -489,8 +489,9 @@ def test_a_lab_prints_as_its_figure_on_one_page(browser: Any, base_url: str, lab
         assert f"{values['step']:g} m" in got["note"] and values["vehicle"] in got["note"], got["note"]
         assert got["breakInside"] == "avoid", got
         # A4 at 96 px per inch less Chromium's default 1 cm margins: 1047 px of height. A lab taller than that
-        # (the 2-DOF lab) may break only between its figure and its readout, each of which fits a page.
-        if lab != "two_dof":
+        # (the 2-DOF and robustness labs, two runs side by side) may break only between its figure and its readout,
+        # each of which fits a page.
+        if lab not in ("two_dof", "robustness"):
             assert got["height"] <= 1047, f"{lab}: the printed lab is {got['height']:.0f} px high, more than a page"
         for rule, height in got["parts"]:
             assert rule == "avoid" and height <= 1047, (lab, got["parts"])
