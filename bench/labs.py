@@ -50,7 +50,8 @@ KERNEL_CODE = textwrap.dedent("""
         return [float(v) for v in np.clip(values, widget.min, widget.max)]
 
     result = {"labs": {}, "cpu": {}, "build": {}}
-    for builder in (labs.flc_lab, labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab, labs.two_dof_lab):
+    for builder in (labs.flc_lab, labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab, labs.two_dof_lab,
+                    labs.minimum_time_lab, labs.robustness_lab):
         start = time.perf_counter()
         lab = builder()
         result["build"][builder.__name__] = time.perf_counter() - start
