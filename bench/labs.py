@@ -51,7 +51,7 @@ KERNEL_CODE = textwrap.dedent("""
 
     result = {"labs": {}, "cpu": {}, "build": {}}
     for builder in (labs.flc_lab, labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab, labs.two_dof_lab,
-                    labs.sliding_mode_lab):
+                    labs.minimum_time_lab, labs.robustness_lab, labs.sliding_mode_lab):
         start = time.perf_counter()
         lab = builder()
         result["build"][builder.__name__] = time.perf_counter() - start

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -214,3 +215,82 @@ def test_real_vehicle_config_is_rovlibs(config: dict) -> None:
             np.testing.assert_allclose(rl.digital.speed_filter(vehicle, T, noise).gain, gain, rtol=1e-12)
     assert rule["t_final_noisy"] / min(settings.REAL_VEHICLE_LAB.parameters[1].options) + 1 <= \
         len(config["noise"]["unit"])
+
+
+# --- the minimum-time lab -----------------------------------------------------------------------------------------
+
+def test_minimum_time_config_is_rovlibs(config: dict) -> None:
+    from rovlib import twodof
+
+    entry = config["labs"]["minimum_time"]
+    assert entry["design"] == "minimum_time" and "legend" not in entry
+    assert entry["minimum_time"] == {"lam": twodof.LAM, "integral_ratio": twodof.INTEGRAL_RATIO,
+                                     "run_time_constants": twodof.RUN_TIME_CONSTANTS, "dt": settings.TWO_DOF_DT,
+                                     "max_fraction": settings.MAX_FRACTION}
+    assert [p["name"] for p in entry["parameters"]] == ["thrust_fraction", "speed_fraction", "step", "vehicle"]
+    assert all(p["high"] == settings.MAX_FRACTION for p in entry["parameters"][:2])
+    design = settings.MINIMUM_TIME_LAB.design(**settings.MINIMUM_TIME_LAB.defaults())
+    assert entry["label"] == design.labels[0]
+    # the rule the JavaScript applies gives rovlib's law
+    ki = entry["minimum_time"]["integral_ratio"] * rl.SIRI.mass * entry["minimum_time"]["lam"] ** 3
+    assert design.controller.law.k_integral == pytest.approx(ki, rel=1e-12)
+
+
+def test_minimum_time_fixtures_are_current() -> None:
+    """The minimum-time fixture points are today's rovlib: the lab's design simulated on the nominal plant."""
+    rows = json.loads(FIXTURES.read_text(encoding="utf-8"))["minimum_time"]
+    for row in [r for r in rows if "metrics" in r][:3]:
+        design = settings.MINIMUM_TIME_LAB.design(**row["values"])
+        assert design.t_final == pytest.approx(row["t_final"], rel=1e-12)
+        assert list(design.move.switch_times) == pytest.approx(row["move"]["switch_times"], rel=1e-12)
+        m = rl.step_metrics(rl.simulate(design.plants[0], design.controller, design.reference, design.t_final,
+                                        dt=design.dt))
+        for key, value in row["metrics"].items():
+            now = getattr(m, key)
+            assert (math.isnan(now) and value is None) or metric_close(now, value), (key, now, value)
+    for row in [r for r in rows if "infeasible" in r]:
+        with pytest.raises(ValueError) as err:
+            settings.MINIMUM_TIME_LAB.design(**row["values"])
+        assert str(err.value) == row["infeasible"]
+
+
+# --- the robustness lab -------------------------------------------------------------------------------------------
+
+def test_robustness_config_holds_rovlibs_tuned_designs(config: dict) -> None:
+    from rovlib import twodof
+
+    entry = config["labs"]["robustness"]
+    rule = entry["robustness"]
+    assert entry["design"] == "robustness" and entry["legend"] == list(settings.ROBUSTNESS_LAB.legend)
+    assert (rule["run"], rule["dt"], rule["two_dof_dt"]) == (settings.ROBUSTNESS_RUN, settings.DT, settings.TWO_DOF_DT)
+    assert rule["mass_factors"] == list(twodof.MASS_FACTORS) and rule["drag_factors"] == list(twodof.DRAG_FACTORS)
+    for vehicle in rl.VEHICLES:
+        assert list(rule["designs"][vehicle]) == list(settings.ROBUSTNESS_DESIGNS)
+        for name, tuned in rule["designs"][vehicle].items():
+            controller = settings.book_design(vehicle, name)
+            assert tuned["lam"] == controller.lam
+            assert tuned["law"] == pytest.approx(dataclasses.asdict(controller.law), rel=1e-12, abs=1e-15)
+        best = rl.fastest_design(vehicle, robust=True)
+        two_dof = rule["designs"][vehicle]["2-DOF"]
+        assert (two_dof["thrust_margin"], two_dof["speed_margin"]) == (best.thrust_margin, best.speed_margin)
+        # the 2-DOF law is the FLC with the slow integral of the design's rule
+        assert two_dof["law"]["k_integral"] == pytest.approx(twodof.INTEGRAL_RATIO * rl.VEHICLES[vehicle].mass
+                                                             * best.lam**3, rel=1e-12)
+
+
+def test_robustness_fixtures_are_current() -> None:
+    """The robustness fixture points are today's rovlib: both runs, the true plant with its disturbance."""
+    rows = json.loads(FIXTURES.read_text(encoding="utf-8"))["robustness"]
+    for row in [r for r in rows if "metrics" in r][:3]:
+        design = settings.ROBUSTNESS_LAB.design(**row["values"])
+        assert design.t_final == pytest.approx(row["t_final"], rel=1e-12)
+        for plant, force, expected in zip(design.plants, design.disturbances, row["metrics"]):
+            m = rl.step_metrics(rl.simulate(plant, design.controller, design.reference, design.t_final,
+                                            dt=design.dt, disturbance=force))
+            for key, value in expected.items():
+                now = getattr(m, key)
+                assert (math.isnan(now) and value is None) or metric_close(now, value), (key, now, value)
+    for row in [r for r in rows if "infeasible" in r]:
+        with pytest.raises(ValueError) as err:
+            settings.ROBUSTNESS_LAB.design(**row["values"])
+        assert str(err.value) == row["infeasible"]

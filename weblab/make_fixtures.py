@@ -24,7 +24,11 @@ What it holds:
   metrics and verdict from `rovlib.simulate` of the lab's two runs, the sliding variable's summary), two traces,
   and ``heave_steps``: rovlib's exact constant-thrust step of the sampled loop over all its branches;
 * ``real_vehicle``: the real vehicle lab at 24 points (the design's law, the run's metrics and verdict, the limit
-  cycle it marks or null) and three traces (one per speed estimate) with the depth and speed the law read.
+  cycle it marks or null) and three traces (one per speed estimate) with the depth and speed the law read;
+* ``minimum_time``: the minimum-time lab at 24 feasible points and 3 infeasible ones (its move's arcs and switch
+  times, the vehicle's T_min, the law, the run length, the run's metrics and verdict), from rovlib;
+* ``robustness``: the robustness lab at 30 feasible points and 3 infeasible ones (the law, run length, T_min, and
+  the metrics and verdict of the runs on the nominal and the true plant), from rovlib.
 """
 
 from __future__ import annotations
@@ -43,6 +47,7 @@ import rovlib as rl  # noqa: E402
 from rovlib.labs import web  # noqa: E402
 from rovlib import twodof  # noqa: E402
 from rovlib.labs.settings import LABS, LAM, MISMATCHES, TWO_DOF_DT, pair_poles  # noqa: E402
+from rovlib.labs.settings import ROBUSTNESS_DESIGNS  # noqa: E402
 
 OUT = Path(__file__).with_name("fixtures.json")
 POINTS_PER_LAB = 24
@@ -345,6 +350,80 @@ def real_vehicle_points(rng: np.random.Generator) -> tuple[list, list]:
     return rows, traces
 
 
+# --- the minimum-time lab -----------------------------------------------------------------------------------------
+
+def minimum_time_points() -> list[dict]:
+    """The minimum-time lab at 24 points (its own seed): rovlib's move (arcs, switch times), the vehicle's T_min, the
+    law, the run length, and the metrics and verdict of `rovlib.simulate` of the design on the nominal plant; plus
+    infeasible settings with rovlib's message."""
+    lab = LABS["minimum_time"]
+    rng = np.random.default_rng(7070)
+    default = lab.defaults()
+    special = [default, {**default, "thrust_fraction": 0.99, "speed_fraction": 0.99},
+               {**default, "thrust_fraction": 0.1, "speed_fraction": 0.99, "step": 20.0, "vehicle": "RRC"},
+               {**default, "step": 0.5, "vehicle": "NEROV"}, {**default, "speed_fraction": 0.1},
+               {**default, "thrust_fraction": 1.0}, {**default, "speed_fraction": 0.0}, {**default, "step": 0.0}]
+    drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB + 3 - len(special))]
+    _vehicle_cycle(drawn)
+    rows = []
+    for values in special + drawn:
+        values = {key: (round(v, 2) if key.endswith("fraction") else v) for key, v in values.items()}
+        try:
+            design = lab.design(**values)
+        except ValueError as err:
+            rows.append({"values": values, "infeasible": str(err)})
+            continue
+        run = rl.simulate(design.plants[0], design.controller, design.reference, design.t_final, dt=design.dt)
+        metrics = rl.step_metrics(run)
+        rows.append({"values": values, "law": _law(design.controller), "t_final": design.t_final,
+                     "move": {**_move(design.move), "switch_times": list(design.move.switch_times)},
+                     "minimum_time": design.minimum_time, "metrics": _metrics(metrics),
+                     "violations": _violations(rl.PAPER_SPECIFICATION.violations(metrics))})
+    return rows
+
+
+# --- the robustness lab ---------------------------------------------------------------------------------------------
+
+def robustness_points() -> list[dict]:
+    """The robustness lab at 30 points (its own seed; every design on every vehicle, the map's corners, trim errors
+    both ways): rovlib's law, run length, T_min and, for each of the nominal and the true plant, the metrics and
+    verdict of `rovlib.simulate` with the lab's disturbance; plus infeasible settings with rovlib's message."""
+    lab = LABS["robustness"]
+    rng = np.random.default_rng(9090)
+    default = lab.defaults()
+    special = [default, {**default, "design": "2-DOF"}, {**default, "design": "FLC", "vehicle": "RRC"},
+               {**default, "design": "LQR", "mass_factor": 1.4, "drag_factor": 0.5, "disturbance": -10.0},
+               {**default, "design": "PID", "mass_factor": 0.6, "drag_factor": 1.5, "disturbance": 10.0,
+                "vehicle": "NEROV"},
+               {**default, "design": "2-DOF", "mass_factor": 1.4, "drag_factor": 0.5, "disturbance": 3.0,
+                "step": 20.0, "vehicle": "NEROV"},
+               {**default, "mass_factor": 0.0}, {**default, "disturbance": 1e3}, {**default, "design": "MPC"}]
+    drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(30 + 3 - len(special))]
+    _vehicle_cycle(drawn)
+    for k, values in enumerate(drawn):
+        values["design"] = ROBUSTNESS_DESIGNS[k % len(ROBUSTNESS_DESIGNS)]
+    rows = []
+    for values in special + drawn:
+        values = {key: (round(v, 2) if key in ("mass_factor", "drag_factor") else round(v, 1) if key in (
+            "disturbance", "step") else v) for key, v in values.items()}
+        try:
+            design = lab.design(**values)
+        except ValueError as err:
+            rows.append({"values": values, "infeasible": str(err)})
+            continue
+        runs = [rl.simulate(p, design.controller, design.reference, design.t_final, dt=design.dt, disturbance=d)
+                for p, d in zip(design.plants, design.disturbances)]
+        metrics = [rl.step_metrics(run) for run in runs]
+        rows.append({"values": values, "law": _law(design.controller), "t_final": design.t_final,
+                     "minimum_time": design.minimum_time, "labels": list(design.labels),
+                     "move": _move(design.move) if design.move is not None else None,
+                     "metrics": [_metrics(m) for m in metrics],
+                     "command_excess": [float(np.max(np.abs(run.u_cmd))) / run.vehicle.thrust_max - 1.0
+                                        for run in runs],
+                     "violations": [_violations(rl.PAPER_SPECIFICATION.violations(m)) for m in metrics]})
+    return rows
+
+
 def main() -> None:
     rng = np.random.default_rng(20261215)
     points, traces = lab_points(rng)
@@ -353,6 +432,8 @@ def main() -> None:
                 "traces": traces, "lqr": lqr_cases(), "ziegler_nichols": zn_cases(),
                 "pole_placement": pole_placement_cases(),
                 "two_dof": {"points": two_dof, "traces": two_dof_traces, "minimum_time": minimum_time_cases()}}
+    fixtures["minimum_time"] = minimum_time_points()
+    fixtures["robustness"] = robustness_points()
     sliding, sliding_traces = sliding_mode_points(np.random.default_rng(20261218))
     fixtures["sliding_mode"] = {"points": sliding, "traces": sliding_traces, "heave_steps": heave_step_cases()}
     vehicle_rows, vehicle_traces = real_vehicle_points(np.random.default_rng(20261219))

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Sequence
 from ..laws import PID, StateFeedback
 from ..specification import Clause
 from ..tables import format_poles
+from ..twodof import DRAG_FACTORS, MASS_FACTORS
 
 if TYPE_CHECKING:
     import numpy as np
@@ -28,8 +29,8 @@ if TYPE_CHECKING:
     from .settings import LabDesign
 
 __all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
-           "design_summary", "plants_html", "two_dof_summary", "sliding_mode_summary",
-           "real_vehicle_summary"]
+           "design_summary", "plants_html", "two_dof_summary", "move_summary", "SUMMARIES", "robustness_summary",
+           "sliding_mode_summary", "real_vehicle_summary"]
 
 PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 """Okabe-Ito green and vermilion for pass and fail; a dark red for warnings."""
@@ -269,6 +270,74 @@ def two_dof_summary(design: LabDesign) -> str:
             f"{move.vehicle.thrust_max:.1f} N, speed &le; {move.vehicle.speed_max:.3f} m/s. Feedback: FLC "
             f"&lambda; = {controller.lam:.3g} 1/s with an integral k<sub>i</sub> = {controller.outer.ki:.3g} "
             f"N/(m s).")
+
+
+# --- the minimum-time lab ---------------------------------------------------------------------------------------
+
+def move_summary(design: LabDesign) -> str:
+    """The design line of the minimum-time lab: the move's arcs, switch times, duration against T_min, the feedback.
+
+    Parameters
+    ----------
+    design : LabDesign
+        The minimum-time lab's design (its `move`, `minimum_time` and `controller`).
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    move, controller, vehicle = design.move, design.controller, design.plants[0]
+    switches = ", ".join(f"{t:.2f}" for t in move.switch_times)
+    arcs = (f"full thrust for {move.accelerate_time:.2f} s, a cruise of {move.cruise_time:.2f} s at "
+            f"{move.peak_speed:.3f} m/s, full reverse thrust for {move.brake_time:.2f} s" if move.cruise_time > 0
+            else f"full thrust for {move.accelerate_time:.2f} s up to {move.peak_speed:.3f} m/s, full reverse "
+                 f"thrust for {move.brake_time:.2f} s")
+    return (f"The {move.kind} move within thrust &le; {move.vehicle.thrust_max:.1f} N "
+            f"({move.vehicle.thrust_max / vehicle.thrust_max:.2f} u<sub>max</sub>) and speed &le; "
+            f"{move.vehicle.speed_max:.3f} m/s ({move.vehicle.speed_max / vehicle.speed_max:.2f} w<sub>max</sub>): "
+            f"{arcs}; the thrust switches at t = {switches} s. It takes T = {move.duration:.2f} s, "
+            f"{move.duration / design.minimum_time:.3f} T<sub>min</sub> (T<sub>min</sub> = "
+            f"{design.minimum_time:.2f} s at the full limits). Feedback: the 2-DOF design's FLC &lambda; = "
+            f"{controller.lam:.3g} 1/s with an integral k<sub>i</sub> = {controller.outer.ki:.3g} N/(m s).")
+
+
+# --- the robustness lab -----------------------------------------------------------------------------------------
+
+def robustness_summary(design: LabDesign) -> str:
+    """The design line of the robustness lab: the design and its gains, the true plant, its point on the map.
+
+    Parameters
+    ----------
+    design : LabDesign
+        The robustness lab's design (its `design_name`, `controller`, `plants`, `disturbances` and `move`).
+
+    Returns
+    -------
+    str
+        HTML.
+    """
+    model, plant = design.plants
+    controller, force = design.controller, design.disturbances[1]
+    km, kc = plant.mass_factor, plant.drag_factor
+    law = controller.law
+    what = f"the book's {design.design_name}" if design.move is None else (
+        f"the book's robust 2-DOF design, its {design.move.kind} move shaped for the nine plants, "
+        f"T = {design.move.duration:.2f} s")
+    what += (f", FLC &lambda; = {controller.lam:.3g} 1/s; thrust law gains k<sub>error</sub> = {law.k_error:.4g} N/m, "
+             f"k<sub>speed</sub> = {law.k_speed:.4g} N s/m, k<sub>integral</sub> = {law.k_integral:.4g} N/(m s)")
+    masses, drags = (min(MASS_FACTORS), max(MASS_FACTORS)), (min(DRAG_FACTORS), max(DRAG_FACTORS))
+    box = "inside" if masses[0] <= km <= masses[1] and drags[0] <= kc <= drags[1] else "outside"
+    trim = (f"a trim disturbance of {force:.1f} N ({'up' if force > 0 else 'down'})" if force != 0
+            else "no trim disturbance")
+    return (f"Design: {what}; its model is the nominal {model.name} (m = {model.mass:.4g} kg, c = {model.drag:.4g} "
+            f"kg/m). True plant: m = {plant.mass:.4g} kg, c = {plant.drag:.4g} kg/m, {trim}. On chapter 9's "
+            f"mismatch map this is the point (mass &times;{km:g}, drag &times;{kc:g}), {box} the box of the nine "
+            f"plants (mass &times;{masses[0]:g}&ndash;{masses[1]:g}, drag &times;{drags[0]:g}&ndash;{drags[1]:g}).")
+
+
+SUMMARIES = {"two_dof": two_dof_summary, "minimum_time": move_summary, "robustness": robustness_summary}
+"""The design line of each lab with a ``"plants"`` readout, by lab name."""
 
 
 def sliding_mode_summary(design: LabDesign, sliding) -> str:

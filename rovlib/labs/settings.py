@@ -34,20 +34,23 @@ from .._validate import boolean, distance, flc_gain, instance, integer, nonnegat
 from ..designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from ..laws import PID, Controller
 from ..optimal import minimum_time
-from ..vehicles import VEHICLES, get_vehicle
+from ..tuning import book_designs
+from ..vehicles import VEHICLES, get_vehicle, mismatched_plant
 
 if TYPE_CHECKING:
     from ..optimal import MinimumTimeMove
     from ..references import Reference
     from ..vehicles import Vehicle
 
-__all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER", "TIME_CONSTANTS",
-           "TRAVEL_FACTOR", "MISMATCHES", "closed_loop_poles", "run_length", "step_design", "pair_poles",
-           "weight_stops", "ziegler_nichols_pid", "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB",
-           "TWO_DOF_LAB", "LABS", "SMC_STEP", "SMC_T_FINAL", "SMC_SAMPLE_TIME", "SMC_SEED", "SMC_COMPARISON_MARGINS",
-           "SMC_LATE", "simulate_runs", "smc_controller", "sliding_variable", "SlidingSummary", "sliding_summary",
-           "SLIDING_MODE_LAB", "RV_STEP", "RV_T_FINAL", "RV_T_FINAL_NOISY", "RV_CYCLE_SINCE", "RV_SEED", "RV_CYCLE_MIN_AMPLITUDE",
-           "real_vehicle_designs", "kalman_sensor", "EstimatedRun", "estimated_run", "REAL_VEHICLE_LAB"]
+__all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER",
+           "TIME_CONSTANTS", "TRAVEL_FACTOR", "MISMATCHES", "closed_loop_poles", "run_length", "step_design",
+           "pair_poles", "weight_stops", "ziegler_nichols_pid", "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB",
+           "TWO_DOF_LAB", "LABS", "MAX_FRACTION", "MINIMUM_TIME_LAB", "ROBUSTNESS_DESIGNS", "ROBUSTNESS_RUN",
+           "book_design", "ROBUSTNESS_LAB", "SMC_STEP", "SMC_T_FINAL", "SMC_SAMPLE_TIME", "SMC_SEED",
+           "SMC_COMPARISON_MARGINS", "SMC_LATE", "simulate_runs", "smc_controller", "sliding_variable",
+           "SlidingSummary", "sliding_summary", "SLIDING_MODE_LAB", "RV_STEP", "RV_T_FINAL", "RV_T_FINAL_NOISY",
+           "RV_CYCLE_SINCE", "RV_SEED", "RV_CYCLE_MIN_AMPLITUDE", "real_vehicle_designs", "kalman_sensor",
+           "EstimatedRun", "estimated_run", "REAL_VEHICLE_LAB"]
 
 LAM = 0.1
 """FLC gain of the state-feedback labs, the paper's lambda [1/s]. Their closed-loop poles do not depend on it."""
@@ -137,6 +140,11 @@ class LabDesign:
         T_min of the nominal vehicle over the same distance [s] (2-DOF lab); None for a step lab.
     robust : bool
         Whether the reference is shaped for the nine `rovlib.mismatched_plants` (2-DOF lab).
+    disturbances : tuple of float
+        The constant disturbance force d [N] on each plant's run (``m z'' + c z'|z'| + d = u``); empty for none
+        (the robustness lab's true plant carries its trim error).
+    design_name : str
+        The design's name when a lab chooses among the book's designs (the robustness lab); "" otherwise.
     runs : tuple of LabRun
         The runs when they differ in more than the plant (controller, reference, sample time, sensor, actuator):
         one `LabRun` per plant, in the order of `plants`. Empty: each plant runs `controller` on `reference` in
@@ -152,6 +160,8 @@ class LabDesign:
     move: MinimumTimeMove | None = None
     minimum_time: float | None = None
     robust: bool = False
+    disturbances: tuple[float, ...] = ()
+    design_name: str = ""
     runs: tuple = ()
 
     def __iter__(self):
@@ -574,6 +584,7 @@ MISMATCHES = tuple(f"m x{km:g}, c x{kc:g}" for km in twodof.MASS_FACTORS for kc 
 `rovlib.mismatched_plants` (whose plants are named ``"SIRI (m x1.2, c x0.7)"``)."""
 
 
+
 def _two_dof_design(thrust_margin: float, speed_margin: float, lam: float, step: float, vehicle: str,
                     mismatch: str, robust: bool) -> LabDesign:
     vehicle = get_vehicle(vehicle)
@@ -608,6 +619,117 @@ nominal one and whether the move is shaped for all nine plants (`rovlib.twodof.s
 
 LABS = {lab.name: lab for lab in (FLC_LAB, PID_LAB, POLE_PLACEMENT_LAB, LQR_LAB, TWO_DOF_LAB)}
 """The labs by name."""
+
+# --- the minimum-time move, tracked by the 2-DOF feedback -------------------------------------------------------
+
+MAX_FRACTION = 0.99
+"""Largest fraction of the thrust and speed limits the minimum-time lab's move may use. At the full limits the
+feedforward alone asks for the limit itself: the feedback has nothing left to correct with, and whether the run
+saturates or passes the speed limit is decided by the integrator's rounding (by 1e-10 of the limit)."""
+
+
+def _minimum_time_design(thrust_fraction: float, speed_fraction: float, step: float, vehicle: str) -> LabDesign:
+    vehicle = get_vehicle(vehicle)
+    step = distance("step", step)
+    thrust_fraction = number("thrust_fraction", thrust_fraction, "fraction of thrust_max", low=0.0,
+                             high=MAX_FRACTION, low_open=True)
+    speed_fraction = number("speed_fraction", speed_fraction, "fraction of speed_max", low=0.0,
+                            high=MAX_FRACTION, low_open=True)
+    controller = twodof.two_dof_controller(vehicle)
+    move = twodof.shaped_move(vehicle, step, 1.0 - thrust_fraction, 1.0 - speed_fraction)
+    return LabDesign(controller, move.duration + twodof.RUN_TIME_CONSTANTS / controller.lam, move.as_reference(),
+                     (vehicle,), ("2-DOF feedback",), TWO_DOF_DT, move, minimum_time(vehicle, step).duration)
+
+
+MINIMUM_TIME_LAB = LabSettings(
+    name="minimum_time", title="The minimum-time move, tracked by the 2-DOF feedback",
+    parameters=(Parameter("thrust_fraction", "thrust fraction of u_max", 0.9, low=0.1,
+                          high=MAX_FRACTION, step=0.01),
+                Parameter("speed_fraction", "speed fraction of w_max", 0.9, low=0.1, high=MAX_FRACTION,
+                          step=0.01),
+                Parameter("step", "distance D", 8.0, "m", low=0.1, high=20.0, step=0.1), VEHICLE),
+    design=_minimum_time_design, readout="plants")
+"""The minimum-time move of chapter 7 within fractions of the thrust and speed limits (0.1 to `MAX_FRACTION` of
+each), over a distance of 0.1 to 20 m, tracked on the nominal plant by the feedback of the book's 2-DOF design
+(`rovlib.twodof.two_dof_controller` at `rovlib.twodof.LAM`). ``LabDesign.minimum_time`` is the vehicle's T_min at its
+full limits, ``LabDesign.move`` the move at the lab's."""
+
+LABS[MINIMUM_TIME_LAB.name] = MINIMUM_TIME_LAB
+
+# --- robustness: the book's designs on a true plant that is not their model -------------------------------------
+
+ROBUSTNESS_DESIGNS = ("FLC", "PID", "PP", "LQR", "2-DOF")
+"""The designs of the robustness lab: `rovlib.book_designs` (the FLC alone and the fastest PID, pole-placement and
+LQR outer loops), and the robust 2-DOF design of chapter 8 (`rovlib.fastest_design` with ``robust=True``)."""
+
+ROBUSTNESS_RUN = 300.0
+"""Length of the robustness lab's step runs [s]: that of chapter 9's small robustness atlas."""
+
+
+def book_design(vehicle: Vehicle | str, name: str) -> Controller:
+    """One of the book's designs of a vehicle, by the robustness lab's name, cached by rovlib.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle, the design's model.
+    name : str
+        One of `ROBUSTNESS_DESIGNS`.
+
+    Returns
+    -------
+    Controller
+        ``rovlib.book_designs(vehicle)[name]``, or for ``"2-DOF"`` the controller of
+        ``rovlib.fastest_design(vehicle, robust=True)``.
+
+    Raises
+    ------
+    ValueError
+        If the vehicle or the name is unknown.
+    """
+    vehicle = get_vehicle(vehicle)
+    if name not in ROBUSTNESS_DESIGNS:
+        raise ValueError(f"design must be one of {list(ROBUSTNESS_DESIGNS)}; got {name!r}")
+    return twodof.fastest_design(vehicle, robust=True).controller if name == "2-DOF" else book_designs(vehicle)[name]
+
+
+def _robustness_design(design: str, mass_factor: float, drag_factor: float, disturbance: float, step: float,
+                       vehicle: str) -> LabDesign:
+    vehicle = get_vehicle(vehicle)
+    step = distance("step", step)
+    mass_factor = number("mass_factor", mass_factor, "true/model ratio", low=0.0, low_open=True, high=1e3)
+    drag_factor = number("drag_factor", drag_factor, "true/model ratio", low=0.0, low_open=True, high=1e3)
+    disturbance = number("disturbance", disturbance, "N", low=-vehicle.thrust_max, high=vehicle.thrust_max)
+    controller = book_design(vehicle, design)
+    plant = mismatched_plant(vehicle, mass_factor, drag_factor)
+    label = f"true plant (m x{mass_factor:g}, c x{drag_factor:g}, d = {disturbance:g} N)"
+    if design == "2-DOF":
+        best = twodof.fastest_design(vehicle, robust=True)
+        move = twodof.shaped_move(vehicle, step, best.thrust_margin, best.speed_margin,
+                                  plants=twodof.mismatched_plants(vehicle))
+        t_final, reference, dt = move.duration + twodof.RUN_TIME_CONSTANTS / controller.lam, move.as_reference(), \
+            TWO_DOF_DT
+    else:
+        move, t_final, reference, dt = None, ROBUSTNESS_RUN, float(step), DT
+    return LabDesign(controller, t_final, reference, (vehicle, plant), ("nominal plant", label), dt, move,
+                     minimum_time(vehicle, step).duration, design == "2-DOF", disturbances=(0.0, disturbance),
+                     design_name=design)
+
+
+ROBUSTNESS_LAB = LabSettings(
+    name="robustness", title="A book design on a plant that is not its model",
+    parameters=(Parameter("design", "design of the book", "PP", options=ROBUSTNESS_DESIGNS),
+                Parameter("mass_factor", "true mass over the model's", 0.8, low=0.6, high=1.4, step=0.05),
+                Parameter("drag_factor", "true drag over the model's", 0.7, low=0.5, high=1.5, step=0.05),
+                Parameter("disturbance", "trim disturbance d (up)", 0.0, "N", low=-10.0, high=10.0, step=0.1),
+                STEP, VEHICLE),
+    design=_robustness_design, readout="plants", legend=("nominal plant", "true plant"))
+"""Robustness: one of `ROBUSTNESS_DESIGNS` of the vehicle, run on its nominal plant and on a true plant whose mass
+and drag are the model's times the factors (chapter 9's atlas ranges: 0.6 to 1.4 and 0.5 to 1.5), with a constant
+disturbance d (upwards, -10 to 10 N: a vehicle trimmed light has d > 0), the step (the 2-DOF design's move over
+it, shaped for the nine plants with the margins of its 8 m search) and the vehicle."""
+
+LABS[ROBUSTNESS_LAB.name] = ROBUSTNESS_LAB
 
 
 # --- sliding mode (chapter 11): the SMC on a true plant, and the 2-DOF design on the same plant -------------------
@@ -792,7 +914,7 @@ def _sliding_mode_design(mass_spread: float, drag_spread: float, lam: float, gai
     runs = (LabRun(controller, plant, step(SMC_STEP), SMC_SAMPLE_TIME, sensor),
             LabRun(comparison, plant, move.as_reference(), SMC_SAMPLE_TIME, sensor))
     return LabDesign(controller, SMC_T_FINAL, SMC_STEP, (plant, plant), ("sliding mode", "2-DOF"), SMC_SAMPLE_TIME,
-                     move, minimum_time(vehicle, SMC_STEP).duration, False, runs)
+                     move, minimum_time(vehicle, SMC_STEP).duration, False, runs=runs)
 
 
 def _sliding_mode_initial(vehicle: Vehicle) -> dict:

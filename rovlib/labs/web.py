@@ -37,6 +37,8 @@ SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 _DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
 _DESIGNS["sliding_mode"] = "sliding_mode"  # chapter 11's lab
 _DESIGNS["real_vehicle"] = "real_vehicle"  # chapter 10's lab
+_DESIGNS["minimum_time"] = "minimum_time"
+_DESIGNS["robustness"] = "robustness"
 
 
 def _two_dof() -> dict:
@@ -105,6 +107,31 @@ def _sliding_mode() -> dict:
             "late": settings.SMC_LATE, "eta": defaults["eta"].default,
             "integral_ratio": defaults["integral_ratio"].default, "margins": list(settings.SMC_COMPARISON_MARGINS),
             "lam_2dof": twodof.LAM, "integral_ratio_2dof": twodof.INTEGRAL_RATIO}
+def _minimum_time() -> dict:
+    """What the JavaScript minimum-time lab needs beyond its sliders: the 2-DOF feedback's lambda and integral rule,
+    the run length, the grid and the largest fraction of the limits (`rovlib.twodof`, `rovlib.labs.settings`)."""
+    return {"lam": twodof.LAM, "integral_ratio": twodof.INTEGRAL_RATIO,
+            "run_time_constants": twodof.RUN_TIME_CONSTANTS, "dt": settings.TWO_DOF_DT,
+            "max_fraction": settings.MAX_FRACTION}
+
+
+def _robustness() -> dict:
+    """What the JavaScript robustness lab needs: each vehicle's book designs as the coefficients of their laws
+    (`rovlib.labs.settings.book_design`, tuned here by rovlib once per process), the robust 2-DOF design's margins,
+    the run lengths and grids, and the nine plants' factors its move is shaped for."""
+    designs = {}
+    for vehicle in VEHICLES:
+        designs[vehicle] = {}
+        for name in settings.ROBUSTNESS_DESIGNS:
+            controller = settings.book_design(vehicle, name)
+            entry = {"lam": controller.lam, "law": _law_numbers(controller)}
+            if name == "2-DOF":
+                best = twodof.fastest_design(vehicle, robust=True)
+                entry.update(thrust_margin=best.thrust_margin, speed_margin=best.speed_margin)
+            designs[vehicle][name] = entry
+    return {"designs": designs, "run": settings.ROBUSTNESS_RUN, "dt": settings.DT, "two_dof_dt": settings.TWO_DOF_DT,
+            "run_time_constants": twodof.RUN_TIME_CONSTANTS, "mass_factors": list(twodof.MASS_FACTORS),
+            "drag_factors": list(twodof.DRAG_FACTORS)}
 
 
 def _parameter(parameter: settings.Parameter) -> dict:
@@ -163,9 +190,14 @@ def config() -> dict:
         ``log``, ``stops``, ``choice`` or ``toggle``, with low, high, step or options), with the defaults of
         the initial vehicle SIRI and, for the PID lab, ``initial`` defaults of every vehicle; the 2-DOF lab adds
         ``legend`` (the names of its two runs in the plots) and ``two_dof`` (integral_ratio, run_time_constants,
-        dt [s], mass_factors, drag_factors), the sliding mode lab ``legend`` and ``sliding_mode`` (step [m],
-        t_final, sample_time, late [s], eta [m/s^2], integral_ratio, margins, lam_2dof [1/s], integral_ratio_2dof);
-        and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs scale by their noise_std).
+        dt [s], mass_factors, drag_factors); the minimum-time lab ``label`` (the name of its run) and
+        ``minimum_time`` (lam [1/s], integral_ratio, run_time_constants, dt [s], max_fraction); the robustness lab
+        ``legend`` and ``robustness`` (``designs``: per vehicle and design its lam [1/s], law coefficients and, for
+        the 2-DOF design, thrust_margin and speed_margin; run [s], dt [s], two_dof_dt [s], run_time_constants,
+        mass_factors, drag_factors); the sliding mode lab ``legend`` and ``sliding_mode`` (step [m], t_final,
+        sample_time, late [s], eta [m/s^2], integral_ratio, margins, lam_2dof [1/s], integral_ratio_2dof); the real
+        vehicle lab ``real_vehicle``; and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs
+        scale by their noise_std).
     """
     spec = PAPER_SPECIFICATION
     labs = {}
@@ -182,6 +214,10 @@ def config() -> dict:
             entry["sliding_mode"] = _sliding_mode()
         if name == "real_vehicle":
             entry["real_vehicle"] = _real_vehicle()
+        if name == "minimum_time":
+            entry.update(label=lab.design(**lab.defaults()).labels[0], minimum_time=_minimum_time())
+        if name == "robustness":
+            entry["robustness"] = _robustness()
         labs[name] = entry
     return {
         "version": 1,

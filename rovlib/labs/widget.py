@@ -146,8 +146,9 @@ class Lab(widgets.VBox):
             if design.runs:
                 responses = simulate_runs(design)
             else:
-                responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt)
-                                  for plant in design.plants)
+                disturbances = design.disturbances or (0.0,) * len(design.plants)
+                responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt,
+                                           disturbance=force) for plant, force in zip(design.plants, disturbances))
             spec = self.specification
             metrics = tuple(step_metrics(r, band=spec.band, hold=spec.hold) for r in responses)
         except ValueError as err:
@@ -204,7 +205,7 @@ class Lab(widgets.VBox):
         elif self.settings.readout == "sliding_mode":
             summary = readout.sliding_mode_summary(design, self.sliding)
         else:
-            summary = readout.two_dof_summary(design)
+            summary = readout.SUMMARIES[self.settings.name](design)
         self.readout.value = readout.plants_html(
             design=design, metrics=self.plant_metrics, violations=violations, limits=limits, message=message,
             summary=summary)
