@@ -301,12 +301,12 @@ def test_settings_are_consistent_data(lab):
         assert controller.model.name == vehicle and design.plants[0] is controller.model
         if lab.readout == "step":
             assert t_final in settings.RUN_LADDER and design.reference == design.step
-        elif design.move is None:   # the robustness lab's step designs
-            assert t_final == settings.ROBUSTNESS_RUN and design.reference == design.step
         elif lab.readout == "sliding_mode":
             assert t_final == settings.SMC_T_FINAL and len(design.runs) == len(design.plants) == 2
         elif lab.readout == "real_vehicle":
             assert t_final == settings.RV_T_FINAL_NOISY and len(design.runs) == len(design.plants) == 1
+        elif design.move is None:   # the robustness lab's step designs
+            assert t_final == settings.ROBUSTNESS_RUN and design.reference == design.step
         else:
             assert t_final == pytest.approx(design.move.duration + 40.0 / controller.lam, rel=1e-12)
 

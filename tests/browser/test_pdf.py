@@ -23,8 +23,8 @@ from .conftest import BOOK_DIR, stale_source, unavailable
 from .test_offline_book import PAGES
 
 BOOK_PDF = Path(os.environ.get("BOOK_PDF", BOOK_DIR / "_build" / "latex" / "book.pdf")).resolve()
-PAGE_RANGE = (60, 250)
-"""A sane length: the book printed at 114 pages in December 2026."""
+PAGE_RANGE = (60, 400)
+"""A sane length: the book printed at 253 pages before the labs of chapters 7 and 9-11 were added."""
 
 LIVE_LINE = "The live lab, with its sliders, is in this chapter of the HTML edition"
 """The start of the line book/_ext/print_edition.py prints under each lab's static figure."""
@@ -32,7 +32,7 @@ LIVE_LINE = "The live lab, with its sliders, is in this chapter of the HTML edit
 
 def _normal(text: str) -> str:
     # pdftotext gives ligatures and hyphenation back as the font has them; fold the ones that matter here
-    text = text.replace("\ufb01", "fi").replace("\ufb02", "fl").replace("\u2212", "-")
+    text = text.replace("\ufb01", "fi").replace("\ufb02", "fl").replace("\u2212", "-").replace("\u2019", "'")
     return " ".join(re.sub(r"(\w)-\n(\w)", r"\1\2", text).split())
 
 

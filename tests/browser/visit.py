@@ -161,7 +161,8 @@ def visit_page(browser: Any, base_url: str, docname: str, screenshots: Path) -> 
         record.layout = page.evaluate(_LAYOUT_JS)
         _network_quiet(page)
         record.screenshot = screenshots / (docname.replace("/", "__") + ".png")
-        page.screenshot(path=str(record.screenshot), full_page=True, animations="disabled")
+        # a long page (the API reference) takes seconds to paint whole on a busy machine
+        page.screenshot(path=str(record.screenshot), full_page=True, animations="disabled", timeout=120_000)
     finally:
         context.close()
     return record
