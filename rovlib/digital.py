@@ -33,7 +33,7 @@ from .simulation import Response, simulate
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["sampled_loop", "largest_sample_time", "sampled_loop_with_lag",
-           "largest_sample_time_with_lag", "SpeedFilter", "speed_filter", "simulate_estimated",
+           "largest_sample_time_with_lag", "SpeedFilter", "speed_filter", "speed_sensor", "simulate_estimated",
            "deadband_describing_function", "LimitCycle", "predict_limit_cycle", "simulate_thruster",
            "SAMPLE_TIME_RANGE", "TRACKING_INDEX_RANGE"]
 
@@ -388,22 +388,56 @@ def simulate_estimated(plant: Vehicle | str, controller: Controller, reference: 
     ValueError
         If an argument is out of range, `estimator` is unknown, or a filter was designed for another sample time.
     """
+    sample_time = positive("sample_time", sample_time, "s")
+    sensor = speed_sensor(controller, estimator, sample_time, noise_std, seed)
+    return simulate(plant, controller, reference, t_final, sample_time=sample_time, sensor=sensor,
+                    disturbance=disturbance)
+
+
+def speed_sensor(controller: Controller, estimator: str | SpeedFilter, sample_time: float, noise_std: float,
+                 seed: int | None = None) -> Sensor:
+    """The sensor part that gives a sampled controller its depth and speed, by the name of the speed estimate.
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller (its model's mass for the Kalman filter, its law's drag estimate).
+    estimator : str or SpeedFilter
+        ``"kalman"`` (`speed_filter` of the controller's model, tuned for at least 1 mm of noise),
+        ``"difference"`` (the finite difference of the measured depth), ``"measured"`` (the exact speed) or a
+        designed `SpeedFilter`.
+    sample_time : float
+        Sample time, > 0 [s].
+    noise_std : float
+        Standard deviation of the depth noise, >= 0 [m].
+    seed : int or None, optional
+        Seed of the noise.
+
+    Returns
+    -------
+    Sensor
+        A `rovlib.Sensor`, `rovlib.DifferenceSpeed` or `rovlib.KalmanSpeed`.
+
+    Raises
+    ------
+    TypeError
+        If `controller` is not a Controller.
+    ValueError
+        If `sample_time` or `noise_std` is out of range or `estimator` is unknown.
+    """
     law = _law(controller)
     sample_time = positive("sample_time", sample_time, "s")
     noise_std = nonnegative("noise_std", noise_std, "m")
     if isinstance(estimator, SpeedFilter):
-        sensor = KalmanSpeed(noise_std, seed, filter=estimator, drag=law.c_hat)
-    elif estimator == "kalman":
-        sensor = KalmanSpeed(noise_std, seed, filter=speed_filter(controller.model, sample_time, max(noise_std, 1e-3)),
-                             drag=law.c_hat)
-    elif estimator == "difference":
-        sensor = DifferenceSpeed(noise_std, seed)
-    elif estimator == "measured":
-        sensor = Sensor(noise_std, seed)
-    else:
-        raise ValueError(f"estimator must be 'kalman', 'difference', 'measured' or a SpeedFilter; got {estimator!r}")
-    return simulate(plant, controller, reference, t_final, sample_time=sample_time, sensor=sensor,
-                    disturbance=disturbance)
+        return KalmanSpeed(noise_std, seed, filter=estimator, drag=law.c_hat)
+    if estimator == "kalman":
+        return KalmanSpeed(noise_std, seed, filter=speed_filter(controller.model, sample_time, max(noise_std, 1e-3)),
+                           drag=law.c_hat)
+    if estimator == "difference":
+        return DifferenceSpeed(noise_std, seed)
+    if estimator == "measured":
+        return Sensor(noise_std, seed)
+    raise ValueError(f"estimator must be 'kalman', 'difference', 'measured' or a SpeedFilter; got {estimator!r}")
 
 
 def deadband_describing_function(amplitude, width: float):

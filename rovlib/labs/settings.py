@@ -49,7 +49,7 @@ __all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "LAM", "DT", "TWO_
            "book_design", "ROBUSTNESS_LAB", "SMC_STEP", "SMC_T_FINAL", "SMC_SAMPLE_TIME", "SMC_SEED",
            "SMC_COMPARISON_MARGINS", "SMC_LATE", "simulate_runs", "smc_controller", "sliding_variable",
            "SlidingSummary", "sliding_summary", "SLIDING_MODE_LAB", "RV_STEP", "RV_T_FINAL", "RV_T_FINAL_NOISY",
-           "RV_CYCLE_SINCE", "RV_SEED", "RV_CYCLE_MIN_AMPLITUDE", "real_vehicle_designs", "kalman_sensor",
+           "RV_CYCLE_SINCE", "RV_SEED", "RV_CYCLE_MIN_AMPLITUDE", "real_vehicle_designs",
            "EstimatedRun", "estimated_run", "REAL_VEHICLE_LAB"]
 
 LAM = 0.1
@@ -1006,31 +1006,6 @@ def real_vehicle_designs(vehicle: Vehicle | str) -> dict:
     return _real_vehicle_designs(get_vehicle(vehicle).name)
 
 
-def kalman_sensor(controller: Controller, sample_time: float, noise_std: float, seed: int | None):
-    """The Kalman speed sensor of `rovlib.digital.simulate_estimated`'s ``"kalman"`` estimator.
-
-    Parameters
-    ----------
-    controller : Controller
-        The controller (its model's mass, its law's drag).
-    sample_time : float
-        [s].
-    noise_std : float
-        Depth noise [m]; the filter is tuned for at least 1 mm.
-    seed : int or None
-        Seed of the noise.
-
-    Returns
-    -------
-    KalmanSpeed
-    """
-    from ..digital import speed_filter
-    from ..parts import KalmanSpeed
-
-    return KalmanSpeed(noise_std, seed, filter=speed_filter(controller.model, sample_time, max(noise_std, 1e-3)),
-                       drag=controller.law.c_hat)
-
-
 @dataclass(frozen=True)
 class EstimatedRun:
     """What the real vehicle lab shows beyond the run: the controller's view of it and a limit cycle, if any.
@@ -1091,7 +1066,8 @@ def estimated_run(sensor, response) -> EstimatedRun:
 
 def _real_vehicle_design(design: str, sample_time: float, noise_std: float, estimator: str, lag: float,
                          deadband: float, vehicle: str) -> LabDesign:
-    from ..parts import DifferenceSpeed, Sensor, Thruster
+    from ..digital import speed_sensor
+    from ..parts import Thruster
     from ..references import step
 
     vehicle = get_vehicle(vehicle)
@@ -1101,14 +1077,7 @@ def _real_vehicle_design(design: str, sample_time: float, noise_std: float, esti
     controller = designs[design]
     sample_time = positive("sample_time", sample_time, "s")
     noise_std = nonnegative("noise_std", noise_std, "m")
-    if estimator == "kalman":
-        sensor = kalman_sensor(controller, sample_time, noise_std, RV_SEED)
-    elif estimator == "difference":
-        sensor = DifferenceSpeed(noise_std, RV_SEED)
-    elif estimator == "measured":
-        sensor = Sensor(noise_std, RV_SEED)
-    else:
-        raise ValueError(f"estimator must be 'measured', 'difference' or 'kalman'; got {estimator!r}")
+    sensor = speed_sensor(controller, estimator, sample_time, noise_std, RV_SEED)
     actuator = Thruster(deadband, lag)
     run = LabRun(controller, vehicle, step(RV_STEP), sample_time, sensor, actuator)
     t_final = RV_T_FINAL if noise_std == 0.0 else RV_T_FINAL_NOISY
