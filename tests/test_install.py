@@ -15,6 +15,7 @@ imported. They run when ``ROVLIB_INSTALL_TESTS=1`` (``make test-install``, which
 
 from __future__ import annotations
 
+import ast
 import importlib.util
 import json
 import os
@@ -35,6 +36,7 @@ RUN = os.environ.get("ROVLIB_INSTALL_TESTS", "").strip().lower() not in ("", "0"
 slow = pytest.mark.skipif(not RUN, reason="builds virtual environments: set ROVLIB_INSTALL_TESTS=1 "
                                           "(make test-install, which CI runs)")
 ROLE = re.compile(r"\{eval\}`([^`]+)`")
+QUOTED = re.compile(r"^([\"'])(.*)\1$")  # jupyterlab-myst's rule for a text/plain result
 
 # Runs in the fresh venv: executes a notebook with nbclient in that venv's own kernel, evaluates each Markdown
 # cell's inline roles at its place in the run (as jupyterlab-myst does), and reports what the kernel imported.
@@ -77,6 +79,17 @@ def test_prose_keeps_its_texts_without_myst_nb(monkeypatch):
     prose("depth", 7.996, ".1f")
     assert prose.depth == "8.0"
     assert prose.names == ("depth",)
+
+
+@pytest.mark.parametrize("plain, shown", [
+    (repr("0.69"), True),
+    (repr(" (RRC's PID has none)"), True),  # Python quotes a text with an apostrophe with double quotes
+    (repr(0.69), False),                     # a number, not a text
+    (repr("a\nb"), False),                   # an escape: the reader would see the backslash
+    (repr("it's \"x\""), False),
+])
+def test_a_role_counts_as_text_only_when_jupyterlab_myst_shows_that_text(plain, shown):
+    assert shown_as_its_text(plain) is shown
 
 
 def load_colab_cell():
@@ -137,8 +150,24 @@ def check_report(report: dict, venv_path: Path, notebook: Path) -> None:
     assert report["myst_nb"] is False
     roles = report["roles"]
     assert set(roles) == chapter_roles(notebook)
-    failed = {k: v for k, v in roles.items() if not (v.startswith("'") and v.endswith("'"))}
+    failed = {k: v for k, v in roles.items() if not shown_as_its_text(v)}
     assert failed == {}, f"{notebook.name}: roles that did not evaluate to a text where the Markdown stands"
+
+
+def shown_as_its_text(plain: str) -> bool:
+    """Whether a role's ``text/plain`` result is a Python string that jupyterlab-myst shows as that string.
+
+    jupyterlab-myst strips one pair of matching quotes, single or double, and shows the rest verbatim, so the repr
+    must be a quoted string with no escapes in it.
+    """
+    shown = QUOTED.sub(r"\2", plain)
+    if shown == plain:
+        return False
+    try:
+        value = ast.literal_eval(plain)
+    except (ValueError, SyntaxError):
+        return False
+    return isinstance(value, str) and value == shown
 
 
 @slow
