@@ -369,8 +369,9 @@ def _substeps(plants, laws, dt: float, n_steps: int) -> int:
     return max(1, math.ceil(wanted - 1e-12))
 
 
-_BLOCK_SAMPLES = 100_000
-"""Samples (runs x times) of each block of the `dt` grid handed to the metrics: small enough to stay in cache."""
+_BLOCK_SAMPLES = 300_000
+"""Samples (runs x times) of each block of the `dt` grid handed to the metrics: enough that a block's Python work is
+small against its arithmetic (10 000 runs: 30 samples each), few enough that its buffer stays under 10 MB."""
 
 
 def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, force, target, band, hold,
