@@ -102,6 +102,16 @@ def _turning_point(y0, y1, d0, d1, h):
     return np.clip(np.where(inside, first, second), 0.0, 1.0)
 
 
+def _clipped(u_cmd, thrust_max, out=None):
+    """Whether each commanded thrust [N] is clipped by the limit [N], ``|u_cmd| > thrust_max`` (`out`: scratch)."""
+    return np.abs(u_cmd, out=out) > thrust_max
+
+
+def _saturation(u_cmd, thrust_max):
+    """-1, 0 or +1 for each commanded thrust [N]: clipped at ``-thrust_max``, not clipped, or at ``+thrust_max``."""
+    return np.sign(u_cmd) * _clipped(u_cmd, thrust_max)
+
+
 def _bisect(outside, lo, hi, iterations: int = 60):
     """The boundary in [lo, hi] between where ``outside(s)`` holds (at lo) and where it does not (at hi)."""
     for _ in range(iterations):
@@ -150,7 +160,9 @@ class _Measure:
       ``acceleration_before[k + 1]``. On an interval whose end slopes have opposite signs the curve's turning
       point is found in closed form and counts in the peaks. An interval holding two turning points, which the
       grid cannot resolve, or a break of the reference (where z'' jumps, a kink no cubic follows) counts its ends
-      only;
+      only; so does, for the speed, an interval across which the thrust enters or leaves saturation (`_saturation`
+      differs at its ends): there z'' has a kink. The depth's cubic is still refined there, since z'' is
+      continuous across it;
     * overshoot from the largest ``y``; rise time between the first crossings of 10 % and 90 % of the step;
     * settling time: the last time the depth is on or outside the band, ``|z - target| >= band size``, found by
       bisection on the cubic between the last sample or turning point outside the band and the next sample.
@@ -195,7 +207,8 @@ class _Measure:
 
     def add(self, t, z, w, u, u_cmd, acceleration_after=None, acceleration_before=None, breaks=()) -> None:
         """Measure a block of samples: times `t` (n_t,), the other arrays (n_t, n_runs); `breaks` [s] are the
-        reference's, inside whose intervals the curves are not refined."""
+        reference's, inside whose intervals the curves are not refined, nor the speed's where `u_cmd` enters or
+        leaves saturation."""
         t = np.asarray(t, dtype=float)
         n_t, steps = len(t), np.diff(t)
         kinked = None
@@ -218,11 +231,14 @@ class _Measure:
         if acceleration_after is not None:
             before = acceleration_after if acceleration_before is None else acceleration_before
             j_s, r_s = self._sign_changes(acceleration_after, before, kinked)
+            limit = self.thrust_max[r_s]
+            smooth = _saturation(u_cmd[j_s, r_s], limit) == _saturation(u_cmd[j_s + 1, r_s], limit)
+            j_s, r_s = j_s[smooth], r_s[smooth]
             speed = (w[j_s, r_s], w[j_s + 1, r_s], acceleration_after[j_s, r_s], before[j_s + 1, r_s], steps[j_s])
             np.maximum.at(self.peak_speed, r_s, np.abs(_hermite(*speed, _turning_point(*speed))))
         np.maximum(self.peak_thrust, np.maximum(u.max(axis=0), -u.min(axis=0)) + 0.0, out=self.peak_thrust)
         # saturated share with numpy.gradient's weights: half of each interval to each end, a whole one at the ends
-        over = np.abs(u_cmd, out=self._scratch(n_t)) > self.thrust_max
+        over = _clipped(u_cmd, self.thrust_max, out=self._scratch(n_t))
         self.saturated += 0.5 * (steps @ over[:-1] + steps @ over[1:])
         self.total += float(np.sum(steps))
         if not self.started:
@@ -343,10 +359,13 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     10 % and 90 % of the step by bisection. So a peak between two samples counts, and the times do not depend on
     the sample spacing beyond the interpolation's fourth-order error. On an interval that holds a break of the
     reference (`Reference.breaks`: z'' jumps there) the curves are not refined, and the peaks are those of its
-    ends: a peak at a break counts only if the break is a sample. Without the accelerations (a response built
-    by hand) the peak speed is the largest sample of ``|w|``. The thrust is read at the samples: the peak thrust
-    is the largest sampled ``|u|`` and the saturated fraction weights each sample's ``|u_cmd| > thrust_max`` by
-    its share of the time grid (`numpy.gradient`). `rovlib.simulate_batch` measures with the same code.
+    ends: a peak at a break counts only if the break is a sample. The speed is not refined either on an interval
+    across which the thrust enters or leaves saturation (``|u_cmd| > thrust_max`` at one end and not at the other,
+    or clipped at opposite limits), where z'' has a kink: its peak there is read from the interval's ends.
+    Without the accelerations (a response built by hand) the peak speed is the largest sample of ``|w|``. The
+    thrust is read at the samples: the peak thrust is the largest sampled ``|u|`` and the saturated fraction
+    weights each sample's ``|u_cmd| > thrust_max`` by its share of the time grid (`numpy.gradient`).
+    `rovlib.simulate_batch` measures with the same code.
 
     Examples
     --------

@@ -279,7 +279,7 @@ def test_the_rrc_robust_design_breaks_its_speed_limit_between_samples():
 ])
 def test_peaks_are_those_of_the_dense_solution(plant, controller):
     """Overshoot and peak speed of steps sampled at 0.05 s against the DOP853 solution maximised on 1e-4 s (to
-    1e-5 of the speed: a saturation switch inside an interval is a kink the cubic smooths)."""
+    1e-5 of the speed: across a saturation switch, a kink of z'', the speed is read at the interval's ends)."""
     response, state = dense_run(plant, controller, rl.step(8.0), 60.0)
     fine = np.arange(0.0, 60.0, 1e-4)
     z, w, _ = state(fine)
@@ -319,3 +319,52 @@ def test_peak_speed_at_a_break_of_the_reference_matches_a_dense_solve_ivp():
     assert peak > vehicle.speed_max            # this move breaks the limit, by a margin the samples alone miss
     samples = float(np.max(np.abs(run.w[np.isin(run.t, inside, invert=True)])))
     assert samples < peak * (1 - 1e-4)
+
+
+def _terminal_speed(plant):
+    """The speed [m/s] at which full thrust balances the drag: ``u_max = c w**2``."""
+    return math.sqrt(plant.thrust_max / plant.drag)
+
+
+@pytest.mark.parametrize("plant, controller, depth, t_final", [
+    (rl.NEROV, rl.Controller(rl.NEROV, 0.5, rl.PID(60.0, 12.0, 100.0), anti_windup=True), 20.0, 120.0),
+    (rl.NEROV, rl.Controller(rl.NEROV, 0.5, rl.PID(60.0, 12.0, 100.0), anti_windup=False), 20.0, 120.0),
+    (rl.RRC, rl.Controller(rl.RRC, 0.1, rl.lqr(rl.RRC, 0.1, [50.0, 1e-4, 2e-3], 5e-6)), 10.7, 60.0),
+])
+def test_peak_speed_of_a_run_that_leaves_saturation_at_terminal_speed(plant, controller, depth, t_final):
+    """Settings of the static labs (0.2 s grid) that dive at full thrust, reach the terminal speed and leave
+    saturation there. From rest with ``|u| <= u_max`` the speed never exceeds ``sqrt(u_max / c)`` (beyond it z''
+    < 0), and the dense DOP853 solution (rtol 1e-12) peaks within 1e-10 of it. The interval where the thrust
+    leaves saturation holds a kink of z'' that no cubic follows: refined, it read up to 0.5 % above the terminal
+    speed here, whether it did hanging on the sign of a 1e-12 residual of the acceleration. Read at its ends,
+    `step_metrics` and `simulate_batch` agree with the dense solution to the integrators' accuracy."""
+    run = rl.simulate(plant, controller, depth, t_final, dt=0.2)
+    _, state = dense_run(plant, controller, rl.step(depth), t_final, dt=0.2)
+    coarse = np.arange(0.0, t_final, 1e-3)
+    at = coarse[np.argmax(np.abs(state(coarse)[1]))]
+    true_peak = float(np.max(np.abs(state(np.linspace(at - 2e-3, at + 2e-3, 4001))[1])))
+    terminal = _terminal_speed(plant)
+    assert true_peak == pytest.approx(terminal, rel=1e-9)
+    metrics = rl.step_metrics(run)
+    assert metrics.saturated_fraction > 0.3
+    assert metrics.peak_speed == pytest.approx(true_peak, rel=1e-8)
+    assert metrics.peak_speed <= terminal * (1 + 1e-9)
+    batch = rl.simulate_batch([plant], [controller], rl.step(depth), t_final, dt=0.2).metrics()
+    assert batch.peak_speed[0] == pytest.approx(true_peak, rel=1e-8)
+
+
+def test_the_speed_is_still_refined_between_samples_on_an_unsaturated_run():
+    """The FLC on its own plant is the critically damped loop: after a step of size D the speed is
+    ``D lam**2 t exp(-lam t)``, peaking at ``D lam / e`` at ``t = 1/lam`` = 3.33 s, between the 0.25 s samples,
+    which fall 3e-4 short. The thrust never saturates, so every interval is refined: the measure finds the peak
+    to the cubic's fourth-order error (2e-7 here; 1e-6 with the batch's RK4 step)."""
+    lam, depth, dt = 0.3, 1.0, 0.25
+    controller = rl.Controller(rl.SIRI, lam)
+    run = rl.simulate(rl.SIRI, controller, depth, 30.0, dt=dt)
+    peak = depth * lam / math.e
+    assert np.max(np.abs(run.u_cmd)) < rl.SIRI.thrust_max
+    assert np.max(np.abs(run.w)) < peak * (1 - 2e-4)
+    assert rl.step_metrics(run).peak_speed == pytest.approx(peak, rel=2e-6)
+    batch = rl.simulate_batch([rl.SIRI], [controller], rl.step(depth), 30.0, dt=dt).metrics()
+    assert batch.saturated_fraction[0] == 0.0
+    assert batch.peak_speed[0] == pytest.approx(peak, rel=2e-6)

@@ -346,9 +346,14 @@ function turningPoint(y0, y1, d0, d1, h) {
   return Math.min(1, Math.max(0, first > 0 && first < 1 ? first : c / q));
 }
 
+/** -1, 0 or +1: the commanded thrust [N] clipped at -thrustMax, not clipped, or at +thrustMax
+ *  (rovlib.metrics._saturation). */
+const saturation = (uCmd, thrustMax) => (Math.abs(uCmd) > thrustMax ? Math.sign(uCmd) : 0);
+
 /** rovlib.step_metrics of a step response from the surface, with its definitions: the depth between samples is
  *  the cubic Hermite with slopes w, the speed the cubic Hermite with slopes `response.acceleration` (z'' at each
- *  sample, its right limit) and `response.acceleration_before` (left limits; default the same) when given.
+ *  sample, its right limit) and `response.acceleration_before` (left limits; default the same) when given, not
+ *  refined on an interval that holds a break or across which the thrust enters or leaves saturation (a kink of z'').
  *  Overshoot [%] from the largest depth, turning points included; settling time [s], the
  *  crossing of the band after the last sample or turning point outside it (null unless the last sample is
  *  inside: hold 0); peak speed [m/s]; peak thrust [N] and saturated fraction at the samples; the steady-state
@@ -394,7 +399,8 @@ export function stepMetrics(response, plant, band) {
   let peakSpeed = 0, peakThrust = 0, saturated = 0, total = 0;
   for (let i = 0; i < n; i++) {
     peakSpeed = Math.max(peakSpeed, Math.abs(w[i]));
-    if (a && i < n - 1 && !kinked[i]) {
+    if (a && i < n - 1 && !kinked[i]
+        && saturation(uCmd[i], plant.thrust_max) === saturation(uCmd[i + 1], plant.thrust_max)) {
       const h = t[i + 1] - t[i], s = turningPoint(w[i], w[i + 1], a[i], ab[i + 1], h);
       if (s >= 0) peakSpeed = Math.max(peakSpeed, Math.abs(hermite(w[i], w[i + 1], a[i], ab[i + 1], h, s)));
     }
@@ -402,7 +408,7 @@ export function stepMetrics(response, plant, band) {
     // np.gradient(t): one-sided at the ends, central inside
     const weight = i === 0 ? t[1] - t[0] : (i === n - 1 ? t[n - 1] - t[n - 2] : 0.5 * (t[i + 1] - t[i - 1]));
     total += weight;
-    if (Math.abs(uCmd[i]) > plant.thrust_max) saturated += weight;
+    if (saturation(uCmd[i], plant.thrust_max) !== 0) saturated += weight;
   }
   return {
     overshoot_pct: overshoot, settling_time: settling, peak_speed: peakSpeed, peak_thrust: peakThrust,

@@ -14,7 +14,8 @@ const config = fixtures.config;
 const LABS = ["flc", "pid", "pole_placement", "lqr"];
 
 // The tolerances: 0.5 % relative (or 0.05 s / 1e-3 absolute near zero), 0.02 percentage points of
-// overshoot, 0.005 of saturated fraction, and the same verdict.
+// overshoot, 0.005 of saturated fraction, and the same verdict. The peak speed, measured by the same rule on both
+// sides (no refinement of the speed across a saturation switch), agrees to 1e-6 relative (3e-8 holds).
 const clauseOf = v => v.clause;
 
 test("verdicts name the configuration's clauses, in its order, with rovlib's limits", () => {
@@ -44,7 +45,7 @@ function metricErrors(js, py) {
   else if (py.settling_time !== null && !close(js.settling_time, py.settling_time, {abs: 0.05})) {
     errors.push("settling_time");
   }
-  if (!close(js.peak_speed, py.peak_speed)) errors.push("peak_speed");
+  if (!close(js.peak_speed, py.peak_speed, {rel: 1e-6, abs: 0})) errors.push("peak_speed");
   if (!close(js.peak_thrust, py.peak_thrust)) errors.push("peak_thrust");
   if (!(Math.abs(js.saturated_fraction - py.saturated_fraction) <= 0.005)) errors.push("saturated_fraction");
   return errors;

@@ -59,9 +59,9 @@ test("the robustness lab matches rovlib at every fixture point: law, run length,
       }
       if (Math.abs(m.overshoot_pct - py.overshoot_pct) > 1e-4) failures.push(`${where}: overshoot, plant ${k}`);
       // a true plant far off its model can saturate most of a 300 s run and oscillate: the two integrators
-      // (rtol 1e-10) then part by up to 1e-5 of the speed and of the final error (still 500 times inside the
-      // labs' agreement of 0.5 %)
-      if (!near(m.peak_speed, py.peak_speed, 1e-5)) failures.push(`${where}: peak speed, plant ${k}`);
+      // (rtol 1e-10) then part by up to 1e-5 of the final error (still 500 times inside the labs' agreement of
+      // 0.5 %); the peak speed, not refined across a saturation switch on either side, agrees to 1e-8
+      if (!near(m.peak_speed, py.peak_speed, 1e-6)) failures.push(`${where}: peak speed, plant ${k}`);
       if (!near(m.peak_thrust, py.peak_thrust, 1e-6)) failures.push(`${where}: peak thrust, plant ${k}`);
       if (Math.abs(m.saturated_fraction - py.saturated_fraction) > 2e-3 && !onEdge(row, k, plant)) {
         failures.push(`${where}: saturated ${m.saturated_fraction} vs ${py.saturated_fraction}, plant ${k}`);
