@@ -59,9 +59,10 @@ def test_batch_run_agrees_with_simulate(batch, index):
     else:
         assert got.settling_time == pytest.approx(expected.settling_time, abs=0.01)
     assert got.overshoot_pct == pytest.approx(expected.overshoot_pct, abs=0.05)
-    # Both refine the peak speed between samples by a cubic through the samples' accelerations; where the thrust
-    # saturates inside an interval z'' has a kink no cubic follows, so the 0.1 s and 0.05 s grids differ by ~0.1 %.
-    assert got.peak_speed == pytest.approx(expected.peak_speed, rel=2e-3)
+    # Both refine the peak speed between samples by a cubic through the samples' accelerations, but not across a
+    # saturation switch (a kink of z''), where both read the interval's ends: the 0.1 s and 0.05 s grids agree to
+    # 3e-6 of the speed here.
+    assert got.peak_speed == pytest.approx(expected.peak_speed, rel=1e-5)
     assert got.peak_thrust == pytest.approx(expected.peak_thrust, abs=0.01 * plant.thrust_max)
     assert got.saturated_fraction == pytest.approx(expected.saturated_fraction, abs=0.005)
     assert got.speed_limit_exceeded == expected.speed_limit_exceeded
