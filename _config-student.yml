@@ -76,7 +76,6 @@ sphinx:
     html_css_files: [rov-book.css]
     # the browser asks every page for an icon; without one it logs a 404 in the console
     html_favicon: book/_ext/static/favicon.svg
-    html_js_files: [rov-book.js]
     # MathJax also typesets $$...$$ in HTML outputs (python-control's transfer functions), as Jupyter does
     myst_mathjax_classes: "tex2jax_process|mathjax_process|math|output_area|text_html"
     mathjax_path: mathjax/tex-chtml.js

@@ -1,6 +1,6 @@
 """Benchmark: a slider change of the static labs in headless Chromium, beside the kernel labs' in the same run.
 
-Serves the built book (``_build/html``; ``make book`` first) on 127.0.0.1, opens chapters 2-5 and 7-9 in headless
+Serves the built book (``_build/html``; ``make book`` first) on 127.0.0.1, opens chapters 2-5 and 7-11 in headless
 Chromium and moves every range slider of each lab through ``--changes`` positions (ends included), as
 `bench/labs.py` does in the kernel. A change is timed in the page with ``performance.now()`` around ``rovLab.set``: design, simulation,
 metrics, readout and the redraw of the three uPlot panels (uPlot draws in a microtask, which ``set``'s promise
@@ -34,7 +34,7 @@ SLOW_LINE_MAX_MS = 6000.0
 CHAPTERS = {"flc": "02-feedback-linearization", "pid": "03-ziegler-nichols", "pole_placement": "04-pole-placement",
             "lqr": "05-lqr", "two_dof": "08-two-degree-of-freedom"}
 CHAPTERS["sliding_mode"] = "11-sliding-mode"  # chapter 11's lab
-CHAPTERS.update(minimum_time="07-minimum-time", robustness="09-robustness")
+CHAPTERS.update(minimum_time="07-minimum-time", robustness="09-robustness", real_vehicle="10-real-vehicle")
 PLAIN = ["01-heave-model", "06-comparison"]
 
 WEIGHT_JS = """() => {

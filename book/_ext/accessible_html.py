@@ -1,4 +1,5 @@
-"""Two fixes to the HTML that the toolchain writes, for screen readers (axe-core, tests/browser/test_accessibility.py).
+"""Two fixes to the HTML that the toolchain writes, for screen readers (axe-core, tests/browser/test_accessibility.py),
+and the book's script for the fixes a browser must make (``static/rov-book.js``, deferred: it never holds up the text).
 
 - myst-nb's folded cells (``hide-cell`` tags) open with ``<summary aria-label="Toggle hidden content">`` around the
   visible text "Show code cell content": a spoken name that differs from the visible one (axe:
@@ -30,5 +31,7 @@ def rewrite_body(app: Sphinx, pagename: str, templatename: str, context: dict[st
 
 
 def setup(app: Sphinx) -> dict[str, Any]:
+    # the fixes that need the browser (marking scrolling boxes, naming widgets) run once the page is parsed
+    app.add_js_file("rov-book.js", defer="defer")
     app.connect("html-page-context", rewrite_body)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -14,7 +14,7 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-from .visit import TIMEOUT_MS, _is_local
+from .visit import SCROLLERS_MARKED, TIMEOUT_MS, _is_local
 
 PHONE = {"width": 390, "height": 844}
 DESKTOP = {"width": 1280, "height": 900}
@@ -138,9 +138,8 @@ def audit_page(browser: Any, base_url: str, docname: str, axe: str, *, mode: str
         except PlaywrightTimeout:  # a heuristic: on a loaded machine the widget manager may still be fetching
             pass
         page.evaluate("async () => { if (window.MathJax && MathJax.startup && MathJax.startup.promise)"
-                      " await MathJax.startup.promise; await document.fonts.ready;"
-                      # the book's script (rov-book.js) marks the scrolling boxes in the frame after the fonts
-                      " await new Promise(r => setTimeout(r, 200)); }")
+                      " await MathJax.startup.promise; await document.fonts.ready; }")
+        page.wait_for_function(SCROLLERS_MARKED)
         if printing:
             page.emulate_media(media="print")
             record.printed = page.evaluate(_PRINT_JS)

@@ -21,7 +21,7 @@ from rovlib.labs.settings import LABS
 from .slowline import serve_gzip, weigh
 from .test_labs import CHAPTERS, PHONE, Page
 from .test_offline_book import PAGES
-from .visit import TIMEOUT_MS, _is_local
+from .visit import SCROLLERS_MARKED, TIMEOUT_MS, _is_local
 
 DESKTOP = {"width": 1280, "height": 900}
 WEIGHT_MAX = 800_000   # bytes on the wire, gzipped, of a chapter with a lab and everything it loads
@@ -127,6 +127,7 @@ def phone_pages(browser: Any, base_url: str) -> Iterator[Any]:
             page.goto(f"{base_url}{docname}.html", wait_until="load")
             page.wait_for_function("() => [...document.querySelectorAll('div.rov-lab')].every(d => d.rovLab)")
             page.evaluate("() => document.fonts.ready")
+            page.wait_for_function(SCROLLERS_MARKED)
             settle(page)
             cache[docname] = page
         return cache[docname]
@@ -440,6 +441,23 @@ def test_chapter_with_a_lab_is_light_on_a_slow_line(browser: Any, gzip_url: str,
     assert not [f for f in files if re.search(r"fontawesome|tex-chtml|searchindex|searchtools", f)], files
 
 
+@pytest.mark.parametrize("docname", [CHAPTERS["pole_placement"], "book/api"])
+def test_sections_off_screen_are_laid_out_once_the_page_has_loaded(phone_pages: Any, docname: str) -> None:
+    """While a page loads, its sections off screen are not laid out (content-visibility); after the load event all
+    are, so that what measures boxes (the theme's script, axe, a reader's find-in-page) sees the real ones."""
+    got = phone_pages(docname).evaluate("""() => {
+      const sections = [...document.querySelectorAll('article.bd-article > section > section')];
+      const skipped = () => sections.filter(s => getComputedStyle(s).contentVisibility !== 'visible').length;
+      const after = {loaded: document.documentElement.classList.contains('rov-loaded'), skipped: skipped()};
+      document.documentElement.classList.remove('rov-loaded');  // the page as it was while loading
+      const loading = skipped();
+      document.documentElement.classList.add('rov-loaded');
+      return {...after, loading, n: sections.length};
+    }""")
+    assert got["n"] >= 3 and got["loading"] == got["n"], got
+    assert got["loaded"] and got["skipped"] == 0, got
+
+
 def test_search_page_still_searches(browser: Any, base_url: str) -> None:
     context = browser.new_context(viewport=DESKTOP, service_workers="block")
     try:
@@ -458,6 +476,49 @@ def test_theme_icons_are_inline_svg(phone_pages: Any) -> None:
                         "s.querySelector('path').getAttribute('d').length > 20).length, "
                         "scripts: [...document.scripts].map(s => s.src).filter(s => /fontawesome/.test(s))})")
     assert got["i"] == 0 and got["svg"] >= 5 and not got["scripts"], got
+
+
+_ICON_GLYPHS_JS = r"""() => {
+  // every private-use character a page draws in an icon font (an element's text or its ::before/::after), with the
+  // face the browser takes for it: the Brands family, or the Free family's 900 (solid) or 400 (regular) weight
+  const found = new Set();
+  for (const e of document.querySelectorAll('body *')) {
+    if (e instanceof SVGElement) continue;  // an SVG element's pseudo-elements are not drawn
+    for (const pseudo of [null, '::before', '::after']) {
+      const s = getComputedStyle(e, pseudo);
+      if (!/Font Awesome/.test(s.fontFamily)) continue;
+      const text = pseudo ? (s.content.startsWith('"') ? s.content.slice(1, -1) : '') : e.textContent;
+      const face = /Brands/.test(s.fontFamily) ? 'fa-brands-400' : +s.fontWeight > 500 ? 'fa-solid-900'
+        : 'fa-regular-400';
+      for (const ch of text) {
+        const c = ch.codePointAt(0);
+        if (c >= 0xe000 && c <= 0xf8ff) found.add(face + ' ' + c);
+      }
+    }
+  }
+  return [...found];
+}"""
+
+
+@pytest.mark.parametrize("docname", PAGES)
+def test_icon_fonts_are_small_and_hold_every_icon_a_page_draws(phone_pages: Any, html_dir: Path,
+                                                                docname: str) -> None:
+    from fontTools.ttLib import TTFont
+
+    webfonts = html_dir / "_static" / "vendor" / "fontawesome" / "webfonts"
+    page = phone_pages(docname)
+    drawn = [line.split() for line in page.evaluate(_ICON_GLYPHS_JS)]
+    assert drawn, f"{docname}: no icon drawn from a font (the menu and the admonitions' marks are)"
+    missing = []
+    for face, code in drawn:
+        font = webfonts / f"{face}-book.woff"
+        assert font.stat().st_size < 10_000, f"{font.name}: {font.stat().st_size} bytes"
+        if int(code) not in TTFont(font).getBestCmap():
+            missing.append(f"{face} U+{int(code):04X}")
+    assert not missing, f"{docname}: icons drawn with no glyph in the book's subset fonts: {missing}"
+    loaded = page.evaluate("() => performance.getEntriesByType('resource').map(e => e.name)"
+                           ".filter(n => /webfonts/.test(n))")
+    assert all(name.split("?")[0].endswith("-book.woff") for name in loaded), loaded
 
 
 # --- 9. print: the lab as its figure, one page, and where the live lab is -------------------------------------------

@@ -14,6 +14,9 @@ from urllib.parse import urlsplit
 
 VIEWPORT = {"width": 1280, "height": 900}
 TIMEOUT_MS = 20_000
+# rov-book.js marks the boxes that scroll sideways one section at a time after each font, resize or lab change; then
+# <html data-rov-scrollers="marked">
+SCROLLERS_MARKED = "() => document.documentElement.dataset.rovScrollers === 'marked'"
 
 _MATH_JS = r"""
 () => {

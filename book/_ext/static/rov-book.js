@@ -30,17 +30,25 @@
     return null;
   }
 
-  function markScrollers() {
-    const candidates = new Set(document.querySelectorAll(SCROLLERS));
-    for (const table of document.querySelectorAll(".bd-article table")) {
+  /** The elements under `root` that may scroll sideways. */
+  function scrollerCandidates(root) {
+    const candidates = new Set(root.querySelectorAll(SCROLLERS));
+    for (const table of root.querySelectorAll(".bd-article table")) {
       const region = scrollingAncestor(table);
       if (region) candidates.add(region);
     }
-    for (const element of candidates) {
+    return candidates;
+  }
+
+  function markScrollers(candidates) {
+    // every measurement before any change: a change between two reads would lay the page out again for each
+    const measured = [...candidates].map(element => {
       // a formula's box hides its overflow (the theme) until marked; 4 px is more than an accent's overhang
       const math = element.matches("span.math");
-      const scrolls = element.scrollWidth > element.clientWidth + (math ? 4 : 1) &&
-        (math || ["auto", "scroll"].includes(getComputedStyle(element).overflowX));
+      return [element, element.scrollWidth > element.clientWidth + (math ? 4 : 1) &&
+        (math || ["auto", "scroll"].includes(getComputedStyle(element).overflowX))];
+    });
+    for (const [element, scrolls] of measured) {
       if (scrolls && !element.classList.contains("rov-scrolls")) {
         element.classList.add("rov-scrolls");
         element.tabIndex = 0;
@@ -94,15 +102,50 @@
     }
   }
 
-  let pending = null;
-  function update() {
+  // What to look at again: the whole article (on load, a font, a resize) or only the labs whose content changed.
+  // The article is measured one section per task, so that a lab answers a key press between two sections: a section
+  // the browser has not laid out yet (rov-book.css: content-visibility) is laid out when it is measured. While work
+  // is queued, <html data-rov-scrollers> is "pending"; then "marked" (the browser tests wait for it).
+  let pending = null, whole = false, queue = [];
+  const labs = new Set();
+  function update(scope) {
+    if (scope instanceof Element) labs.add(scope);
+    else whole = true;
+    document.documentElement.dataset.rovScrollers = "pending";
     if (pending !== null) return;
-    pending = window.requestAnimationFrame(() => {
+    // a timer, not an animation frame: a page in the background gets no frames, and its boxes must be marked too
+    pending = window.setTimeout(() => {
       pending = null;
       nameWidgets();
       keepTokensWhole();
-      markScrollers();
-    });
+      const roots = whole ? sections() : [...labs];
+      whole = false;
+      labs.clear();
+      const started = queue.length > 0;
+      for (const root of roots) if (!queue.includes(root)) queue.push(root);
+      if (!started) nextSection();
+    }, 0);
+  }
+
+  function sections() {
+    const article = document.querySelector(".bd-article");
+    if (!article) return [];
+    const parts = [...article.querySelectorAll(":scope > section > section")];
+    return parts.length ? [article, ...parts] : [article];
+  }
+
+  function nextSection() {
+    const root = queue.shift();
+    if (root === undefined) {
+      if (pending === null) document.documentElement.dataset.rovScrollers = "marked";
+      return;
+    }
+    // the article's own text first (its subsections are their own tasks)
+    const candidates = [...scrollerCandidates(root)].filter(element => root.matches(".bd-article")
+      ? !element.closest(".bd-article > section > section") : true);
+    markScrollers(candidates);
+    if (queue.length) window.setTimeout(nextSection, 0);
+    else if (pending === null) document.documentElement.dataset.rovScrollers = "marked";
   }
 
   function start() {
@@ -114,9 +157,19 @@
       document.fonts.addEventListener("loadingdone", update);
     }
     const article = document.querySelector(".bd-article");
-    if (article) new MutationObserver(update).observe(article, {childList: true, subtree: true});
+    if (article) {
+      new MutationObserver(records => {
+        for (const record of records) update(record.target.closest(".rov-lab") || undefined);
+      }).observe(article, {childList: true, subtree: true});
+    }
     window.addEventListener("resize", update);
-    window.addEventListener("load", update);
+    // before the theme's own load handler (this script comes first): lay every section out (rov-book.css)
+    const loaded = () => {
+      document.documentElement.classList.add("rov-loaded");
+      update();
+    };
+    if (document.readyState === "complete") loaded();
+    else window.addEventListener("load", loaded);
   }
 
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
