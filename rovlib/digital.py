@@ -388,7 +388,6 @@ def simulate_estimated(plant: Vehicle | str, controller: Controller, reference: 
     ValueError
         If an argument is out of range, `estimator` is unknown, or a filter was designed for another sample time.
     """
-    sample_time = positive("sample_time", sample_time, "s")
     sensor = speed_sensor(controller, estimator, sample_time, noise_std, seed)
     return simulate(plant, controller, reference, t_final, sample_time=sample_time, sensor=sensor,
                     disturbance=disturbance)

@@ -509,12 +509,12 @@ def test_icon_fonts_are_small_and_hold_every_icon_a_page_draws(phone_pages: Any,
     page = phone_pages(docname)
     drawn = [line.split() for line in page.evaluate(_ICON_GLYPHS_JS)]
     assert drawn, f"{docname}: no icon drawn from a font (the menu and the admonitions' marks are)"
-    missing = []
-    for face, code in drawn:
+    cmaps = {}
+    for face in {face for face, _ in drawn}:
         font = webfonts / f"{face}-book.woff"
         assert font.stat().st_size < 10_000, f"{font.name}: {font.stat().st_size} bytes"
-        if int(code) not in TTFont(font).getBestCmap():
-            missing.append(f"{face} U+{int(code):04X}")
+        cmaps[face] = TTFont(font).getBestCmap()
+    missing = [f"{face} U+{int(code):04X}" for face, code in drawn if int(code) not in cmaps[face]]
     assert not missing, f"{docname}: icons drawn with no glyph in the book's subset fonts: {missing}"
     loaded = page.evaluate("() => performance.getEntriesByType('resource').map(e => e.name)"
                            ".filter(n => /webfonts/.test(n))")
