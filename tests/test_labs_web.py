@@ -73,10 +73,15 @@ def test_ziegler_nichols_identification_rescales_with_lambda(config: dict) -> No
             assert math.isclose(identified["K"] * scale**2, expected.K, rel_tol=1e-9)
 
 
-def test_config_script_sets_the_global(config: dict) -> None:
+def test_config_and_noise_scripts_set_the_globals(config: dict) -> None:
+    # the configuration without its noise, and the noise in its own script: together, the whole configuration
     script = web.config_script()
     match = re.search(r"window\.ROV_LAB_CONFIG = (\{.*\});\n$", script, re.DOTALL)
-    assert match and json.loads(match.group(1)) == config
+    assert match
+    served = json.loads(match.group(1))
+    assert "noise" not in served
+    match = re.search(r"window\.ROV_LAB_NOISE = (\{.*\});\n$", web.noise_script(), re.DOTALL)
+    assert match and {**served, "noise": json.loads(match.group(1))} == config
 
 
 def mismatches(stored, now, where: str = "config") -> list[str]:

@@ -1033,7 +1033,7 @@ export function runSlidingMode(config, lab, values) {
     mass: values.mass_factor * vehicle.mass, drag: values.drag_factor * vehicle.drag};
   const gains = {kp: 0, kd: 0, ki: rule.integral_ratio_2dof * vehicle.mass * rule.lam_2dof ** 3};
   const twoDof = lawCoefficients(vehicle, rule.lam_2dof, gains);
-  const noise = values.noise_std > 0 ? config.noise.unit.map(x => values.noise_std * x) : null;
+  const noise = depthNoise(config, values.noise_std);
   const minimum = minimumTime(vehicle, rule.step).duration;
   let responses;
   try {
@@ -1089,6 +1089,14 @@ export function limitCycle(response, since) {
     command_amplitude: 0.5 * (uMax - uMin), centre, cycles};
 }
 
+/** The depth noise of a sampled lab [m]: rovlib's seeded unit-normal samples (config.noise.unit, which the book
+ *  serves in its own file, rov-lab-noise.js) times noiseStd [m]; null without noise. */
+export function depthNoise(config, noiseStd) {
+  if (!(noiseStd > 0)) return null;
+  if (!config.noise) throw new Error("rov-lab: the seeded depth noise (rov-lab-noise.js) did not load");
+  return config.noise.unit.map(x => noiseStd * x);
+}
+
 /** The steady-state Kalman filter of rovlib.digital.speed_filter at sample time T [s] for a model of mass [kg]:
  *  A = [[1, T], [0, 1]], B = [T^2/(2m), T/m] and the gain rovlib computed (control.dlqe; it depends on T and the
  *  noise only), from rule.kalman_gains["T|noise"], the noise tuned for at least 1 mm. */
@@ -1135,7 +1143,7 @@ export function runRealVehicle(config, lab, values) {
     message = `Unstable linear loop: closed-loop poles ${poles.map(formatPole).join(", ")} (Re \u2265 0). ` +
       "The figure shows the saturated nonlinear simulation.";
   }
-  const noise = noiseStd > 0 ? config.noise.unit.map(x => noiseStd * x) : null;
+  const noise = depthNoise(config, noiseStd);
   const actuator = {deadband: values.deadband, lag: values.lag, substeps: 10};
   let run;
   try {

@@ -5,7 +5,7 @@
 import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
-import {limitCycle, runLab} from "./engine.js";
+import {depthNoise, limitCycle, runLab} from "./engine.js";
 
 const fixtures = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8"));
 const config = fixtures.config, cases = fixtures.real_vehicle;
@@ -74,4 +74,15 @@ test("real vehicle lab: a setting rovlib refuses says why", () => {
   assert.match(runLab(config, "real_vehicle", {...values, estimator: "psychic"}).message, /estimator must be/);
   assert.match(runLab(config, "real_vehicle", {...values, design: "PD"}).message, /design must be one of/);
   assert.match(runLab(config, "real_vehicle", {...values, sample_time: 50}).message, /sample_time must be/);
+});
+
+test("the sampled labs read their noise from the configuration, and say so when the page did not load it", () => {
+  const noisy = cases.points.find(row => !row.error && row.values.noise_std > 0);
+  assert.ok(noisy, "a fixture point with noise");
+  const {noise, ...bare} = config;  // a page without rov-lab-noise.js
+  assert.deepEqual(depthNoise(config, 0.01), noise.unit.map(x => 0.01 * x));
+  assert.equal(depthNoise(bare, 0), null);
+  assert.throws(() => runLab(bare, "real_vehicle", noisy.values), /rov-lab-noise\.js/);
+  assert.throws(() => runLab(bare, "sliding_mode", {...config.labs.sliding_mode.parameters.reduce(
+    (v, p) => ({...v, [p.name]: p.default}), {}), noise_std: 0.01}), /rov-lab-noise\.js/);
 });

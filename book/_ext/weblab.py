@@ -9,9 +9,11 @@ div becomes the live JavaScript lab. This extension
   ``weblab/page.js`` (ES modules for Node; browsers refuse module scripts on pages opened from ``file://``, so
   their ``export`` keywords and the one ``import`` of ``./engine.js`` are dropped and both are wrapped in one
   function), ``page.css``, and ``rov-lab-config.js``, the configuration from `rovlib.labs.web.config_script`
-  (vehicles, slider ranges and defaults, run-length rule, specification, palette: Python is their one source);
+  (vehicles, slider ranges and defaults, run-length rule, specification, palette: Python is their one source),
+  and ``rov-lab-noise.js``, the seeded depth noise of the sampled labs (`rovlib.labs.web.noise_script`);
 - adds to each page that has a lab, and only to those, uPlot (vendored by ``make book`` into ``_vendor/uplot/``
-  from the pinned npm package), the configuration and the labs' script and style;
+  from the pinned npm package), the configuration and the labs' script and style, and the noise to the pages of
+  the labs that read it (`rovlib.labs.web.NOISY_LABS`);
 - removes the widget manager (require.js, the HTML manager, its shim) and the stored widget state from every page
   that shows no widget: executing a notebook stores the labs' widget state in its metadata even when the book
   hides their outputs, and myst-nb would then load 3.6 MB of widget manager for nothing.
@@ -62,7 +64,9 @@ def bundle(sources: dict[str, str]) -> str:
             "(book/_ext/weblab.py).\n(function () {\n\"use strict\";\n" + body +
             "\nfunction start() {\n  if (!window.ROV_LAB_CONFIG || !window.uPlot) {\n"
             "    console.error(\"rov-lab: the configuration or uPlot did not load\");\n    return;\n  }\n"
-            "  mountAll(document, window.ROV_LAB_CONFIG, window.uPlot);\n}\n"
+            "  const config = window.ROV_LAB_CONFIG;\n"
+            "  if (window.ROV_LAB_NOISE) config.noise = window.ROV_LAB_NOISE;\n"
+            "  mountAll(document, config, window.uPlot);\n}\n"
             "if (document.readyState === \"loading\") document.addEventListener(\"DOMContentLoaded\", start);\n"
             "else start();\n})();\n")
 
@@ -96,10 +100,14 @@ def check_labs(app: Sphinx, doctree: nodes.document, docname: str) -> None:
 def add_lab_assets(app: Sphinx, pagename: str, templatename: str, context: dict[str, Any],
                    doctree: Any) -> None:
     """Give pages with labs their scripts; take the widget manager off pages without widgets."""
-    if _labs_in(doctree):
+    labs = _labs_in(doctree)
+    if labs:
+        from rovlib.labs import web
+
         app.add_css_file(UPLOT[1])
         app.add_css_file(f"{STATIC}/page.css")
-        for script in (UPLOT[0], f"{STATIC}/rov-lab-config.js", f"{STATIC}/rov-lab.js"):
+        noise = [f"{STATIC}/rov-lab-noise.js"] if set(labs) & set(web.NOISY_LABS) else []
+        for script in (UPLOT[0], f"{STATIC}/rov-lab-config.js", *noise, f"{STATIC}/rov-lab.js"):
             app.add_js_file(script, defer="defer")  # in order, after parsing: nothing blocks the text
     if not _has_widgets(doctree):
         manager = {f"_static/{name}" for name in app.config.nb_ipywidgets_js} | set(app.config.nb_ipywidgets_js)
@@ -122,6 +130,7 @@ def write_lab_files(app: Sphinx, exception: Exception | None) -> None:
     (out / "rov-lab.js").write_text(bundle(sources), encoding="utf-8")
     (out / "page.css").write_text((WEBLAB / "page.css").read_text(encoding="utf-8"), encoding="utf-8")
     (out / "rov-lab-config.js").write_text(web.config_script(), encoding="utf-8")
+    (out / "rov-lab-noise.js").write_text(web.noise_script(), encoding="utf-8")
     if not (Path(app.builder.outdir) / "_static" / UPLOT[0]).is_file():
         logger.warning("weblab: _vendor/uplot/ is missing (run `make book`, which vendors uPlot with npm); the "
                        "static labs cannot draw")

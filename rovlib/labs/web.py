@@ -7,7 +7,8 @@ fixed lambda of the state-feedback labs, the output grid and the run-length rule
 rule, run length and mismatch factors from `rovlib.twodof`), `rovlib.vehicles` (mass, drag,
 limits), `rovlib.PAPER_SPECIFICATION` (the pass/fail limits), `rovlib.ziegler_nichols` (the identified L, T, K)
 and `rovlib.plotting` (the palette), and the book's Sphinx extension (``book/_ext/weblab.py``) writes it into
-the built book as ``weblab-config.js``.
+the built book as ``rov-lab-config.js``, its seeded noise
+as ``rov-lab-noise.js`` (loaded only by the pages of `NOISY_LABS`).
 
 Formats only: nothing here designs or simulates, except reading the Ziegler-Nichols identification once per
 vehicle. The fixtures of the JavaScript tests (``weblab/make_fixtures.py``) embed the same configuration.
@@ -26,13 +27,16 @@ from ..specification import PAPER_SPECIFICATION, Clause
 from ..vehicles import VEHICLES
 from . import settings
 
-__all__ = ["DT", "SOLVER", "config", "config_script"]
+__all__ = ["DT", "NOISY_LABS", "SOLVER", "config", "config_script", "noise_script"]
 
 DT = settings.DT
 """Output grid of the labs [s] (`rovlib.labs.settings.DT`)."""
 
 SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 """Tolerances of the JavaScript integrator: those of `rovlib.simulate`."""
+
+NOISY_LABS = ("real_vehicle", "sliding_mode")
+"""The labs that read the seeded depth noise (``config()["noise"]``); only their pages load `noise_script`."""
 
 _DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
 _DESIGNS["sliding_mode"] = "sliding_mode"  # chapter 11's lab
@@ -240,13 +244,32 @@ def config() -> dict:
 
 
 def config_script() -> str:
-    """`config` as a classic script that sets ``window.ROV_LAB_CONFIG`` (loads from ``file://`` as well).
+    """`config` without its ``noise`` as a classic script that sets ``window.ROV_LAB_CONFIG`` (loads from
+    ``file://`` as well). The noise is most of the configuration's weight and only `NOISY_LABS` read it: their
+    pages load `noise_script` too.
 
     Returns
     -------
     str
         JavaScript source.
     """
-    body = json.dumps(config(), ensure_ascii=False, separators=(",", ":"))
+    body = {key: value for key, value in config().items() if key != "noise"}
     return ("// Written by rovlib.labs.web.config_script() when the book is built; do not edit.\n"
-            f"window.ROV_LAB_CONFIG = {body};\n")
+            f"window.ROV_LAB_CONFIG = {_json(body)};\n")
+
+
+def noise_script() -> str:
+    """``config()["noise"]`` as a classic script that sets ``window.ROV_LAB_NOISE``, which the labs' script puts
+    back as the configuration's ``noise``.
+
+    Returns
+    -------
+    str
+        JavaScript source.
+    """
+    return ("// Written by rovlib.labs.web.noise_script() when the book is built; do not edit.\n"
+            f"window.ROV_LAB_NOISE = {_json(_noise())};\n")
+
+
+def _json(value: object) -> str:
+    return json.dumps(value, ensure_ascii=False, separators=(",", ":"))

@@ -16,6 +16,7 @@ from typing import Any
 import pytest
 
 import rovlib as rl
+from rovlib.labs import web
 from rovlib.labs.settings import LABS
 
 from .slowline import serve_gzip, weigh
@@ -439,6 +440,18 @@ def test_chapter_with_a_lab_is_light_on_a_slow_line(browser: Any, gzip_url: str,
     files = [name for name, _ in weight["files"]]
     assert weight["bytes"] <= WEIGHT_MAX, f"{lab}: {weight['bytes']} bytes gzipped; largest: {weight['files']}"
     assert not [f for f in files if re.search(r"fontawesome|tex-chtml|searchindex|searchtools", f)], files
+
+
+def test_only_the_sampled_labs_load_the_seeded_noise(labs: dict[str, Page]) -> None:
+    # the noise is most of the labs' configuration by weight; the labs that do not read it must work without it
+    for lab, page in labs.items():
+        got = page.page.evaluate("""() => ({files: performance.getEntriesByType('resource').map(e => e.name),
+          noise: window.ROV_LAB_CONFIG.noise ? window.ROV_LAB_CONFIG.noise.unit.length : 0,
+          mounted: !!document.querySelector('div.rov-lab').rovLab})""")
+        loaded = any(name.split("?")[0].endswith("/rov-lab-noise.js") for name in got["files"])
+        assert got["mounted"] and loaded == (lab in web.NOISY_LABS), (lab, loaded)
+        if loaded:  # the longest noisy run of a sampled lab reads that many samples
+            assert got["noise"] == len(web.config()["noise"]["unit"]), (lab, got["noise"])
 
 
 @pytest.mark.parametrize("docname", [CHAPTERS["pole_placement"], "book/api"])
