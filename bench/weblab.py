@@ -9,8 +9,10 @@ and prints both medians; it also prints the engine's agreement with rovlib over 
 (weblab/agreement.mjs) and each chapter's page weight.
 
 The book is served as a static host serves it, text files gzipped (tests/browser/slowline.py), so the page weights
-are bytes on the wire. Each chapter with a lab is also opened on emulated slow 4G (400 ms latency, 1.6 Mbit/s) with
-a 4x slower CPU (Chromium's DevTools Protocol), timing how long after navigation its lab answers a key press.
+are bytes on the wire; the labs' own files (uPlot, the labs' script, style, configuration and noise) are weighed
+against the rest of their page. Each chapter with a lab is also opened on emulated slow 4G (400 ms latency,
+1.6 Mbit/s) with a 4x slower CPU (Chromium's DevTools Protocol), timing how long after navigation its lab answers a
+key press.
 
 Run: ``.venv/bin/python bench/weblab.py`` (about two minutes). Targets: median at most 16 ms per change (one
 frame); a chapter with a lab at most 800 kB gzipped, and its lab answering at most 6 s after navigation on slow 4G.
@@ -40,7 +42,9 @@ PLAIN = ["01-heave-model", "06-comparison"]
 WEIGHT_JS = """() => {
   // bytes of the page and of everything it loaded (fresh context: nothing cached), and the number of requests
   const entries = [...performance.getEntriesByType('navigation'), ...performance.getEntriesByType('resource')];
-  return {bytes: entries.reduce((s, e) => s + (e.encodedBodySize || 0), 0), requests: entries.length};
+  const labs = entries.filter(e => /\/_static\/(weblab|uplot)\//.test(e.name));  // the labs' own files
+  return {bytes: entries.reduce((s, e) => s + (e.encodedBodySize || 0), 0), requests: entries.length,
+          labs: labs.reduce((s, e) => s + (e.encodedBodySize || 0), 0)};
 }"""
 
 PAGE_JS = """async n => {
@@ -110,6 +114,9 @@ def print_weights(weights: dict, slow: dict | None = None) -> bool:
     for name, w in weights.items():
         line = (f"  {name:28s} {w['bytes'] / 1e3:7.0f} kB {w['requests']:4d} requests  {w['bytes'] / plain:4.2f} x "
                 "the lighter chapter without labs")
+        if w["labs"]:
+            share = 100 * w["labs"] / (w["bytes"] - w["labs"])
+            line += f"; labs' files {w['labs'] / 1e3:4.0f} kB, {share:3.0f} % of the rest"
         if name in slow:
             line += f"; lab mounted {slow[name].mounted_ms / 1e3:4.1f} s, answered {slow[name].responded_ms / 1e3:4.1f} s"
             ok = ok and w["bytes"] <= WEIGHT_MAX and slow[name].responded_ms <= SLOW_LINE_MAX_MS

@@ -8,7 +8,8 @@ div becomes the live JavaScript lab. This extension
 - writes into ``_static/weblab/``: ``rov-lab.js``, one classic script made of ``weblab/engine.js`` and
   ``weblab/page.js`` (ES modules for Node; browsers refuse module scripts on pages opened from ``file://``, so
   their ``export`` keywords and the one ``import`` of ``./engine.js`` are dropped and both are wrapped in one
-  function), ``page.css``, and ``rov-lab-config.js``, the configuration from `rovlib.labs.web.config_script`
+  function; minified by terser, with ``rov-lab.src.js``, the readable bundle, beside it and named by its source
+  map), ``page.css``, and ``rov-lab-config.js``, the configuration from `rovlib.labs.web.config_script`
   (vehicles, slider ranges and defaults, run-length rule, specification, palette: Python is their one source),
   and ``rov-lab-noise.js``, the seeded depth noise of the sampled labs (`rovlib.labs.web.noise_script`);
 - adds to each page that has a lab, and only to those, uPlot (vendored by ``make book`` into ``_vendor/uplot/``
@@ -22,6 +23,8 @@ div becomes the live JavaScript lab. This extension
 from __future__ import annotations
 
 import re
+import shutil
+import subprocess
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +39,7 @@ WEBLAB = ROOT / "weblab"
 SOURCES = ("engine.js", "page.js")
 STATIC = "weblab"
 UPLOT = ("uplot/uPlot.iife.min.js", "uplot/uPlot.min.css")
+TERSER = ROOT / "node_modules" / "terser" / "bin" / "terser"
 _LAB_DIV = re.compile(r'<div\b[^>]*\bclass="rov-lab"[^>]*\bdata-lab="([a-z_]+)"')
 _IMPORT = re.compile(r'^import \{[^}]*\} from "\./engine\.js";\n', re.MULTILINE)
 _EXPORT = re.compile(r"^export (?=(function|const|let|class) )", re.MULTILINE)
@@ -118,6 +122,20 @@ def add_lab_assets(app: Sphinx, pagename: str, templatename: str, context: dict[
                 or getattr(s, "attributes", {}).get("type") == _WIDGET_STATE)]
 
 
+def minify(source: Path, target: Path) -> bool:
+    """Minify the labs' script with terser (pinned in package-lock.json), beside its source map ``target.map``,
+    which holds ``source`` (the readable bundle, kept beside it) for a browser's developer tools. False, and nothing
+    written, without Node or terser (`make book` installs it with npm): the page then serves the readable bundle."""
+    node = shutil.which("node")
+    if node is None or not TERSER.is_file():
+        logger.info("weblab: no terser in node_modules/ (run `make book`); the labs' script is served unminified")
+        return False
+    subprocess.run([node, str(TERSER), source.name, "--compress", "--mangle", "--output", target.name,
+                    "--source-map", f"url='{target.name}.map'"], cwd=target.parent, check=True, capture_output=True,
+                   timeout=300)
+    return True
+
+
 def write_lab_files(app: Sphinx, exception: Exception | None) -> None:
     """Write the labs' script, style and configuration into ``_static/weblab/``."""
     if exception is not None or app.builder is None or app.builder.format != "html":
@@ -127,7 +145,10 @@ def write_lab_files(app: Sphinx, exception: Exception | None) -> None:
     out = Path(app.builder.outdir) / "_static" / STATIC
     out.mkdir(parents=True, exist_ok=True)
     sources = {name: (WEBLAB / name).read_text(encoding="utf-8") for name in SOURCES}
-    (out / "rov-lab.js").write_text(bundle(sources), encoding="utf-8")
+    readable = out / "rov-lab.src.js"
+    readable.write_text(bundle(sources), encoding="utf-8")
+    if not minify(readable, out / "rov-lab.js"):
+        readable.replace(out / "rov-lab.js")
     (out / "page.css").write_text((WEBLAB / "page.css").read_text(encoding="utf-8"), encoding="utf-8")
     (out / "rov-lab-config.js").write_text(web.config_script(), encoding="utf-8")
     (out / "rov-lab-noise.js").write_text(web.noise_script(), encoding="utf-8")

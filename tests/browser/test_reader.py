@@ -8,6 +8,7 @@ rovlib run here, the announcements counted by a MutationObserver, the bytes and 
 
 from __future__ import annotations
 
+import json
 import re
 from collections.abc import Iterator
 from pathlib import Path
@@ -452,6 +453,16 @@ def test_only_the_sampled_labs_load_the_seeded_noise(labs: dict[str, Page]) -> N
         assert got["mounted"] and loaded == (lab in web.NOISY_LABS), (lab, loaded)
         if loaded:  # the longest noisy run of a sampled lab reads that many samples
             assert got["noise"] == len(web.config()["noise"]["unit"]), (lab, got["noise"])
+
+
+def test_the_labs_script_is_served_minified_with_a_map_to_its_readable_bundle(html_dir: Path) -> None:
+    folder = html_dir / "_static" / "weblab"
+    served, readable = (folder / "rov-lab.js").read_text(), (folder / "rov-lab.src.js").read_text()
+    assert len(served) < 0.6 * len(readable), (len(served), len(readable))
+    assert served.rstrip().endswith("//# sourceMappingURL=rov-lab.js.map")
+    source_map = json.loads((folder / "rov-lab.js.map").read_text())
+    assert source_map["sources"] == ["rov-lab.src.js"]
+    assert "// ---- weblab/engine.js" in readable and "// ---- weblab/page.js" in readable
 
 
 @pytest.mark.parametrize("docname", [CHAPTERS["pole_placement"], "book/api"])
