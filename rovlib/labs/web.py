@@ -7,8 +7,8 @@ fixed lambda of the state-feedback labs, the output grid and the run-length rule
 rule, run length and mismatch factors from `rovlib.twodof`), `rovlib.vehicles` (mass, drag,
 limits), `rovlib.PAPER_SPECIFICATION` (the pass/fail limits), `rovlib.ziegler_nichols` (the identified L, T, K)
 and `rovlib.plotting` (the palette), and the book's Sphinx extension (``book/_ext/weblab.py``) writes it into
-the built book as ``rov-lab-config.js``, its seeded noise
-as ``rov-lab-noise.js`` (loaded only by the pages of `NOISY_LABS`).
+the built book as ``rov-lab-config.js``, its seeded noise as ``rov-lab-noise.js`` (loaded only by the pages of
+`NOISY_LABS`).
 
 Formats only: nothing here designs or simulates, except reading the Ziegler-Nichols identification once per
 vehicle. The fixtures of the JavaScript tests (``weblab/make_fixtures.py``) embed the same configuration.
@@ -35,8 +35,10 @@ DT = settings.DT
 SOLVER = {"rtol": 1e-10, "atol": 1e-10}
 """Tolerances of the JavaScript integrator: those of `rovlib.simulate`."""
 
-NOISY_LABS = ("real_vehicle", "sliding_mode")
-"""The labs that read the seeded depth noise (``config()["noise"]``); only their pages load `noise_script`."""
+NOISY_LABS = tuple(name for name, lab in settings.LABS.items()
+                   if any(p.name == "noise_std" for p in lab.parameters_for("SIRI")))
+"""The labs that read the seeded depth noise (``config()["noise"]``): those with a ``noise_std`` slider. Only their
+pages load `noise_script`."""
 
 _DESIGNS = {"flc": "flc", "pid": "pid", "pole_placement": "pole_placement", "lqr": "lqr", "two_dof": "two_dof"}
 _DESIGNS["sliding_mode"] = "sliding_mode"  # chapter 11's lab
