@@ -205,6 +205,11 @@ def config() -> dict:
         vehicle lab ``real_vehicle``; and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs
         scale by their noise_std).
     """
+    return {**_served(), "noise": _noise()}
+
+
+def _served() -> dict:
+    """`config` without its ``noise``: what every page with a lab loads."""
     spec = PAPER_SPECIFICATION
     labs = {}
     for name, lab in settings.LABS.items():
@@ -241,7 +246,6 @@ def config() -> dict:
         "palette": {"colors": list(plotting.COLORS), "limit": plotting.LIMIT["color"],
                     "saturation": plotting.SATURATION["color"], "saturation_alpha": plotting.SATURATION["alpha"]},
         "labs": labs,
-        "noise": _noise(),
     }
 
 
@@ -255,9 +259,8 @@ def config_script() -> str:
     str
         JavaScript source.
     """
-    body = {key: value for key, value in config().items() if key != "noise"}
     return ("// Written by rovlib.labs.web.config_script() when the book is built; do not edit.\n"
-            f"window.ROV_LAB_CONFIG = {_json(body)};\n")
+            f"window.ROV_LAB_CONFIG = {_json(_served())};\n")
 
 
 def noise_script() -> str:
