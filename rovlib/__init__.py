@@ -19,6 +19,7 @@ The companion library of the book. Data flows one way; each arrow is an import::
 2.0
 """
 
+from . import exercises
 from .batch import BatchMetrics, BatchResponse, simulate_batch
 from .cycles import LateSpread, MeasuredCycle, late_spread, limit_cycle
 from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_weights, closed_loop_transfer,

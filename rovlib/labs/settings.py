@@ -42,7 +42,7 @@ if TYPE_CHECKING:
     from ..references import Reference
     from ..vehicles import Vehicle
 
-__all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER",
+__all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "lab_runs", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER",
            "TIME_CONSTANTS", "TRAVEL_FACTOR", "MISMATCHES", "closed_loop_poles", "run_length", "step_design",
            "pair_poles", "weight_stops", "ziegler_nichols_pid", "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB",
            "TWO_DOF_LAB", "LABS", "MAX_FRACTION", "MINIMUM_TIME_LAB", "ROBUSTNESS_DESIGNS", "ROBUSTNESS_RUN",
@@ -895,6 +895,46 @@ def simulate_runs(design: LabDesign) -> tuple:
 
     return tuple(simulate(run.plant, run.controller, run.reference, design.t_final, sample_time=run.sample_time,
                           sensor=run.sensor, actuator=run.actuator) for run in design.runs)
+
+
+def lab_runs(design: LabDesign, specification=None) -> tuple[tuple, tuple]:
+    """A lab's runs at one setting and their metrics, as the lab measures them.
+
+    Each of the design's `LabDesign.runs` (`simulate_runs`), or each plant running the controller on the
+    reference with its disturbance; each run measured by `rovlib.step_metrics` with the band and hold of
+    `rovlib.PAPER_SPECIFICATION`.
+
+    Parameters
+    ----------
+    design : LabDesign
+        What the lab runs (``settings.design(**values)``).
+    specification : Specification, optional
+        Whose settling band and hold the metrics use (default `rovlib.PAPER_SPECIFICATION`).
+
+    Returns
+    -------
+    responses : tuple of Response
+        The runs, in the order of the design's plants.
+    metrics : tuple of StepMetrics
+        Their metrics.
+
+    Raises
+    ------
+    ValueError
+        If a run fails (`rovlib.simulate`'s message).
+    """
+    from ..metrics import step_metrics
+    from ..simulation import simulate
+    from ..specification import PAPER_SPECIFICATION
+
+    spec = PAPER_SPECIFICATION if specification is None else specification
+    if design.runs:
+        responses = simulate_runs(design)
+    else:
+        disturbances = design.disturbances or (0.0,) * len(design.plants)
+        responses = tuple(simulate(plant, design.controller, design.reference, design.t_final, dt=design.dt,
+                                   disturbance=force) for plant, force in zip(design.plants, disturbances))
+    return responses, tuple(step_metrics(r, band=spec.band, hold=spec.hold) for r in responses)
 
 
 def _sliding_mode_design(mass_spread: float, drag_spread: float, lam: float, gain: float, boundary_layer: float,

@@ -18,14 +18,12 @@ from typing import TYPE_CHECKING
 import ipywidgets as widgets
 import numpy as np
 
-from ..metrics import step_metrics
-from ..simulation import simulate
 from ..specification import PAPER_SPECIFICATION
 from ..tables import format_poles
 from . import readout
 from .controls import controls as make_controls
 from .render import Renderer, nice_up
-from .settings import closed_loop_poles, estimated_run, simulate_runs, sliding_summary
+from .settings import closed_loop_poles, estimated_run, lab_runs, sliding_summary
 
 from ..laws import Controller
 
@@ -143,14 +141,7 @@ class Lab(widgets.VBox):
             self.message = (f"Unstable linear loop: closed-loop poles {format_poles(self.poles)} 1/s (Re ≥ 0). "
                             "The figure shows the saturated nonlinear simulation.")
         try:
-            if design.runs:
-                responses = simulate_runs(design)
-            else:
-                disturbances = design.disturbances or (0.0,) * len(design.plants)
-                responses = tuple(simulate(plant, self.controller, design.reference, self.t_final, dt=design.dt,
-                                           disturbance=force) for plant, force in zip(design.plants, disturbances))
-            spec = self.specification
-            metrics = tuple(step_metrics(r, band=spec.band, hold=spec.hold) for r in responses)
+            responses, metrics = lab_runs(design, self.specification)
         except ValueError as err:
             self._report(values, f"{self.message} Simulation failed: {err}".strip())
             return
