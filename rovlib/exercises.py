@@ -359,6 +359,7 @@ class Answers:
         center = bucket(value, q)
         right = {center + k for k in range(-width, width + 1)}
         part = {"name": name, "kind": "number", "prompt": prompt, "unit": unit, "hints": list(hints), "key": text,
+                "prose": key,
                 "q": repr(q), "width": width,
                 "hashes": [self._hash(label, name, str(b)) for b in sorted(right)],
                 "units": [{"unit": form, "per": per} for form, per in forms], "mistakes": []}
