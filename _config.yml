@@ -1,7 +1,7 @@
 # Jupyter Book 1 configuration. `make book` builds it with warnings as errors.
 title: "Depth Control of ROVs by Feedback Linearization"
 author: "The rovlib authors"
-copyright: "2026"
+copyright: "2026 The rovlib authors"
 only_build_toc_files: true
 exclude_patterns: [_build, .venv, node_modules, _vendor, README.md, bench, tests, .pytest_cache, "**/.ipynb_checkpoints"]
 
@@ -41,6 +41,10 @@ latex:
     targetname: book.tex
 
 html:
+  # the licences (LICENSE, LICENSE-TEXT), on every page; the PDF states them in the introduction
+  extra_footer: >-
+    <p>Text and figures: <a href="https://creativecommons.org/licenses/by/4.0/">CC BY 4.0</a>.
+    Code (rovlib, the labs, the tools): BSD 3-Clause. See LICENSE and LICENSE-TEXT in the repository.</p>
   use_repository_button: true
   use_issues_button: true
   use_edit_page_button: false

@@ -5,6 +5,7 @@ parts:
   - caption: Getting started
     chapters:
       - file: book/notation
+      - file: book/instructors
   - caption: The plant and the nonlinear controller
     chapters:
       - file: notebooks/01-heave-model

@@ -176,19 +176,29 @@ def lighten(app: Sphinx, exception: Exception | None) -> None:
     subset_icon_fonts(out / "_static", texts)
 
 
+_THEBE_CONFIG = re.compile(r'\s*<script type="text/x-thebe-config">.*?</script>\s*(<script>kernelName = [^<]*</script>)?',
+                           re.DOTALL)
+
+
 def drop_unused_assets(app: Sphinx, pagename: str, templatename: str, context: dict[str, Any],
                        doctree: Any) -> None:
     """Take off a page the files of features it does not use: sphinx-design's tab script (a page without tabs) and
-    sphinx-thebe's script and style sheet (the book's launch buttons do not offer thebe's live code)."""
+    sphinx-thebe's script, style sheet and inline configuration (the book's launch buttons do not offer thebe's live
+    code, and its default configuration names an unrelated example repository)."""
     drop = set()
     if "sd-tab-set" not in str(context.get("body", "")):
         drop.add("design-tabs.js")
-    if app.config.html_theme_options.get("launch_buttons", {}).get("thebe") is not True:
+    thebe = app.config.html_theme_options.get("launch_buttons", {}).get("thebe") is True
+    if not thebe:
         drop |= {"sphinx-thebe.js", "sphinx-thebe.css"}
     for key in ("script_files", "css_files"):
         files = context.get(key)
         if isinstance(files, list):
-            files[:] = [f for f in files if Path(str(getattr(f, "filename", f))).name not in drop]
+            files[:] = [f for f in files if Path(str(getattr(f, "filename", f))).name not in drop
+                        and (thebe or "THEBE_JS_URL" not in str(getattr(f, "attributes", {}).get("body", "")))]
+    body = context.get("body")
+    if not thebe and isinstance(body, str):
+        context["body"] = _THEBE_CONFIG.sub("", body)
 
 
 def setup(app: Sphinx) -> dict[str, Any]:

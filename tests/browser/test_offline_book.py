@@ -124,3 +124,14 @@ def test_widgets_render(page: Visit) -> None:
 
 def test_screenshot_saved(page: Visit) -> None:
     assert page.screenshot is not None and page.screenshot.stat().st_size > 0
+
+
+def test_no_thebe_configuration(html_dir: Path) -> None:
+    """The launch buttons offer no thebe, so no page carries sphinx-thebe's configuration (whose default names an
+    unrelated example repository) or its inline script."""
+    pages = sorted(html_dir.rglob("*.html"))
+    assert pages
+    leftovers = [str(p.relative_to(html_dir)) for p in pages
+                 if any(mark in p.read_text(encoding="utf-8")
+                        for mark in ("THEBE_JS_URL", "x-thebe-config", "binder-examples"))]
+    assert not leftovers, f"pages with sphinx-thebe's configuration: {leftovers[:5]}"
