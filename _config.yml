@@ -62,6 +62,7 @@ sphinx:
     print_edition: book/_ext
     accessible_html: book/_ext
     inline_notebooks: book/_ext
+    exercise_numbers: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
