@@ -3,6 +3,7 @@
 The companion library of the book. Data flows one way; each arrow is an import::
 
     vehicles -> laws <- designs              (designs return the outer loops that laws define)
+    vehicles -> estimation -> parts          (the Kalman speed filter, then the sensor that runs it)
     references, laws, parts -> simulation -> metrics -> specification
     designs, simulation, metrics, specification -> tuning, paper
     tables, prose, plotting                   (presentation: they format the results they are given)

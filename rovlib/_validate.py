@@ -14,8 +14,8 @@ import numbers
 import numpy as np
 
 __all__ = ["number", "positive", "nonnegative", "fraction", "integer", "boolean", "one_of", "finite_array",
-           "seed", "grid_size", "flc_gain", "real_sequence", "instance", "distance", "MAX_GRID_POINTS", "LAM_MIN",
-           "LAM_MAX", "DISTANCE_RANGE"]
+           "seed", "grid_size", "flc_gain", "real_sequence", "instance", "distance", "sample_time_in_range",
+           "MAX_GRID_POINTS", "LAM_MIN", "LAM_MAX", "DISTANCE_RANGE", "SAMPLE_TIME_RANGE"]
 
 MAX_GRID_POINTS = 2_000_000
 """Largest number of time samples a simulation or a design grid may ask for (about 50 MB of results)."""
@@ -29,6 +29,11 @@ numerics of the designs."""
 
 DISTANCE_RANGE = (1e-9, 1e5)
 """Allowed size of a depth change [m]: from a nanometre to 100 km, nine times deeper than the deepest ocean."""
+
+
+SAMPLE_TIME_RANGE = (1e-6, 1e4)
+"""Allowed sample times [s] of the sampled-loop functions and the speed filter: from a microsecond to about three
+hours."""
 
 
 def _unit(unit: str) -> str:
@@ -79,6 +84,11 @@ def positive(name: str, value, unit: str = "") -> float:
 def flc_gain(value, name: str = "lam") -> float:
     """Return the FLC gain lambda as a float in [LAM_MIN, LAM_MAX] [1/s], or raise."""
     return number(name, value, "1/s", low=LAM_MIN, high=LAM_MAX)
+
+
+def sample_time_in_range(name: str, value) -> float:
+    """Return a sample time [s] in `SAMPLE_TIME_RANGE`, or raise."""
+    return number(name, value, "s", low=SAMPLE_TIME_RANGE[0], high=SAMPLE_TIME_RANGE[1])
 
 
 def distance(name: str, value, *, signed: bool = False) -> float:

@@ -7,7 +7,7 @@ system to Drake's ``Simulator``:
 * the **law**: any object with the two methods of `Law`. `rovlib.LawCoefficients` (what `rovlib.Controller` and
   `rovlib.OpenLoop` reduce to) and `rovlib.smc.SlidingMode` are the book's laws;
 * the **sensor**: `Sensor` (the depth with seeded Gaussian noise, the speed exact), `KalmanSpeed` (depth and speed
-  from a steady-state Kalman filter, `rovlib.digital.SpeedFilter`) or `DifferenceSpeed` (the speed as a finite
+  from a steady-state Kalman filter, `rovlib.estimation.SpeedFilter`) or `DifferenceSpeed` (the speed as a finite
   difference of the measured depth). Only the exact `Sensor()` works in continuous time;
 * the **actuator**: `Thruster`, by default ideal (the command clipped to the thrust limit), or with a deadband and
   a first-order lag.
@@ -20,15 +20,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable, Protocol, runtime_checkable
+from typing import Callable, Protocol, runtime_checkable
 
 import numpy as np
 
 from . import _validate
 from ._validate import integer, nonnegative, number
-
-if TYPE_CHECKING:
-    from .digital import SpeedFilter
+from .estimation import SpeedFilter
 
 __all__ = ["Law", "Sensor", "KalmanSpeed", "DifferenceSpeed", "Thruster"]
 
@@ -147,7 +145,8 @@ class KalmanSpeed(Sensor):
     Parameters
     ----------
     filter : SpeedFilter
-        The filter (`rovlib.digital.speed_filter`); its sample time must be the loop's. Keyword-only, as is `drag`.
+        The filter (`rovlib.estimation.speed_filter`); its sample time must be the loop's. Keyword-only, as is
+        `drag`.
     drag : float, optional
         Drag the prediction subtracts, >= 0 [kg/m]; default 0 (the filter's double integrator alone).
     noise_std, seed
@@ -166,8 +165,8 @@ class KalmanSpeed(Sensor):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not all(hasattr(self.filter, name) for name in ("A", "B", "gain", "sample_time")):
-            raise TypeError(f"filter must be a SpeedFilter (rovlib.digital.speed_filter); got "
+        if not isinstance(self.filter, SpeedFilter):
+            raise TypeError(f"filter must be a SpeedFilter (rovlib.estimation.speed_filter); got "
                             f"{type(self.filter).__name__}")
         object.__setattr__(self, "drag", nonnegative("drag", self.drag, "kg/m"))
 

@@ -78,9 +78,9 @@ def _real_vehicle() -> dict:
     """What the JavaScript real vehicle lab needs beyond its sliders: the run (`rovlib.labs.settings`'s RV_*), each
     vehicle's designs as their laws' coefficients (`rovlib.labs.settings.real_vehicle_designs`: the book's designs
     come from a tuning search, which the page does not repeat), and the Kalman gains of
-    `rovlib.digital.speed_filter` at each sample time and noise stop (tuned for at least 1 mm), keyed
+    `rovlib.estimation.speed_filter` at each sample time and noise stop (tuned for at least 1 mm), keyed
     ``"T|noise"``; the filter's A and B follow from T and the model's mass."""
-    from ..digital import speed_filter
+    from ..estimation import speed_filter
 
     designs = {v: {name: {**_law_numbers(c), "lam": c.lam} for name, c in settings.real_vehicle_designs(v).items()}
                for v in VEHICLES}
