@@ -15,7 +15,7 @@ import numpy as np
 
 __all__ = ["number", "positive", "nonnegative", "fraction", "integer", "boolean", "one_of", "finite_array",
            "seed", "grid_size", "flc_gain", "real_sequence", "instance", "distance", "sample_time_in_range",
-           "MAX_GRID_POINTS", "LAM_MIN", "LAM_MAX", "DISTANCE_RANGE", "SAMPLE_TIME_RANGE"]
+           "depth", "mapping", "sequence_of", "text", "MAX_GRID_POINTS", "MAX_ITEMS", "LAM_MIN", "LAM_MAX", "DISTANCE_RANGE", "SAMPLE_TIME_RANGE"]
 
 MAX_GRID_POINTS = 2_000_000
 """Largest number of time samples a simulation or a design grid may ask for (about 50 MB of results)."""
@@ -29,6 +29,10 @@ numerics of the designs."""
 
 DISTANCE_RANGE = (1e-9, 1e5)
 """Allowed size of a depth change [m]: from a nanometre to 100 km, nine times deeper than the deepest ocean."""
+
+MAX_ITEMS = 10_000
+"""Largest number of entries of a sequence or a mapping a function takes (set points, grid ratios, designs): each
+costs at least one closed-loop run."""
 
 
 SAMPLE_TIME_RANGE = (1e-6, 1e4)
@@ -101,6 +105,46 @@ def distance(name: str, value, *, signed: bool = False) -> float:
     return x
 
 
+def depth(name: str, value) -> float:
+    """Return a depth [m] (positive down) within `DISTANCE_RANGE`'s largest change of the surface, or raise."""
+    return number(name, value, "m", low=-DISTANCE_RANGE[1], high=DISTANCE_RANGE[1])
+
+
+def text(name: str, value, *, optional: bool = False) -> str | None:
+    """Return `value` if it is a string (or None, if `optional`), or raise a TypeError."""
+    if value is None and optional:
+        return None
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a string{' or None' if optional else ''}; got {value!r} "
+                        f"({type(value).__name__})")
+    return value
+
+
+def mapping(name: str, value, what: str, *, min_length: int = 1, max_length: int = MAX_ITEMS):
+    """Return `value` if it is a mapping of `min_length` to `max_length` entries, or raise; `what` says of what."""
+    from collections.abc import Mapping
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{name} must be a mapping of {what}; got {value!r} ({type(value).__name__})")
+    if not min_length <= len(value) <= max_length:
+        raise ValueError(f"{name} must hold between {min_length} and {max_length:,} entries; got {len(value)}")
+    return value
+
+
+def sequence_of(name: str, value, types, what: str, *, min_length: int = 1, max_length: int = MAX_ITEMS) -> tuple:
+    """Return `value` as a tuple if it is a sequence of `min_length` to `max_length` instances of `types`, or raise.
+
+    A value that is not a list, tuple or array is a `TypeError` naming `name`; an entry of another type a
+    `TypeError` naming the entry (``name[i]``).
+    """
+    if isinstance(value, (str, bytes, dict)) or not isinstance(value, (list, tuple, np.ndarray)):
+        raise TypeError(f"{name} must be a sequence of {what}; got {value!r} ({type(value).__name__})")
+    if not min_length <= len(value) <= max_length:
+        raise ValueError(f"{name} must hold between {min_length} and {max_length:,} {what}; got {len(value)}")
+    for i, item in enumerate(value):
+        instance(f"{name}[{i}]", item, types, what)
+    return tuple(value)
+
+
 def nonnegative(name: str, value, unit: str = "") -> float:
     """Return `value` as a float, or raise if it is not a finite number >= 0."""
     return number(name, value, unit, low=0.0)
@@ -112,15 +156,15 @@ def fraction(name: str, value, unit: str = "fraction") -> float:
 
 
 def integer(name: str, value, *, low: int | None = None, high: int | None = None, advice: str = "") -> int:
-    """Return `value` as an int in ``[low, high]``, or raise (floats with an integer value are accepted)."""
-    if isinstance(value, (bool, np.bool_)) or not _is_real_scalar(value):
+    """Return `value` as an int in ``[low, high]``, or raise: a count is an int (or a numpy integer), never a float."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, np.integer)):
         raise TypeError(f"{name} must be an integer; got {value!r} ({type(value).__name__})")
-    x = float(value)
-    if not math.isfinite(x) or x != int(x) or (low is not None and x < low) or (high is not None and x > high):
+    x = int(value)
+    if (low is not None and x < low) or (high is not None and x > high):
         span = f" in [{low}, {high}]" if low is not None and high is not None else (
             f" >= {low}" if low is not None else (f" <= {high}" if high is not None else ""))
         raise ValueError(f"{name} must be an integer{span}; got {value!r}{'. ' + advice if advice else ''}")
-    return int(x)
+    return x
 
 
 def boolean(name: str, value) -> bool:

@@ -13,8 +13,8 @@ from typing import Mapping, Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ._validate import distance as check_distance, finite_array, grid_size, instance, number, positive
-from .batch import simulate_batch
+from ._validate import MAX_ITEMS, distance as check_distance, finite_array, grid_size, instance, number, positive
+from .batch import MAX_BATCH_STEPS, MAX_BATCH_WORK, simulate_batch
 from .laws import Controller
 from .plotting import COLORS, STYLE
 from .specification import PAPER_SPECIFICATION, Clause, Specification
@@ -91,11 +91,12 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
     designs : mapping of str to Controller
         Named controllers; each keeps its own model.
     mass_ratios, drag_ratios : array_like
-        True/model ratios of mass and drag, each in `rovlib.vehicles.FACTOR_RANGE`.
+        True/model ratios of mass and drag, each in `rovlib.vehicles.FACTOR_RANGE`; at most 10 000 pairs.
     depth : float, optional
         Step depth, of size in [1e-9, 1e5] m; default 8.
     t_final : float, optional
-        Run length, > 0 [s], at most `rovlib._validate.MAX_GRID_POINTS` steps of the batch's 0.1 s; default 200.
+        Run length, > 0 [s], at most `rovlib.batch.MAX_BATCH_STEPS` steps of the batch's 0.1 s; default 200. The
+        runs (designs times grid points) times their steps may be at most `rovlib.batch.MAX_BATCH_WORK`.
     disturbance : float, optional
         Constant disturbance force on every run [N]; default 0.
     specification : Specification, optional
@@ -125,7 +126,16 @@ def robustness_atlases(designs: Mapping[str, object], mass_ratios, drag_ratios, 
             raise ValueError(f"{name} must be non-empty, each in [{low:g}, {high:g}]; got {ratios.tolist()}")
     depth = check_distance("depth", depth, signed=True)
     t_final = positive("t_final", t_final, "s")
-    grid_size("t_final", t_final / _BATCH_DT, f"the batch steps every {_BATCH_DT} s; shorten t_final")
+    grid_size("t_final", t_final / _BATCH_DT, f"the batch steps every {_BATCH_DT} s; shorten t_final",
+              MAX_BATCH_STEPS)
+    if masses.size * drags.size > MAX_ITEMS:
+        raise ValueError(f"mass_ratios, drag_ratios: a grid of {masses.size} x {drags.size} ratios is more than the "
+                         f"limit of {MAX_ITEMS:,} points a design")
+    runs = len(designs) * masses.size * drags.size
+    if runs * t_final / _BATCH_DT > MAX_BATCH_WORK:
+        raise ValueError(f"designs, mass_ratios, drag_ratios, t_final: {runs:,} runs of {t_final / _BATCH_DT:,.0f} "
+                         f"steps of {_BATCH_DT} s are more than the limit of {MAX_BATCH_WORK:,} run-steps; use a "
+                         f"coarser grid or shorter runs")
     disturbance = number("disturbance", disturbance, "N")
     spec = PAPER_SPECIFICATION if specification is None else instance("specification", specification, Specification,
                                                                       "a Specification or None")

@@ -19,16 +19,25 @@ from typing import Sequence
 
 import numpy as np
 
-from ._validate import MAX_GRID_POINTS, finite_array, fraction, grid_size, nonnegative, number, positive
+from ._validate import DISTANCE_RANGE, depth, finite_array, fraction, grid_size, number, positive
 from .laws import Controller, OpenLoop
 from .metrics import StepMetrics, _Measure
 from .references import Reference, step
 from .vehicles import Vehicle
 
-__all__ = ["BatchMetrics", "BatchResponse", "simulate_batch", "MAX_STORED_SAMPLES"]
+__all__ = ["BatchMetrics", "BatchResponse", "simulate_batch", "MAX_STORED_SAMPLES", "MAX_BATCH_STEPS",
+           "MAX_BATCH_WORK"]
 
 MAX_STORED_SAMPLES = 20_000_000
 """Largest ``n_runs * n_t`` of the stored trajectories (each of z, w, u then takes at most 160 MB)."""
+
+MAX_BATCH_STEPS = 50_000
+"""Largest number of RK4 steps of a batch (``t_final / dt`` times the substeps per `dt`): each step costs about
+0.1 ms of Python on top of its runs' arithmetic, so this bounds a batch to a few seconds."""
+
+MAX_BATCH_WORK = 100_000_000
+"""Largest number of run-steps of a batch (runs times RK4 steps; 10 000 runs of 3 000 steps are 3e7): about
+3 s of arithmetic on one core."""
 
 _STABLE_STEP = 0.5
 """Largest ``h |pole|`` of the linearized loop that the RK4 step is allowed; smaller steps are taken below it."""
@@ -220,16 +229,16 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     dt : float, optional
         Spacing of the grid on which the metrics are measured, > 0 [s]; default 0.1. The RK4 integration step is
         `dt`, or `dt` divided by the smallest whole number that keeps ``step * |pole|`` <= 0.5 for the fastest
-        pole of every run's loop linearized at rest. A run may take at most `rovlib._validate.MAX_GRID_POINTS`
-        integration steps.
+        pole of every run's loop linearized at rest. A batch may take at most `MAX_BATCH_STEPS` (50 000)
+        integration steps, and its runs at most `MAX_BATCH_WORK` (1e8) run-steps in all.
     output_dt : float, optional
         Spacing of the stored trajectories [s], a whole multiple of `dt`; default `dt`. A coarser spacing keeps
         large batches within `MAX_STORED_SAMPLES` without changing the metrics.
     band : float, optional
         Settling band as a fraction of the step, 0 < band < 1; default 0.02, as `rovlib.step_metrics`.
     hold : float, optional
-        Settling hold, >= 0 [s]: a run has settled only if its depth has been inside the band for more than `hold`
-        when it ends; default 0, as `rovlib.step_metrics`.
+        Settling hold, >= 0 and < `t_final` [s]: a run has settled only if its depth has been inside the band for
+        more than `hold` when it ends; default 0, as `rovlib.step_metrics`.
 
     Returns
     -------
@@ -242,9 +251,10 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
         (`reference`, `t_final`, `dt`, `output_dt`, `band`, `hold`, `disturbance`) is a bool, a string or not real.
     ValueError
         If the sequences differ in length or are empty, `t_final`, `dt` or `output_dt` is not > 0 or not on the
-        grid, `band` is not in (0, 1), `hold` is negative, `disturbance` has the wrong shape or is not finite, a
-        reference break is off the grid, the integration would take more than `MAX_GRID_POINTS` steps, the stored
-        samples would exceed `MAX_STORED_SAMPLES`, the step size is zero, or a run diverges.
+        grid, `band` is not in (0, 1), `hold` is negative or not shorter than the run, `disturbance` has the wrong
+        shape or is not finite, a reference break is off the grid, the integration would take more than
+        `MAX_BATCH_STEPS` steps or `MAX_BATCH_WORK` run-steps, the stored samples would exceed
+        `MAX_STORED_SAMPLES`, the step size is outside [1e-9, 1e5] m, or a run diverges.
 
     See Also
     --------
@@ -285,10 +295,10 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     dt = positive("dt", dt, "s")
     output_dt = dt if output_dt is None else positive("output_dt", output_dt, "s")
     band = fraction("band", band, "fraction of the step")
-    hold = nonnegative("hold", hold, "s")
+    hold = number("hold", hold, "s", low=0.0, high=t_final, high_open=True)
     if not isinstance(reference, Reference):
-        reference = step(number("reference", reference, "m"))
-    grid_size("t_final / dt", t_final / dt, "raise dt or shorten t_final")
+        reference = step(depth("reference", reference))
+    grid_size("t_final / dt", t_final / dt, "raise dt or shorten t_final", MAX_BATCH_STEPS)
     n_steps = _grid_count("t_final", t_final, dt)
     stride = _grid_count("output_dt", output_dt, dt)
     if n_steps % stride:
@@ -309,9 +319,13 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
             raise ValueError(f"disturbance must be a force [N] or one per run ({n_runs}); got {values.size} values")
         force = np.broadcast_to(values, (n_runs,)).copy()
     target = float(reference(t_final))
-    if target == 0:
-        raise ValueError("reference: the step size (final reference depth minus the initial 0 m) must be nonzero")
+    if not DISTANCE_RANGE[0] <= abs(target) <= DISTANCE_RANGE[1]:
+        raise ValueError(f"reference: the step size (final reference depth minus the initial 0 m) must be of size "
+                         f"[{DISTANCE_RANGE[0]:g}, {DISTANCE_RANGE[1]:g}] [m]; got {target!r}")
     substeps = _substeps(plants, laws, dt, n_steps)
+    if n_runs * n_steps * substeps > MAX_BATCH_WORK:
+        raise ValueError(f"plants, controllers, t_final / dt: {n_runs} runs of {n_steps * substeps:,} RK4 steps are "
+                         f"more than the limit of {MAX_BATCH_WORK:,} run-steps; run fewer plants or shorter runs")
     return _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, force, target, band, hold,
                       {int(round(b / dt)) for b in breaks})
 
@@ -355,16 +369,16 @@ def _fastest_poles(mass, k_error, k_speed, k_integral, k_antiwindup) -> np.ndarr
 
 
 def _substeps(plants, laws, dt: float, n_steps: int) -> int:
-    """RK4 steps per `dt` that keep ``step |pole|`` <= `_STABLE_STEP` on every run, within `MAX_GRID_POINTS`."""
+    """RK4 steps per `dt` that keep ``step |pole|`` <= `_STABLE_STEP` on every run, within `MAX_BATCH_STEPS`."""
     mass = np.array([p.mass for p in plants])
     k_e, k_w, k_i, k_aw = (_column(laws, k) for k in ("k_error", "k_speed", "k_integral", "k_antiwindup"))
     poles = _fastest_poles(mass, k_e, k_w, k_i, k_aw)
     fastest = int(np.argmax(poles))
     wanted = dt * float(poles[fastest]) / _STABLE_STEP
-    if not wanted * n_steps <= MAX_GRID_POINTS:
+    if not wanted * n_steps <= MAX_BATCH_STEPS:
         raise ValueError(f"controllers[{fastest}]: its fastest pole, {float(poles[fastest]):.3g} 1/s, needs "
                          f"{wanted:.3g} RK4 steps per dt = {dt:g} s, {wanted * n_steps:.3g} in all, more than the "
-                         f"limit of {MAX_GRID_POINTS:,}; lower its gains (or its anti-windup gain) or shorten "
+                         f"limit of {MAX_BATCH_STEPS:,}; lower its gains (or its anti-windup gain) or shorten "
                          f"t_final")
     return max(1, math.ceil(wanted - 1e-12))
 

@@ -146,7 +146,7 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
     lam : float
         FLC gain lambda in [1e-6, 100] [1/s].
     points : int, optional
-        Samples of the step response over ``[0, 12/lam]``, in [100, 1 000 000]; default 4001.
+        Samples of the step response over ``[0, 12/lam]``, in [100, 100 000]; default 4001.
 
     Returns
     -------
@@ -155,7 +155,7 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
     Raises
     ------
     ValueError
-        If `lam` is not in [1e-6, 100], `points` is not in [100, 1 000 000], or the vehicle is unknown.
+        If `lam` is not in [1e-6, 100], `points` is not in [100, 100 000], or the vehicle is unknown.
 
     Notes
     -----
@@ -163,7 +163,7 @@ def ziegler_nichols(vehicle: Vehicle | str, lam: float, *, points: int = 4001) -
     ``K = 1/(m lam**2)``; the tests check the numerical reading against them.
     """
     sys = error_model(vehicle, lam)
-    points = integer("points", points, low=100, high=1_000_000,
+    points = integer("points", points, low=100, high=100_000,
                      advice="4001 samples already read L and T to 1e-5; use fewer points")
     time = np.linspace(0.0, 12.0 / float(lam), points)
     output = control.step_response(sys, time).outputs

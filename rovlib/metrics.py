@@ -15,10 +15,14 @@ from dataclasses import dataclass, fields
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validate import flc_gain, fraction, nonnegative, number, positive
+from ._validate import DISTANCE_RANGE, flc_gain, fraction, number
 from .simulation import Response
 
-__all__ = ["StepMetrics", "step_metrics", "reach_time", "rms_deviation", "critically_damped_settling_time"]
+__all__ = ["StepMetrics", "step_metrics", "reach_time", "rms_deviation", "critically_damped_settling_time",
+           "REACH_MAX"]
+
+REACH_MAX = 2.0
+"""Largest fraction of the step `reach_time` looks for: twice the step, an overshoot by the whole step."""
 
 
 @dataclass(frozen=True)
@@ -314,10 +318,16 @@ def _step(response: Response, target) -> tuple[float, float, float]:
     target = number("target", target, "m")
     z0 = float(response.z[0])
     size = target - z0
-    if size == 0:
-        raise ValueError(f"target: the step size (target minus initial depth) must be nonzero; got target = "
-                         f"{target!r} m from z = {z0!r} m")
+    if not DISTANCE_RANGE[0] <= abs(size) <= DISTANCE_RANGE[1]:
+        raise ValueError(f"target: the step size (target minus initial depth) must be of size "
+                         f"[{DISTANCE_RANGE[0]:g}, {DISTANCE_RANGE[1]:g}] [m]; got target = {target!r} m from "
+                         f"z = {z0!r} m")
     return target, z0, size
+
+
+def _hold(response: Response, hold) -> float:
+    """The settling hold [s], shorter than the run (a longer one could never be met)."""
+    return number("hold", hold, "s", low=0.0, high=float(response.t[-1] - response.t[0]), high_open=True)
 
 
 def step_metrics(response: Response, target: float | None = None, band: float = 0.02,
@@ -334,8 +344,8 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     band : float, optional
         Settling band as a fraction of the step size, 0 < band < 1; default 0.02 (the 2 % settling time).
     hold : float, optional
-        Settling hold, >= 0 [s]: the run has settled only if the depth has been inside the band for more than
-        `hold` when it ends; default 0.
+        Settling hold, >= 0 [s] and shorter than the run: the run has settled only if the depth has been inside
+        the band for more than `hold` when it ends; default 0.
 
     Returns
     -------
@@ -345,8 +355,8 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     Raises
     ------
     ValueError
-        If `band` is not in (0, 1), `hold` is negative, `target` is not finite, or the step size (target minus
-        initial depth) is zero.
+        If `band` is not in (0, 1), `hold` is negative or not shorter than the run, `target` is not finite, or
+        the size of the step (target minus initial depth) is outside `DISTANCE_RANGE` ([1e-9, 1e5] m).
     TypeError
         If `response` is not a `Response`, or `target`, `band` or `hold` is not a real number.
 
@@ -377,7 +387,7 @@ def step_metrics(response: Response, target: float | None = None, band: float = 
     if not isinstance(response, Response):
         raise TypeError(f"response must be a Response (from rl.simulate); got {type(response).__name__}")
     band = fraction("band", band, "fraction of the step")
-    hold = nonnegative("hold", hold, "s")
+    hold = _hold(response, hold)
     target, z0, _ = _step(response, target)
     vehicle = response.vehicle
     measure = _Measure(target, [z0], band, [vehicle.thrust_max], [vehicle.speed_max])
@@ -405,7 +415,8 @@ def reach_time(response: Response, fraction: float, target: float | None = None)
     response : Response
         A simulated step response.
     fraction : float
-        Part of the step, > 0 (0.98: the first sample at or beyond 98 % of the way to the target).
+        Part of the step, in (0, 2] (0.98: the first sample at or beyond 98 % of the way to the target; 2: an
+        overshoot by the whole step).
     target : float, optional
         Depth the step goes to [m]; default as `step_metrics`.
 
@@ -417,7 +428,8 @@ def reach_time(response: Response, fraction: float, target: float | None = None)
     Raises
     ------
     ValueError
-        If `fraction` is not > 0, `target` is not finite, or the step size is zero.
+        If `fraction` is not in (0, 2], `target` is not finite, or the size of the step is outside
+        `DISTANCE_RANGE` ([1e-9, 1e5] m).
     TypeError
         If `response` is not a `Response`.
 
@@ -429,7 +441,7 @@ def reach_time(response: Response, fraction: float, target: float | None = None)
     """
     if not isinstance(response, Response):
         raise TypeError(f"response must be a Response (from rl.simulate); got {type(response).__name__}")
-    fraction = positive("fraction", fraction, "fraction of the step")
+    fraction = number("fraction", fraction, "fraction of the step", low=0.0, high=REACH_MAX, low_open=True)
     _, z0, size = _step(response, target)
     reached = np.sign(size) * (response.z - z0 - fraction * size) >= 0
     return float(response.t[np.argmax(reached)]) if np.any(reached) else math.nan

@@ -11,12 +11,12 @@ vectorised, and its `breaks`: the times where any of the three jumps, at which t
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ._validate import finite_array, number
+from ._validate import MAX_ITEMS, depth, finite_array, number
 
 if TYPE_CHECKING:
     from typing import Callable
@@ -62,11 +62,24 @@ class Staircase(Reference):
     times : tuple of float
         Times at which the set point changes, increasing, the first >= 0 [s]. They are the `breaks`.
     depths : tuple of float
-        Set point from each time on [m]. Before ``times[0]`` the reference is 0.
+        Set point from each time on, within 1e5 m of the surface [m]. Before ``times[0]`` the reference is 0.
+
+    Raises
+    ------
+    ValueError
+        If the times are not finite, negative or not increasing, a depth is not finite or deeper than 1e5 m, the
+        two differ in length, or they hold no set point or more than `rovlib._validate.MAX_ITEMS` (10 000).
+    TypeError
+        If they are not sequences of real numbers.
     """
 
     times: tuple[float, ...]
     depths: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        times, depths = _set_points("times", self.times, "depths", self.depths)
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "depths", depths)
 
     def __call__(self, t):
         """Reference depth at time(s) `t` [m]."""
@@ -104,7 +117,12 @@ class Trajectory(Reference):
     breaks : tuple of float
         Times where r, r' or r'' is discontinuous [s].
     final_depth : float
-        Where the reference ends [m].
+        Where the reference ends, within 1e5 m of the surface [m].
+
+    Raises
+    ------
+    TypeError, ValueError
+        As `trajectory`, naming the field.
     """
 
     position_function: Callable
@@ -112,6 +130,12 @@ class Trajectory(Reference):
     acceleration_function: Callable
     breaks: tuple[float, ...]
     final_depth: float
+
+    def __post_init__(self) -> None:
+        checked = _trajectory([f.name for f in fields(self)], self.position_function, self.rate_function,
+                              self.acceleration_function, self.breaks, self.final_depth)
+        for f, value in zip(fields(self), checked):
+            object.__setattr__(self, f.name, value)
 
     def __call__(self, t):
         """Reference depth r(t) [m]."""
@@ -133,13 +157,30 @@ def _evaluate(function, t):
     return np.broadcast_to(np.asarray(function(t), dtype=float), t.shape)
 
 
+def _set_points(times_name: str, times, depths_name: str, depths) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The set points' times [s] and depths [m] as tuples of floats, checked (see `Staircase`)."""
+    for name, values in ((times_name, times), (depths_name, depths)):
+        if isinstance(values, (str, bytes)) or not isinstance(values, (list, tuple, np.ndarray)):
+            raise TypeError(f"{name} must be a sequence of real numbers; got {values!r}")
+        if not 1 <= len(values) <= MAX_ITEMS:
+            raise ValueError(f"{name} must hold between 1 and {MAX_ITEMS:,} set points; got {len(values)}")
+    if len(times) != len(depths):
+        raise ValueError(f"{times_name} and {depths_name} must have the same length; got {len(times)} and "
+                         f"{len(depths)}")
+    times = tuple(number(times_name, t, "s", low=0.0) for t in times)
+    depths = tuple(depth(depths_name, d) for d in depths)
+    if any(b <= a for a, b in zip(times[:-1], times[1:])):
+        raise ValueError(f"{times_name}: times must be >= 0 and strictly increasing [s]; got {list(times)}")
+    return times, depths
+
+
 def step(depth: float, time: float = 0.0) -> Staircase:
     """A step from the surface (z = 0) to `depth` at `time`.
 
     Parameters
     ----------
     depth : float
-        Set point after the step, positive downwards [m].
+        Set point after the step, positive downwards, within 1e5 m of the surface [m].
     time : float, optional
         When the step happens, >= 0 [s]; default 0.
 
@@ -150,7 +191,7 @@ def step(depth: float, time: float = 0.0) -> Staircase:
     Raises
     ------
     ValueError
-        If `depth` or `time` is not finite, or `time` < 0.
+        If `depth` or `time` is not finite, `depth` is deeper than 1e5 m, or `time` < 0.
     TypeError
         If `depth` or `time` is not a real number.
 
@@ -160,7 +201,7 @@ def step(depth: float, time: float = 0.0) -> Staircase:
     >>> float(rl.step(8.0)(1.0))
     8.0
     """
-    return staircase([(number("time", time, "s", low=0.0), number("depth", depth, "m"))])
+    return Staircase(*_set_points("time", (time,), "depth", (depth,)))
 
 
 def staircase(points) -> Staircase:
@@ -169,7 +210,8 @@ def staircase(points) -> Staircase:
     Parameters
     ----------
     points : sequence of (time, depth)
-        Each pair says: from `time` [s] on, hold `depth` [m]. Times must increase and be >= 0.
+        Each pair says: from `time` [s] on, hold `depth` [m]. Times must increase and be >= 0; depths within 1e5 m
+        of the surface; at most 10 000 pairs.
 
     Returns
     -------
@@ -178,7 +220,8 @@ def staircase(points) -> Staircase:
     Raises
     ------
     ValueError
-        If `points` is empty, has non-finite entries, or its times are negative or not increasing.
+        If `points` is empty or longer than 10 000, has non-finite entries or depths deeper than 1e5 m, or its
+        times are negative or not increasing.
     TypeError
         If `points` is not a sequence of pairs of real numbers.
 
@@ -191,14 +234,17 @@ def staircase(points) -> Staircase:
     """
     if points is None or isinstance(points, (str, bytes)) or not hasattr(points, "__iter__"):
         raise TypeError(f"points must be a sequence of (time [s], depth [m]) pairs; got {points!r}")
+    if not hasattr(points, "__len__") or len(points) > MAX_ITEMS:
+        raise ValueError(f"points must be a sequence of at most {MAX_ITEMS:,} (time [s], depth [m]) pairs; got "
+                         f"{len(points) if hasattr(points, '__len__') else points!r}")
     pairs = list(points)
-    if not pairs or any(np.ndim(pair) != 1 or len(pair) != 2 for pair in pairs):
+    try:
+        paired = bool(pairs) and all(np.ndim(pair) == 1 and len(pair) == 2 for pair in pairs)
+    except (TypeError, ValueError):                     # a ragged entry
+        paired = False
+    if not paired:
         raise ValueError(f"points must be a non-empty sequence of (time [s], depth [m]) pairs; got {points!r}")
-    times = [number("points: time", t, "s") for t, _ in pairs]
-    depths = [number("points: depth", d, "m") for _, d in pairs]
-    if times[0] < 0 or np.any(np.diff(times) <= 0):
-        raise ValueError(f"points: times must be >= 0 and strictly increasing [s]; got {times}")
-    return Staircase(tuple(times), tuple(depths))
+    return Staircase(*_set_points("points: time", [t for t, _ in pairs], "points: depth", [d for _, d in pairs]))
 
 
 def trajectory(position: Callable, rate: Callable, acceleration: Callable, *, breaks=(),
@@ -247,7 +293,13 @@ def trajectory(position: Callable, rate: Callable, acceleration: Callable, *, br
     >>> round(float(ref(20.0)), 6), round(float(ref.rate(20.0)), 4)
     (4.0, 0.3142)
     """
-    for name, function in (("position", position), ("rate", rate), ("acceleration", acceleration)):
+    return Trajectory(*_trajectory(("position", "rate", "acceleration", "breaks", "final_depth"), position, rate,
+                                   acceleration, breaks, final_depth))
+
+
+def _trajectory(names, position, rate, acceleration, breaks, final_depth) -> tuple:
+    """A trajectory's fields, checked, with the errors naming `names` (see `trajectory`)."""
+    for name, function in zip(names, (position, rate, acceleration)):
         if not callable(function):
             raise TypeError(f"{name} must be a callable of t [s]; got {function!r}")
         probe = np.array([0.0, 1.0])
@@ -260,8 +312,8 @@ def trajectory(position: Callable, rate: Callable, acceleration: Callable, *, br
         if values.shape not in ((), probe.shape):
             raise ValueError(f"{name} must return an array shaped like t (vectorised); got shape {values.shape} "
                              f"for t of shape {probe.shape}")
-    times = finite_array("breaks", breaks, unit="s", ravel=True)
-    if np.any(times < 0) or np.any(np.diff(times) <= 0):
-        raise ValueError(f"breaks must be >= 0 and strictly increasing [s]; got {times.tolist()}")
-    return Trajectory(position, rate, acceleration, tuple(float(t) for t in times),
-                      number("final_depth", final_depth, "m"))
+    times = finite_array(names[3], breaks, unit="s", ravel=True)
+    if times.size > MAX_ITEMS or np.any(times < 0) or np.any(np.diff(times) <= 0):
+        raise ValueError(f"{names[3]} must be >= 0 and strictly increasing [s], at most {MAX_ITEMS:,} of them; got "
+                         f"{times.tolist()[:10]}")
+    return position, rate, acceleration, tuple(float(t) for t in times), depth(names[4], final_depth)

@@ -255,7 +255,7 @@ def simulate(plant: Vehicle | str, controller, reference: Reference | float, t_f
     if isinstance(reference, Reference):
         pass
     elif _validate._is_real_scalar(reference):
-        reference = step(number("reference", reference, "m"))
+        reference = step(_validate.depth("reference", reference))
     else:
         raise TypeError(f"reference must be a Reference (rl.step, rl.staircase, rl.trajectory) or a depth [m]; "
                         f"got {reference!r}")

@@ -36,7 +36,7 @@ from .vehicles import Vehicle, get_vehicle, mismatched_plant
 
 __all__ = ["LAM", "INTEGRAL_RATIO", "RUN_TIME_CONSTANTS", "MARGIN_STEP", "MAX_THRUST_MARGIN", "MAX_SPEED_MARGIN",
            "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants", "shaped_move", "two_dof_controller", "TwoDofDesign",
-           "two_dof_design", "margin_frontier", "fastest_design", "MarginScan", "margin_scan"]
+           "two_dof_design", "margin_frontier", "fastest_design", "MarginScan", "margin_scan", "MAX_SCAN_RUNS"]
 
 LAM = 1.0
 """Default FLC gain of the 2-DOF design [1/s]: ten times the paper's, affordable because the reference, not the
@@ -64,6 +64,10 @@ MAX_THRUST_MARGIN = 0.5
 
 MAX_SPEED_MARGIN = 0.3
 """Largest speed margin the search of `margin_frontier` tries (fraction of `speed_max`)."""
+
+MAX_SCAN_RUNS = 400
+"""Largest number of closed-loop runs of a `margin_scan`: grid points times the plants each is checked on (one, or
+the nine mismatched plants with ``robust=True``); a run with its design takes about 20 ms."""
 
 _MAX_MARGIN = MAX_THRUST_MARGIN
 _MAX_SPEED_MARGIN = MAX_SPEED_MARGIN
@@ -573,7 +577,8 @@ def margin_scan(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_margins
     distance : float, optional
         Depth change [m]; default 8.
     thrust_margins, speed_margins : array_like
-        Margins to try, each in [0, 1), at least one of each.
+        Margins to try, each in [0, 1), at least one of each; the grid's points times the plants each is checked on
+        (1, or 9 with `robust`) at most `MAX_SCAN_RUNS` (400).
     robust : bool, optional
         Check the nine mismatched plants (True) or the nominal one (default).
     lam : float, optional
@@ -586,7 +591,8 @@ def margin_scan(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_margins
     Raises
     ------
     ValueError
-        If a margin is not in [0, 1), a grid is empty, or `distance` or `lam` is out of range.
+        If a margin is not in [0, 1), a grid is empty or larger than `MAX_SCAN_RUNS` allows, or `distance` or
+        `lam` is out of range.
     TypeError
         If a grid is not an array of real numbers, or `robust` is not a bool.
     """
@@ -601,6 +607,11 @@ def margin_scan(vehicle: Vehicle | str, distance: float = 8.0, *, thrust_margins
             raise ValueError(f"{name} must hold at least one margin in [0, 1); got an empty grid")
         grids.append(np.array([_check_margin(f"{name}[{i}]", x) for i, x in enumerate(values)]))
     thrusts, speeds = grids
+    plants = len(MASS_FACTORS) * len(DRAG_FACTORS) if robust else 1
+    if len(thrusts) * len(speeds) * plants > MAX_SCAN_RUNS:
+        raise ValueError(f"thrust_margins, speed_margins: a grid of {len(thrusts)} x {len(speeds)} margins, checked "
+                         f"on {plants} plant(s) each, needs more than the limit of {MAX_SCAN_RUNS} runs; use a "
+                         f"coarser grid")
     ratio = np.full((len(thrusts), len(speeds)), math.nan)
     kinds = []
     for i, thrust in enumerate(thrusts):

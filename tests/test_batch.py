@@ -164,7 +164,7 @@ def test_rejects_bad_input():
         simulate_batch([siri], [flc], DEPTH, 10.0, output_dt=0.15)
     with pytest.raises(ValueError, match="band"):
         simulate_batch([siri], [flc], DEPTH, 10.0, band=1.5)
-    with pytest.raises(ValueError, match=r"hold must be a finite number >= 0 \[s\]"):
+    with pytest.raises(ValueError, match=r"hold must be a finite number in \[0, 10\) \[s\]"):
         simulate_batch([siri], [flc], DEPTH, 10.0, hold=-1.0)
     with pytest.raises(ValueError, match="disturbance"):
         simulate_batch([siri, siri], [flc, flc], DEPTH, 10.0, disturbance=[1.0, 2.0, 3.0])

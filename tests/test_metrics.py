@@ -136,7 +136,8 @@ def test_from_the_settling_time_on_the_depth_stays_inside_the_band(seed):
         assert np.any(np.abs(fine[fine_t < metrics.settling_time + 0.01 * dt] - 1.0) >= band * (1 - 1e-6))
 
 
-@pytest.mark.parametrize("hold, error, match", [(-1.0, ValueError, r"hold must be a finite number >= 0 \[s\]"),
+@pytest.mark.parametrize("hold, error, match", [(-1.0, ValueError, r"hold must be a finite number in \[0, 70\) \[s\]"),
+                                                 (70.0, ValueError, r"in \[0, 70\)"), (1e300, ValueError, "hold"),
                                                  (math.nan, ValueError, "hold"), ("1", TypeError, "hold")])
 def test_bad_hold(hold, error, match):
     response, _, _ = critically_damped(0.1, 70.0)
@@ -179,8 +180,9 @@ def test_reach_time_of_a_step_upwards():
     response = response_from(t, 6.0 - 5.0 * (1.0 - (1.0 + lam * t) * np.exp(-lam * t)), r=np.ones_like(t))
     half = brentq(lambda x: (1 + x) * math.exp(-x) - 0.5, 0.1, 10.0) / lam
     assert rl.metrics.reach_time(response, 0.5) == pytest.approx(dt * math.ceil(half / dt))
-    with pytest.raises(ValueError, match="fraction must be a finite number > 0"):
-        rl.metrics.reach_time(response, 0.0)
+    for fraction in (0.0, 2.5, 1e300):
+        with pytest.raises(ValueError, match=r"fraction must be a finite number in \(0, 2\]"):
+            rl.metrics.reach_time(response, fraction)
 
 
 def test_rms_deviation_of_an_offset_and_of_a_sine():

@@ -136,10 +136,11 @@ def test_huge_grids_are_refused_before_any_work(kwargs, match):
 
 
 def test_ziegler_nichols_points_are_bounded():
-    with pytest.raises(ValueError, match=r"points must be an integer in \[100, 1000000\].*use fewer points"):
-        rl.ziegler_nichols(rl.SIRI, LAM, points=1e12)
-    with pytest.raises(TypeError, match="points must be an integer"):
-        rl.ziegler_nichols(rl.SIRI, LAM, points="4001")
+    with pytest.raises(ValueError, match=r"points must be an integer in \[100, 100000\].*use fewer points"):
+        rl.ziegler_nichols(rl.SIRI, LAM, points=10**12)
+    for points in ("4001", 1e6, 4001.0):               # a count is an int: a float is refused, even a whole one
+        with pytest.raises(TypeError, match="points must be an integer"):
+            rl.ziegler_nichols(rl.SIRI, LAM, points=points)
 
 
 def test_huge_lambda_is_refused_before_pole_placement():
@@ -322,7 +323,7 @@ def test_vectorised_move_matches_an_integration_of_its_own_thrust(vehicle):
     ({"intervals": 100000}, ValueError, r"intervals must be an integer in \[10, 200\]"),
     ({"substeps": 10**9}, ValueError, r"substeps must be an integer in \[\d+, \d+\]"),
     ({"substeps": 1}, ValueError, r"substeps must be an integer in \[2, 40\].*diverge"),
-    ({"intervals": math.nan}, ValueError, "intervals must be an integer"),
+    ({"intervals": math.nan}, TypeError, "intervals must be an integer"),
     ({"substeps": None, "intervals": None}, TypeError, "intervals must be an integer"),
 ])
 def test_direct_transcription_work_is_bounded(kwargs, error, match):
