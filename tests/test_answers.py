@@ -21,7 +21,8 @@ from rovlib import exercises as ex
 from test_notebooks import CHAPTERS, glue_outputs, load
 
 LABEL = re.compile(r"^:label:\s*(ex-[\w-]+)\s*$", re.MULTILINE)
-SOLUTION = re.compile(r"[`:]{3,}\{solution\}\s+(ex-[\w-]+)\n(.*?)\n[`:]{3,}\s*$", re.DOTALL | re.MULTILINE)
+SOLUTION = re.compile(r"^([`:]{3,})\{solution\}\s+(ex-[\w-]+)\n(.*?)\n\1\s*$", re.DOTALL | re.MULTILINE)
+"""A solution block, to its closing fence of the same length (a ```` block may hold ``` code)."""
 ROLE = re.compile(r"\{eval\}`prose\.([A-Za-z_]\w*)`")
 
 
@@ -34,7 +35,8 @@ def chapter(path: Path) -> tuple[list[str], dict[str, str], dict[str, str], dict
         if cell["cell_type"] == "code":
             glued.update(glue_outputs(cell))
     spec = ex.spec_of({"cells": cells})
-    return LABEL.findall(markdown), dict(SOLUTION.findall(markdown)), glued, spec
+    solutions = {label: body for _, label, body in SOLUTION.findall(markdown)}
+    return LABEL.findall(markdown), solutions, glued, spec
 
 
 @pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.stem)
