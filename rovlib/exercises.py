@@ -148,6 +148,15 @@ def _to_float(text: str) -> float:
     return float(text.strip().rstrip("%").replace("\u2212", "-").replace(",", "."))
 
 
+def _short(value: Any, digits: int = 8) -> Any:
+    """A real number at `digits` significant digits (a spec's JSON never holds 17-digit floats); others as given."""
+    if isinstance(value, (bool, str)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        return value
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    return float(format(float(value), f".{digits}g")) + 0.0
+
+
 def _expression_step(value: float) -> float:
     if value == 0.0 or not math.isfinite(value):
         return 1e-12
@@ -362,7 +371,7 @@ class Answers:
                 "prose": key,
                 "q": repr(q), "width": width,
                 "hashes": [self._hash(label, name, str(b)) for b in sorted(right)],
-                "units": [{"unit": form, "per": per} for form, per in forms], "mistakes": []}
+                "units": [{"unit": form, "per": _short(per)} for form, per in forms], "mistakes": []}
         for feedback, wrong in (mistakes or {}).items():
             b = bucket(float(wrong), q)
             wrong_buckets = sorted({b + k for k in range(-width, width + 1)} - right)
@@ -487,10 +496,12 @@ class Answers:
                 raise ValueError(f"goal clause {clause!r}: metric must be one of {METRICS}, op one of {list(_OPS)}")
             unit = {"overshoot_pct": "%", "settling_time": "s", "peak_speed": "m/s", "peak_thrust": "N"}.get(metric,
                                                                                                            "")
-            clauses.append({"metric": metric, "op": op, "value": value, "unit": unit, "run": run[0] if run else 0})
+            clauses.append({"metric": metric, "op": op, "value": _short(value), "unit": unit,
+                            "run": run[0] if run else 0})
         part = {"name": name, "kind": "design", "prompt": prompt, "unit": "", "hints": list(hints), "lab": lab,
-                "fixed": fixed, "controls": controls, "goal": clauses, "key": dict(key)}
-        verdict = _check_design(part, dict(key))
+                "fixed": {k: _short(v) for k, v in fixed.items()}, "controls": controls, "goal": clauses,
+                "key": {k: _short(v, 6) for k, v in key.items()}}
+        verdict = _check_design(part, part["key"])
         if not verdict[0]:
             raise ValueError(f"key {dict(key)!r} does not meet the goal of {label}: {verdict[1]}")
         self._add(label, part)
