@@ -66,6 +66,8 @@ POINTS = 5
 """Points at which an expression is compared with its key."""
 DIGITS = 6
 """Significant digits of an expression's value compared at each point."""
+MISTAKE_DIGITS = 3
+"""Significant digits to which a foreseeable wrong number is recognised (or the key's precision, if coarser)."""
 MAX_TEXT = 500
 """Longest answer text read [characters]."""
 
@@ -157,10 +159,10 @@ def _short(value: Any, digits: int = 8) -> Any:
     return float(format(float(value), f".{digits}g")) + 0.0
 
 
-def _expression_step(value: float) -> float:
+def _expression_step(value: float, digits: int = DIGITS) -> float:
     if value == 0.0 or not math.isfinite(value):
         return 1e-12
-    return 10.0 ** (math.floor(math.log10(abs(value))) - DIGITS + 1)
+    return float(f"1e{math.floor(math.log10(abs(value))) - digits + 1}")
 
 
 # --- reading answers --------------------------------------------------------------------------------------------
@@ -373,11 +375,14 @@ class Answers:
                 "hashes": [self._hash(label, name, str(b)) for b in sorted(right)],
                 "units": [{"unit": form, "per": _short(per)} for form, per in forms], "mistakes": []}
         for feedback, wrong in (mistakes or {}).items():
-            b = bucket(float(wrong), q)
-            wrong_buckets = sorted({b + k for k in range(-width, width + 1)} - right)
-            if wrong_buckets:
-                part["mistakes"].append({"value": format(float(wrong), ".6g"), "feedback": feedback,
-                                         "hashes": [self._hash(label, name, str(k)) for k in wrong_buckets]})
+            # a mistake is recognised to MISTAKE_DIGITS significant digits, or the key's precision if coarser
+            wrong = float(wrong)
+            q_wrong = max(q, _expression_step(wrong, MISTAKE_DIGITS))
+            if abs(wrong - value) <= 1.5 * q_wrong:
+                continue  # too close to the key to tell apart
+            b = bucket(wrong, q_wrong)
+            part["mistakes"].append({"value": format(wrong, ".6g"), "feedback": feedback, "q": repr(q_wrong),
+                                     "hashes": [self._hash(label, name, str(b + k)) for k in (-1, 0, 1)]})
         self._add(label, part)
 
     def expression(self, label: str, name: str, key: str, *, symbols: Mapping[str, tuple[float, float]],
@@ -652,11 +657,11 @@ def _check_number(part: dict, label: str, value: Any, iterations: int, messages:
     def h(v: float) -> str:
         return digest(label, part["name"], str(bucket(v, q)), iterations)
 
-    got = h(x)
-    if got in part["hashes"]:
+    if h(x) in part["hashes"]:
         return True, messages["right"]
     for mistake in part["mistakes"]:
-        if got in mistake["hashes"]:
+        q_wrong = float(mistake.get("q", part["q"]))
+        if digest(label, part["name"], str(bucket(x, q_wrong)), iterations) in mistake["hashes"]:
             return False, mistake["feedback"]
     if not given:
         for form, per in forms.items():
@@ -743,8 +748,17 @@ def _clause_text(clause: dict, reached: float | None = None) -> str:
     name = clause["metric"].replace("_pct", "").replace("_", " ")
     if clause["metric"] == "meets":
         return "meets the specification" if reached is None else "fails the specification"
-    text = f"{name} {clause['op']} {clause['value']:g}{unit}"
-    return text if reached is None else f"{text} (reached {reached:.3g}{unit})"
+    goal = f"{clause['value']:g}"
+    text = f"{name} {clause['op']} {goal}{unit}"
+    if reached is None:
+        return text
+    decimals = len(goal.partition(".")[2]) if "e" not in goal else 3
+    shown = f"{reached:.{decimals + 1}f}"
+    for more in range(decimals + 2, decimals + 7):
+        if float(shown) != float(goal):
+            break
+        shown = f"{reached:.{more}f}"  # the goal's digits cannot tell the reached value from the goal
+    return f"{text} (reached {shown}{unit})"
 
 
 def _check_design(part: dict, setting: Any, messages: dict = MESSAGES) -> tuple[bool, str]:

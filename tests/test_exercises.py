@@ -129,3 +129,18 @@ def test_design_against_the_analytic_peak_speed():
 def test_unknown_label_is_a_clear_error():
     with pytest.raises(ValueError, match="run the chapter's cells"):
         ex.check("ex-98-nothing", "1")
+
+
+def test_a_mistake_is_recognised_to_three_significant_digits():
+    prose = rl.Prose(glue=False)
+    prose("margin", 1 / 4098.3607, ".6f")
+    answers = ex.Answers(prose, "99-mistake")
+    answers.number("ex-99-mistake", "gm", "margin", unit="", prompt="gain margin",
+                   mistakes={"that is its reciprocal": 4098.3607, "far too close": 0.0002445})
+    spec = answers.publish(display=False)
+    # the second mistake lies within 1.5 of its own step of the key: it cannot be told apart and is left out
+    assert [m["feedback"] for m in spec["exercises"][0]["parts"][0]["mistakes"]] == ["that is its reciprocal"]
+    for typed in ("4098.36", "4098", "4.10e3"):
+        assert ex.check("ex-99-mistake", typed).feedback == "that is its reciprocal", typed
+    assert ex.check("ex-99-mistake", "4150").feedback == "not right"
+    assert ex.check("ex-99-mistake", "0.000244").correct
