@@ -15,7 +15,7 @@ import numpy as np
 
 __all__ = ["number", "positive", "nonnegative", "fraction", "integer", "boolean", "one_of", "finite_array",
            "seed", "grid_size", "flc_gain", "real_sequence", "instance", "distance", "sample_time_in_range",
-           "depth", "mapping", "sequence_of", "text", "MAX_GRID_POINTS", "MAX_ITEMS", "LAM_MIN", "LAM_MAX", "DISTANCE_RANGE", "SAMPLE_TIME_RANGE"]
+           "depth", "mapping", "sequence_of", "text", "law_arguments", "metric", "MAX_GRID_POINTS", "MAX_ITEMS", "LAM_MIN", "LAM_MAX", "DISTANCE_RANGE", "SAMPLE_TIME_RANGE"]
 
 MAX_GRID_POINTS = 2_000_000
 """Largest number of time samples a simulation or a design grid may ask for (about 50 MB of results)."""
@@ -80,6 +80,12 @@ def _range(low, high, low_open, high_open) -> str:
     return ""
 
 
+def metric(name: str, value, unit: str = "", *, low: float | None = None, high: float | None = None) -> float:
+    """Return a measured value as a float: NaN (missing, as in python-control) or finite in ``[low, high]``."""
+    x = _as_float(name, value, unit)
+    return x if math.isnan(x) else number(name, x, unit, low=low, high=high)
+
+
 def positive(name: str, value, unit: str = "") -> float:
     """Return `value` as a float, or raise if it is not a finite number > 0."""
     return number(name, value, unit, low=0.0, low_open=True)
@@ -133,16 +139,34 @@ def mapping(name: str, value, what: str, *, min_length: int = 1, max_length: int
 def sequence_of(name: str, value, types, what: str, *, min_length: int = 1, max_length: int = MAX_ITEMS) -> tuple:
     """Return `value` as a tuple if it is a sequence of `min_length` to `max_length` instances of `types`, or raise.
 
-    A value that is not a list, tuple or array is a `TypeError` naming `name`; an entry of another type a
-    `TypeError` naming the entry (``name[i]``).
+    A value that is not a sized collection (a list, a tuple, an array, a mapping's values; not a string or a
+    mapping) is a `TypeError` naming `name`; an entry of another type a `TypeError` naming the entry (``name[i]``).
     """
-    if isinstance(value, (str, bytes, dict)) or not isinstance(value, (list, tuple, np.ndarray)):
+    from collections.abc import Collection, Mapping
+    if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, Collection):
         raise TypeError(f"{name} must be a sequence of {what}; got {value!r} ({type(value).__name__})")
     if not min_length <= len(value) <= max_length:
-        raise ValueError(f"{name} must hold between {min_length} and {max_length:,} {what}; got {len(value)}")
-    for i, item in enumerate(value):
+        least = ("a non-empty sequence" if min_length == 1 else "a sequence" if min_length == 0 else
+                 f"a sequence of at least {min_length} and")
+        raise ValueError(f"{name} must be {least} of at most {max_length:,} {what}; got {len(value)}")
+    items = tuple(value)
+    for i, item in enumerate(items):
         instance(f"{name}[{i}]", item, types, what)
-    return tuple(value)
+    return items
+
+
+_LAW_ARGUMENTS = (("z", "m"), ("w", "m/s"), ("integral", "m s"), ("r", "m"), ("r_dot", "m/s"), ("r_ddot", "m/s^2"))
+
+
+def law_arguments(*values) -> None:
+    """Raise unless each of a law's arguments ``z, w, integral, r, r_dot, r_ddot`` is finite and real.
+
+    For the public ``thrust_command`` of a law; `rovlib.simulate` calls the unchecked ``_thrust_command`` on its
+    own (finite) states instead, so that the check costs nothing per step.
+    """
+    for (name, unit), value in zip(_LAW_ARGUMENTS, values):
+        if not (isinstance(value, float) and math.isfinite(value)):
+            finite_array(name, value, unit=unit)
 
 
 def nonnegative(name: str, value, unit: str = "") -> float:

@@ -31,7 +31,7 @@ __all__ = ["BatchMetrics", "BatchResponse", "simulate_batch", "MAX_STORED_SAMPLE
 MAX_STORED_SAMPLES = 20_000_000
 """Largest ``n_runs * n_t`` of the stored trajectories (each of z, w, u then takes at most 160 MB)."""
 
-MAX_BATCH_STEPS = 50_000
+MAX_BATCH_STEPS = 20_000
 """Largest number of RK4 steps of a batch (``t_final / dt`` times the substeps per `dt`): each step costs about
 0.1 ms of Python on top of its runs' arithmetic, so this bounds a batch to a few seconds."""
 
@@ -229,7 +229,7 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     dt : float, optional
         Spacing of the grid on which the metrics are measured, > 0 [s]; default 0.1. The RK4 integration step is
         `dt`, or `dt` divided by the smallest whole number that keeps ``step * |pole|`` <= 0.5 for the fastest
-        pole of every run's loop linearized at rest. A batch may take at most `MAX_BATCH_STEPS` (50 000)
+        pole of every run's loop linearized at rest. A batch may take at most `MAX_BATCH_STEPS` (20 000)
         integration steps, and its runs at most `MAX_BATCH_WORK` (1e8) run-steps in all.
     output_dt : float, optional
         Spacing of the stored trajectories [s], a whole multiple of `dt`; default `dt`. A coarser spacing keeps

@@ -118,12 +118,15 @@ def largest_sample_time(controller: Controller, plant: Vehicle | None = None, *,
     return _stability_limit(radius, upper)
 
 
-def _stability_limit(radius, upper: float) -> float:
-    """The smallest sample time in [1e-4, upper] s where ``radius(T)`` reaches 1 (bisection to 1e-9), or `upper`."""
+def _stability_limit(radius, upper: float, names: str = "controller") -> float:
+    """The smallest sample time in [1e-4, upper] s where ``radius(T)`` reaches 1 (bisection to 1e-9), or `upper`.
+
+    `names` are the parameters an unstable loop is blamed on.
+    """
     grid = np.geomspace(1e-4, upper, 400)
     stable = np.array([radius(T) < 1.0 for T in grid])
     if not stable[0]:
-        raise ValueError("controller: the loop is unstable even at a 0.1 ms sample time")
+        raise ValueError(f"{names}: the loop is unstable even at a 0.1 ms sample time")
     if stable.all():
         return float(upper)
     k = int(np.argmin(stable))
@@ -168,7 +171,7 @@ def sampled_loop_with_lag(controller: Controller, plant: Vehicle | None = None, 
     sampled_loop : the same loop with a thruster that follows at once (the limit ``lag -> 0``).
     """
     law = _law(controller)
-    plant = controller.model if plant is None else get_vehicle(plant)
+    plant = controller.model if plant is None else get_vehicle(plant, "plant")
     T = positive("sample_time", sample_time, "s")
     lag = positive("lag", lag, "s")
     m, x = plant.mass, T / lag
@@ -228,7 +231,7 @@ def largest_sample_time_with_lag(controller: Controller, plant: Vehicle | None =
         A = sampled_loop_with_lag(controller, plant, sample_time=T, lag=lag)[np.ix_(states, states)]
         return float(np.max(np.abs(np.linalg.eigvals(A))))
 
-    return _stability_limit(radius, upper)
+    return _stability_limit(radius, upper, "controller, lag")
 
 
 def simulate_estimated(plant: Vehicle | str, controller: Controller, reference: Reference | float, t_final: float,

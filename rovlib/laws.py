@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ._validate import boolean, finite_array, flc_gain, nonnegative, number, one_of
+from ._validate import boolean, finite_array, flc_gain, law_arguments, nonnegative, number, one_of
 from .vehicles import get_vehicle
 
 if TYPE_CHECKING:
@@ -115,7 +115,19 @@ class LawCoefficients:
         -------
         float or ndarray
             ``u_cmd`` [N]: a float for float arguments, an array otherwise.
+
+        Raises
+        ------
+        ValueError
+            If an argument is not finite.
+        TypeError
+            If an argument is not real.
         """
+        law_arguments(z, w, integral, r, r_dot, r_ddot)
+        return self._thrust_command(z, w, integral, r, r_dot, r_ddot)
+
+    def _thrust_command(self, z, w, integral, r, r_dot=0.0, r_ddot=0.0):
+        """`thrust_command` without the check of its arguments: what the simulators call, on their own states."""
         if not isinstance(w, float):
             z, w, integral, r, r_dot, r_ddot = (np.asarray(x, dtype=float) for x in (z, w, integral, r, r_dot,
                                                                                      r_ddot))

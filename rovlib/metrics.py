@@ -15,7 +15,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validate import DISTANCE_RANGE, flc_gain, fraction, number
+from ._validate import DISTANCE_RANGE, boolean, flc_gain, fraction, metric, nonnegative, number, positive
 from .simulation import Response
 
 __all__ = ["StepMetrics", "step_metrics", "reach_time", "rms_deviation", "critically_damped_settling_time",
@@ -62,6 +62,14 @@ class StepMetrics:
         The plant's thrust limit [N].
     hold : float
         Settling hold used, >= 0 [s]: settled means inside the band for more than `hold` when the run ends.
+
+    Raises
+    ------
+    ValueError
+        If a metric is out of its range (a negative time, overshoot, speed or thrust, a saturated fraction outside
+        [0, 1]), or a limit, the band, the step size or the hold is; NaN is allowed for a measured value only.
+    TypeError
+        If a field is not a real number (`speed_limit_exceeded`: not a bool).
     """
 
     overshoot_pct: float
@@ -77,6 +85,21 @@ class StepMetrics:
     speed_max: float
     thrust_max: float
     hold: float
+
+    def __post_init__(self) -> None:
+        checked = {name: metric(name, getattr(self, name), unit, low=0.0) for name, unit in (
+            ("overshoot_pct", "%"), ("settling_time", "s"), ("rise_time", "s"), ("peak_speed", "m/s"),
+            ("peak_thrust", "N"))}
+        checked["saturated_fraction"] = metric("saturated_fraction", self.saturated_fraction, low=0.0, high=1.0)
+        checked["steady_state_error"] = metric("steady_state_error", self.steady_state_error, "m")
+        checked["speed_limit_exceeded"] = boolean("speed_limit_exceeded", self.speed_limit_exceeded)
+        checked["band"] = fraction("band", self.band, "fraction of the step")
+        checked["step_size"] = number("step_size", self.step_size, "m")
+        checked["speed_max"] = positive("speed_max", self.speed_max, "m/s")
+        checked["thrust_max"] = positive("thrust_max", self.thrust_max, "N")
+        checked["hold"] = nonnegative("hold", self.hold, "s")
+        for name, value in checked.items():
+            object.__setattr__(self, name, value)
 
 
 _FIELDS = tuple(f.name for f in fields(StepMetrics))

@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize
 
-from ._validate import MAX_GRID_POINTS, distance as check_distance, finite_array, fraction, grid_size, integer, \
-    nonnegative, positive
+from ._validate import DISTANCE_RANGE, MAX_GRID_POINTS, distance as check_distance, finite_array, fraction, \
+    grid_size, integer, number, positive
 from .references import Reference, trajectory
 from .simulation import Response
 from .vehicles import Vehicle, get_vehicle
@@ -355,7 +355,7 @@ def settling_bound(vehicle: Vehicle | str, distance: float, *, overshoot: float 
     distance : float
         Depth change D > 0, downwards [m].
     overshoot : float, optional
-        Largest overshoot allowed, a fraction >= 0 of `distance`; default 0.01 (the paper's 1 %).
+        Largest overshoot allowed, a fraction in [0, 1] of `distance`; default 0.01 (the paper's 1 %).
     band : float, optional
         Half-width of the settling band, a fraction in (0, 1) of `distance`; default 0.02 (2 %).
 
@@ -369,7 +369,8 @@ def settling_bound(vehicle: Vehicle | str, distance: float, *, overshoot: float 
     Raises
     ------
     ValueError
-        If `distance` is not > 0, `overshoot` is negative or `band` is not in (0, 1), or the vehicle is unknown.
+        If `distance` is not in [1e-9, 1e5] m, `overshoot` is not in [0, 1] or `band` is not in (0, 1), or the
+        vehicle is unknown.
 
     Notes
     -----
@@ -388,9 +389,12 @@ def settling_bound(vehicle: Vehicle | str, distance: float, *, overshoot: float 
     (19.65, 21.13)
     """
     a = get_vehicle(vehicle)
-    distance = positive("distance", distance, "m")
-    overshoot = nonnegative("overshoot", overshoot, "fraction of distance")
+    distance = check_distance("distance", distance)
+    overshoot = number("overshoot", overshoot, "fraction of distance", low=0.0, high=1.0)
     band = fraction("band", band, "fraction of distance")
+    if (1.0 + overshoot) * distance > DISTANCE_RANGE[1]:
+        raise ValueError(f"distance, overshoot: the move to (1 + overshoot) distance = {(1 + overshoot) * distance:g} "
+                         f"m is longer than {DISTANCE_RANGE[1]:g} m")
     move = minimum_time(a, (1.0 + overshoot) * distance)
     target = (1.0 - band) * distance
     return float(brentq(lambda t: move._point(t)[0] - target, 0.0, move.duration, xtol=1e-12,

@@ -13,13 +13,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import FancyBboxPatch
 
+from ._validate import finite_array, instance, mapping, number, sequence_of, text
+from .designs import ZieglerNichols
+from .metrics import StepMetrics
+from .simulation import Response
+
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from .designs import ZieglerNichols
-    from .metrics import StepMetrics
-    from .simulation import Response
     from .twodof import TwoDofDesign
 
 __all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
@@ -183,6 +185,9 @@ def plot_response(response: Response, *, label: str | None = None, title: str | 
     -------
     ResponseFigure
     """
+    instance("response", response, Response, "a Response (from rl.simulate)")
+    text("label", label, optional=True)
+    text("title", title, optional=True)
     figure = _new_response_figure(title)
     _fill_response(figure, response, label=label, color=COLORS[0], first=True)
     _legends(figure)
@@ -214,6 +219,9 @@ def plot_responses(responses: Sequence[Response], labels: Sequence[str], *,
     ValueError
         If `responses` and `labels` differ in length, or `responses` is empty.
     """
+    sequence_of("responses", responses, Response, "Response")
+    sequence_of("labels", labels, str, "str")
+    text("title", title, optional=True)
     if len(responses) != len(labels) or not responses:
         raise ValueError("responses and labels must be non-empty and of the same length")
     figure = _new_response_figure(title)
@@ -249,6 +257,8 @@ def plot_zn_tangent(zn: ZieglerNichols, *, title: str | None = None):
     -------
     matplotlib.figure.Figure
     """
+    instance("zn", zn, ZieglerNichols, "a ZieglerNichols (from rl.ziegler_nichols)")
+    text("title", title, optional=True)
     fig, ax = _subplots(figsize=(7.5, 4.0))
     ax.plot(zn.time, zn.output, color=COLORS[0], linewidth=1.8, label="unit step response")
     tangent_t = np.array([zn.L, zn.L + zn.T])
@@ -284,6 +294,9 @@ def plot_poles(poles: dict, *, title: str | None = None):
     -------
     matplotlib.figure.Figure
     """
+    for name, values in mapping("poles", poles, "arrays of poles").items():
+        finite_array(f"poles[{name!r}]", values, dtype=complex)
+    text("title", title, optional=True)
     markers = ("x", "o", "s", "^", "D")
     fig, ax = _subplots(figsize=(6.5, 3.5))
     for k, (label, values) in enumerate(poles.items()):
@@ -371,6 +384,8 @@ def plot_open_loop(responses: Sequence[Response], *, title: str | None = None):
     ValueError
         If `responses` is empty.
     """
+    sequence_of("responses", responses, Response, "Response")
+    text("title", title, optional=True)
     if not responses:
         raise ValueError("responses must hold at least one Response")
     fig, ax = _subplots(figsize=(7.5, 4.2))
@@ -420,6 +435,14 @@ def plot_metric_sweep(parameters, metrics: Sequence[StepMetrics], *, xlabel: str
     ValueError
         If `parameters` and `metrics` differ in length or are empty.
     """
+    values = finite_array("parameters", parameters, ravel=True)
+    if len(sequence_of("metrics", metrics, StepMetrics, "StepMetrics")) != values.size:
+        raise ValueError(f"parameters and metrics must have the same length; got {values.size} and "
+                         f"{len(metrics)}")
+    text("xlabel", xlabel)
+    if thrust_max is not None:
+        number("thrust_max", thrust_max, "N", low=0.0, low_open=True)
+    text("title", title, optional=True)
     x = np.ravel(np.asarray(parameters, dtype=float))
     if len(x) != len(metrics) or len(x) == 0:
         raise ValueError("parameters and metrics must be non-empty and of the same length")
@@ -463,6 +486,10 @@ def plot_tracking(responses: dict, *, title: str | None = None):
     ValueError
         If `responses` is empty or a vehicle has no responses.
     """
+    for name, runs in mapping("responses", responses, "mappings of labels to Responses").items():
+        for label, run in mapping(f"responses[{name!r}]", runs, "Responses").items():
+            instance(f"responses[{name!r}][{label!r}]", run, Response, "a Response")
+    text("title", title, optional=True)
     if not responses or any(not runs for runs in responses.values()):
         raise ValueError("responses must map each vehicle name to a non-empty {label: Response}")
     fig, axes = _subplots(2, len(responses), sharex=True, squeeze=False, figsize=(7.5, 4.8))
@@ -514,6 +541,13 @@ def plot_margin_frontier(frontier: Sequence[TwoDofDesign], *, best: TwoDofDesign
     ValueError
         If `frontier` is empty.
     """
+    for name, design in [*((f"frontier[{i}]", d) for i, d in enumerate(sequence_of(
+            "frontier", frontier, object, "TwoDofDesign"))), *((("best", best),) if best is not None else ())]:
+        if not all(hasattr(design, a) for a in ("thrust_margin", "speed_margin", "settling_ratio")):
+            raise TypeError(f"{name} must be a TwoDofDesign (its margins and settling ratio); got {design!r}")
+    if search_cap is not None:
+        number("search_cap", search_cap, "fraction", low=0.0)
+    text("title", title, optional=True)
     if not frontier:
         raise ValueError("frontier must be a non-empty sequence of TwoDofDesign")
     thrust = np.array([d.thrust_margin for d in frontier])

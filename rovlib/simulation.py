@@ -372,7 +372,7 @@ def _right_hand_side(plant, law, actuator, reference, force):
             return rhs_steps
 
         return make_steps
-    thrust, integral_rate, target, lag = law.thrust_command, law.integral_rate, actuator.target, actuator.lag
+    thrust, integral_rate, target, lag = _command(law), law.integral_rate, actuator.target, actuator.lag
     ideal = actuator.ideal
     position, rate, acceleration = reference, reference.rate, reference.acceleration
 
@@ -430,7 +430,7 @@ def _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol)
         first = last
     z, w, integral = states[:, 0], states[:, 1], states[:, 2]
     r = reference(grid)
-    u_cmd = law.thrust_command(z, w, integral, r, reference.rate(grid), reference.acceleration(grid))
+    u_cmd = _command(law)(z, w, integral, r, reference.rate(grid), reference.acceleration(grid))
     thrust = states[:, 3] if actuator.lag else actuator.target(u_cmd, plant.thrust_max)
     d = _force_values(force, grid)
     after = _acceleration(plant, thrust, w, d)
@@ -440,7 +440,7 @@ def _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol)
     if on_grid and not actuator.lag:  # without a lag the thrust jumps with the command at a break on the grid
         k = np.array(on_grid)
         left = np.nextafter(grid[k], -np.inf)
-        command = law.thrust_command(z[k], w[k], integral[k], reference(left), reference.rate(left),
+        command = _command(law)(z[k], w[k], integral[k], reference(left), reference.rate(left),
                                      reference.acceleration(left))
         before[k] = _acceleration(plant, actuator.target(command, plant.thrust_max), w[k], d[k])
     after[-1] = before[-1]
@@ -541,10 +541,15 @@ def _hold(plant, actuator, force, sample_time, grid, rtol, atol):
     return advance
 
 
+def _command(law: Law):
+    """The law's thrust command without the check of its arguments, where it has one (rovlib's laws do)."""
+    return getattr(law, "_thrust_command", law.thrust_command)
+
+
 def _scalar_law(law: Law):
     """The law's two methods on floats; a `LawCoefficients` written out (no attribute look-ups per sample)."""
     if not isinstance(law, LawCoefficients):
-        return law.thrust_command, law.integral_rate
+        return _command(law), law.integral_rate
     k0, ch, mh, ke, ks, ki, kaw = (law.constant, law.c_hat, law.m_hat, law.k_error, law.k_speed, law.k_integral,
                                    law.k_antiwindup)
 

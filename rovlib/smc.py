@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from ._validate import nonnegative, positive, real_sequence
+from ._validate import law_arguments, nonnegative, positive, real_sequence
 from .references import Reference, Staircase
 from .simulation import Response, simulate
 from .vehicles import KGF, Vehicle, get_vehicle
@@ -194,7 +194,19 @@ class SlidingMode:
         -------
         float or ndarray
             ``u_cmd`` [N], an array for array arguments.
+
+        Raises
+        ------
+        ValueError
+            If an argument is not finite.
+        TypeError
+            If an argument is not real.
         """
+        law_arguments(z, w, integral, r, r_dot, r_ddot)
+        return self._thrust_command(z, w, integral, r, r_dot, r_ddot)
+
+    def _thrust_command(self, z, w, integral, r, r_dot=0.0, r_ddot=0.0):
+        """`thrust_command` without the check of its arguments: what the simulators call, on their own states."""
         if isinstance(w, float):
             return self.command(z, w, integral, r)[0]
         arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (z, w, integral, r)))
@@ -319,7 +331,7 @@ def simulate_smc(vehicle: Vehicle | str, controller: SlidingMode, reference: Ref
     """
     if not isinstance(controller, SlidingMode):
         raise TypeError(f"controller must be a SlidingMode; got {type(controller).__name__}")
-    return simulate(vehicle, controller, reference, t_final, sample_time=sample_time, noise_std=noise_std,
+    return simulate(get_vehicle(vehicle, "vehicle"), controller, reference, t_final, sample_time=sample_time, noise_std=noise_std,
                     seed=seed, disturbance=disturbance, dt=dt, rtol=1e-9, atol=1e-9)
 
 

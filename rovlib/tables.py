@@ -9,21 +9,20 @@ from __future__ import annotations
 
 import html
 import math
+import numbers
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Mapping, Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 
-from .vehicles import KGF, get_vehicle
-
-if TYPE_CHECKING:
-    from .designs import FLCStepLimits, ZieglerNichols
-    from .laws import PID, StateFeedback
-    from .metrics import StepMetrics
-    from .paper import ClosedLoop, DesignResult, PrintedDesign
-    from .specification import Specification
-    from .tuning import Tuning
-    from .vehicles import Vehicle
+from ._validate import finite_array, instance, mapping, number, sequence_of, text as check_text
+from .designs import FLCStepLimits, ZieglerNichols
+from .laws import PID, StateFeedback
+from .metrics import StepMetrics
+from .paper import ClosedLoop, DesignResult, PrintedDesign
+from .specification import Specification
+from .tuning import Tuning
+from .vehicles import KGF, Vehicle, get_vehicle
 
 __all__ = ["Table", "fmt", "format_poles", "vehicle_table", "ziegler_nichols_table", "tuning_table",
            "metrics_table", "settling_table", "step_limits_table", "state_feedback_table", "candidates_table",
@@ -50,6 +49,9 @@ def fmt(value: float, spec: str = ".3g") -> str:
     >>> fmt(-0.0001, ".2f"), fmt(-0.0, ".3g"), fmt(-1.25, ".2f")
     ('0.00', '0', '-1.25')
     """
+    if not isinstance(value, (numbers.Real, np.integer, np.floating)) or isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"value must be a real number; got {value!r} ({type(value).__name__})")
+    check_text("spec", spec)
     text = format(value, spec)
     if text.startswith("-") and math.isfinite(value) and format(-value, spec) == format(0.0, spec):
         return format(0.0, spec)
@@ -84,6 +86,11 @@ class Table:
     caption: str | None = None
 
     def __post_init__(self) -> None:
+        sequence_of("headers", self.headers, str, "str")
+        sequence_of("rows", self.rows, (list, tuple), "rows (sequences of cells)", min_length=0)
+        if self.formats is not None:
+            sequence_of("formats", self.formats, str, "str")
+        check_text("caption", self.caption, optional=True)
         width = len(self.headers)
         if self.formats is not None and len(self.formats) != width:
             raise ValueError(f"formats must have one entry per header ({width}); got {len(self.formats)}")
@@ -118,6 +125,13 @@ class Table:
         return self.to_markdown()
 
 
+def _mapping_of(name: str, value, types, what: str):
+    """`value` if it is a mapping whose values are `types`, or raise naming the entry."""
+    for key, item in mapping(name, value, what).items():
+        instance(f"{name}[{key!r}]", item, types, f"a {types.__name__}")
+    return value
+
+
 def _format(value, spec: str) -> str:
     if value is None or (isinstance(value, (float, np.floating)) and math.isnan(value)):
         return "—"
@@ -141,6 +155,7 @@ def vehicle_table(vehicles: Sequence[Vehicle]) -> Table:
     Table
         Columns: name, mass [kg], drag [kg/m], thrust_max [N] (and in kgf), speed_max [m/s], terminal speed [m/s].
     """
+    sequence_of("vehicles", vehicles, Vehicle, "Vehicle")
     rows = [(v.name, v.mass, v.drag, v.thrust_max, v.thrust_max / KGF, v.speed_max, v.terminal_speed)
             for v in vehicles]
     return Table(headers=("vehicle", "mass m [kg]", "drag c [kg/m]", "thrust_max [N]", "thrust_max [kgf]",
@@ -165,6 +180,7 @@ def ziegler_nichols_table(results: Mapping[str, ZieglerNichols]) -> Table:
         ``Ti = 1/(2 L)`` [1/s]. Both give ``ki = Kp/Ti`` and ``kd = Kp Td`` as the `PID` gains used in the
         simulations.
     """
+    _mapping_of("results", results, ZieglerNichols, "ZieglerNichols results")
     rows = []
     for name, zn in results.items():
         for rule, pid, kp_unit, ti, ti_unit in (
@@ -198,6 +214,7 @@ def format_poles(poles) -> str:
     >>> format_poles([-0.2 + 0.3j, -0.1, -0.2 - 0.3j, -0.5 + 1e-9j])
     '-0.1, -0.2-0.3j, -0.2+0.3j, -0.5'
     """
+    finite_array("poles", poles, dtype=complex, ravel=True)
     parts = []
     values = [complex(q) for q in np.atleast_1d(poles)]
     values = [complex(q.real, 0.0) if abs(q.imag) <= 1e-4 * abs(q) else q for q in values]
@@ -248,6 +265,11 @@ def tuning_table(tunings: Mapping, *, labels: Sequence[str] = ("vehicle",), para
     ValueError
         If a key does not have one entry per label.
     """
+    _mapping_of("tunings", tunings, Tuning, "Tuning results")
+    sequence_of("labels", labels, str, "str")
+    check_text("parameter", parameter, optional=True)
+    if poles is not None:
+        mapping("poles", poles, "poles")
     headers = [*labels, *([parameter] if parameter else []), *(["poles [1/s]"] if poles is not None else []),
                "K1 [N/m]", "K2 [N s/m]", "K3 [N/(m s)]", "t_s [s]", "overshoot [%]", "final error [% of step]",
                "peak speed (limit) [m/s]", "peak thrust (limit) [N]"]
@@ -289,6 +311,8 @@ def metrics_table(metrics: Mapping[str, StepMetrics], *, caption: str | None = N
         [% of the step], peak speed [m/s], whether it exceeds the speed limit, peak thrust [N] and the share of
         the run with the thrust saturated [%].
     """
+    _mapping_of("metrics", metrics, StepMetrics, "StepMetrics")
+    check_text("caption", caption, optional=True)
     rows = [(label, m.overshoot_pct, m.settling_time, 100.0 * m.steady_state_error / m.step_size, m.peak_speed,
              m.speed_limit_exceeded, m.peak_thrust, 100.0 * m.saturated_fraction) for label, m in metrics.items()]
     return Table(headers=("run", "overshoot [%]", "t_s [s]", "final error [% of step]", "peak speed [m/s]",
@@ -318,6 +342,10 @@ def settling_table(measured: Mapping[float, Sequence[StepMetrics]],
     ValueError
         If `analytic` does not give one time per measured band.
     """
+    for name, value in (("measured", measured), ("analytic", analytic)):
+        for key, runs in mapping(name, value, "sequences").items():
+            sequence_of(f"{name}[{key!r}]", runs, StepMetrics if name == "measured" else (int, float),
+                        "StepMetrics" if name == "measured" else "float")
     rows = []
     for lam, runs in measured.items():
         times = list(analytic[lam])
@@ -353,6 +381,11 @@ def step_limits_table(limits: Mapping[str, FLCStepLimits], metrics: Mapping[str,
         first, whether `claimed_depth` is within the limits, the test step's peak speed [m/s] and the clauses of
         `specification` it breaks ("none" when it meets it).
     """
+    _mapping_of("limits", limits, FLCStepLimits, "FLCStepLimits")
+    _mapping_of("metrics", metrics, StepMetrics, "StepMetrics")
+    instance("specification", specification, Specification, "a Specification")
+    number("claimed_depth", claimed_depth, "m")
+    check_text("caption", caption, optional=True)
     rows = []
     for name, s in limits.items():
         m = metrics[name]
@@ -386,6 +419,8 @@ def state_feedback_table(designs: Mapping[str, StateFeedback], *, caption: str |
     ValueError
         If a key is not a known vehicle name.
     """
+    _mapping_of("designs", designs, StateFeedback, "StateFeedback designs")
+    check_text("caption", caption, optional=True)
     rows = [(name, *(float(k) for k in d.K), float(d.K[0]) / get_vehicle(name).mass) for name, d in designs.items()]
     return Table(("vehicle", "k1 [N/m]", "k2 [N s/m]", "k3 [N/(m s)]", "k1 / m [1/s²]"), rows,
                  ("", ".5g", ".5g", ".5g", ".4g"), caption=caption)
@@ -410,6 +445,9 @@ def candidates_table(tuning: Tuning, *, parameter: str = "parameter", caption: s
         the verdict (the specification's violations, "meets the spec" when there are none). A candidate that
         could not be built shows its error and dashes.
     """
+    instance("tuning", tuning, Tuning, "a Tuning")
+    check_text("parameter", parameter)
+    check_text("caption", caption, optional=True)
     rows = []
     for c in tuning.candidates:
         m = c.metrics
@@ -439,6 +477,9 @@ def printed_table(table: Mapping[str, Mapping[str, PrintedDesign]], *, caption: 
     Table
         Columns: design, vehicle, the printed ``K1 (Kp)``, ``K2 (Kd)``, ``Ki`` and ``t_s`` [s].
     """
+    for name, column in mapping("table", table, "mappings of PrintedDesign").items():
+        _mapping_of(f"table[{name!r}]", column, PrintedDesign, "PrintedDesign")
+    check_text("caption", caption, optional=True)
     rows = [(d, n, p.kp, p.kd, p.ki, p.settling_time) for d, column in table.items() for n, p in column.items()]
     return Table(("design", "vehicle", "K1 (Kp)", "K2 (Kd)", "Ki", "t_s [s]"), rows,
                  ("", "", ".3f", ".3f", ".3f", ".1f"), caption=caption)
@@ -459,6 +500,8 @@ def routh_table(loops: Mapping[tuple[str, str], ClosedLoop], *, caption: str | N
     Table
         Columns: design, vehicle, ``a2 a1``, ``a0``, whether Routh says stable, and the poles [1/s].
     """
+    _mapping_of("loops", loops, ClosedLoop, "ClosedLoop")
+    check_text("caption", caption, optional=True)
     rows = [(d, n, loop.a2 * loop.a1, loop.a0, loop.routh_stable, format_poles(loop.poles))
             for (d, n), loop in loops.items()]
     return Table(("design", "vehicle", "a2 a1", "a0", "Routh stable", "poles [1/s]"), rows,
@@ -483,6 +526,8 @@ def design_results_table(results: Sequence[DesignResult], *, caption: str | None
         peak thrust and its limit [N], saturated time [%], and the paper's printed t_s [s] when any result
         carries one.
     """
+    sequence_of("results", results, DesignResult, "DesignResult")
+    check_text("caption", caption, optional=True)
     printed = any(math.isfinite(r.printed_settling_time) for r in results)
     rows = []
     for r in results:

@@ -49,11 +49,11 @@ class Candidate:
     outer : PID or StateFeedback or None
         Its outer loop (None for the FLC alone or when the family could not build the design).
     metrics : StepMetrics or None
-        Metrics of the step response (None when the design could not be built).
+        Metrics of the step response (None when the design could not be built or its run diverged).
     violations : tuple of Violation
         What the candidate breaks of the specification; empty when feasible or not built.
     error : str
-        Why the family could not build the design; empty when it could.
+        Why the family could not build the design, or why its run failed; empty when neither happened.
     """
 
     parameter: float
@@ -168,7 +168,11 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
         else:
             raise TypeError(f"family must return a PID, a StateFeedback or a Controller; got "
                             f"{type(design).__name__}")
-        response = simulate(vehicle, controller, reference, t_final, dt=dt)
+        try:
+            response = simulate(vehicle, controller, reference, t_final, dt=dt)
+        except ValueError as err:                   # a design whose loop diverges: an infeasible candidate
+            candidates.append(Candidate(float(value), controller, controller.outer, None, (), str(err)))
+            continue
         metrics = step_metrics(response, band=specification.band, hold=specification.hold)
         candidates.append(Candidate(float(value), controller, controller.outer, metrics,
                                     tuple(specification.violations(metrics))))

@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 
 from .. import twodof
-from .._validate import boolean, distance, flc_gain, instance, integer, nonnegative, number, positive
+from .._validate import boolean, distance, flc_gain, instance, integer, nonnegative, number, one_of, positive
 from ..designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from ..laws import PID, Controller
 from ..optimal import minimum_time
@@ -688,8 +688,7 @@ def book_design(vehicle: Vehicle | str, name: str) -> Controller:
         If the vehicle or the name is unknown.
     """
     vehicle = get_vehicle(vehicle)
-    if name not in ROBUSTNESS_DESIGNS:
-        raise ValueError(f"design must be one of {list(ROBUSTNESS_DESIGNS)}; got {name!r}")
+    one_of("name", name, ROBUSTNESS_DESIGNS)
     return twodof.fastest_design(vehicle, robust=True).controller if name == "2-DOF" else book_designs(vehicle)[name]
 
 
@@ -700,7 +699,7 @@ def _robustness_design(design: str, mass_factor: float, drag_factor: float, dist
     mass_factor = number("mass_factor", mass_factor, "true/model ratio", low=0.0, low_open=True, high=1e3)
     drag_factor = number("drag_factor", drag_factor, "true/model ratio", low=0.0, low_open=True, high=1e3)
     disturbance = number("disturbance", disturbance, "N", low=-vehicle.thrust_max, high=vehicle.thrust_max)
-    controller = book_design(vehicle, design)
+    controller = book_design(vehicle, one_of("design", design, ROBUSTNESS_DESIGNS))
     plant = mismatched_plant(vehicle, mass_factor, drag_factor)
     label = f"true plant (m x{mass_factor:g}, c x{drag_factor:g}, d = {disturbance:g} N)"
     if design == "2-DOF":
