@@ -12,10 +12,17 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from ._validate import finite_array, positive, sample_time_in_range
+from ._validate import finite_array, number, positive, sample_time_in_range
 from .vehicles import Vehicle, get_vehicle
 
-__all__ = ["SpeedFilter", "speed_filter", "TRACKING_INDEX_RANGE"]
+__all__ = ["SpeedFilter", "speed_filter", "TRACKING_INDEX_RANGE", "NOISE_STD_MAX", "ACCELERATION_STD_MAX"]
+
+NOISE_STD_MAX = 100.0
+"""Largest depth noise [m] `speed_filter` is tuned for."""
+
+ACCELERATION_STD_MAX = 100.0
+"""Largest unmodelled acceleration [m/s^2] `speed_filter` is tuned for: ten times gravity (beyond it
+`control.dlqe` loses the symmetry of its covariances)."""
 
 TRACKING_INDEX_RANGE = (1e-8, 1e6)
 """Allowed tracking index ``acceleration_std T**2 / noise_std`` of `speed_filter`, where `control.dlqe` gives the
@@ -102,9 +109,10 @@ def speed_filter(model: Vehicle | str, sample_time: float, noise_std: float,
     sample_time : float
         Sample time T in `SAMPLE_TIME_RANGE` ([1e-6, 1e4] s).
     noise_std : float
-        Standard deviation of the depth measurement, > 0 [m].
+        Standard deviation of the depth measurement, in (0, `NOISE_STD_MAX`] [m].
     acceleration_std : float, optional
-        Standard deviation of the unmodelled acceleration (drag, disturbances), > 0 [m/s^2]; default 0.01.
+        Standard deviation of the unmodelled acceleration (drag, disturbances), in (0, `ACCELERATION_STD_MAX`]
+        [m/s^2]; default 0.01.
 
     Returns
     -------
@@ -124,8 +132,9 @@ def speed_filter(model: Vehicle | str, sample_time: float, noise_std: float,
     """
     model = get_vehicle(model, "model")
     T = sample_time_in_range("sample_time", sample_time)
-    noise_std = positive("noise_std", noise_std, "m")
-    acceleration_std = positive("acceleration_std", acceleration_std, "m/s^2")
+    noise_std = number("noise_std", noise_std, "m", low=0.0, high=NOISE_STD_MAX, low_open=True)
+    acceleration_std = number("acceleration_std", acceleration_std, "m/s^2", low=0.0, high=ACCELERATION_STD_MAX,
+                              low_open=True)
     index = acceleration_std * T**2 / noise_std
     low, high = TRACKING_INDEX_RANGE
     if not low <= index <= high:

@@ -246,7 +246,8 @@ class Margins:
     disk_margin : float
         Balanced (skew 0) disk margin ``alpha = 1 / max |S - 1/2| = 2 / max |S - T|``, from `control.disk_margins`.
     disk_gain_margin : tuple of float
-        Range of simultaneous gain factors (low, high) guaranteed by the disk margin.
+        Range of simultaneous gain factors (low, high) guaranteed by the disk margin; high is inf when the disk
+        margin is 2 or more.
     disk_phase_margin : float
         Phase variation [deg] guaranteed by the disk margin.
     sensitivity_peak : float

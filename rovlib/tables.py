@@ -52,7 +52,10 @@ def fmt(value: float, spec: str = ".3g") -> str:
     if not isinstance(value, (numbers.Real, np.integer, np.floating)) or isinstance(value, (bool, np.bool_)):
         raise TypeError(f"value must be a real number; got {value!r} ({type(value).__name__})")
     check_text("spec", spec)
-    text = format(value, spec)
+    try:
+        text = format(value, spec)
+    except ValueError as err:
+        raise ValueError(f"spec must be a format specification for a number; got {spec!r} ({err})") from None
     if text.startswith("-") and math.isfinite(value) and format(-value, spec) == format(0.0, spec):
         return format(0.0, spec)
     return text

@@ -36,7 +36,8 @@ from .vehicles import Vehicle, get_vehicle, mismatched_plant
 
 __all__ = ["LAM", "INTEGRAL_RATIO", "RUN_TIME_CONSTANTS", "MARGIN_STEP", "MAX_THRUST_MARGIN", "MAX_SPEED_MARGIN",
            "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants", "shaped_move", "two_dof_controller", "TwoDofDesign",
-           "two_dof_design", "margin_frontier", "fastest_design", "MarginScan", "margin_scan", "MAX_SCAN_RUNS"]
+           "two_dof_design", "margin_frontier", "fastest_design", "MarginScan", "margin_scan", "MAX_SCAN_RUNS",
+           "MAX_SEARCH_DISTANCE"]
 
 LAM = 1.0
 """Default FLC gain of the 2-DOF design [1/s]: ten times the paper's, affordable because the reference, not the
@@ -64,6 +65,10 @@ MAX_THRUST_MARGIN = 0.5
 
 MAX_SPEED_MARGIN = 0.3
 """Largest speed margin the search of `margin_frontier` tries (fraction of `speed_max`)."""
+
+MAX_SEARCH_DISTANCE = 200.0
+"""Longest depth change [m] the searches `margin_frontier` and `fastest_design` take: each runs some twenty
+designs, whose runs grow with the move (200 m: about 5 s on one core)."""
 
 MAX_SCAN_RUNS = 400
 """Largest number of closed-loop runs of a `margin_scan`: grid points times the plants each is checked on (one, or
@@ -425,7 +430,7 @@ def margin_frontier(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bo
     vehicle : Vehicle or str
         The nominal vehicle, the controller's model.
     distance : float, optional
-        Depth change D > 0 [m]; default 8.
+        Depth change D in [1e-9, `MAX_SEARCH_DISTANCE`] [m]; default 8.
     robust : bool, optional
         Check the nine `mismatched_plants` (True) or only the nominal plant (default).
     lam : float, optional
@@ -456,10 +461,18 @@ def margin_frontier(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bo
     plant, the most mismatched ones tried first. Cached.
     """
     vehicle = get_vehicle(vehicle)
-    distance = check_distance("distance", distance)
+    distance = _search_distance(distance)
     lam = flc_gain(lam)
     max_thrust = fraction("max_thrust_margin", max_thrust_margin)
     return _frontier(vehicle, distance, boolean("robust", robust), lam, max_thrust)
+
+
+def _search_distance(distance) -> float:
+    distance = check_distance("distance", distance)
+    if distance > MAX_SEARCH_DISTANCE:
+        raise ValueError(f"distance must be at most MAX_SEARCH_DISTANCE = {MAX_SEARCH_DISTANCE:g} m for a search of "
+                         f"margins; got {distance!r}. Design one move with two_dof_design instead")
+    return distance
 
 
 def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bool = False,
@@ -471,7 +484,7 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
     vehicle : Vehicle or str
         The nominal vehicle, the controller's model.
     distance : float, optional
-        Depth change D > 0 [m]; default 8.
+        Depth change D in [1e-9, `MAX_SEARCH_DISTANCE`] [m]; default 8.
     robust : bool, optional
         If True, the design must meet the specification on all nine `mismatched_plants` (true mass 0.8, 1.0 and 1.2
         times the model's, true drag 0.7, 1.0 and 1.3 times); default False (the nominal plant).
@@ -509,7 +522,7 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
     (True, True)
     """
     vehicle = get_vehicle(vehicle)
-    distance = check_distance("distance", distance)
+    distance = _search_distance(distance)
     lam = flc_gain(lam)
     max_thrust = fraction("max_thrust_margin", max_thrust_margin)
     return _fastest(vehicle, distance, boolean("robust", robust), lam, max_thrust)

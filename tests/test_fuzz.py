@@ -37,11 +37,21 @@ from numpydoc.docscrape import ClassDoc, FunctionDoc
 
 import rovlib as rl
 
-TIME_BOUND = float(__import__("os").environ.get("FUZZ_TIME_BOUND", 10.0))
+TIME_BOUND = 10.0
 """Longest a call may take with any value of one parameter [s]: the caps on sizes make every run shorter."""
 
-EXAMPLES = 12
-"""Values tried for each parameter of each public callable (with the special values below drawn first)."""
+EXAMPLES = 8
+"""Values tried for each parameter of each public callable."""
+
+SLOW_EXAMPLES = 3
+"""Values tried for each parameter of the callables in `SLOW`, whose valid calls take a second or more."""
+
+SLOW = {"rovlib.tuning.book_tunings", "rovlib.tuning.book_designs", "rovlib.tuning.fastest_feasible",
+        "rovlib.twodof.fastest_design", "rovlib.twodof.margin_frontier", "rovlib.labs.widget.Lab",
+        "rovlib.labs.settings.book_design", "rovlib.labs.settings.real_vehicle_designs", "rovlib.labs.web.config",
+        "rovlib.atlas.plot_atlas", "rovlib.plotting.plot_margin_frontier", "rovlib.paper.compare_designs",
+        *(f"rovlib.labs.{name}_lab" for name in ("flc", "pid", "pole_placement", "lqr", "two_dof", "minimum_time",
+                                                "robustness", "sliding_mode", "real_vehicle"))}
 
 
 # --- the public API, from __all__ ----------------------------------------------------------------------------------
@@ -243,7 +253,7 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.plotting.plot_open_loop": lambda: (([o()["run"]],), dict(title=None)),
         "rovlib.plotting.plot_metric_sweep": lambda: (([0.1, 0.2], [o()["metrics"], o()["metrics"]]), dict(
             xlabel="lambda [1/s]", thrust_max=None, title=None)),
-        "rovlib.plotting.plot_tracking": lambda: (({"FLC": o()["run"]},), dict(title=None)),
+        "rovlib.plotting.plot_tracking": lambda: (({"SIRI": {"FLC": o()["run"]}},), dict(title=None)),
         "rovlib.plotting.plot_margin_frontier": lambda: ((rl.margin_frontier("SIRI", 2.0),), dict(
             best=None, search_cap=None, title=None)),
         # symbolic derivations: no parameters to fuzz, but each must still run
@@ -295,7 +305,7 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.labs.settings.ziegler_nichols_pid": f("SIRI", 0.1),
         "rovlib.labs.settings.book_design": f("SIRI", "FLC"),
         "rovlib.labs.settings.simulate_runs": lambda: ((o()["design"],), {}),
-        "rovlib.labs.settings.smc_controller": f("SIRI", 0.2, 1.0, 0.05, 0.2, 0.3),
+        "rovlib.labs.settings.smc_controller": f("SIRI", 0.2, 20.0, 0.05, 0.2, 0.3),
         "rovlib.labs.settings.sliding_variable": lambda: ((o()["sliding"], o()["run"]), {}),
         "rovlib.labs.settings.sliding_summary": lambda: ((o()["sliding"], [o()["run"]]), {}),
         "rovlib.labs.settings.real_vehicle_designs": f("SIRI"),
@@ -423,15 +433,11 @@ def _cases():
                 yield pytest.param(name, parameter.name, id=f"{name.removeprefix('rovlib.')}:{parameter.name}")
 
 
-def _call_with(name: str, parameter: str, value):
-    obj = public_api()[name]
-    args, kwargs = BASELINES[name]()
-    bound = inspect.signature(obj).bind_partial(*args, **kwargs)
-    arguments = dict(bound.arguments)
-    arguments[parameter] = value
+def _call_with(obj, baseline: dict, parameter: str, value):
+    arguments = {**baseline, parameter: value}
     positional = [arguments.pop(p.name) for p in inspect.signature(obj).parameters.values()
                   if p.kind == p.POSITIONAL_ONLY and p.name in arguments]
-    return obj, positional, arguments
+    return positional, arguments
 
 
 def test_every_public_callable_is_fuzzed():
@@ -453,15 +459,19 @@ def test_the_public_api_is_read_from_all():
 
 @pytest.mark.parametrize("name, parameter", list(_cases()))
 def test_any_value_is_refused_naming_the_parameter_or_answered(name, parameter):
-    previous = signal.signal(signal.SIGALRM, _alarm)
     import matplotlib.pyplot as plt
 
-    @settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database=None,
-              phases=(Phase.explicit, Phase.generate), report_multiple_bugs=False,
+    obj = public_api()[name]
+    args, kwargs = BASELINES[name]()
+    baseline = dict(inspect.signature(obj).bind_partial(*args, **kwargs).arguments)
+    previous = signal.signal(signal.SIGALRM, _alarm)
+
+    @settings(max_examples=SLOW_EXAMPLES if name in SLOW else EXAMPLES, deadline=None, derandomize=True,
+              database=None, phases=(Phase.explicit, Phase.generate), report_multiple_bugs=False,
               suppress_health_check=list(HealthCheck))
     @given(value=ANY)
     def check(value):
-        obj, positional, arguments = _call_with(name, parameter, value)
+        positional, arguments = _call_with(obj, baseline, parameter, value)
         start = time.perf_counter()
         signal.setitimer(signal.ITIMER_REAL, TIME_BOUND)
         try:

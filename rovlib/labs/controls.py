@@ -8,12 +8,12 @@ one an `ipywidgets.FloatSlider`.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Sequence
+from typing import Sequence
 
 import ipywidgets as widgets
 
-if TYPE_CHECKING:
-    from .settings import Parameter
+from .._validate import instance, number, positive, sequence_of
+from .settings import Parameter
 
 __all__ = ["control", "controls", "label_width", "stop_label"]
 
@@ -42,6 +42,7 @@ def stop_label(value: float) -> str:
     >>> stop_label(0.0), stop_label(2e-4), stop_label(50.0)
     ('0', '2e-4', '5e1')
     """
+    number("value", value)
     if value == 0:
         return "0"
     return f"{value:.0e}".replace("e+0", "e").replace("e-0", "e-")
@@ -66,6 +67,7 @@ def label_width(parameters: Sequence[Parameter]) -> float:
     >>> label_width(POLE_PLACEMENT_LAB.parameters)
     15.0
     """
+    sequence_of("parameters", parameters, Parameter, "Parameter")
     short = [len(p.description) for p in parameters if len(p.description) <= _LONG_LABEL]
     return float(max(10, math.ceil(_CHAR_WIDTH * max(short, default=0) + 1)))
 
@@ -92,6 +94,8 @@ def control(parameter: Parameter, label: float = 10.0) -> widgets.ValueWidget:
     ValueError
         If a continuous parameter has no range or step.
     """
+    instance("parameter", parameter, Parameter, "a Parameter")
+    positive("label", label, "em")
     p = parameter
     long = len(p.description) > _LONG_LABEL
     common = {"description": p.description, "style": {"description_width": "initial" if long else f"{label:g}em"}}
@@ -124,5 +128,6 @@ def controls(parameters: Sequence[Parameter]) -> dict[str, widgets.ValueWidget]:
     -------
     dict of str to ipywidgets.ValueWidget
     """
+    sequence_of("parameters", parameters, Parameter, "Parameter")
     width = label_width(parameters)
     return {p.name: control(p, width) for p in parameters}

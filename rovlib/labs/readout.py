@@ -14,19 +14,17 @@ import html
 import math
 from typing import TYPE_CHECKING, Sequence
 
-from ..laws import PID, StateFeedback
-from ..specification import Clause
+from .._validate import finite_array, instance, mapping, number, sequence_of, text
+from ..laws import PID, Controller, StateFeedback
+from ..metrics import StepMetrics
+from ..specification import Clause, Specification, Violation
+from ..vehicles import Vehicle
 from ..tables import format_poles
 from ..twodof import DRAG_FACTORS, MASS_FACTORS
+from .settings import EstimatedRun, LabDesign, SlidingSummary
 
 if TYPE_CHECKING:
     import numpy as np
-
-    from ..laws import Controller
-    from ..metrics import StepMetrics
-    from ..specification import Specification, Violation
-    from ..vehicles import Vehicle
-    from .settings import LabDesign
 
 __all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
            "design_summary", "plants_html", "two_dof_summary", "move_summary", "SUMMARIES", "robustness_summary",
@@ -37,6 +35,11 @@ PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 
 CLAUSES = (Clause.OVERSHOOT, Clause.STEADY_STATE_ERROR, Clause.SPEED, Clause.SETTLING, Clause.SATURATION)
 """The specification's clauses in the readout's row order."""
+
+
+def _optional(name: str, value, cls):
+    """`value` if it is None or a `cls`, or raise naming `name`."""
+    return value if value is None else instance(name, value, cls, f"a {cls.__name__} or None")
 
 
 def specification_limits(specification: Specification, vehicle: Vehicle) -> dict[Clause, str]:
@@ -54,6 +57,8 @@ def specification_limits(specification: Specification, vehicle: Vehicle) -> dict
     dict of Clause to str
         HTML by clause of `CLAUSES`; `Clause.SATURATION` only when the specification forbids it.
     """
+    instance("specification", specification, Specification, "a Specification")
+    instance("vehicle", vehicle, Vehicle, "a Vehicle")
     s = specification
     limits = {Clause.OVERSHOOT: f"&le; {s.overshoot_max_pct:g} %",
               Clause.STEADY_STATE_ERROR: f"|e<sub>ss</sub>| &le; {100 * s.error_max:g} cm",
@@ -85,11 +90,11 @@ def readout_html(*, metrics: StepMetrics | None, violations: Sequence[Violation]
         The specification's limit per clause of `CLAUSES`, as HTML (`specification_limits`); a clause missing
         from it is shown without a limit and without a mark.
     vehicle : Vehicle or None
-        The simulated vehicle.
+        The simulated vehicle (None only without `metrics`).
     step : float or None
-        Step size [m].
+        Step size [m] (None only without `metrics`).
     t_final : float or None
-        Length of the run [s].
+        Length of the run [s] (None only without `metrics`).
     message : str, optional
         A warning, plain text (it is escaped); default none.
     summary : str, optional
@@ -100,6 +105,17 @@ def readout_html(*, metrics: StepMetrics | None, violations: Sequence[Violation]
     str
         HTML.
     """
+    _optional("metrics", metrics, StepMetrics)
+    sequence_of("violations", violations, Violation, "Violation", min_length=0)
+    mapping("limits", limits, "texts by Clause", min_length=0)
+    _optional("vehicle", vehicle, Vehicle)
+    for name, value in (("vehicle", vehicle), ("step", step), ("t_final", t_final)):
+        if value is None and metrics is not None:
+            raise TypeError(f"{name} must be given with the metrics of a run; got None")
+        if value is not None and name != "vehicle":
+            number(name, value)
+    text("message", message)
+    text("summary", summary)
     parts = []
     if message:
         parts.append(f'<p style="color:{ERROR_COLOR}"><b>&#9888; {html.escape(message)}</b></p>')
@@ -166,6 +182,10 @@ def design_summary(controller: Controller, poles: np.ndarray, initial_thrust: fl
     str
         HTML.
     """
+    instance("controller", controller, Controller, "a Controller")
+    finite_array("poles", poles, dtype=complex)
+    number("initial_thrust", initial_thrust, "N")
+    _optional("classic", classic, PID)
     parts = [f"{_gains(controller)}.", f"Linear closed-loop poles {format_poles(poles)} 1/s.",
              f"Initial thrust demand {initial_thrust:.1f} N."]
     if classic is not None:
@@ -209,6 +229,13 @@ def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics],
     str
         HTML.
     """
+    _optional("design", design, LabDesign)
+    sequence_of("metrics", metrics, StepMetrics, "StepMetrics", min_length=0)
+    for i, broken in enumerate(sequence_of("violations", violations, (list, tuple), "sequences of Violation", min_length=0)):
+        sequence_of(f"violations[{i}]", broken, Violation, "Violation", min_length=0)
+    mapping("limits", limits, "texts by Clause", min_length=0)
+    text("message", message)
+    text("summary", summary)
     parts = []
     if message:
         parts.append(f'<p style="color:{ERROR_COLOR}"><b>&#9888; {html.escape(message)}</b></p>')
@@ -264,6 +291,7 @@ def two_dof_summary(design: LabDesign) -> str:
     str
         HTML.
     """
+    instance("design", design, LabDesign, "a LabDesign (from a lab's design)")
     move, controller = design.move, design.controller
     shaped = "the nine mismatched plants" if design.robust else "the nominal plant"
     return (f"Reference: the {move.kind} move for {shaped}, T = {move.duration:.2f} s, thrust &le; "
@@ -287,6 +315,7 @@ def move_summary(design: LabDesign) -> str:
     str
         HTML.
     """
+    instance("design", design, LabDesign, "a LabDesign (from a lab's design)")
     move, controller, vehicle = design.move, design.controller, design.plants[0]
     switches = ", ".join(f"{t:.2f}" for t in move.switch_times)
     arcs = (f"full thrust for {move.accelerate_time:.2f} s, a cruise of {move.cruise_time:.2f} s at "
@@ -317,6 +346,7 @@ def robustness_summary(design: LabDesign) -> str:
     str
         HTML.
     """
+    instance("design", design, LabDesign, "a LabDesign (from a lab's design)")
     model, plant = design.plants
     controller, force = design.controller, design.disturbances[1]
     km, kc = plant.mass_factor, plant.drag_factor
@@ -355,6 +385,8 @@ def sliding_mode_summary(design: LabDesign, sliding) -> str:
     str
         HTML.
     """
+    instance("design", design, LabDesign, "a LabDesign (from a lab's design)")
+    instance("sliding", sliding, SlidingSummary, "a SlidingSummary (from sliding_summary)")
     c = design.controller
     gain = c.disturbance_max + c.eta * c.mass_max
     parts = [f"SMC: &lambda; = {c.lam:.3g} 1/s, cruise v<sub>c</sub> = {c.cruise_speed:.3f} m/s, &phi; = "
@@ -384,6 +416,8 @@ def real_vehicle_summary(design: LabDesign, estimated) -> str:
     str
         HTML.
     """
+    instance("design", design, LabDesign, "a LabDesign (from a lab's design)")
+    instance("estimated", estimated, EstimatedRun, "an EstimatedRun (from estimated_run)")
     run = design.runs[0]
     sensor, actuator = run.sensor, run.actuator
     speed = {"KalmanSpeed": "a Kalman estimate", "DifferenceSpeed": "a finite difference"}.get(

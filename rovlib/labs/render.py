@@ -27,6 +27,7 @@ from matplotlib.transforms import Bbox
 from PIL import Image
 
 from .. import plotting
+from .._validate import instance, number, positive, sequence_of, text
 from ..simulation import Response
 
 if TYPE_CHECKING:
@@ -90,6 +91,8 @@ def axis_limits(responses: Sequence[Response], t_final: float) -> tuple:
         ``((0, t_final), (z_bottom, z_top), (-w, w), (-u, u))`` [s, m, m/s, N]; ``z_bottom > z_top`` because
         depth points down.
     """
+    sequence_of("responses", responses, Response, "Response")
+    positive("t_final", t_final, "s")
     vehicle = responses[0].vehicle
     step = max(float(np.max(np.abs(r.r))) for r in responses) or 1.0
     deepest = max(step, max(float(np.max(r.z)) for r in responses))
@@ -115,13 +118,19 @@ def encode_png(rgba: np.ndarray) -> bytes:
     bytes
         The PNG file.
     """
+    instance("rgba", rgba, np.ndarray, "an array of shape (height, width, 4) of uint8")
+    if rgba.ndim != 3 or rgba.shape[2] != 4 or rgba.dtype != np.uint8 or 0 in rgba.shape:
+        raise ValueError(f"rgba must be an array of shape (height, width, 4) of uint8; got shape {rgba.shape}, "
+                         f"{rgba.dtype}")
     buffer = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(rgba[:, :, :3])).save(buffer, format="PNG", compress_level=1)
     return buffer.getvalue()
 
 
 def _runs(responses: Response | Sequence[Response]) -> tuple[Response, ...]:
-    return (responses,) if isinstance(responses, Response) else tuple(responses)
+    if isinstance(responses, Response):
+        return (responses,)
+    return sequence_of("response", responses, Response, "Response")
 
 
 class LabFigure:
@@ -155,6 +164,11 @@ class LabFigure:
 
     def __init__(self, response: Response | Sequence[Response], title: str, labels: Sequence[str] | None = None,
                  *, top: float = 0.875, title_size: float = 11.0) -> None:
+        text("title", title)
+        if labels is not None:
+            sequence_of("labels", labels, str, "str")
+        number("top", top, low=0.0, high=1.0, low_open=True)
+        positive("title_size", title_size, "pt")
         runs = _runs(response)
         several = len(runs) > 1 and labels is not None
         self.response_figure = figure = plotting.plot_response(runs[0], label=labels[0] if several else None)
@@ -243,6 +257,9 @@ class Renderer:
 
     def __init__(self, response: Response | Sequence[Response], title: str,
                  labels: Sequence[str] | None = None) -> None:
+        text("title", title)
+        if labels is not None:
+            sequence_of("labels", labels, str, "str")
         self.figure = LabFigure(response, title, labels)
         fig = self.figure.fig
         self.canvas = FigureCanvasAgg(fig)

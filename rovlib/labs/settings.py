@@ -30,10 +30,12 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 
 from .. import twodof
-from .._validate import boolean, distance, flc_gain, instance, integer, nonnegative, number, one_of, positive
+from .._validate import boolean, distance, flc_gain, instance, integer, nonnegative, number, one_of, positive, \
+    sequence_of
 from ..designs import closed_loop_transfer, lqr, pole_placement, ziegler_nichols
 from ..laws import PID, Controller
 from ..optimal import minimum_time
+from ..simulation import Response
 from ..tuning import book_designs
 from ..vehicles import VEHICLES, get_vehicle, mismatched_plant
 
@@ -42,7 +44,7 @@ if TYPE_CHECKING:
     from ..references import Reference
     from ..vehicles import Vehicle
 
-__all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER",
+__all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "READOUTS", "LAM", "DT", "TWO_DOF_DT", "RUN_LADDER",
            "TIME_CONSTANTS", "TRAVEL_FACTOR", "MISMATCHES", "closed_loop_poles", "run_length", "step_design",
            "pair_poles", "weight_stops", "ziegler_nichols_pid", "FLC_LAB", "PID_LAB", "POLE_PLACEMENT_LAB", "LQR_LAB",
            "TWO_DOF_LAB", "LABS", "MAX_FRACTION", "MINIMUM_TIME_LAB", "ROBUSTNESS_DESIGNS", "ROBUSTNESS_RUN",
@@ -107,6 +109,21 @@ class Parameter:
     step: float | None = None
     log: bool = False
     options: tuple = ()
+
+    def __post_init__(self) -> None:
+        for name in ("name", "label", "unit"):
+            instance(name, getattr(self, name), str, "a string")
+        if not isinstance(self.default, (str, bool)):
+            number("default", self.default, self.unit)
+        for name in ("low", "high", "step"):
+            if getattr(self, name) is not None:
+                number(name, getattr(self, name), self.unit)
+        if self.low is not None and self.high is not None and not self.low < self.high:
+            raise ValueError(f"low must be below high; got low = {self.low!r}, high = {self.high!r}")
+        if self.step is not None and not self.step > 0:
+            raise ValueError(f"step must be > 0 or None; got {self.step!r}")
+        boolean("log", self.log)
+        instance("options", self.options, tuple, "a tuple of the values a discrete parameter takes")
 
     @property
     def description(self) -> str:
@@ -201,6 +218,10 @@ class LabRun:
     actuator: object = None
 
 
+READOUTS = ("step", "plants", "sliding_mode", "real_vehicle")
+"""The kinds of readout a lab shows (`LabSettings.readout`)."""
+
+
 @dataclass(frozen=True)
 class LabSettings:
     """A lab as data: its parameters and its design.
@@ -225,7 +246,8 @@ class LabSettings:
     readout : str
         ``"step"``: one run's metrics against the specification (`rovlib.labs.readout.readout_html`);
         ``"plants"``: the runs on the design's plants side by side, with t_s / T_min
-        (`rovlib.labs.readout.plants_html`).
+        (`rovlib.labs.readout.plants_html`); ``"sliding_mode"`` and ``"real_vehicle"``: those labs' own lines
+        (one of `READOUTS`).
     legend : tuple of str
         The figure's legend names of the runs when a lab runs several plants (fixed, so the legend holds still
         while the plants change); empty for one run.
@@ -239,6 +261,18 @@ class LabSettings:
     classic: Callable[..., PID] | None = None
     readout: str = "step"
     legend: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        instance("name", self.name, str, "a string")
+        instance("title", self.title, str, "a string")
+        sequence_of("parameters", self.parameters, Parameter, "Parameter")
+        for name in ("design", "initial", "classic"):
+            value = getattr(self, name)
+            if not callable(value) and (name == "design" or value is not None):
+                raise TypeError(f"{name} must be a callable{'' if name == 'design' else ' or None'}; got {value!r}")
+        one_of("readout", self.readout, READOUTS)
+        instance("legend", self.legend, tuple, "a tuple of names")
+        sequence_of("legend", self.legend, str, "str", min_length=0)
 
     def parameters_for(self, vehicle: Vehicle | str = "SIRI") -> tuple[Parameter, ...]:
         """The parameters with the defaults of a lab that starts on `vehicle`.
@@ -798,8 +832,14 @@ def smc_controller(vehicle: Vehicle | str, lam: float, gain: float, boundary_lay
     if gain <= floor:
         raise ValueError(f"gain must exceed eta m_max = {floor:.3g} N (the reaching rate times the heaviest "
                          f"mass); got {gain:g}")
-    design = smc.sliding_mode(vehicle, mass_range=mass_range, drag_range=drag_range, disturbance_max=gain - floor,
-                              boundary_layer=boundary_layer, eta=eta, integral_ratio=ratio)
+    try:
+        design = smc.sliding_mode(vehicle, mass_range=mass_range, drag_range=drag_range,
+                                  disturbance_max=gain - floor, boundary_layer=boundary_layer, eta=eta,
+                                  integral_ratio=ratio)
+    except ValueError as err:       # the gain above eta m_max is the design's disturbance bound
+        if "disturbance_max" not in str(err):
+            raise
+        raise ValueError(f"gain = {gain:g} N is too large for {vehicle.name}: {err}") from None
     return replace(design, lam=lam, k_integral=ratio * lam**2)
 
 
@@ -817,6 +857,9 @@ def sliding_variable(controller, response) -> np.ndarray:
     -------
     ndarray
     """
+    from ..smc import SlidingMode
+    instance("controller", controller, SlidingMode, "a SlidingMode")
+    instance("response", response, Response, "a Response")
     return np.array([controller.command(z, w, i, r)[1] for z, w, i, r in
                      zip(response.z_measured.tolist(), response.w.tolist(), response.integral.tolist(),
                          response.r.tolist())])
@@ -862,6 +905,9 @@ def sliding_summary(controller, responses) -> SlidingSummary:
     -------
     SlidingSummary
     """
+    from ..smc import SlidingMode
+    instance("controller", controller, SlidingMode, "a SlidingMode")
+    sequence_of("responses", responses, Response, "Response")
     from ..cycles import late_spread
 
     first = responses[0]
@@ -890,6 +936,7 @@ def simulate_runs(design: LabDesign) -> tuple:
     ValueError
         If a run fails (`rovlib.simulate`'s message).
     """
+    instance("design", design, LabDesign, "a LabDesign (from a lab's design)")
     from ..simulation import simulate
 
     return tuple(simulate(run.plant, run.controller, run.reference, design.t_final, sample_time=run.sample_time,
@@ -1038,7 +1085,10 @@ def estimated_run(sensor, response) -> EstimatedRun:
     EstimatedRun
     """
     from ..cycles import limit_cycle
-    from ..simulation import Response
+    from ..parts import Sensor
+
+    instance("sensor", sensor, Sensor, "a Sensor")
+    instance("response", response, Response, "a Response")
 
     n, umax = len(response.t), response.vehicle.thrust_max
     noise = sensor.depth_noise(n)

@@ -25,7 +25,8 @@ from ..tables import format_poles
 from . import readout
 from .controls import controls as make_controls
 from .render import Renderer, nice_up
-from .settings import closed_loop_poles, estimated_run, simulate_runs, sliding_summary
+from .._validate import instance
+from .settings import LabSettings, closed_loop_poles, estimated_run, simulate_runs, sliding_summary
 
 from ..laws import Controller
 
@@ -34,7 +35,7 @@ if TYPE_CHECKING:
     from ..simulation import Response
     from ..specification import Specification
     from ..vehicles import Vehicle
-    from .settings import LabDesign, LabSettings
+    from .settings import LabDesign
 
 __all__ = ["Lab"]
 
@@ -89,7 +90,7 @@ class Lab(widgets.VBox):
     """
 
     def __init__(self, settings: LabSettings, vehicle: Vehicle | str = "SIRI") -> None:
-        self.settings = settings
+        self.settings = instance("settings", settings, LabSettings, "a LabSettings (rovlib.labs.settings.LABS)")
         self.controls = make_controls(settings.parameters_for(vehicle))
         self.specification: Specification = PAPER_SPECIFICATION
         self.image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%", height="auto"))
