@@ -1,6 +1,7 @@
 """Bad input gets a clear error naming the parameter and its range, raised before any work; edge cases get the right
 answer, checked against an independent one."""
 
+import dataclasses
 import math
 
 import control
@@ -18,6 +19,11 @@ import rovlib.prose
 import rovlib.smc
 import rovlib.tuning
 import rovlib.twodof
+import rovlib.estimation
+import rovlib.labs.readout
+import rovlib.labs.render
+import rovlib.plotting
+import rovlib.tables
 
 LAM = 0.1
 
@@ -552,3 +558,93 @@ def test_a_fast_two_dof_design_chooses_its_own_output_grid():
     check = rl.step_metrics(rl.simulate(rl.SIRI, design.controller, design.reference, design.t_final, dt=0.01))
     assert design.metrics[0].settling_time == pytest.approx(check.settling_time, abs=0.05)
     assert design.metrics[0].peak_speed == pytest.approx(check.peak_speed, rel=1e-3)
+
+
+# --- the cases of a new user's tries: refused at once, naming the parameter --------------------------------------
+
+def _refused_at_once(call, error, match, bound=1.0):
+    import time
+
+    start = time.perf_counter()
+    with pytest.raises(error, match=match):
+        call()
+    assert time.perf_counter() - start < bound, "refused only after work"
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda: rl.margin_scan("SIRI", thrust_margins=np.linspace(0, 0.5, 3000), speed_margins=np.linspace(0, 0.5, 3000)),
+     ValueError, r"thrust_margins, speed_margins: a grid of 3000 x 3000 .* limit of 400 runs"),
+    (lambda: rl.margin_scan("SIRI", thrust_margins=np.linspace(0, 0.5, 10), speed_margins=[0.1, 0.2], robust=True),
+     ValueError, r"checked on 9 plant\(s\) each, needs more than the limit of 400 runs"),
+    (lambda: rl.atlas.robustness_atlases({"FLC": flc()}, np.linspace(0.5, 2, 2000), np.linspace(0.5, 2, 2000)),
+     ValueError, r"mass_ratios, drag_ratios: a grid of 2000 x 2000 ratios is more than the limit of 10,000"),
+    (lambda: rl.staircase([(float(i), 1.0) for i in range(10**6)]), ValueError, r"points must be .* at most 10,000"),
+    (lambda: rl.Staircase(tuple(range(20000)), (1.0,) * 20000), ValueError, "times must hold between 1 and 10,000"),
+    (lambda: rl.ziegler_nichols(rl.SIRI, LAM, points=1e6), TypeError, r"points must be an integer; got 1000000.0"),
+    (lambda: rl.ziegler_nichols(rl.SIRI, LAM, points=10**6), ValueError, r"points must be an integer in \[100, 100000\]"),
+    (lambda: rl.simulate_batch([rl.SIRI], [flc()], 8.0, 1e6, dt=1e-3), ValueError,
+     "t_final / dt: this run needs 1e\\+09 time samples, more than the limit of 20,000"),
+    (lambda: rl.simulate_batch([rl.SIRI] * 10000, [flc()] * 10000, 8.0, 1900.0), ValueError,
+     r"plants, controllers, t_final / dt: 10000 runs of 19,000 RK4 steps are more than the limit of 100,000,000"),
+    (lambda: rl.fastest_design("SIRI", 5000.0), ValueError, "distance must be at most MAX_SEARCH_DISTANCE = 200 m"),
+])
+def test_unbounded_work_is_refused_at_once(call, error, match):
+    _refused_at_once(call, error, match)
+
+
+def test_silent_wrong_answers_are_refused():
+    response = rl.simulate(rl.SIRI, flc(), 8.0, 300.0)
+    metrics = rl.step_metrics(response)
+    with pytest.raises(ValueError, match="times must be a finite number >= 0"):
+        rl.Staircase((math.nan,), (1.0,))
+    with pytest.raises(ValueError, match=r"depths must be a finite number in \[-100000, 100000\]"):
+        rl.Staircase((0.0,), (math.inf,))
+    with pytest.raises(ValueError, match="settling_time must be a finite number >= 0"):
+        dataclasses.replace(metrics, settling_time=-5.0)
+    with pytest.raises(ValueError, match=r"target: the step size .* must be of size \[1e-09, 100000\]"):
+        rl.step_metrics(response, target=1e-300)
+    with pytest.raises(ValueError, match=r"hold must be a finite number in \[0, 300\) \[s\]"):
+        rl.step_metrics(response, hold=1e300)
+    with pytest.raises(ValueError, match=r"fraction must be a finite number in \(0, 2\]"):
+        rl.metrics.reach_time(response, fraction=1e300)
+    for law in (flc(), flc().law, rl.OpenLoop(1.0), rl.smc.sliding_mode(rl.SIRI)):
+        with pytest.raises(ValueError, match="z must contain only finite numbers"):
+            law.thrust_command(math.nan, 0.0, 0.0, 1.0)
+        with pytest.raises(ValueError, match="r_ddot must contain only finite numbers"):
+            law.thrust_command(np.zeros(3), 0.0, 0.0, 1.0, 0.0, [0.0, math.inf, 0.0])
+    # The checked and the simulators' unchecked command are one law: equal on finite arguments.
+    law = rl.Controller(rl.SIRI, LAM, rl.PID(2.0, 0.1, 30.0)).law
+    args = (1.5, -0.2, 3.0, 2.0, 0.1, 0.01)
+    expected = (law.c_hat * -0.2 * 0.2 + law.m_hat * 0.01 + law.k_error * 0.5 + law.k_speed * 0.3
+                + law.k_integral * 3.0)
+    assert law.thrust_command(*args) == pytest.approx(expected, rel=1e-14)
+    assert law._thrust_command(*args) == law.thrust_command(*args)
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda: rl.simulate(rl.SIRI, flc(), 1e300, 300.0), ValueError, r"reference must be a finite number in"),
+    (lambda: rl.step(1e300), ValueError, r"depth must be a finite number in \[-100000, 100000\] \[m\]"),
+    (lambda: rl.smc.simulate_smc(None, rl.smc.sliding_mode(rl.SIRI), 2.0, 60.0), TypeError, "vehicle must be"),
+    (lambda: rl.labs.settings.book_design("SIRI", "nonsense"), ValueError, "name must be one of"),
+    (lambda: rl.digital.sampled_loop_with_lag(flc(), 0, sample_time=0.1, lag=0.1), TypeError, "plant must be"),
+    (lambda: rl.digital.largest_sample_time_with_lag(flc(), lag=3000.0), ValueError, "controller, lag: the loop"),
+    (lambda: rl.optimal.settling_bound("SIRI", 8.0, overshoot=3e16), ValueError, r"overshoot must be .* \[0, 1\]"),
+    (lambda: rl.estimation.speed_filter(rl.SIRI, 0.1, 0.01, 28652.0), ValueError, "acceleration_std must be"),
+    (lambda: rl.tables.fmt(1.0, "v"), ValueError, "spec must be a format specification"),
+    (lambda: rl.tables.metrics_table(None), TypeError, "metrics must be a mapping"),
+    (lambda: rl.plotting.plot_response(None), TypeError, "response must be a Response"),
+    (lambda: rl.plotting.plot_metric_sweep([0.1], [], xlabel="x"), ValueError, "metrics must be a non-empty"),
+    (lambda: rl.labs.readout.specification_limits(None, rl.SIRI), TypeError, "specification must be"),
+    (lambda: rl.labs.render.encode_png(np.zeros((2, 2))), ValueError, r"rgba must be an array of shape"),
+])
+def test_errors_from_deep_inside_are_raised_at_the_boundary(call, error, match):
+    _refused_at_once(call, error, match, bound=5.0)
+
+
+def test_a_diverging_candidate_is_infeasible_not_an_error():
+    # A derivative gain of 1e16 N s/m: the loop is far too stiff for the integrator, so that candidate fails alone.
+    tuning = rl.fastest_feasible(rl.SIRI, LAM, lambda kd: rl.PID(0.0, 0.0, kd), [0.0, 1e16], depth=2.0,
+                                 t_final=100.0)
+    good, bad = tuning.candidates
+    assert good.feasible and tuning.best is good
+    assert bad.metrics is None and "integration failed" in bad.error and not bad.feasible
