@@ -1,7 +1,7 @@
-"""Bibliography labels that read as the text cites: "[Anonymous, n.d.]", "[Åström and Hägglund, 2006]".
+"""Bibliography labels that read as the text cites: "[Åström and Hägglund, 2006]", "[Title, n.d.]".
 
 The chapters cite author-year (``bibtex_reference_style: author_year``), but the bibliography's default pybtex style,
-``alpha``, labels each entry with an abbreviation ("[AAstromHagglund06]", "[Anonymousd.]" for a year "n.d."), so a
+``alpha``, labels each entry with an abbreviation ("[AAstromHagglund06]"), so a
 reader cannot match a citation to its entry. This extension registers the pybtex style ``author_year_labels``:
 ``alpha`` (its entry format and its sort by author, year and title) with labels made by the same templates and
 person style that sphinxcontrib-bibtex's author-year citations use, joined by ", " as in a parenthetical citation.
