@@ -551,7 +551,7 @@ export function announcement(labName, result, vehicle, config) {
   return result.message ? `Unstable linear loop. ${verdict}` : verdict;
 }
 
-function publicMetrics(result) {
+export function publicMetrics(result) {
   const m = result.metrics;
   const metrics = {
     overshoot_pct: m ? m.overshoot_pct : null, settling_time: m ? m.settling_time : null,
