@@ -39,68 +39,85 @@ export function bucket(x, q) {
 }
 
 const shift = (b, by) => (BigInt(b) + BigInt(by)).toString();
-const MINUS = /[\u2212\u2013]/g;
-const NUMBER = /^([+-]?)(\d+(?:[.,]\d*)?|[.,]\d+)(?:[eE]([+-]?\d+))?(.*)$/;
-const squash = unit => unit.replace(/\s+/g, "");
+const NUMBER = /^\s*([+\-\u2212]?(?:\d+(?:[.,]\d*)?|[.,]\d+)(?:[eE][+\-\u2212]?\d+)?)\s*(.*?)\s*$/s;
+const MAX_TEXT = 500;
 
-/** A reader's number: "21.3", "2.13e1", "-0.5", "+4", "21,3" (decimal comma), a true minus sign, optionally followed
- *  by a unit ("21.3 s"). Returns {value, unit} (unit "" when none was typed) or null when the text starts with no
- *  number. */
-export function parseNumber(text) {
-  const m = String(text).trim().replace(MINUS, "-").match(NUMBER);
-  if (!m) return null;
-  const value = Number(`${m[1]}${m[2].replace(",", ".")}${m[3] === undefined ? "" : "e" + m[3]}`);
-  if (!Number.isFinite(value)) return null;
-  return {value, unit: m[4].trim()};
+/** The feedback texts (rovlib.exercises.MESSAGES; a spec carries its own, which win). */
+export const MESSAGES = {
+  right: "right", wrong: "not right",
+  unread: "could not read a number: type it as 21.3, 2.13e1 or 21.3 {unit}",
+  unknown_unit: "unknown unit {given}: give the number in {unit}",
+  other_unit: "right in {form}: the exercise asks for {unit}",
+  fraction: "right as a fraction: the exercise asks for %",
+  no_choice: "choose an option",
+  expression: "could not read the expression: {error}",
+  symbol: "unknown name {name}: use {names}",
+  not_finite: "the expression is not finite at some values of its symbols",
+  design: "does not meet the goal: {clauses}",
+  infeasible: "the lab cannot run this setting: {error}",
+  missing: "no answer given for {name}",
+};
+
+/** A message of `messages` with its {fields} filled in. */
+export function say(messages, name, fields = {}) {
+  return (messages[name] ?? MESSAGES[name]).replace(/\{(\w+)\}/g, (whole, key) => (key in fields ? fields[key] : whole));
 }
 
-function unitName(unit) {
-  return unit ? ` ${unit}` : "";
+/** x as Python's format(x, f".{digits}g"): "40", "0.143", "1.23e+03", "nan". */
+export function formatG(x, digits = 6) {
+  if (Number.isNaN(x)) return "nan";
+  if (!Number.isFinite(x)) return x > 0 ? "inf" : "-inf";
+  if (x === 0) return Object.is(x, -0) ? "-0" : "0";
+  const [mantissa, exp] = x.toExponential(digits - 1).split("e");
+  const e = Number(exp);
+  const strip = t => (t.includes(".") ? t.replace(/\.?0+$/, "") : t);
+  if (e >= -4 && e < digits) return strip(x.toFixed(Math.max(0, digits - 1 - e)));
+  return `${strip(mantissa)}e${e < 0 ? "-" : "+"}${String(Math.abs(e)).padStart(2, "0")}`;
+}
+
+/** A reader's number, as rovlib.exercises.read_number: "21.3", "2.13e1", "-0.5", "+4", "21,3" (a decimal comma),
+ *  a true minus sign, optionally followed by a unit ("21.3 s"; its spaces dropped). Returns {value, unit} (unit ""
+ *  when none was typed) or null when no number can be read. */
+export function parseNumber(text) {
+  if (typeof text === "number") return Number.isFinite(text) ? {value: text, unit: ""} : null;
+  if (typeof text !== "string" || text.length > MAX_TEXT) return null;
+  const m = text.match(NUMBER);
+  if (!m) return null;
+  const value = Number(m[1].replace(/\u2212/g, "-").replace(",", "."));
+  if (!Number.isFinite(value)) return null;
+  return {value, unit: m[2].replace(/ /g, "")};
 }
 
 async function matches(label, name, b, hashes, iterations, suffix = "") {
   return b !== null && hashes.includes(await answerHash(label, name, b, iterations, suffix));
 }
 
-async function mistakeFor(label, part, iterations, test) {
-  for (const mistake of part.mistakes || []) if (await test(mistake)) return mistake.feedback;
-  return null;
-}
-
 /** The verdict on a number part {name, unit, q, hashes, units, mistakes}: {correct, feedback}. */
-export async function checkNumber(label, part, text, iterations) {
+export async function checkNumber(label, part, text, iterations, messages = MESSAGES) {
   const read = parseNumber(text);
-  const asked = part.unit || "";
-  if (read === null) {
-    const example = `21.3${unitName(asked)}`;
-    return {correct: false, feedback: String(text).trim() === "" ? `Type a number${asked ? ` in ${asked}` : ""}.`
-      : `Not right: no number read in \u201c${String(text).trim()}\u201d; type a number such as ${example} ` +
-        "(a decimal comma works too)."};
-  }
+  const unit = part.unit || "";
+  if (read === null) return {correct: false, feedback: say(messages, "unread", {unit}).trim()};
   let x = read.value;
-  if (read.unit && squash(read.unit) !== squash(asked)) {
-    const other = (part.units || []).find(u => squash(u.unit) === squash(read.unit));
-    if (!other) {
-      const known = [asked, ...(part.units || []).map(u => u.unit)].filter(Boolean);
-      return {correct: false, feedback: `Unknown unit \u201c${read.unit}\u201d: ` +
-        (known.length ? `give the value in ${known.join(" or ")}.` : "this answer has no unit; type the number alone.")};
-    }
-    x = read.value / other.per;
+  const forms = part.units || [];
+  if (read.unit && read.unit !== unit) {
+    const form = forms.find(u => u.unit === read.unit);
+    if (!form) return {correct: false, feedback: say(messages, "unknown_unit", {given: read.unit, unit: unit || "no unit"})};
+    x /= form.per;
   }
   const b = bucket(x, part.q);
-  if (b === null) return {correct: false, feedback: "Not right: that number is too large to check."};
-  if (await matches(label, part.name, b, part.hashes, iterations)) return {correct: true, feedback: "Right."};
-  const mistake = await mistakeFor(label, part, iterations,
-    m => matches(label, part.name, b, m.hashes, iterations));
-  if (mistake) return {correct: false, feedback: mistake};
+  if (await matches(label, part.name, b, part.hashes, iterations)) return {correct: true, feedback: say(messages, "right")};
+  for (const mistake of part.mistakes || []) {
+    if (await matches(label, part.name, b, mistake.hashes, iterations)) return {correct: false, feedback: mistake.feedback};
+  }
   if (!read.unit) {
-    for (const other of part.units || []) {
-      if (await matches(label, part.name, bucket(read.value / other.per, part.q), part.hashes, iterations)) {
-        return {correct: false, feedback: `Right in ${other.unit}: the exercise asks for ${asked}.`};
+    for (const form of forms) {
+      if (await matches(label, part.name, bucket(x / form.per, part.q), part.hashes, iterations)) {
+        const key = form.unit === "fraction" ? "fraction" : "other_unit";
+        return {correct: false, feedback: say(messages, key, {form: form.unit, unit})};
       }
     }
   }
-  return {correct: false, feedback: `Not right: ${read.value}${unitName(read.unit || asked)} is not the answer.`};
+  return {correct: false, feedback: say(messages, "wrong")};
 }
 
 // --- expressions ------------------------------------------------------------------------------------------------
@@ -141,39 +158,48 @@ function raisePowers(node) {
   return node;
 }
 
-/** Parse a reader's formula for an expression part {symbols, aliases}: a function of a point {symbol: value}.
- *  Throws an Error whose message is the reader's feedback (a parse error, an unknown name or function). */
-export function parseFormula(text, part) {
+const BANNED = /__|[\[\]{};:'"`\\@=<>!&|~]|\blambda\b/;
+const escape = text => text.replace(/[.*+?^${}()|[\]\\]/g, "\\$&");
+
+/** Parse a reader's formula for an expression part {symbols, aliases}, as rovlib.exercises.parse_expression: the
+ *  aliases replaced, a true minus, a middle dot or a times sign read as - and *, then jsep. Returns a function of a
+ *  point {symbol: value}; throws a FormulaError whose message is the reader's feedback. */
+export function parseFormula(text, part, messages = MESSAGES) {
   if (!jsepParser) {
     if (globalThis.jsep) useExpressionParser(globalThis.jsep);
     else throw new Error("the expression parser (jsep) did not load");
   }
+  const unread = error => new FormulaError(say(messages, "expression", {error}));
+  if (typeof text !== "string" || !text.trim() || text.length > MAX_TEXT) throw unread("type an expression");
   const symbols = part.symbols || [], aliases = part.aliases || {};
-  const useList = `use ${symbols.join(", ")}`;
-  const source = String(text).trim();
-  if (!source) throw new FormulaError(`Type a formula in ${symbols.join(", ")}.`);
+  let source = text;
+  for (const other of Object.keys(aliases).sort((x, y) => y.length - x.length)) {
+    const pattern = /^[A-Za-z_][A-Za-z0-9_]*$/.test(other) ? new RegExp(`\\b${escape(other)}\\b`, "g")
+      : new RegExp(escape(other), "g");
+    source = source.replace(pattern, ` ${aliases[other]} `);
+  }
+  source = source.replace(/\u2212/g, "-").replace(/\u00b7|\u00d7/g, "*");
+  if (BANNED.test(source)) throw unread("only numbers, names, + - * / ^ and ( ) are allowed");
   let tree;
   try {
-    tree = raisePowers(jsepParser(source.replace(MINUS, "-").replace(/\u00b7|\u00d7/g, "*")));
+    tree = raisePowers(jsepParser(source));
   } catch (err) {
-    throw new FormulaError(`Cannot read the formula: ${err.message.replace(/ at character \d+$/, "")}. ` +
-      "Write * for a product and ^ or ** for a power.");
+    throw unread(`${err.message.replace(/ at character \d+$/, "")}; write * for a product`);
   }
-  const names = name => {
-    const resolved = Object.hasOwn(aliases, name) ? aliases[name] : name;
-    if (symbols.includes(resolved)) return point => point[resolved];
-    if (Object.hasOwn(CONSTANTS, resolved)) return () => CONSTANTS[resolved];
-    throw new FormulaError(`Unknown symbol ${name}: ${useList}.`);
-  };
+  const unknown = new Set(), calls = [];
   const build = node => {
     switch (node.type) {
       case GROUP:
-        if (!node.expression) throw new FormulaError("Empty parentheses.");
+        if (!node.expression) throw unread("empty parentheses");
         return build(node.expression);
       case "Literal":
-        if (typeof node.value !== "number") throw new FormulaError(`Not a number: ${node.raw}.`);
+        if (typeof node.value !== "number") throw unread(`${node.raw} is not a number`);
         return () => node.value;
-      case "Identifier": return names(node.name);
+      case "Identifier":
+        if (symbols.includes(node.name)) return point => point[node.name];
+        if (Object.hasOwn(CONSTANTS, node.name)) return () => CONSTANTS[node.name];
+        unknown.add(node.name);
+        return () => NaN;
       case "UnaryExpression": {
         const f = build(node.argument);
         if (node.operator === "-") return p => -f(p);
@@ -193,20 +219,25 @@ export function parseFormula(text, part) {
       }
       case "CallExpression": {
         const name = node.callee.type === "Identifier" ? node.callee.name : null;
-        if (!name || !Object.hasOwn(FUNCTIONS, name)) {
-          throw new FormulaError(`Unknown function ${name ?? "call"}: use ${Object.keys(FUNCTIONS).join(", ")}.`);
+        if (!name || symbols.includes(name) || !Object.hasOwn(FUNCTIONS, name)) {
+          throw unread(`${name ?? "this"} is not a function; use ${Object.keys(FUNCTIONS).join(", ")}`);
         }
-        if (node.arguments.length !== 1) throw new FormulaError(`${name} takes one argument.`);
+        if (node.arguments.length !== 1) throw unread(`${name} takes one argument`);
         const f = FUNCTIONS[name], arg = build(node.arguments[0]);
+        calls.push(name);
         return p => f(arg(p));
       }
       case "Compound":
-        throw new FormulaError("Cannot read the formula: two terms side by side. Write * for a product.");
+        throw unread("two terms side by side; write * for a product");
     }
-    const what = node.operator ? `the operator ${node.operator}` : "this kind of term";
-    throw new FormulaError(`Cannot read the formula: ${what} is not allowed; use + - * / ^ and functions.`);
+    throw unread(node.operator ? `the operator ${node.operator} is not allowed` : "only numbers, names, + - * / ^ " +
+      "and ( ) are allowed");
   };
-  return build(tree);
+  const formula = build(tree);
+  if (unknown.size) {
+    throw new FormulaError(say(messages, "symbol", {name: [...unknown].sort()[0], names: symbols.join(", ")}));
+  }
+  return formula;
 }
 
 async function pointsMatch(label, part, values, hashes, iterations) {
@@ -214,48 +245,47 @@ async function pointsMatch(label, part, values, hashes, iterations) {
     const b = bucket(values[i], part.q[i]);
     if (b === null) return false;
     const suffix = `|${i}`;
-    const found = await Promise.all([-1, 0, 1].map(k => answerHash(label, part.name, shift(b, k), iterations, suffix)));
+    const found = await Promise.all([0, -1, 1].map(k => answerHash(label, part.name, shift(b, k), iterations, suffix)));
     if (!found.includes(hashes[i])) return false;
   }
   return true;
 }
 
 /** The verdict on an expression part {name, symbols, aliases, points, q, hashes, mistakes}. */
-export async function checkExpression(label, part, text, iterations) {
+export async function checkExpression(label, part, text, iterations, messages = MESSAGES) {
   let formula;
   try {
-    formula = parseFormula(text, part);
+    formula = parseFormula(text, part, messages);
   } catch (err) {
     if (!(err instanceof FormulaError)) throw err;
     return {correct: false, feedback: err.message};
   }
   const values = part.points.map(point => formula(point));
-  const bad = values.findIndex(v => !Number.isFinite(v));
-  if (bad >= 0) {
-    const at = Object.entries(part.points[bad]).map(([k, v]) => `${k} = ${v}`).join(", ");
-    return {correct: false, feedback: `Not right: the formula has no finite value at ${at}.`};
+  if (!values.every(Number.isFinite)) return {correct: false, feedback: say(messages, "not_finite")};
+  if (await pointsMatch(label, part, values, part.hashes, iterations)) {
+    return {correct: true, feedback: say(messages, "right")};
   }
-  if (await pointsMatch(label, part, values, part.hashes, iterations)) return {correct: true, feedback: "Right."};
-  const mistake = await mistakeFor(label, part, iterations,
-    m => pointsMatch(label, part, values, m.hashes, iterations));
-  return {correct: false, feedback: mistake ?? "Not right: the formula differs from the answer."};
+  for (const mistake of part.mistakes || []) {
+    if (await pointsMatch(label, part, values, mistake.hashes, iterations)) return {correct: false, feedback: mistake.feedback};
+  }
+  return {correct: false, feedback: say(messages, "wrong")};
 }
 
 // --- choices ----------------------------------------------------------------------------------------------------
 
 /** The verdict on a choice part {name, multiple, options, hash, feedback}: value an id or a list of ids. */
-export async function checkChoice(label, part, value, iterations) {
-  const chosen = (Array.isArray(value) ? value : value === null || value === undefined || value === "" ? [] : [value])
-    .map(String);
+export async function checkChoice(label, part, value, iterations, messages = MESSAGES) {
+  const chosen = typeof value === "string" ? [value] : Array.isArray(value) ? value.slice() : [];
   const ids = part.options.map(o => o.id);
-  const unknown = chosen.find(id => !ids.includes(id));
-  if (unknown !== undefined) return {correct: false, feedback: `No option ${unknown}: one of ${ids.join(", ")}.`};
-  if (!chosen.length) return {correct: false, feedback: part.multiple ? "Choose one or more options." : "Choose an option."};
-  if (!part.multiple && chosen.length > 1) return {correct: false, feedback: "Choose one option."};
-  const text = [...new Set(chosen)].sort().join(",");
-  if (await answerHash(label, part.name, text, iterations) === part.hash) return {correct: true, feedback: "Right."};
-  const said = ids.find(id => chosen.includes(id) && part.feedback && part.feedback[id]);
-  return {correct: false, feedback: said ? part.feedback[said] : "Not right."};
+  const said = part.feedback || {};
+  if (!chosen.length || chosen.some(c => !ids.includes(c)) || (!part.multiple && chosen.length !== 1)) {
+    return {correct: false, feedback: say(messages, "no_choice")};
+  }
+  if (await answerHash(label, part.name, [...chosen].sort().join(","), iterations) === part.hash) {
+    return {correct: true, feedback: chosen.length === 1 ? said[chosen[0]] ?? say(messages, "right") : say(messages, "right")};
+  }
+  const first = chosen.find(c => Object.hasOwn(said, c));
+  return {correct: false, feedback: first !== undefined ? said[first] : say(messages, "wrong")};
 }
 
 // --- designs ----------------------------------------------------------------------------------------------------
@@ -263,58 +293,68 @@ export async function checkChoice(label, part, value, iterations) {
 const OPS = {"<=": (a, b) => a <= b, "<": (a, b) => a < b, ">=": (a, b) => a >= b, ">": (a, b) => a > b,
   "==": (a, b) => a === b};
 
-/** The full setting a design part runs: the lab's defaults, then the part's fixed values, then the reader's values
- *  of the part's controls (numbers, a toggle's boolean or a choice's option, as the lab's parameters are). */
+/** The full setting a design part runs, as rovlib.exercises.design_metrics: the lab's defaults for the fixed
+ *  vehicle (the part's `defaults`, which the book adds from rovlib, else the configuration's), the part's fixed
+ *  values, then the reader's values of its controls. Throws a RangeError naming a value that is not a control. */
 export function designSetting(part, setting, config) {
   const lab = config.labs[part.lab];
   if (!lab) throw new RangeError(`design part ${part.name}: no lab ${part.lab}`);
+  const unknown = Object.keys(setting).filter(n => !part.controls.includes(n)).sort();
+  if (unknown.length) {
+    throw new RangeError(`setting names '${unknown[0]}', which is not one of the controls ` +
+      `[${part.controls.map(c => `'${c}'`).join(", ")}]`);
+  }
   const values = Object.fromEntries(lab.parameters.map(p => [p.name, p.default]));
-  Object.assign(values, part.fixed);
+  Object.assign(values, part.defaults || {}, part.fixed);
   for (const p of lab.parameters) {
-    if (!part.controls.includes(p.name) || !setting || !Object.hasOwn(setting, p.name)) continue;
+    if (!Object.hasOwn(setting, p.name)) continue;
     const v = setting[p.name];
     values[p.name] = p.kind === "toggle" ? Boolean(v) : p.kind === "choice" ? String(v) : Number(v);
   }
   return values;
 }
 
-function shown(value, limit) {
-  // three significant digits, more while the value would look equal to the goal's limit without being it
-  if (typeof value !== "number") return String(value);
-  if (!Number.isFinite(value)) return String(value);
-  let k = value === 0 ? 0 : Math.max(0, 2 - Math.floor(Math.log10(Math.abs(value))));
-  while (k < 12 && value !== limit && Number(value.toFixed(k)) === limit) k += 1;
-  return value.toFixed(k).replace(/^-/, "\u2212");
-}
-
-/** The runs' metrics of a design part's setting: [{metric: value, ...}] (one entry a run of the lab). */
+/** The runs' metrics of a design part at a setting: [{overshoot_pct, settling_time, ..., meets}] (one a run of the
+ *  lab), or throws a RangeError (a setting the lab cannot run). env: {config, runLab, metricsOf}. */
 export function designMetrics(part, setting, env) {
-  const values = designSetting(part, setting, env.config);
-  const result = env.runLab(env.config, part.lab, values);
+  const result = env.runLab(env.config, part.lab, designSetting(part, setting, env.config));
+  if (!result.response) throw new RangeError(result.message);
   const metrics = env.metricsOf(result);
   return metrics.plants ? metrics.plants : [metrics];
 }
 
-/** The verdict on a design part {name, lab, fixed, controls, goal}: the reader's setting run by the lab's engine. */
-export function checkDesign(label, part, setting, env) {
-  const runs = designMetrics(part, setting, env);
+function clauseText(clause, reached) {
+  const unit = clause.unit ? ` ${clause.unit}` : "";
+  if (clause.metric === "meets") return "fails the specification";
+  const name = clause.metric.replace("_pct", "").replace(/_/g, " ");
+  return `${name} ${clause.op} ${formatG(Number(clause.value))}${unit} (reached ${formatG(reached, 3)}${unit})`;
+}
+
+/** The verdict on a design part {name, lab, fixed, controls, goal}: the reader's setting run by the lab's engine,
+ *  as rovlib.exercises runs the lab. */
+export function checkDesign(label, part, setting, env, messages = MESSAGES) {
+  if (!plain(setting)) return {correct: false, feedback: say(messages, "missing", {name: part.name})};
+  let runs;
+  try {
+    runs = designMetrics(part, setting, env);
+  } catch (err) {
+    if (!(err instanceof RangeError)) throw err;
+    return {correct: false, feedback: say(messages, "infeasible", {error: err.message})};
+  }
   const failing = [];
   for (const clause of part.goal) {
-    const which = clause.run === "all" ? runs.map((_, k) => k) : [clause.run ?? 0];
-    for (const k of which) {
-      const reached = runs[k] ? runs[k][clause.metric] : undefined;
-      const ok = typeof reached === "boolean" || typeof reached === "number" ? OPS[clause.op](reached, clause.value)
-        : false;
-      if (!ok) {
-        const unit = clause.unit ? ` ${clause.unit}` : "";
-        const run = which.length > 1 || (clause.run ?? 0) !== 0 ? ` (run ${k + 1})` : "";
-        failing.push(`${clause.text || `${clause.metric} ${clause.op} ${clause.value}`}${run}: reached ` +
-          `${reached === null || reached === undefined ? "nothing (no run)" : shown(reached, clause.value) + unit}`);
+    const chosen = clause.run === "all" ? runs : [runs[clause.run ?? 0]];
+    for (const metrics of chosen) {
+      const value = metrics ? metrics[clause.metric] : null;
+      const reached = value === null || value === undefined ? NaN : Number(value);
+      if (!(Number.isFinite(reached) && OPS[clause.op](reached, Number(clause.value)))) {
+        failing.push(clauseText(clause, reached));
+        break;
       }
     }
   }
-  return failing.length ? {correct: false, feedback: `Not yet: ${failing.join("; ")}.`}
-    : {correct: true, feedback: "Right: the setting meets every goal."};
+  if (failing.length) return {correct: false, feedback: say(messages, "design", {clauses: failing.join("; ")})};
+  return {correct: true, feedback: say(messages, "right")};
 }
 
 // --- exercises --------------------------------------------------------------------------------------------------
@@ -324,44 +364,48 @@ export function exerciseOf(spec, label) {
   return spec.exercises.find(e => e.label === label);
 }
 
-const plain = x => x !== null && typeof x === "object" && !Array.isArray(x);
+function plain(x) {
+  return x !== null && typeof x === "object" && !Array.isArray(x);
+}
 
-/** The values by part name: for a one-part exercise the single value (or {name: value}), else an object by part
- *  name or a list in the parts' order. */
+/** The values by part name, as rovlib.exercises.check reads them: for a one-part exercise the single value (or
+ *  {name: value}), else an object by part name or a list in the parts' order. Throws a RangeError otherwise. */
 export function valuesByPart(exercise, values) {
-  const parts = exercise.parts;
-  if (parts.length === 1) {
-    const [{name, kind}] = parts;
-    const keyed = plain(values) && Object.keys(values).length === 1 && Object.hasOwn(values, name)
-      && (kind !== "design" || plain(values[name]));
-    return {[name]: keyed ? values[name] : values};
-  }
-  if (Array.isArray(values)) return Object.fromEntries(parts.map((p, i) => [p.name, values[i]]));
-  return plain(values) ? values : {};
+  const parts = exercise.parts, names = parts.map(p => p.name);
+  const keys = plain(values) ? Object.keys(values) : [];
+  const byName = keys.length === 1 && keys[0] === names[0] && (parts[0].kind !== "design" || plain(values[names[0]]));
+  let given;
+  if (parts.length === 1 && !byName) given = {[names[0]]: values};
+  else if (plain(values)) given = {...values};
+  else if (Array.isArray(values) && values.length === parts.length) given = Object.fromEntries(names.map((n, i) => [n, values[i]]));
+  else throw new RangeError(`values must be an object with the parts ${names.join(", ")} (or a list of ${parts.length} answers)`);
+  const unknown = Object.keys(given).filter(n => !names.includes(n)).sort();
+  if (unknown.length) throw new RangeError(`values names ${unknown[0]}, not a part of ${exercise.label}: ${names.join(", ")}`);
+  return given;
 }
 
 /** Check the exercise `label` of `spec` on the reader's values: {correct, parts: [{name, correct, feedback}],
- *  feedback}. env: {config, runLab, metricsOf} for design parts. */
+ *  feedback}, the verdict rovlib.exercises.check gives. env: {config, runLab, metricsOf} for design parts. */
 export async function checkExercise(spec, label, values, env = {}) {
   const exercise = exerciseOf(spec, label);
   if (!exercise) throw new RangeError(`no exercise ${label} in the spec of ${spec.chapter}`);
-  const byName = valuesByPart(exercise, values);
-  const n = spec.iterations;
+  const given = valuesByPart(exercise, values);
+  const n = spec.iterations, messages = {...MESSAGES, ...(spec.messages || {})};
   const parts = [];
   for (const part of exercise.parts) {
-    const value = byName[part.name];
+    const value = given[part.name];
     let verdict;
-    if (part.kind === "number") verdict = await checkNumber(label, part, value ?? "", n);
-    else if (part.kind === "expression") verdict = await checkExpression(label, part, value ?? "", n);
-    else if (part.kind === "choice") verdict = await checkChoice(label, part, value, n);
-    else if (part.kind === "design") verdict = checkDesign(label, part, value || {}, env);
+    if (value === undefined || value === null) verdict = {correct: false, feedback: say(messages, "missing", {name: part.name})};
+    else if (part.kind === "number") verdict = await checkNumber(label, part, value, n, messages);
+    else if (part.kind === "expression") verdict = await checkExpression(label, part, value, n, messages);
+    else if (part.kind === "choice") verdict = await checkChoice(label, part, value, n, messages);
+    else if (part.kind === "design") verdict = checkDesign(label, part, value, env, messages);
     else throw new RangeError(`part ${part.name}: unknown kind ${part.kind}`);
     parts.push({name: part.name, ...verdict});
   }
-  const right = parts.filter(p => p.correct).length;
-  const correct = right === parts.length;
+  const right = parts.filter(p => p.correct).length, correct = right === parts.length;
   const feedback = parts.length === 1 ? parts[0].feedback
-    : correct ? `All ${parts.length} parts right.` : `${right} of ${parts.length} parts right.`;
+    : correct ? say(messages, "right") : `${right} of ${parts.length} right`;
   return {correct, parts, feedback};
 }
 

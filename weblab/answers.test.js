@@ -4,7 +4,7 @@ import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import jsep from "jsep";
-import {answerHash, bucket, checkExercise, markSolved, parseNumber, progressKey, progressText, resetProgress,
+import {answerHash, bucket, checkExercise, formatG, markSolved, parseNumber, progressKey, progressText, resetProgress,
   solvedIn, useExpressionParser} from "./answers.js";
 import {runLab} from "./engine.js";
 import {publicMetrics} from "./page.js";
@@ -39,85 +39,40 @@ test("buckets: floor(x / q + 0.5) as a decimal integer, never -0, exact for larg
 test("numbers are read with a sign, exponent, decimal comma or true minus, and a unit after them", () => {
   const cases = [["21.3", 21.3, ""], ["2.13e1", 21.3, ""], ["-0.5", -0.5, ""], ["+4", 4, ""], ["21,3", 21.3, ""],
     ["\u22120.5 m/s", -0.5, "m/s"], ["21300 ms", 21300, "ms"], [" 21.3s ", 21.3, "s"], [".5", 0.5, ""],
-    ["1E-3 N", 0.001, "N"]];
-  for (const [text, value, unit] of cases) assert.deepEqual(parseNumber(text), {value, unit}, text);
-  for (const text of ["", "abc", "s 21", "--1", "e5"]) assert.equal(parseNumber(text), null, text);
+    ["1E-3 N", 0.001, "N"], ["2 m / s", 2, "m/s"], [4, 4, ""]];
+  for (const [text, value, unit] of cases) assert.deepEqual(parseNumber(text), {value, unit}, String(text));
+  for (const text of ["", "abc", "s 21", "--1", "e5", Infinity, "x".repeat(501)]) assert.equal(parseNumber(text), null);
 });
 
-test("a number part: right within its buckets, in another unit, with a decimal comma; not right outside", async () => {
-  for (const text of ["21.3", "21,3", "2.13e1", "21.3 s", "21.25", "21.44", "0.355 min", "21300 ms", "21.3s"]) {
-    const v = await check("ex-00-t95", text);
-    assert.equal(v.correct, true, `${text}: ${v.feedback}`);
-  }
-  for (const text of ["21.46", "21.1", "-21.3", "213"]) {
-    const v = await check("ex-00-t95", text);
-    assert.equal(v.correct, false, text);
-    assert.match(v.feedback, /^Not right/, text);
-  }
+test("formatG writes numbers as Python's format(x, '.Ng')", () => {
+  const cases = [[83.34, 3, "83.3"], [40, 6, "40"], [0.142857, 3, "0.143"], [1234.5, 3, "1.23e+03"], [1e-5, 6, "1e-05"],
+    [116.67, 3, "117"], [0, 6, "0"], [NaN, 3, "nan"], [-2.5e-7, 3, "-2.5e-07"], [123456789, 6, "1.23457e+08"]];
+  for (const [x, digits, text] of cases) assert.equal(formatG(x, digits), text, `${x}`);
 });
 
-test("a number part's feedback: a mistake, the right value in another unit, an unknown unit, no number", async () => {
-  assert.equal((await check("ex-00-t95", "2.17")).feedback, "the drag is missing: that is m/(c v), one time constant");
-  assert.equal((await check("ex-00-t95", "2,17 s")).feedback,
-    "the drag is missing: that is m/(c v), one time constant");
-  const ms = await check("ex-00-t95", "21300");
-  assert.equal(ms.correct, false);
-  assert.equal(ms.feedback, "Right in ms: the exercise asks for s.");
-  const hours = await check("ex-00-t95", "21.3 h");
-  assert.equal(hours.correct, false);
-  assert.match(hours.feedback, /Unknown unit \u201ch\u201d: give the value in s or min or ms/);
-  assert.match((await check("ex-00-t95", "twenty")).feedback, /no number read/);
-  assert.equal((await check("ex-00-t95", "")).feedback, "Type a number in s.");
-});
+// The parser's own error words (sympy's TokenError, jsep's message) differ; the verdict and the message's start agree.
+const parseError = /^could not read the expression: (?!only numbers|type an expression)/;
 
-test("an expression part: equal formulas in any form and names through the aliases are right", async () => {
-  const right = ["m/(c*lam)*atanh(0.95)", "m/(c*\u03bb)*artanh(0.95)", "atanh(0.95) * m / c / lambda",
-    "m*(c*lam)^-1*atanh(0.95)", "m/(c*lam)*log((1 + 0.95)/(1 - 0.95))/2", "m/(c*lam)*atanh(0.95)*(-1)^2",
-    "m/(c*lam)*atanh(0.95)*(2^3^2/2^9)", "m/(c*lam)*atanh(0.95)*(1 + 1e-9)", "exp(ln(m))/(c*lam)*atanh(0.95)"];
-  for (const text of right) {
-    const v = await check("ex-00-formula", text);
-    assert.equal(v.correct, true, `${text}: ${v.feedback}`);
-  }
-  // -1^2 is -(1^2) as in Python; 2^3^2 is 2^(3^2)
-  for (const text of ["m/(c*lam)*atanh(0.95)*-1^2", "m/(c*lam)*atanh(0.95)*2^3^2/2^6", "m/(c*lam)*atanh(0.9)",
-    "m/(c*lam)*atanh(0.95)*(1 + 1e-4)"]) {
-    const v = await check("ex-00-formula", text);
-    assert.equal(v.correct, false, text);
-  }
-});
+for (const [edition, s] of [["full", spec], ["student", student]]) {
+  test(`every case gives rovlib.exercises.check's verdict and feedback (${edition} spec)`, async () => {
+    for (const c of fixtures.cases) {
+      const v = await check(c.label, c.values, s);
+      const what = `${c.label} ${JSON.stringify(c.values)}`;
+      assert.equal(v.correct, c.correct, `${what}: ${v.feedback}`);
+      assert.deepEqual(v.parts.map(p => p.correct), c.parts.map(p => p.correct), what);
+      v.parts.forEach((p, i) => {
+        const expected = c.parts[i].feedback;
+        if (parseError.test(expected)) assert.match(p.feedback, /^could not read the expression: /, what);
+        else assert.equal(p.feedback, expected, what);
+      });
+      if (!parseError.test(c.feedback)) assert.equal(v.feedback, c.feedback, what);
+    }
+  });
+}
 
-test("an expression part's feedback: a mistake, unknown names, parse errors, non-finite values", async () => {
-  assert.equal((await check("ex-00-formula", "m/(c*lam)")).feedback, "one time constant: the artanh is missing");
-  assert.equal((await check("ex-00-formula", "m/(q*lam)")).feedback, "Unknown symbol q: use m, c, lam.");
-  assert.match((await check("ex-00-formula", "foo(m)")).feedback, /^Unknown function foo: use sqrt, exp/);
-  assert.match((await check("ex-00-formula", "m/(c*")).feedback, /^Cannot read the formula/);
-  assert.match((await check("ex-00-formula", "2 m")).feedback, /two terms side by side/);
-  for (const text of ["m == c", "m.x", "'m'", "[m]", "m ? c : lam", "this"]) {
-    const v = await check("ex-00-formula", text);
-    assert.equal(v.correct, false, text);
-    assert.match(v.feedback, /^(Cannot read|Not a number|Unknown)/, `${text}: ${v.feedback}`);
-  }
-  assert.match((await check("ex-00-formula", "m/(c - c)")).feedback, /no finite value at m = 123.3, c = 45.6/);
-  assert.match((await check("ex-00-formula", "sqrt(-m)")).feedback, /no finite value/);
-});
-
-test("choice parts: one id or a list for a multiple choice, in any order; an option's feedback", async () => {
-  assert.equal((await check("ex-00-pick", ["c", "a"])).correct, true);
-  assert.equal((await check("ex-00-pick", ["a"])).correct, false);
-  assert.equal((await check("ex-00-pick", ["a", "b", "c"])).feedback,
-    "a negative gain puts the pole in the right half plane");
-  assert.equal((await check("ex-00-pick", [])).feedback, "Choose one or more options.");
-  assert.match((await check("ex-00-pick", ["z"])).feedback, /^No option z/);
-});
-
-test("a multi-part exercise: values by name or in the parts' order; each part judged on its own", async () => {
-  const byName = await check("ex-00-speeds", {down: "1.234", up: "-0.987 m/s", helps: "a"});
-  assert.equal(byName.correct, true);
-  assert.equal(byName.feedback, "All 3 parts right.");
-  const list = await check("ex-00-speeds", ["1.234", "0.987", "b"]);
-  assert.deepEqual(list.parts.map(p => p.correct), [true, false, false]);
-  assert.equal(list.parts[2].feedback, "the extra weight pulls down");
-  assert.equal(list.feedback, "1 of 3 parts right.");
+test("values that name no part, or too few answers, are an error, as in Python", async () => {
+  await assert.rejects(check("ex-00-speeds", {down: "1", sideways: "2"}), /values names sideways/);
+  await assert.rejects(check("ex-00-speeds", ["1", "2"]), /values must be an object/);
 });
 
 test("a design part is checked by the lab's engine: its verdict is rovlib's on the same setting", async () => {
@@ -125,24 +80,12 @@ test("a design part is checked by the lab's engine: its verdict is rovlib's on t
     const v = await check("ex-00-lab", {lam: point.lam});
     assert.equal(v.correct, point.meets, `lam = ${point.lam}: ${v.feedback}`);
   }
-  const slow = await check("ex-00-lab", {lam: 0.07});
-  assert.match(slow.feedback, /2 % settling time at most 60 s: reached 83\.3 s/);
-  const saturated = await check("ex-00-lab", {setting: {lam: 0.4}});
-  assert.match(saturated.feedback, /the thrust never saturates: reached 0\.1/);
-  assert.doesNotMatch(saturated.feedback, /settling/);
-  // the fixed vehicle and step win over the reader's: RRC, 8 m
-  assert.equal((await check("ex-00-lab", {lam: 0.1, vehicle: "SIRI", step: 1})).correct, true);
-  assert.equal((await check("ex-00-lab", spec.exercises[4].parts[0].key)).correct, true);
+  assert.equal((await check("ex-00-lab", spec.exercises.at(-1).parts[0].key)).correct, true);
 });
 
-test("the student spec holds no key and gives every verdict the full spec gives", async () => {
-  const text = JSON.stringify(student);
-  assert.doesNotMatch(text, /"key"/);
+test("the student spec holds no key", () => {
+  assert.doesNotMatch(JSON.stringify(student), /"key"/);
   for (const e of student.exercises) for (const p of e.parts) for (const m of p.mistakes || []) assert.ok(!("value" in m));
-  const cases = [["ex-00-t95", "21.3"], ["ex-00-t95", "2.17"], ["ex-00-t95", "21300"], ["ex-00-formula", "m/(c*lam)"],
-    ["ex-00-formula", "m/(c*lam)*atanh(0.95)"], ["ex-00-pick", ["a", "c"]], ["ex-00-speeds", ["1.234", "1", "a"]],
-    ["ex-00-lab", {lam: 0.2}]];
-  for (const [label, values] of cases) assert.deepEqual(await check(label, values, student), await check(label, values));
 });
 
 test("progress: solved labels per edition and chapter, counted, reset", () => {
