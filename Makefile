@@ -30,13 +30,15 @@ $(STAMP): environment.txt pyproject.toml
 # Only the files the pages load: MathJax's CommonHTML fonts (the math is typeset at build time by
 # book/_ext/build_math.py with mathjax-full in Node, so no page loads MathJax itself); the widget manager's AMD
 # bundle, its icon fonts and a shim (book/_ext/widgets-offline.js); require.js; uPlot's classic-script build and its
-# style sheet for the static labs (book/_ext/weblab.py serves them with weblab/).
+# style sheet for the static labs (book/_ext/weblab.py serves them with weblab/); jsep, the answer boxes' expression
+# parser (book/_ext/answers.py serves it to the pages with an expression part).
 # book/_ext/offline_assets.py checks they are there.
 $(VENDOR_STAMP): package.json package-lock.json book/_ext/widgets-offline.js
 	@set -e; \
 	  npm ci --no-audit --no-fund --ignore-scripts --loglevel=error; \
 	  rm -rf $(VENDOR); \
-	  mkdir -p $(VENDOR)/mathjax/output/chtml/fonts $(VENDOR)/html-manager $(VENDOR)/requirejs $(VENDOR)/uplot; \
+	  mkdir -p $(VENDOR)/mathjax/output/chtml/fonts $(VENDOR)/html-manager $(VENDOR)/requirejs $(VENDOR)/uplot \
+	    $(VENDOR)/jsep; \
 	  cp node_modules/mathjax-full/LICENSE $(VENDOR)/mathjax/; \
 	  cp -r $(MJ)/output/chtml/fonts/woff-v2 $(VENDOR)/mathjax/output/chtml/fonts/; \
 	  cp $(WM)/dist/embed-amd.js $(WM)/dist/*.woff2 $(WM)/dist/*.woff $(VENDOR)/html-manager/; \
@@ -44,6 +46,7 @@ $(VENDOR_STAMP): package.json package-lock.json book/_ext/widgets-offline.js
 	  cp node_modules/requirejs/require.js $(VENDOR)/requirejs/; \
 	  cp node_modules/uplot/dist/uPlot.iife.min.js node_modules/uplot/dist/uPlot.min.css node_modules/uplot/LICENSE \
 	    $(VENDOR)/uplot/; \
+	  cp node_modules/jsep/dist/iife/jsep.iife.min.js node_modules/jsep/LICENSE $(VENDOR)/jsep/; \
 	  touch $(VENDOR_STAMP)
 
 ## make book: build the HTML book into _build/html, warnings as errors (always rebuilds)

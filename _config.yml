@@ -58,6 +58,7 @@ sphinx:
     print_edition: book/_ext
     accessible_html: book/_ext
     inline_notebooks: book/_ext
+    answers: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
@@ -86,6 +87,9 @@ sphinx:
       html-manager/widgets-offline.js: {}
       html-manager/embed-amd.js: {}
     nb_execution_raise_on_error: true
+    # The answer boxes (book/_ext/answers.py): a chapter's answers spec that does not match its exercises is a
+    # warning (an error with -W) when true; false logs it only, while not every chapter publishes its answers yet.
+    rov_answers_strict: false
     # the notebooks without their committed outputs: inline execution replaces them (book/_ext/inline_notebooks.py)
     nb_custom_formats:
       .ipynb: inline_notebooks.read_without_outputs

@@ -323,11 +323,14 @@ export function designMetrics(part, setting, env) {
   return metrics.plants ? metrics.plants : [metrics];
 }
 
-function clauseText(clause, reached) {
+/** A goal clause in words, as rovlib.exercises writes it: "settling time <= 60 s", and with the value a run
+ *  reached, "settling time <= 60 s (reached 83.3 s)" ("fails the specification" for `meets`). */
+export function goalText(clause, reached = undefined) {
   const unit = clause.unit ? ` ${clause.unit}` : "";
-  if (clause.metric === "meets") return "fails the specification";
+  if (clause.metric === "meets") return reached === undefined ? "meets the specification" : "fails the specification";
   const name = clause.metric.replace("_pct", "").replace(/_/g, " ");
-  return `${name} ${clause.op} ${formatG(Number(clause.value))}${unit} (reached ${formatG(reached, 3)}${unit})`;
+  const text = `${name} ${clause.op} ${formatG(Number(clause.value))}${unit}`;
+  return reached === undefined ? text : `${text} (reached ${formatG(reached, 3)}${unit})`;
 }
 
 /** The verdict on a design part {name, lab, fixed, controls, goal}: the reader's setting run by the lab's engine,
@@ -348,7 +351,7 @@ export function checkDesign(label, part, setting, env, messages = MESSAGES) {
       const value = metrics ? metrics[clause.metric] : null;
       const reached = value === null || value === undefined ? NaN : Number(value);
       if (!(Number.isFinite(reached) && OPS[clause.op](reached, Number(clause.value)))) {
-        failing.push(clauseText(clause, reached));
+        failing.push(goalText(clause, reached));
         break;
       }
     }
@@ -407,45 +410,4 @@ export async function checkExercise(spec, label, values, env = {}) {
   const feedback = parts.length === 1 ? parts[0].feedback
     : correct ? say(messages, "right") : `${right} of ${parts.length} right`;
   return {correct, parts, feedback};
-}
-
-// --- progress (localStorage; nothing leaves the machine) ----------------------------------------------------------
-
-/** The storage key of a chapter's progress in one edition. */
-export const progressKey = (edition, chapter) => `rov-answers:${edition}:${chapter}`;
-
-/** The labels solved in a chapter (a Set), from `storage` (localStorage or any {getItem, setItem, removeItem}). */
-export function solvedIn(storage, edition, chapter) {
-  try {
-    const saved = JSON.parse(storage.getItem(progressKey(edition, chapter)) || "[]");
-    return new Set(Array.isArray(saved) ? saved.filter(x => typeof x === "string") : []);
-  } catch {
-    return new Set();
-  }
-}
-
-/** Record `label` solved in a chapter. */
-export function markSolved(storage, edition, chapter, label) {
-  const solved = solvedIn(storage, edition, chapter);
-  solved.add(label);
-  try {
-    storage.setItem(progressKey(edition, chapter), JSON.stringify([...solved].sort()));
-  } catch {
-    // storage full or refused (a private window): the page still checks, it only forgets
-  }
-}
-
-/** Forget a chapter's progress. */
-export function resetProgress(storage, edition, chapter) {
-  try {
-    storage.removeItem(progressKey(edition, chapter));
-  } catch {
-    // refused storage holds nothing to clear
-  }
-}
-
-/** "3 of 4 solved" for the labels of a chapter. */
-export function progressText(solved, labels) {
-  const n = labels.filter(l => solved.has(l)).length;
-  return `${n} of ${labels.length} solved`;
 }

@@ -4,8 +4,8 @@ import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import jsep from "jsep";
-import {answerHash, bucket, checkExercise, formatG, markSolved, parseNumber, progressKey, progressText, resetProgress,
-  solvedIn, useExpressionParser} from "./answers.js";
+import {answerHash, bucket, checkExercise, formatG, parseNumber, useExpressionParser} from "./answers.js";
+import {markSolved, progressKey, progressText, resetProgress, solvedIn} from "./progress.js";
 import {runLab} from "./engine.js";
 import {publicMetrics} from "./page.js";
 

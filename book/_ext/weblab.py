@@ -66,7 +66,9 @@ def bundle(sources: dict[str, str]) -> str:
     body = "\n".join(parts)
     return ("// The book's static labs: weblab/engine.js and weblab/page.js in one classic script "
             "(book/_ext/weblab.py).\n(function () {\n\"use strict\";\n" + body +
-            "\nfunction start() {\n  if (!window.ROV_LAB_CONFIG || !window.uPlot) {\n"
+            "\n// the answer boxes' design checks run the lab's engine (book/_ext/answers.py)\n"
+            "window.ROV_LAB_ENGINE = {runLab, publicMetrics};\n"
+            "function start() {\n  if (!window.ROV_LAB_CONFIG || !window.uPlot) {\n"
             "    console.error(\"rov-lab: the configuration or uPlot did not load\");\n    return;\n  }\n"
             "  const config = window.ROV_LAB_CONFIG;\n"
             "  if (window.ROV_LAB_NOISE) config.noise = window.ROV_LAB_NOISE;\n"
