@@ -207,12 +207,17 @@ def write_answer_files(app: Sphinx, exception: Exception | None) -> None:
     if not weblab.minify(readable, out / "rov-answers.js"):
         readable.replace(out / "rov-answers.js")
     index = f"window.ROV_ANSWERS_INDEX = {json.dumps(answers_index(app), separators=(',', ':'))};\n"
-    (out / "rov-answers-index.js").write_text(bundle(read(INDEX_SOURCES), index + (
+    readable_index = out / "rov-answers-index.src.js"
+    readable_index.write_text(bundle(read(INDEX_SOURCES), index + (
         "const show = () => showChapterProgress(document, window.ROV_ANSWERS_INDEX, window);\n"
         "if (document.readyState === \"loading\") document.addEventListener(\"DOMContentLoaded\", show);\n"
         "else show();")), encoding="utf-8")
+    if not weblab.minify(readable_index, out / "rov-answers-index.js"):
+        readable_index.replace(out / "rov-answers-index.js")
     (out / "answers.css").write_text((WEBLAB / "answers.css").read_text(encoding="utf-8"), encoding="utf-8")
-    if not (Path(app.builder.outdir) / "_static" / JSEP).is_file():
+    specs = [e["spec"] for e in getattr(app.env, "rov_answers", {}).values() if e["spec"]]
+    expressions = any(p["kind"] == "expression" for s in specs for e in s["exercises"] for p in e["parts"])
+    if expressions and not (Path(app.builder.outdir) / "_static" / JSEP).is_file():
         logger.warning("answers: _vendor/jsep/ is missing (run `make book`, which vendors jsep with npm); the "
                        "expression boxes cannot read a formula")
 

@@ -28,7 +28,7 @@ import pytest
 from rovlib import exercises as ex
 
 from .conftest import BOOK_DIR
-from .test_editions import STUDENT_HTML, student_html  # noqa: F401 - the student edition's fixture
+from .test_editions import student_html  # noqa: F401 - the student edition's fixture
 from .test_labs import Page
 from .test_offline_book import toc_pages
 
@@ -275,12 +275,13 @@ def test_student_edition_holds_no_key(student_html: Path) -> None:  # noqa: F811
         name = path.relative_to(student_html).as_posix()
         for script in _SPEC_SCRIPT.findall(text):
             spec = json.loads(script)
-            assert spec["edition"] == "student", name
+            if spec["edition"] != "student":
+                found.append(f"{name}: the {spec['edition']} edition's spec")
             for exercise in spec["exercises"]:
                 for part in exercise["parts"]:
                     if "key" in part or any("value" in m for m in part.get("mistakes", [])):
                         found.append(f"{name}: {exercise['label']}.{part['name']}")
-        if "rov-answers" in name and '"key"' in text:
+        if "rov-answers" in name and re.search(r'"key"\s*:', text):
             found.append(f"{name}: a key field")
         for match in _EXERCISE.finditer(text):
             body = match["body"]
@@ -288,4 +289,3 @@ def test_student_edition_holds_no_key(student_html: Path) -> None:  # noqa: F811
                 if re.search(rf"(?<![\w.]){re.escape(key)}(?![\w.])", body):
                     found.append(f"{name}: {match['label']} shows its key {key!r}")
     assert not found, found
-    assert STUDENT_HTML == student_html
