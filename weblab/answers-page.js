@@ -41,7 +41,7 @@ function partControls(doc, part, id, win) {
   const unit = part.unit ? element(doc, "span", {class: "rov-answer-unit", text: part.unit}) : null;
   const feedback = element(doc, "p", {class: "rov-answer-feedback", id: `${id}-feedback`});
   if (part.kind === "number" || part.kind === "expression") {
-    const input = element(doc, "input", {type: "text", id, name: part.name, autocomplete: "off",
+    const input = element(doc, "input", {type: "text", id, name: part.name, "data-part": part.name, autocomplete: "off",
       spellcheck: "false", autocapitalize: "off", "aria-describedby": `${id}-feedback`,
       inputmode: part.kind === "number" ? "text" : undefined,
       placeholder: part.kind === "number" ? "a number" : part.symbols.join(", ")});
@@ -58,7 +58,7 @@ function partControls(doc, part, id, win) {
     const type = part.multiple ? "checkbox" : "radio";
     const boxes = [];
     const legend = element(doc, "legend", {text: part.prompt || part.name});
-    const fieldset = element(doc, "fieldset", {class: "rov-answer-part rov-answer-choice",
+    const fieldset = element(doc, "fieldset", {class: "rov-answer-part rov-answer-choice", "data-part": part.name,
       "aria-describedby": `${id}-feedback`}, legend);
     part.options.forEach((option, i) => {
       const box = element(doc, "input", {type, id: `${id}-${i}`, name: `${id}-${part.name}`, value: option.id});
@@ -101,11 +101,14 @@ function designControls(doc, part, id, win, feedback) {
     const p = describe(name) || {name, label: name, unit: "", kind: "linear"};
     const inputId = `${id}-${i}`;
     let input;
-    if (p.kind === "toggle") input = element(doc, "input", {type: "checkbox", id: inputId, name});
+    if (p.kind === "toggle") input = element(doc, "input", {type: "checkbox", id: inputId, name, "data-control": name});
     else if (p.kind === "choice") {
-      input = element(doc, "select", {id: inputId, name});
+      input = element(doc, "select", {id: inputId, name, "data-control": name});
       for (const option of p.options) input.append(element(doc, "option", {value: option, text: option}));
-    } else input = element(doc, "input", {type: "text", inputmode: "decimal", id: inputId, name, autocomplete: "off"});
+    } else {
+      input = element(doc, "input", {type: "text", inputmode: "decimal", id: inputId, name, "data-control": name,
+        autocomplete: "off"});
+    }
     inputs[name] = {p, input};
     const label = element(doc, "label", {for: inputId, text: p.label.replace(/_(\w+)/g, "$1")});
     const unit = p.unit ? element(doc, "span", {class: "rov-answer-unit", text: p.unit}) : null;

@@ -289,3 +289,72 @@ def test_student_edition_holds_no_key(student_html: Path) -> None:  # noqa: F811
                 if re.search(rf"(?<![\w.]){re.escape(key)}(?![\w.])", body):
                     found.append(f"{name}: {match['label']} shows its key {key!r}")
     assert not found, found
+
+
+def _design_parts() -> list[tuple[str, str, str]]:
+    found = []
+    for docname in CHAPTERS:
+        spec = ex.spec_of(json.loads((BOOK_DIR / f"{docname}.ipynb").read_text(encoding="utf-8")))
+        for exercise in (spec or {}).get("exercises", []):
+            found += [(docname, exercise["label"], p["name"]) for p in exercise["parts"] if p["kind"] == "design"]
+    return found
+
+
+@pytest.mark.parametrize("docname,label,name", _design_parts())
+def test_a_design_box_takes_the_labs_setting(browser: Any, base_url: str, docname: str, label: str,
+                                              name: str) -> None:
+    """"Use the lab's setting" copies the chapter's lab's controls into the box; Check then runs the lab's engine
+    on them (with the part's fixed values), and its verdict is rovlib's."""
+    spec = notebook_spec(docname)
+    exercise = next(e for e in spec["exercises"] if e["label"] == label)
+    part = next(p for p in exercise["parts"] if p["name"] == name)
+    context = browser.new_context(viewport={"width": 1280, "height": 900}, service_workers="block")
+    try:
+        page = context.new_page()
+        page.goto(f"{base_url}{docname}.html", wait_until="load")
+        page.wait_for_function(MOUNTED)
+        lab = f'div.rov-lab[data-lab="{part["lab"]}"]'
+        page.wait_for_function(f"() => document.querySelector('{lab}').rovLab")
+        page.evaluate(f"v => document.querySelector('{lab}').rovLab.set(v)", part["key"])
+        box = page.locator(f'div.rov-answer[data-exercise="{label}"]')
+        box.get_by_role("button", name="Use the lab\u2019s setting").click()
+        shown = {c: box.locator(f'[data-control="{c}"]').input_value() for c in part["controls"]}
+        assert {c: float(v) for c, v in shown.items()} == pytest.approx({c: float(part["key"][c])
+                                                                          for c in part["controls"]}, rel=1e-9)
+        values = {**key_values(exercise)}
+        values.pop(name)
+        for other, value in values.items():  # the other parts' keys, typed in their boxes
+            target = box.locator(f'[data-part="{other}"]')
+            if target.evaluate("e => e.tagName") == "INPUT":
+                target.fill(str(value))
+            else:
+                for v in value if isinstance(value, list) else [value]:
+                    target.locator(f'input[value="{v}"]').check()
+        box.get_by_role("button", name="Check").click()
+        page.wait_for_function("r => r.dataset.state === 'checked'", arg=box.element_handle())
+        feedback = box.locator(".rov-answer-verdict").inner_text()
+        assert feedback.startswith("Right"), feedback
+    finally:
+        context.close()
+
+
+def test_on_paper_a_box_shows_its_prompts_and_units_and_no_button(browser: Any, base_url: str) -> None:
+    docname = CHAPTERS[0]
+    context = browser.new_context(viewport={"width": 1280, "height": 900}, service_workers="block")
+    try:
+        page = context.new_page()
+        page.goto(f"{base_url}{docname}.html", wait_until="load")
+        page.wait_for_function(MOUNTED)
+        page.emulate_media(media="print")
+        found = page.evaluate("""() => {
+          const shown = e => e.getClientRects().length > 0 && getComputedStyle(e).visibility !== 'hidden';
+          const all = s => [...document.querySelectorAll(s)];
+          return {buttons: all('.rov-answer button').filter(shown).length,
+                  prompts: all('.rov-answer-part > label, .rov-answer-part > legend').filter(shown).length,
+                  promptsAll: all('.rov-answer-part > label, .rov-answer-part > legend').length,
+                  units: all('.rov-answer-unit').filter(shown).length, unitsAll: all('.rov-answer-unit').length};
+        }""")
+        assert found["buttons"] == 0 and found["prompts"] == found["promptsAll"] > 0, found
+        assert found["units"] == found["unitsAll"], found
+    finally:
+        context.close()
