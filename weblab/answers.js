@@ -107,7 +107,9 @@ export async function checkNumber(label, part, text, iterations, messages = MESS
   const b = bucket(x, part.q);
   if (await matches(label, part.name, b, part.hashes, iterations)) return {correct: true, feedback: say(messages, "right")};
   for (const mistake of part.mistakes || []) {
-    if (await matches(label, part.name, b, mistake.hashes, iterations)) return {correct: false, feedback: mistake.feedback};
+    // a mistake is recognised at its own step (three significant digits, or the key's precision if coarser)
+    const near = mistake.q === undefined ? b : bucket(x, mistake.q);
+    if (await matches(label, part.name, near, mistake.hashes, iterations)) return {correct: false, feedback: mistake.feedback};
   }
   if (!read.unit) {
     for (const form of forms) {
@@ -323,14 +325,30 @@ export function designMetrics(part, setting, env) {
   return metrics.plants ? metrics.plants : [metrics];
 }
 
+/** x as Python's f"{x:.{decimals}f}" ("nan", "inf" for those). */
+function fixedText(x, decimals) {
+  if (Number.isNaN(x)) return "nan";
+  if (!Number.isFinite(x)) return x > 0 ? "inf" : "-inf";
+  return x.toFixed(decimals);
+}
+
 /** A goal clause in words, as rovlib.exercises writes it: "settling time <= 60 s", and with the value a run
- *  reached, "settling time <= 60 s (reached 83.3 s)" ("fails the specification" for `meets`). */
+ *  reached, with one digit more than the goal and more while those would equal it, "settling time <= 60 s
+ *  (reached 83.3 s)" ("fails the specification" for `meets`). */
 export function goalText(clause, reached = undefined) {
   const unit = clause.unit ? ` ${clause.unit}` : "";
   if (clause.metric === "meets") return reached === undefined ? "meets the specification" : "fails the specification";
   const name = clause.metric.replace("_pct", "").replace(/_/g, " ");
-  const text = `${name} ${clause.op} ${formatG(Number(clause.value))}${unit}`;
-  return reached === undefined ? text : `${text} (reached ${formatG(reached, 3)}${unit})`;
+  const goal = formatG(Number(clause.value));
+  const text = `${name} ${clause.op} ${goal}${unit}`;
+  if (reached === undefined) return text;
+  const decimals = goal.includes("e") ? 3 : (goal.split(".")[1] || "").length;
+  let shown = fixedText(reached, decimals + 1);
+  for (let more = decimals + 2; more < decimals + 7; more++) {
+    if (Number(shown) !== Number(goal)) break;
+    shown = fixedText(reached, more);
+  }
+  return `${text} (reached ${shown}${unit})`;
 }
 
 /** The verdict on a design part {name, lab, fixed, controls, goal}: the reader's setting run by the lab's engine,

@@ -62,7 +62,8 @@ def spec() -> dict:
     answers.number("ex-00-t95", "t95", "t95", unit="s", prompt="t95 of SIRI",
                    hints=["Solve 0.95 = tanh(c v t / m) for t.", "t = m/(c v) artanh(0.95)."],
                    mistakes={"the drag is missing: that is m/(c v), one time constant": 2.17})
-    answers.number("ex-00-speeds", "down", "down", unit="m/s", prompt="diving")
+    answers.number("ex-00-speeds", "down", "down", unit="m/s", prompt="diving",
+                   mistakes={"the buoyancy is counted twice": 0.5})
     answers.number("ex-00-speeds", "up", "up", unit="m/s", prompt="rising")
     answers.choice("ex-00-speeds", "helps", options={"a": "the dive", "b": "the rise"}, key="a",
                    feedback={"b": "the extra weight pulls down"}, prompt="the imbalance helps")
@@ -85,6 +86,8 @@ CASES = [
 ] + [
     ("ex-00-speeds", {"down": "1.234", "up": "-0.987 m/s", "helps": "a"}), ("ex-00-speeds", ["1.234", "0.987", "b"]),
     ("ex-00-speeds", {"down": "1234 mm/s", "up": "-98.7 cm/s", "helps": "a"}), ("ex-00-speeds", {"down": "1.234"}),
+    ("ex-00-speeds", ["0.503", "-0.987", "a"]), ("ex-00-speeds", ["0.5004", "-0.987", "a"]),
+    ("ex-00-speeds", ["501 mm/s", "-0.987", "a"]),
     ("ex-00-speeds", ["4.44 km/h", "-0.987", "a"]), ("ex-00-share", "37.5 %"), ("ex-00-share", "0.375"),
     ("ex-00-share", "0.375 fraction"), ("ex-00-share", "37.5"),
 ] + [
