@@ -19,7 +19,8 @@ WM := node_modules/@jupyter-widgets/html-manager
 # Without npm there is nothing to vendor: the build falls back to the CDN defaults and says so in one line.
 VENDOR_DEP := $(if $(shell command -v npm),$(VENDOR_STAMP))
 
-.PHONY: book test test-browser test-install lab notebooks bench clean student test-student pdf tex-check tex-packages
+.PHONY: book test test-browser test-install lab notebooks bench clean student test-student pdf tex-check tex-packages \
+	assignments grade
 
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -136,6 +137,22 @@ pdf: tex-check $(STAMP)
 	rm -rf _build/latex/glue && mkdir -p _build/latex/glue
 	cd _build/jupyter_execute && find . -name '*.glue.json' -exec cp --parents {} ../latex/glue/ \;
 # --- end of the editions block --------------------------------------------------------------------------------------
+
+# --- Assignments: otter-grader notebooks from the chapters' exercises, and their grading ----------------------------
+ASSIGNMENTS := _build/assignments
+
+## make assignments: for each chapter that publishes an answer spec, its otter-grader assignment in
+## _build/assignments/NN-name/: student/ (the notebook to hand out, its public tests), autograder/ (the reference
+## solution and the autograder zip for otter run or Gradescope); tools/assignments.py
+assignments: $(STAMP)
+	$(BIN)/python tools/assignments.py build
+
+## make grade SUBMISSIONS=DIR: grade an LMS export, DIR/STUDENT/NN-name.ipynb, with otter run (no container, no
+## network) into DIR/grades.csv, one line per student printed (build the assignments first)
+grade: $(STAMP)
+	@test -n "$(SUBMISSIONS)" || { echo "usage: make grade SUBMISSIONS=DIR, with DIR/STUDENT/NN-name.ipynb"; exit 2; }
+	$(BIN)/python tools/assignments.py grade --out $(ASSIGNMENTS) "$(SUBMISSIONS)"
+# --- end of the assignments block ------------------------------------------------------------------------------------
 
 clean:
 	rm -rf _build .pytest_cache $(VENDOR)
