@@ -39,7 +39,6 @@ from collections import defaultdict
 from pathlib import Path
 
 import nbformat
-import sympy
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -49,7 +48,6 @@ from colab_cell import requirement  # noqa: E402
 
 from rovlib import exercises  # noqa: E402
 
-MIME = "application/vnd.rovlib.answers+json"
 OUT = ROOT / "_build" / "assignments"
 SPEC_FILE = "answers.json"
 TIGHT_DIGITS = 9
@@ -64,17 +62,6 @@ _REF = re.compile(r"\{(?:ref|numref|eq|doc)\}`(?:([^`<]+?)\s*<[^`>]+>|([^`]+))`"
 
 
 # --- reading a chapter ---------------------------------------------------------------------------------------------
-
-def answer_spec(nb: nbformat.NotebookNode) -> dict | None:
-    """The full answer spec a chapter's last code cell published, or None if it publishes none."""
-    code = [c for c in nb.cells if c.cell_type == "code"]
-    for output in code[-1].get("outputs", []) if code else []:
-        data = output.get("data", {})
-        if MIME in data:
-            spec = data[MIME]
-            return json.loads(spec) if isinstance(spec, str) else copy.deepcopy(dict(spec))
-    return None
-
 
 def _stored(cell: nbformat.NotebookNode) -> dict[str, str]:
     """The texts of the cell's inline expressions, as `tools/run_notebooks.py` stored them."""
@@ -212,19 +199,16 @@ def tight_spec(spec: dict, label: str) -> dict:
     for part in exercise["parts"]:
         name = part["name"]
         if part["kind"] == "number":
-            bucket = math.floor(float(part["key"]) / float(part["q"]) + 0.5)
+            center = exercises.bucket(exercises.read_number(part["key"])[0], float(part["q"]))
             part["width"] = 0
-            part["hashes"] = [exercises.digest(label, name, str(bucket), iterations)]
+            part["hashes"] = [exercises.digest(label, name, str(center), iterations)]
         elif part["kind"] == "expression":
-            symbols = {s: sympy.Symbol(s) for s in part["symbols"]}
-            key = sympy.sympify(part["key"], locals=symbols)
+            key = exercises.parse_expression(part["key"], part["symbols"], part["aliases"])
             qs, hashes = [], []
-            for i, point in enumerate(part["points"]):
-                value = float(key.subs({symbols[s]: v for s, v in point.items()}))
-                q = 10.0 ** (math.floor(math.log10(abs(value))) - TIGHT_DIGITS + 1) if value else 1e-12
+            for i, value in enumerate(exercises._values_at(key, part["points"])):
+                q = 10.0 ** (math.floor(math.log10(abs(value))) - TIGHT_DIGITS + 1) if value else 1e-15
                 qs.append(repr(q))
-                bucket = math.floor(value / q + 0.5)
-                hashes.append(exercises.digest(label, f"{name}|{i}", str(bucket), iterations))
+                hashes.append(exercises.digest(label, f"{name}|{i}", str(exercises.bucket(value, q)), iterations))
             part["q"], part["hashes"] = qs, hashes
     return {**{k: v for k, v in spec.items() if k != "exercises"}, "exercises": [exercise]}
 
@@ -311,7 +295,7 @@ def build(notebook: Path, out: Path = OUT, spec: dict | None = None) -> Path | N
     """
     chapter = notebook.stem
     nb = nbformat.read(notebook, as_version=4)
-    spec = spec if spec is not None else answer_spec(nb)
+    spec = spec if spec is not None else exercises.spec_of(nb)
     if spec is None:
         return None
     if spec.get("edition") != "full":
