@@ -143,15 +143,16 @@ ASSIGNMENTS := _build/assignments
 
 ## make assignments: for each chapter that publishes an answer spec, its otter-grader assignment in
 ## _build/assignments/NN-name/: student/ (the notebook to hand out, its public tests), autograder/ (the reference
-## solution and the autograder zip for otter run or Gradescope); tools/assignments.py
+## solution and the autograder zip for otter run or Gradescope); tools/assignments.py. Only some chapters:
+## make assignments NOTEBOOKS="notebooks/01-heave-model.ipynb ..."
 assignments: $(STAMP)
-	$(BIN)/python tools/assignments.py build
+	$(BIN)/python tools/assignments.py build $(NOTEBOOKS)
 
-## make grade SUBMISSIONS=DIR: grade an LMS export, DIR/STUDENT/NN-name.ipynb, with otter run (no container, no
-## network) into DIR/grades.csv, one line per student printed (build the assignments first)
+## make grade SUBMISSIONS=DIR [JOBS=N]: grade an LMS export, DIR/STUDENT/NN-name.ipynb, with otter run (no container,
+## no network) into DIR/grades.csv, one line per student printed (build the assignments first)
 grade: $(STAMP)
 	@test -n "$(SUBMISSIONS)" || { echo "usage: make grade SUBMISSIONS=DIR, with DIR/STUDENT/NN-name.ipynb"; exit 2; }
-	$(BIN)/python tools/assignments.py grade --out $(ASSIGNMENTS) "$(SUBMISSIONS)"
+	$(BIN)/python tools/assignments.py grade --out $(ASSIGNMENTS) $(if $(JOBS),--jobs $(JOBS)) "$(SUBMISSIONS)"
 # --- end of the assignments block ------------------------------------------------------------------------------------
 
 clean:

@@ -136,8 +136,11 @@ def graded(built, tmp_path_factory):
         student = folder / "student" / f"{chapter}.ipynb"
         if chapter == "01-heave-model":
             # 1.18 m typed as 1180 with no unit: right in mm, not counted
+            # (saved under another name, as an LMS may: the notebook's own metadata names its assignment)
             _submit(student, {**keys, "lost": float(keys["lost"].split()[0]) * 1000}, submissions / "slip" /
-                    f"{chapter}.ipynb")
+                    f"{chapter} (1).ipynb")
+            (submissions / "broken").mkdir()
+            (submissions / "broken" / f"{chapter}.ipynb").write_text("not a notebook", encoding="utf-8")
             # 2.8 s for 2.7 s: within the book's tolerance (one step either side), not the hidden test's
             t95 = float(keys["t95"].split()[0]) + float(next(p["q"] for e in spec["exercises"] for p in e["parts"]
                                                               if p["name"] == "t95"))
@@ -145,10 +148,11 @@ def graded(built, tmp_path_factory):
         else:
             # the law times (1 + 1e-7): equal at the book's six digits, not at the hidden test's nine
             _submit(student, {**keys, "u": f"({keys['u']})*1.0000001"}, submissions / "close" / f"{chapter}.ipynb")
-    rows = assignments.grade(submissions, out)
+    grades = assignments.grade(submissions, out)
+    rows = grades.rows
     with open(submissions / "grades.csv", encoding="utf-8") as f:
         header = f.readline().strip()
-    return rows, header, chapters
+    return grades, header, chapters
 
 
 def _score(rows, student, chapter=None, question=None):
@@ -217,7 +221,7 @@ def test_grades_csv_has_the_columns(graded):
 
 
 def test_the_reference_solutions_score_full_marks(graded):
-    rows, _, chapters = graded
+    rows, chapters = graded[0].rows, graded[2]
     for chapter, (_, spec) in chapters.items():
         for exercise in spec["exercises"]:
             question = exercise["label"].replace("-", "_")
@@ -225,13 +229,13 @@ def test_the_reference_solutions_score_full_marks(graded):
 
 
 def test_the_blank_notebooks_score_zero(graded):
-    rows, _, chapters = graded
+    rows, chapters = graded[0].rows, graded[2]
     for chapter, (_, spec) in chapters.items():
         assert _score(rows, "blank", chapter) == (0.0, sum(_points(e) for e in spec["exercises"]))
 
 
 def test_a_unit_slip_scores_what_the_other_questions_are_worth(graded):
-    rows, _, chapters = graded
+    rows, chapters = graded[0].rows, graded[2]
     spec = chapters["01-heave-model"][1]
     others = sum(_points(e) for e in spec["exercises"] if e["label"] != "ex-01-depth")
     assert _score(rows, "slip", "01-heave-model") == (others, others + 1.0)
@@ -239,7 +243,7 @@ def test_a_unit_slip_scores_what_the_other_questions_are_worth(graded):
 
 
 def test_the_hidden_tests_hold_numbers_and_expressions_tighter(graded):
-    rows, _, chapters = graded
+    rows, chapters = graded[0].rows, graded[2]
     for chapter, question in (("01-heave-model", "ex_01_t95"), ("02-feedback-linearization", "ex_02_speed_loop")):
         spec = chapters[chapter][1]
         total = sum(_points(e) for e in spec["exercises"])
@@ -248,8 +252,32 @@ def test_the_hidden_tests_hold_numbers_and_expressions_tighter(graded):
 
 
 def test_the_summary_has_one_line_per_student(graded):
-    rows, _, chapters = graded
+    rows, chapters = graded[0].rows, graded[2]
     lines = assignments.summary(rows)
     assert [line.split(":")[0] for line in lines] == ["blank", "close", "reference", "slip"]
     total = sum(_points(e) for _, spec in chapters.values() for e in spec["exercises"])
     assert lines[2] == f"reference: {total:g} / {total:g} points (01-heave-model, 02-feedback-linearization)"
+
+
+def test_a_notebook_otter_cannot_grade_is_reported_and_the_others_graded(graded):
+    grades = graded[0]
+    assert len(grades.failed) == 1 and "broken" in grades.failed[0]
+    assert {r["student"] for r in grades.rows} == {"blank", "close", "reference", "slip"}
+
+
+def test_bad_arguments_are_refused_before_any_work(tmp_path):
+    with pytest.raises(ValueError, match="SUBMISSIONS"):
+        assignments.grade(tmp_path / "missing")
+    with pytest.raises(ValueError, match="jobs must be an integer from 1 to 64"):
+        assignments.grade(tmp_path, jobs=0)
+    (tmp_path / "alice").mkdir()
+    (tmp_path / "alice" / "99-nothing.ipynb").write_text("{}", encoding="utf-8")
+    with pytest.raises(ValueError, match="no assignment 99-nothing"):
+        assignments.grade(tmp_path, out=tmp_path / "assignments")
+
+
+def test_answer_variables_avoid_the_notebooks_own_names():
+    spec = {"exercises": [{"label": "ex-09-a", "parts": [{"name": "np"}, {"name": "lam"}]},
+                          {"label": "ex-09-b", "parts": [{"name": "lam"}, {"name": "t"}]}]}
+    assert assignments.answer_names(spec) == {("ex-09-a", "np"): "ex_09_a_np", ("ex-09-a", "lam"): "ex_09_a_lam",
+                                              ("ex-09-b", "lam"): "ex_09_b_lam", ("ex-09-b", "t"): "t"}

@@ -29,13 +29,17 @@ import ast
 import copy
 import csv
 import json
+import keyword
 import math
+import os
 import re
 import shutil
 import subprocess
 import sys
 import tempfile
 from collections import defaultdict
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 
 import nbformat
@@ -47,9 +51,12 @@ sys.path.insert(0, str(ROOT / "tools"))
 from colab_cell import requirement  # noqa: E402
 
 from rovlib import exercises  # noqa: E402
+from rovlib.labs.settings import LABS  # noqa: E402
 
 OUT = ROOT / "_build" / "assignments"
 SPEC_FILE = "answers.json"
+RESERVED = frozenset({"np", "rl", "otter", "grader", "json", "Path", "exercises", "verdict", "part"})
+"""Names an answer variable may not take: the notebook's and the tests' own (a part so named gets its label)."""
 TIGHT_DIGITS = 9
 """Significant digits to which a hidden test holds an expression at each point (the book's check: six)."""
 
@@ -112,7 +119,8 @@ def answer_names(spec: dict) -> dict[tuple[str, str], str]:
         count[name] += 1
     names = {}
     for label, name in parts:
-        unique = count[name] == 1 and name.isidentifier() and not name.startswith("_")
+        unique = (count[name] == 1 and name.isidentifier() and not keyword.iskeyword(name)
+                  and not name.startswith("_") and name not in RESERVED)
         names[label, name] = name if unique else re.sub(r"\W", "_", f"{label}_{name}").lower()
     return names
 
@@ -133,24 +141,36 @@ def solution_value(part: dict):
     return key
 
 
+def _control(parameter) -> str:
+    """A lab control as the answer's dict takes it: its name, what it is, its unit and range or options."""
+    unit = f" [{parameter.unit}]" if parameter.unit else ""
+    span = (f"one of {', '.join(repr(o) for o in parameter.options)}" if parameter.options
+            else f"from {parameter.low:g} to {parameter.high:g}")
+    return f"`{parameter.name}`: {parameter.label}{unit}, {span}"
+
+
 def _how(part: dict) -> str:
+    """How a student writes the answer to `part` (a sentence without its final full stop, or a list)."""
     kind, unit = part["kind"], part.get("unit") or ""
     if kind == "number":
         other = ", ".join(u["unit"] for u in part.get("units", []))
-        units = f" (or another unit: {other})" if other else ""
-        return (f"a number in {unit}: a float, or a string with its unit{units}" if unit
-                else "a number (a float)")
+        units = f" (another unit works too: {other})" if other else ""
+        return f"a number in {unit}: a float, or a string with its unit{units}" if unit else "a number, a float"
     if kind == "expression":
-        return f"an expression as a string, in {', '.join(part['symbols'])}"
+        return (f"an expression in {', '.join(part['symbols'])}, as a string (`*` for products, `^` or `**` for "
+                f"powers, functions such as `sqrt`, `exp`, `log`, `abs`, `atanh`)")
     if kind == "choice":
-        options = "\n".join(f"  - `{o['id']}`: {o['text']}" for o in part["options"])
-        what = "a list of the option ids" if part.get("multiple") else "the option id, a string"
-        return f"{what}, one of\n\n{options}\n"
-    controls = ", ".join(f"`{c}`" for c in part["controls"])
-    goal = "; ".join(g.get("text") or f"{g['metric']} {g['op']} {g['value']}" for g in part["goal"])
-    fixed = ", ".join(f"{k} = {v!r}" for k, v in part.get("fixed", {}).items())
-    return (f"a lab setting, a dict of {controls} in the lab's units ({part['lab']} lab, {fixed}); "
-            f"the goal: {goal}")
+        options = "\n".join(f"- `{o['id']!r}`: {o['text']}" for o in part["options"])
+        what = "a list of the ids of every right option" if part.get("multiple") else "the id of one option"
+        return f"{what}, among\n\n{options}\n"
+    parameters = {p.name: p for p in LABS[part["lab"]].parameters_for(part["fixed"].get("vehicle", "SIRI"))}
+    fixed = ", ".join(f"{parameters[k].label} {v!r}" if k in parameters else f"{k} {v!r}"
+                      for k, v in part.get("fixed", {}).items())
+    goal = "; ".join(exercises._clause_text(clause) for clause in part["goal"])
+    controls = "\n".join(f"- {_control(parameters[c])}" for c in part["controls"])
+    return (f"a setting of the `{part['lab']}` lab (with {fixed}), a dict of its controls, in the units of the "
+            f"lab's sliders; the run must reach: {goal}. The controls (the lab's default for any left out):"
+            f"\n\n{controls}\n")
 
 
 def _public_test(label: str, part: dict, args: list[str], names: dict) -> str:
@@ -255,9 +275,10 @@ def master_notebook(chapter: str, spec: dict, texts: dict[str, str]) -> nbformat
         for part in parts:
             var = by_part[part["name"]]
             unit = f" [{part['unit']}]" if part.get("unit") else ""
-            prompt = part.get("prompt") or part["name"]
+            prompt = (part.get("prompt") or part["name"]).rstrip(".")
             how = _how(part)
-            text = f"`{var}`: {prompt}{unit}. Your answer: {how}" + ("" if how.endswith("\n") else ".")
+            stop = "" if prompt.endswith(("?", "!")) else "."
+            text = f"`{var}`: {prompt}{unit}{stop} Your answer: {how}" + ("" if how.endswith("\n") else ".")
             cells.append(nbformat.v4.new_markdown_cell(text.strip()))
             cells.append(_raw("# BEGIN SOLUTION"))
             cells.append(nbformat.v4.new_code_cell(f"{var} = {solution_value(part)!r}  # SOLUTION"))
@@ -284,7 +305,8 @@ def _otter(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     otter = Path(sys.executable).with_name("otter")
     result = subprocess.run([str(otter), *args], cwd=cwd, capture_output=True, text=True)
     if result.returncode:
-        raise RuntimeError(f"otter {args[0]} failed in {cwd}:\n{result.stdout}\n{result.stderr}")
+        tail = "\n".join((result.stdout + result.stderr).strip().splitlines()[-15:])
+        raise RuntimeError(f"otter {args[0]} failed in {cwd}; its last lines:\n{tail}")
     return result
 
 
@@ -340,26 +362,83 @@ def grade_one(submission: Path, autograder: Path) -> list[dict]:
     return rows
 
 
-def grade(submissions: Path, out: Path = OUT) -> list[dict]:
-    """Grade every ``submissions/STUDENT/NN-name.ipynb`` and write ``submissions/grades.csv``."""
-    if not submissions.is_dir():
+def chapter_of(notebook: Path) -> str:
+    """The assignment a submitted notebook answers: the name otter stored in it, else the file's name."""
+    try:
+        stored = json.loads(notebook.read_text(encoding="utf-8")).get("metadata", {}).get("otter", {})
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError):
+        stored = {}
+    name = stored.get("assignment_name") if isinstance(stored, dict) else None
+    return name if isinstance(name, str) and name else notebook.stem
+
+
+@dataclass(frozen=True)
+class Grades:
+    """What `grade` found: the rows of ``grades.csv`` and the notebooks otter could not grade.
+
+    Attributes
+    ----------
+    rows : tuple of dict
+        student, chapter, question, score, max_score.
+    failed : tuple of str
+        Each notebook left out, with otter's reason.
+    """
+
+    rows: tuple[dict, ...]
+    failed: tuple[str, ...]
+
+
+def grade(submissions: Path, out: Path = OUT, jobs: int | None = None) -> Grades:
+    """Grade every ``submissions/STUDENT/NN-name.ipynb`` and write ``submissions/grades.csv``.
+
+    Parameters
+    ----------
+    submissions : Path
+        An LMS export: one folder per student, each with the chapters' notebooks it submitted.
+    out : Path, optional
+        Where `build` wrote the assignments (default ``_build/assignments``).
+    jobs : int, optional
+        How many notebooks are graded at once (default: the number of CPUs, at most 4).
+
+    Returns
+    -------
+    Grades
+        The rows written to ``grades.csv`` and the notebooks otter could not grade (left out of it).
+
+    Raises
+    ------
+    ValueError
+        If `submissions` is not a folder, or a notebook answers no assignment built in `out`.
+    """
+    if not Path(submissions).is_dir():
         raise ValueError(f"SUBMISSIONS={submissions} is not a directory (expected DIR/STUDENT/NN-name.ipynb)")
-    rows = []
-    for student in sorted(p for p in submissions.iterdir() if p.is_dir()):
+    jobs = min(4, os.cpu_count() or 1) if jobs is None else jobs
+    if not isinstance(jobs, int) or not 1 <= jobs <= 64:
+        raise ValueError(f"jobs must be an integer from 1 to 64, got {jobs!r}")
+    work = []
+    for student in sorted(p for p in Path(submissions).iterdir() if p.is_dir()):
         for notebook in sorted(student.glob("*.ipynb")):
-            folder = out / notebook.stem
+            chapter = chapter_of(notebook)
+            folder = out / chapter
             if not (folder / "autograder").is_dir():
-                raise ValueError(f"{notebook}: no assignment {notebook.stem} in {out} (run make assignments)")
-            for row in grade_one(notebook, autograder_zip(folder)):
-                rows.append({"student": student.name, "chapter": notebook.stem, **row})
-    with open(submissions / "grades.csv", "w", newline="", encoding="utf-8") as f:
+                raise ValueError(f"{notebook}: no assignment {chapter} in {out} (run make assignments)")
+            work.append((student.name, chapter, notebook, autograder_zip(folder)))
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        futures = [pool.submit(grade_one, notebook, zip_path) for _, _, notebook, zip_path in work]
+    rows, failed = [], []
+    for (student, chapter, notebook, _), future in zip(work, futures):
+        try:
+            rows += [{"student": student, "chapter": chapter, **row} for row in future.result()]
+        except RuntimeError as err:
+            failed.append(f"{notebook}: {err}")
+    with open(Path(submissions) / "grades.csv", "w", newline="", encoding="utf-8") as f:
         writer = csv.DictWriter(f, ["student", "chapter", "question", "score", "max_score"])
         writer.writeheader()
         writer.writerows(rows)
-    return rows
+    return Grades(tuple(rows), tuple(failed))
 
 
-def summary(rows: list[dict]) -> list[str]:
+def summary(rows) -> list[str]:
     """One line per student: the points scored out of those possible, over the chapters submitted."""
     by_student = defaultdict(list)
     for row in rows:
@@ -383,6 +462,7 @@ def main(argv: list[str]) -> None:
     marks = commands.add_parser("grade", help="grade DIR/STUDENT/NN-name.ipynb into DIR/grades.csv")
     marks.add_argument("submissions", type=Path)
     marks.add_argument("--out", type=Path, default=OUT)
+    marks.add_argument("--jobs", type=int, default=None, help="notebooks graded at once (default: CPUs, at most 4)")
     args = parser.parse_args(argv)
     if args.command == "build":
         notebooks = args.notebooks or sorted((ROOT / "notebooks").glob("*.ipynb"))
@@ -394,8 +474,12 @@ def main(argv: list[str]) -> None:
             print(f"{notebook.stem}: " + (f"{folder.relative_to(args.out.parent)}" if folder
                                           else "publishes no answer spec, no assignment"))
     else:
-        for line in summary(grade(args.submissions, args.out)):
+        grades = grade(args.submissions, args.out, args.jobs)
+        for line in summary(grades.rows):
             print(line)
+        for failure in grades.failed:
+            print(f"not graded: {failure}", file=sys.stderr)
+        sys.exit(1 if grades.failed else 0)
 
 
 if __name__ == "__main__":
