@@ -57,6 +57,12 @@ OUT = ROOT / "_build" / "assignments"
 SPEC_FILE = "answers.json"
 RESERVED = frozenset({"np", "rl", "otter", "grader", "json", "Path", "exercises", "verdict", "part"})
 """Names an answer variable may not take: the notebook's and the tests' own (a part so named gets its label)."""
+PART_POINTS = 1.0
+"""Points of each checkable part; a number or an expression splits them between its public and hidden tests."""
+HIDDEN_SHARE = 0.5
+"""The share of a number's or an expression's points that its hidden test gives."""
+TIGHT = ("number", "expression")
+"""The kinds of part that have a hidden test."""
 TIGHT_DIGITS = 9
 """Significant digits to which a hidden test holds an expression at each point (the book's check: six)."""
 
@@ -174,7 +180,7 @@ def _how(part: dict) -> str:
 
 
 def _public_test(label: str, part: dict, args: list[str], names: dict) -> str:
-    points = 0.5 if part["kind"] in ("number", "expression") else 1
+    points = PART_POINTS * (1 - HIDDEN_SHARE) if part["kind"] in TIGHT else PART_POINTS
     values = ", ".join(f"{p!r}: {a}" for p, a in names.items())
     return f'''""" # BEGIN TEST CONFIG
 points: {points}
@@ -186,7 +192,7 @@ def test_{args[0]}_public({", ".join(args)}):
     exercises.register(json.loads(Path({SPEC_FILE!r}).read_text(encoding="utf-8")))
     verdict = exercises.check({label!r}, {{{values}}})
     part = next(p for p in verdict.parts if p.name == {part["name"]!r})
-    assert part.correct, part.feedback
+    assert part.correct, {args[0] + ": "!r} + part.feedback
 
 test_{args[0]}_public({", ".join(args)})'''
 
@@ -195,7 +201,7 @@ def _hidden_test(label: str, part: dict, args: list[str], names: dict, spec: dic
     values = ", ".join(f"{p!r}: {a}" for p, a in names.items())
     return f'''""" # BEGIN TEST CONFIG
 hidden: true
-points: 0.5
+points: {PART_POINTS * HIDDEN_SHARE}
 """ # END TEST CONFIG
 def test_{args[0]}_hidden({", ".join(args)}):
     import json
@@ -203,7 +209,7 @@ def test_{args[0]}_hidden({", ".join(args)}):
     exercises.register(json.loads({json.dumps(spec)!r}))
     verdict = exercises.check({label!r}, {{{values}}})
     part = next(p for p in verdict.parts if p.name == {part["name"]!r})
-    assert part.correct, "right at the book's tolerance, not at the tighter one: " + part.feedback
+    assert part.correct, {args[0] + ": not within the hidden test's tighter tolerance: "!r} + part.feedback
 
 test_{args[0]}_hidden({", ".join(args)})'''
 
@@ -256,22 +262,21 @@ def master_notebook(chapter: str, spec: dict, texts: dict[str, str]) -> nbformat
         _raw("# ASSIGNMENT CONFIG\n" + yaml.safe_dump(config, sort_keys=False).strip()),
         nbformat.v4.new_markdown_cell(
             f"# Exercises of chapter {chapter[:2]}: {title}\n\n"
-            f"The exercises of the book's chapter `{chapter}`, graded: they use its names and results (run the "
-            "chapter, or rovlib, to compute yours). Fill in each answer cell (`name = ...`) and run it, then its check cell: the check tells you, as the "
-            "book's answer boxes do, whether the answer is right. A number is a float in the unit asked, or a "
-            "string with its unit (`\"2500 ms\"`); an expression is a string; a choice is the option's id; a "
-            "lab setting is a dict. You may compute an answer with rovlib in the same cell."),
+            f"The checkable exercises of the book's chapter `{chapter}`. They use the chapter's names and results: "
+            "compute your answers with rovlib, here or in the chapter. Fill in each answer cell (`name = ...`), run "
+            "it, then the check cell under the exercise: it says, as the book's answer boxes do, whether each answer "
+            "is right. A number is a float in the unit asked or a string with its unit (`\"2500 ms\"`), an "
+            "expression a string, a choice the option's id, a lab setting a dict."),
         nbformat.v4.new_code_cell("import numpy as np\nimport rovlib as rl"),
     ]
-    for exercise in spec["exercises"]:
+    for number, exercise in enumerate(spec["exercises"], 1):
         label = exercise["label"]
         if label not in texts:
             raise ValueError(f"{chapter}: the spec's exercise {label} has no {{exercise}} block")
         parts = exercise["parts"]
         by_part = {p["name"]: names[label, p["name"]] for p in parts}
-        question = {"name": question_name(label), "points": None}
-        cells.append(_raw("# BEGIN QUESTION\n" + yaml.safe_dump({"name": question["name"]}).strip()))
-        cells.append(nbformat.v4.new_markdown_cell(f"**Exercise {label}.** {texts[label]}"))
+        cells.append(_raw("# BEGIN QUESTION\n" + yaml.safe_dump({"name": question_name(label)}).strip()))
+        cells.append(nbformat.v4.new_markdown_cell(f"## Exercise {number} ({label})\n\n{texts[label]}"))
         for part in parts:
             var = by_part[part["name"]]
             unit = f" [{part['unit']}]" if part.get("unit") else ""
@@ -289,7 +294,7 @@ def master_notebook(chapter: str, spec: dict, texts: dict[str, str]) -> nbformat
         for part in parts:
             first = [by_part[part["name"]]] + [a for a in args if a != by_part[part["name"]]]
             cells.append(nbformat.v4.new_code_cell(_public_test(label, part, first, by_part)))
-            if part["kind"] in ("number", "expression"):
+            if part["kind"] in TIGHT:
                 cells.append(nbformat.v4.new_code_cell(_hidden_test(label, part, first, by_part, tight)))
         cells.append(_raw("# END TESTS"))
         cells.append(_raw("# END QUESTION"))
@@ -320,6 +325,8 @@ def build(notebook: Path, out: Path = OUT, spec: dict | None = None) -> Path | N
     spec = spec if spec is not None else exercises.spec_of(nb)
     if spec is None:
         return None
+    if spec.get("chapter") != chapter:
+        raise ValueError(f"{notebook}: its spec is chapter {spec.get('chapter')!r}'s, not {chapter!r}'s")
     if spec.get("edition") != "full":
         raise ValueError(f"{notebook}: the published spec is the {spec.get('edition')!r} edition; the assignment "
                          "needs the full one (its keys are the reference solution)")
@@ -354,7 +361,7 @@ def grade_one(submission: Path, autograder: Path) -> list[dict]:
         _otter("run", "--no-logo", "-a", str(autograder.resolve()), "-o", tmp, str(submission.resolve()),
                cwd=Path(tmp))
         results = json.loads((Path(tmp) / "results.json").read_text(encoding="utf-8"))
-    rows = [{"question": t["name"], "score": t.get("score", 0.0), "max_score": t["max_score"]}
+    rows = [{"question": t["name"], "score": float(t.get("score") or 0.0), "max_score": float(t["max_score"])}
             for t in results["tests"] if "max_score" in t]
     if not rows:
         failure = next((t.get("output", "") for t in results["tests"]), "no results")
@@ -471,8 +478,7 @@ def main(argv: list[str]) -> None:
         spec = json.loads(args.spec.read_text(encoding="utf-8")) if args.spec else None
         for notebook in notebooks:
             folder = build(notebook, args.out, spec)
-            print(f"{notebook.stem}: " + (f"{folder.relative_to(args.out.parent)}" if folder
-                                          else "publishes no answer spec, no assignment"))
+            print(f"{notebook.stem}: " + (f"{folder}" if folder else "publishes no answer spec, no assignment"))
     else:
         grades = grade(args.submissions, args.out, args.jobs)
         for line in summary(grades.rows):
