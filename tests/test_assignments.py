@@ -181,6 +181,13 @@ def test_one_question_per_exercise_one_answer_cell_per_part(built):
         assert answer_cells == [f"{name} = ..." for name in parts]
         checks = re.findall(r'grader\.check\("(\w+)"\)', "\n".join(c.source for c in nb.cells))
         assert checks == [e["label"].replace("-", "_") for e in spec["exercises"]]
+        # numbered as the book numbers them: chapter.k in the order of the chapter's page
+        page = nbformat.read(ROOT / "notebooks" / f"{chapter}.ipynb", as_version=4)
+        labels = re.findall(r"^:label:\s*(ex-[\w-]+)", "\n".join(c.source for c in page.cells
+                                                                 if c.cell_type == "markdown"), re.M)
+        book = {label: f"{int(chapter[:2])}.{k}" for k, label in enumerate(labels, 1)}
+        headings = [c.source.split("\n")[0] for c in nb.cells if c.source.startswith("## Exercise")]
+        assert headings == [f"## Exercise {book[e['label']]} ({e['label']})" for e in spec["exercises"]]
 
 
 def _texts(folder: Path) -> str:

@@ -269,14 +269,15 @@ def master_notebook(chapter: str, spec: dict, texts: dict[str, str]) -> nbformat
             "expression a string, a choice the option's id, a lab setting a dict."),
         nbformat.v4.new_code_cell("import numpy as np\nimport rovlib as rl"),
     ]
-    for number, exercise in enumerate(spec["exercises"], 1):
+    numbers = {label: f"{int(chapter[:2])}.{k}" for k, label in enumerate(texts, 1)}  # the book's, in page order
+    for exercise in spec["exercises"]:
         label = exercise["label"]
         if label not in texts:
             raise ValueError(f"{chapter}: the spec's exercise {label} has no {{exercise}} block")
         parts = exercise["parts"]
         by_part = {p["name"]: names[label, p["name"]] for p in parts}
         cells.append(_raw("# BEGIN QUESTION\n" + yaml.safe_dump({"name": question_name(label)}).strip()))
-        cells.append(nbformat.v4.new_markdown_cell(f"## Exercise {number} ({label})\n\n{texts[label]}"))
+        cells.append(nbformat.v4.new_markdown_cell(f"## Exercise {numbers[label]} ({label})\n\n{texts[label]}"))
         for part in parts:
             var = by_part[part["name"]]
             unit = f" [{part['unit']}]" if part.get("unit") else ""
