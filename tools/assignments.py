@@ -252,7 +252,7 @@ def master_notebook(chapter: str, spec: dict, texts: dict[str, str]) -> nbformat
         "files": [SPEC_FILE],
         "init_cell": True,
         "check_all_cell": True,
-        "export_cell": {"pdf": False, "run_tests": True},
+        "export_cell": False,
         "tests": {"files": True, "ok_format": False},
         "python_version": "3.11",
         "generate": {"pdf": False, "show_hidden": True, "show_stdout": False},
@@ -299,6 +299,9 @@ def master_notebook(chapter: str, spec: dict, texts: dict[str, str]) -> nbformat
                 cells.append(nbformat.v4.new_code_cell(_hidden_test(label, part, first, by_part, tight)))
         cells.append(_raw("# END TESTS"))
         cells.append(_raw("# END QUESTION"))
+    cells.append(nbformat.v4.new_markdown_cell(
+        f"## Submitting\n\nSave this notebook and hand it in as it is, `{chapter}.ipynb` (on Gradescope: upload "
+        "it). The grader runs it from the top, so make sure it runs without errors from a fresh kernel."))
     nb = nbformat.v4.new_notebook(cells=cells)
     nb.metadata["kernelspec"] = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
     nb.metadata["language_info"] = {"name": "python"}
