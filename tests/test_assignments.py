@@ -1,9 +1,7 @@
 """The graded assignments (tools/assignments.py): built with otter assign, graded with otter run.
 
-Two chapters are built into a temporary folder and four students' submissions graded, once per module (about
-three minutes on two cores: otter executes each notebook). A chapter whose committed notebook publishes no answer
-spec yet gets one here, built with `rovlib.exercises.Answers` from the texts the chapter glued, and stored as its last
-code cell's output, where the chapters publish theirs.
+Two chapters are built, from the answer specs their committed notebooks publish, into a temporary folder, and an
+export of five students graded, once per module (four to six minutes on two cores: otter executes each notebook).
 
 The oracle of every score is the spec itself: each checkable part is worth one point (a number or an expression
 half for its public test, half for its hidden one), so a question is worth as many points as its exercise has parts.
@@ -20,71 +18,28 @@ from pathlib import Path
 import nbformat
 import pytest
 
-import rovlib as rl
 from rovlib import exercises
-
-from test_notebooks import glue_outputs
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
 
 import assignments  # noqa: E402
 
-pytestmark = pytest.mark.skipif(shutil.which("otter", path=str(Path(sys.executable).parent)) is None,
-                                reason="otter-grader is not installed (environment.txt pins it)")
-
 CHAPTERS = ("01-heave-model", "02-feedback-linearization")
 
 
-def _glued(nb) -> dict[str, str]:
-    texts = {}
-    for cell in nb.cells:
-        if cell.cell_type == "code":
-            texts.update(glue_outputs(cell))
-    return texts
-
-
-def _fixture_spec(chapter: str, glued: dict[str, str]) -> dict:
-    """A full spec for a chapter that publishes none, from the numbers its solutions state."""
-    prose = rl.Prose(glue=False)
-    for name, text in glued.items():
-        prose(name, text)
-    answers = exercises.Answers(prose, chapter)
-    if chapter == "01-heave-model":
-        answers.number("ex-01-t95", "t95", "ans_t95_siri", unit="s", prompt="t95 of SIRI")
-        answers.number("ex-01-depth", "lost", "ans_lost_siri", unit="m", prompt="the distance SIRI loses")
-        answers.number("ex-01-heavy", "down", "ans_down", unit="m/s", prompt="terminal speed diving")
-        answers.number("ex-01-heavy", "up", "ans_up", unit="m/s", prompt="terminal speed rising")
-        answers.choice("ex-01-heavy", "helps", options={"a": "the dive", "b": "the ascent"}, key="a",
-                       prompt="the imbalance helps", feedback={"b": "the extra weight pulls the vehicle down"})
-    else:
-        answers.design("ex-02-lambda", "setting", lab="flc", fixed={"vehicle": "RRC", "step": 8.0},
-                       controls=("lam",), goal=[("peak_speed", "<=", 0.2)], key={"lam": 0.067},
-                       prompt="a lambda that respects RRC's speed limit")
-        answers.number("ex-02-lambda", "ts", "ans_ts_rrc", unit="s", prompt="the settling time at the largest")
-        answers.expression("ex-02-speed-loop", "u", "c*w*abs(w) + m*(dwd + lam*(wd - w))",
-                           symbols={"c": (10.0, 100.0), "m": (50.0, 500.0), "w": (-1.0, 1.0), "wd": (-1.0, 1.0),
-                                    "dwd": (-0.1, 0.1), "lam": (0.05, 1.0)}, prompt="the speed law u", unit="N")
-        answers.number("ex-02-mismatch", "kappa", "ans_kappa", unit="", prompt="the smallest kappa")
-        answers.choice("ex-02-mismatch", "safe", options={"a": "yes", "b": "no"}, key="a",
-                       prompt="is overestimating the mass safe?")
-    return answers.publish(display=False)
-
-
-def _notebook_with_spec(chapter: str, folder: Path) -> tuple[Path, dict]:
-    """The committed chapter if it publishes its spec; else a copy whose last code cell publishes the fixture."""
+def _chapter(chapter: str) -> tuple[Path, dict]:
+    """The committed chapter and the full spec its last code cell published."""
     path = ROOT / "notebooks" / f"{chapter}.ipynb"
-    nb = nbformat.read(path, as_version=4)
-    spec = exercises.spec_of(nb)
-    if spec is not None:
-        return path, spec
-    spec = _fixture_spec(chapter, _glued(nb))
-    cell = nbformat.v4.new_code_cell("answers.publish()", metadata={"tags": ["remove-input", "remove-output"]})
-    cell.outputs = [nbformat.v4.new_output("display_data", data={exercises.MIME: spec, "text/plain": "answers"})]
-    nb.cells.append(cell)
-    copy = folder / path.name
-    nbformat.write(nb, copy)
-    return copy, spec
+    spec = exercises.spec_of(nbformat.read(path, as_version=4))
+    assert spec is not None, f"{path.name} publishes no answer spec"
+    return path, spec
+
+
+def _mistake(spec: dict, name: str, about: str = "") -> str:
+    """The value of a foreseeable mistake of part `name` whose feedback mentions `about` (the full spec has it)."""
+    part = next(p for e in spec["exercises"] for p in e["parts"] if p["name"] == name)
+    return next(m["value"] for m in part["mistakes"] if about in m["feedback"])
 
 
 def _points(exercise: dict) -> float:
@@ -114,18 +69,17 @@ def _submit(student_notebook: Path, answers: dict[str, object], target: Path) ->
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
     """The two chapters' assignments: {chapter: (folder, full spec)}."""
-    sources = tmp_path_factory.mktemp("chapters")
     out = tmp_path_factory.mktemp("assignments")
     result = {}
     for chapter in CHAPTERS:
-        notebook, spec = _notebook_with_spec(chapter, sources)
+        notebook, spec = _chapter(chapter)
         result[chapter] = (assignments.build(notebook, out), spec)
     return out, result
 
 
 @pytest.fixture(scope="module")
 def graded(built, tmp_path_factory):
-    """grades.csv of four students: the reference, blank, a unit slip (mm for m) and near misses."""
+    """grades.csv of an export: the reference, blank, known mistakes, near misses and a file that is no notebook."""
     out, chapters = built
     submissions = tmp_path_factory.mktemp("export")
     for chapter, (folder, spec) in chapters.items():
@@ -135,17 +89,19 @@ def graded(built, tmp_path_factory):
         keys = {p["name"]: _answer(p) for e in spec["exercises"] for p in e["parts"]}
         student = folder / "student" / f"{chapter}.ipynb"
         if chapter == "01-heave-model":
-            # 1.18 m typed as 1180 with no unit: right in mm, not counted
-            # (saved under another name, as an LMS may: the notebook's own metadata names its assignment)
-            _submit(student, {**keys, "lost": float(keys["lost"].split()[0]) * 1000}, submissions / "slip" /
-                    f"{chapter} (1).ipynb")
+            # known mistakes: the lost distance in mm typed with no unit (right in mm, not counted), and t95 with
+            # the thrust in kgf for N; saved under another name, as an LMS may (the notebook's metadata names it)
+            slip = {"lost": float(keys["lost"].split()[0]) * 1000, "t95": _mistake(spec, "t95", "kgf")}
+            _submit(student, {**keys, **slip}, submissions / "slip" / f"{chapter} (1).ipynb")
             (submissions / "broken").mkdir()
             (submissions / "broken" / f"{chapter}.ipynb").write_text("not a notebook", encoding="utf-8")
-            # 2.8 s for 2.7 s: within the book's tolerance (one step either side), not the hidden test's
-            t95 = float(keys["t95"].split()[0]) + float(next(p["q"] for e in spec["exercises"] for p in e["parts"]
-                                                              if p["name"] == "t95"))
-            _submit(student, {**keys, "t95": f"{t95:.1f} s"}, submissions / "close" / f"{chapter}.ipynb")
+            # one step of the last digit off the key: within the book's tolerance, not the hidden test's
+            step = float(next(p["q"] for e in spec["exercises"] for p in e["parts"] if p["name"] == "t95"))
+            t95 = f"{float(keys['t95'].split()[0]) + step:.1f} s"
+            _submit(student, {**keys, "t95": t95}, submissions / "close" / f"{chapter}.ipynb")
         else:
+            # a known wrong law: a one-part question lost whole
+            _submit(student, {**keys, "u": _mistake(spec, "u")}, submissions / "slip" / f"{chapter}.ipynb")
             # the law times (1 + 1e-7): equal at the book's six digits, not at the hidden test's nine
             _submit(student, {**keys, "u": f"({keys['u']})*1.0000001"}, submissions / "close" / f"{chapter}.ipynb")
     grades = assignments.grade(submissions, out)
@@ -241,20 +197,32 @@ def test_the_blank_notebooks_score_zero(graded):
         assert _score(rows, "blank", chapter) == (0.0, sum(_points(e) for e in spec["exercises"]))
 
 
-def test_a_unit_slip_scores_what_the_other_questions_are_worth(graded):
+def test_a_known_mistake_scores_what_the_rest_is_worth(graded):
+    rows, chapters = graded[0].rows, graded[2]
+    spec = chapters["02-feedback-linearization"][1]
+    others = sum(_points(e) for e in spec["exercises"] if e["label"] != "ex-02-speed-loop")
+    assert _score(rows, "slip", "02-feedback-linearization") == (others, others + 1.0)
+    assert _score(rows, "slip", "02-feedback-linearization", "ex_02_speed_loop") == (0.0, 1.0)
+
+
+def test_a_unit_slip_loses_its_part_and_nothing_else(graded):
     rows, chapters = graded[0].rows, graded[2]
     spec = chapters["01-heave-model"][1]
-    others = sum(_points(e) for e in spec["exercises"] if e["label"] != "ex-01-depth")
-    assert _score(rows, "slip", "01-heave-model") == (others, others + 1.0)
-    assert _score(rows, "slip", "01-heave-model", "ex_01_depth")[0] == 0.0
+    total = sum(_points(e) for e in spec["exercises"])
+    assert _score(rows, "slip", "01-heave-model") == (total - 2.0, total)
+    for exercise in spec["exercises"]:
+        question, points = exercise["label"].replace("-", "_"), _points(exercise)
+        lost = 1.0 if question in ("ex_01_depth", "ex_01_t95") else 0.0
+        assert _score(rows, "slip", "01-heave-model", question) == (points - lost, points)
 
 
 def test_the_hidden_tests_hold_numbers_and_expressions_tighter(graded):
     rows, chapters = graded[0].rows, graded[2]
-    for chapter, question in (("01-heave-model", "ex_01_t95"), ("02-feedback-linearization", "ex_02_speed_loop")):
+    for chapter, label in (("01-heave-model", "ex-01-t95"), ("02-feedback-linearization", "ex-02-speed-loop")):
         spec = chapters[chapter][1]
         total = sum(_points(e) for e in spec["exercises"])
-        assert _score(rows, "close", chapter, question) == (0.5, 1.0)
+        points = _points(next(e for e in spec["exercises"] if e["label"] == label))
+        assert _score(rows, "close", chapter, label.replace("-", "_")) == (points - 0.5, points)
         assert _score(rows, "close", chapter) == (total - 0.5, total)
 
 

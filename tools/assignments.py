@@ -312,6 +312,9 @@ def master_notebook(chapter: str, spec: dict, texts: dict[str, str]) -> nbformat
 
 def _otter(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     otter = Path(sys.executable).with_name("otter")
+    if not otter.exists():
+        raise FileNotFoundError(f"otter-grader is not installed beside {sys.executable}: environment.txt pins it "
+                                "(make book or make test installs it)")
     result = subprocess.run([str(otter), *args], cwd=cwd, capture_output=True, text=True)
     if result.returncode:
         tail = "\n".join((result.stdout + result.stderr).strip().splitlines()[-15:])
