@@ -15,7 +15,8 @@ import numpy as np
 
 __all__ = ["number", "positive", "nonnegative", "fraction", "integer", "boolean", "one_of", "finite_array",
            "seed", "grid_size", "flc_gain", "real_sequence", "instance", "distance", "sample_time_in_range",
-           "depth", "mapping", "sequence_of", "text", "law_arguments", "metric", "MAX_GRID_POINTS", "MAX_ITEMS", "LAM_MIN", "LAM_MAX", "DISTANCE_RANGE", "SAMPLE_TIME_RANGE"]
+           "depth", "mapping", "sequence_of", "text", "law_arguments", "metric", "MAX_GRID_POINTS", "MAX_ITEMS", "LAM_MIN", "LAM_MAX", "DISTANCE_RANGE", "SAMPLE_TIME_RANGE",
+           "FORCE_MAX"]
 
 MAX_GRID_POINTS = 2_000_000
 """Largest number of time samples a simulation or a design grid may ask for (about 50 MB of results)."""
@@ -29,6 +30,10 @@ numerics of the designs."""
 
 DISTANCE_RANGE = (1e-9, 1e5)
 """Allowed size of a depth change [m]: from a nanometre to 100 km, nine times deeper than the deepest ocean."""
+
+FORCE_MAX = 1e6
+"""Largest size of a constant disturbance force [N]: a hundred tonnes-force, ten thousand times the book's thrusters;
+larger ones overflow a run's fixed-step integration."""
 
 MAX_ITEMS = 10_000
 """Largest number of entries of a sequence or a mapping a function takes (set points, grid ratios, designs): each

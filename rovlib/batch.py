@@ -19,7 +19,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ._validate import DISTANCE_RANGE, depth, finite_array, fraction, grid_size, number, positive
+from ._validate import DISTANCE_RANGE, FORCE_MAX, depth, finite_array, fraction, grid_size, number, positive
 from .laws import Controller, OpenLoop
 from .metrics import StepMetrics, _Measure
 from .references import Reference, step
@@ -224,8 +224,8 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     t_final : float
         Length of the runs, > 0 [s], a whole multiple of `dt`.
     disturbance : float or array_like, optional
-        Constant disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: one number for all runs or one per run.
-        Default None: no disturbance.
+        Constant disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: one number for all runs or one per run,
+        each of size at most ``FORCE_MAX`` = 1e6 N. Default None: no disturbance.
     dt : float, optional
         Spacing of the grid on which the metrics are measured, > 0 [s]; default 0.1. The RK4 integration step is
         `dt`, or `dt` divided by the smallest whole number that keeps ``step * |pole|`` <= 0.5 for the fastest
@@ -317,6 +317,8 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
         values = finite_array("disturbance", disturbance, unit="N", ravel=True)
         if values.size not in (1, n_runs):
             raise ValueError(f"disturbance must be a force [N] or one per run ({n_runs}); got {values.size} values")
+        if np.any(np.abs(values) > FORCE_MAX):
+            raise ValueError(f"disturbance must be forces in [{-FORCE_MAX:g}, {FORCE_MAX:g}] [N]; got {disturbance!r}")
         force = np.broadcast_to(values, (n_runs,)).copy()
     target = float(reference(t_final))
     if not DISTANCE_RANGE[0] <= abs(target) <= DISTANCE_RANGE[1]:

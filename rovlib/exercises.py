@@ -570,8 +570,17 @@ def spec_of(notebook: Mapping) -> dict | None:
     -------
     dict or None
         The full spec, or None when no cell published one.
+
+    Raises
+    ------
+    TypeError
+        If `notebook` is not a mapping of cells.
     """
+    if not isinstance(notebook, Mapping) or not isinstance(notebook.get("cells", []), (list, tuple)):
+        raise TypeError(f"notebook must be a notebook (a mapping with a list of cells); got {type(notebook).__name__}")
     for cell in notebook.get("cells", []):
+        if not isinstance(cell, Mapping):
+            raise TypeError(f"notebook must hold cells that are mappings; got a {type(cell).__name__}")
         for output in cell.get("outputs", []) if cell.get("cell_type") == "code" else []:
             data = output.get("data", {})
             if MIME in data:
@@ -591,7 +600,15 @@ def student_spec(spec: Mapping) -> dict:
     Returns
     -------
     dict
+
+    Raises
+    ------
+    ValueError
+        If `spec` is not a spec of this version.
     """
+    if not isinstance(spec, Mapping) or spec.get("version") != VERSION or not isinstance(
+            spec.get("exercises"), (list, tuple)):
+        raise ValueError(f"spec must be a rovlib answers spec of version {VERSION}")
     student = copy.deepcopy(dict(spec))
     student["edition"] = "student"
     for exercise in student["exercises"]:

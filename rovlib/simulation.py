@@ -24,7 +24,7 @@ import numpy as np
 from scipy.integrate import ODEintWarning, odeint
 
 from . import _validate
-from ._validate import number, positive
+from ._validate import FORCE_MAX, number, positive
 from .laws import Controller, LawCoefficients, OpenLoop
 from .parts import Law, Sensor, Thruster
 from .references import Reference, Staircase, step
@@ -154,7 +154,7 @@ def _disturbance_function(disturbance):
         force = _CheckedForce(disturbance)
         force(0.0)  # fail before any work if the callable returns an array, a string or a complex
         return force
-    return _ConstantForce(number("disturbance", disturbance, "N"))
+    return _ConstantForce(number("disturbance", disturbance, "N", low=-FORCE_MAX, high=FORCE_MAX))
 
 
 def _law_and_scale(plant: Vehicle, controller) -> tuple[Law, float, str]:
@@ -207,8 +207,8 @@ def simulate(plant: Vehicle | str, controller, reference: Reference | float, t_f
     seed : int, optional
         Seed of the noise generator, an integer >= 0 (or None), checked even without noise.
     disturbance : float or callable, optional
-        Disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: a constant or a continuous function of t [s]
-        returning one real number.
+        Disturbance force d [N] in ``m z'' + c z'|z'| + d = u``: a constant of size at most ``FORCE_MAX`` =
+        1e6 N or a continuous function of t [s] returning one real number.
     dt : float, optional
         Output grid spacing in continuous time [s]; default 0.05. At most ``t_final / 20`` and a quarter of the
         loop's time constant (``1/(4 lam)``) so that the metrics read on the grid resolve the response, and

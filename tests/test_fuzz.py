@@ -88,6 +88,7 @@ RESULTS = {
     "rovlib.symbolic.ErrorDynamics", "rovlib.symbolic.ReferenceTransfer", "rovlib.symbolic.RestoringForces",
     "rovlib.symbolic.RiccatiSolution", "rovlib.symbolic.StateSpaceDerivation", "rovlib.tuning.Candidate",
     "rovlib.tuning.ScaleBounds", "rovlib.tuning.Tuning", "rovlib.twodof.MarginScan", "rovlib.twodof.TwoDofDesign",
+    "rovlib.exercises.PartVerdict", "rovlib.exercises.Verdict",
     # Not called: a protocol, an abstract base and an enumeration.
     "rovlib.parts.Law", "rovlib.references.Reference", "rovlib.specification.Clause",
 }
@@ -311,9 +312,37 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.labs.settings.real_vehicle_designs": f("SIRI"),
         "rovlib.labs.settings.estimated_run": lambda: ((rl.Sensor(), o()["run"]), {}),
         "rovlib.labs.web.config": f(),
+        "rovlib.labs.settings.lab_runs": lambda: ((o()["design"],), dict(specification=None)),
+        # checkable exercises
+        "rovlib.exercises.Answers": lambda: ((_exercise_prose(), "99-fuzz"), dict(iterations=10)),
+        "rovlib.exercises.check": lambda: _registered(("ex-99-fuzz", {"t": "21.3", "which": "b"})),
+        "rovlib.exercises.answer_widget": lambda: _registered(("ex-99-fuzz",)),
+        "rovlib.exercises.register": lambda: ((_exercise_spec(),), {}),
+        "rovlib.exercises.spec_of": lambda: (({"cells": []},), {}),
+        "rovlib.exercises.student_spec": lambda: ((_exercise_spec(),), {}),
         "rovlib.labs.web.config_script": f(),
         "rovlib.labs.web.noise_script": f(),
     }
+
+
+def _exercise_prose():
+    prose = rl.Prose(glue=False)
+    prose("t95", 21.34, ".1f")
+    return prose
+
+
+@functools.cache
+def _exercise_spec() -> dict:
+    """A published spec of one exercise with a number and a choice, registered for `check`."""
+    answers = rl.exercises.Answers(_exercise_prose(), "99-fuzz", iterations=10)
+    answers.number("ex-99-fuzz", "t", "t95", unit="s", prompt="t95", mistakes={"the drag is missing": 30.0})
+    answers.choice("ex-99-fuzz", "which", options={"a": "mass", "b": "drag"}, key="b", prompt="Which?")
+    return answers.publish(display=False)
+
+
+def _registered(args: tuple) -> tuple[tuple, dict]:
+    rl.exercises.register(_exercise_spec())
+    return args, {}
 
 
 def _sliding_summary_call():

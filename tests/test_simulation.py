@@ -502,11 +502,11 @@ def test_thruster_and_sensor_parameters_are_validated():
                     actuator=rl.Thruster(lag=0.5, substeps=10_000))
 
 
-def test_a_staircase_of_twenty_thousand_set_points_is_the_superposition_of_steps():
+def test_a_staircase_of_ten_thousand_set_points_is_the_superposition_of_steps():
     # FLC alone, exact model, no saturation: the loop is linear, so the response to a staircase is the sum of the
     # critically damped step responses s(t) = 1 - (1 + lam t) exp(-lam t) of its jumps. One solver restart per
     # jump; this run once took about 20 s (the set point looked up in the whole staircase at every restart).
-    n = 20_000
+    n = 10_000  # the most a staircase takes (MAX_ITEMS)
     reference = rl.staircase([(k * 20.0 / n, 1.0 + (k % 2)) for k in range(n)])
     response = rl.simulate(rl.SIRI, rl.Controller(rl.SIRI, LAM), reference, 20.0, dt=0.01)
     assert np.all(np.abs(response.u_cmd) < rl.SIRI.thrust_max)

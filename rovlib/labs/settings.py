@@ -967,6 +967,8 @@ def lab_runs(design: LabDesign, specification=None) -> tuple[tuple, tuple]:
 
     Raises
     ------
+    TypeError
+        If `design` is not a `LabDesign` or `specification` not a `rovlib.Specification`.
     ValueError
         If a run fails (`rovlib.simulate`'s message).
     """
@@ -974,7 +976,11 @@ def lab_runs(design: LabDesign, specification=None) -> tuple[tuple, tuple]:
     from ..simulation import simulate
     from ..specification import PAPER_SPECIFICATION
 
-    spec = PAPER_SPECIFICATION if specification is None else specification
+    from ..specification import Specification
+
+    instance("design", design, LabDesign, "a LabDesign (a lab's settings.design(**values))")
+    spec = PAPER_SPECIFICATION if specification is None else instance(
+        "specification", specification, Specification, "a Specification or None")
     if design.runs:
         responses = simulate_runs(design)
     else:
