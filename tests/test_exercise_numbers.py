@@ -7,12 +7,9 @@ the titles of the exercises and solutions in the written HTML ("Exercise 8.2", "
 from __future__ import annotations
 
 import re
+import subprocess
 import sys
 from pathlib import Path
-
-import pytest
-
-sphinx_cmd = pytest.importorskip("sphinx.cmd.build")
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -47,7 +44,11 @@ def test_exercises_are_numbered_per_chapter(tmp_path: Path) -> None:
         "extensions = ['myst_parser', 'sphinx_exercise', 'exercise_numbers']\n"
         "myst_enable_extensions = ['colon_fence']\nnumfig = True\n")
     out = tmp_path / "html"
-    assert sphinx_cmd.build_main(["-q", "-W", "-b", "html", str(source), str(out)]) == 0
+    # In its own process: another Sphinx build in this one (tests/test_answers_book.py) has registered
+    # sphinx-exercise's nodes already, and -W would turn Sphinx's warning about that into an error.
+    build = subprocess.run([sys.executable, "-m", "sphinx", "-q", "-W", "-b", "html", str(source), str(out)],
+                           capture_output=True, text=True, timeout=300)
+    assert build.returncode == 0, build.stderr
     titles = {}
     for name in ("07-a", "08-b"):
         text = (out / "notebooks" / f"{name}.html").read_text(encoding="utf-8")
