@@ -236,7 +236,7 @@ def test_settling_bound_rejects_bad_fractions():
 
     with pytest.raises(ValueError, match="band must be a finite number in \\(0, 1\\)"):
         settling_bound(rl.SIRI, 8.0, band=1.0)
-    with pytest.raises(ValueError, match="overshoot must be a finite number >= 0"):
+    with pytest.raises(ValueError, match=r"overshoot must be a finite number in \[0, 1\]"):
         settling_bound(rl.SIRI, 8.0, overshoot=-0.01)
 
 

@@ -524,7 +524,7 @@ def test_critically_damped_settling_time_against_its_closed_form():
     (lambda: rl.bryson_weights(rl.SIRI, 1e-200, 1e-4), ValueError, r"speed_rate must be a finite number in \[1e-08"),
     (lambda: rl.digital.speed_filter(rl.SIRI, 1e-300, 0.01), ValueError,
      r"sample_time must be a finite number in \[1e-06, 10000\]"),
-    (lambda: rl.digital.speed_filter(rl.SIRI, 0.1, 1e-12, 1e3), ValueError, "tracking index"),
+    (lambda: rl.digital.speed_filter(rl.SIRI, 0.1, 1e-12, 10.0), ValueError, "tracking index"),
     (lambda: rl.digital.speed_filter(None, 0.1, 0.01), TypeError, "model must be a Vehicle"),
     (lambda: rl.digital.sampled_loop(flc(), 3.0, sample_time=0.1), TypeError, "plant must be a Vehicle"),
     (lambda: rl.digital.deadband_describing_function(True, 1.0), TypeError, "amplitude must be an array"),
@@ -574,7 +574,7 @@ def _refused_at_once(call, error, match, bound=1.0):
 @pytest.mark.parametrize("call, error, match", [
     (lambda: rl.margin_scan("SIRI", thrust_margins=np.linspace(0, 0.5, 3000), speed_margins=np.linspace(0, 0.5, 3000)),
      ValueError, r"thrust_margins, speed_margins: a grid of 3000 x 3000 .* limit of 400 runs"),
-    (lambda: rl.margin_scan("SIRI", thrust_margins=np.linspace(0, 0.5, 10), speed_margins=[0.1, 0.2], robust=True),
+    (lambda: rl.margin_scan("SIRI", thrust_margins=np.linspace(0, 0.5, 30), speed_margins=[0.1, 0.2], robust=True),
      ValueError, r"checked on 9 plant\(s\) each, needs more than the limit of 400 runs"),
     (lambda: rl.atlas.robustness_atlases({"FLC": flc()}, np.linspace(0.5, 2, 2000), np.linspace(0.5, 2, 2000)),
      ValueError, r"mass_ratios, drag_ratios: a grid of 2000 x 2000 ratios is more than the limit of 10,000"),
@@ -584,7 +584,8 @@ def _refused_at_once(call, error, match, bound=1.0):
     (lambda: rl.ziegler_nichols(rl.SIRI, LAM, points=10**6), ValueError, r"points must be an integer in \[100, 100000\]"),
     (lambda: rl.simulate_batch([rl.SIRI], [flc()], 8.0, 1e6, dt=1e-3), ValueError,
      "t_final / dt: this run needs 1e\\+09 time samples, more than the limit of 20,000"),
-    (lambda: rl.simulate_batch([rl.SIRI] * 10000, [flc()] * 10000, 8.0, 1900.0), ValueError,
+    (lambda: rl.simulate_batch([rl.SIRI] * 10000, [flc()] * 10000, 8.0, 1900.0,
+                                     output_dt=1900.0), ValueError,
      r"plants, controllers, t_final / dt: 10000 runs of 19,000 RK4 steps are more than the limit of 100,000,000"),
     (lambda: rl.fastest_design("SIRI", 5000.0), ValueError, "distance must be at most MAX_SEARCH_DISTANCE = 200 m"),
 ])
