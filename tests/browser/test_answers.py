@@ -71,7 +71,7 @@ def wrong_values(spec: dict, exercise: dict) -> dict:
 
 
 def wrong_setting(spec: dict, exercise: dict, part: dict) -> dict:
-    """A setting of the design part's controls, at a slider's end, that fails its goal in rovlib."""
+    """A setting of the design part's controls, at a slider's end or a menu's option, that fails its goal in rovlib."""
     from rovlib.labs.settings import LABS
 
     lab = {p.name: p for p in LABS[part["lab"]].parameters}
@@ -79,7 +79,7 @@ def wrong_setting(spec: dict, exercise: dict, part: dict) -> dict:
     single = len(exercise["parts"]) == 1
     for control in part["controls"]:
         p = lab[control]
-        for value in ((p.low, p.high) if p.options is None or not p.options else (p.options[0], p.options[-1])):
+        for value in ((p.low, p.high) if p.options is None or not p.options else p.options):
             setting = {**part["key"], control: value}
             values = setting if single else {**key_values(exercise), part["name"]: setting}
             if not ex.check(exercise["label"], values).parts[exercise["parts"].index(part)].correct:
@@ -227,7 +227,9 @@ def test_a_box_works_by_keyboard_and_announces_its_verdict_once(browser: Any, ba
         field.focus()
         page.keyboard.type("123456789")
         page.keyboard.press("Enter")
-        page.wait_for_function("r => r.textContent.startsWith('Not right')", arg=region.element_handle())
+        # One part: its verdict ("Not right."); several: the exercise's count ("Not yet: 0 of 3 right.").
+        expected = "Not right" if len(exercise["parts"]) == 1 else f"Not yet: 0 of {len(exercise['parts'])} right"
+        page.wait_for_function("([r, t]) => r.textContent.startsWith(t)", arg=[region.element_handle(), expected])
         page.keyboard.press("Tab")
         focused = page.evaluate("() => document.activeElement.className")
         assert "rov-answer" in focused or page.evaluate("() => document.activeElement.tagName") == "INPUT"
@@ -318,9 +320,15 @@ def test_a_design_box_takes_the_labs_setting(browser: Any, base_url: str, docnam
         page.evaluate(f"v => document.querySelector('{lab}').rovLab.set(v)", part["key"])
         box = page.locator(f'div.rov-answer[data-exercise="{label}"]')
         box.get_by_role("button", name="Use the lab\u2019s setting").click()
+        # The key names the controls it sets; the others stay at the lab's defaults, which the box copies too.
         shown = {c: box.locator(f'[data-control="{c}"]').input_value() for c in part["controls"]}
-        assert {c: float(v) for c, v in shown.items()} == pytest.approx({c: float(part["key"][c])
-                                                                          for c in part["controls"]}, rel=1e-9)
+        for control, value in part["key"].items():
+            if isinstance(value, bool):
+                assert box.locator(f'[data-control="{control}"]').is_checked() is value, (control, shown)
+            elif isinstance(value, str):
+                assert shown[control] == value, (control, shown)
+            else:
+                assert float(shown[control]) == pytest.approx(value, rel=1e-9), (control, shown)
         values = {**key_values(exercise)}
         values.pop(name)
         for other, value in values.items():  # the other parts' keys, typed in their boxes
