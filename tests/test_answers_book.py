@@ -133,3 +133,20 @@ def test_bundle_refuses_a_module_form_a_classic_script_cannot_hold() -> None:
     assert "import" not in text and "export" not in text and "function f()" in text
     with pytest.raises(ValueError, match="no classic-script form"):
         answers.bundle({"b.js": 'import x from "jsep";\n'}, "")
+
+
+def test_on_paper_each_exercise_lists_its_parts_and_no_key(project) -> None:
+    from sphinx.application import Sphinx
+
+    root, spec = project
+    out = root / "_build" / "latex"
+    app = Sphinx(str(root), str(root), str(out / "latex"), str(out / "doctrees"), "latex", status=io.StringIO(),
+                 warning=io.StringIO(), freshenv=True)
+    app.build()
+    tex = next((out / "latex").glob("*.tex")).read_text(encoding="utf-8")
+    number, design = (spec["exercises"][i]["parts"][0] for i in (0, 1))
+    assert tex.count("Your answer") == 2
+    assert "t95: \\_\\_\\_\\_\\_\\_\\_\\_ s" in tex
+    assert "kp: a setting of the chapter\\textquotesingle{}s lab (kp)" in tex
+    assert number["key"] not in tex.split("Your answer", 1)[1].split("end{itemize}", 1)[0]
+    assert "13.3" not in tex

@@ -17,7 +17,8 @@ notebook to ``_build/jupyter_execute/``, where this extension reads it). This ex
 - writes ``_static/weblab/rov-answers-index.js``, loaded by every page: each chapter's checkable exercises (so the
   sidebar can say "3 of 4 solved" of every chapter) and the few lines of ``weblab/progress.js`` that say it.
 
-LaTeX and the PDF get nothing from it: the exercises print as they are, with no key.
+In LaTeX and the PDF each exercise ends with its parts as a list (the prompt, a blank and the unit, a choice's
+options, a design's controls), with no key.
 
 A spec whose label names no exercise of its page, or an exercise of a page without a spec or missing from it, is a
 build warning (an error with ``-W``). ``rov_answers_strict: false`` under ``sphinx.config`` in ``_config.yml`` turns
@@ -129,12 +130,41 @@ def check_specs(app: Sphinx, env: Any) -> None:
                 report(f"{docname}: exercise {label} has no part in the answers spec", location=docname)
 
 
+def part_line(part: dict) -> str:
+    """How a part reads on paper: its prompt, a blank and its unit (or its options, or the lab's controls); no key."""
+    prompt, unit = part["prompt"], part.get("unit") or ""
+    if part["kind"] == "number":
+        return f"{prompt}: ________ {unit}".rstrip()
+    if part["kind"] == "expression":
+        return f"{prompt}: ________ (an expression in {', '.join(part['symbols'])}{', in ' + unit if unit else ''})"
+    if part["kind"] == "choice":
+        options = "; ".join(f"({chr(ord('a') + i)}) {o['text']}" for i, o in enumerate(part["options"]))
+        return f"{prompt} {'One or more of' if part['multiple'] else 'One of'}: {options}"
+    return f"{prompt}: a setting of the chapter's lab ({', '.join(part['controls'])})"
+
+
+def paper_answers(parts: list[dict]) -> nodes.Element:
+    """The parts of an exercise as a list under it, for the PDF: what to answer, in which unit."""
+    items = nodes.bullet_list()
+    for part in parts:
+        items += nodes.list_item("", nodes.paragraph("", part_line(part)))
+    return nodes.container("", nodes.paragraph("", "", nodes.strong("", "Your answer")), items,
+                           classes=["rov-answer-paper"])
+
+
 def add_answer_boxes(app: Sphinx, doctree: nodes.document, docname: str) -> None:
-    """An empty div.rov-answer at the end of each exercise of an HTML page (the page's script fills it)."""
-    if app.builder.format != "html":
-        return
+    """An empty div.rov-answer at the end of each exercise of an HTML page (the page's script fills it); in other
+    formats (the PDF) the list of each exercise's parts with their units (`paper_answers`)."""
     from sphinx_exercise.nodes import is_exercise_node
 
+    if app.builder.format != "html":
+        # The LaTeX builder resolves the whole book as one doctree (its docname the root's): every page's spec.
+        parts = {e["label"]: e["parts"] for entry in getattr(app.env, "rov_answers", {}).values()
+                 for e in (entry["spec"] or {}).get("exercises", [])}
+        for node in doctree.findall(is_exercise_node):
+            if parts.get(node.get("label")):
+                node += paper_answers(parts[node["label"]])
+        return
     for node in doctree.findall(is_exercise_node):
         label = node.get("label")
         if label:

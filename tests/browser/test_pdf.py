@@ -97,3 +97,20 @@ def test_labs_printed_as_static_figures(text: str) -> None:
 def test_no_raw_outputs(text: str) -> None:
     for raw in ("Lab(children=", "<IPython.core.display", "FloatSlider(", "widget-view+json"):
         assert raw not in text, f"{raw!r} printed in the PDF"
+
+
+def test_each_exercise_prints_its_parts(text: str) -> None:
+    """Every checkable exercise ends with its parts (book/_ext/answers.py): each part's prompt, in the order of the
+    chapter's published spec, after a "Your answer" heading, one per exercise."""
+    from rovlib import exercises
+
+    specs = []
+    for docname in PAGES:
+        path = sources.source_file(BOOK_DIR, docname)
+        if path.suffix == ".ipynb":
+            spec = exercises.spec_of(json.loads(path.read_text(encoding="utf-8")))
+            specs += spec["exercises"] if spec else []
+    assert len(specs) >= 37
+    assert text.count("Your answer") == len(specs)
+    missing = [f"{e['label']}.{p['name']}" for e in specs for p in e["parts"] if _normal(p["prompt"]) not in text]
+    assert not missing, f"parts whose prompts are not in the PDF: {missing[:10]}"
