@@ -112,5 +112,7 @@ def test_each_exercise_prints_its_parts(text: str) -> None:
             specs += spec["exercises"] if spec else []
     assert len(specs) >= 37
     assert text.count("Your answer") == len(specs)
-    missing = [f"{e['label']}.{p['name']}" for e in specs for p in e["parts"] if _normal(p["prompt"]) not in text]
+    squashed = re.sub(r"[\s-]", "", text)  # a prompt may break across lines, at a space or a hyphen
+    missing = [f"{e['label']}.{p['name']}" for e in specs for p in e["parts"]
+               if re.sub(r"[\s-]", "", _normal(p["prompt"])) not in squashed]
     assert not missing, f"parts whose prompts are not in the PDF: {missing[:10]}"
