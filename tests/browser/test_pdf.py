@@ -36,6 +36,11 @@ def _normal(text: str) -> str:
     return " ".join(re.sub(r"(\w)-\n(\w)", r"\1\2", text).split())
 
 
+def _squashed(text: str) -> str:
+    """The text without spaces and hyphens, for finding a phrase that may break across lines at either."""
+    return re.sub(r"[\s-]", "", text)
+
+
 @pytest.fixture(scope="module")
 def pdf() -> Path:
     if shutil.which("pdftotext") is None or shutil.which("pdfinfo") is None:
@@ -76,7 +81,9 @@ def test_glued_numbers_present(text: str) -> None:
     kept = BOOK_PDF.parent / "glue"
     glued = sources.glued_texts(BOOK_DIR, kept if kept.is_dir() else BOOK_PDF.parent.parent / "jupyter_execute")
     assert len(glued) >= 10
-    missing = [f"{doc}: {key} = {value!r}" for doc, key, value in glued if _normal(value) not in text]
+    # pdftotext cannot tell a hyphen at a line's end that TeX added from one the text has ("steady-state")
+    squashed = _squashed(text)
+    missing = [f"{doc}: {key} = {value!r}" for doc, key, value in glued if _squashed(_normal(value)) not in squashed]
     assert not missing, f"{len(missing)} of {len(glued)} glued values not in the PDF: {missing[:10]}"
     assert "{glue" not in text and "{eval}" not in text
 
@@ -112,7 +119,7 @@ def test_each_exercise_prints_its_parts(text: str) -> None:
             specs += spec["exercises"] if spec else []
     assert len(specs) >= 37
     assert text.count("Your answer") == len(specs)
-    squashed = re.sub(r"[\s-]", "", text)  # a prompt may break across lines, at a space or a hyphen
+    squashed = _squashed(text)  # a prompt may break across lines, at a space or a hyphen
     missing = [f"{e['label']}.{p['name']}" for e in specs for p in e["parts"]
-               if re.sub(r"[\s-]", "", _normal(p["prompt"])) not in squashed]
+               if _squashed(_normal(p["prompt"])) not in squashed]
     assert not missing, f"parts whose prompts are not in the PDF: {missing[:10]}"
