@@ -357,6 +357,27 @@ def _right_hand_side(plant, law, actuator, reference, force):
         # The bench's path: the law's command and integral rate written out on Python floats (no method calls).
         k0, ch, ke, ks, ki, kaw = law.constant, law.c_hat, law.k_error, law.k_speed, law.k_integral, law.k_antiwindup
 
+        if kaw == 0.0 and d0 == 0.0:
+            # No anti-windup and no disturbance: the terms that would add zero are left out (the same floats).
+            def make_plain(r):
+                def rhs_plain(y, t):
+                    z, w, integral = y.tolist()
+                    drag = w * (w if w >= 0.0 else -w)
+                    e = r - z
+                    u = k0 + ch * drag + ke * e - ks * w + ki * integral
+                    if u > umax:
+                        u = umax
+                    elif u < -umax:
+                        u = -umax
+                    out[0] = w
+                    out[1] = (u - c * drag) / m
+                    out[2] = e
+                    return out
+
+                return rhs_plain
+
+            return make_plain
+
         def make_steps(r):
             def rhs_steps(y, t):
                 z, w, integral = y.tolist()
@@ -428,12 +449,22 @@ def _continuous(plant, law, actuator, reference, t_final, dt, force, rtol, atol)
         states[first:last] = path[int(head):len(path) - int(tail)]
         state = path[-1]
         first = last
-    z, w, integral = states[:, 0], states[:, 1], states[:, 2]
+    z, w, integral = states[:, :3].T.copy()
     r = reference(grid)
-    u_cmd = _command(law)(z, w, integral, r, reference.rate(grid), reference.acceleration(grid))
-    thrust = states[:, 3] if actuator.lag else actuator.target(u_cmd, plant.thrust_max)
-    d = _force_values(force, grid)
-    after = _acceleration(plant, thrust, w, d)
+    if steps and actuator.ideal and isinstance(law, LawCoefficients) and force.constant is not None:
+        # The same floats as the general path below, which adds the zero rate and acceleration terms of a step.
+        speed = np.abs(w)
+        u_cmd = law.constant + law.c_hat * w * speed + law.k_error * (r - z) - law.k_speed * w + law.k_integral * \
+            integral
+        umax = plant.thrust_max
+        thrust = np.minimum(np.maximum(u_cmd, -umax), umax)
+        d = np.full(n, force.constant)
+        after = (thrust - plant.drag * w * speed - force.constant) / plant.mass
+    else:
+        u_cmd = _command(law)(z, w, integral, r, reference.rate(grid), reference.acceleration(grid))
+        thrust = states[:, 3].copy() if actuator.lag else actuator.target(u_cmd, plant.thrust_max)
+        d = _force_values(force, grid)
+        after = _acceleration(plant, thrust, w, d)
     before = after.copy()
     breaks = [t for t in reference.breaks if 0.0 < t <= t_final]
     on_grid = [k for k, t in zip(np.searchsorted(grid, breaks).tolist(), breaks) if k < n and grid[k] == t]
@@ -626,6 +657,24 @@ def _response(t, z, w, u, u_cmd, r, z_measured, integral, plant, sample_time, re
             and np.isfinite(integral).all()):
         raise ValueError("the simulation produced non-finite values; the loop is probably unstable: check the "
                          "controller gains and the disturbance")
+    fields = (t, z, w, u, u_cmd, r, z_measured, integral, after, before)
+    # The simulator's own arrays are 1-D floats on its strictly increasing grid: what Response checks is only
+    # their finiteness (a sum is finite only if every term is). Anything else goes through Response's checks.
+    if all(type(x) is np.ndarray and x.dtype == np.float64 and x.shape == t.shape for x in fields) and \
+            math.isfinite(sum(x.sum() for x in fields[3:])):
+        response = object.__new__(Response)
+        names = ("t", "z", "w", "u", "u_cmd", "r", "z_measured", "integral", "acceleration_after",
+                 "acceleration_before")
+        seen = set()
+        for name, value in zip(names, fields):
+            # each field its own contiguous array, as Response's checks leave them
+            if id(value) in seen or not value.flags.c_contiguous:
+                value = value.copy()
+            seen.add(id(value))
+            object.__setattr__(response, name, value)
+        for name, value in (("vehicle", plant), ("sample_time", sample_time), ("reference", reference)):
+            object.__setattr__(response, name, value)
+        return response
     return Response(t=t, z=z, w=w, u=u, u_cmd=u_cmd, r=r, z_measured=z_measured, integral=integral,
                     vehicle=plant, sample_time=sample_time, reference=reference, acceleration_after=after,
                     acceleration_before=before)
