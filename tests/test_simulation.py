@@ -82,6 +82,42 @@ def test_simulate_matches_tight_solve_ivp(case):
     assert (0.0 < saturated < 1.0) if saturates else saturated == 0.0
 
 
+@pytest.mark.parametrize("case", CASES)
+def test_simulate_reaches_its_own_tolerance_against_a_tight_solve_ivp(case):
+    # At its default rtol = atol = 1e-10 the whole 200 s run stays far inside the 1e-6 m asked above: within 1e-7 m
+    # (the paper's stiff pole at -38.2 s^-1 is the hardest case) and, on the benchmark's loop (bench/simulate.py,
+    # which times the peer at this accuracy), within 2e-9 m. Saturation and the switch of LSODA to its stiff
+    # method are both inside these runs.
+    vehicle, outer, _ = CASES[case]
+    controller = rl.Controller(vehicle, LAM, outer())
+    response = rl.simulate(vehicle, controller, rl.step(8.0), 200.0)
+    z, w, integral = reference_solution(vehicle, controller, 8.0, 200.0, response.t)
+    bound = 2e-9 if case == "pole placement, saturating" else 1e-7
+    assert np.max(np.abs(response.z - z)) < bound
+    assert np.max(np.abs(response.w - w)) < bound
+    assert np.max(np.abs(response.integral - integral)) < 10 * bound
+
+
+@pytest.mark.parametrize("options", [{}, {"disturbance": 3.0}, {"sample_time": 0.1}, {"sample_time": 0.1,
+                                      "actuator": rl.Thruster(deadband=1.0, lag=0.5)},
+                                     {"actuator": rl.Thruster(deadband=1.0, lag=0.5)}],
+                         ids=["step", "disturbance", "sampled", "sampled lag", "continuous lag"])
+def test_response_fields_are_those_the_checked_constructor_builds(options):
+    # simulate builds its Response without re-running Response's checks on its own arrays; the checked
+    # constructor, fed the same fields, must accept them and give equal, separate, contiguous float arrays.
+    controller = rl.Controller(rl.SIRI, LAM, rl.pole_placement(rl.SIRI, LAM, [-0.3, -0.35, -1.0]))
+    response = rl.simulate(rl.SIRI, controller, rl.step(8.0), 200.0, **options)
+    names = ["t", "z", "w", "u", "u_cmd", "r", "z_measured", "integral", "acceleration_after", "acceleration_before"]
+    checked = rl.Response(**{name: getattr(response, name) for name in names}, vehicle=response.vehicle,
+                          sample_time=response.sample_time, reference=response.reference)
+    arrays = [getattr(response, name) for name in names]
+    for name, array in zip(names, arrays):
+        np.testing.assert_array_equal(array, getattr(checked, name), err_msg=name)
+        assert array.dtype == np.float64 and array.ndim == 1 and array.flags.c_contiguous, name
+    assert len({id(array) for array in arrays}) == len(names)
+    assert not any(np.shares_memory(a, b) for i, a in enumerate(arrays) for b in arrays[i + 1:])
+
+
 def test_model_mismatch_and_disturbance_match_reference():
     heavier = rl.Vehicle("heavy SIRI", mass=1.3 * rl.SIRI.mass, drag=0.7 * rl.SIRI.drag,
                          thrust_max=rl.SIRI.thrust_max, speed_max=rl.SIRI.speed_max)
