@@ -2,14 +2,18 @@
 
 The runs are the robustness atlas of Chapter 9 at full size: SIRI's final pole-placement design (`rl.book_designs`)
 on a 100 x 100 grid of true/model mass ratio 0.6-1.4 and drag ratio 0.5-1.5, an 8 m step over 200 s: 10 000 closed
-loops, those in the light, low-drag corner saturating. The batch is timed whole (median of repeats). Looping rl.simulate over all 10 000
-would take minutes, so a random subsample of the same runs is looped and its time scaled to 10 000; the script says
-so in its output. The subsample also checks agreement: depth within 1 mm and settling time within 0.05 s of
-rl.simulate on every sampled run. Run: make bench, or python bench/batch.py.
+loops, those in the light, low-drag corner saturating, each with its metrics. Looping rl.simulate (and
+rl.step_metrics) over all 10 000 would take a minute, so each round loops a random subsample of the same runs and
+scales its time to 10 000; the script says so in its output. Five rounds, each timing the batch and the loop
+back to back, give five ratios, of which the median is reported with the load average. The batch is also timed on
+one thread (its chunks in turn), to show what the second core adds. The subsample checks agreement: depth within
+1 mm and settling time within 0.05 s of rl.simulate on every sampled run. Run: make bench, or
+.venv/bin/python bench/batch.py.
 """
 
 from __future__ import annotations
 
+import gc
 import os
 import statistics
 import time
@@ -17,12 +21,13 @@ import time
 import numpy as np
 
 import rovlib as rl
+import rovlib.batch
 
 VEHICLE, DEPTH, T_FINAL = rl.SIRI, 8.0, 200.0
 SIDE = 100          # 100 x 100 = 10 000 runs
 SUBSAMPLE = 40      # runs looped through rl.simulate
-REPEATS = 3
-TARGET_SECONDS = 2.0
+ROUNDS = 5
+TARGET_SECONDS = 0.5
 
 
 def grid_runs(controller):
@@ -33,43 +38,74 @@ def grid_runs(controller):
     return plants, [controller] * len(plants)
 
 
+def timed(run):
+    """Seconds of one call of `run`, the garbage collector off (as in `timeit`), and its result."""
+    gc.collect()
+    gc.disable()
+    try:
+        start = time.perf_counter()
+        result = run()
+        return time.perf_counter() - start, result
+    finally:
+        gc.enable()
+
+
 def main() -> None:
     controller = rl.book_designs(VEHICLE)["PP"]
     plants, controllers = grid_runs(controller)
     n = len(plants)
-    times = []
-    for _ in range(REPEATS):
-        start = time.perf_counter()
-        batch = rl.simulate_batch(plants, controllers, rl.step(DEPTH), T_FINAL, output_dt=1.0)
-        times.append(time.perf_counter() - start)
-    batch_time = statistics.median(times)
-    metrics = batch.metrics()
-
     rng = np.random.default_rng(0)
-    sample = rng.choice(n, SUBSAMPLE, replace=False)
+
+    def batch_run():
+        batch = rl.simulate_batch(plants, controllers, rl.step(DEPTH), T_FINAL, output_dt=1.0)
+        return batch, batch.metrics()
+
+    def loop_run(sample):
+        singles = [rl.simulate(plants[i], controllers[i], rl.step(DEPTH), T_FINAL) for i in sample]
+        return singles, [rl.step_metrics(single) for single in singles]
+
+    batch_times, loop_times, one_thread_times, ratios = [], [], [], []
+    threads = rovlib.batch._workers
+    for _ in range(ROUNDS):
+        seconds, (batch, metrics) = timed(batch_run)
+        sample = rng.choice(n, SUBSAMPLE, replace=False)
+        loop_seconds, (singles, single_metrics) = timed(lambda: loop_run(sample))
+        loop_seconds *= n / SUBSAMPLE
+        rovlib.batch._workers = lambda: 1
+        try:
+            one_thread, _ = timed(batch_run)
+        finally:
+            rovlib.batch._workers = threads
+        batch_times.append(seconds)
+        loop_times.append(loop_seconds)
+        one_thread_times.append(one_thread)
+        ratios.append(loop_seconds / seconds)
+    load = os.getloadavg()[0]
+    batch_time = statistics.median(batch_times)
+
     depth_error, settling_error = 0.0, 0.0
-    start = time.perf_counter()
-    singles = [rl.simulate(plants[i], controllers[i], rl.step(DEPTH), T_FINAL) for i in sample]
-    loop_time = (time.perf_counter() - start) / SUBSAMPLE * n
     every = int(round(1.0 / (singles[0].t[1] - singles[0].t[0])))
-    for i, single in zip(sample, singles):
+    for i, single, single_metric in zip(sample, singles, single_metrics):
         depth_error = max(depth_error, float(np.max(np.abs(single.z[::every] - batch.z[i]))))
-        expected, got = rl.step_metrics(single).settling_time, metrics[i].settling_time
+        expected, got = single_metric.settling_time, metrics[i].settling_time
         if np.isnan(expected) != np.isnan(got):
             settling_error = np.inf
         elif not np.isnan(expected):
             settling_error = max(settling_error, abs(expected - got))
 
     saturated = int(np.sum(metrics.saturated_fraction > 0))
-    load = os.getloadavg()[0]
     print(f"load average {load:.1f} on {os.cpu_count()} cores (timings are only meaningful below about 1)")
     print(f"{n} closed loops (SIRI PP design, mass x0.6-1.4, drag x0.5-1.5), {DEPTH:g} m step over {T_FINAL:g} s;"
           f" {saturated} of them saturate")
-    print(f"simulate_batch: {batch_time:.2f} s (median of {REPEATS}; integration step {batch.step:g} s, metrics on "
-          f"a {batch.dt:g} s grid in continuous time, as rl.step_metrics)")
-    print(f"looping rl.simulate: {loop_time:.0f} s for {n} runs, scaled from {SUBSAMPLE} random runs of the same set")
-    print(f"speed-up: {loop_time / batch_time:.0f}x")
-    print(f"agreement on the {SUBSAMPLE} runs: depth {1e3 * depth_error:.2g} mm (target 1 mm), settling time "
+    print(f"simulate_batch: {batch_time:.2f} s, median of {ROUNDS} (" + ", ".join(f"{t:.2f}" for t in batch_times)
+          + f"); {threads()} threads; integration step {batch.step:g} s, metrics on a {batch.dt:g} s grid in "
+          f"continuous time, as rl.step_metrics")
+    print(f"simulate_batch on one thread: {statistics.median(one_thread_times):.2f} s, median of {ROUNDS}")
+    print(f"looping rl.simulate + rl.step_metrics: {statistics.median(loop_times):.1f} s for {n} runs, median of "
+          f"{ROUNDS}, each scaled from {SUBSAMPLE} random runs of the same set")
+    print("speed-up in each round: " + ", ".join(f"{r:.0f}x" for r in ratios)
+          + f"; median {statistics.median(ratios):.0f}x")
+    print(f"agreement on the last {SUBSAMPLE} runs: depth {1e3 * depth_error:.2g} mm (target 1 mm), settling time "
           f"{settling_error:.4f} s (target 0.05 s)")
     verdict = "meets it" if batch_time <= TARGET_SECONDS else "misses it"
     print(f"target: {n} runs in <= {TARGET_SECONDS:g} s -> {verdict} ({batch_time:.2f} s)")

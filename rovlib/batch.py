@@ -14,6 +14,8 @@ definitions of `rovlib.metrics.step_metrics` on the same output grid, so the tra
 from __future__ import annotations
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
 from typing import Sequence
 
@@ -324,12 +326,14 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     if not DISTANCE_RANGE[0] <= abs(target) <= DISTANCE_RANGE[1]:
         raise ValueError(f"reference: the step size (final reference depth minus the initial 0 m) must be of size "
                          f"[{DISTANCE_RANGE[0]:g}, {DISTANCE_RANGE[1]:g}] [m]; got {target!r}")
-    substeps = _substeps(plants, laws, dt, n_steps)
+    mass = np.array([p.mass for p in plants])
+    coefficients = _coefficients(laws)
+    substeps = _substeps(mass, coefficients, dt, n_steps)
     if n_runs * n_steps * substeps > MAX_BATCH_WORK:
         raise ValueError(f"plants, controllers, t_final / dt: {n_runs} runs of {n_steps * substeps:,} RK4 steps are "
                          f"more than the limit of {MAX_BATCH_WORK:,} run-steps; run fewer plants or shorter runs")
-    return _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, force, target, band, hold,
-                      {int(round(b / dt)) for b in breaks})
+    return _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, stride, n_out, force, target,
+                      band, hold, {int(round(b / dt)) for b in breaks})
 
 
 def _breaks(reference: Reference) -> tuple:
@@ -337,8 +341,17 @@ def _breaks(reference: Reference) -> tuple:
     return tuple(reference.times) if breaks is None else tuple(breaks)
 
 
-def _column(laws, name: str) -> np.ndarray:
-    return np.array([float(getattr(law, name)) for law in laws])
+_COEFFICIENTS = ("constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup")
+
+
+def _coefficients(laws) -> np.ndarray:
+    """The laws' `LawCoefficients` as rows of `_COEFFICIENTS`, one column per run; a law shared by many runs is
+    read once."""
+    rows = {}
+    for law in laws:
+        if id(law) not in rows:
+            rows[id(law)] = tuple(float(getattr(law, name)) for name in _COEFFICIENTS)
+    return np.array([rows[id(law)] for law in laws]).T.copy()
 
 
 class _ReferenceStages:
@@ -370,11 +383,11 @@ def _fastest_poles(mass, k_error, k_speed, k_integral, k_antiwindup) -> np.ndarr
     return np.maximum(poles, k_antiwindup * np.maximum(k_integral, 0.0))
 
 
-def _substeps(plants, laws, dt: float, n_steps: int) -> int:
+def _substeps(mass, coefficients, dt: float, n_steps: int) -> int:
     """RK4 steps per `dt` that keep ``step |pole|`` <= `_STABLE_STEP` on every run, within `MAX_BATCH_STEPS`."""
-    mass = np.array([p.mass for p in plants])
-    k_e, k_w, k_i, k_aw = (_column(laws, k) for k in ("k_error", "k_speed", "k_integral", "k_antiwindup"))
-    poles = _fastest_poles(mass, k_e, k_w, k_i, k_aw)
+    columns = np.vstack([mass, coefficients[3:]])   # mass, k_error, k_speed, k_integral, k_antiwindup
+    distinct, which = np.unique(columns, axis=1, return_inverse=True)   # runs that share a loop share its poles
+    poles = _fastest_poles(*distinct)[np.ravel(which)]
     fastest = int(np.argmax(poles))
     wanted = dt * float(poles[fastest]) / _STABLE_STEP
     if not wanted * n_steps <= MAX_BATCH_STEPS:
@@ -390,16 +403,67 @@ _BLOCK_SAMPLES = 300_000
 small against its arithmetic (10 000 runs: 30 samples each), few enough that its buffer stays under 10 MB."""
 
 
-def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, force, target, band, hold,
-               break_samples) -> BatchResponse:
+_CHUNK_RUNS = 2_000
+"""Fewest runs of a chunk integrated by its own thread: below it the threads' Python work outweighs their
+arithmetic."""
+
+
+def _workers() -> int:
+    """The cores this process may run on (the threads of a batch)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, stride, n_out, force, target, band,
+               hold, break_samples) -> BatchResponse:
+    """Integrate and measure the runs in chunks, one thread each (numpy releases the GIL in its arithmetic).
+
+    A run's arithmetic does not depend on the chunk it is in: the results are those of one chunk of all runs."""
     n = len(plants)
-    mass = np.array([p.mass for p in plants])
     drag = np.array([p.drag for p in plants])
     u_max = np.array([p.thrust_max for p in plants])
     speed_max = np.array([p.speed_max for p in plants])
-    constant, c_hat, m_hat = (_column(laws, k) for k in ("constant", "c_hat", "m_hat"))
-    k_e, k_w, k_i, k_aw = (_column(laws, k) for k in ("k_error", "k_speed", "k_integral", "k_antiwindup"))
     h = dt / substeps
+    stages = _ReferenceStages(reference)
+    # Stage times of every integration step: start, middle, and the left limit of the end.
+    starts = np.arange(n_steps * substeps) * h
+    ends = np.nextafter(starts + h, -np.inf)
+    grid = np.arange(n_steps + 1) * dt
+    times = (stages.at(starts), stages.at(starts + 0.5 * h), stages.at(ends), stages.at(grid[-1:]))
+    z_out, w_out, u_out = np.empty((n, n_out)), np.empty((n, n_out)), np.empty((n, n_out))
+    y_end = np.empty((2, n))
+    chunks = max(1, min(_workers(), n // _CHUNK_RUNS))
+    edges = np.linspace(0, n, chunks + 1).round().astype(int).tolist()
+
+    def run(first_run: int, last_run: int) -> dict:
+        part = slice(first_run, last_run)
+        return _integrate_chunk(mass[part], drag[part], u_max[part], speed_max[part], coefficients[:, part],
+                                force[part], times, grid, n_steps, substeps, h, dt, stride, target, band, hold,
+                                break_samples, z_out[part], w_out[part], u_out[part], y_end[:, part])
+
+    if chunks == 1:
+        parts = [run(0, n)]
+    else:
+        with ThreadPoolExecutor(chunks) as pool:
+            parts = list(pool.map(run, edges[:-1], edges[1:]))
+    if not (np.all(np.isfinite(y_end[0])) and np.all(np.isfinite(y_end[1]))):
+        bad = int(np.flatnonzero(~(np.isfinite(y_end[0]) & np.isfinite(y_end[1])))[0])
+        raise ValueError(f"run {bad} produced non-finite values; check its disturbance and controller gains")
+    values = {name: np.concatenate([part[name] for part in parts]) if isinstance(value, np.ndarray) else value
+              for name, value in parts[0].items()}
+    values.update(steady_state_error=target - y_end[0], step_size=target)
+    metrics = BatchMetrics(**{name: values[name] for name in _METRIC_FIELDS})
+    return BatchResponse(t=grid[::stride], z=z_out, w=w_out, u=u_out, dt=dt, step=h, _metrics=metrics)
+
+
+def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, grid, n_steps, substeps, h, dt,
+                     stride, target, band, hold, break_samples, z_out, w_out, u_out, y_end) -> dict:
+    """RK4 over the runs of one chunk, measured as it goes; fills the chunk's rows of the stored trajectories and
+    its final depth and speed (`y_end`), and returns its metrics (`_Measure.finish`)."""
+    n = len(mass)
+    constant, c_hat, m_hat, k_e, k_w, k_i, k_aw = coefficients
     # The loop runs in units of force per plant mass [m/s^2]: u / m is what the acceleration needs.
     inv_m = 1.0 / mass
     constant_m, m_hat_m, k_e_m, k_w_m = constant * inv_m, m_hat * inv_m, k_e * inv_m, k_w * inv_m
@@ -407,15 +471,7 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
     drag_m, force_m, limit_m = drag * inv_m, force * inv_m, u_max * inv_m
     floor_m, k_aw_mass = -limit_m, k_aw * mass
     with_force, with_antiwindup = bool(np.any(force != 0)), bool(np.any(k_aw != 0))
-    stages = _ReferenceStages(reference)
-    # Stage times of every integration step: start, middle, and the left limit of the end.
-    starts = np.arange(n_steps * substeps) * h
-    ends = np.nextafter(starts + h, -np.inf)
-    r0, rd0, rdd0 = stages.at(starts)
-    r1, rd1, rdd1 = stages.at(starts + 0.5 * h)
-    r2, rd2, rdd2 = stages.at(ends)
-    grid = np.arange(n_steps + 1) * dt
-    r_end, rd_end, rdd_end = stages.at(grid[-1:])
+    (r0, rd0, rdd0), (r1, rd1, rdd1), (r2, rd2, rdd2), (r_end, rd_end, rdd_end) = times
 
     # State [z, w, I] with a fourth row for w|w|; stage states; stage slopes [w, a, dI/dt].
     y, ys = np.zeros((4, n)), np.zeros((4, n))
@@ -423,6 +479,7 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
     products, tmp3 = np.empty((4, n)), np.empty((3, n))
     u_cmd, u, tmp = np.empty(n), np.empty(n), np.empty(n)
     cache = {}
+    clip = np.clip if not hasattr(np, "_core") else np._core.umath.clip
 
     def reference_offset(r, r_dot, r_ddot) -> np.ndarray:
         """The state-independent part of u_cmd / m: (constant + m_hat r'' + k_speed r' + k_error r) / m."""
@@ -443,8 +500,7 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
         np.add(u_cmd, products[2], out=u_cmd)
         np.add(u_cmd, products[3], out=u_cmd)
         np.add(u_cmd, reference_offset(r, r_dot, r_ddot), out=u_cmd)
-        np.minimum(u_cmd, limit_m, out=u)
-        np.maximum(u, floor_m, out=u)
+        clip(u_cmd, floor_m, limit_m, out=u)
         out[0] = state[1]
         np.multiply(drag_m, state[3], out=out[1])
         np.subtract(u, out[1], out=out[1])
@@ -460,7 +516,6 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
     block = max(1, min(n_steps, _BLOCK_SAMPLES // n - 1))
     buffer = np.empty((block + 1, 4, n))
     before = {}
-    z_out, w_out, u_out = np.empty((n, n_out)), np.empty((n, n_out)), np.empty((n, n_out))
     measure = _Measure(target, np.zeros(n), band, u_max, speed_max)
 
     def record(j: int) -> None:
@@ -473,18 +528,17 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
         rows = buffer[:count]
         z, w, after = rows[:, 0], rows[:, 1], rows[:, 3]
         commanded = rows[:, 2] * mass
-        applied = np.minimum(commanded, u_max)
-        np.maximum(applied, -u_max, out=applied)
         left = after
         inside = [k for k in before if first <= k < first + count]
         if inside:
             left = after.copy()
             for k in inside:
                 left[k - first] = before.pop(k)
-        measure.add(grid[first:first + count], z, w, applied, commanded, after, left)
+        measure.add(grid[first:first + count], z, w, None, commanded, after, left)   # u: the command clipped
         taken = np.arange(first + (-first) % stride, first + count, stride)
         z_out[:, taken // stride], w_out[:, taken // stride] = z[taken - first].T, w[taken - first].T
-        u_out[:, taken // stride] = applied[taken - first].T
+        applied = np.minimum(commanded[taken - first], u_max)
+        u_out[:, taken // stride] = np.maximum(applied, -u_max, out=applied).T
 
     half, sixth = 0.5 * h, h / 6.0
     index, first, j = 0, 0, 0
@@ -518,13 +572,10 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
     rhs(y, r_end[0], rd_end[0], rdd_end[0], slopes[0])
     record(j)
     flush(first, j + 1)
+    y_end[:] = y[:2]
     if not (np.all(np.isfinite(y[0])) and np.all(np.isfinite(y[1]))):
-        bad = int(np.flatnonzero(~(np.isfinite(y[0]) & np.isfinite(y[1])))[0])
-        raise ValueError(f"run {bad} produced non-finite values; check its disturbance and controller gains")
-    values = measure.finish(float(grid[-1]), hold)
-    values.update(steady_state_error=target - y[0].copy(), step_size=target)
-    metrics = BatchMetrics(**{name: values[name] for name in _METRIC_FIELDS})
-    return BatchResponse(t=grid[::stride], z=z_out, w=w_out, u=u_out, dt=dt, step=h, _metrics=metrics)
+        return None  # the caller names the run
+    return measure.finish(float(grid[-1]), hold)
 
 
 _METRIC_FIELDS = ("overshoot_pct", "settling_time", "rise_time", "steady_state_error", "peak_speed",

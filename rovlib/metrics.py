@@ -235,7 +235,7 @@ class _Measure:
     def add(self, t, z, w, u, u_cmd, acceleration_after=None, acceleration_before=None, breaks=()) -> None:
         """Measure a block of samples: times `t` (n_t,), the other arrays (n_t, n_runs); `breaks` [s] are the
         reference's, inside whose intervals the curves are not refined, nor the speed's where `u_cmd` enters or
-        leaves saturation."""
+        leaves saturation. `u` None is the command clipped to `thrust_max` (an ideal thruster)."""
         t = np.asarray(t, dtype=float)
         n_t, steps = len(t), np.diff(t)
         kinked = None
@@ -263,10 +263,18 @@ class _Measure:
             j_s, r_s = j_s[smooth], r_s[smooth]
             speed = (w[j_s, r_s], w[j_s + 1, r_s], acceleration_after[j_s, r_s], before[j_s + 1, r_s], steps[j_s])
             np.maximum.at(self.peak_speed, r_s, np.abs(_hermite(*speed, _turning_point(*speed))))
-        np.maximum(self.peak_thrust, np.maximum(u.max(axis=0), -u.min(axis=0)) + 0.0, out=self.peak_thrust)
+        magnitude = np.abs(u_cmd, out=self._scratch(n_t))
+        over = magnitude > self.thrust_max   # _clipped
+        if u is None:  # the command clipped: its largest |u| is the largest |u_cmd| clipped
+            peak = np.minimum(magnitude.max(axis=0), self.thrust_max)
+        else:
+            peak = np.maximum(u.max(axis=0), -u.min(axis=0))
+        np.maximum(self.peak_thrust, peak + 0.0, out=self.peak_thrust)
         # saturated share with numpy.gradient's weights: half of each interval to each end, a whole one at the ends
-        over = _clipped(u_cmd, self.thrust_max, out=self._scratch(n_t))
-        self.saturated += 0.5 * (steps @ over[:-1] + steps @ over[1:])
+        runs_over = np.flatnonzero(over.any(axis=0))   # the others add nothing
+        if runs_over.size:
+            clipped = over[:, runs_over] if runs_over.size < self.n else over
+            self.saturated[runs_over] += 0.5 * (steps @ clipped[:-1] + steps @ clipped[1:])
         self.total += float(np.sum(steps))
         if not self.started:
             self.saturated += 0.5 * steps[0] * over[0]
@@ -277,8 +285,13 @@ class _Measure:
             if reached.all():
                 continue
             goal = self.z0 + self.sign * level * self.size
-            beyond = (z[1:] - goal) * self.sign >= 0
-            first = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
+            first = np.full(self.n, np.inf)
+            pending = np.flatnonzero(~reached)   # only these runs can reach the level first in this block
+            if pending.size < self.n:
+                beyond = (z[1:, pending] - goal[pending]) * self.sign[pending] >= 0
+            else:
+                beyond = (z[1:] - goal) * self.sign >= 0
+            first[pending] = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
             hit = y_turn >= level * self.size[runs]
             np.minimum.at(first, runs[hit], (j + s)[hit])
             new = np.flatnonzero(~reached & np.isfinite(first))
@@ -290,9 +303,14 @@ class _Measure:
                 reached[new] = True
         # the last sample (but the block's last, seen by the next block or `finish`) or turning point outside
         last = np.full(self.n, -np.inf)
-        if np.any(top - self.target >= self.threshold) or np.any(self.target - bottom >= self.threshold):
-            outside = (np.abs(z[-2::-1] - self.target) >= self.threshold)
-            last = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
+        # only the runs whose depth leaves the band somewhere in the block can have a sample outside it
+        leaving = np.flatnonzero((top - self.target >= self.threshold) | (self.target - bottom >= self.threshold))
+        if leaving.size:
+            if leaving.size < self.n:
+                outside = np.abs(z[-2::-1, leaving] - self.target) >= self.threshold[leaving]
+            else:
+                outside = np.abs(z[-2::-1] - self.target) >= self.threshold
+            last[leaving] = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
         out = np.abs(turns - self.target) >= self.threshold[runs]
         np.maximum.at(last, runs[out], (j + s)[out])
         new = np.flatnonzero(np.isfinite(last))
