@@ -432,7 +432,8 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
     ends = np.nextafter(starts + h, -np.inf)
     grid = np.arange(n_steps + 1) * dt
     times = (stages.at(starts), stages.at(starts + 0.5 * h), stages.at(ends), stages.at(grid[-1:]))
-    z_out, w_out, u_out = np.empty((n, n_out)), np.empty((n, n_out)), np.empty((n, n_out))
+    # the stored samples, time along the first axis while the chunks write them (rows, not scattered columns)
+    z_out, w_out, u_out = np.empty((n_out, n)), np.empty((n_out, n)), np.empty((n_out, n))
     y_end = np.empty((2, n))
     chunks = max(1, min(_workers(), n // _CHUNK_RUNS))
     edges = np.linspace(0, n, chunks + 1).round().astype(int).tolist()
@@ -441,7 +442,7 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
         part = slice(first_run, last_run)
         return _integrate_chunk(mass[part], drag[part], u_max[part], speed_max[part], coefficients[:, part],
                                 force[part], times, grid, n_steps, substeps, h, dt, stride, target, band, hold,
-                                break_samples, z_out[part], w_out[part], u_out[part], y_end[:, part])
+                                break_samples, z_out[:, part], w_out[:, part], u_out[:, part], y_end[:, part])
 
     if chunks == 1:
         parts = [run(0, n)]
@@ -455,13 +456,15 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
               for name, value in parts[0].items()}
     values.update(steady_state_error=target - y_end[0], step_size=target)
     metrics = BatchMetrics(**{name: values[name] for name in _METRIC_FIELDS})
-    return BatchResponse(t=grid[::stride], z=z_out, w=w_out, u=u_out, dt=dt, step=h, _metrics=metrics)
+    return BatchResponse(t=grid[::stride], z=z_out.T.copy(), w=w_out.T.copy(), u=u_out.T.copy(), dt=dt, step=h,
+                         _metrics=metrics)
 
 
 def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, grid, n_steps, substeps, h, dt,
                      stride, target, band, hold, break_samples, z_out, w_out, u_out, y_end) -> dict:
-    """RK4 over the runs of one chunk, measured as it goes; fills the chunk's rows of the stored trajectories and
-    its final depth and speed (`y_end`), and returns its metrics (`_Measure.finish`)."""
+    """RK4 over the runs of one chunk, measured as it goes; fills the chunk's columns of the stored trajectories
+    (time along their first axis) and its final depth and speed (`y_end`), and returns its metrics
+    (`_Measure.finish`)."""
     n = len(mass)
     constant, c_hat, m_hat, k_e, k_w, k_i, k_aw = coefficients
     # The loop runs in units of force per plant mass [m/s^2]: u / m is what the acceleration needs.
@@ -536,9 +539,9 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
                 left[k - first] = before.pop(k)
         measure.add(grid[first:first + count], z, w, None, commanded, after, left)   # u: the command clipped
         taken = np.arange(first + (-first) % stride, first + count, stride)
-        z_out[:, taken // stride], w_out[:, taken // stride] = z[taken - first].T, w[taken - first].T
+        z_out[taken // stride], w_out[taken // stride] = z[taken - first], w[taken - first]
         applied = np.minimum(commanded[taken - first], u_max)
-        u_out[:, taken // stride] = np.maximum(applied, -u_max, out=applied).T
+        u_out[taken // stride] = np.maximum(applied, -u_max, out=applied)
 
     half, sixth = 0.5 * h, h / 6.0
     index, first, j = 0, 0, 0
