@@ -436,13 +436,17 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
     z_out, w_out, u_out = np.empty((n_out, n)), np.empty((n_out, n)), np.empty((n_out, n))
     y_end = np.empty((2, n))
     chunks = max(1, min(_workers(), n // _CHUNK_RUNS))
+    # Samples per block of the measure, set by the whole batch: the saturated share sums each block's samples
+    # first, so every chunk must cut the grid where one chunk would.
+    block = max(1, min(n_steps, _BLOCK_SAMPLES // n - 1))
     edges = np.linspace(0, n, chunks + 1).round().astype(int).tolist()
 
     def run(first_run: int, last_run: int) -> dict:
         part = slice(first_run, last_run)
         return _integrate_chunk(mass[part], drag[part], u_max[part], speed_max[part], coefficients[:, part],
                                 force[part], times, grid, n_steps, substeps, h, dt, stride, target, band, hold,
-                                break_samples, z_out[:, part], w_out[:, part], u_out[:, part], y_end[:, part])
+                                break_samples, block, z_out[:, part], w_out[:, part], u_out[:, part],
+                                y_end[:, part])
 
     if chunks == 1:
         parts = [run(0, n)]
@@ -461,7 +465,7 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
 
 
 def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, grid, n_steps, substeps, h, dt,
-                     stride, target, band, hold, break_samples, z_out, w_out, u_out, y_end) -> dict:
+                     stride, target, band, hold, break_samples, block, z_out, w_out, u_out, y_end) -> dict:
     """RK4 over the runs of one chunk, measured as it goes; fills the chunk's columns of the stored trajectories
     (time along their first axis) and its final depth and speed (`y_end`), and returns its metrics
     (`_Measure.finish`)."""
@@ -516,7 +520,6 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
             np.add(out[2], tmp, out=out[2])
 
     # Blocks of the dt grid for the metrics: depth, speed, u_cmd / m and the acceleration after each sample.
-    block = max(1, min(n_steps, _BLOCK_SAMPLES // n - 1))
     buffer = np.empty((block + 1, 4, n))
     before = {}
     measure = _Measure(target, np.zeros(n), band, u_max, speed_max)

@@ -217,11 +217,17 @@ class _Measure:
         self.last = None
         self._buffer = None
 
-    def _sign_changes(self, slopes, later, kinked):
+    def _sign_changes(self, slopes, later, kinked, candidates=None):
         """(interval, run) indices where the slope at an interval's start and at its end have opposite signs, on
-        the intervals that hold no break (`kinked`: None or a bool per interval)."""
-        product = np.multiply(slopes[:-1], later[1:], out=self._scratch(slopes.shape[0] - 1))
-        j, runs = np.divmod(np.flatnonzero(product < 0), self.n)
+        the intervals that hold no break (`kinked`: None or a bool per interval), among the runs `candidates`
+        (indices; None: all)."""
+        if candidates is None or 2 * candidates.size > self.n:
+            product = np.multiply(slopes[:-1], later[1:], out=self._scratch(slopes.shape[0] - 1))
+            j, runs = np.divmod(np.flatnonzero(product < 0), self.n)
+        else:
+            product = slopes[:-1, candidates] * later[1:, candidates]
+            j, index = np.divmod(np.flatnonzero(product < 0), candidates.size)
+            runs = candidates[index]
         if kinked is not None:
             keep = ~kinked[j]
             j, runs = j[keep], runs[keep]
@@ -244,8 +250,9 @@ class _Measure:
             at = np.searchsorted(t, inside) - 1
             kinked = np.zeros(n_t - 1, dtype=bool)
             kinked[at[t[at + 1] > inside]] = True
-        # the depth's turning points inside the intervals
-        j, runs = self._sign_changes(w, w, kinked)
+        # the depth's turning points inside the intervals: only where w takes both signs in the block
+        w_top, w_bottom = w.max(axis=0), w.min(axis=0)
+        j, runs = self._sign_changes(w, w, kinked, np.flatnonzero((w_top > 0) & (w_bottom < 0)))
         args = (z[j, runs], z[j + 1, runs], w[j, runs], w[j + 1, runs], steps[j])
         s = _turning_point(*args)
         turns = _hermite(*args, s)
@@ -254,7 +261,7 @@ class _Measure:
         np.maximum(self.peak, np.where(self.sign > 0, top - self.z0, self.z0 - bottom), out=self.peak)
         np.maximum.at(self.peak, runs, y_turn)
         # the speed, at the samples and at its turning points
-        np.maximum(self.peak_speed, np.maximum(w.max(axis=0), -w.min(axis=0)), out=self.peak_speed)
+        np.maximum(self.peak_speed, np.maximum(w_top, -w_bottom), out=self.peak_speed)
         if acceleration_after is not None:
             before = acceleration_after if acceleration_before is None else acceleration_before
             j_s, r_s = self._sign_changes(acceleration_after, before, kinked)
@@ -273,8 +280,11 @@ class _Measure:
         # saturated share with numpy.gradient's weights: half of each interval to each end, a whole one at the ends
         runs_over = np.flatnonzero(over.any(axis=0))   # the others add nothing
         if runs_over.size:
-            clipped = over[:, runs_over] if runs_over.size < self.n else over
-            self.saturated[runs_over] += 0.5 * (steps @ clipped[:-1] + steps @ clipped[1:])
+            # each run's share summed in time order (cumsum), whatever the runs measured with it: a matrix
+            # product's or a sum's rounding would depend on how many they are
+            shares = over[:, runs_over] * np.append(steps, 0.0)[:, None]
+            shares[1:] += over[1:, runs_over] * steps[:, None]
+            self.saturated[runs_over] += 0.5 * np.cumsum(shares, axis=0)[-1]
         self.total += float(np.sum(steps))
         if not self.started:
             self.saturated += 0.5 * steps[0] * over[0]
