@@ -6,8 +6,9 @@ the run. Both are checked against a tight solve_ivp reference (DOP853, rtol = at
 its update function returns a plain list, its input is one constant over [0, t_final] (so that its input
 interpolation is short) and it is evaluated on rovlib's output grid. Every solve_ivp method is tried at tolerances
 a quarter of a decade apart, from 1e-8 down, until it reaches rl.simulate's own error against the reference; the
-fastest of them is the peer. The ratio is taken in the same process, five times over (each: the best of a burst of
-rl.simulate runs against the best of three peer runs, the garbage collector off as in `timeit`), and its median is reported with the load average. It then
+fastest of them is the peer. The ratio is taken in the same process, five times over (each: the best of three
+peer calls against the best of three runs of as many rl.simulate calls as last about one peer call, the garbage
+collector off as in `timeit`), and its median is reported with the load average. It then
 times the other paths of the one simulator (sampled, noisy, estimated speed, thruster, sliding mode), to compare
 with earlier runs. Run: make bench, or .venv/bin/python bench/simulate.py.
 """
@@ -121,9 +122,13 @@ def main() -> None:
                 break
     peer_time, peer_method, peer_tol, peer_error, peer_run = min(peers, key=lambda peer: peer[0][0])
 
+    # rl.simulate timed in runs of as many calls as last about one peer call, so that on a loaded machine both
+    # sides' samples are equally likely to be interrupted
+    calls = max(1, round(peer_time[0] / timed(ours, repeats=5 * REPEATS)[0][0]))
     ratios, ours_best, peer_best = [], [], []
     for _ in range(ROUNDS):
-        (ours_seconds, _), _ = timed(ours, repeats=5 * REPEATS)
+        (ours_seconds, _), _ = timed(lambda: [ours() for _ in range(calls)], repeats=3)
+        ours_seconds /= calls
         (peer_seconds, _), _ = timed(peer_run, repeats=3)
         ours_best.append(ours_seconds)
         peer_best.append(peer_seconds)
@@ -136,7 +141,8 @@ def main() -> None:
     print(f"reference: DOP853 at rtol = atol = 1e-13 (differs from 1e-12 by {reference_error:.1e} m)")
     print(f"{'':38s} {'best [ms]':>10s} {'median [ms]':>12s} {'max |z - z_ref| [m]':>20s}")
     print(f"{'rl.simulate (odeint/LSODA, 1e-10)':38s} {1e3 * min(ours_best):10.2f} "
-          f"{1e3 * statistics.median(ours_best):12.2f} {ours_error:20.1e}")
+          f"{1e3 * statistics.median(ours_best):12.2f} {ours_error:20.1e}   (best and median of the {ROUNDS} rounds, "
+          f"{calls} calls each)")
     for seconds, method, tol, error, _ in sorted(peers, key=lambda peer: peer[0][0]):
         label = f"control.input_output_response {method}"
         print(f"{label:38s} {1e3 * seconds[0]:10.2f} {1e3 * seconds[1]:12.2f} {error:20.1e}   (rtol = atol = "
