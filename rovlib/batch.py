@@ -478,7 +478,9 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
     drag_m, force_m, limit_m = drag * inv_m, force * inv_m, u_max * inv_m
     floor_m, k_aw_mass = -limit_m, k_aw * mass
     with_force, with_antiwindup = bool(np.any(force != 0)), bool(np.any(k_aw != 0))
-    (r0, rd0, rdd0), (r1, rd1, rdd1), (r2, rd2, rdd2), (r_end, rd_end, rdd_end) = times
+    # the reference at the stage times as Python floats: indexed once per stage, they need no numpy scalars
+    (r0, rd0, rdd0), (r1, rd1, rdd1), (r2, rd2, rdd2), (r_end, rd_end, rdd_end) = (
+        [np.asarray(x, dtype=float).tolist() for x in stage] for stage in times)
 
     # State [z, w, I] with a fourth row for w|w|; stage states; stage slopes [w, a, dI/dt].
     y, ys = np.zeros((4, n)), np.zeros((4, n))
@@ -490,10 +492,10 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
 
     def reference_offset(r, r_dot, r_ddot) -> np.ndarray:
         """The state-independent part of u_cmd / m: (constant + m_hat r'' + k_speed r' + k_error r) / m."""
-        key = (float(r), float(r_dot), float(r_ddot))
+        key = (r, r_dot, r_ddot)
         value = cache.get(key)
         if value is None:
-            value = constant_m + m_hat_m * key[2] + k_w_m * key[1] + k_e_m * key[0]
+            value = constant_m + m_hat_m * r_ddot + k_w_m * r_dot + k_e_m * r
             if len(cache) < 64:
                 cache[key] = value
         return value
@@ -548,16 +550,15 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
 
     half, sixth = 0.5 * h, h / 6.0
     index, first, j = 0, 0, 0
+    k1, k2, k3, k4 = slopes
+    later_stages = ((half, k1, k2, r1, rd1, rdd1), (half, k2, k3, r1, rd1, rdd1), (h, k3, k4, r2, rd2, rdd2))
     for k in range(n_steps):
         for s in range(substeps):
-            k1, k2, k3, k4 = slopes
             rhs(y, r0[index], rd0[index], rdd0[index], k1)
             if s == 0:
                 record(j)  # sample k: its state, command and acceleration at its own (right-continuous) reference
                 j += 1
-            for factor, source, target_slope, r, rd, rdd in ((half, k1, k2, r1, rd1, rdd1),
-                                                             (half, k2, k3, r1, rd1, rdd1),
-                                                             (h, k3, k4, r2, rd2, rdd2)):
+            for factor, source, target_slope, r, rd, rdd in later_stages:
                 np.multiply(source, factor, out=tmp3)
                 np.add(y[:3], tmp3, out=ys[:3])
                 rhs(ys, r[index], rd[index], rdd[index], target_slope)
