@@ -266,7 +266,9 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     Notes
     -----
     Every run starts at rest at the surface. The integrator is the classical fixed-step Runge-Kutta method on all
-    runs at once, with numpy operations in place; the reference, its rate and acceleration are read at the stage
+    runs at once, with numpy operations in place; a batch of at least 4000 runs is cut into chunks of at least 2000,
+    one thread per core the process may use (numpy releases the GIL in its arithmetic), and each run's results do
+    not depend on its chunk. The reference, its rate and acceleration are read at the stage
     times (the left limit at the end of a step, so a jump takes effect at its break). The metrics are measured
     with `rovlib.step_metrics`' code on the `dt` grid, fed in blocks of samples as the integration proceeds, with
     the accelerations the integrator evaluates at each sample (right limits, and left limits at the breaks), so
