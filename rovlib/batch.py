@@ -266,9 +266,9 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     Notes
     -----
     Every run starts at rest at the surface. The integrator is the classical fixed-step Runge-Kutta method on all
-    runs at once, with numpy operations in place; a batch of at least 4000 runs is cut into chunks of at least 2000,
-    one thread per core the process may use (numpy releases the GIL in its arithmetic), and each run's results do
-    not depend on its chunk. The reference, its rate and acceleration are read at the stage
+    runs at once, with numpy operations in place, in chunks of at most 5000 runs; a batch of at least 4000 runs is
+    shared among threads, one per core the process may use (numpy releases the GIL in its arithmetic), at least 2000
+    runs each. Each run's results do not depend on its chunk. The reference, its rate and acceleration are read at the stage
     times (the left limit at the end of a step, so a jump takes effect at its break). The metrics are measured
     with `rovlib.step_metrics`' code on the `dt` grid, fed in blocks of samples as the integration proceeds, with
     the accelerations the integrator evaluates at each sample (right limits, and left limits at the breaks), so
@@ -409,6 +409,9 @@ _CHUNK_RUNS = 2_000
 """Fewest runs of a chunk integrated by its own thread: below it the threads' Python work outweighs their
 arithmetic."""
 
+_CACHE_RUNS = 5_000
+"""Most runs of a chunk: numpy's passes over longer arrays cost more per run (they leave the core's cache)."""
+
 
 def _workers() -> int:
     """The cores this process may run on (the threads of a batch)."""
@@ -420,7 +423,8 @@ def _workers() -> int:
 
 def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, stride, n_out, force, target, band,
                hold, break_samples) -> BatchResponse:
-    """Integrate and measure the runs in chunks, one thread each (numpy releases the GIL in its arithmetic).
+    """Integrate and measure the runs in chunks of at most `_CACHE_RUNS`, shared among threads of at least
+    `_CHUNK_RUNS` runs each, one per core (numpy releases the GIL in its arithmetic).
 
     A run's arithmetic does not depend on the chunk it is in: the results are those of one chunk of all runs."""
     n = len(plants)
@@ -437,7 +441,8 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
     # the stored samples, time along the first axis while the chunks write them (rows, not scattered columns)
     z_out, w_out, u_out = np.empty((n_out, n)), np.empty((n_out, n)), np.empty((n_out, n))
     y_end = np.empty((2, n))
-    chunks = max(1, min(_workers(), n // _CHUNK_RUNS))
+    threads = max(1, min(_workers(), n // _CHUNK_RUNS))
+    chunks = max(threads, -(-n // _CACHE_RUNS))
     # Samples per block of the measure, set by the whole batch: the saturated share sums each block's samples
     # first, so every chunk must cut the grid where one chunk would.
     block = max(1, min(n_steps, _BLOCK_SAMPLES // n - 1))
@@ -450,10 +455,10 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
                                 break_samples, block, z_out[:, part], w_out[:, part], u_out[:, part],
                                 y_end[:, part])
 
-    if chunks == 1:
-        parts = [run(0, n)]
+    if threads == 1:
+        parts = [run(first, last) for first, last in zip(edges[:-1], edges[1:])]
     else:
-        with ThreadPoolExecutor(chunks) as pool:
+        with ThreadPoolExecutor(threads) as pool:
             parts = list(pool.map(run, edges[:-1], edges[1:]))
     if not (np.all(np.isfinite(y_end[0])) and np.all(np.isfinite(y_end[1]))):
         bad = int(np.flatnonzero(~(np.isfinite(y_end[0]) & np.isfinite(y_end[1])))[0])
