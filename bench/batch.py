@@ -6,7 +6,7 @@ loops, those in the light, low-drag corner saturating, each with its metrics. Lo
 rl.step_metrics) over all 10 000 would take a minute, so each round loops a random subsample of the same runs and
 scales its time to 10 000; the script says so in its output. Five rounds, each timing the batch and the loop
 back to back, give five ratios, of which the median is reported with the load average. The batch is also timed on
-one thread (its chunks in turn), to show what the second core adds. The subsample checks agreement: depth within
+two threads (rovlib.batch._THREADS = 2; the library uses one), to show what the second core adds. The subsample checks agreement: depth within
 1 mm and settling time within 0.05 s of rl.simulate on every sampled run. Run: make bench, or
 .venv/bin/python bench/batch.py.
 """
@@ -64,21 +64,22 @@ def main() -> None:
         singles = [rl.simulate(plants[i], controllers[i], rl.step(DEPTH), T_FINAL) for i in sample]
         return singles, [rl.step_metrics(single) for single in singles]
 
-    batch_times, loop_times, one_thread_times, ratios = [], [], [], []
-    threads = rovlib.batch._workers
+    batch_times, loop_times, two_thread_times, ratios = [], [], [], []
+    threads = rovlib.batch._workers()
     for _ in range(ROUNDS):
         seconds, (batch, metrics) = timed(batch_run)
         sample = rng.choice(n, SUBSAMPLE, replace=False)
         loop_seconds, (singles, single_metrics) = timed(lambda: loop_run(sample))
         loop_seconds *= n / SUBSAMPLE
-        rovlib.batch._workers = lambda: 1
+        default = rovlib.batch._THREADS
+        rovlib.batch._THREADS = 2
         try:
-            one_thread, _ = timed(batch_run)
+            two_threads, _ = timed(batch_run)
         finally:
-            rovlib.batch._workers = threads
+            rovlib.batch._THREADS = default
         batch_times.append(seconds)
         loop_times.append(loop_seconds)
-        one_thread_times.append(one_thread)
+        two_thread_times.append(two_threads)
         ratios.append(loop_seconds / seconds)
     load = os.getloadavg()[0]
     batch_time = statistics.median(batch_times)
@@ -98,9 +99,10 @@ def main() -> None:
     print(f"{n} closed loops (SIRI PP design, mass x0.6-1.4, drag x0.5-1.5), {DEPTH:g} m step over {T_FINAL:g} s;"
           f" {saturated} of them saturate")
     print(f"simulate_batch: {batch_time:.2f} s, median of {ROUNDS} (" + ", ".join(f"{t:.2f}" for t in batch_times)
-          + f"); {threads()} threads; integration step {batch.step:g} s, metrics on a {batch.dt:g} s grid in "
+          + f"); {threads} thread(s); integration step {batch.step:g} s, metrics on a {batch.dt:g} s grid in "
           f"continuous time, as rl.step_metrics")
-    print(f"simulate_batch on one thread: {statistics.median(one_thread_times):.2f} s, median of {ROUNDS}")
+    print(f"simulate_batch on two threads (two chunks of {n // 2}): {statistics.median(two_thread_times):.2f} s, "
+          f"median of {ROUNDS} (" + ", ".join(f"{t:.2f}" for t in two_thread_times) + ")")
     print(f"looping rl.simulate + rl.step_metrics: {statistics.median(loop_times):.1f} s for {n} runs, median of "
           f"{ROUNDS}, each scaled from {SUBSAMPLE} random runs of the same set")
     print("speed-up in each round: " + ", ".join(f"{r:.0f}x" for r in ratios)

@@ -266,9 +266,7 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     Notes
     -----
     Every run starts at rest at the surface. The integrator is the classical fixed-step Runge-Kutta method on all
-    runs at once, with numpy operations in place, in chunks of at most 5000 runs; a batch of at least 4000 runs is
-    shared among threads, one per core the process may use (numpy releases the GIL in its arithmetic), at least 2000
-    runs each. Each run's results do not depend on its chunk. The reference, its rate and acceleration are read at the stage
+    runs at once, with numpy operations in place. The reference, its rate and acceleration are read at the stage
     times (the left limit at the end of a step, so a jump takes effect at its break). The metrics are measured
     with `rovlib.step_metrics`' code on the `dt` grid, fed in blocks of samples as the integration proceeds, with
     the accelerations the integrator evaluates at each sample (right limits, and left limits at the breaks), so
@@ -409,22 +407,25 @@ _CHUNK_RUNS = 2_000
 """Fewest runs of a chunk integrated by its own thread: below it the threads' Python work outweighs their
 arithmetic."""
 
-_CACHE_RUNS = 5_000
-"""Most runs of a chunk: numpy's passes over longer arrays cost more per run (they leave the core's cache)."""
+_THREADS = 1
+"""Most threads of a batch. One: on this project's shared 2-core machine a second thread was never measured faster
+(load averages 5 to 9, `bench/batch.py`, which also times two); numpy releases the GIL in its arithmetic, so on
+idle cores more threads may help."""
 
 
 def _workers() -> int:
-    """The cores this process may run on (the threads of a batch)."""
+    """Threads of a large batch: at most `_THREADS`, and at most the cores this process may run on."""
     try:
-        return len(os.sched_getaffinity(0))
+        cores = len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
+        cores = os.cpu_count() or 1
+    return max(1, min(_THREADS, cores))
 
 
 def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, stride, n_out, force, target, band,
                hold, break_samples) -> BatchResponse:
-    """Integrate and measure the runs in chunks of at most `_CACHE_RUNS`, shared among threads of at least
-    `_CHUNK_RUNS` runs each, one per core (numpy releases the GIL in its arithmetic).
+    """Integrate and measure the runs, in chunks of at least `_CHUNK_RUNS` runs, one thread each, if `_workers`
+    allows more than one (numpy releases the GIL in its arithmetic).
 
     A run's arithmetic does not depend on the chunk it is in: the results are those of one chunk of all runs."""
     n = len(plants)
@@ -441,8 +442,7 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
     # the stored samples, time along the first axis while the chunks write them (rows, not scattered columns)
     z_out, w_out, u_out = np.empty((n_out, n)), np.empty((n_out, n)), np.empty((n_out, n))
     y_end = np.empty((2, n))
-    threads = max(1, min(_workers(), n // _CHUNK_RUNS))
-    chunks = max(threads, -(-n // _CACHE_RUNS))
+    threads = chunks = max(1, min(_workers(), n // _CHUNK_RUNS))
     # Samples per block of the measure, set by the whole batch: the saturated share sums each block's samples
     # first, so every chunk must cut the grid where one chunk would.
     block = max(1, min(n_steps, _BLOCK_SAMPLES // n - 1))
@@ -456,7 +456,7 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
                                 y_end[:, part])
 
     if threads == 1:
-        parts = [run(first, last) for first, last in zip(edges[:-1], edges[1:])]
+        parts = [run(0, n)]
     else:
         with ThreadPoolExecutor(threads) as pool:
             parts = list(pool.map(run, edges[:-1], edges[1:]))

@@ -228,9 +228,9 @@ def test_batch_peaks_and_settling_are_those_of_the_continuous_response():
 
 
 def test_runs_split_into_threads_give_the_floats_of_one_chunk(monkeypatch):
-    # Large batches are integrated in chunks, one thread each. A run's floats must not depend on the runs it
-    # shares a chunk with: the eight cases, repeated with mass and drag spread, are run as one chunk and split four
-    # ways (each chunk a different mixture of cases), in turn and in threads, with disturbances and saturation.
+    # With more than one thread allowed, a large batch is integrated in chunks, one thread each. A run's floats must
+    # not depend on the runs it shares a chunk with: the eight cases, repeated with mass and drag spread, are run as
+    # one chunk and split four ways (each chunk a different mixture of cases), with disturbances and saturation.
     import rovlib.batch
 
     base = cases()
@@ -241,16 +241,13 @@ def test_runs_split_into_threads_give_the_floats_of_one_chunk(monkeypatch):
     disturbance = np.repeat([d for _, _, d in base], copies)
     monkeypatch.setattr(rovlib.batch, "_workers", lambda: 1)
     alone = simulate_batch(plants, controllers, DEPTH, 60.0, disturbance=disturbance)
-    monkeypatch.setattr(rovlib.batch, "_CACHE_RUNS", 700)
-    in_turn = simulate_batch(plants, controllers, DEPTH, 60.0, disturbance=disturbance)   # four chunks, one thread
     monkeypatch.setattr(rovlib.batch, "_workers", lambda: 4)
     monkeypatch.setattr(rovlib.batch, "_CHUNK_RUNS", 500)
     threaded = simulate_batch(plants, controllers, DEPTH, 60.0, disturbance=disturbance)  # four threads
-    for together in (in_turn, threaded):
-        metrics = together.metrics()
-        assert np.any(metrics.saturated_fraction > 0) and np.any(metrics.saturated_fraction == 0)
-        for name in ("z", "w", "u"):
-            np.testing.assert_array_equal(getattr(alone, name), getattr(together, name), err_msg=name)
-        for name in ("overshoot_pct", "settling_time", "rise_time", "steady_state_error", "peak_speed",
-                     "peak_thrust", "saturated_fraction", "speed_limit_exceeded"):
-            np.testing.assert_array_equal(getattr(alone.metrics(), name), getattr(metrics, name), err_msg=name)
+    metrics = threaded.metrics()
+    assert np.any(metrics.saturated_fraction > 0) and np.any(metrics.saturated_fraction == 0)
+    for name in ("z", "w", "u"):
+        np.testing.assert_array_equal(getattr(alone, name), getattr(threaded, name), err_msg=name)
+    for name in ("overshoot_pct", "settling_time", "rise_time", "steady_state_error", "peak_speed",
+                 "peak_thrust", "saturated_fraction", "speed_limit_exceeded"):
+        np.testing.assert_array_equal(getattr(alone.metrics(), name), getattr(metrics, name), err_msg=name)
