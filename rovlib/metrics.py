@@ -295,13 +295,14 @@ class _Measure:
             if reached.all():
                 continue
             goal = self.z0 + self.sign * level * self.size
-            first = np.full(self.n, np.inf)
             pending = np.flatnonzero(~reached)   # only these runs can reach the level first in this block
-            if pending.size < self.n:
+            if 2 * pending.size < self.n:   # a copy of their columns pays only when they are few
                 beyond = (z[1:, pending] - goal[pending]) * self.sign[pending] >= 0
+                first = np.full(self.n, np.inf)
+                first[pending] = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
             else:
                 beyond = (z[1:] - goal) * self.sign >= 0
-            first[pending] = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
+                first = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
             hit = y_turn >= level * self.size[runs]
             np.minimum.at(first, runs[hit], (j + s)[hit])
             new = np.flatnonzero(~reached & np.isfinite(first))
@@ -316,11 +317,12 @@ class _Measure:
         # only the runs whose depth leaves the band somewhere in the block can have a sample outside it
         leaving = np.flatnonzero((top - self.target >= self.threshold) | (self.target - bottom >= self.threshold))
         if leaving.size:
-            if leaving.size < self.n:
+            if 2 * leaving.size < self.n:
                 outside = np.abs(z[-2::-1, leaving] - self.target) >= self.threshold[leaving]
+                last[leaving] = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
             else:
                 outside = np.abs(z[-2::-1] - self.target) >= self.threshold
-            last[leaving] = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
+                last = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
         out = np.abs(turns - self.target) >= self.threshold[runs]
         np.maximum.at(last, runs[out], (j + s)[out])
         new = np.flatnonzero(np.isfinite(last))
