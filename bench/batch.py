@@ -4,11 +4,11 @@ The runs are the robustness atlas of Chapter 9 at full size: SIRI's final pole-p
 on a 100 x 100 grid of true/model mass ratio 0.6-1.4 and drag ratio 0.5-1.5, an 8 m step over 200 s: 10 000 closed
 loops, those in the light, low-drag corner saturating, each with its metrics. Looping rl.simulate (and
 rl.step_metrics) over all 10 000 would take a minute, so each round loops a random subsample of the same runs and
-scales its time to 10 000; the script says so in its output. Five rounds, each timing the batch and the loop
-back to back, give five ratios, of which the median is reported with the load average. The batch is also timed on
-two threads (rovlib.batch._THREADS = 2; the library uses one), to show what the second core adds. The subsample checks agreement: depth within
-1 mm and settling time within 0.05 s of rl.simulate on every sampled run. Run: make bench, or
-.venv/bin/python bench/batch.py.
+scales its time to 10 000; the script says so in its output. Five rounds, each timing the batch and the loop back
+to back, give five ratios, of which the median is reported with the load average. The batch is also timed on two
+threads (rovlib.batch._THREADS = 2; the library uses one), to show what the second core adds. The subsample checks
+agreement: depth within 1 mm and settling time within 0.05 s of rl.simulate on every sampled run. Run: make bench,
+or .venv/bin/python bench/batch.py.
 """
 
 from __future__ import annotations
