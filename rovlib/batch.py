@@ -14,6 +14,8 @@ definitions of `rovlib.metrics.step_metrics` on the same output grid, so the tra
 from __future__ import annotations
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
 from typing import Sequence
 
@@ -264,7 +266,7 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     Notes
     -----
     Every run starts at rest at the surface. The integrator is the classical fixed-step Runge-Kutta method on all
-    runs at once, with numpy operations in place; the reference, its rate and acceleration are read at the stage
+    runs at once, with numpy operations in place. The reference, its rate and acceleration are read at the stage
     times (the left limit at the end of a step, so a jump takes effect at its break). The metrics are measured
     with `rovlib.step_metrics`' code on the `dt` grid, fed in blocks of samples as the integration proceeds, with
     the accelerations the integrator evaluates at each sample (right limits, and left limits at the breaks), so
@@ -324,12 +326,14 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
     if not DISTANCE_RANGE[0] <= abs(target) <= DISTANCE_RANGE[1]:
         raise ValueError(f"reference: the step size (final reference depth minus the initial 0 m) must be of size "
                          f"[{DISTANCE_RANGE[0]:g}, {DISTANCE_RANGE[1]:g}] [m]; got {target!r}")
-    substeps = _substeps(plants, laws, dt, n_steps)
+    mass = np.array([p.mass for p in plants])
+    coefficients = _coefficients(laws)
+    substeps = _substeps(mass, coefficients, dt, n_steps)
     if n_runs * n_steps * substeps > MAX_BATCH_WORK:
         raise ValueError(f"plants, controllers, t_final / dt: {n_runs} runs of {n_steps * substeps:,} RK4 steps are "
                          f"more than the limit of {MAX_BATCH_WORK:,} run-steps; run fewer plants or shorter runs")
-    return _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, force, target, band, hold,
-                      {int(round(b / dt)) for b in breaks})
+    return _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, stride, n_out, force, target,
+                      band, hold, {int(round(b / dt)) for b in breaks})
 
 
 def _breaks(reference: Reference) -> tuple:
@@ -337,8 +341,17 @@ def _breaks(reference: Reference) -> tuple:
     return tuple(reference.times) if breaks is None else tuple(breaks)
 
 
-def _column(laws, name: str) -> np.ndarray:
-    return np.array([float(getattr(law, name)) for law in laws])
+_COEFFICIENTS = ("constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup")
+
+
+def _coefficients(laws) -> np.ndarray:
+    """The laws' `LawCoefficients` as rows of `_COEFFICIENTS`, one column per run; a law shared by many runs is
+    read once."""
+    rows = {}
+    for law in laws:
+        if id(law) not in rows:
+            rows[id(law)] = tuple(float(getattr(law, name)) for name in _COEFFICIENTS)
+    return np.array([rows[id(law)] for law in laws]).T.copy()
 
 
 class _ReferenceStages:
@@ -370,11 +383,11 @@ def _fastest_poles(mass, k_error, k_speed, k_integral, k_antiwindup) -> np.ndarr
     return np.maximum(poles, k_antiwindup * np.maximum(k_integral, 0.0))
 
 
-def _substeps(plants, laws, dt: float, n_steps: int) -> int:
+def _substeps(mass, coefficients, dt: float, n_steps: int) -> int:
     """RK4 steps per `dt` that keep ``step |pole|`` <= `_STABLE_STEP` on every run, within `MAX_BATCH_STEPS`."""
-    mass = np.array([p.mass for p in plants])
-    k_e, k_w, k_i, k_aw = (_column(laws, k) for k in ("k_error", "k_speed", "k_integral", "k_antiwindup"))
-    poles = _fastest_poles(mass, k_e, k_w, k_i, k_aw)
+    columns = np.vstack([mass, coefficients[3:]])   # mass, k_error, k_speed, k_integral, k_antiwindup
+    distinct, which = np.unique(columns, axis=1, return_inverse=True)   # runs that share a loop share its poles
+    poles = _fastest_poles(*distinct)[np.ravel(which)]
     fastest = int(np.argmax(poles))
     wanted = dt * float(poles[fastest]) / _STABLE_STEP
     if not wanted * n_steps <= MAX_BATCH_STEPS:
@@ -390,16 +403,81 @@ _BLOCK_SAMPLES = 300_000
 small against its arithmetic (10 000 runs: 30 samples each), few enough that its buffer stays under 10 MB."""
 
 
-def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, force, target, band, hold,
-               break_samples) -> BatchResponse:
+_CHUNK_RUNS = 2_000
+"""Fewest runs of a chunk integrated by its own thread: below it the threads' Python work outweighs their
+arithmetic."""
+
+_THREADS = 1
+"""Most threads of a batch. One: on this project's shared 2-core machine a second thread was never measured faster
+(load averages 5 to 9, `bench/batch.py`, which also times two); numpy releases the GIL in its arithmetic, so on
+idle cores more threads may help."""
+
+
+def _workers() -> int:
+    """Threads of a large batch: at most `_THREADS`, and at most the cores this process may run on."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(_THREADS, cores))
+
+
+def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, stride, n_out, force, target, band,
+               hold, break_samples) -> BatchResponse:
+    """Integrate and measure the runs, in chunks of at least `_CHUNK_RUNS` runs, one thread each, if `_workers`
+    allows more than one (numpy releases the GIL in its arithmetic).
+
+    A run's arithmetic does not depend on the chunk it is in: the results are those of one chunk of all runs."""
     n = len(plants)
-    mass = np.array([p.mass for p in plants])
     drag = np.array([p.drag for p in plants])
     u_max = np.array([p.thrust_max for p in plants])
     speed_max = np.array([p.speed_max for p in plants])
-    constant, c_hat, m_hat = (_column(laws, k) for k in ("constant", "c_hat", "m_hat"))
-    k_e, k_w, k_i, k_aw = (_column(laws, k) for k in ("k_error", "k_speed", "k_integral", "k_antiwindup"))
     h = dt / substeps
+    stages = _ReferenceStages(reference)
+    # Stage times of every integration step: start, middle, and the left limit of the end.
+    starts = np.arange(n_steps * substeps) * h
+    ends = np.nextafter(starts + h, -np.inf)
+    grid = np.arange(n_steps + 1) * dt
+    times = (stages.at(starts), stages.at(starts + 0.5 * h), stages.at(ends), stages.at(grid[-1:]))
+    # the stored samples, time along the first axis while the chunks write them (rows, not scattered columns)
+    z_out, w_out, u_out = np.empty((n_out, n)), np.empty((n_out, n)), np.empty((n_out, n))
+    y_end = np.empty((2, n))
+    threads = chunks = max(1, min(_workers(), n // _CHUNK_RUNS))
+    # Samples per block of the measure, set by the whole batch: the saturated share sums each block's samples
+    # first, so every chunk must cut the grid where one chunk would.
+    block = max(1, min(n_steps, _BLOCK_SAMPLES // n - 1))
+    edges = np.linspace(0, n, chunks + 1).round().astype(int).tolist()
+
+    def run(first_run: int, last_run: int) -> dict:
+        part = slice(first_run, last_run)
+        return _integrate_chunk(mass[part], drag[part], u_max[part], speed_max[part], coefficients[:, part],
+                                force[part], times, grid, n_steps, substeps, h, dt, stride, target, band, hold,
+                                break_samples, block, z_out[:, part], w_out[:, part], u_out[:, part],
+                                y_end[:, part])
+
+    if threads == 1:
+        parts = [run(0, n)]
+    else:
+        with ThreadPoolExecutor(threads) as pool:
+            parts = list(pool.map(run, edges[:-1], edges[1:]))
+    if not (np.all(np.isfinite(y_end[0])) and np.all(np.isfinite(y_end[1]))):
+        bad = int(np.flatnonzero(~(np.isfinite(y_end[0]) & np.isfinite(y_end[1])))[0])
+        raise ValueError(f"run {bad} produced non-finite values; check its disturbance and controller gains")
+    values = {name: np.concatenate([part[name] for part in parts]) if isinstance(value, np.ndarray) else value
+              for name, value in parts[0].items()}
+    values.update(steady_state_error=target - y_end[0], step_size=target)
+    metrics = BatchMetrics(**{name: values[name] for name in _METRIC_FIELDS})
+    return BatchResponse(t=grid[::stride], z=z_out.T.copy(), w=w_out.T.copy(), u=u_out.T.copy(), dt=dt, step=h,
+                         _metrics=metrics)
+
+
+def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, grid, n_steps, substeps, h, dt,
+                     stride, target, band, hold, break_samples, block, z_out, w_out, u_out, y_end) -> dict:
+    """RK4 over the runs of one chunk, measured as it goes; fills the chunk's columns of the stored trajectories
+    (time along their first axis) and its final depth and speed (`y_end`), and returns its metrics
+    (`_Measure.finish`)."""
+    n = len(mass)
+    constant, c_hat, m_hat, k_e, k_w, k_i, k_aw = coefficients
     # The loop runs in units of force per plant mass [m/s^2]: u / m is what the acceleration needs.
     inv_m = 1.0 / mass
     constant_m, m_hat_m, k_e_m, k_w_m = constant * inv_m, m_hat * inv_m, k_e * inv_m, k_w * inv_m
@@ -407,15 +485,9 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
     drag_m, force_m, limit_m = drag * inv_m, force * inv_m, u_max * inv_m
     floor_m, k_aw_mass = -limit_m, k_aw * mass
     with_force, with_antiwindup = bool(np.any(force != 0)), bool(np.any(k_aw != 0))
-    stages = _ReferenceStages(reference)
-    # Stage times of every integration step: start, middle, and the left limit of the end.
-    starts = np.arange(n_steps * substeps) * h
-    ends = np.nextafter(starts + h, -np.inf)
-    r0, rd0, rdd0 = stages.at(starts)
-    r1, rd1, rdd1 = stages.at(starts + 0.5 * h)
-    r2, rd2, rdd2 = stages.at(ends)
-    grid = np.arange(n_steps + 1) * dt
-    r_end, rd_end, rdd_end = stages.at(grid[-1:])
+    # the reference at the stage times as Python floats: indexed once per stage, they need no numpy scalars
+    (r0, rd0, rdd0), (r1, rd1, rdd1), (r2, rd2, rdd2), (r_end, rd_end, rdd_end) = (
+        [np.asarray(x, dtype=float).tolist() for x in stage] for stage in times)
 
     # State [z, w, I] with a fourth row for w|w|; stage states; stage slopes [w, a, dI/dt].
     y, ys = np.zeros((4, n)), np.zeros((4, n))
@@ -423,13 +495,14 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
     products, tmp3 = np.empty((4, n)), np.empty((3, n))
     u_cmd, u, tmp = np.empty(n), np.empty(n), np.empty(n)
     cache = {}
+    clip = np.clip if not hasattr(np, "_core") else np._core.umath.clip
 
     def reference_offset(r, r_dot, r_ddot) -> np.ndarray:
         """The state-independent part of u_cmd / m: (constant + m_hat r'' + k_speed r' + k_error r) / m."""
-        key = (float(r), float(r_dot), float(r_ddot))
+        key = (r, r_dot, r_ddot)
         value = cache.get(key)
         if value is None:
-            value = constant_m + m_hat_m * key[2] + k_w_m * key[1] + k_e_m * key[0]
+            value = constant_m + m_hat_m * r_ddot + k_w_m * r_dot + k_e_m * r
             if len(cache) < 64:
                 cache[key] = value
         return value
@@ -443,8 +516,7 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
         np.add(u_cmd, products[2], out=u_cmd)
         np.add(u_cmd, products[3], out=u_cmd)
         np.add(u_cmd, reference_offset(r, r_dot, r_ddot), out=u_cmd)
-        np.minimum(u_cmd, limit_m, out=u)
-        np.maximum(u, floor_m, out=u)
+        clip(u_cmd, floor_m, limit_m, out=u)
         out[0] = state[1]
         np.multiply(drag_m, state[3], out=out[1])
         np.subtract(u, out[1], out=out[1])
@@ -457,10 +529,8 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
             np.add(out[2], tmp, out=out[2])
 
     # Blocks of the dt grid for the metrics: depth, speed, u_cmd / m and the acceleration after each sample.
-    block = max(1, min(n_steps, _BLOCK_SAMPLES // n - 1))
     buffer = np.empty((block + 1, 4, n))
     before = {}
-    z_out, w_out, u_out = np.empty((n, n_out)), np.empty((n, n_out)), np.empty((n, n_out))
     measure = _Measure(target, np.zeros(n), band, u_max, speed_max)
 
     def record(j: int) -> None:
@@ -473,31 +543,29 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
         rows = buffer[:count]
         z, w, after = rows[:, 0], rows[:, 1], rows[:, 3]
         commanded = rows[:, 2] * mass
-        applied = np.minimum(commanded, u_max)
-        np.maximum(applied, -u_max, out=applied)
         left = after
         inside = [k for k in before if first <= k < first + count]
         if inside:
             left = after.copy()
             for k in inside:
                 left[k - first] = before.pop(k)
-        measure.add(grid[first:first + count], z, w, applied, commanded, after, left)
+        measure.add(grid[first:first + count], z, w, None, commanded, after, left)   # u: the command clipped
         taken = np.arange(first + (-first) % stride, first + count, stride)
-        z_out[:, taken // stride], w_out[:, taken // stride] = z[taken - first].T, w[taken - first].T
-        u_out[:, taken // stride] = applied[taken - first].T
+        z_out[taken // stride], w_out[taken // stride] = z[taken - first], w[taken - first]
+        applied = np.minimum(commanded[taken - first], u_max)
+        u_out[taken // stride] = np.maximum(applied, -u_max, out=applied)
 
     half, sixth = 0.5 * h, h / 6.0
     index, first, j = 0, 0, 0
+    k1, k2, k3, k4 = slopes
+    later_stages = ((half, k1, k2, r1, rd1, rdd1), (half, k2, k3, r1, rd1, rdd1), (h, k3, k4, r2, rd2, rdd2))
     for k in range(n_steps):
         for s in range(substeps):
-            k1, k2, k3, k4 = slopes
             rhs(y, r0[index], rd0[index], rdd0[index], k1)
             if s == 0:
                 record(j)  # sample k: its state, command and acceleration at its own (right-continuous) reference
                 j += 1
-            for factor, source, target_slope, r, rd, rdd in ((half, k1, k2, r1, rd1, rdd1),
-                                                             (half, k2, k3, r1, rd1, rdd1),
-                                                             (h, k3, k4, r2, rd2, rdd2)):
+            for factor, source, target_slope, r, rd, rdd in later_stages:
                 np.multiply(source, factor, out=tmp3)
                 np.add(y[:3], tmp3, out=ys[:3])
                 rhs(ys, r[index], rd[index], rdd[index], target_slope)
@@ -518,13 +586,10 @@ def _integrate(plants, laws, reference, n_steps, substeps, dt, stride, n_out, fo
     rhs(y, r_end[0], rd_end[0], rdd_end[0], slopes[0])
     record(j)
     flush(first, j + 1)
+    y_end[:] = y[:2]
     if not (np.all(np.isfinite(y[0])) and np.all(np.isfinite(y[1]))):
-        bad = int(np.flatnonzero(~(np.isfinite(y[0]) & np.isfinite(y[1])))[0])
-        raise ValueError(f"run {bad} produced non-finite values; check its disturbance and controller gains")
-    values = measure.finish(float(grid[-1]), hold)
-    values.update(steady_state_error=target - y[0].copy(), step_size=target)
-    metrics = BatchMetrics(**{name: values[name] for name in _METRIC_FIELDS})
-    return BatchResponse(t=grid[::stride], z=z_out, w=w_out, u=u_out, dt=dt, step=h, _metrics=metrics)
+        return None  # the caller names the run
+    return measure.finish(float(grid[-1]), hold)
 
 
 _METRIC_FIELDS = ("overshoot_pct", "settling_time", "rise_time", "steady_state_error", "peak_speed",

@@ -217,11 +217,17 @@ class _Measure:
         self.last = None
         self._buffer = None
 
-    def _sign_changes(self, slopes, later, kinked):
+    def _sign_changes(self, slopes, later, kinked, candidates=None):
         """(interval, run) indices where the slope at an interval's start and at its end have opposite signs, on
-        the intervals that hold no break (`kinked`: None or a bool per interval)."""
-        product = np.multiply(slopes[:-1], later[1:], out=self._scratch(slopes.shape[0] - 1))
-        j, runs = np.divmod(np.flatnonzero(product < 0), self.n)
+        the intervals that hold no break (`kinked`: None or a bool per interval), among the runs `candidates`
+        (indices; None: all)."""
+        if candidates is None or 2 * candidates.size > self.n:
+            product = np.multiply(slopes[:-1], later[1:], out=self._scratch(slopes.shape[0] - 1))
+            j, runs = np.divmod(np.flatnonzero(product < 0), self.n)
+        else:
+            product = slopes[:-1, candidates] * later[1:, candidates]
+            j, index = np.divmod(np.flatnonzero(product < 0), candidates.size)
+            runs = candidates[index]
         if kinked is not None:
             keep = ~kinked[j]
             j, runs = j[keep], runs[keep]
@@ -235,7 +241,7 @@ class _Measure:
     def add(self, t, z, w, u, u_cmd, acceleration_after=None, acceleration_before=None, breaks=()) -> None:
         """Measure a block of samples: times `t` (n_t,), the other arrays (n_t, n_runs); `breaks` [s] are the
         reference's, inside whose intervals the curves are not refined, nor the speed's where `u_cmd` enters or
-        leaves saturation."""
+        leaves saturation. `u` None is the command clipped to `thrust_max` (an ideal thruster)."""
         t = np.asarray(t, dtype=float)
         n_t, steps = len(t), np.diff(t)
         kinked = None
@@ -244,8 +250,9 @@ class _Measure:
             at = np.searchsorted(t, inside) - 1
             kinked = np.zeros(n_t - 1, dtype=bool)
             kinked[at[t[at + 1] > inside]] = True
-        # the depth's turning points inside the intervals
-        j, runs = self._sign_changes(w, w, kinked)
+        # the depth's turning points inside the intervals: only where w takes both signs in the block
+        w_top, w_bottom = w.max(axis=0), w.min(axis=0)
+        j, runs = self._sign_changes(w, w, kinked, np.flatnonzero((w_top > 0) & (w_bottom < 0)))
         args = (z[j, runs], z[j + 1, runs], w[j, runs], w[j + 1, runs], steps[j])
         s = _turning_point(*args)
         turns = _hermite(*args, s)
@@ -254,7 +261,7 @@ class _Measure:
         np.maximum(self.peak, np.where(self.sign > 0, top - self.z0, self.z0 - bottom), out=self.peak)
         np.maximum.at(self.peak, runs, y_turn)
         # the speed, at the samples and at its turning points
-        np.maximum(self.peak_speed, np.maximum(w.max(axis=0), -w.min(axis=0)), out=self.peak_speed)
+        np.maximum(self.peak_speed, np.maximum(w_top, -w_bottom), out=self.peak_speed)
         if acceleration_after is not None:
             before = acceleration_after if acceleration_before is None else acceleration_before
             j_s, r_s = self._sign_changes(acceleration_after, before, kinked)
@@ -263,10 +270,21 @@ class _Measure:
             j_s, r_s = j_s[smooth], r_s[smooth]
             speed = (w[j_s, r_s], w[j_s + 1, r_s], acceleration_after[j_s, r_s], before[j_s + 1, r_s], steps[j_s])
             np.maximum.at(self.peak_speed, r_s, np.abs(_hermite(*speed, _turning_point(*speed))))
-        np.maximum(self.peak_thrust, np.maximum(u.max(axis=0), -u.min(axis=0)) + 0.0, out=self.peak_thrust)
+        magnitude = np.abs(u_cmd, out=self._scratch(n_t))
+        over = magnitude > self.thrust_max   # _clipped
+        if u is None:  # the command clipped: its largest |u| is the largest |u_cmd| clipped
+            peak = np.minimum(magnitude.max(axis=0), self.thrust_max)
+        else:
+            peak = np.maximum(u.max(axis=0), -u.min(axis=0))
+        np.maximum(self.peak_thrust, peak + 0.0, out=self.peak_thrust)
         # saturated share with numpy.gradient's weights: half of each interval to each end, a whole one at the ends
-        over = _clipped(u_cmd, self.thrust_max, out=self._scratch(n_t))
-        self.saturated += 0.5 * (steps @ over[:-1] + steps @ over[1:])
+        runs_over = np.flatnonzero(over.any(axis=0))   # the others add nothing
+        if runs_over.size:
+            # each run's share summed in time order (cumsum), whatever the runs measured with it: a matrix
+            # product's or a sum's rounding would depend on how many they are
+            shares = over[:, runs_over] * np.append(steps, 0.0)[:, None]
+            shares[1:] += over[1:, runs_over] * steps[:, None]
+            self.saturated[runs_over] += 0.5 * np.cumsum(shares, axis=0)[-1]
         self.total += float(np.sum(steps))
         if not self.started:
             self.saturated += 0.5 * steps[0] * over[0]
@@ -277,8 +295,14 @@ class _Measure:
             if reached.all():
                 continue
             goal = self.z0 + self.sign * level * self.size
-            beyond = (z[1:] - goal) * self.sign >= 0
-            first = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
+            pending = np.flatnonzero(~reached)   # only these runs can reach the level first in this block
+            if 2 * pending.size < self.n:   # a copy of their columns pays only when they are few
+                beyond = (z[1:, pending] - goal[pending]) * self.sign[pending] >= 0
+                first = np.full(self.n, np.inf)
+                first[pending] = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
+            else:
+                beyond = (z[1:] - goal) * self.sign >= 0
+                first = np.where(beyond.any(axis=0), beyond.argmax(axis=0) + 1.0, np.inf)
             hit = y_turn >= level * self.size[runs]
             np.minimum.at(first, runs[hit], (j + s)[hit])
             new = np.flatnonzero(~reached & np.isfinite(first))
@@ -290,9 +314,15 @@ class _Measure:
                 reached[new] = True
         # the last sample (but the block's last, seen by the next block or `finish`) or turning point outside
         last = np.full(self.n, -np.inf)
-        if np.any(top - self.target >= self.threshold) or np.any(self.target - bottom >= self.threshold):
-            outside = (np.abs(z[-2::-1] - self.target) >= self.threshold)
-            last = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
+        # only the runs whose depth leaves the band somewhere in the block can have a sample outside it
+        leaving = np.flatnonzero((top - self.target >= self.threshold) | (self.target - bottom >= self.threshold))
+        if leaving.size:
+            if 2 * leaving.size < self.n:
+                outside = np.abs(z[-2::-1, leaving] - self.target) >= self.threshold[leaving]
+                last[leaving] = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
+            else:
+                outside = np.abs(z[-2::-1] - self.target) >= self.threshold
+                last = np.where(outside.any(axis=0), n_t - 2.0 - outside.argmax(axis=0), -np.inf)
         out = np.abs(turns - self.target) >= self.threshold[runs]
         np.maximum.at(last, runs[out], (j + s)[out])
         new = np.flatnonzero(np.isfinite(last))
