@@ -12,6 +12,7 @@ import inspect
 import io
 import json
 import math
+from html import escape as html_escape
 import pathlib
 import pkgutil
 import subprocess
@@ -63,8 +64,9 @@ def _assert_readout_consistent(lab):
     violations = lab.specification.violations(m)
     assert lab.passed == (not violations)
     assert ("Meets the paper's specification" in html) == lab.passed
+    assert ("Does not meet the paper's specification: " in html) == (not lab.passed)
     for violation in violations:
-        assert violation.message.replace(">", "&gt;") in html and violation.clause in readout.CLAUSES
+        assert html_escape(readout.clause_text(violation, m)) in html and violation.clause in readout.CLAUSES
     broken = {v.clause for v in violations}
     assert html.count("&#10007; fail") == len(broken)
     assert html.count("&#10003; pass") == len(readout.CLAUSES) - len(broken)

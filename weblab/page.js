@@ -31,36 +31,44 @@ const fmt = (x, digits = 3) => {
 /** x with `decimals` decimals and a true minus sign. */
 const fixed = (x, decimals) => minus(x.toFixed(decimals));
 
-const EXTRA_DECIMALS = 4;
+/** `value` with `decimals` decimals and a true minus sign, as a readout shows it; a value that rounds to zero is
+ *  written without a sign (never "\u22120.00"). */
+export function shownNumber(value, decimals) {
+  return Number(value.toFixed(decimals)) === 0 ? Math.abs(value).toFixed(decimals) : fixed(value, decimals);
+}
 
-/** The decimals that show how `value` compares with `limit`: at least `decimals`, more while the rounded value
- *  would look equal to the limit or land on its other side (0.50003 against 0.5 shows as 0.50003, not 0.500), at
- *  most `decimals` + 4. `fails` says whether the value breaks the limit (value > limit for an upper limit). */
-export function decisiveDecimals(value, limit, decimals, fails = value > limit) {
-  let k = decimals;
-  while (k < decimals + EXTRA_DECIMALS) {
-    const shown = Number(value.toFixed(k));
-    if (fails ? shown > limit : shown <= limit) break;
-    k += 1;
+/** A verdict's comparison in the digits its readout shows: `value` with `decimals` decimals against the upper
+ *  limit `limit` (on |value| when `magnitude`). Returns {shown, over, atLimit}: the text shown, whether the value
+ *  breaks the limit, and whether it breaks it by less than the shown digits can tell (the shown value is the
+ *  limit: the run is "at the limit"). */
+export function shownComparison(value, limit, decimals, magnitude = false) {
+  const size = magnitude ? Math.abs(value) : value;
+  const over = size > limit;
+  return {shown: shownNumber(value, decimals), over, atLimit: over && !(Number(size.toFixed(decimals)) > limit)};
+}
+
+/** Half a unit of the last of `decimals` decimals: the most a value shown at the limit can be over it by. */
+export function halfDigit(decimals) {
+  return (0.5 * 10 ** -decimals).toFixed(decimals + 1);
+}
+
+/** One broken upper limit in words, in the digits the readout shows. `value` has `decimals` decimals and is followed
+ *  by `valueUnit` (default `unit`), the limit by `unit`; `over` is the comparison (default " > limit L"), `at` the
+ *  limit's name when the run misses it by less than the last digit shown (default "limit L"), `note` a remark in
+ *  parentheses. "peak speed 0.612 m/s > limit 0.5 m/s"; at the limit: "peak speed 0.500 m/s, at the limit 0.5 m/s
+ *  (over it by less than 0.0005 m/s)". Returns {text, sentence, atLimit}; rovlib.labs.readout.clause_text writes
+ *  the same words. */
+export function verdictWords({name, value, limit, decimals, unit, valueUnit = unit, over = null, at = null,
+  note = "", magnitude = false}) {
+  const c = shownComparison(value, limit, decimals, magnitude);
+  const u = unit ? ` ${unit}` : "", vu = valueUnit ? ` ${valueUnit}` : "";
+  const head = `${name} ${c.shown}${vu}`;
+  if (c.atLimit) {
+    return {text: `${head}, at the ${at ?? `limit ${limit}`}${u} (over it by less than ${halfDigit(decimals)}${u}` +
+      `${note ? `; ${note}` : ""})`, sentence: `${head}, at the limit`, atLimit: true};
   }
-  return k;
-}
-
-/** value.toFixed with the decimals that show its comparison with `limit` (decisiveDecimals). A failing value
- *  closer to the limit than 4 more decimals can show is written as the limit plus its excess:
- *  "0.500 + 1.1e\u221216" (a run at the limit, over it by rounding). */
-export function decisive(value, limit, decimals, fails = value > limit) {
-  const k = decisiveDecimals(value, limit, decimals, fails);
-  const text = fixed(value, k);
-  if (!fails || !(value > limit) || Number(value.toFixed(k)) > limit) return text;
-  const excess = (value - limit).toExponential(1).replace("e-", "e\u2212").replace("e+", "e");
-  return `${fixed(limit, decimals)}\u00a0+\u00a0${excess}`;
-}
-
-/** decisive() for a limit on the magnitude (|e| <= limit): the sign, then the magnitude's decisive digits. */
-export function decisiveMagnitude(value, limit, decimals) {
-  const text = decisive(Math.abs(value), limit, decimals);
-  return value < 0 && Number(text.split("\u00a0")[0]) !== 0 ? `\u2212${text}` : text;
+  return {text: `${head}${over ?? ` > limit ${limit}`}${u}${note ? ` (${note})` : ""}`, sentence: head,
+    atLimit: false};
 }
 
 /** Text with TeX-like subscripts ("k_p", "\u03c9_n") as DOM nodes: k<sub>p</sub>, which a screen reader reads as
@@ -126,6 +134,14 @@ function element(tag, attributes = {}, ...children) {
 }
 
 let labCount = 0;
+
+/** A lab narrower than this [px] is laid out for a phone: its controls folded at first, its plots lower. */
+export const PHONE_WIDTH = 576;
+
+/** Height of a plot [px] of a given width, axes included: 210 (a data height of about 170 px), 160 on a phone. */
+export function plotHeight(width) {
+  return width < 380 ? 160 : 210;
+}
 
 /** Milliseconds after the last change before the lab's one-line summary is announced. */
 export const ANNOUNCE_MS = 500;
@@ -231,6 +247,46 @@ function limitsFor(responses, vehicle, tFinal) {
   return {x: [0, tFinal], z: [zLow - pad, zHigh + pad], w: [-wMax, wMax], u: [-uMax, uMax]};
 }
 
+/** Axis limits that never shrink: each of `fitted`'s [low, high] widened to hold `shown`'s (the limits drawn so
+ *  far), so that moving a control keeps the axes still or widens them; null `shown` gives `fitted`. */
+export function widenLimits(shown, fitted) {
+  const out = {};
+  for (const [key, [low, high]] of Object.entries(fitted)) {
+    const old = shown && shown[key];
+    out[key] = old ? [Math.min(old[0], low), Math.max(old[1], high)] : [low, high];
+  }
+  return out;
+}
+
+/** Tables [x, ...ys], each on its own ascending grid x, put on one grid: [x, ...every y], x the union of the grids
+ *  and each y undefined where its table has no point (uPlot draws a line over undefined and breaks it only at null).
+ *  Runs of one lab share the output grid, so one grid is usually a prefix of the other: then the union is the longer
+ *  grid and no point is added. */
+export function alignRuns(tables) {
+  if (tables.length === 1) return tables[0];
+  let longest = tables[0][0];
+  for (const [x] of tables) if (x.length > longest.length) longest = x;
+  const isPrefix = x => { for (let i = 0; i < x.length; i++) if (x[i] !== longest[i]) return false; return true; };
+  if (tables.every(([x]) => isPrefix(x))) {
+    const n = longest.length;
+    const pad = y => { const out = Array.from(y); while (out.length < n) out.push(undefined); return out; };
+    return [longest, ...tables.flatMap(([x, ...ys]) => ys.map(y => (x.length === n ? y : pad(y))))];
+  }
+  const grid = [...new Set(tables.flatMap(([x]) => Array.from(x)))].sort((a, b) => a - b);
+  const at = new Map(grid.map((v, i) => [v, i]));
+  return [grid, ...tables.flatMap(([x, ...ys]) => ys.map(y => {
+    const out = new Array(grid.length).fill(undefined);
+    for (let i = 0; i < x.length; i++) out[at.get(x[i])] = y[i];
+    return out;
+  }))];
+}
+
+/** How many series of a uPlot chart's data draw something: those with a finite value. */
+export function drawnSeries(data) {
+  return data.slice(1).filter(y => y && Array.prototype.some.call(y, v => typeof v === "number" && Number.isFinite(v)))
+    .length;
+}
+
 /** The page's colour for a CSS custom property of the theme, read when a plot draws (light or dark mode). */
 function themeColor(name, fallback) {
   const value = typeof getComputedStyle === "function"
@@ -265,7 +321,7 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
     const target = element("div", {class: "rov-lab-plot", role: "img", "aria-label": `${title}: live plot`});
     container.append(target);
     const plot = new uPlot({
-      width, height: 150, title, legend: {show: true, live: false},
+      width, height: plotHeight(width), title, legend: {show: true, live: false},
       cursor: {show: false}, select: {show: false},
       scales: {x: {time: false, range: () => view.limits.x}, y: {range: () => view.limits[key], dir}},
       axes: [{...axis("time t [s]"), size: 34}, {...axis(yLabel), size: 58}],
@@ -275,12 +331,18 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
     plot.rovSeries = series.map(s => s.data);
     return plot;
   };
+  // the previous run (faint, under everything) and a pinned run (reddish purple, dotted), drawn for comparison
+  const ghost = {label: "previous run", stroke: () => (isDark() ? "rgba(206, 214, 221, 0.45)" : "rgba(34, 40, 50, 0.3)"),
+    width: 1.6, data: {trace: "ghost"}};
+  const pinned = {label: "pinned run", stroke: palette.colors[3], dash: [2, 3], width: 1.8, data: {trace: "pinned"}};
   const depth = chart("Depth (positive down)", "depth z [m]", "z", [
+    {...ghost}, {...pinned},
     ...runs.map(run => ({label: runLabel("depth z", "depth z", run), ...runStyle(run), width: 2,
       data: {run}})),
     {label: "reference r", stroke: ink, dash: [2, 2], width: 1.2, data: "r"},
   ], -1);
   const speed = chart("Vertical speed", "speed z\u2032 [m/s]", "w", [
+    {...ghost}, {...pinned},
     ...runs.map(run => ({label: runLabel("speed", "speed z\u2032", run), ...runStyle(run), width: 1.6,
       data: {run}})),
     {label: "speed limit", stroke: limitColor, dash: limitDash, width: 1, data: "limit+"},
@@ -290,6 +352,7 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
   const thrust = chart("Thrust", "thrust u [N]", "u", [
     {label: "saturated", stroke: palette.saturation + alpha, width: 0, fill: palette.saturation + alpha,
       fillTo: () => -view.thrustMax, spanGaps: false, points: {show: false}, data: "sat"},
+    {...ghost}, {...pinned},
     ...runs.map(run => ({label: runLabel("thrust", "applied thrust u", run), ...runStyle(run), width: 1.6,
       data: {run}})),
     {label: "thrust limit", stroke: vermillion, dash: thrustDash, width: 1, data: "limit+"},
@@ -311,27 +374,27 @@ const NO_RUN = "\u2013";
 export function brokenClause(kind, metrics, spec, vehicle) {
   const m = metrics;
   if (kind === "overshoot") {
-    const v = decisive(m.overshoot_pct, spec.overshoot_max_pct, 2);
-    return {text: `overshoot ${v} % > ${spec.overshoot_max_pct} %`, sentence: `overshoot ${v} %`};
+    return verdictWords({name: "overshoot", value: m.overshoot_pct, limit: spec.overshoot_max_pct, decimals: 2,
+      unit: "%"});
   }
   if (kind === "speed") {
-    const v = decisive(m.peak_speed, vehicle.speed_max, 3);
-    return {text: `peak speed ${v} m/s > limit ${vehicle.speed_max} m/s`, sentence: `peak speed ${v} m/s`};
+    return verdictWords({name: "peak speed", value: m.peak_speed, limit: vehicle.speed_max, decimals: 3,
+      unit: "m/s"});
   }
   if (kind === "saturation") {
-    const v = decisive(100 * m.saturated_fraction, 0, 1);
-    return {text: `thrust saturated ${v} % of the run (limit ${fixed(vehicle.thrust_max, 1)} N)`,
-      sentence: `thrust saturated ${v} % of the run`};
+    return verdictWords({name: "thrust saturated", value: 100 * m.saturated_fraction, limit: 0, decimals: 1,
+      unit: "%", valueUnit: "% of the run", note: `thrust limit ${fixed(vehicle.thrust_max, 1)} N`});
   }
   if (kind === "steady-state error") {
-    const signed = decisiveMagnitude(100 * m.steady_state_error, 100 * spec.error_max, 2);
-    return {text: `steady-state error ${signed} cm, |e| > ${100 * spec.error_max} cm`,
-      sentence: `final error ${signed} cm`};
+    const limit = 100 * spec.error_max;
+    return verdictWords({name: "steady-state error", value: 100 * m.steady_state_error, limit, decimals: 2,
+      unit: "cm", over: `, |e| > ${limit}`, at: `limit |e| = ${limit}`, magnitude: true});
   }
   if (kind === "settling") {
-    return {text: `not within the ${100 * spec.band} % band by the end of the run`, sentence: "not settled"};
+    return {text: `not within the ${100 * spec.band} % band by the end of the run`, sentence: "not settled",
+      atLimit: false};
   }
-  return {text: kind, sentence: kind};
+  return {text: kind, sentence: kind, atLimit: false};
 }
 
 function clauses(violations, metrics, spec, vehicle) {
@@ -364,6 +427,7 @@ function twoDofReadoutHtml(values, result, vehicle, config, labName = "two_dof")
   // rovlib.labs.readout.plants_html: the two runs side by side, each clause marked pass or fail; the same rows
   // with dashes when the setting is infeasible, so that the layout stays
   const parts = [];
+  let verdict;
   const spec = config.specification;
   const labels = result.labels && result.labels.length ? result.labels
     : config.labs[labName].legend || (labName === "two_dof" ? ["nominal plant", "mismatch"]
@@ -380,33 +444,34 @@ function twoDofReadoutHtml(values, result, vehicle, config, labName = "two_dof")
     ["2 % settling time", `within the ${100 * spec.band} % band by the end of the run`,
       each(m => (m.settling_time === null ? "not settled" : `${m.settling_time.toFixed(2)} s`)), "settling"],
     ["overshoot", `\u2264 ${spec.overshoot_max_pct} %`,
-      each(m => `${decisive(m.overshoot_pct, spec.overshoot_max_pct, 2)} %`), "overshoot"],
+      each(m => `${shownNumber(m.overshoot_pct, 2)} %`), "overshoot"],
     ["peak speed / limit", `\u2264 ${speedMax} m/s (${vehicle.name} limit)`,
-      each(m => `${decisive(m.peak_speed / speedMax, 1, 3, m.peak_speed > speedMax)} ` +
-        `(${decisive(m.peak_speed, speedMax, 3)} m/s)`), "speed"],
+      each(m => `${shownNumber(m.peak_speed / speedMax, 3)} ` +
+        `(${shownNumber(m.peak_speed, 3)} m/s)`), "speed"],
     ["peak thrust / limit", `thrust limit ${fixed(vehicle.thrust_max, 1)} N`,
       each(m => fixed(m.peak_thrust / vehicle.thrust_max, 3)), null],
     ["thrust saturated", spec.allow_saturation ? "allowed" : "never",
-      each(m => (m.saturated_fraction > 0 ? `${decisive(100 * m.saturated_fraction, 0, 1)} % of the run` : "never")),
+      each(m => (m.saturated_fraction > 0 ? `${shownNumber(100 * m.saturated_fraction, 1)} % of the run` : "never")),
       spec.allow_saturation ? null : "saturation"],
     ["final error", `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`,
-      each(m => `${decisiveMagnitude(100 * m.steady_state_error, 100 * spec.error_max, 2)} cm`),
+      each(m => `${shownNumber(100 * m.steady_state_error, 2)} cm`),
       "steady-state error"],
   ];
   parts.push('<div class="rov-lab-scroll"><table class="rov-lab-table rov-lab-plants"><thead><tr>' +
     '<th scope="col">metric</th><th scope="col">paper\u2019s specification</th>' +
     labels.map(l => `<th scope="col">${l}</th>`).join("") + "</tr></thead><tbody>" +
     rows.map(([name, limit, texts, clause]) => `<tr><th scope="row">${name}</th><td>${limit}</td>` +
-      texts.map((text, k) => `<td>${cell(k, text, clause)}</td>`).join("") + "</tr>").join("") +
+      texts.map((text, k) => `<td data-label="${labels[k]}">${cell(k, text, clause)}</td>`).join("") + "</tr>")
+      .join("") +
     "</tbody></table></div>");
   if (runs) {
     const verdicts = labels.map((label, k) => result.plantViolations[k].length === 0
       ? `${label}: meets the paper\u2019s specification.`
-      : `${label}: fails it: ${clauses(result.plantViolations[k], runs[k], spec, vehicle)
-        .map(c => c.text).join("; ")}.`);
-    parts.push(`<p class="rov-lab-verdict">${verdicts.join(" ")}</p>`);
+      : `${label}: does not meet the paper\u2019s specification: ` +
+        `${clauses(result.plantViolations[k], runs[k], spec, vehicle).map(c => c.text).join("; ")}.`);
+    verdict = `<p class="rov-lab-verdict">${verdicts.join(" ")}</p>`;
   } else {
-    parts.push(`<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`);
+    verdict = `<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`;
   }
   const d = result.design;
   if (labName === "sliding_mode") {
@@ -426,7 +491,7 @@ function twoDofReadoutHtml(values, result, vehicle, config, labName = "two_dof")
   } else {
     parts.push('<p class="rov-lab-summary"></p>');
   }
-  return parts.join("");
+  return {verdict, body: parts.join("")};
 }
 
 // --- the sliding mode lab: its summary line and the sliding variable's panel (rovlib.labs.readout) ------------------
@@ -477,7 +542,7 @@ function slidingChart(uPlot, container, palette, width, view) {
       data: "phi-"},
   ];
   const plot = new uPlot({
-    width, height: 150, title: "Sliding variable (SMC run)", legend: {show: true, live: false},
+    width, height: plotHeight(width), title: "Sliding variable (SMC run)", legend: {show: true, live: false},
     cursor: {show: false}, select: {show: false},
     scales: {x: {time: false, range: () => view.limits.x}, y: {range: () => view.limits.s}},
     axes: [{...axis("time t [s]"), size: 34}, {...axis("s [m/s]"), size: 58}],
@@ -488,46 +553,46 @@ function slidingChart(uPlot, container, palette, width, view) {
   return plot;
 }
 
-function readoutHtml(labName, values, result, vehicle, config) {
+/** The readout of a run: {verdict, body}, the verdict (and any warning) in words, shown above the plots, and the
+ *  table and design line under them. */
+export function readoutHtml(labName, values, result, vehicle, config) {
   if (labName === "two_dof") return twoDofReadoutHtml(values, result, vehicle, config);
   if (labName === "sliding_mode") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   if (labName === "minimum_time") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   if (labName === "robustness") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   const parts = [];
   const m = result.metrics, spec = config.specification;
-  if (result.message && m) parts.push(`<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>`);
+  const warning = result.message && m ? `<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>` : "";
   const failed = new Set(result.violations.map(violationKind));
   const verdict = ok => (m ? mark(ok) : NO_RUN);
   const shown = f => (m ? f(m) : NO_RUN);
   const rows = [
-    ["overshoot", shown(x => `${decisive(x.overshoot_pct, spec.overshoot_max_pct, 2)} %`),
+    ["overshoot", shown(x => `${shownNumber(x.overshoot_pct, 2)} %`),
       `\u2264 ${spec.overshoot_max_pct} %`, verdict(!failed.has("overshoot"))],
-    ["steady-state error", shown(x => `${decisiveMagnitude(100 * x.steady_state_error, 100 * spec.error_max, 2)} cm`),
+    ["steady-state error", shown(x => `${shownNumber(100 * x.steady_state_error, 2)} cm`),
     `|e<sub>ss</sub>| \u2264 ${100 * spec.error_max} cm`, verdict(!failed.has("steady-state error"))],
-    ["peak speed", shown(x => `${decisive(x.peak_speed, vehicle.speed_max, 3)} m/s`),
+    ["peak speed", shown(x => `${shownNumber(x.peak_speed, 3)} m/s`),
       `\u2264 ${vehicle.speed_max} m/s (${vehicle.name} limit)`, verdict(!failed.has("speed"))],
     ["2 % settling time", shown(x => (x.settling_time !== null ? `${x.settling_time.toFixed(1)} s`
       : `not settled within ${result.tFinal} s`)), "as short as possible",
     m && m.settling_time === null ? mark(false) : ""],
     ["peak thrust", shown(x => `${fixed(x.peak_thrust, 1)} N`), `thrust limit ${fixed(vehicle.thrust_max, 1)} N`, ""],
     ["thrust saturated", shown(x => (x.saturated_fraction > 0
-      ? `${decisive(100 * x.saturated_fraction, 0, 1)} % of the run` : "never")),
+      ? `${shownNumber(100 * x.saturated_fraction, 1)} % of the run` : "never")),
     spec.allow_saturation ? "allowed" : "never", spec.allow_saturation ? "" : verdict(!failed.has("saturation"))],
   ];
   parts.push('<div class="rov-lab-scroll"><table class="rov-lab-table"><thead><tr><th scope="col">metric</th>' +
     '<th scope="col">value</th><th scope="col">paper\u2019s specification</th><th scope="col">verdict</th></tr>' +
     "</thead><tbody>" + rows.map(([name, value, limit, v]) =>
-    `<tr><th scope="row">${name}</th><td>${value}</td><td>${limit}</td><td>${v}</td></tr>`).join("") +
+    `<tr><th scope="row">${name}</th><td>${value}</td><td class="rov-lab-limit">${limit}</td><td>${v}</td></tr>`)
+      .join("") +
     "</tbody></table></div>");
-  if (m) {
-    parts.push(`<p class="rov-lab-verdict">${result.meets ? "Meets the paper\u2019s specification."
-      : "Fails the paper\u2019s specification: " + clauses(result.violations, m, spec, vehicle).map(c => c.text)
-        .join("; ") + "."}</p>`);
-  } else {
-    parts.push(`<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`);
-  }
+  const words = m ? `${warning}<p class="rov-lab-verdict">${result.meets ? "Meets the paper\u2019s specification."
+    : "Does not meet the paper\u2019s specification: " + clauses(result.violations, m, spec, vehicle).map(c => c.text)
+      .join("; ") + "."}</p>`
+    : `<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`;
   parts.push(`<p class="rov-lab-summary">${summary(labName, values, result, vehicle, config)}</p>`);
-  return parts.join("");
+  return {verdict: words, body: parts.join("")};
 }
 
 /** The one line a screen reader hears after the reader pauses: the verdict and what failed, at most two
@@ -622,7 +687,18 @@ export function mountLab(root, config, uPlot) {
   const announcer = element("p", {class: "rov-lab-announce", role: "status", "aria-live": "polite",
     "aria-atomic": "true"});
   const printNote = element("p", {class: "rov-lab-print-note"});
-  root.append(heading, form, plots, readout, announcer, printNote);
+  // the verdict in words above the plots, with the buttons that compare runs; the controls beside them where the
+  // lab is wide (page.css), foldable above them on a phone
+  const status = element("div", {class: "rov-lab-status"});
+  const pin = element("button", {type: "button", class: "rov-lab-button", "aria-pressed": "false",
+    text: "Pin this run"});
+  const refit = element("button", {type: "button", class: "rov-lab-button", text: "Refit the axes"});
+  const tools = element("div", {class: "rov-lab-tools"}, pin, refit);
+  const fold = element("details", {class: "rov-lab-fold", open: ""},
+    element("summary", {text: `Controls (${lab.parameters.length})`}), form);
+  const main = element("div", {class: "rov-lab-main"}, status, tools, plots, readout);
+  root.append(heading, element("div", {class: "rov-lab-body"}, fold, main), announcer, printNote);
+  if (root.clientWidth && root.clientWidth < PHONE_WIDTH) fold.open = false;
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1], s: [-1, 1]}, thrustMax: 1,
     solidSecond: lab.design === "sliding_mode" || lab.design === "real_vehicle"};
@@ -665,8 +741,8 @@ export function mountLab(root, config, uPlot) {
       const ts = x => (x.settling_time === null ? "not settled" : `settling ${x.settling_time.toFixed(1)} s`);
       named(charts.depth, `Depth over ${tFinal.toFixed(0)} s, ${run}: sliding mode ${ts(a)}, overshoot ` +
         `${fixed(a.overshoot_pct, 2)} %; 2-DOF ${ts(b)}, overshoot ${fixed(b.overshoot_pct, 2)} %`);
-      named(charts.speed, `Vertical speed, ${run}: peak ${decisive(a.peak_speed, vehicle.speed_max, 3)} m/s ` +
-        `(sliding mode) and ${decisive(b.peak_speed, vehicle.speed_max, 3)} m/s (2-DOF) against the limit ` +
+      named(charts.speed, `Vertical speed, ${run}: peak ${shownNumber(a.peak_speed, 3)} m/s ` +
+        `(sliding mode) and ${shownNumber(b.peak_speed, 3)} m/s (2-DOF) against the limit ` +
         `${vehicle.speed_max} m/s`);
       named(charts.thrust, `Thrust, ${run}: standard deviation after ${result.late} s ${sa.toFixed(2)} N ` +
         `(sliding mode) and ${sb.toFixed(2)} N (2-DOF), saturated ${fixed(100 * a.saturated_fraction, 1)} % and ` +
@@ -681,7 +757,7 @@ export function mountLab(root, config, uPlot) {
       named(charts.depth, `Depth against the shaped reference over ${tFinal.toFixed(0)} s, ${run}: nominal plant ` +
         `${ts(a)}, overshoot ${fixed(a.overshoot_pct, 2)} %; ${name} ${ts(b)}, overshoot ` +
         `${fixed(b.overshoot_pct, 2)} %`);
-      const speed = x => decisive(x.peak_speed, vehicle.speed_max, 3);
+      const speed = x => shownNumber(x.peak_speed, 3);
       named(charts.speed, `Vertical speed, ${run}: peak ${speed(a)} m/s (nominal) and ${speed(b)} m/s (${name}) ` +
         `against the limit ${vehicle.speed_max} m/s`);
       named(charts.thrust, `Thrust, ${run}: saturated ${fixed(100 * a.saturated_fraction, 1)} % (nominal) and ` +
@@ -694,45 +770,108 @@ export function mountLab(root, config, uPlot) {
       `${result.cycle.period.toFixed(0)} s` : "";
     named(charts.depth, `Depth against the reference over ${tFinal} s, ${run}: overshoot ` +
       `${fixed(m.overshoot_pct, 2)} %, ${settled}${hunting}`);
-    named(charts.speed, `Vertical speed over ${tFinal} s, ${run}: peak ${decisive(m.peak_speed, vehicle.speed_max, 3)}` +
+    named(charts.speed, `Vertical speed over ${tFinal} s, ${run}: peak ${shownNumber(m.peak_speed, 3)}` +
       ` m/s against ` +
       `the limit ${vehicle.speed_max} m/s`);
     named(charts.thrust, `Thrust over ${tFinal} s, ${run}: peak ${fixed(m.peak_thrust, 1)} N, limit ` +
       `${fixed(vehicle.thrust_max, 1)} N, saturated ${fixed(100 * m.saturated_fraction, 1)} % of the run`);
   }
 
+  // What the plots compare: `base`, the run before the change under way (drawn faint: the ghost), and `pinned`, a
+  // run the reader keeps. Each is {t, z, w, u, r, tEnd} of a lab's first run. `fit` is the axes the runs drawn
+  // ask for; `shown` the axes drawn, which widen and never shrink until the reader refits them.
+  const compare = {base: null, pinned: null, current: null};
+  const axes = {shown: null};
+  const traceOf = (run, tEnd) => ({t: run.t, z: run.z, w: run.w, u: run.u, r: run.r, tEnd});
+
   function draw(runs, vehicle, tFinal) {
-    const {t, r} = runs[0], n = t.length;
+    const {t, r} = runs[0];
     // as rovlib's labs of a shaped move
-    view.limits = limitsFor(runs, vehicle, (twoRuns || moveRun) && result.move ? niceUp(tFinal) : tFinal);
+    const tEnd = (twoRuns || moveRun) && result.move ? niceUp(tFinal) : tFinal;
+    const others = {ghost: compare.base, pinned: compare.pinned};
+    const fitRuns = compare.pinned ? [...runs, compare.pinned] : runs;
+    const fitted = limitsFor(fitRuns, vehicle, Math.max(tEnd, compare.pinned ? compare.pinned.tEnd : 0));
+    if (charts.sliding) {
+      const phi = values.boundary_layer;
+      fitted.s = [-niceUp(5 * phi), niceUp(5 * phi)];
+    }
+    axes.shown = widenLimits(axes.shown, fitted);
+    view.limits = axes.shown;
     view.thrustMax = vehicle.thrust_max;
-    const filled = value => new Float64Array(n).fill(value);
+    const xEnd = view.limits.x[1];
     const saturated = Array.from(t, (_, i) => (runs.some(run => Math.abs(run.u_cmd[i]) > vehicle.thrust_max)
       ? vehicle.thrust_max : null));
-    const columns = (chart, quantity, limit) => [t, ...chart.rovSeries.map(key => (
-      key === "r" ? r : key === "sat" ? saturated : key === "limit+" ? filled(limit)
-        : key === "limit-" ? filled(-limit) : runs[key.run][quantity]))];
+    const columns = (chart, quantity, limit) => {
+      // the lab's own series on its grid, the ghost and the pinned run on theirs, then all on one grid that reaches
+      // the end of the time axis (the limit lines span it)
+      const own = chart.rovSeries.filter(key => key === "r" || key === "sat" || (key && key.run !== undefined));
+      const traces = chart.rovSeries.filter(key => key && key.trace && others[key.trace]);
+      const tables = [[t, ...own.map(key => (key === "r" ? r : key === "sat" ? saturated : runs[key.run][quantity]))],
+        ...traces.map(key => [others[key.trace].t, others[key.trace][quantity]])];
+      let [x, ...ys] = alignRuns(tables);
+      if (x.length && x[x.length - 1] < xEnd) {
+        x = [...x, xEnd];
+        ys = ys.map(y => [...y, undefined]);
+      }
+      const column = new Map([...own, ...traces].map((key, i) => [key, ys[i]]));
+      const filled = value => new Float64Array(x.length).fill(value);
+      return [x, ...chart.rovSeries.map(key => (key === "limit+" ? filled(limit) : key === "limit-" ? filled(-limit)
+        : column.get(key) || []))];
+    };
     charts.depth.setData(columns(charts.depth, "z", 0));
     charts.speed.setData(columns(charts.speed, "w", vehicle.speed_max));
     charts.thrust.setData(columns(charts.thrust, "u", vehicle.thrust_max));
     if (charts.sliding) {
-      const phi = values.boundary_layer;
-      view.limits.s = [-niceUp(5 * phi), niceUp(5 * phi)];
+      const phi = values.boundary_layer, n = t.length;
+      const filled = value => new Float64Array(n).fill(value);
       charts.sliding.setData([t, result.sliding.s, filled(phi), filled(-phi)]);
+    }
+    compare.current = traceOf(runs[0], tEnd);
+    showLegends();
+  }
+
+  function showLegends() {
+    // the ghost's and the pinned run's legend entries only while they are drawn
+    for (const chart of [charts.depth, charts.speed, charts.thrust]) {
+      const rows = [...chart.root.querySelectorAll(".u-legend .u-series")];
+      chart.series.forEach((series, i) => {
+        const key = chart.rovSeries[i - 1];
+        if (!key || !key.trace) return;
+        const row = rows.find(el => el.querySelector(".u-label")?.textContent === series.label);
+        const y = chart.data[i];
+        if (row) row.style.display = y && Array.prototype.some.call(y, v => Number.isFinite(v)) ? "" : "none";
+      });
     }
   }
 
   function clear() {
     // an infeasible setting: no lines (the axes stay), and the message over the plots
     for (const chart of Object.values(charts)) chart.setData([[], ...chart.rovSeries.map(() => [])]);
+    showLegends();
   }
 
-  let readoutHeight = 0;
+  function redraw() {
+    // the same run, with what it is compared with (after a pin, an unpin or a refit)
+    const vehicle = config.vehicles[values.vehicle];
+    if (result.response) draw(result.responses || [result.response], vehicle, result.tFinal);
+    else clear();
+  }
+
+  /** A change begins: the run drawn now becomes the ghost (kept through a slider's drag, until its release). */
+  function beginChange() {
+    if (compare.current) compare.base = compare.current;
+  }
+
+  const held = new Map([[readout, 0], [status, 0]]);
   function holdLayout() {
-    // the readout never shrinks while the reader moves the sliders (an infeasible setting has fewer lines)
-    readout.style.minHeight = "";
-    readoutHeight = Math.max(readoutHeight, readout.offsetHeight);
-    if (readoutHeight) readout.style.minHeight = `${readoutHeight}px`;
+    // the readout and the verdict above the plots never shrink while the reader moves the sliders (an infeasible
+    // setting has fewer lines): the plots stay where they are
+    for (const [box, height] of held) {
+      box.style.minHeight = "";
+      const h = Math.max(height, box.offsetHeight);
+      held.set(box, h);
+      if (h) box.style.minHeight = `${h}px`;
+    }
   }
 
   let announceTimer = null;
@@ -753,7 +892,9 @@ export function mountLab(root, config, uPlot) {
     else clear();
     overlay.textContent = result.response ? "" : `No run: ${result.message}`;
     describe(vehicle, result.tFinal);
-    readout.innerHTML = readoutHtml(labName, values, result, vehicle, config);
+    const shown = readoutHtml(labName, values, result, vehicle, config);
+    status.innerHTML = shown.verdict;
+    readout.innerHTML = shown.body;
     holdLayout();
     printNote.textContent = `Printed at ${setting()}. The live lab, with its sliders, is on this page of the ` +
       `HTML book: ${location.href.split("#")[0]}`;
@@ -776,7 +917,9 @@ export function mountLab(root, config, uPlot) {
 
   const afterDraw = () => new Promise(resolve => queueMicrotask(resolve));  // uPlot commits in a microtask
   let pending = null;
+  let gesture = false;
   const onInput = name => () => {
+    if (!gesture) { beginChange(); gesture = true; }
     const c = controls[name];
     values[name] = c.read();
     if (c.show) c.show(values[name]);
@@ -785,7 +928,15 @@ export function mountLab(root, config, uPlot) {
   for (const name of Object.keys(controls)) {
     const input = controls[name].input;
     input.addEventListener(input.type === "range" ? "input" : "change", onInput(name));
+    input.addEventListener("change", () => { gesture = false; });  // a slider released, a key, a choice made
   }
+  pin.addEventListener("click", () => {
+    compare.pinned = compare.pinned ? null : compare.current;
+    pin.textContent = compare.pinned ? "Unpin" : "Pin this run";
+    pin.setAttribute("aria-pressed", String(!!compare.pinned));
+    redraw();
+  });
+  refit.addEventListener("click", () => { axes.shown = null; redraw(); });
   if (classic) {
     classic.addEventListener("click", () => {
       const zn = zieglerNichols(config.ziegler_nichols.identified[values.vehicle], config.ziegler_nichols.lam,
@@ -817,10 +968,22 @@ export function mountLab(root, config, uPlot) {
         c.write(v);
       }
       if (pending) { cancelAnimationFrame(pending); pending = null; }
+      if (!gesture) beginChange();
       const metrics = update();
       return afterDraw().then(() => metrics);
     },
     values: () => ({...values}),
+    /** What the plots show: {time: [start, end] (the shared time axis [s]), traces (the series the depth plot
+     *  draws: runs, reference, ghost, pinned run), depth [m], speed [m/s], thrust [N] (each plot's other axis,
+     *  [low, high]; sliding [m/s] in the sliding mode lab), ghost, pinned (whether each is drawn)}. */
+    view() {
+      const l = view.limits, shown = key => [l[key][0], l[key][1]];
+      const drawn = trace => charts.depth.rovSeries.some((key, i) => key && key.trace === trace &&
+        drawnSeries([null, charts.depth.data[i + 1]]) > 0);
+      return {time: shown("x"), traces: drawnSeries(charts.depth.data), depth: shown("z"), speed: shown("w"),
+        thrust: shown("u"), ...(charts.sliding ? {sliding: shown("s")} : {}), ghost: drawn("ghost"),
+        pinned: drawn("pinned")};
+    },
     get result() { return result; },
     get charts() { return charts; },
     lastUpdateMs: 0,
@@ -830,10 +993,12 @@ export function mountLab(root, config, uPlot) {
 
   const resize = () => {
     const w = width();
-    for (const chart of Object.values(charts)) if (chart.width !== w) chart.setSize({width: w, height: 150});
+    for (const chart of Object.values(charts)) {
+      if (chart.width !== w) chart.setSize({width: w, height: plotHeight(w)});
+    }
   };
   if (typeof ResizeObserver !== "undefined") new ResizeObserver(resize).observe(plots);
-  window.addEventListener("resize", () => { readoutHeight = 0; holdLayout(); });
+  window.addEventListener("resize", () => { for (const box of held.keys()) held.set(box, 0); holdLayout(); });
   watchTheme(Object.values(charts));
   printable(root, Object.values(charts));
   update(false);
@@ -871,7 +1036,7 @@ function describeMove(named, charts, result, run, vehicle, tFinal) {
   named(charts.depth, `Depth against the ${move.kind} move of ${move.duration.toFixed(2)} s (T_min ` +
     `${result.minimumTime.toFixed(2)} s) over ${tFinal.toFixed(0)} s, ${run}: ${ts}, overshoot ` +
     `${fixed(m.overshoot_pct, 2)} %`);
-  named(charts.speed, `Vertical speed, ${run}: peak ${decisive(m.peak_speed, vehicle.speed_max, 3)} m/s against the ` +
+  named(charts.speed, `Vertical speed, ${run}: peak ${shownNumber(m.peak_speed, 3)} m/s against the ` +
     `limit ${vehicle.speed_max} m/s`);
   named(charts.thrust, `Thrust, ${run}: switches at ${result.switchTimes.map(t => t.toFixed(2)).join(", ")} s, ` +
     `peak ${fixed(m.peak_thrust, 1)} N, limit ${fixed(vehicle.thrust_max, 1)} N, saturated ` +
@@ -932,7 +1097,7 @@ function describeRobustness(named, charts, result, run, vehicle, tFinal) {
   const ts = x => (x.settling_time === null ? "not settled" : `settling ${x.settling_time.toFixed(1)} s`);
   named(charts.depth, `Depth over ${tFinal.toFixed(0)} s, ${run}: nominal plant ${ts(a)}, overshoot ` +
     `${fixed(a.overshoot_pct, 2)} %; true plant ${ts(b)}, overshoot ${fixed(b.overshoot_pct, 2)} %`);
-  const speed = x => decisive(x.peak_speed, vehicle.speed_max, 3);
+  const speed = x => shownNumber(x.peak_speed, 3);
   named(charts.speed, `Vertical speed, ${run}: peak ${speed(a)} m/s (nominal) and ${speed(b)} m/s (true plant) ` +
     `against the limit ${vehicle.speed_max} m/s`);
   named(charts.thrust, `Thrust, ${run}: saturated ${fixed(100 * a.saturated_fraction, 1)} % (nominal) and ` +

@@ -2,7 +2,7 @@
 import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
-import {fromPosition, niceUp, toPosition} from "./page.js";
+import {alignRuns, drawnSeries, fromPosition, niceUp, toPosition, widenLimits} from "./page.js";
 
 const config = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8")).config;
 
@@ -36,4 +36,28 @@ test("a value between two stops goes to the nearer one", () => {
 test("niceUp: the next of 1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten", () => {
   const cases = [[1, 1], [1.01, 1.25], [7.9, 8], [8.01, 10], [0.0123, 0.0125], [23, 25], [1e-3, 1e-3]];
   for (const [value, expected] of cases) assert.ok(Math.abs(niceUp(value) - expected) < 1e-12 * expected, `${value}`);
+});
+
+test("widenLimits: the axes drawn never shrink, and widen to hold a run that needs more", () => {
+  const shown = {x: [0, 300], z: [-0.4, 10.4], w: [-0.6, 0.6]};
+  assert.deepEqual(widenLimits(shown, {x: [0, 150], z: [-0.3, 8.3], w: [-0.6, 0.6]}), shown);  // a shorter run
+  assert.deepEqual(widenLimits(shown, {x: [0, 600], z: [-2, 9], w: [-0.5, 0.7]}),
+    {x: [0, 600], z: [-2, 10.4], w: [-0.6, 0.7]});
+  assert.deepEqual(widenLimits(null, {x: [0, 150]}), {x: [0, 150]});               // a refit: the run's own axes
+  const fitted = {x: [0, 1]};
+  assert.notEqual(widenLimits(null, fitted).x, fitted.x);                        // a copy, not the caller's array
+});
+
+test("alignRuns: a shorter grid that is a prefix pads with undefined; other grids merge on their union", () => {
+  const long = [[0, 1, 2, 3], [10, 11, 12, 13]], short = [[0, 1], [5, 6]];
+  assert.deepEqual(alignRuns([long, short]), [[0, 1, 2, 3], [10, 11, 12, 13], [5, 6, undefined, undefined]]);
+  assert.deepEqual(alignRuns([short, long]), [[0, 1, 2, 3], [5, 6, undefined, undefined], [10, 11, 12, 13]]);
+  const merged = alignRuns([[[0, 2, 4], [1, null, 3]], [[0, 1, 4, 5], [7, 8, 9, 10]]]);
+  assert.deepEqual(merged, [[0, 1, 2, 4, 5], [1, undefined, null, 3, undefined], [7, 8, undefined, 9, 10]]);
+  const one = [[0, 1], [2, 3]];
+  assert.equal(alignRuns([one]), one);
+});
+
+test("drawnSeries counts the series with a finite value, not the empty or all-null ones", () => {
+  assert.equal(drawnSeries([[0, 1], [1, 2], [null, null], [], [undefined, 3], [NaN, NaN]]), 2);
 });

@@ -5,7 +5,9 @@ side by side, with the settling time over T_min.
 
 The readout lists overshoot, steady-state error, peak speed, 2 % settling time, peak thrust and the saturated
 share of the run, marks each clause of the lab's `rovlib.Specification` pass or fail from the clauses of the
-specification's own ``violations`` (`rovlib.Violation`), and states the verdict with their messages. A warning (an infeasible setting, an unstable linear loop) shows in red above it.
+specification's own ``violations`` (`rovlib.Violation`), and states the verdict in the digits it shows
+(`clause_text`: a run that misses a limit by less than the last digit shown is "at the limit", and the words say by
+how little it fails). A warning (an infeasible setting, an unstable linear loop) shows in red above it.
 """
 
 from __future__ import annotations
@@ -26,7 +28,8 @@ from .settings import EstimatedRun, LabDesign, SlidingSummary
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "specification_limits", "readout_html",
+__all__ = ["PASS_COLOR", "FAIL_COLOR", "ERROR_COLOR", "CLAUSES", "shown_number", "clause_text", "specification_limits",
+           "readout_html",
            "design_summary", "plants_html", "two_dof_summary", "move_summary", "SUMMARIES", "robustness_summary",
            "sliding_mode_summary", "real_vehicle_summary"]
 
@@ -35,6 +38,99 @@ PASS_COLOR, FAIL_COLOR, ERROR_COLOR = "#009E73", "#D55E00", "#B00020"
 
 CLAUSES = (Clause.OVERSHOOT, Clause.STEADY_STATE_ERROR, Clause.SPEED, Clause.SETTLING, Clause.SATURATION)
 """The specification's clauses in the readout's row order."""
+
+
+def shown_number(value: float, decimals: int) -> str:
+    """`value` with `decimals` decimals, as a readout shows it: a true minus sign, and no sign on a value that rounds to
+    zero (never "&minus;0.00").
+
+    Parameters
+    ----------
+    value : float
+        The number.
+    decimals : int
+        Decimals shown, >= 0.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> shown_number(-0.0001, 2), shown_number(-1.234, 2)
+    ('0.00', '\u22121.23')
+    """
+    instance("value", value, (int, float), "a real number")
+    instance("decimals", decimals, int, "an int >= 0")
+    if decimals < 0:
+        raise ValueError(f"decimals must be an int >= 0; got {decimals}")
+    text_ = f"{value:.{decimals}f}"
+    if float(text_) == 0:
+        return text_.lstrip("-")
+    return text_.replace("-", "\u2212")
+
+
+def _words(name: str, value: float, limit: float, decimals: int, unit: str, *, value_unit: str | None = None,
+           over: str | None = None, at: str | None = None, note: str = "", magnitude: bool = False) -> str:
+    """One broken upper limit in words, in the digits shown (page.js's ``verdictWords``, word for word)."""
+    size = abs(value) if magnitude else value
+    shown = shown_number(value, decimals)
+    u = f" {unit}" if unit else ""
+    shown_unit = unit if value_unit is None else value_unit
+    vu = f" {shown_unit}" if shown_unit else ""
+    head = f"{name} {shown}{vu}"
+    if size > limit and not float(f"{size:.{decimals}f}") > limit:
+        half = f"{0.5 * 10.0 ** -decimals:.{decimals + 1}f}"
+        return (f"{head}, at the {at if at is not None else f'limit {limit:g}'}{u} (over it by less than {half}{u}"
+                f"{f'; {note}' if note else ''})")
+    return f"{head}{over if over is not None else f' > limit {limit:g}'}{u}{f' ({note})' if note else ''}"
+
+
+def clause_text(violation: Violation, metrics: StepMetrics) -> str:
+    """A broken clause in words, in the digits the readout shows (the static labs' readout writes the same words).
+
+    The value has the readout's decimals (overshoot 2, peak speed 3, saturated share 1 in percent, steady-state error
+    2 in cm). Where the run breaks the limit by less than the last digit shown, the shown value is the limit's, and
+    the text says so: "peak speed 0.500 m/s, at the limit 0.5 m/s (over it by less than 0.0005 m/s)".
+
+    Parameters
+    ----------
+    violation : Violation
+        A clause `specification` finds broken in `metrics`.
+    metrics : StepMetrics
+        The run's metrics (its thrust limit and settling band).
+
+    Returns
+    -------
+    str
+        Plain text.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> m = rl.step_metrics(rl.simulate(rl.RRC, rl.Controller(rl.RRC, 0.1), 8.0, 300.0))
+    >>> [clause_text(v, m) for v in rl.PAPER_SPECIFICATION.violations(m)]
+    ['peak speed 0.294 m/s > limit 0.2 m/s']
+    """
+    instance("violation", violation, Violation, "a Violation (from Specification.violations)")
+    instance("metrics", metrics, StepMetrics, "a StepMetrics")
+    v, clause = violation, violation.clause
+    if clause is not Clause.SETTLING and math.isnan(v.value):
+        return v.message
+    if clause is Clause.OVERSHOOT:
+        return _words("overshoot", v.value, v.limit, 2, "%")
+    if clause is Clause.SPEED:
+        return _words("peak speed", v.value, v.limit, 3, "m/s")
+    if clause is Clause.SATURATION:
+        if math.isnan(metrics.peak_thrust):
+            return v.message
+        return _words("thrust saturated", 100 * v.value, 0.0, 1, "%", value_unit="% of the run",
+                      note=f"thrust limit {metrics.thrust_max:.1f} N")
+    if clause is Clause.STEADY_STATE_ERROR:
+        limit = 100 * v.limit
+        return _words("steady-state error", 100 * v.value, limit, 2, "cm", over=f", |e| > {limit:g}",
+                      at=f"limit |e| = {limit:g}", magnitude=True)
+    return f"not within the {100 * metrics.band:g} % band by the end of the run"
 
 
 def _optional(name: str, value, cls):
@@ -125,7 +221,7 @@ def readout_html(*, metrics: StepMetrics | None, violations: Sequence[Violation]
                     else f"not settled within {t_final:.0f} s")
         saturated = f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never"
         rows = [("overshoot", Clause.OVERSHOOT, f"{m.overshoot_pct:.2f} %"),
-                ("steady-state error", Clause.STEADY_STATE_ERROR, f"{100 * m.steady_state_error:.2f} cm"),
+                ("steady-state error", Clause.STEADY_STATE_ERROR, f"{shown_number(100 * m.steady_state_error, 2)} cm"),
                 ("peak speed", Clause.SPEED, f"{m.peak_speed:.3f} m/s"),
                 ("2 % settling time", Clause.SETTLING, settling),
                 ("peak thrust", None, f"{m.peak_thrust:.1f} N"),
@@ -140,8 +236,8 @@ def readout_html(*, metrics: StepMetrics | None, violations: Sequence[Violation]
             cells.append(f"<tr><td>{label}</td><td style='text-align:right'>{value}</td><td>{limit}</td>"
                          f"<td>{mark}</td></tr>")
         verdict = ("Meets the paper's specification." if not violations
-                   else "Fails the paper's specification: " + "; ".join(html.escape(v.message) for v in violations)
-                   + ".")
+                   else "Does not meet the paper's specification: "
+                   + "; ".join(html.escape(clause_text(v, m)) for v in violations) + ".")
         parts.append(f"<p><b>{verdict}</b> {vehicle.name}, {step:g} m step, run of {t_final:.0f} s.</p>")
         parts.append("<table style='border-collapse:collapse;font-size:90%'><tr><th style='text-align:left'>"
                      "metric</th><th>value</th><th style='text-align:left'>paper's specification</th><th></th></tr>"
@@ -256,7 +352,7 @@ def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics],
                  [f"{100 * m.saturated_fraction:.1f} % of the run" if m.saturated_fraction > 0 else "never"
                   for m in metrics]),
                 ("final error", Clause.STEADY_STATE_ERROR, limits.get(Clause.STEADY_STATE_ERROR, ""),
-                 [f"{100 * m.steady_state_error:.2f} cm" for m in metrics])]
+                 [f"{shown_number(100 * m.steady_state_error, 2)} cm" for m in metrics])]
         head = "".join(f"<th>{html.escape(label)}</th>" for label in design.labels)
         cells = []
         for label, clause, limit, values in rows:
@@ -265,10 +361,11 @@ def plants_html(*, design: LabDesign | None, metrics: Sequence[StepMetrics],
             cells.append(f"<tr><td>{label}</td><td>{limit}</td>"
                          + "".join(f"<td style='text-align:right'>{x}</td>" for x in marked) + "</tr>")
         verdicts = []
-        for label, v in zip(design.labels, violations):
+        for label, v, m in zip(design.labels, violations, metrics):
             verdict = ("meets the paper's specification" if not v
-                       else "fails it: " + "; ".join(html.escape(x.message) for x in v))
-            verdicts.append(f"{html.escape(label)} {verdict}.")
+                       else "does not meet the paper's specification: "
+                       + "; ".join(html.escape(clause_text(x, m)) for x in v))
+            verdicts.append(f"{html.escape(label)}: {verdict}.")
         parts.append(f"<p><b>{' '.join(verdicts)}</b> {design.plants[0].name}, {design.step:g} m move, "
                      f"T<sub>min</sub> = {t_min:.2f} s, run of {design.t_final:.0f} s.</p>")
         parts.append("<table style='border-collapse:collapse;font-size:90%'><tr><th style='text-align:left'>"
