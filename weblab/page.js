@@ -138,9 +138,10 @@ let labCount = 0;
 /** A lab narrower than this [px] is laid out for a phone: its controls folded at first, its plots lower. */
 export const PHONE_WIDTH = 576;
 
-/** Height of a plot [px] of a given width, axes included: 210 (a data height of about 170 px), 160 on a phone. */
-export function plotHeight(width) {
-  return width < 380 ? 160 : 210;
+/** Height of a plot [px] of a given width, its axes included: 230 (a data height of 165 px); on a phone 150, or
+ *  120 in a lab of `count` > 3 plots (the sliding mode lab), so that a lab stays within 1.3 screens. */
+export function plotHeight(width, count = 3) {
+  return width >= 380 ? 230 : count > 3 ? 120 : 150;
 }
 
 /** Milliseconds after the last change before the lab's one-line summary is announced. */
@@ -308,11 +309,11 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
   const [blue, vermillion] = palette.colors, green = palette.colors[2];
   const limitColor = () => (isDark() ? "#a3acb5" : palette.limit);
   const runs = labels ? [1, 0] : [0];
-  // a dashed line costs the canvas far more on a noisy run (every sample a segment of the dash pattern): the
-  // sampled labs (noisy depth) draw their second run solid and thinner
-  const solid = !!(view.solidSecond);
-  const runStyle = run => (run === 1 ? (solid ? {stroke: green, width: 1} : {stroke: green, dash: [6, 3]})
-    : {stroke: blue});
+  // the second run differs from the first in colour and in dash (Okabe-Ito bluish green, dashed, under the blue
+  // solid first run); on a noisy run (the sampled labs) with a longer dash, which the canvas draws faster
+  const noisy = !!(view.noisySecond);
+  const runStyle = run => (run === 1 ? (noisy ? {stroke: green, dash: [10, 4]}
+    : {stroke: green, dash: [6, 3]}) : {stroke: blue});
   const runLabel = (prefix, plain, run) => (labels ? `${prefix}, ${labels[run]}` : plain);
   const limitDash = [5, 3], thrustDash = [6, 2, 1, 2], hidden = "rov-lab-nolegend";
   const axis = label => ({label, stroke: ink, grid: {stroke: grid, width: 1}, ticks: {stroke: grid, width: 1},
@@ -321,7 +322,7 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
     const target = element("div", {class: "rov-lab-plot", role: "img", "aria-label": `${title}: live plot`});
     container.append(target);
     const plot = new uPlot({
-      width, height: plotHeight(width), title, legend: {show: true, live: false},
+      width, height: plotHeight(width, view.plotCount), title, legend: {show: true, live: false},
       cursor: {show: false}, select: {show: false},
       scales: {x: {time: false, range: () => view.limits.x}, y: {range: () => view.limits[key], dir}},
       axes: [{...axis("time t [s]"), size: 34}, {...axis(yLabel), size: 58}],
@@ -542,7 +543,7 @@ function slidingChart(uPlot, container, palette, width, view) {
       data: "phi-"},
   ];
   const plot = new uPlot({
-    width, height: plotHeight(width), title: "Sliding variable (SMC run)", legend: {show: true, live: false},
+    width, height: plotHeight(width, view.plotCount), title: "Sliding variable (SMC run)", legend: {show: true, live: false},
     cursor: {show: false}, select: {show: false},
     scales: {x: {time: false, range: () => view.limits.x}, y: {range: () => view.limits.s}},
     axes: [{...axis("time t [s]"), size: 34}, {...axis("s [m/s]"), size: 58}],
@@ -696,12 +697,16 @@ export function mountLab(root, config, uPlot) {
   const tools = element("div", {class: "rov-lab-tools"}, pin, refit);
   const fold = element("details", {class: "rov-lab-fold", open: ""},
     element("summary", {text: `Controls (${lab.parameters.length})`}), form);
-  const main = element("div", {class: "rov-lab-main"}, status, tools, plots, readout);
+  // the readout's table and the design line fold too: on a phone they start folded, under the verdict and plots
+  const more = element("details", {class: "rov-lab-more", open: ""},
+    element("summary", {text: "Readout: each metric against the specification, and the design"}), readout);
+  const main = element("div", {class: "rov-lab-main"}, status, tools, plots, more);
   root.append(heading, element("div", {class: "rov-lab-body"}, fold, main), announcer, printNote);
-  if (root.clientWidth && root.clientWidth < PHONE_WIDTH) fold.open = false;
+  if (root.clientWidth && root.clientWidth < PHONE_WIDTH) fold.open = more.open = false;
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1], s: [-1, 1]}, thrustMax: 1,
-    solidSecond: lab.design === "sliding_mode" || lab.design === "real_vehicle"};
+    noisySecond: lab.design === "sliding_mode" || lab.design === "real_vehicle",
+    plotCount: lab.design === "sliding_mode" ? 4 : 3};
   const twoRuns = lab.design === "two_dof" || lab.design === "sliding_mode" || lab.design === "robustness";
   const moveRun = lab.design === "minimum_time";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
@@ -994,7 +999,8 @@ export function mountLab(root, config, uPlot) {
   const resize = () => {
     const w = width();
     for (const chart of Object.values(charts)) {
-      if (chart.width !== w) chart.setSize({width: w, height: plotHeight(w)});
+      const h = plotHeight(w, view.plotCount);
+      if (chart.width !== w || chart.height !== h) chart.setSize({width: w, height: h});
     }
   };
   if (typeof ResizeObserver !== "undefined") new ResizeObserver(resize).observe(plots);

@@ -1,0 +1,203 @@
+"""The static labs teach at a glance: axes that keep still while a control moves, the previous run as a ghost, a
+run pinned for comparison, and a layout that shows a control, the depth plot and the verdict at once.
+
+Every lab of the book is loaded at 1280x800 and at 390x844 (a phone). The oracles: what uPlot draws (its scales and
+its data, read from the charts), the page's own geometry, and rovlib's run length for the FLC lab.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+from rovlib.labs.settings import LABS
+
+from .test_labs import CHAPTERS, PHONE, Page
+
+LAPTOP = {"width": 1280, "height": 800}
+SETTLE_JS = "() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(r, 0))))"
+
+# What uPlot draws, read from the charts themselves: each plot's scales, and the depth plot's series with data.
+DRAWN_JS = r"""
+r => {
+  const c = r.rovLab.charts, finite = y => y && Array.prototype.some.call(y, v => typeof v === 'number' && isFinite(v));
+  const scale = (chart, key) => [chart.scales[key].min, chart.scales[key].max];
+  return {x: [scale(c.depth, 'x'), scale(c.speed, 'x'), scale(c.thrust, 'x')],
+          depth: scale(c.depth, 'y'), speed: scale(c.speed, 'y'), thrust: scale(c.thrust, 'y'),
+          traces: c.depth.data.slice(1).filter(finite).length,
+          labels: c.depth.series.slice(1).filter((s, i) => finite(c.depth.data[i + 1])).map(s => s.label)};
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def laptop(browser: Any, base_url: str) -> Iterator[dict[str, Page]]:
+    opened = {lab: Page(browser, f"{base_url}{doc}.html", viewport=LAPTOP) for lab, doc in CHAPTERS.items()}
+    yield opened
+    for page in opened.values():
+        page.close()
+
+
+def _move_first_control(page: Any, lab: str) -> str:
+    """Move the lab's first control from the keyboard (a slider to its other end, another option, the box)."""
+    control = page.locator(f"div.rov-lab[data-lab={lab}] .rov-lab-controls").locator("input, select").first
+    kind = control.evaluate("e => e.type")
+    if kind == "range":
+        control.focus()
+        control.press("Home" if control.evaluate("e => +e.value >= +e.max") else "End")
+    elif kind == "checkbox":
+        control.focus()
+        control.press("Space")
+    else:
+        options = control.evaluate("e => [...e.options].map(o => o.value).filter(v => v !== e.value)")
+        control.select_option(options[-1])
+    page.evaluate(SETTLE_JS)
+    return control.evaluate("e => e.name")
+
+
+def _assert_view_is_what_uplot_draws(view: dict, drawn: dict) -> None:
+    for x in drawn["x"]:
+        assert x == pytest.approx(view["time"]), (x, view["time"])
+    for key in ("depth", "speed", "thrust"):
+        assert drawn[key] == pytest.approx(view[key]), (key, drawn[key], view[key])
+    assert view["traces"] == drawn["traces"], (view, drawn["labels"])
+    assert view["ghost"] == ("previous run" in drawn["labels"])
+    assert view["pinned"] == ("pinned run" in drawn["labels"])
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_moving_the_first_control_keeps_the_axes_and_draws_the_previous_run(laptop: dict[str, Page], lab: str) -> None:
+    """The lab as loaded (its defaults, no previous run yet), then its first control moved from the keyboard."""
+    page = laptop[lab].page
+    root = page.locator(f"div.rov-lab[data-lab={lab}]")
+    defaults = {p.name: p.default for p in LABS[lab].parameters}
+    before = root.evaluate("r => r.rovLab.view()")
+    assert not before["ghost"] and not before["pinned"], before
+    _assert_view_is_what_uplot_draws(before, root.evaluate(DRAWN_JS))
+    name = _move_first_control(page, lab)
+    assert root.evaluate("(r, n) => r.rovLab.values()[n]", name) != defaults[name], f"{lab}: {name} did not move"
+    after = root.evaluate("r => r.rovLab.view()")
+    for key in ("time", "depth", "speed", "thrust"):
+        assert after[key][0] <= before[key][0] + 1e-12 and after[key][1] >= before[key][1] - 1e-12, \
+            f"{lab}: moving {name} shrank the {key} axis from {before[key]} to {after[key]}"
+    assert after["ghost"] and after["traces"] == before["traces"] + 1, (before, after)
+    _assert_view_is_what_uplot_draws(after, root.evaluate(DRAWN_JS))
+    assert not laptop[lab].errors, laptop[lab].errors
+
+
+def test_flc_lambda_keeps_the_time_axis_pins_a_run_and_refits_to_rovlibs_run_length(laptop: dict[str, Page]) -> None:
+    """lambda 0.1 -> 0.2 on SIRI: the run is shorter (rovlib's rule), the time axis is not; refit gives the run's."""
+    page = laptop["flc"].page
+    root = page.locator("div.rov-lab[data-lab=flc]")
+    slow, fast = {"lam": 0.1, "step": 8.0, "vehicle": "SIRI"}, {"lam": 0.2, "step": 8.0, "vehicle": "SIRI"}
+    t_slow, t_fast = (LABS["flc"].design(**v).t_final for v in (slow, fast))
+    assert t_fast < t_slow
+    root.evaluate("(r, v) => r.rovLab.set(v)", slow)
+    root.locator("button", has_text="Refit the axes").click()
+    assert root.evaluate("r => r.rovLab.view().time") == pytest.approx([0, t_slow])
+    pin = root.locator(".rov-lab-tools button").first
+    assert pin.inner_text() == "Pin this run"
+    pin.click()
+    assert pin.get_attribute("aria-pressed") == "true" and pin.inner_text() == "Unpin"
+    root.evaluate("(r, v) => r.rovLab.set(v)", fast)
+    view = root.evaluate("r => r.rovLab.view()")
+    assert view["time"] == pytest.approx([0, t_slow]), view   # the axis keeps still
+    assert view["pinned"] and view["ghost"] and view["traces"] == 4, view   # run, reference, ghost, pinned
+    pinned = root.evaluate("r => { const c = r.rovLab.charts.depth, i = c.series.findIndex(s => s.label === "
+                           "'pinned run'); return c.data[i].filter(v => v !== undefined && v !== null).length; }")
+    assert pinned == root.evaluate("r => r.rovLab.charts.depth.data[0].filter(t => t <= %r + 1e-9).length" % t_slow)
+    pin.click()
+    assert pin.get_attribute("aria-pressed") == "false" and pin.inner_text() == "Pin this run"
+    view = root.evaluate("r => r.rovLab.view()")
+    assert not view["pinned"] and view["traces"] == 3, view
+    root.locator("button", has_text="Refit the axes").click()
+    view = root.evaluate("r => r.rovLab.view()")
+    assert view["time"] == pytest.approx([0, t_fast]), view
+    _assert_view_is_what_uplot_draws(view, root.evaluate(DRAWN_JS))
+
+
+_LAYOUT_JS = r"""
+r => {
+  const box = e => { const b = e.getBoundingClientRect(); return {top: b.top, bottom: b.bottom, height: b.height,
+                                                                  width: b.width, right: b.right, left: b.left}; };
+  const header = document.querySelector('.bd-header');
+  const sticky = header && getComputedStyle(header).position === 'sticky' ? header.getBoundingClientRect().bottom : 0;
+  const first = r.querySelector('.rov-lab-controls').querySelector('input, select');
+  const tables = [...r.querySelectorAll('.rov-lab-scroll')].map(s => ({box: s.clientWidth,
+    table: s.querySelector('table').getBoundingClientRect().width, scroll: s.scrollWidth}));
+  return {sticky, viewport: innerHeight, lab: box(r), first: box(first), depth: box(r.querySelector('.rov-lab-plot')),
+          verdict: box(r.querySelector('.rov-lab-verdict')),
+          data: Object.values(r.rovLab.charts).map(c => c.over.getBoundingClientRect().height),
+          controls: [...r.querySelectorAll('.rov-lab-controls input[type=range], .rov-lab-controls select')]
+            .map(e => [e.name, e.getBoundingClientRect().height]),
+          fold: !!r.querySelector('details.rov-lab-fold > summary'), tables};
+}
+"""
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_at_1280x800_a_control_the_depth_plot_and_the_verdict_show_at_once(laptop: dict[str, Page], lab: str) -> None:
+    page = laptop[lab].page
+    root = page.locator(f"div.rov-lab[data-lab={lab}]")
+    root.evaluate("(r, v) => r.rovLab.set(v)", {p.name: p.default for p in LABS[lab].parameters})
+    root.evaluate("r => { r.scrollIntoView({block: 'start'}); const h = document.querySelector('.bd-header'); "
+                  "scrollBy(0, -(h ? h.getBoundingClientRect().height + 8 : 8)); }")
+    page.evaluate(SETTLE_JS)
+    got = root.evaluate(_LAYOUT_JS)
+    for part in ("first", "depth", "verdict"):
+        assert got[part]["top"] >= got["sticky"] - 1 and got[part]["bottom"] <= got["viewport"] + 1, (part, got)
+    assert min(got["data"]) >= 160, f"{lab}: plots' data heights {got['data']}"
+    short = [(name, h) for name, h in got["controls"] if h < 24]
+    assert not short, f"{lab}: controls under 24 px tall: {short}"
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_on_a_phone_a_lab_is_at_most_1_3_screens_with_the_verdict_above_the_plots(browser: Any, base_url: str,
+                                                                                 lab: str) -> None:
+    """As loaded (the controls and the readout's table folded), then with the table unfolded: it stacks."""
+    page = Page(browser, f"{base_url}{CHAPTERS[lab]}.html", viewport=PHONE)
+    try:
+        root = page.page.locator(f"div.rov-lab[data-lab={lab}]")
+        got = root.evaluate(_LAYOUT_JS)
+        assert got["lab"]["height"] <= 1.3 * PHONE["height"], f"{lab}: {got['lab']['height']:.0f} px tall"
+        assert got["verdict"]["bottom"] <= got["depth"]["top"], got
+        assert got["fold"], "the controls cannot fold"
+        root.locator(".rov-lab-more > summary").click()
+        got = root.evaluate(_LAYOUT_JS)
+        assert got["tables"] and all(t["box"] > 0 for t in got["tables"]), got["tables"]
+        for t in got["tables"]:
+            assert t["table"] <= t["box"] + 1 and t["scroll"] <= t["box"] + 1, f"{lab}: a readout table is wider: {t}"
+        assert not page.errors, page.errors
+    finally:
+        page.close()
+
+
+_STYLES_JS = r"""
+r => Object.fromEntries(['depth', 'speed', 'thrust'].map(name => {
+  const chart = r.rovLab.charts[name];
+  return [name, chart.series.slice(1).map((s, i) => ({label: s.label, dash: s.dash || null, width: s.width,
+    stroke: typeof s.stroke === 'function' ? s.stroke(chart, i + 1) : s.stroke, key: chart.rovSeries[i]}))];
+}))
+"""
+OKABE_ITO = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442"}
+
+
+@pytest.mark.parametrize("lab", [lab for lab in CHAPTERS if LABS[lab].legend])
+def test_nominal_and_second_runs_differ_by_colour_and_dash_and_are_labelled(laptop: dict[str, Page], lab: str) -> None:
+    """Each plot draws the lab's first run solid and its second dashed, in two Okabe-Ito colours, each named by the
+    lab's legend; the ghost and the pinned run look like neither."""
+    styles = laptop[lab].page.locator(f"div.rov-lab[data-lab={lab}]").evaluate(_STYLES_JS)
+    first_name, second_name = LABS[lab].legend
+    for name, series in styles.items():
+        runs = {s["key"]["run"]: s for s in series if isinstance(s["key"], dict) and "run" in s["key"]}
+        first, second = runs[0], runs[1]
+        assert first["stroke"].upper() in OKABE_ITO and second["stroke"].upper() in OKABE_ITO, (name, first, second)
+        assert first["stroke"] != second["stroke"], (name, first, second)
+        assert not first["dash"] and second["dash"], (name, first, second)
+        assert first["label"].endswith(first_name) and second["label"].endswith(second_name), (name, first, second)
+        traces = {s["key"]["trace"]: s for s in series if isinstance(s["key"], dict) and "trace" in s["key"]}
+        for trace in traces.values():
+            assert (trace["stroke"], trace["dash"]) not in [(first["stroke"], first["dash"]),
+                                                           (second["stroke"], second["dash"])], (name, trace)
