@@ -2,10 +2,12 @@
 //
 // mountLab(root, config, uPlot) builds one lab inside `root` (a div.rov-lab with data-lab = flc, pid,
 // pole_placement, lqr or two_dof) from the configuration rovlib writes (rovlib/labs/web.py), and sets root.rovLab =
-// {set(values) -> Promise of metrics, values(), result}. Every control is a labelled <input type=range> (the
+// {set(values) -> Promise of metrics, values(), view(), result}. Every control is a labelled <input type=range> (the
 // exponent for a logarithmic slider, the index for a stepped one), a <select name=vehicle> or a checkbox; moving
-// one re-runs the lab (engine.js) and redraws. The readout is an aria-live region whose data-* attributes carry
-// the metrics. The 2-DOF lab runs two plants, the nominal one and a chosen mismatch: its panels draw both runs
+// one re-runs the lab (engine.js) and redraws. The axes widen and never shrink while controls move (a button refits
+// them); the run before the change under way is drawn faint (the ghost), and a button pins a run for comparison.
+// The verdict, in words and in the digits the readout shows, stands above the plots; the readout's data-* attributes
+// carry the metrics. The 2-DOF lab runs two plants, the nominal one and a chosen mismatch: its panels draw both runs
 // and its readout sets them side by side. mountAll(document, config, uPlot) mounts every lab of a page.
 
 import {formatPole, runLab, zieglerNichols} from "./engine.js";

@@ -237,7 +237,7 @@ def test_infeasible_settings_say_why(pages: dict[str, Page]) -> None:
     lqr = pages["lqr"].page.evaluate(
         "() => document.querySelector('div.rov-lab[data-lab=lqr]').rovLab.set({q_integral: 0})")
     assert lqr["meets"] is False and "no stabilizing" in lqr["message"]
-    text = pages["lqr"].page.locator("div.rov-lab[data-lab=lqr] .rov-lab-readout").inner_text()
+    text = pages["lqr"].page.locator("div.rov-lab[data-lab=lqr] .rov-lab-status").inner_text()
     assert "no stabilizing" in text
 
 
@@ -342,7 +342,7 @@ def test_sliding_mode_set_returns_rovlib_runs_at_random_settings(pages: dict[str
     page = pages["sliding_mode"].page
     got = page.evaluate("v => document.querySelector('div.rov-lab[data-lab=sliding_mode]').rovLab.set(v)", values)
     expected = _rovlib_sliding_mode(values)
-    text = page.locator("div.rov-lab[data-lab=sliding_mode] .rov-lab-readout").inner_text()
+    text = page.locator("div.rov-lab[data-lab=sliding_mode] .rov-lab-main").inner_text()  # verdict and readout
     if isinstance(expected, str):
         assert got["meets"] is False and got["overshoot_pct"] is None, (values, got)
         assert got["message"].startswith("Infeasible setting") and expected.split(" must")[0] in got["message"]

@@ -303,29 +303,33 @@ _NUMBER = r"(\u2212?\d+(?:\.\d+)?)"
 
 
 def _number(text: str) -> float:
-    """A number as the readout writes it: "0.5003", "\u22120.64", or a limit plus its excess "0.500 + 1.1e\u221216"."""
-    return sum(float(part.replace("\u2212", "-")) for part in text.replace("\u00a0", " ").split(" + "))
+    """A number as the readout writes it: "0.500", "\u22120.64"."""
+    return float(text.replace("\u2212", "-"))
 
 
-_SHOWN = r"(\u2212?\d+(?:\.\d+)?(?:\s\+\s\d\.\de\u2212\d+)?)"
+_SHOWN = _NUMBER
+_AT_LIMIT = re.compile(r"peak speed (\d\.\d{3}) m/s, at the limit (\d+(?:\.\d+)?) m/s \(over it by less than "
+                       r"0\.0005 m/s\)")
 
 
-def test_a_failing_peak_speed_shows_the_digits_that_fail(labs: dict[str, Page]) -> None:
-    """FLC at lambda = 0.17 on SIRI's 8 m step: rovlib's peak speed exceeds 0.5 m/s by less than 0.001 m/s."""
+def test_a_run_at_the_speed_limit_reads_at_the_limit_in_the_digits_shown(labs: dict[str, Page]) -> None:
+    """FLC at lambda = 0.17 on SIRI's 8 m step: rovlib's peak speed exceeds 0.5 m/s by less than 0.0005 m/s, so the
+    readout's three decimals show 0.500; the verdict says the run is at the limit and by how little it fails."""
     values = {"lam": 0.17, "step": 8.0, "vehicle": "SIRI"}
     controller, t_final = LABS["flc"].design(**values)
     m = rl.step_metrics(rl.simulate(controller.model, controller, values["step"], t_final, dt=0.2))
     limit = rl.get_vehicle("SIRI").speed_max
-    assert limit < m.peak_speed < limit + 1e-3, (m.peak_speed, limit)  # the case: the excess is below 3 decimals
+    assert limit < m.peak_speed < limit + 5e-4, (m.peak_speed, limit)  # the case: the excess is below 3 decimals
     root = labs["flc"].page.locator("div.rov-lab[data-lab=flc]")
     root.evaluate("(r, v) => r.rovLab.set(v)", values)
     text = root.locator(".rov-lab-readout").inner_text()
+    verdict = root.locator(".rov-lab-verdict").inner_text()
     cell = re.search(r"peak speed\s+" + _NUMBER + r" m/s", text)
-    verdict = re.search(r"peak speed " + _NUMBER + r" m/s > limit " + _NUMBER + " m/s", text)
-    assert cell and verdict, text
-    for shown in (cell.group(1), verdict.group(1)):
-        assert _number(shown) > limit, f"{shown} m/s is shown as failing the {limit} m/s limit"
-        assert abs(_number(shown) - m.peak_speed) <= 10 ** -len(shown.split(".")[1]), (shown, m.peak_speed)
+    assert cell and cell.group(1) == f"{m.peak_speed:.3f}" == "0.500", text
+    words = _AT_LIMIT.search(verdict)
+    assert words and words.group(1) == "0.500" and float(words.group(2)) == limit, verdict
+    assert verdict.startswith("Does not meet the paper\u2019s specification: peak speed"), verdict
+    assert not re.search(r"\de[\u2212+-]?\d", verdict + text), "an exponent in the readout"
 
 
 def test_two_dof_speed_marks_agree_with_the_digits_shown(labs: dict[str, Page]) -> None:
@@ -348,11 +352,16 @@ def test_two_dof_speed_marks_agree_with_the_digits_shown(labs: dict[str, Page]) 
                             "t.textContent.startsWith('peak speed')).querySelectorAll('td')].slice(1)"
                             ".map(c => c.textContent)")
         assert cells is not None and len(row) == 2
+        verdict = root.locator(".rov-lab-verdict").inner_text()
         for text, plant in zip(row, metrics["plants"]):
             ratio, speed = re.match(_SHOWN + r" \(" + _SHOWN + r"\s*m/s\)", text.replace("\u00a0", " ")).groups()
             fails = "fail" in text
             assert fails == (plant["peak_speed"] > limit), (text, plant["peak_speed"], limit)
-            assert (_number(speed) > limit) == fails and (_number(ratio) > 1) == fails, (text, limit)
+            assert speed == f"{plant['peak_speed']:.3f}" and ratio == f"{plant['peak_speed'] / limit:.3f}", text
+            if fails and _number(speed) == limit:   # over by less than the last digit: the verdict says so
+                assert f"peak speed {speed} m/s, at the limit {limit:g} m/s" in verdict, (text, verdict)
+            else:
+                assert (_number(speed) > limit) == fails, (text, limit)
             checked += 1
     assert checked == 48
 
@@ -368,7 +377,7 @@ r => ({state: r.dataset.state, overlay: r.querySelector('.rov-lab-overlay').text
                    r.getBoundingClientRect().top,
        readoutHeight: r.querySelector('.rov-lab-readout').getBoundingClientRect().height,
        plotsHeight: r.querySelector('.rov-lab-plots').getBoundingClientRect().height,
-       text: r.querySelector('.rov-lab-readout').innerText})
+       text: r.querySelector('.rov-lab-status').innerText + '\n' + r.querySelector('.rov-lab-readout').innerText})
 """
 
 
@@ -658,7 +667,7 @@ def test_two_dof_draws_the_nominal_run_over_the_mismatch_and_the_reference_on_to
 def test_readouts_write_a_true_minus_sign(labs: dict[str, Page], lab: str, values: dict) -> None:
     root = labs[lab].page.locator(f"div.rov-lab[data-lab={lab}]")
     root.evaluate("(r, v) => r.rovLab.set(v)", values)
-    text = root.locator(".rov-lab-readout").inner_text() + " ".join(
+    text = root.locator(".rov-lab-main").inner_text() + " ".join(
         root.evaluate("r => [...r.querySelectorAll('[role=img]')].map(e => e.getAttribute('aria-label'))"))
     assert not re.search(r"(^|[\s(=])-\d", text), re.findall(r".{20}(?:^|[\s(=])-\d.{10}", text)
 
