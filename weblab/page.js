@@ -191,15 +191,26 @@ function printable(root, charts) {
 function buildControl(parameter, id, value, config) {
   const wrap = element("div", {class: `rov-lab-control rov-lab-${parameter.kind}`});
   if (parameter.kind === "choice") {
+    // a vehicle's mass and limits in a line under its select, which then stays as narrow as the names
     const select = element("select", {id, name: parameter.name});
-    for (const option of parameter.options) {
-      const v = config.vehicles[option];
-      select.append(element("option", {value: option, text: v ? `${option} (m = ${fmt(v.mass, 4)} kg, ` +
-        `thrust \u2264 ${fmt(v.thrust_max, 3)} N, speed \u2264 ${fmt(v.speed_max)} m/s)` : option}));
-    }
+    const vehicles = parameter.options.every(option => config.vehicles[option]);
+    for (const option of parameter.options) select.append(element("option", {value: option, text: option}));
     select.value = value;
     wrap.append(element("label", {for: id}, ...subscripted(parameter.description)), select);
-    return {wrap, input: select, read: () => select.value, write: v => { select.value = v; }};
+    const note = vehicles ? element("span", {class: "rov-lab-note", id: `${id}-note`}) : null;
+    const describe = () => {
+      const v = config.vehicles[select.value];
+      note.textContent = `m = ${fmt(v.mass, 4)} kg, thrust \u2264 ${fmt(v.thrust_max, 3)} N, speed \u2264 ` +
+        `${fmt(v.speed_max)} m/s`;
+    };
+    if (note) {
+      select.setAttribute("aria-describedby", note.id);
+      wrap.append(note);
+      describe();
+      select.addEventListener("change", describe);
+    }
+    return {wrap, input: select, read: () => select.value,
+      write: v => { select.value = v; if (note) describe(); }};
   }
   if (parameter.kind === "toggle") {
     const box = element("input", {type: "checkbox", id, name: parameter.name});
@@ -335,8 +346,8 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
     return plot;
   };
   // the previous run (faint, under everything) and a pinned run (reddish purple, dotted), drawn for comparison
-  const ghost = {label: "previous run", stroke: () => (isDark() ? "rgba(206, 214, 221, 0.45)" : "rgba(34, 40, 50, 0.3)"),
-    width: 1.6, data: {trace: "ghost"}};
+  const faint = () => (isDark() ? "rgba(206, 214, 221, 0.45)" : "rgba(34, 40, 50, 0.3)");
+  const ghost = {label: "previous run", stroke: faint, width: 1.6, data: {trace: "ghost"}};
   const pinned = {label: "pinned run", stroke: palette.colors[3], dash: [2, 3], width: 1.8, data: {trace: "pinned"}};
   const depth = chart("Depth (positive down)", "depth z [m]", "z", [
     {...ghost}, {...pinned},
@@ -545,7 +556,8 @@ function slidingChart(uPlot, container, palette, width, view) {
       data: "phi-"},
   ];
   const plot = new uPlot({
-    width, height: plotHeight(width, view.plotCount), title: "Sliding variable (SMC run)", legend: {show: true, live: false},
+    width, height: plotHeight(width, view.plotCount), title: "Sliding variable (SMC run)",
+    legend: {show: true, live: false},
     cursor: {show: false}, select: {show: false},
     scales: {x: {time: false, range: () => view.limits.x}, y: {range: () => view.limits.s}},
     axes: [{...axis("time t [s]"), size: 34}, {...axis("s [m/s]"), size: 58}],
@@ -838,7 +850,7 @@ export function mountLab(root, config, uPlot) {
   }
 
   function showLegends() {
-    // the ghost's and the pinned run's legend entries only while they are drawn
+    // the ghost's and the pinned run's legend entries show only while they are drawn
     for (const chart of [charts.depth, charts.speed, charts.thrust]) {
       const rows = [...chart.root.querySelectorAll(".u-legend .u-series")];
       chart.series.forEach((series, i) => {
@@ -846,7 +858,8 @@ export function mountLab(root, config, uPlot) {
         if (!key || !key.trace) return;
         const row = rows.find(el => el.querySelector(".u-label")?.textContent === series.label);
         const y = chart.data[i];
-        if (row) row.style.display = y && Array.prototype.some.call(y, v => Number.isFinite(v)) ? "" : "none";
+        // hidden, not removed: the legend keeps its lines, and the plots below keep their place
+        if (row) row.style.visibility = y && Array.prototype.some.call(y, v => Number.isFinite(v)) ? "" : "hidden";
       });
     }
   }
@@ -999,6 +1012,7 @@ export function mountLab(root, config, uPlot) {
   root.rovLab = api;
 
   const resize = () => {
+    if (root.clientWidth >= PHONE_WIDTH) fold.open = more.open = true;  // wide: nothing folds (page.css)
     const w = width();
     for (const chart of Object.values(charts)) {
       const h = plotHeight(w, view.plotCount);

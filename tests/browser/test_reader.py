@@ -622,9 +622,15 @@ def test_vehicle_select_shows_its_whole_text_on_a_desktop(labs: dict[str, Page],
       const ctx = document.createElement('canvas').getContext('2d'), style = getComputedStyle(s);
       ctx.font = `${{style.fontWeight}} ${{style.fontSize}} ${{style.fontFamily}}`;
       const widest = Math.max(...[...s.options].map(o => ctx.measureText(o.text).width));
-      return {{widest, width: s.clientWidth}};
+      const note = document.getElementById(s.getAttribute('aria-describedby'));
+      const box = note.getBoundingClientRect(), lab = s.closest('.rov-lab-fold').getBoundingClientRect();
+      return {{widest, width: s.clientWidth, vehicle: s.value, note: note.textContent,
+               inside: box.width > 0 && box.right <= lab.right + 1}};
     }}""")
     assert got["width"] >= got["widest"] + 20, got   # the text and the arrow
+    v = rl.get_vehicle(got["vehicle"])   # the vehicle's mass and limits in a line under it, all in view
+    assert f"m = {v.mass:.4g} kg" in got["note"] and f"speed \u2264 {v.speed_max:g} m/s" in got["note"], got
+    assert got["inside"], got
 
 
 def test_bibliography_labels_read_as_the_text_cites(browser: Any, base_url: str) -> None:
@@ -655,7 +661,8 @@ def test_two_dof_draws_the_nominal_run_over_the_mismatch_and_the_reference_on_to
     labels = labs["two_dof"].page.evaluate(
         "() => document.querySelector('div.rov-lab[data-lab=two_dof]').rovLab.charts.depth.series.map(s => s.label)")
     order = [label.split(", ")[-1] if "," in label else label for label in labels[1:]]
-    assert order == ["mismatched plant", "nominal plant", "reference r"], labels  # uPlot draws in series order
+    # uPlot draws in series order: the previous run and a pinned run under both runs
+    assert order == ["previous run", "pinned run", "mismatched plant", "nominal plant", "reference r"], labels
 
 
 @pytest.mark.parametrize(("lab", "values"), [
