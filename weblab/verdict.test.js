@@ -19,7 +19,7 @@ test("each broken clause reads as the hand-written words, with no exponent and n
   }
 });
 
-test("at random near the speed limit: the shown value is the value rounded, and 'at the limit' iff it rounds to it", () => {
+test("near the speed limit at random: the value shown is the value rounded; 'at the limit' iff it rounds to it", () => {
   let seed = 7;
   const random = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
   const limit = table.vehicle.speed_max;
