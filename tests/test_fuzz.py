@@ -276,6 +276,9 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.labs.controls.label_width": lambda: (([o()["parameter"]],), {}),
         "rovlib.labs.controls.stop_label": f(0.01),
         "rovlib.labs.readout.specification_limits": f(rl.PAPER_SPECIFICATION, rl.SIRI),
+        "rovlib.labs.readout.shown_number": f(0.5002, 3),
+        "rovlib.labs.readout.clause_text": lambda: ((rl.Violation(rl.Clause.SPEED, 0.5002, 0.5, "speed"),
+                                                     o()["metrics"]), {}),
         "rovlib.labs.readout.readout_html": lambda: ((), dict(
             metrics=o()["metrics"], violations=[], limits=rl.labs.readout.specification_limits(
                 rl.PAPER_SPECIFICATION, rl.SIRI), vehicle=rl.SIRI, step=2.0, t_final=60.0, message="", summary="")),

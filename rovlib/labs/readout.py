@@ -49,7 +49,7 @@ def shown_number(value: float, decimals: int) -> str:
     value : float
         The number.
     decimals : int
-        Decimals shown, >= 0.
+        Decimals shown, in [0, 12].
 
     Returns
     -------
@@ -61,9 +61,10 @@ def shown_number(value: float, decimals: int) -> str:
     ('0.00', '\u22121.23')
     """
     instance("value", value, (int, float), "a real number")
-    instance("decimals", decimals, int, "an int >= 0")
-    if decimals < 0:
-        raise ValueError(f"decimals must be an int >= 0; got {decimals}")
+    if isinstance(decimals, bool) or not isinstance(decimals, int):
+        raise TypeError(f"decimals must be an int in [0, 12]; got {type(decimals).__name__}")
+    if not 0 <= decimals <= 12:
+        raise ValueError(f"decimals must be an int in [0, 12]; got {decimals}")
     text_ = f"{value:.{decimals}f}"
     if float(text_) == 0:
         return text_.lstrip("-")
