@@ -858,8 +858,8 @@ export function mountLab(root, config, uPlot) {
         if (!key || !key.trace) return;
         const row = rows.find(el => el.querySelector(".u-label")?.textContent === series.label);
         const y = chart.data[i];
-        // hidden, not removed: the legend keeps its lines, and the plots below keep their place
-        if (row) row.style.visibility = y && Array.prototype.some.call(y, v => Number.isFinite(v)) ? "" : "hidden";
+        // hidden in place where the lab is wide, so that the plots below keep their place (page.css)
+        if (row) row.classList.toggle("rov-lab-absent", !(y && Array.prototype.some.call(y, v => Number.isFinite(v))));
       });
     }
   }
