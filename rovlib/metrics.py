@@ -336,7 +336,8 @@ class _Measure:
     def finish(self, t_end: float, hold: float) -> dict:
         """The metrics of the runs measured, each an array of shape (n_runs,), given the run's end `t_end` [s]."""
         step, over = self.last
-        saturated = (self.saturated + 0.5 * step * over) / (self.total + 0.5 * step)
+        # a share of the run: summed block by block it may exceed 1 (or fall below 0) by a few ulps
+        saturated = np.clip((self.saturated + 0.5 * step * over) / (self.total + 0.5 * step), 0.0, 1.0)
         reached, size = self.reached[0.9], self.size
         overshoot = np.where(reached & (self.peak > size), 100.0 * (self.peak - size) / size, 0.0)
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import rovlib as rl
-from rovlib import twodof
+from rovlib import estimation, twodof
 from rovlib.labs import settings, web
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -217,7 +217,7 @@ def test_real_vehicle_config_is_rovlibs(config: dict) -> None:
     for key, gain in rule["kalman_gains"].items():
         T, noise = (float(x) for x in key.split("|"))
         for vehicle in rl.VEHICLES:
-            np.testing.assert_allclose(rl.digital.speed_filter(vehicle, T, noise).gain, gain, rtol=1e-12)
+            np.testing.assert_allclose(estimation.speed_filter(vehicle, T, noise).gain, gain, rtol=1e-12)
     assert rule["t_final_noisy"] / min(settings.REAL_VEHICLE_LAB.parameters[1].options) + 1 <= \
         len(config["noise"]["unit"])
 
