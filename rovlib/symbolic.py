@@ -182,12 +182,15 @@ class RiccatiSolution:
         The three independent entries of the Riccati equation, each = 0.
     weights : tuple of sympy.Symbol
         ``(q1, q2, R)``.
+    root : sympy.Expr
+        ``sqrt(R lam**4 m**2 + q1)``, the square root that every entry of P and K contains.
     """
 
     P: sp.Matrix
     K: sp.Matrix
     equations: list
     weights: tuple
+    root: sp.Expr
 
 
 def riccati_error_model() -> RiccatiSolution:
@@ -218,7 +221,8 @@ def riccati_error_model() -> RiccatiSolution:
     known[p22] = positive_root(equations[2], p22, known)
     known[p11] = sp.solve(equations[1].subs(known), p11)[0]
     P = P.subs(known)
-    return RiccatiSolution(P=P, K=sp.simplify(B.T * P / R), equations=equations, weights=(q1, q2, R))
+    return RiccatiSolution(P=P, K=sp.simplify(B.T * P / R), equations=equations, weights=(q1, q2, R),
+                           root=sp.sqrt(R * lam**4 * m**2 + q1))
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,7 @@ import typing
 
 import numpy as np
 import pytest
+import sympy as sp
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 from numpydoc.docscrape import ClassDoc, FunctionDoc
@@ -266,6 +267,9 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.symbolic.paper_error_state_space": f(),
         "rovlib.symbolic.reference_transfer": f(),
         "rovlib.smc.sliding_derivation": f(),
+        "rovlib.printing.latex_width": f(r"\frac{a}{b} + c^{2}"),
+        "rovlib.printing.book_latex": f(sp.Symbol("m") * sp.Symbol("lambda") + 1, 20.0),
+        "rovlib.printing.init_printing": f(20.0),
         # the labs
         "rovlib.labs.widget.Lab": lambda: ((rl.labs.settings.FLC_LAB, "SIRI"), {}),
         **{f"rovlib.labs.{name}_lab": f("SIRI") for name in (

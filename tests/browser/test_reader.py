@@ -144,6 +144,20 @@ def test_phone_tables_never_split_a_number_or_word(phone_pages: Any, docname: st
     assert not split, f"{len(split)} table cells on {docname} at 390 px split one token over lines: {split[:8]}"
 
 
+_WIDE_FORMULAS_JS = r"""() => [...document.querySelectorAll('.bd-article div.math')]
+  .filter(box => box.scrollWidth > box.clientWidth + 1 ||
+    [...box.querySelectorAll('mjx-container')].some(m => m.scrollWidth > m.clientWidth + 1))
+  .map(box => `${Math.max(box.scrollWidth, ...[...box.querySelectorAll('mjx-container')].map(m => m.scrollWidth))} px ` +
+    `in ${box.clientWidth}: ${box.textContent.trim().slice(0, 50)}`)"""
+
+
+@pytest.mark.parametrize("docname", PAGES)
+def test_phone_display_formulas_fit_their_box(phone_pages: Any, docname: str) -> None:
+    """No display formula is wider than its box on a 390 px phone: long ones are written, or printed, as lines."""
+    wide = phone_pages(docname).evaluate(_WIDE_FORMULAS_JS)
+    assert not wide, f"{len(wide)} display formulas on {docname} wider than their box at 390 px: {wide[:5]}"
+
+
 @pytest.mark.parametrize("docname", PAGES)
 def test_phone_wide_tables_and_formulas_scroll_with_a_cue(phone_pages: Any, docname: str) -> None:
     """A table or display formula wider than its box scrolls in a focusable, named region that shows a shadow."""
