@@ -738,6 +738,23 @@ export function mountLab(root, config, uPlot) {
   }
 
   function describe(vehicle, tFinal) {
+    describeRuns(vehicle, tFinal);
+    // a screen reader hears what else the depth plot draws: the previous run (the ghost) and the pinned run
+    const also = [];
+    const said = x => {
+      const m = x.metrics;
+      const ts = m.settling_time === null ? "not settled" : `settling ${m.settling_time.toFixed(1)} s`;
+      return m.overshoot_pct === null ? x.setting : `${x.setting}: ${ts}, overshoot ${fixed(m.overshoot_pct, 2)} %`;
+    };
+    if (result.response && compare.base) also.push(`the previous run (faint), at ${said(compare.base)}`);
+    if (result.response && compare.pinned) also.push(`the pinned run (dotted), at ${said(compare.pinned)}`);
+    if (also.length) {
+      const target = charts.depth.rovTarget;
+      target.setAttribute("aria-label", `${target.getAttribute("aria-label")}. Also drawn: ${also.join("; ")}`);
+    }
+  }
+
+  function describeRuns(vehicle, tFinal) {
     const run = setting();
     const named = (chart, text) => chart.rovTarget.setAttribute("aria-label", text);
     if (!result.response) {
@@ -801,7 +818,8 @@ export function mountLab(root, config, uPlot) {
   // ask for; `shown` the axes drawn, which widen and never shrink until the reader refits them.
   const compare = {base: null, pinned: null, current: null};
   const axes = {shown: null};
-  const traceOf = (run, tEnd) => ({t: run.t, z: run.z, w: run.w, u: run.u, r: run.r, tEnd});
+  const traceOf = (run, tEnd) => ({t: run.t, z: run.z, w: run.w, u: run.u, r: run.r, tEnd, setting: setting(),
+    metrics: publicMetrics(result)});
 
   function draw(runs, vehicle, tFinal) {
     const {t, r} = runs[0];
@@ -955,6 +973,9 @@ export function mountLab(root, config, uPlot) {
     pin.textContent = compare.pinned ? "Unpin" : "Pin this run";
     pin.setAttribute("aria-pressed", String(!!compare.pinned));
     redraw();
+    describe(config.vehicles[values.vehicle], result.tFinal);
+    announcer.textContent = compare.pinned ? `Pinned the run at ${compare.pinned.setting}; it stays drawn, dotted, ` +
+      "until it is unpinned" : "Unpinned the run";
   });
   refit.addEventListener("click", () => { axes.shown = null; redraw(); });
   if (classic) {

@@ -12,7 +12,7 @@ from typing import Any
 
 import pytest
 
-from rovlib.labs.settings import LABS
+from rovlib.labs.settings import LABS, lab_runs
 
 from .test_labs import CHAPTERS, PHONE, Page
 
@@ -101,9 +101,15 @@ def test_flc_lambda_keeps_the_time_axis_pins_a_run_and_refits_to_rovlibs_run_len
     assert pin.inner_text() == "Pin this run"
     pin.click()
     assert pin.get_attribute("aria-pressed") == "true" and pin.inner_text() == "Unpin"
+    assert "Pinned the run at" in root.locator(".rov-lab-announce").inner_text()
     root.evaluate("(r, v) => r.rovLab.set(v)", fast)
     view = root.evaluate("r => r.rovLab.view()")
     assert view["time"] == pytest.approx([0, t_slow]), view   # the axis keeps still
+    # a screen reader hears both compared runs in the depth plot's name, with the pinned run's own settling time
+    label = root.locator(".rov-lab-plot").first.get_attribute("aria-label")
+    slow_ts = lab_runs(LABS["flc"].design(**slow))[1][0].settling_time
+    assert "the previous run (faint)" in label and "the pinned run (dotted)" in label, label
+    assert f"settling {slow_ts:.1f} s" in label.split("pinned run")[1], label
     assert view["pinned"] and view["ghost"] and view["traces"] == 4, view   # run, reference, ghost, pinned
     pinned = root.evaluate("r => { const c = r.rovLab.charts.depth, i = c.series.findIndex(s => s.label === "
                            "'pinned run'); return c.data[i].filter(v => v !== undefined && v !== null).length; }")
