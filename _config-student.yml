@@ -7,9 +7,10 @@ only_build_toc_files: true
 exclude_patterns: [_build, .venv, node_modules, _vendor, README.md, bench, tests, .pytest_cache, "**/.ipynb_checkpoints"]
 
 execute:
-  # inline: myst-nb runs each chapter in a kernel while it reads it, so that the prose's {eval}`prose.name` roles
-  # show the numbers the chapter computed (JupyterLab's jupyterlab-myst evaluates the same roles)
-  execute_notebooks: inline
+  # off: the book shows the outputs `make notebooks` stored, which strict nbval in `make test` checks by running every
+  # chapter again; the prose's {eval}`prose.name` roles read the results stored with them (book/_ext/inline_notebooks.py;
+  # JupyterLab's jupyterlab-myst shows the same stored results and evaluates the roles again in the reader's kernel)
+  execute_notebooks: "off"
   timeout: 300
   allow_errors: false
   stderr_output: error
@@ -96,9 +97,6 @@ sphinx:
     # The answer boxes (book/_ext/answers.py): a chapter's answers spec that does not match its exercises is a
     # warning (an error with -W) when true; false logs it only, while not every chapter publishes its answers yet.
     rov_answers_strict: false
-    # the notebooks without their committed outputs: inline execution replaces them (book/_ext/inline_notebooks.py)
-    nb_custom_formats:
-      .ipynb: inline_notebooks.read_without_outputs
     # the only inline roles the chapters use: a number their Prose object formatted (rovlib.prose)
     nb_eval_name_regex: '^prose\.[A-Za-z_][A-Za-z0-9_]*$'
     nb_merge_streams: true
