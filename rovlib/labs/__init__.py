@@ -24,7 +24,7 @@ from .settings import (FLC_LAB, LQR_LAB, MINIMUM_TIME_LAB, PID_LAB, POLE_PLACEME
 from .widget import Lab
 
 __all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab", "minimum_time_lab",
-           "robustness_lab", "real_vehicle_lab", "sliding_mode_lab"]
+           "robustness_lab", "real_vehicle_lab", "sliding_mode_lab", "open_loop_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:
@@ -235,3 +235,31 @@ def real_vehicle_lab(vehicle: str = "SIRI") -> Lab:
     Lab
     """
     return Lab(REAL_VEHICLE_LAB, vehicle)
+
+
+# --- the heave model in open loop (chapter 1) ----------------------------------------------------------------------
+
+def open_loop_lab(vehicle: str = "SIRI") -> Lab:
+    """The heave model in open loop: a constant thrust from rest, simulated and against its closed-form solution.
+
+    Controls: ``thrust_fraction`` (the thrust over the vehicle's limit, -1 to 1, positive downwards),
+    ``disturbance`` (a constant trim force d, -20 to 20 N, positive upwards), ``mass_factor`` and ``drag_factor``
+    (the true plant's mass and drag over the model's, 0.5 to 1.5) and ``vehicle``. The run is `rovlib.simulate` of
+    `rovlib.OpenLoop` from rest on the true plant; the figure draws it against the closed form of
+    ``m z'' + c z'|z'| + d = u`` (`rovlib.labs.open_loop.heave_from_rest`: ``z' = v tanh(k t)``,
+    ``z = (m/c) log cosh(k t)``), the terminal speed ``v = sqrt(|u - d|/c)`` and the speed limit band; the readout
+    gives v, the time to 95 % of it and whether full thrust reaches the speed limit (NEROV's never does).
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+        An `rovlib.labs.open_loop_widget.OpenLoopLab`.
+    """
+    from .open_loop_widget import OpenLoopLab
+
+    return OpenLoopLab(vehicle)

@@ -45,6 +45,7 @@ _DESIGNS["sliding_mode"] = "sliding_mode"  # chapter 11's lab
 _DESIGNS["real_vehicle"] = "real_vehicle"  # chapter 10's lab
 _DESIGNS["minimum_time"] = "minimum_time"
 _DESIGNS["robustness"] = "robustness"
+_DESIGNS["open_loop"] = "open_loop"  # chapter 1's lab
 
 
 def _two_dof() -> dict:
