@@ -453,7 +453,7 @@ export function formatPole(p) {
 }
 
 /** The response as rovlib measures it: with its accelerations when config.speed_between_samples, else without. */
-function measured(config, response) {
+export function measured(config, response) {
   return config.speed_between_samples ? response : {...response, acceleration: null, acceleration_before: null};
 }
 
@@ -484,10 +484,15 @@ export const DESIGNS = {
 /** Run one lab at `values` (physical, by the Python labs' keyword names): design, run length, simulate, measure.
  *  Returns {design, law, poles, tFinal, response, metrics, violations, meets, message}; for an infeasible setting
  *  response and metrics are null and message says why. */
+/** Labs whose numerics live in a module of their own (weblab/open_loop.js), by config.labs[lab].design: each
+ *  registers (config, lab, values) -> result here, and runLab calls it. */
+export const LAB_RUNNERS = {};
+
 export function runLab(config, labName, values) {
   const lab = config.labs[labName];
   const vehicle = config.vehicles[values.vehicle];
   if (!vehicle) throw new RangeError(`vehicle must be one of ${Object.keys(config.vehicles).join(", ")}`);
+  if (LAB_RUNNERS[lab.design]) return LAB_RUNNERS[lab.design](config, lab, values);
   if (lab.design === "two_dof") return runTwoDof(config, lab, values);
   if (lab.design === "minimum_time") return runMinimumTime(config, lab, values);
   if (lab.design === "robustness") return runRobustness(config, lab, values);

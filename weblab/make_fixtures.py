@@ -28,7 +28,9 @@ What it holds:
 * ``minimum_time``: the minimum-time lab at 24 feasible points and 3 infeasible ones (its move's arcs and switch
   times, the vehicle's T_min, the law, the run length, the run's metrics and verdict), from rovlib;
 * ``robustness``: the robustness lab at 30 feasible points and 3 infeasible ones (the law, run length, T_min, and
-  the metrics and verdict of the runs on the nominal and the true plant), from rovlib.
+  the metrics and verdict of the runs on the nominal and the true plant), from rovlib;
+* ``open_loop``: the open-loop lab at 24 points (run length, target, metrics, the closed form's terminal speed and
+  t95, the full-thrust speed, whether the speed limit is reachable, the verdict's words) and one trace, from rovlib.
 """
 
 from __future__ import annotations
@@ -424,6 +426,47 @@ def robustness_points() -> list[dict]:
     return rows
 
 
+def open_loop_points() -> dict:
+    """The open-loop lab at 24 points (its own seed; every vehicle, up and down, no net force, a long run): the
+    run of `rovlib.simulate` as the lab runs it (length, target, metrics), the closed form's terminal speed and t95,
+    the full-thrust speed and whether the speed limit is reachable, and the lab's verdict text; one trace."""
+    from rovlib.labs import open_loop
+
+    lab = LABS["open_loop"]
+    rng = np.random.default_rng(20261225)
+    special = [{**lab.defaults(v), "vehicle": v} for v in rl.VEHICLES]
+    special += [{"thrust_fraction": 0.0, "disturbance": 0.0, "mass_factor": 1.0, "drag_factor": 1.0, "vehicle": "SIRI"},
+                {"thrust_fraction": 0.05, "disturbance": 4.5, "mass_factor": 1.5, "drag_factor": 0.5,
+                 "vehicle": "RRC"},
+                {"thrust_fraction": 0.05, "disturbance": 2.0, "mass_factor": 1.5, "drag_factor": 0.5,
+                 "vehicle": "RRC"},
+                {"thrust_fraction": 0.05, "disturbance": 4.8, "mass_factor": 1.0, "drag_factor": 1.0,
+                 "vehicle": "SIRI"},
+                {"thrust_fraction": -1.0, "disturbance": 20.0, "mass_factor": 0.5, "drag_factor": 1.5,
+                 "vehicle": "NEROV"},
+                {"thrust_fraction": 1.0, "disturbance": -20.0, "mass_factor": 0.5, "drag_factor": 0.5,
+                 "vehicle": "SIRI"}]
+    drawn = [{p.name: _draw(p, rng) for p in lab.parameters} for _ in range(POINTS_PER_LAB - len(special))]
+    _vehicle_cycle(drawn)
+    rows, trace = [], None
+    for values in special + drawn:
+        design = lab.design(**values)
+        summary = open_loop.open_loop_summary(design)
+        run = rl.simulate(design.plants[0], design.controller, design.reference, design.t_final, dt=design.dt,
+                          disturbance=design.disturbances[0])
+        metrics = _metrics(rl.step_metrics(run)) if design.reference != 0.0 else None
+        closed = summary.closed_form
+        rows.append({"values": values, "t_final": design.t_final, "target": design.reference, "metrics": metrics,
+                     "terminal_speed": closed.terminal_speed, "t95": _json(closed.t95),
+                     "full_thrust_speed": summary.full_thrust_speed, "limit_reachable": summary.limit_reachable,
+                     "limit_fraction": _json(summary.limit_fraction),
+                     "final": {"z": float(run.z[-1]), "w": float(run.w[-1])},
+                     "verdict": open_loop.verdict_text(summary, design.t_final)})
+        if trace is None:
+            trace = {"values": values, "t": run.t.tolist(), "z": run.z.tolist(), "w": run.w.tolist()}
+    return {"points": rows, "trace": trace}
+
+
 def main() -> None:
     rng = np.random.default_rng(20261215)
     points, traces = lab_points(rng)
@@ -438,6 +481,7 @@ def main() -> None:
     fixtures["sliding_mode"] = {"points": sliding, "traces": sliding_traces, "heave_steps": heave_step_cases()}
     vehicle_rows, vehicle_traces = real_vehicle_points(np.random.default_rng(20261219))
     fixtures["real_vehicle"] = {"points": vehicle_rows, "traces": vehicle_traces}
+    fixtures["open_loop"] = open_loop_points()
     OUT.write_text(json.dumps(fixtures, separators=(",", ":")) + "\n", encoding="utf-8")
     counts = {name: len(rows) for name, rows in points.items()}
     print(f"wrote {OUT.relative_to(ROOT)}: points {counts}, two_dof {len(two_dof)}, {len(traces)} + "

@@ -11,6 +11,7 @@
 // and its readout sets them side by side. mountAll(document, config, uPlot) mounts every lab of a page.
 
 import {formatPole, runLab, zieglerNichols} from "./engine.js";
+import {runOpenLoop} from "./open_loop.js";  // which registers the open-loop lab with runLab
 
 // A violation from the engine names its clause as the configuration does ("overshoot", "speed", ...).
 const violationKind = v => v.clause;
@@ -571,6 +572,7 @@ function slidingChart(uPlot, container, palette, width, view) {
 /** The readout of a run: {verdict, body}, the verdict (and any warning) in words, shown above the plots, and the
  *  table and design line under them. */
 export function readoutHtml(labName, values, result, vehicle, config) {
+  if (labName === "open_loop") return openLoopReadoutHtml(result);
   if (labName === "two_dof") return twoDofReadoutHtml(values, result, vehicle, config);
   if (labName === "sliding_mode") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   if (labName === "minimum_time") return twoDofReadoutHtml(values, result, vehicle, config, labName);
@@ -615,6 +617,9 @@ export function readoutHtml(labName, values, result, vehicle, config) {
 export function announcement(labName, result, vehicle, config) {
   const spec = config.specification;
   const firstSentence = text => (text.match(/^.*?[.!?](?=\s+[A-Z]|$)/) || [text])[0];
+  if (labName === "open_loop") {
+    return result.openLoop ? openLoopVerdict(result.openLoop, result.tFinal) : `No run: ${result.message}`;
+  }
   if (result.plantMetrics && result.plantMetrics.length) {
     return result.labels.map((label, k) => {
       const broken = clauses(result.plantViolations[k], result.plantMetrics[k], spec, vehicle);
@@ -662,6 +667,7 @@ export function publicMetrics(result) {
     metrics.cruise_speed = result.design ? result.design.smc.cruise_speed : null;
   }
   if (result.switchTimes !== undefined) moveMetrics(metrics, result);
+  if (result.openLoop !== undefined) openLoopMetrics(metrics, result);
   if (result.design && result.design.designName) metrics.design = result.design.designName;
   return metrics;
 }
@@ -725,6 +731,7 @@ export function mountLab(root, config, uPlot) {
   const moveRun = lab.design === "minimum_time";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
   if (lab.design === "sliding_mode") charts.sliding = slidingChart(uPlot, plots, config.palette, width(), view);
+  if (lab.design === "open_loop") addTerminalSpeed(charts.speed, config.palette);
   let result = null;
 
   function setting() {
@@ -753,6 +760,10 @@ export function mountLab(root, config, uPlot) {
     }
     if (lab.design === "robustness") {
       describeRobustness(named, charts, result, run, vehicle, tFinal);
+      return;
+    }
+    if (lab.design === "open_loop") {
+      describeOpenLoop(named, charts, result, run, tFinal);
       return;
     }
     if (charts.sliding) {
@@ -809,7 +820,8 @@ export function mountLab(root, config, uPlot) {
     const tEnd = (twoRuns || moveRun) && result.move ? niceUp(tFinal) : tFinal;
     const others = {ghost: compare.base, pinned: compare.pinned};
     const fitRuns = compare.pinned ? [...runs, compare.pinned] : runs;
-    const fitted = limitsFor(fitRuns, vehicle, Math.max(tEnd, compare.pinned ? compare.pinned.tEnd : 0));
+    const fitted = limitsFor(fitRuns, result.openLoop ? openLoopFit(result.openLoop) : vehicle,
+      Math.max(tEnd, compare.pinned ? compare.pinned.tEnd : 0));
     if (charts.sliding) {
       const phi = values.boundary_layer;
       fitted.s = [-niceUp(5 * phi), niceUp(5 * phi)];
@@ -835,7 +847,7 @@ export function mountLab(root, config, uPlot) {
       const column = new Map([...own, ...traces].map((key, i) => [key, ys[i]]));
       const filled = value => new Float64Array(x.length).fill(value);
       return [x, ...chart.rovSeries.map(key => (key === "limit+" ? filled(limit) : key === "limit-" ? filled(-limit)
-        : column.get(key) || []))];
+        : key === "terminal" ? filled(terminalSpeed(result.openLoop)) : column.get(key) || []))];
     };
     charts.depth.setData(columns(charts.depth, "z", 0));
     charts.speed.setData(columns(charts.speed, "w", vehicle.speed_max));
@@ -1124,4 +1136,74 @@ function describeRobustness(named, charts, result, run, vehicle, tFinal) {
     `against the limit ${vehicle.speed_max} m/s`);
   named(charts.thrust, `Thrust, ${run}: saturated ${fixed(100 * a.saturated_fraction, 1)} % (nominal) and ` +
     `${fixed(100 * b.saturated_fraction, 1)} % (true plant) of the run, limit ${fixed(vehicle.thrust_max, 1)} N`);
+}
+
+// --- the open-loop lab (chapter 1; numerics in open_loop.js) ------------------------------------------------------
+
+/** The open-loop lab's verdict in words (rovlib.labs.open_loop.verdict_text, word for word). */
+export function openLoopVerdict(summary, tFinal) {
+  const run = summary.closed, limit = summary.vehicle.speed_max, speed = v => `${shownNumber(v, 3)} m/s`;
+  let first;
+  if (run.rate === 0) first = "No net force (u = d): the vehicle stays at rest.";
+  else {
+    const side = run.terminal_speed > limit ? "above" : "within", way = run.net_force > 0 ? "down" : "up";
+    const late = summary.runT95 * run.t95 <= tFinal ? "" : ` (the run of ${tFinal} s ends before it settles)`;
+    first = `Terminal speed ${speed(run.terminal_speed)} ${way}, ${side} the speed limit ${limit} m/s; 95 % of it ` +
+      `after ${shownNumber(run.t95, 1)} s${late}.`;
+  }
+  const second = summary.limitReachable
+    ? `At full thrust the terminal speed is ${speed(summary.fullThrustSpeed)}: the speed limit is reachable, from a ` +
+      `thrust fraction of ${shownNumber(summary.limitFraction, 3)} on.`
+    : `At full thrust the terminal speed is ${speed(summary.fullThrustSpeed)}, below the speed limit ${limit} m/s: ` +
+      `${summary.vehicle.name} cannot reach its speed limit.`;
+  return `${first} ${second}`;
+}
+
+function openLoopReadoutHtml(result) {
+  if (!result.openLoop) {
+    return {verdict: `<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`,
+      body: ""};
+  }
+  const c = result.openLoop.closed;
+  return {verdict: `<p class="rov-lab-verdict">${openLoopVerdict(result.openLoop, result.tFinal)}</p>`,
+    body: `<p class="rov-lab-summary">Applied thrust ${fixed(c.thrust, 1)} N, disturbance ${fixed(c.disturbance, 1)} ` +
+      `N, run ${result.tFinal} s; the simulation against the closed form: largest speed gap ` +
+      `${result.gap.toExponential(1)} m/s.</p>`};
+}
+
+function openLoopMetrics(metrics, result) {
+  const s = result.openLoop;
+  metrics.terminal_speed = s ? s.closed.terminal_speed : null;
+  metrics.t95 = s && Number.isFinite(s.closed.t95) ? s.closed.t95 : null;
+  metrics.full_thrust_speed = s ? s.fullThrustSpeed : null;
+  metrics.limit_reachable = s ? s.limitReachable : null;
+  metrics.limit_fraction = s && Number.isFinite(s.limitFraction) ? s.limitFraction : null;
+  metrics.speed_gap = s ? result.gap : null;
+}
+
+/** A vehicle for the axes of an open-loop run: its true drag, and a thrust that holds the full thrust and the
+ *  disturbance together, so that the speed axis holds any terminal speed of the setting. */
+function openLoopFit(summary) {
+  const p = summary.plant;
+  return {...summary.vehicle, drag: p.drag, thrust_max: p.thrust_max + Math.abs(summary.closed.disturbance)};
+}
+
+/** The signed terminal speed of an open-loop setting [m/s] (0 with no net force). */
+function terminalSpeed(summary) {
+  return Math.sign(summary.closed.net_force) * summary.closed.terminal_speed;
+}
+
+function addTerminalSpeed(chart, palette) {
+  chart.addSeries({label: "terminal speed", stroke: palette.colors[3], dash: [1, 3], width: 1.6}, chart.series.length);
+  chart.rovSeries.push("terminal");
+}
+
+function describeOpenLoop(named, charts, result, run, tFinal) {
+  const s = result.openLoop, c = s.closed, last = result.response.z.length - 1;
+  named(charts.depth, `Depth over ${tFinal} s, ${run}: simulated and closed form, ${shownNumber(result.response.z[last],
+    2)} m at the end`);
+  named(charts.speed, `Vertical speed, ${run}: terminal speed ${shownNumber(c.terminal_speed, 3)} m/s, 95 % of it ` +
+    `after ${Number.isFinite(c.t95) ? `${shownNumber(c.t95, 1)} s` : "never (no net force)"}, against the speed ` +
+    `limit ${s.vehicle.speed_max} m/s`);
+  named(charts.thrust, `Thrust, ${run}: constant ${fixed(c.thrust, 1)} N, limit ${fixed(s.plant.thrust_max, 1)} N`);
 }

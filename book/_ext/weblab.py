@@ -36,12 +36,12 @@ logger = logging.getLogger(__name__)
 
 ROOT = Path(__file__).resolve().parents[2]
 WEBLAB = ROOT / "weblab"
-SOURCES = ("engine.js", "page.js")
+SOURCES = ("engine.js", "open_loop.js", "page.js")
 STATIC = "weblab"
 UPLOT = ("uplot/uPlot.iife.min.js", "uplot/uPlot.min.css")
 TERSER = ROOT / "node_modules" / "terser" / "bin" / "terser"
 _LAB_DIV = re.compile(r'<div\b[^>]*\bclass="rov-lab"[^>]*\bdata-lab="([a-z_]+)"')
-_IMPORT = re.compile(r'^import \{[^}]*\} from "\./engine\.js";\n', re.MULTILINE)
+_IMPORT = re.compile(r'^import \{[^}]*\} from "\./(engine|open_loop)\.js";\n', re.MULTILINE)
 _EXPORT = re.compile(r"^export (?=(function|const|let|class) )", re.MULTILINE)
 _WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 _WIDGET_STATE = "application/vnd.jupyter.widget-state+json"

@@ -31,9 +31,9 @@ from ..vehicles import Vehicle, get_vehicle, mismatched_plant
 from .readout import shown_number
 from .settings import RUN_LADDER, VEHICLE, LabDesign, LabSettings, Parameter
 
-__all__ = ["OPEN_LOOP_DT", "SPEED_FRACTION", "RUN_T95", "HeaveFromRest", "heave_from_rest", "OpenLoopSummary",
-           "open_loop_summary", "thrust_for_speed", "closed_form_response", "run_length", "verdict_text",
-           "OPEN_LOOP_LAB"]
+__all__ = ["OPEN_LOOP_DT", "SPEED_FRACTION", "RUN_T95", "MIN_TARGET", "HeaveFromRest", "heave_from_rest",
+           "OpenLoopSummary", "open_loop_summary", "thrust_for_speed", "closed_form_response", "run_length",
+           "verdict_text", "OPEN_LOOP_LAB"]
 
 OPEN_LOOP_DT = 0.1
 """Output grid of the open-loop lab [s]: a quarter of the shortest speed time constant ``m/sqrt(c u_max)`` over the
@@ -45,6 +45,13 @@ SPEED_FRACTION = 0.95
 RUN_T95 = 4.0
 """Multiple of ``t95`` a run covers (the shortest of `rovlib.labs.settings.RUN_LADDER` that does, else the last):
 after ``4 t95`` the speed is within 1e-6 of the terminal speed."""
+
+
+MIN_TARGET = 1e-3
+"""Smallest depth at the end of a run [m] that the lab's design takes as its target. The open loop follows no
+reference; its design's reference is the closed form's depth at the end of the run, which `rovlib.step_metrics`
+measures the run against (its peak speed is the run's). A run that ends nearer the surface (no net force) has
+reference 0 and no metrics."""
 
 
 @dataclass(frozen=True)
@@ -251,8 +258,11 @@ def _open_loop_design(thrust_fraction: float, disturbance: float, mass_factor: f
     disturbance = number("disturbance", disturbance, "N", low=-100.0, high=100.0)
     plant = mismatched_plant(vehicle, mass_factor, drag_factor)
     controller = OpenLoop(fraction * vehicle.thrust_max)
-    t_final = run_length(heave_from_rest(plant, controller.thrust, disturbance).t95)
-    return LabDesign(controller, t_final, 0.0, (plant,), ("rovlib.simulate",), OPEN_LOOP_DT,
+    closed = heave_from_rest(plant, controller.thrust, disturbance)
+    t_final = run_length(closed.t95)
+    end = float(closed.depth(t_final))
+    target = end if abs(end) >= MIN_TARGET else 0.0
+    return LabDesign(controller, t_final, target, (plant,), ("rovlib.simulate",), OPEN_LOOP_DT,
                      disturbances=(disturbance,))
 
 
@@ -267,7 +277,9 @@ OPEN_LOOP_LAB = LabSettings(
 """The heave model in open loop (chapter 1): a constant thrust (a fraction of the thrust limit, -1 to 1, positive
 downwards), a constant disturbance d (positive upwards), the true plant's mass and drag over the model's and the
 vehicle. The run is `rovlib.simulate` of `rovlib.OpenLoop` from rest on the true plant with the disturbance, on a
-`OPEN_LOOP_DT` grid, for `run_length`; the lab draws it against `heave_from_rest`."""
+`OPEN_LOOP_DT` grid, for `run_length`; the lab draws it against `heave_from_rest`. The design's reference is the
+closed form's depth at the end of the run (`MIN_TARGET`), so that `rovlib.labs.settings.lab_runs` measures the
+run's peak speed with `rovlib.step_metrics`."""
 
 
 def _speed(value: float) -> str:

@@ -141,6 +141,15 @@ def _robustness() -> dict:
             "drag_factors": list(twodof.DRAG_FACTORS)}
 
 
+def _open_loop() -> dict:
+    """What the JavaScript open-loop lab needs beyond its sliders: the grid, the run-length rule, the share of the
+    terminal speed whose time it gives and the smallest target (`rovlib.labs.open_loop`)."""
+    from . import open_loop
+
+    return {"dt": open_loop.OPEN_LOOP_DT, "run_t95": open_loop.RUN_T95, "ladder": list(settings.RUN_LADDER),
+            "speed_fraction": open_loop.SPEED_FRACTION, "min_target": open_loop.MIN_TARGET}
+
+
 def _parameter(parameter: settings.Parameter) -> dict:
     entry = {"name": parameter.name, "label": parameter.label, "unit": parameter.unit,
              "description": parameter.description, "default": parameter.default}
@@ -203,7 +212,8 @@ def config() -> dict:
         the 2-DOF design, thrust_margin and speed_margin; run [s], dt [s], two_dof_dt [s], run_time_constants,
         mass_factors, drag_factors); the sliding mode lab ``legend`` and ``sliding_mode`` (step [m], t_final,
         sample_time, late [s], eta [m/s^2], integral_ratio, margins, lam_2dof [1/s], integral_ratio_2dof); the real
-        vehicle lab ``real_vehicle``; and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs
+        vehicle lab ``real_vehicle``; the open-loop lab ``legend`` and ``open_loop`` (dt [s], run_t95, ladder [s],
+        speed_fraction, min_target [m]); and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs
         scale by their noise_std).
     """
     return {**_served(), "noise": _noise()}
@@ -230,6 +240,8 @@ def _served() -> dict:
             entry.update(label=lab.design(**lab.defaults()).labels[0], minimum_time=_minimum_time())
         if name == "robustness":
             entry["robustness"] = _robustness()
+        if name == "open_loop":
+            entry["open_loop"] = _open_loop()
         labs[name] = entry
     return {
         "version": 1,
