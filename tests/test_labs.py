@@ -300,6 +300,10 @@ def test_settings_are_consistent_data(lab):
                 assert p.low <= p.default <= p.high and p.step > 0
         design = lab.design(**lab.defaults(vehicle))
         controller, t_final = design
+        if lab.readout == "open_loop":   # no controller model: the true plant is the vehicle times the factors
+            assert isinstance(controller, rl.OpenLoop) and design.plants[0].nominal.name == vehicle
+            assert t_final in settings.RUN_LADDER
+            continue
         assert controller.model.name == vehicle and design.plants[0] is controller.model
         if lab.readout == "step":
             assert t_final in settings.RUN_LADDER and design.reference == design.step

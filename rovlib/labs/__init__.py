@@ -22,6 +22,10 @@ from __future__ import annotations
 from .settings import (FLC_LAB, LQR_LAB, MINIMUM_TIME_LAB, PID_LAB, POLE_PLACEMENT_LAB, REAL_VEHICLE_LAB,
                        ROBUSTNESS_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB)
 from .widget import Lab
+from . import settings
+from .open_loop import OPEN_LOOP_LAB
+
+settings.LABS[OPEN_LOOP_LAB.name] = OPEN_LOOP_LAB  # chapter 1's lab; its module builds on settings, so it is added here
 
 __all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab", "minimum_time_lab",
            "robustness_lab", "real_vehicle_lab", "sliding_mode_lab", "open_loop_lab"]

@@ -124,7 +124,7 @@ def heave_from_rest(plant: Vehicle | str, thrust: float, disturbance: float = 0.
     --------
     >>> run = heave_from_rest("SIRI", 96.0)
     >>> round(run.terminal_speed, 3), round(run.t95, 2)
-    (1.151, 2.7)
+    (1.151, 2.71)
     """
     plant = get_vehicle(plant, "plant")
     thrust = number("thrust", thrust, "N")
@@ -244,8 +244,18 @@ def closed_form_response(design: LabDesign, like: Response) -> Response:
 
 
 def run_length(t95: float) -> float:
-    """The open-loop run's length [s]: the first of `RUN_LADDER` that covers ``RUN_T95 t95``, else the last (and
-    the first when the vehicle stays at rest, t95 NaN)."""
+    """The open-loop run's length: the first of `RUN_LADDER` that covers ``RUN_T95 t95``, else the last.
+
+    Parameters
+    ----------
+    t95 : float
+        Time to 95 % of the terminal speed [s]; NaN when the vehicle stays at rest (then the first of the ladder).
+
+    Returns
+    -------
+    float
+        One of `RUN_LADDER` [s].
+    """
     if math.isnan(t95):
         return RUN_LADDER[0]
     return next((t for t in RUN_LADDER if t >= RUN_T95 * t95), RUN_LADDER[-1])

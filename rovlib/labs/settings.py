@@ -1198,7 +1198,3 @@ sampled every `sample_time` with seeded depth noise, the speed measured, a finit
 `RV_T_FINAL` (`RV_T_FINAL_NOISY` with noise); a limit cycle is measured when one appears (`estimated_run`)."""
 
 LABS = {**LABS, REAL_VEHICLE_LAB.name: REAL_VEHICLE_LAB}
-
-from .open_loop import OPEN_LOOP_LAB  # noqa: E402  (chapter 1; it builds on this module)
-
-LABS = {**LABS, OPEN_LOOP_LAB.name: OPEN_LOOP_LAB}
