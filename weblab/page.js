@@ -1,7 +1,7 @@
 // The page side of the static labs: controls, three uPlot panels and the readout of each div.rov-lab.
 //
 // mountLab(root, config, uPlot) builds one lab inside `root` (a div.rov-lab with data-lab = flc, pid,
-// pole_placement, lqr or two_dof) from the configuration rovlib writes (rovlib/labs/web.py), and sets root.rovLab =
+// pole_placement, lqr, two_dof, ... or open_loop) from the configuration rovlib writes (rovlib/labs/web.py), and sets root.rovLab =
 // {set(values) -> Promise of metrics, values(), view(), result}. Every control is a labelled <input type=range> (the
 // exponent for a logarithmic slider, the index for a stepped one), a <select name=vehicle> or a checkbox; moving
 // one re-runs the lab (engine.js) and redraws. The axes widen and never shrink while controls move (a button refits
@@ -11,7 +11,8 @@
 // and its readout sets them side by side. mountAll(document, config, uPlot) mounts every lab of a page.
 
 import {formatPole, runLab, zieglerNichols} from "./engine.js";
-import {runOpenLoop} from "./open_loop.js";  // which registers the open-loop lab with runLab
+// open_loop.js registers the open-loop lab with runLab when it loads
+import {runOpenLoop} from "./open_loop.js";
 
 // A violation from the engine names its clause as the configuration does ("overshoot", "speed", ...).
 const violationKind = v => v.clause;
@@ -731,7 +732,7 @@ export function mountLab(root, config, uPlot) {
   const moveRun = lab.design === "minimum_time";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
   if (lab.design === "sliding_mode") charts.sliding = slidingChart(uPlot, plots, config.palette, width(), view);
-  if (lab.design === "open_loop") addTerminalSpeed(charts.speed, config.palette);
+  if (lab.design === "open_loop") openLoopCharts(charts, config.palette);
   let result = null;
 
   function setting() {
@@ -1164,11 +1165,24 @@ function openLoopReadoutHtml(result) {
     return {verdict: `<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`,
       body: ""};
   }
-  const c = result.openLoop.closed;
-  return {verdict: `<p class="rov-lab-verdict">${openLoopVerdict(result.openLoop, result.tFinal)}</p>`,
-    body: `<p class="rov-lab-summary">Applied thrust ${fixed(c.thrust, 1)} N, disturbance ${fixed(c.disturbance, 1)} ` +
-      `N, run ${result.tFinal} s; the simulation against the closed form: largest speed gap ` +
-      `${result.gap.toExponential(1)} m/s.</p>`};
+  const s = result.openLoop, c = s.closed, v = s.vehicle, speed = x => `${shownNumber(x, 3)} m/s`;
+  const rows = [
+    ["terminal speed \u221a(|u \u2212 d|/c)", speed(c.terminal_speed), `speed limit ${v.speed_max} m/s`,
+      c.terminal_speed > v.speed_max ? "above" : "within"],
+    ["time to 95 % of it", Number.isFinite(c.t95) ? `${shownNumber(c.t95, 1)} s` : NO_RUN, `run ${result.tFinal} s`,
+      ""],
+    ["terminal speed at full thrust", speed(s.fullThrustSpeed), `speed limit ${v.speed_max} m/s`,
+      s.limitReachable ? "reachable" : "out of reach"],
+    ["simulation against the closed form", `${result.gap.toExponential(1)} m/s`, "largest speed gap", ""],
+  ];
+  const table = '<div class="rov-lab-scroll"><table class="rov-lab-table"><thead><tr><th scope="col">quantity</th>' +
+    '<th scope="col">value</th><th scope="col">against</th><th scope="col">verdict</th></tr></thead><tbody>' +
+    rows.map(([name, value, limit, word]) => `<tr><th scope="row">${name}</th><td>${value}</td>` +
+      `<td class="rov-lab-limit">${limit}</td><td>${word}</td></tr>`).join("") + "</tbody></table></div>";
+  return {verdict: `<p class="rov-lab-verdict">${openLoopVerdict(s, result.tFinal)}</p>`,
+    body: `${table}<p class="rov-lab-summary">True plant m = ${fixed(s.plant.mass, 1)} kg, c = ` +
+      `${fixed(s.plant.drag, 1)} kg/m; applied thrust u = ${fixed(c.thrust, 1)} N, disturbance d = ` +
+      `${fixed(c.disturbance, 1)} N.</p>`};
 }
 
 function openLoopMetrics(metrics, result) {
@@ -1193,9 +1207,14 @@ function terminalSpeed(summary) {
   return Math.sign(summary.closed.net_force) * summary.closed.terminal_speed;
 }
 
-function addTerminalSpeed(chart, palette) {
-  chart.addSeries({label: "terminal speed", stroke: palette.colors[3], dash: [1, 3], width: 1.6}, chart.series.length);
-  chart.rovSeries.push("terminal");
+function openLoopCharts(charts, palette) {
+  // the open loop follows no reference: the depth plot draws none; the speed plot adds the terminal speed
+  const depth = charts.depth, r = depth.rovSeries.indexOf("r");
+  depth.delSeries(r + 1);
+  depth.rovSeries.splice(r, 1);
+  const speed = charts.speed;
+  speed.addSeries({label: "terminal speed", stroke: palette.colors[3], dash: [1, 3], width: 1.6}, speed.series.length);
+  speed.rovSeries.push("terminal");
 }
 
 function describeOpenLoop(named, charts, result, run, tFinal) {

@@ -5,9 +5,10 @@ A lab in a chapter is a Markdown cell holding ``<div class="rov-lab" data-lab="f
 ``remove-output`` tag). In Jupyter the div is an empty line and the ipywidgets lab is live; in the HTML book the
 div becomes the live JavaScript lab. This extension
 
-- writes into ``_static/weblab/``: ``rov-lab.js``, one classic script made of ``weblab/engine.js`` and
-  ``weblab/page.js`` (ES modules for Node; browsers refuse module scripts on pages opened from ``file://``, so
-  their ``export`` keywords and the one ``import`` of ``./engine.js`` are dropped and both are wrapped in one
+- writes into ``_static/weblab/``: ``rov-lab.js``, one classic script made of ``weblab/engine.js``,
+  ``weblab/open_loop.js`` and ``weblab/page.js`` (ES modules for Node; browsers refuse module scripts on pages
+  opened from ``file://``, so their ``export`` keywords and their imports of ``./engine.js`` and
+  ``./open_loop.js`` are dropped and all are wrapped in one
   function; minified by terser, with ``rov-lab.src.js``, the readable bundle, beside it and named by its source
   map), ``page.css``, and ``rov-lab-config.js``, the configuration from `rovlib.labs.web.config_script`
   (vehicles, slider ranges and defaults, run-length rule, specification, palette: Python is their one source),
@@ -61,7 +62,8 @@ def bundle(sources: dict[str, str]) -> str:
         leftover = re.search(r"^\s*(import|export)\b.*$", text, re.MULTILINE)
         if leftover:
             raise ValueError(f"weblab/{name}: {leftover.group(0).strip()!r} has no classic-script form; use "
-                             "`export function|const|class` and `import {...} from \"./engine.js\"` only")
+                             "`export function|const|class` and `import {...} from \"./engine.js\"` (or "
+                             "\"./open_loop.js\") only")
         parts.append(f"// ---- weblab/{name}\n{text}")
     body = "\n".join(parts)
     return ("// The book's static labs: weblab/engine.js and weblab/page.js in one classic script "

@@ -14,6 +14,8 @@ The package's modules:
 * `rovlib.labs.render`: the figure, its axis limits and the blitting PNG renderer;
 * `rovlib.labs.readout`: the HTML readout (formatting only);
 * `rovlib.labs.widget`: `Lab`;
+* `rovlib.labs.open_loop` and `rovlib.labs.open_loop_widget`: chapter 1's open-loop lab (its settings and closed
+  form; its `Lab`, which draws the run against the closed form);
 * `rovlib.labs.web`: the configuration of the static JavaScript labs of the HTML book (``weblab/``).
 """
 

@@ -1,4 +1,4 @@
-"""The static labs of chapters 2-5 and 7-11 in headless Chromium: every control works, the numbers are rovlib's,
+"""The static labs of chapters 1-5 and 7-11 in headless Chromium: every control works, the numbers are rovlib's,
 and the pages fit a phone (their weight on a slow line: test_reader.py).
 
 Each chapter with a lab is loaded offline (requests to other hosts are blocked and recorded) from the built book,
@@ -30,6 +30,7 @@ CHAPTERS["minimum_time"] = "notebooks/07-minimum-time"
 CHAPTERS["robustness"] = "notebooks/09-robustness"
 CHAPTERS["sliding_mode"] = "notebooks/11-sliding-mode"  # chapter 11's lab (tests at the end of this file)
 CHAPTERS["real_vehicle"] = "notebooks/10-real-vehicle"  # chapter 10's lab (tests at the end of this file)
+CHAPTERS["open_loop"] = "notebooks/01-heave-model"  # chapter 1's lab (tests at the end of this file)
 
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
@@ -592,3 +593,44 @@ def test_robustness_map_marks_the_true_plant(pages: dict[str, Page]) -> None:
         assert spot[2] == ("rov-lab-pass" if got["meets"] else "rov-lab-fail"), (values, got["meets"], spot)
         spots.append(spot)
     assert spots[1][0] > spots[0][0] and spots[1][1] < spots[0][1]   # heavier: right; more drag: up
+
+
+# --- the open-loop lab (chapter 1) ----------------------------------------------------------------------------------
+
+OPEN_LOOP_POINTS = [
+    {"thrust_fraction": 0.5, "disturbance": 0.0, "mass_factor": 1.0, "drag_factor": 1.0, "vehicle": "NEROV"},
+    {"thrust_fraction": -0.75, "disturbance": 6.5, "mass_factor": 1.3, "drag_factor": 0.6, "vehicle": "RRC"},
+    {"thrust_fraction": 0.05, "disturbance": 4.5, "mass_factor": 0.8, "drag_factor": 1.2, "vehicle": "SIRI"},
+]
+
+
+@pytest.mark.parametrize("values", OPEN_LOOP_POINTS, ids=lambda v: f"{v['vehicle']}-{v['thrust_fraction']}")
+def test_open_loop_set_returns_rovlibs_run_closed_form_and_verdict(pages: dict[str, Page], values: dict) -> None:
+    """The page against rovlib run here: `rovlib.simulate` of the lab's design, its closed form, and the verdict's
+    words (`rovlib.labs.open_loop.verdict_text`); NEROV's speed limit is out of reach, by the vehicle's numbers."""
+    from rovlib.labs import open_loop
+
+    design = LABS["open_loop"].design(**values)
+    summary = open_loop.open_loop_summary(design)
+    run = rl.simulate(design.plants[0], design.controller, design.reference, design.t_final, dt=design.dt,
+                      disturbance=design.disturbances[0])
+    page = pages["open_loop"].page
+    root = page.locator("div.rov-lab[data-lab=open_loop]")
+    got = root.evaluate("(r, v) => r.rovLab.set(v)", values)
+    assert got["t_final"] == design.t_final
+    assert math.isclose(got["terminal_speed"], summary.closed_form.terminal_speed, rel_tol=1e-12)
+    assert math.isclose(got["t95"], summary.closed_form.t95, rel_tol=1e-12)
+    assert got["limit_reachable"] == summary.limit_reachable
+    assert math.isclose(got["peak_speed"], rl.step_metrics(run).peak_speed, rel_tol=1e-6)
+    assert got["speed_gap"] < 1e-7
+    vehicle = rl.get_vehicle(values["vehicle"])
+    if values["vehicle"] == "NEROV":
+        assert math.sqrt(vehicle.thrust_max / vehicle.drag) < vehicle.speed_max and not got["limit_reachable"]
+    status = root.locator(".rov-lab-status").inner_text()
+    assert open_loop.verdict_text(summary, design.t_final) in status
+    drawn = root.evaluate("r => { const c = r.rovLab.charts.speed; const i = c.rovSeries.indexOf('terminal'); "
+                          "return c.data[i + 1][0]; }")
+    assert math.isclose(drawn, math.copysign(summary.closed_form.terminal_speed, summary.closed_form.net_force),
+                        rel_tol=1e-12)
+    assert not pages["open_loop"].errors, pages["open_loop"].errors
+
