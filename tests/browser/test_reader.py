@@ -227,6 +227,9 @@ def test_plot_names_state_their_run(labs: dict[str, Page], lab: str) -> None:
     if lab in ("sliding_mode", "real_vehicle"):  # no step slider: the depth noise stands for the setting
         metrics = root.evaluate("r => r.rovLab.set({noise_std: 0.01})")
         setting, panels = "depth noise \u03c3 = 0.01 m", 4 if lab == "sliding_mode" else 3
+    elif lab == "open_loop":  # no step slider either: the trim disturbance stands for the setting
+        metrics = root.evaluate("r => r.rovLab.set({disturbance: 2.5})")
+        setting, panels = "trim disturbance d = 2.5 N", 3
     else:
         step = 5.0 if lab != "two_dof" else 6.0
         metrics = root.evaluate("(r, step) => r.rovLab.set({step})", step)
@@ -237,7 +240,10 @@ def test_plot_names_state_their_run(labs: dict[str, Page], lab: str) -> None:
     for name in names:
         assert setting in name and vehicle in name, name
     depth, speed = names[0], names[1]
-    if lab in ("two_dof", "sliding_mode"):
+    if lab == "open_loop":   # no overshoot to speak of: the terminal speed, and where the run ends
+        assert f"terminal speed {metrics['terminal_speed']:.3f} m/s" in speed, speed
+        assert "m at the end" in depth, depth
+    elif lab in ("two_dof", "sliding_mode"):
         assert f"{metrics['plants'][0]['overshoot_pct']:.2f} %" in depth, depth
         assert f"{metrics['plants'][1]['peak_speed']:.3f} m/s" in speed, speed
     else:
@@ -585,7 +591,8 @@ def test_a_lab_prints_as_its_figure_on_one_page(browser: Any, base_url: str, lab
         assert got["images"] == 3, got   # the figure's three panels (the sliding variable's is left out)
         assert "live lab" in got["note"] and CHAPTERS[lab] in got["note"], got["note"]
         values = p.evaluate("() => document.querySelector('div.rov-lab').rovLab.values()")
-        shown = f"{values['step']:g} m" if "step" in values else f"{values['noise_std']:g} m"
+        shown = (f"{values['step']:g} m" if "step" in values else f"{values['disturbance']:g} N" if lab == "open_loop"
+                 else f"{values['noise_std']:g} m")
         assert shown in got["note"] and values["vehicle"] in got["note"], got["note"]
         assert got["breakInside"] == "avoid", got
         # A4 at 96 px per inch less Chromium's default 1 cm margins: 1047 px of height. A lab taller than that
