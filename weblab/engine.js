@@ -980,7 +980,9 @@ export function smcController(vehicle, values, rule) {
   }
   const spare = vehicle.thrust_max - disturbanceMax - eta * massMax;
   if (!(0.5 * (spare + dragMin * cruise ** 2) / (massMax * cruise) > 0)) {
-    throw new RangeError("disturbance_max and eta leave no thrust to brake with; lower them");
+    // rovlib.labs.settings.smc_controller names the gain, as the reader sets it
+    throw new RangeError(`gain = ${gain} N is too large for ${vehicle.name}: disturbance_max and eta leave no ` +
+      "thrust to brake with; lower them");
   }
   return {lam, cruise_speed: cruise, boundary_layer: layer, mass_range: massRange, drag_range: dragRange,
     c_hat: vehicle.drag * (dragRange[0] + dragRange[1]) / 2, m_hat: vehicle.mass * (massRange[0] + massRange[1]) / 2,
