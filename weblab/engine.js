@@ -453,7 +453,7 @@ export function formatPole(p) {
 }
 
 /** The response as rovlib measures it: with its accelerations when config.speed_between_samples, else without. */
-function measured(config, response) {
+export function measured(config, response) {
   return config.speed_between_samples ? response : {...response, acceleration: null, acceleration_before: null};
 }
 
@@ -484,10 +484,15 @@ export const DESIGNS = {
 /** Run one lab at `values` (physical, by the Python labs' keyword names): design, run length, simulate, measure.
  *  Returns {design, law, poles, tFinal, response, metrics, violations, meets, message}; for an infeasible setting
  *  response and metrics are null and message says why. */
+/** Labs whose numerics live in a module of their own (weblab/open_loop.js), by config.labs[lab].design: each
+ *  registers (config, lab, values) -> result here, and runLab calls it. */
+export const LAB_RUNNERS = {};
+
 export function runLab(config, labName, values) {
   const lab = config.labs[labName];
   const vehicle = config.vehicles[values.vehicle];
   if (!vehicle) throw new RangeError(`vehicle must be one of ${Object.keys(config.vehicles).join(", ")}`);
+  if (LAB_RUNNERS[lab.design]) return LAB_RUNNERS[lab.design](config, lab, values);
   if (lab.design === "two_dof") return runTwoDof(config, lab, values);
   if (lab.design === "minimum_time") return runMinimumTime(config, lab, values);
   if (lab.design === "robustness") return runRobustness(config, lab, values);
@@ -975,7 +980,9 @@ export function smcController(vehicle, values, rule) {
   }
   const spare = vehicle.thrust_max - disturbanceMax - eta * massMax;
   if (!(0.5 * (spare + dragMin * cruise ** 2) / (massMax * cruise) > 0)) {
-    throw new RangeError("disturbance_max and eta leave no thrust to brake with; lower them");
+    // rovlib.labs.settings.smc_controller names the gain, as the reader sets it
+    throw new RangeError(`gain = ${gain} N is too large for ${vehicle.name}: disturbance_max and eta leave no ` +
+      "thrust to brake with; lower them");
   }
   return {lam, cruise_speed: cruise, boundary_layer: layer, mass_range: massRange, drag_range: dragRange,
     c_hat: vehicle.drag * (dragRange[0] + dragRange[1]) / 2, m_hat: vehicle.mass * (massRange[0] + massRange[1]) / 2,

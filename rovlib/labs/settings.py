@@ -219,7 +219,7 @@ class LabRun:
     actuator: object = None
 
 
-READOUTS = ("step", "plants", "sliding_mode", "real_vehicle")
+READOUTS = ("step", "plants", "sliding_mode", "real_vehicle", "open_loop")
 """The kinds of readout a lab shows (`LabSettings.readout`)."""
 
 
