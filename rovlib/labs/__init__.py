@@ -8,6 +8,8 @@ readout that checks the run against `rovlib.PAPER_SPECIFICATION` (``lab.specific
 
 The package's modules:
 
+* `rovlib.labs.comparison`: chapter 6's lab (Table 1's three designs side by side), registered in
+  `rovlib.labs.settings.LABS`;
 * `rovlib.labs.settings`: the labs as data (parameters, ranges, defaults, designs, run length), the single
   source of the ipywidgets labs and of the static JavaScript labs;
 * `rovlib.labs.controls`: one ipywidgets control per parameter;
@@ -22,9 +24,13 @@ from __future__ import annotations
 from .settings import (FLC_LAB, LQR_LAB, MINIMUM_TIME_LAB, PID_LAB, POLE_PLACEMENT_LAB, REAL_VEHICLE_LAB,
                        ROBUSTNESS_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB)
 from .widget import Lab
+from . import settings as _settings
+from .comparison import COMPARISON_LAB
+
+_settings.LABS[COMPARISON_LAB.name] = COMPARISON_LAB  # chapter 6's lab, in its own module (it builds on settings)
 
 __all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab", "minimum_time_lab",
-           "robustness_lab", "real_vehicle_lab", "sliding_mode_lab"]
+           "robustness_lab", "real_vehicle_lab", "sliding_mode_lab", "comparison_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:
@@ -235,3 +241,30 @@ def real_vehicle_lab(vehicle: str = "SIRI") -> Lab:
     Lab
     """
     return Lab(REAL_VEHICLE_LAB, vehicle)
+
+
+# --- the comparison of Table 1 (chapter 6) --------------------------------------------------------------------------
+
+def comparison_lab(vehicle: str = "SIRI") -> Lab:
+    """Table 1's three designs, PID (Ziegler-Nichols), pole placement and LQR, side by side on one vehicle.
+
+    Controls: ``gains`` (``"printed"``: Table 1 as printed; ``"recipes"``: the paper's recipes recomputed;
+    ``"tuned"``: the book's designs, `rovlib.labs.comparison.GAIN_SETS`), ``settling`` (the settling-time
+    definition, `rovlib.labs.comparison.SETTLING_DEFINITIONS`: the 2 % or 5 % band, with or without chapter 6's
+    rule that a run has settled only when it has stayed in the band for the last 10 s), ``step`` and ``vehicle``.
+    The three runs are `rovlib.simulate` of the step for 300 s, measured by `rovlib.step_metrics` with the
+    definition's band and hold; the readout sets each design's settling time, overshoot and peak thrust beside
+    Table 1's printed t_s and judges each against `rovlib.PAPER_SPECIFICATION` with that band and hold
+    (``lab.specification``). ``lab.passed`` is True when all three meet it. The first use of ``"tuned"`` on a
+    vehicle tunes its designs (cached by rovlib; a few seconds).
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    Lab
+    """
+    return Lab(COMPARISON_LAB, vehicle)

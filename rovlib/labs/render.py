@@ -194,7 +194,7 @@ class LabFigure:
         fig.set_layout_engine(None)
         fig.subplots_adjust(left=0.13, right=0.98, top=top, bottom=0.085, hspace=0.2)
         fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, top + 0.07),
-                   ncol=len(handles) if len(handles) <= 6 else (len(handles) + 1) // 2, fontsize=8, frameon=False,
+                   ncol=len(handles) if len(handles) <= 7 else (len(handles) + 1) // 2, fontsize=8, frameon=False,
                    handlelength=1.8, columnspacing=1.0)
         self.title: Text = fig.suptitle(title, y=0.99, fontsize=title_size)
 

@@ -42,6 +42,7 @@ from ..vehicles import VEHICLES, get_vehicle, mismatched_plant
 if TYPE_CHECKING:
     from ..optimal import MinimumTimeMove
     from ..references import Reference
+    from ..specification import Specification
     from ..vehicles import Vehicle
 
 __all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "READOUTS", "lab_runs", "LAM", "DT", "TWO_DOF_DT",
@@ -167,6 +168,9 @@ class LabDesign:
         The runs when they differ in more than the plant (controller, reference, sample time, sensor, actuator):
         one `LabRun` per plant, in the order of `plants`. Empty: each plant runs `controller` on `reference` in
         continuous time.
+    specification : Specification or None
+        The specification the runs are measured and judged by when it is not the lab's
+        (`rovlib.PAPER_SPECIFICATION`): the comparison lab's chosen settling band and hold. None: the lab's.
     """
 
     controller: Controller
@@ -181,6 +185,7 @@ class LabDesign:
     disturbances: tuple[float, ...] = ()
     design_name: str = ""
     runs: tuple = ()
+    specification: Specification | None = None
 
     def __iter__(self):
         return iter((self.controller, self.t_final))
@@ -219,7 +224,7 @@ class LabRun:
     actuator: object = None
 
 
-READOUTS = ("step", "plants", "sliding_mode", "real_vehicle")
+READOUTS = ("step", "plants", "sliding_mode", "real_vehicle", "comparison")
 """The kinds of readout a lab shows (`LabSettings.readout`)."""
 
 
@@ -247,7 +252,8 @@ class LabSettings:
     readout : str
         ``"step"``: one run's metrics against the specification (`rovlib.labs.readout.readout_html`);
         ``"plants"``: the runs on the design's plants side by side, with t_s / T_min
-        (`rovlib.labs.readout.plants_html`); ``"sliding_mode"`` and ``"real_vehicle"``: those labs' own lines
+        (`rovlib.labs.readout.plants_html`); ``"sliding_mode"`` and ``"real_vehicle"``: those labs' own lines;
+        ``"comparison"``: chapter 6's designs beside Table 1 (`rovlib.labs.comparison.comparison_html`)
         (one of `READOUTS`).
     legend : tuple of str
         The figure's legend names of the runs when a lab runs several plants (fixed, so the legend holds still

@@ -58,7 +58,8 @@ class Lab(widgets.VBox):
     controls : dict of str to ipywidgets.ValueWidget
         The controls by parameter name: the public way to move a slider (``lab.controls["lam"].value = 0.2``).
     specification : Specification
-        The specification the lab applies, `rovlib.PAPER_SPECIFICATION`.
+        The specification the lab applies: `rovlib.PAPER_SPECIFICATION`, or the latest design's
+        (`rovlib.labs.settings.LabDesign.specification`: the comparison lab's settling band and hold).
     design : LabDesign or None
         The latest design (controller, reference, plants, run length); None when the setting was infeasible.
     controller : Controller or None
@@ -136,6 +137,7 @@ class Lab(widgets.VBox):
             self._report(values, f"Infeasible setting: {err}. The figure still shows the last feasible setting.")
             return
         self.design = design
+        self.specification = design.specification or PAPER_SPECIFICATION
         self.controller, self.t_final = design
         self.poles = closed_loop_poles(self.controller) if isinstance(self.controller, Controller) else None
         if self.poles is not None and np.any(self.poles.real >= 0):
@@ -169,6 +171,13 @@ class Lab(widgets.VBox):
 
     def _report(self, values: dict, message: str) -> None:
         self.message = message
+        if self.settings.readout == "comparison":
+            from .comparison import comparison_html
+
+            self.readout.value = comparison_html(
+                design=self.design, metrics=self.plant_metrics,
+                violations=[self.specification.violations(m) for m in self.plant_metrics], message=message)
+            return
         if self.settings.readout in ("plants", "sliding_mode"):
             self._report_plants(message)
             return
