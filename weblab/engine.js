@@ -14,6 +14,8 @@
 // This file is an ES module for Node; the book serves it inside a classic script (book/_ext/weblab.py wraps it
 // and page.js in one function), because browsers refuse module scripts on pages opened from file://.
 
+import {runComparison} from "./comparison.js";   // chapter 6's lab (its own module)
+
 // --- the thrust law ---------------------------------------------------------------------------------------------
 
 /** The law's coefficients for the FLC of `model` at `lam` [1/s] plus outer gains (kp, kd, ki) on
@@ -356,9 +358,9 @@ const saturation = (uCmd, thrustMax) => (Math.abs(uCmd) > thrustMax ? Math.sign(
  *  refined on an interval that holds a break or across which the thrust enters or leaves saturation (a kink of z'').
  *  Overshoot [%] from the largest depth, turning points included; settling time [s], the
  *  crossing of the band after the last sample or turning point outside it (null unless the last sample is
- *  inside: hold 0); peak speed [m/s]; peak thrust [N] and saturated fraction at the samples; the steady-state
- *  error [m]. */
-export function stepMetrics(response, plant, band) {
+ *  inside), null too unless the run ends more than `hold` [s] after it (rovlib.step_metrics' hold, default 0);
+ *  peak speed [m/s]; peak thrust [N] and saturated fraction at the samples; the steady-state error [m]. */
+export function stepMetrics(response, plant, band, hold = 0) {
   const {t, z, w, u, u_cmd: uCmd} = response, n = t.length, a = response.acceleration;
   const ab = response.acceleration_before || a;   // left limits of z'' (they differ from a at a break)
   // an interval holding a break of the reference (z'' jumps there) is not refined: its ends only
@@ -394,6 +396,7 @@ export function stepMetrics(response, plant, band) {
         if (outside(hermite(z[i], z[i + 1], w[i], w[i + 1], h, mid))) lo = mid; else hi = mid;
       }
       settling = t[i] + 0.5 * (lo + hi) * h;
+      if (!(t[n - 1] - settling > hold)) settling = null;   // rovlib.metrics._settled
     }
   }
   let peakSpeed = 0, peakThrust = 0, saturated = 0, total = 0;
@@ -493,6 +496,7 @@ export function runLab(config, labName, values) {
   if (lab.design === "robustness") return runRobustness(config, lab, values);
   if (lab.design === "sliding_mode") return runSlidingMode(config, lab, values);
   if (lab.design === "real_vehicle") return runRealVehicle(config, lab, values);
+  if (lab.design === "comparison") return runComparison(config, lab, values);
   let design;
   try {
     design = DESIGNS[lab.design](values, vehicle, lab, config);
@@ -975,7 +979,9 @@ export function smcController(vehicle, values, rule) {
   }
   const spare = vehicle.thrust_max - disturbanceMax - eta * massMax;
   if (!(0.5 * (spare + dragMin * cruise ** 2) / (massMax * cruise) > 0)) {
-    throw new RangeError("disturbance_max and eta leave no thrust to brake with; lower them");
+    // rovlib.labs.settings.smc_controller: the gain above eta m_max is the design's disturbance bound
+    throw new RangeError(`gain = ${gain} N is too large for ${vehicle.name}: disturbance_max and eta leave no thrust ` +
+      "to brake with; lower them");
   }
   return {lam, cruise_speed: cruise, boundary_layer: layer, mass_range: massRange, drag_range: dragRange,
     c_hat: vehicle.drag * (dragRange[0] + dragRange[1]) / 2, m_hat: vehicle.mass * (massRange[0] + massRange[1]) / 2,

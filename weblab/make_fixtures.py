@@ -47,7 +47,7 @@ import rovlib as rl  # noqa: E402
 from rovlib.labs import web  # noqa: E402
 from rovlib import twodof  # noqa: E402
 from rovlib.labs.settings import LABS, LAM, MISMATCHES, TWO_DOF_DT, pair_poles  # noqa: E402
-from rovlib.labs.settings import ROBUSTNESS_DESIGNS  # noqa: E402
+from rovlib.labs.settings import ROBUSTNESS_DESIGNS, lab_runs  # noqa: E402
 
 OUT = Path(__file__).with_name("fixtures.json")
 POINTS_PER_LAB = 24
@@ -424,6 +424,38 @@ def robustness_points() -> list[dict]:
     return rows
 
 
+def comparison_points() -> list[dict]:
+    """The comparison lab (chapter 6) at every gain set, settling definition and vehicle (36 points; the printed
+    gains on Table 1's 8 m step, the others on steps drawn with its own seed), plus infeasible settings: each design's law and the metrics and verdict of its run as
+    `rovlib.labs.Lab` measures it (`rovlib.labs.settings.lab_runs` with the definition's band and hold)."""
+    from rovlib.labs.comparison import GAIN_SETS, SETTLING_DEFINITIONS
+
+    lab = LABS["comparison"]
+    rng = np.random.default_rng(6060)
+    step = next(p for p in lab.parameters if p.name == "step")
+    # Table 1's 8 m step for the printed gains, a drawn step for the others; each under every definition
+    steps = {(g, v): 8.0 if g == "printed" else round(_draw(step, rng), 1) for g in GAIN_SETS for v in rl.VEHICLES}
+    grid = [{"gains": g, "settling": d, "step": steps[(g, v)], "vehicle": v}
+            for g in GAIN_SETS for d in SETTLING_DEFINITIONS for v in rl.VEHICLES]
+    default = lab.defaults()
+    rows = []
+    for values in grid + [{**default, "gains": "MPC"}, {**default, "settling": "1 % band"}]:
+        try:
+            design = lab.design(**values)
+        except ValueError as err:
+            rows.append({"values": values, "infeasible": str(err)})
+            continue
+        runs, metrics = lab_runs(design, design.specification)
+        rows.append({"values": values, "labels": list(design.labels), "t_final": design.t_final,
+                     "laws": [_law(run.controller) for run in design.runs], "printed": list(design.printed),
+                     "band": design.specification.band, "hold": design.specification.hold,
+                     "metrics": [_metrics(m) for m in metrics],
+                     "command_excess": [float(np.max(np.abs(run.u_cmd))) / run.vehicle.thrust_max - 1.0
+                                        for run in runs],
+                     "violations": [_violations(design.specification.violations(m)) for m in metrics]})
+    return rows
+
+
 def main() -> None:
     rng = np.random.default_rng(20261215)
     points, traces = lab_points(rng)
@@ -434,6 +466,7 @@ def main() -> None:
                 "two_dof": {"points": two_dof, "traces": two_dof_traces, "minimum_time": minimum_time_cases()}}
     fixtures["minimum_time"] = minimum_time_points()
     fixtures["robustness"] = robustness_points()
+    fixtures["comparison"] = comparison_points()
     sliding, sliding_traces = sliding_mode_points(np.random.default_rng(20261218))
     fixtures["sliding_mode"] = {"points": sliding, "traces": sliding_traces, "heave_steps": heave_step_cases()}
     vehicle_rows, vehicle_traces = real_vehicle_points(np.random.default_rng(20261219))

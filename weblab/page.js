@@ -321,12 +321,13 @@ function makeCharts(uPlot, container, palette, width, view, labels = null) {
   // key that draw() fills: "r" (reference), "run" with `run` (0 nominal, 1 mismatch), "limit+", "limit-", "sat".
   const [blue, vermillion] = palette.colors, green = palette.colors[2];
   const limitColor = () => (isDark() ? "#a3acb5" : palette.limit);
-  const runs = labels ? [1, 0] : [0];
+  const runs = labels ? labels.map((_, k) => labels.length - 1 - k) : [0];   // the first run drawn last, on top
   // the second run differs from the first in colour and in dash (Okabe-Ito bluish green, dashed, under the blue
   // solid first run); on a noisy run (the sampled labs) with a longer dash, which the canvas draws faster
   const noisy = !!(view.noisySecond);
-  const runStyle = run => (run === 1 ? (noisy ? {stroke: green, dash: [10, 4]}
-    : {stroke: green, dash: [6, 3]}) : {stroke: blue});
+  // a third run (chapter 6's three designs): Okabe-Ito orange, dash-dotted
+  const runStyle = run => (run === 2 ? {stroke: palette.colors[4], dash: [8, 3, 2, 3]} : run === 1
+    ? (noisy ? {stroke: green, dash: [10, 4]} : {stroke: green, dash: [6, 3]}) : {stroke: blue});
   const runLabel = (prefix, plain, run) => (labels ? `${prefix}, ${labels[run]}` : plain);
   const limitDash = [5, 3], thrustDash = [6, 2, 1, 2], hidden = "rov-lab-nolegend";
   const axis = label => ({label, stroke: ink, grid: {stroke: grid, width: 1}, ticks: {stroke: grid, width: 1},
@@ -575,6 +576,7 @@ export function readoutHtml(labName, values, result, vehicle, config) {
   if (labName === "sliding_mode") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   if (labName === "minimum_time") return twoDofReadoutHtml(values, result, vehicle, config, labName);
   if (labName === "robustness") return twoDofReadoutHtml(values, result, vehicle, config, labName);
+  if (labName === "comparison") return comparisonReadoutHtml(values, result, vehicle, config);
   const parts = [];
   const m = result.metrics, spec = config.specification;
   const warning = result.message && m ? `<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>` : "";
@@ -645,7 +647,7 @@ export function publicMetrics(result) {
     metrics.minimum_time = result.minimumTime ?? null;
     metrics.plants = result.plantMetrics.map((p, k) => ({
       label: result.labels[k], ...p, meets: result.plantViolations[k].length === 0,
-      settling_ratio: p.settling_time === null ? null : p.settling_time / result.minimumTime,
+      settling_ratio: p.settling_time === null || !result.minimumTime ? null : p.settling_time / result.minimumTime,
       violations: result.plantViolations[k].slice()}));
     metrics.settling_ratio = metrics.plants.length ? metrics.plants[0].settling_ratio : null;
   }
@@ -663,6 +665,7 @@ export function publicMetrics(result) {
   }
   if (result.switchTimes !== undefined) moveMetrics(metrics, result);
   if (result.design && result.design.designName) metrics.design = result.design.designName;
+  if (result.printed !== undefined) metrics.printed = result.printed.slice();   // the comparison lab: Table 1's t_s
   return metrics;
 }
 
@@ -721,7 +724,8 @@ export function mountLab(root, config, uPlot) {
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1], s: [-1, 1]}, thrustMax: 1,
     noisySecond: lab.design === "sliding_mode" || lab.design === "real_vehicle",
     plotCount: lab.design === "sliding_mode" ? 4 : 3};
-  const twoRuns = lab.design === "two_dof" || lab.design === "sliding_mode" || lab.design === "robustness";
+  const twoRuns = lab.design === "two_dof" || lab.design === "sliding_mode" || lab.design === "robustness" ||
+    lab.design === "comparison";
   const moveRun = lab.design === "minimum_time";
   const charts = makeCharts(uPlot, plots, config.palette, width(), view, lab.legend || null);
   if (lab.design === "sliding_mode") charts.sliding = slidingChart(uPlot, plots, config.palette, width(), view);
@@ -753,6 +757,10 @@ export function mountLab(root, config, uPlot) {
     }
     if (lab.design === "robustness") {
       describeRobustness(named, charts, result, run, vehicle, tFinal);
+      return;
+    }
+    if (lab.design === "comparison") {
+      describeComparison(named, charts, result, run, vehicle, tFinal);
       return;
     }
     if (charts.sliding) {
@@ -1124,4 +1132,63 @@ function describeRobustness(named, charts, result, run, vehicle, tFinal) {
     `against the limit ${vehicle.speed_max} m/s`);
   named(charts.thrust, `Thrust, ${run}: saturated ${fixed(100 * a.saturated_fraction, 1)} % (nominal) and ` +
     `${fixed(100 * b.saturated_fraction, 1)} % (true plant) of the run, limit ${fixed(vehicle.thrust_max, 1)} N`);
+}
+
+// --- the comparison lab (chapter 6) -----------------------------------------------------------------------------
+
+/** rovlib.labs.comparison.comparison_html: each design's settling time under the chosen definition beside Table 1's
+ *  printed t_s, its overshoot, peak thrust and saturated share, one column per design (stacked on a phone). */
+function comparisonReadoutHtml(values, result, vehicle, config) {
+  const labels = result.labels, runs = result.plantMetrics.length ? result.plantMetrics : null;
+  const spec = result.specification || config.specification;
+  const each = f => (runs ? runs.map(f) : labels.map(() => NO_RUN));
+  const settled = m => m.settling_time !== null;
+  const rows = [
+    [`t<sub>s</sub>, ${values.settling}`, each(m => (settled(m) ? `${m.settling_time.toFixed(1)} s` : "not settled"))],
+    ["Table 1\u2019s printed t<sub>s</sub>", runs ? result.printed.map(p => `${p.toFixed(1)} s`) : each(null)],
+    ["simulated minus printed", each((m, k) => (settled(m) ? `${shownNumber(m.settling_time - result.printed[k], 1)} s`
+      : NO_RUN))],
+    ["overshoot", each(m => `${shownNumber(m.overshoot_pct, 2)} %`)],
+    ["peak thrust", each(m => `${fixed(m.peak_thrust, 1)} N (${fixed(m.peak_thrust / vehicle.thrust_max, 2)} of the ` +
+      "limit)")],
+    ["thrust saturated", each(m => (m.saturated_fraction > 0 ? `${shownNumber(100 * m.saturated_fraction, 1)} % of ` +
+      "the run" : "never"))],
+  ];
+  const table = '<div class="rov-lab-scroll"><table class="rov-lab-table rov-lab-plants rov-lab-comparison"><thead>' +
+    '<tr><th scope="col">metric</th>' + labels.map(l => `<th scope="col">${l}</th>`).join("") + "</tr></thead><tbody>" +
+    rows.map(([name, texts]) => `<tr><th scope="row">${name}</th>` +
+      texts.map((text, k) => `<td data-label="${labels[k]}">${text}</td>`).join("") + "</tr>").join("") +
+    "</tbody></table></div>";
+  let verdict;
+  if (runs) {
+    const warning = result.message ? `<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>` : "";
+    const words = labels.map((label, k) => (result.plantViolations[k].length === 0
+      ? `${label}: meets the paper\u2019s specification.`
+      : `${label}: does not meet the paper\u2019s specification: ` +
+        `${clauses(result.plantViolations[k], runs[k], spec, vehicle).map(c => c.text).join("; ")}.`));
+    verdict = `${warning}<p class="rov-lab-verdict">${words.join(" ")}</p>`;
+  } else {
+    verdict = `<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`;
+  }
+  const gains = {printed: "Table 1\u2019s gains as printed (K<sub>1</sub>, K<sub>2</sub>, K<sub>i</sub> read as " +
+    "k<sub>p</sub>, k<sub>d</sub>, k<sub>i</sub>)", recipes: "the paper\u2019s recipes recomputed: " +
+    "Ziegler\u2013Nichols\u2019 classic table, the paper\u2019s poles \u22120.625, \u22120.675, \u221238.2 1/s, " +
+    "Bryson\u2019s weights at \u03c1 = 1", tuned: "the book\u2019s designs, tuned to meet the specification"};
+  const line = runs ? `${vehicle.name}, ${fmt(values.step)} m step, run of ${result.tFinal.toFixed(0)} s; settled: ` +
+    `within the ${100 * spec.band} % band by the end of the run` +
+    (spec.hold ? `, in it for more than the last ${spec.hold} s` : "") +
+    `. Gains: ${gains[values.gains]}; FLC \u03bb = ${fmt(result.design.lam)} 1/s.` : "";
+  return {verdict, body: `${table}<p class="rov-lab-summary">${line}</p>`};
+}
+
+/** The plots' names of the comparison lab: the three designs' settling, overshoot, speed and thrust. */
+function describeComparison(named, charts, result, run, vehicle, tFinal) {
+  const each = f => result.labels.map((label, k) => `${label} ${f(result.plantMetrics[k])}`).join("; ");
+  const ts = m => (m.settling_time === null ? "not settled" : `settling ${m.settling_time.toFixed(1)} s`);
+  named(charts.depth, `Depth of the three designs over ${tFinal.toFixed(0)} s, ${run}: ` +
+    each(m => `${ts(m)}, overshoot ${fixed(m.overshoot_pct, 2)} %`));
+  named(charts.speed, `Vertical speed, ${run}: peak ` + each(m => `${shownNumber(m.peak_speed, 3)} m/s`) +
+    `, against the limit ${vehicle.speed_max} m/s`);
+  named(charts.thrust, `Thrust, ${run}: peak ` + each(m => `${fixed(m.peak_thrust, 1)} N`) +
+    `, limit ${fixed(vehicle.thrust_max, 1)} N`);
 }

@@ -5,9 +5,10 @@ A lab in a chapter is a Markdown cell holding ``<div class="rov-lab" data-lab="f
 ``remove-output`` tag). In Jupyter the div is an empty line and the ipywidgets lab is live; in the HTML book the
 div becomes the live JavaScript lab. This extension
 
-- writes into ``_static/weblab/``: ``rov-lab.js``, one classic script made of ``weblab/engine.js`` and
-  ``weblab/page.js`` (ES modules for Node; browsers refuse module scripts on pages opened from ``file://``, so
-  their ``export`` keywords and the one ``import`` of ``./engine.js`` are dropped and both are wrapped in one
+- writes into ``_static/weblab/``: ``rov-lab.js``, one classic script made of ``weblab/engine.js``,
+  ``weblab/comparison.js`` (chapter 6's lab) and ``weblab/page.js`` (ES modules for Node; browsers refuse module
+  scripts on pages opened from ``file://``, so their ``export`` keywords and their imports of ``./engine.js`` and
+  ``./comparison.js`` are dropped and both are wrapped in one
   function; minified by terser, with ``rov-lab.src.js``, the readable bundle, beside it and named by its source
   map), ``page.css``, and ``rov-lab-config.js``, the configuration from `rovlib.labs.web.config_script`
   (vehicles, slider ranges and defaults, run-length rule, specification, palette: Python is their one source),
@@ -36,12 +37,12 @@ logger = logging.getLogger(__name__)
 
 ROOT = Path(__file__).resolve().parents[2]
 WEBLAB = ROOT / "weblab"
-SOURCES = ("engine.js", "page.js")
+SOURCES = ("engine.js", "comparison.js", "page.js")
 STATIC = "weblab"
 UPLOT = ("uplot/uPlot.iife.min.js", "uplot/uPlot.min.css")
 TERSER = ROOT / "node_modules" / "terser" / "bin" / "terser"
 _LAB_DIV = re.compile(r'<div\b[^>]*\bclass="rov-lab"[^>]*\bdata-lab="([a-z_]+)"')
-_IMPORT = re.compile(r'^import \{[^}]*\} from "\./engine\.js";\n', re.MULTILINE)
+_IMPORT = re.compile(r'^import \{[^}]*\} from "\./(?:engine|comparison)\.js";[^\n]*\n', re.MULTILINE)
 _EXPORT = re.compile(r"^export (?=(function|const|let|class) )", re.MULTILINE)
 _WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 _WIDGET_STATE = "application/vnd.jupyter.widget-state+json"

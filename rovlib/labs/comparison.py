@@ -27,13 +27,14 @@ from ..specification import PAPER_SPECIFICATION, Violation
 from ..tuning import book_designs
 from ..vehicles import get_vehicle
 from .readout import ERROR_COLOR, clause_text, shown_number
-from .settings import DT, LAM, STEP, VEHICLE, LabDesign, LabRun, LabSettings, Parameter
+from .settings import DT, LAM, STEP, VEHICLE, LabDesign, LabRun, LabSettings, Parameter, closed_loop_poles
 
 if TYPE_CHECKING:
     from ..vehicles import Vehicle
 
 __all__ = ["COMPARISON_RUN", "GAIN_SETS", "SETTLING_DEFINITIONS", "RECIPE_POLES", "RECIPE_INTEGRAL_RATE",
-           "RECIPE_DEPTH", "RECIPE_RHO", "outer_loops", "ComparisonDesign", "COMPARISON_LAB", "comparison_html"]
+           "RECIPE_DEPTH", "RECIPE_RHO", "outer_loops", "ComparisonDesign", "unstable_designs", "COMPARISON_LAB",
+           "comparison_html"]
 
 COMPARISON_RUN = 300.0
 """Length of the comparison lab's runs [s]: chapter 6's (`rovlib.paper.compare_designs`' default)."""
@@ -122,6 +123,24 @@ class ComparisonDesign(LabDesign):
     gains: str = "printed"
     definition: str = "2 % band"
     printed: tuple = ()
+
+
+def unstable_designs(design: ComparisonDesign) -> tuple[str, ...]:
+    """The designs of a setting whose linear closed loop is unstable (a pole with Re >= 0), by label.
+
+    Parameters
+    ----------
+    design : ComparisonDesign
+        The lab's design at one setting.
+
+    Returns
+    -------
+    tuple of str
+        Labels of `design` (``"PID"``, ``"PP"``, ``"LQR"``), in order; empty when all three are stable.
+    """
+    instance("design", design, ComparisonDesign, "a ComparisonDesign (from the comparison lab's design)")
+    return tuple(label for label, run in zip(design.labels, design.runs)
+                 if any(p.real >= 0 for p in closed_loop_poles(run.controller)))
 
 
 def _comparison_design(gains: str, settling: str, step: float, vehicle: str) -> ComparisonDesign:

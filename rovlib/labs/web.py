@@ -45,6 +45,7 @@ _DESIGNS["sliding_mode"] = "sliding_mode"  # chapter 11's lab
 _DESIGNS["real_vehicle"] = "real_vehicle"  # chapter 10's lab
 _DESIGNS["minimum_time"] = "minimum_time"
 _DESIGNS["robustness"] = "robustness"
+_DESIGNS["comparison"] = "comparison"  # chapter 6's lab
 
 
 def _two_dof() -> dict:
@@ -140,6 +141,30 @@ def _robustness() -> dict:
             "drag_factors": list(twodof.DRAG_FACTORS)}
 
 
+def _comparison() -> dict:
+    """What the JavaScript comparison lab (chapter 6) needs: the run, the settling definitions as (band, hold),
+    Table 1 as printed, the recipes' data (the paper's poles; each vehicle's Bryson weights, from
+    `rovlib.bryson_weights`) and each vehicle's tuned designs as the coefficients of their laws
+    (`rovlib.book_designs`, a tuning search the page does not repeat). The recipes' Ziegler-Nichols PID is the
+    configuration's ``ziegler_nichols`` identification."""
+    from .. import paper
+    from ..designs import bryson_weights
+    from . import comparison as lab
+
+    weights = {}
+    for name, vehicle in VEHICLES.items():
+        q, r = bryson_weights(vehicle, vehicle.speed_max / lab.RECIPE_DEPTH, lab.RECIPE_INTEGRAL_RATE,
+                              lab.RECIPE_RHO, depth=lab.RECIPE_DEPTH)
+        weights[name] = {"q": [float(x) for x in q], "R": float(r)}
+    tuned = {name: {d: {"lam": c.lam, "law": _law_numbers(c)} for d, c in lab.outer_loops(name, "tuned").items()}
+             for name in VEHICLES}
+    printed = {name: {d: {"kp": p.kp, "kd": p.kd, "ki": p.ki, "settling_time": p.settling_time}
+                      for d in paper.DESIGNS for p in [paper.printed_design(d, name)]} for name in VEHICLES}
+    return {"run": lab.COMPARISON_RUN, "dt": settings.DT, "designs": list(paper.DESIGNS),
+            "definitions": {k: list(v) for k, v in lab.SETTLING_DEFINITIONS.items()}, "printed": printed,
+            "recipe_poles": list(lab.RECIPE_POLES), "recipe_lqr": weights, "tuned": tuned}
+
+
 def _parameter(parameter: settings.Parameter) -> dict:
     entry = {"name": parameter.name, "label": parameter.label, "unit": parameter.unit,
              "description": parameter.description, "default": parameter.default}
@@ -202,7 +227,9 @@ def config() -> dict:
         the 2-DOF design, thrust_margin and speed_margin; run [s], dt [s], two_dof_dt [s], run_time_constants,
         mass_factors, drag_factors); the sliding mode lab ``legend`` and ``sliding_mode`` (step [m], t_final,
         sample_time, late [s], eta [m/s^2], integral_ratio, margins, lam_2dof [1/s], integral_ratio_2dof); the real
-        vehicle lab ``real_vehicle``; and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs
+        vehicle lab ``real_vehicle``; the comparison lab ``legend`` and ``comparison`` (run [s], dt [s], designs,
+        definitions: name to [band, hold [s]], printed: Table 1 per vehicle and design, recipe_poles [1/s],
+        recipe_lqr: per vehicle q and R, tuned: per vehicle and design lam [1/s] and law coefficients); and ``noise`` (seed, unit: the seeded unit-normal depth noise the sampled labs
         scale by their noise_std).
     """
     return {**_served(), "noise": _noise()}
@@ -229,6 +256,8 @@ def _served() -> dict:
             entry.update(label=lab.design(**lab.defaults()).labels[0], minimum_time=_minimum_time())
         if name == "robustness":
             entry["robustness"] = _robustness()
+        if name == "comparison":
+            entry["comparison"] = _comparison()
         labs[name] = entry
     return {
         "version": 1,

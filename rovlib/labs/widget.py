@@ -143,6 +143,12 @@ class Lab(widgets.VBox):
         if self.poles is not None and np.any(self.poles.real >= 0):
             self.message = (f"Unstable linear loop: closed-loop poles {format_poles(self.poles)} 1/s (Re ≥ 0). "
                             "The figure shows the saturated nonlinear simulation.")
+        if self.settings.readout == "comparison":   # three designs: name those that are unstable
+            from .comparison import unstable_designs
+
+            unstable = unstable_designs(design)
+            self.message = (f"Unstable linear loop: {', '.join(unstable)} (a closed-loop pole with Re ≥ 0). The "
+                            "figure shows the saturated nonlinear simulation." if unstable else "")
         try:
             responses, metrics = lab_runs(design, self.specification)
         except ValueError as err:
