@@ -753,8 +753,10 @@ def design_metrics(part: Mapping, setting: Mapping) -> list[dict]:
     if unknown:
         raise ValueError(f"setting names {unknown[0]!r}, which is not one of the controls {part['controls']}")
     values = {**lab.defaults(part["fixed"].get("vehicle", "SIRI")), **part["fixed"], **setting}
-    _, metrics = lab_runs(lab.design(**values))
-    violations = [PAPER_SPECIFICATION.violations(m) for m in metrics]
+    design = lab.design(**values)
+    spec = design.specification or PAPER_SPECIFICATION   # a lab's own band and hold (the comparison lab)
+    _, metrics = lab_runs(design, spec)
+    violations = [spec.violations(m) for m in metrics]
     return [{"overshoot_pct": m.overshoot_pct, "settling_time": m.settling_time, "peak_speed": m.peak_speed,
              "peak_thrust": m.peak_thrust, "saturated_fraction": m.saturated_fraction, "meets": not v}
             for m, v in zip(metrics, violations)]

@@ -962,7 +962,8 @@ def lab_runs(design: LabDesign, specification=None) -> tuple[tuple, tuple]:
     design : LabDesign
         What the lab runs (``settings.design(**values)``).
     specification : Specification, optional
-        Whose settling band and hold the metrics use (default `rovlib.PAPER_SPECIFICATION`).
+        Whose settling band and hold the metrics use (default the design's `LabDesign.specification`, else
+        `rovlib.PAPER_SPECIFICATION`).
 
     Returns
     -------
@@ -985,7 +986,7 @@ def lab_runs(design: LabDesign, specification=None) -> tuple[tuple, tuple]:
     from ..specification import Specification
 
     instance("design", design, LabDesign, "a LabDesign (a lab's settings.design(**values))")
-    spec = PAPER_SPECIFICATION if specification is None else instance(
+    spec = (design.specification or PAPER_SPECIFICATION) if specification is None else instance(
         "specification", specification, Specification, "a Specification or None")
     if design.runs:
         responses = simulate_runs(design)

@@ -18,7 +18,7 @@ import pytest
 
 import rovlib as rl
 from rovlib import twodof
-from rovlib.labs.settings import LABS
+from rovlib.labs.settings import LABS, lab_runs
 
 from .conftest import CHROMIUM_ARGS  # noqa: F401 - the browser fixture launches with them
 from .visit import TIMEOUT_MS, _is_local
@@ -30,6 +30,7 @@ CHAPTERS["minimum_time"] = "notebooks/07-minimum-time"
 CHAPTERS["robustness"] = "notebooks/09-robustness"
 CHAPTERS["sliding_mode"] = "notebooks/11-sliding-mode"  # chapter 11's lab (tests at the end of this file)
 CHAPTERS["real_vehicle"] = "notebooks/10-real-vehicle"  # chapter 10's lab (tests at the end of this file)
+CHAPTERS["comparison"] = "notebooks/06-comparison"  # chapter 6's lab (tests at the end of this file)
 
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
@@ -592,3 +593,56 @@ def test_robustness_map_marks_the_true_plant(pages: dict[str, Page]) -> None:
         assert spot[2] == ("rov-lab-pass" if got["meets"] else "rov-lab-fail"), (values, got["meets"], spot)
         spots.append(spot)
     assert spots[1][0] > spots[0][0] and spots[1][1] < spots[0][1]   # heavier: right; more drag: up
+
+
+# --- chapter 6's comparison lab -------------------------------------------------------------------------------------
+
+def _random_comparison_settings(n: int, seed: int) -> list[dict]:
+    from rovlib.labs.comparison import GAIN_SETS, SETTLING_DEFINITIONS
+
+    rng = np.random.default_rng(seed)
+    definitions, vehicles = list(SETTLING_DEFINITIONS), list(rl.VEHICLES)
+    return [{"gains": GAIN_SETS[k % 3], "settling": definitions[int(rng.integers(4))],
+             "step": float(np.round(rng.uniform(1.0, 20.0) * 2) / 2), "vehicle": vehicles[(k // 3) % 3]}
+            for k in range(n)]
+
+
+@pytest.mark.parametrize("values", _random_comparison_settings(6, 606),
+                         ids=lambda v: f"{v['vehicle']}-{v['gains']}-{v['settling'][:3]}")
+def test_comparison_set_returns_rovlibs_three_runs_beside_table_1(pages: dict[str, Page], values: dict) -> None:
+    """rovLab.set at a setting: each design's metrics and verdict as rovlib's lab measures them (the definition's
+    band and hold), and the readout's cell of each design's printed t_s is Table 1's."""
+    design = LABS["comparison"].design(**values)
+    _, expected = lab_runs(design)
+    root = pages["comparison"].page.locator("div.rov-lab[data-lab=comparison]")
+    got = root.evaluate("(r, v) => r.rovLab.set(v)", values)
+    assert [p["label"] for p in got["plants"]] == list(design.labels)
+    for k, (m, run) in enumerate(zip(expected, got["plants"])):
+        where = (values, design.labels[k])
+        assert (run["settling_time"] is None) == math.isnan(m.settling_time), where
+        if run["settling_time"] is not None:
+            assert run["settling_time"] == pytest.approx(m.settling_time, rel=5e-3), where
+        assert run["overshoot_pct"] == pytest.approx(m.overshoot_pct, abs=0.02), where
+        assert run["peak_thrust"] == pytest.approx(m.peak_thrust, rel=5e-3), where
+        assert run["meets"] == (not design.specification.violations(m)), where
+    assert got["printed"] == list(design.printed) == [rl.paper.TABLE1[d][values["vehicle"]].settling_time
+                                                      for d in design.labels]
+    cells = root.evaluate("r => [...r.querySelectorAll('.rov-lab-readout tr')][2].textContent")
+    assert all(f"{t:.1f} s" in cells for t in design.printed), cells
+    assert not pages["comparison"].errors, pages["comparison"].errors
+
+
+def test_comparison_readout_stacks_within_its_box_on_a_phone(browser: Any, base_url: str) -> None:
+    page = Page(browser, f"{base_url}{CHAPTERS['comparison']}.html", viewport=PHONE)
+    try:
+        root = page.page.locator("div.rov-lab[data-lab=comparison]")
+        root.evaluate("r => { for (const d of r.querySelectorAll('details')) d.open = true; }")
+        box = root.evaluate("r => { const t = r.querySelector('.rov-lab-readout table'), b = "
+                            "r.querySelector('.rov-lab-readout'); return {table: t.getBoundingClientRect().width, "
+                            "box: b.getBoundingClientRect().width, scroll: b.scrollWidth, client: b.clientWidth, "
+                            "display: getComputedStyle(t.querySelector('tr')).display}; }")
+        assert box["table"] <= box["box"] + 0.5 and box["scroll"] <= box["client"] + 1, box
+        assert box["display"] == "flex", box   # stacked: one metric a block, each design's value named
+        assert not page.errors, page.errors
+    finally:
+        page.close()

@@ -189,15 +189,16 @@ def test_nominal_and_second_runs_differ_by_colour_and_dash_and_are_labelled(lapt
     """Each plot draws the lab's first run solid and its second dashed, in two Okabe-Ito colours, each named by the
     lab's legend; the ghost and the pinned run look like neither."""
     styles = laptop[lab].page.locator(f"div.rov-lab[data-lab={lab}]").evaluate(_STYLES_JS)
-    first_name, second_name = LABS[lab].legend
+    names = LABS[lab].legend   # two runs, or three (chapter 6's designs): each further run dashed in its own colour
     for name, series in styles.items():
         runs = {s["key"]["run"]: s for s in series if isinstance(s["key"], dict) and "run" in s["key"]}
-        first, second = runs[0], runs[1]
-        assert first["stroke"].upper() in OKABE_ITO and second["stroke"].upper() in OKABE_ITO, (name, first, second)
-        assert first["stroke"] != second["stroke"], (name, first, second)
-        assert not first["dash"] and second["dash"], (name, first, second)
-        assert first["label"].endswith(first_name) and second["label"].endswith(second_name), (name, first, second)
+        assert sorted(runs) == list(range(len(names))), (name, sorted(runs))
+        first, others = runs[0], [runs[k] for k in range(1, len(names))]
+        assert all(r["stroke"].upper() in OKABE_ITO for r in runs.values()), (name, runs)
+        assert len({r["stroke"] for r in runs.values()}) == len(runs), (name, runs)
+        assert not first["dash"] and all(r["dash"] for r in others), (name, runs)
+        assert all(runs[k]["label"].endswith(n) for k, n in enumerate(names)), (name, runs)
         traces = {s["key"]["trace"]: s for s in series if isinstance(s["key"], dict) and "trace" in s["key"]}
         for trace in traces.values():
-            assert (trace["stroke"], trace["dash"]) not in [(first["stroke"], first["dash"]),
-                                                           (second["stroke"], second["dash"])], (name, trace)
+            assert (trace["stroke"], trace["dash"]) not in [(r["stroke"], r["dash"]) for r in runs.values()], \
+                (name, trace)
