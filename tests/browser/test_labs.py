@@ -598,6 +598,8 @@ def test_robustness_map_marks_the_true_plant(pages: dict[str, Page]) -> None:
 # --- chapter 6's comparison lab -------------------------------------------------------------------------------------
 
 def _random_comparison_settings(n: int, seed: int) -> list[dict]:
+    import numpy as np
+
     from rovlib.labs.comparison import GAIN_SETS, SETTLING_DEFINITIONS
 
     rng = np.random.default_rng(seed)
