@@ -128,7 +128,17 @@ test("the readout sets each design's settling time beside Table 1's printed t_s,
     assert.ok(body.includes(`<td data-label="${d}">${printed[d].settling_time.toFixed(1)} s</td>`), d);
     const ts = result.plantMetrics[k].settling_time;
     assert.ok(body.includes(`<td data-label="${d}">${ts.toFixed(1)} s</td>`), `${d} ${ts}`);
-    assert.ok(verdict.includes(`${d}: `), d);
+    const meets = result.plantViolations[k].length === 0;
+    assert.ok(verdict.includes(meets ? `${d} meets` : `${d} fails: `), `${d}: ${verdict}`);
+    assert.ok(body.includes(meets ? `${d}: meets` : `${d}: does not meet`), d);
   }
   assert.ok(body.includes("within the 5 % band"));
+  // Table 1's printed gains on SIRI: the unstable pole-placement set is named above the plots, each failing clause
+  // in short there and with its limit under the table
+  const table1 = {gains: "printed", settling: "2 % band", step: 8, vehicle: "SIRI"};
+  const run = runLab(config, "comparison", table1);
+  const shown = readoutHtml("comparison", table1, run, config.vehicles.SIRI, config);
+  assert.ok(shown.verdict.includes("Unstable linear loop: PP.") && shown.verdict.includes("PP fails: overshoot"));
+  assert.ok(shown.body.includes("PP: does not meet the paper\u2019s specification: overshoot"));
+  assert.ok(shown.body.includes("> limit 1 %"));
 });

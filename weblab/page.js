@@ -1159,14 +1159,21 @@ function comparisonReadoutHtml(values, result, vehicle, config) {
     rows.map(([name, texts]) => `<tr><th scope="row">${name}</th>` +
       texts.map((text, k) => `<td data-label="${labels[k]}">${text}</td>`).join("") + "</tr>").join("") +
     "</tbody></table></div>";
-  let verdict;
+  let verdict, words = "";
   if (runs) {
-    const warning = result.message ? `<p class="rov-lab-message"><b>\u26a0 ${result.message}</b></p>` : "";
-    const words = labels.map((label, k) => (result.plantViolations[k].length === 0
+    // above the plots, short: each design's verdict and what it breaks (the spoken clauses); under the table, the
+    // words with their limits (rovlib.labs.readout.clause_text)
+    const unstable = labels.filter((_, k) => result.designPoles[k].some(p => p.re >= 0));
+    const warning = unstable.length ? `<b class="rov-lab-message">\u26a0 Unstable linear loop: ${unstable.join(", ")}.` +
+      "</b> " : "";
+    const broken = k => clauses(result.plantViolations[k], runs[k], spec, vehicle);
+    verdict = `<p class="rov-lab-verdict">${warning}` + labels.map((label, k) => (broken(k).length === 0
+      ? `${label} meets the paper\u2019s specification.`
+      : `${label} fails: ${broken(k).map(c => c.sentence).join(", ")}.`)).join(" ") + "</p>";
+    words = '<p class="rov-lab-summary">' + labels.map((label, k) => (broken(k).length === 0
       ? `${label}: meets the paper\u2019s specification.`
-      : `${label}: does not meet the paper\u2019s specification: ` +
-        `${clauses(result.plantViolations[k], runs[k], spec, vehicle).map(c => c.text).join("; ")}.`));
-    verdict = `${warning}<p class="rov-lab-verdict">${words.join(" ")}</p>`;
+      : `${label}: does not meet the paper\u2019s specification: ${broken(k).map(c => c.text).join("; ")}.`))
+      .join(" ") + "</p>";
   } else {
     verdict = `<p class="rov-lab-verdict rov-lab-message"><b>\u26a0 ${result.message || "No run."}</b></p>`;
   }
@@ -1178,7 +1185,7 @@ function comparisonReadoutHtml(values, result, vehicle, config) {
     `within the ${100 * spec.band} % band by the end of the run` +
     (spec.hold ? `, in it for more than the last ${spec.hold} s` : "") +
     `. Gains: ${gains[values.gains]}; FLC \u03bb = ${fmt(result.design.lam)} 1/s.` : "";
-  return {verdict, body: `${table}<p class="rov-lab-summary">${line}</p>`};
+  return {verdict, body: `${table}${words}<p class="rov-lab-summary">${line}</p>`};
 }
 
 /** The plots' names of the comparison lab: the three designs' settling, overshoot, speed and thrust. */
