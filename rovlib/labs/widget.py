@@ -58,7 +58,8 @@ class Lab(widgets.VBox):
     controls : dict of str to ipywidgets.ValueWidget
         The controls by parameter name: the public way to move a slider (``lab.controls["lam"].value = 0.2``).
     specification : Specification
-        The specification the lab applies, `rovlib.PAPER_SPECIFICATION`.
+        The specification the lab applies: `rovlib.PAPER_SPECIFICATION`, or the latest design's
+        (`rovlib.labs.settings.LabDesign.specification`: the comparison lab's settling band and hold).
     design : LabDesign or None
         The latest design (controller, reference, plants, run length); None when the setting was infeasible.
     controller : Controller or None
@@ -136,11 +137,18 @@ class Lab(widgets.VBox):
             self._report(values, f"Infeasible setting: {err}. The figure still shows the last feasible setting.")
             return
         self.design = design
+        self.specification = design.specification or PAPER_SPECIFICATION
         self.controller, self.t_final = design
         self.poles = closed_loop_poles(self.controller) if isinstance(self.controller, Controller) else None
         if self.poles is not None and np.any(self.poles.real >= 0):
             self.message = (f"Unstable linear loop: closed-loop poles {format_poles(self.poles)} 1/s (Re ≥ 0). "
                             "The figure shows the saturated nonlinear simulation.")
+        if self.settings.readout == "comparison":   # three designs: name those that are unstable
+            from .comparison import unstable_designs
+
+            unstable = unstable_designs(design)
+            self.message = (f"Unstable linear loop: {', '.join(unstable)} (a closed-loop pole with Re ≥ 0). The "
+                            "figure shows the saturated nonlinear simulation." if unstable else "")
         try:
             responses, metrics = lab_runs(design, self.specification)
         except ValueError as err:
@@ -169,6 +177,13 @@ class Lab(widgets.VBox):
 
     def _report(self, values: dict, message: str) -> None:
         self.message = message
+        if self.settings.readout == "comparison":
+            from .comparison import comparison_html
+
+            self.readout.value = comparison_html(
+                design=self.design, metrics=self.plant_metrics,
+                violations=[self.specification.violations(m) for m in self.plant_metrics], message=message)
+            return
         if self.settings.readout in ("plants", "sliding_mode"):
             self._report_plants(message)
             return
