@@ -188,9 +188,9 @@ def simulate(plant: Vehicle | str, controller, reference: Reference | float, t_f
     ----------
     plant : Vehicle or str
         The plant (its true mass, drag and thrust limit). The controller's `model` may differ (model mismatch).
-    controller : Controller, OpenLoop or SlidingMode
+    controller : Controller, OpenLoop, SlidingMode or ModelPredictive
         The controller; the simulator calls its `law` (a `rovlib.parts.Law`). Any object with a `law` and a
-        `time_scale` [s] (the loop's time constant) will do.
+        `time_scale` [s] (the loop's time constant) will do; one with a `sample_time` [s] is run at it.
     reference : Reference or float
         Depth reference; a number is a step to that depth at t = 0 [m]. The rate and acceleration of a smooth
         `rovlib.trajectory` enter the law in continuous and in sampled time.
@@ -200,7 +200,9 @@ def simulate(plant: Vehicle | str, controller, reference: Reference | float, t_f
         If given, the controller is digital: it samples the sensor every `sample_time` [s], holds its command in
         between, and integrates with forward Euler. At most ``t_final / 20`` and at most the loop's time constant
         (``1/lam``), and ``t_final / sample_time`` at most 200 000. The samples ``k sample_time <= t_final`` are
-        the output grid (the run does not go past `t_final`). Default None: continuous time.
+        the output grid (the run does not go past `t_final`). Default None: continuous time, or the controller's
+        own `sample_time` if it has one that is not None (a `rovlib.mpc.ModelPredictive`), which an explicit value
+        must then equal.
     noise_std : float, optional
         Standard deviation of Gaussian noise on the measured depth [m], >= 0; needs `sample_time`. Shorthand for
         ``sensor=rl.Sensor(noise_std, seed)``.
@@ -252,6 +254,14 @@ def simulate(plant: Vehicle | str, controller, reference: Reference | float, t_f
     """
     plant = get_vehicle(plant, "plant")
     law, scale, scale_name = _law_and_scale(plant, controller)
+    own = getattr(controller, "sample_time", None)
+    if own is not None:
+        own = positive("controller.sample_time", own, "s")
+        if sample_time is None:
+            sample_time = own
+        elif number("sample_time", sample_time, "s") != own:
+            raise ValueError(f"sample_time: the controller runs at its own sample time {own:g} s; leave "
+                             f"sample_time out or pass {own:g}, got {sample_time!r}")
     if isinstance(reference, Reference):
         pass
     elif _validate._is_real_scalar(reference):

@@ -1,0 +1,544 @@
+"""Model predictive depth control: a constrained optimal move, planned again at every sample.
+
+The law is a `rovlib.parts.Law` with a sample time of its own, which `rovlib.simulate` runs at that sample time.
+At each sample ``t_k = k T`` it plans the next `horizon` holds on a model, applies the first and plans again.
+
+**Prediction model.** The law's thrust is the feedback linearization of the heave model
+``m z'' + c z'|z'| + d = u``::
+
+    u = m_hat v + c_hat w|w| + d_hat,
+
+so that on the model the depth is a double integrator ``z'' = v``. With v held over each sample (zero-order hold)
+its exact discretization is, for the state ``x = (z, w)`` [m, m/s],
+
+    x_(j+1) = A x_j + B v_j,     A = [[1, T], [0, 1]],     B = [T**2 / 2, T],
+
+and over the horizon the states are affine in the stacked accelerations ``V = (v_0 .. v_(N-1))`` [m/s^2]:
+``w_j = w_0 + T sum_(i<j) v_i`` and ``z_j = z_0 + j T w_0 + T**2 sum_(i<j) (j - i - 1/2) v_i`` (the *condensed*
+prediction, `prediction_matrices`).
+
+**Cost.** ``J = sum_(j=1..N) [q_z (z_j - r)**2 + q_w w_j**2] + rho sum_(j<N) v_j**2`` with a heavy depth weight
+and a light effort weight: the plan rides the constraints, as the minimum-time move of `rovlib.optimal` does.
+
+**Constraints.**
+
+* *Thrust*, ``|m_hat v_j + c_hat w_j|w_j| + d_hat| <= u_lim``: the set of allowed v depends on the speed. A box
+  ``|v| <= (thrust_max - c w_max**2) / m`` holds at every admissible speed, but it is conservative: at rest the
+  thruster could give ``thrust_max / m``, and while braking from a downward speed the drag helps, allowing
+  ``(thrust_max + c w**2) / m``; the box throws both away and makes the move slower. Instead the drag is linearized
+  along the predicted speeds ``w_hat_j``, ``w|w| ~ w_hat|w_hat| + 2 |w_hat| (w - w_hat)``, which keeps the
+  constraint linear in V (w_j is affine in V). The QP is solved `ITERATIONS` times per sample, each time linearized
+  along the previous solution's predicted speeds (the first time along the measured speed held); at j = 0 the
+  speed is the measured one, so the thrust applied is exactly within the limit.
+* *Speed*, ``|w_j| <= w_lim`` for j = 1..N. Under a constant thrust the speed is monotone over a hold, so the speed
+  between samples stays between its values at the samples: the limit at the samples is the limit in continuous
+  time.
+* *Terminal*: ``z_N = r`` and ``w_N = 0``, at the target at rest.
+
+**Why the loop is stable** (nominal model, no disturbance). With the terminal constraint, the plan found at t_k,
+shifted by one sample and completed with ``v = 0`` (at rest at the target, which needs no thrust and meets every
+constraint), is feasible at t_(k+1): the problem stays feasible. Its cost is the optimal one minus the first stage,
+so the optimal cost, which is zero only at rest at the target, decreases along the closed loop by at least that
+stage: it is a Lyapunov function, and the vehicle reaches the target at rest. The horizon must be long enough for
+the first plan to exist: by default it covers the minimum-time move `rovlib.minimum_time` with some spare
+(`HORIZON_FACTOR`).
+
+**Robust design** (``robust=True``), for true masses and drags off the model by the factors of
+`rovlib.twodof.MASS_FACTORS` and `rovlib.twodof.DRAG_FACTORS`:
+
+* *tightening*: the plan keeps `thrust_margin` of the thrust limit and `speed_margin` of the speed limit in reserve,
+  so that the true vehicle, which accelerates and brakes differently from the model, keeps the real limits while
+  the feedback (the next sample's new plan) corrects;
+* *soft constraints*: the speed and terminal constraints get a slack variable with a large penalty
+  (`SLACK_WEIGHT`), so the QP is feasible from any state (an unexpected speed, a disturbance);
+* *offset-free action*: a trim estimate ``d_hat = k_i sigma`` from the law's integral state, a conditional
+  integral ``sigma' = r - z`` that runs only within `integral_band` of the target (it cannot wind up during the
+  move). At rest off the target the integral keeps moving ``d_hat``, so a constant disturbance leaves no offset.
+
+The thrust applied is ``m_hat v_0 + c_hat w|w| + d_hat``, clipped to the plant's limit (the QP already keeps it
+within the limit; the clip guards against a failed solve). Each QP is dense and small (N variables, about 4 N
+inequalities) and is solved by DAQP, the dual active-set solver pinned in ``environment.txt``; `solve_qp` is that
+call, and `QuadraticProgram` the problem it takes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._validate import boolean, integer, nonnegative, number, positive, distance as check_distance
+from .optimal import minimum_time
+from .twodof import DRAG_FACTORS, MASS_FACTORS
+from .vehicles import Vehicle, get_vehicle
+
+__all__ = ["ModelPredictive", "mpc_design", "prediction_matrices", "QuadraticProgram", "solve_qp", "ITERATIONS",
+           "HORIZON_FACTOR", "MAX_HORIZON", "SLACK_WEIGHT", "braking_margin", "ROBUST_SPEED_MARGIN",
+           "TIGHTENING_SAMPLES", "INTEGRAL_SPEED", "INTEGRAL_GAIN", "INTEGRAL_BAND", "OVERSHOOT_ALLOWANCE"]
+
+ITERATIONS = 3
+"""QP solves per sample, each linearizing the drag along the previous solve's predicted speeds."""
+
+HORIZON_FACTOR = 1.3
+"""Default horizon: this many times the minimum-time move ``T_min`` (`rovlib.minimum_time`), plus two samples."""
+
+MAX_HORIZON = 400
+"""Longest horizon [samples]: the QP has one variable per sample."""
+
+SLACK_WEIGHT = 1e5
+"""Penalty on the slack of a soft constraint (linear and quadratic), per unit of the constraint."""
+
+ROBUST_SPEED_MARGIN = 0.02
+"""Fraction of the speed limit the robust design keeps in reserve."""
+
+TIGHTENING_SAMPLES = 4
+"""Holds over which the robust design's thrust reserve grows from none (the hold applied now) to its full size."""
+
+INTEGRAL_SPEED = 0.05
+"""The conditional integral runs only below this fraction of the speed limit (and within its band)."""
+
+OVERSHOOT_ALLOWANCE = 0.002
+"""How far past the target the plan may go, as a fraction of the design's distance (the specification allows
+1 %); a little room keeps the constraints of a vehicle at rest at the target from all being active at once."""
+
+INTEGRAL_GAIN = 0.2
+"""The robust design's integral gain over the model mass, ``k_i / m`` [1/s^3]: a slow pole well below the loop's."""
+
+INTEGRAL_BAND = 0.01
+"""The conditional integral runs only within this fraction of the design's distance of the target."""
+
+_INFINITY = 1e30
+
+
+def prediction_matrices(sample_time: float, horizon: int) -> tuple[np.ndarray, np.ndarray]:
+    """The condensed prediction of the sampled double integrator ``z'' = v`` with a zero-order hold.
+
+    Parameters
+    ----------
+    sample_time : float
+        Hold length T, in [1e-6, 1e4] s.
+    horizon : int
+        Number of holds N, in [1, `MAX_HORIZON`].
+
+    Returns
+    -------
+    (Gz, Gw) : tuple of ndarray, each (N, N)
+        Row j - 1 gives ``z_j`` [m] and ``w_j`` [m/s] for j = 1..N as ``Gz @ V`` and ``Gw @ V`` plus the free
+        response ``z_0 + j T w_0`` and ``w_0``, with ``V`` the accelerations held [m/s^2]:
+        ``Gz[j-1, i] = T**2 (j - i - 1/2)`` and ``Gw[j-1, i] = T`` for i < j, zero otherwise.
+
+    Raises
+    ------
+    ValueError, TypeError
+        If `sample_time` or `horizon` is out of range or of the wrong type.
+
+    Examples
+    --------
+    >>> Gz, Gw = prediction_matrices(1.0, 2)
+    >>> Gz.tolist(), Gw.tolist()
+    ([[0.5, 0.0], [1.5, 0.5]], [[1.0, 0.0], [1.0, 1.0]])
+    """
+    T = number("sample_time", sample_time, "s", low=1e-6, high=1e4)
+    N = integer("horizon", horizon, low=1, high=MAX_HORIZON)
+    j = np.arange(1, N + 1)[:, None]
+    i = np.arange(N)[None, :]
+    below = i < j
+    return np.where(below, T * T * (j - i - 0.5), 0.0), np.where(below, T, 0.0)
+
+
+@dataclass(frozen=True)
+class QuadraticProgram:
+    """A dense QP: minimize ``x' H x / 2 + f' x`` subject to ``A x <= b`` and ``E x = e``.
+
+    Attributes
+    ----------
+    H : ndarray (n, n)
+        Symmetric positive definite Hessian.
+    f : ndarray (n,)
+        Linear cost.
+    A, b : ndarray (p, n), (p,)
+        Inequality constraints.
+    E, e : ndarray (q, n), (q,)
+        Equality constraints (q may be 0).
+    """
+
+    H: np.ndarray
+    f: np.ndarray
+    A: np.ndarray
+    b: np.ndarray
+    E: np.ndarray
+    e: np.ndarray
+
+
+def solve_qp(problem: QuadraticProgram) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """Solve a `QuadraticProgram` with DAQP.
+
+    Parameters
+    ----------
+    problem : QuadraticProgram
+
+    Returns
+    -------
+    (x, multipliers_inequality, multipliers_equality) or None
+        The optimum and the Lagrange multipliers (``>= 0`` for the inequalities, such that
+        ``H x + f + A' mu + E' nu = 0``); None if DAQP reports the problem infeasible or fails.
+
+    Raises
+    ------
+    TypeError
+        If `problem` is not a QuadraticProgram.
+    """
+    import daqp
+
+    if not isinstance(problem, QuadraticProgram):
+        raise TypeError(f"problem must be a QuadraticProgram; got {type(problem).__name__}")
+    q = len(problem.e)
+    A = np.ascontiguousarray(np.vstack([problem.E, problem.A]))
+    upper = np.concatenate([problem.e, problem.b])
+    lower = np.concatenate([problem.e, np.full(len(problem.b), -_INFINITY)])
+    sense = np.zeros(len(upper), dtype=np.int32)
+    sense[:q] = 5
+    x, _, flag, info = daqp.solve(np.ascontiguousarray(problem.H), np.ascontiguousarray(problem.f), A, upper, lower,
+                                  sense)
+    if flag < 1:
+        return None
+    lam = np.asarray(info["lam"], dtype=float)
+    return np.asarray(x, dtype=float), lam[q:], lam[:q]
+
+
+@dataclass(frozen=True)
+class ModelPredictive:
+    """A model predictive depth controller: the law and the sample time `rovlib.simulate` runs it at.
+
+    Build it with `mpc_design`; the module docstring derives the formulation.
+
+    Attributes
+    ----------
+    model : Vehicle
+        The model the law predicts with (its mass and drag) and whose limits it keeps.
+    sample_time : float
+        Sample time T [s]; `rovlib.simulate` runs the law at it.
+    horizon : int
+        Holds planned at each sample, N.
+    robust : bool
+        Whether the design is the robust one (tightening, soft constraints, integral action).
+    thrust_margin, speed_margin : float
+        Fractions of the thrust and speed limits kept in reserve.
+    depth_weight, speed_weight, effort_weight : float
+        q_z [1/m^2], q_w [s^2/m^2] and rho [s^4/m^2] of the cost.
+    k_integral : float
+        Gain of the trim estimate ``d_hat = k_integral sigma`` [N/(m s)]; 0 without integral action.
+    integral_band : float
+        Depth error within which the integral runs [m].
+    overshoot_allowance : float
+        How far past the target the plan may go [m].
+    mass_error, drag_error : float
+        Largest relative error of the model's mass seen from its acceleration, ``m_hat / m_min - 1``, and of its
+        drag, ``(c_hat - c_min) / m_min * m_hat / c_hat``: what the robust speed rows of the next sample allow for.
+    """
+
+    model: Vehicle
+    sample_time: float
+    horizon: int
+    robust: bool
+    thrust_margin: float
+    speed_margin: float
+    depth_weight: float = 1.0
+    speed_weight: float = 0.0
+    effort_weight: float = 1e-2
+    k_integral: float = 0.0
+    integral_band: float = 0.0
+    overshoot_allowance: float = 0.0
+    mass_error: float = 0.0
+    drag_error: float = 0.0
+    _prediction: tuple = field(default=None, repr=False, compare=False)
+    _midpoint: np.ndarray = field(default=None, repr=False, compare=False)
+    _hessian: np.ndarray = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_prediction", prediction_matrices(self.sample_time, self.horizon))
+        Gw = self._prediction[1]
+        # The speed at the middle of hold j, w_0 + M @ V: the speed at its start plus half its change.
+        Gz = self._prediction[0]
+        object.__setattr__(self, "_hessian", 2.0 * (self.depth_weight * Gz.T @ Gz + self.speed_weight * Gw.T @ Gw
+                                                    + self.effort_weight * np.eye(self.horizon)))
+        object.__setattr__(self, "_midpoint", np.vstack([np.zeros((1, self.horizon)), Gw[:-1]])
+                           + 0.5 * self.sample_time * np.eye(self.horizon))
+
+    @property
+    def law(self) -> ModelPredictive:
+        """The law `rovlib.simulate` calls: the controller itself (a `rovlib.parts.Law`)."""
+        return self
+
+    @property
+    def time_scale(self) -> float:
+        """The model's speed time constant ``m / sqrt(c thrust_max)`` [s]: the longest sample time allowed."""
+        m = self.model
+        return m.mass / math.sqrt(m.drag * m.thrust_max)
+
+    @property
+    def thrust_limits(self) -> np.ndarray:
+        """The thrust the plan may ask for at each hold j = 0..N-1 [N]: ``thrust_max`` at j = 0, then a reserve
+        growing to ``thrust_margin thrust_max`` over `TIGHTENING_SAMPLES` holds: the feedback of later samples
+        spends it on what the model got wrong."""
+        j = np.arange(self.horizon)
+        return self.model.thrust_max * (1.0 - self.thrust_margin * np.minimum(1.0, j / TIGHTENING_SAMPLES))
+
+    @property
+    def speed_limit(self) -> float:
+        """The speed the plan may reach, ``(1 - speed_margin) speed_max`` [m/s]."""
+        return (1.0 - self.speed_margin) * self.model.speed_max
+
+    def problem(self, z: float, w: float, r: float, trim: float = 0.0, speeds=None, soft: bool = False
+                ) -> QuadraticProgram:
+        """The QP of one sample: variables V (N accelerations [m/s^2]), then, if robust, two slacks.
+
+        Parameters
+        ----------
+        z, w : float
+            Measured depth [m] and speed [m/s].
+        r : float
+            Target depth [m].
+        trim : float, optional
+            Trim estimate d_hat [N]; default 0.
+        speeds : array_like (N,), optional
+            Speeds ``w_hat_0 .. w_hat_(N-1)`` to linearize the drag along [m/s]; default `w` at every step.
+            ``w_hat_0`` is replaced by `w` (the speed at the first hold is measured).
+        soft : bool, optional
+            Soft constraints even in a nominal design (its fallback when the hard QP is infeasible); default
+            False.
+
+        Returns
+        -------
+        QuadraticProgram
+        """
+        Gz, Gw = self._prediction
+        N, T = self.horizon, self.sample_time
+        m, c = self.model.mass, self.model.drag
+        j = np.arange(1, N + 1)
+        z_free, w_free = z + j * T * w, np.full(N, float(w))
+        qz, qw = self.depth_weight, self.speed_weight
+        H = self._hessian
+        f = 2.0 * (qz * (z_free - r) @ Gz + qw * w_free @ Gw)
+        w_hat = np.full(N, float(w)) if speeds is None else np.array(speeds, dtype=float)
+        slope = 2.0 * np.abs(w_hat)
+        thrust = m * np.eye(N) + c * slope[:, None] * self._midpoint
+        offset = c * (w_hat * np.abs(w_hat) + slope * (w - w_hat)) + trim
+        u_lim, w_lim = self.thrust_limits, self.speed_limit
+        side = 1.0 if r >= z else -1.0  # no overshoot: the plan stays on this side of the target
+        A = [thrust, -thrust, Gw, -Gw, side * Gz]
+        b = [u_lim - offset, u_lim + offset, w_lim - w_free, w_lim + w_free, side * (r - z_free) + self.overshoot_allowance]
+        if self.robust:
+            # The speed the TRUE vehicle reaches at the next sample, whatever its mass and drag in the ranges: the
+            # change T v_0 off by up to a fraction `mass_error`, plus the drag the model cancels and it does not.
+            T = self.sample_time
+            drift = T * self.drag_error * self.model.drag * w * w / self.model.mass
+            row = np.zeros((4, N))
+            row[:, 0] = T * np.array([1.0 + self.mass_error, 1.0 - self.mass_error,
+                                      -(1.0 + self.mass_error), -(1.0 - self.mass_error)])
+            A.append(row)
+            b.append(np.array([w_lim - w - drift] * 2 + [w_lim + w - drift] * 2))
+        A, b = np.vstack(A), np.concatenate(b)
+        E = np.vstack([Gz[-1], Gw[-1]])
+        e = np.array([r - z_free[-1], -w_free[-1]])
+        if not (soft or self.robust):
+            return QuadraticProgram(H, f, A, b, E, e)
+        # Soft speed, overshoot and terminal constraints: slack s_w on the speed and overshoot rows, s_t on the
+        # terminal rows.
+        n = N + 2
+        H_soft = np.zeros((n, n))
+        H_soft[:N, :N] = H
+        H_soft[N, N] = H_soft[N + 1, N + 1] = 2.0 * SLACK_WEIGHT
+        f_soft = np.concatenate([f, [SLACK_WEIGHT, SLACK_WEIGHT]])
+        speed_rows = np.zeros((len(b), 2))
+        speed_rows[2 * N:, 0] = -1.0  # the speed and overshoot rows, and the robust speed rows
+        terminal = np.vstack([E, -E])
+        A_soft = np.vstack([np.hstack([A, speed_rows]),
+                            np.hstack([terminal, np.tile([[0.0, -1.0]], (4, 1))]),
+                            np.hstack([np.zeros((2, N)), -np.eye(2)])])
+        b_soft = np.concatenate([b, e, -e, [0.0, 0.0]])
+        return QuadraticProgram(H_soft, f_soft, A_soft, b_soft, np.zeros((0, n)), np.zeros(0))
+
+    def plan(self, z: float, w: float, r: float, trim: float = 0.0) -> np.ndarray | None:
+        """The planned accelerations ``v_0 .. v_(N-1)`` [m/s^2] after `ITERATIONS` linearizations; None if a QP
+        failed (infeasible)."""
+        Gz, Gw = self._prediction
+        speeds, V = None, None
+        soft = False
+        for _ in range(ITERATIONS):
+            solution = solve_qp(self.problem(z, w, r, trim, speeds, soft))
+            if solution is None and not soft:
+                soft = True
+                solution = solve_qp(self.problem(z, w, r, trim, speeds, soft))
+            if solution is None:
+                return V
+            V = solution[0][:self.horizon]
+            speeds = w + self._midpoint @ V
+        return V
+
+    def _command(self, z: float, w: float, integral: float, r: float) -> float:
+        trim = self.k_integral * integral
+        V = self.plan(z, w, r, trim)
+        m = self.model
+        if V is None:  # no plan: brake to rest with the largest thrust the limit allows
+            v = -math.copysign(m.thrust_max, w) / m.mass if w else 0.0
+        else:
+            v = float(V[0])
+        mid = w + 0.5 * self.sample_time * v
+        u = m.mass * v + m.drag * mid * abs(mid) + trim
+        return min(max(u, -m.thrust_max), m.thrust_max)
+
+    def thrust_command(self, z, w, integral, r, r_dot=0.0, r_ddot=0.0):
+        """Thrust [N]: ``m_hat v_0 + c_hat w|w| + d_hat`` clipped to the thrust limit, v_0 the plan's first hold.
+
+        Parameters
+        ----------
+        z, w : float or array_like
+            Measured depth [m] and speed [m/s].
+        integral : float or array_like
+            The conditional integral sigma [m s].
+        r, r_dot, r_ddot : float or array_like
+            Target depth [m]; its rate and acceleration are not used (the law plans its own move to r).
+
+        Returns
+        -------
+        float or ndarray
+            ``u_cmd`` [N], an array for array arguments.
+        """
+        if all(isinstance(x, float) for x in (z, w, integral, r)):
+            return self._command(z, w, integral, r)
+        z, w, integral, r = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (z, w, integral, r)))
+        return np.vectorize(self._command, otypes=[float])(z, w, integral, r)
+
+    def integral_rate(self, z, w, integral, r, u_cmd, u):
+        """Rate of the conditional integral [m]: ``r - z`` within `integral_band` of the target, else 0.
+
+        Parameters
+        ----------
+        z, w, integral, r : float
+            As in `thrust_command`.
+        u_cmd, u : float
+            The command and its clip [N] (not used).
+
+        Returns
+        -------
+        float
+            ``d sigma / dt`` [m].
+        """
+        e = r - z
+        near = abs(e) < self.integral_band and abs(w) < INTEGRAL_SPEED * self.model.speed_max
+        return e if self.k_integral and near else 0.0
+
+    def check_reference(self, reference) -> None:
+        """Refuse a reference that is not piecewise constant: the law plans its own move to a set point.
+
+        Raises
+        ------
+        ValueError
+            If `reference` is not a step or a staircase.
+        """
+        from .references import Staircase
+
+        if not isinstance(reference, Staircase):
+            raise ValueError("reference must be a step or a staircase (rl.step, rl.staircase): the model "
+                             "predictive law plans its own move to each set point")
+
+
+def mpc_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bool = False, sample_time: float = 0.5,
+               horizon: int | None = None) -> ModelPredictive:
+    """A model predictive depth controller for a vehicle and a move.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The model (mass, drag) and the limits (thrust, speed) the controller plans with.
+    distance : float, optional
+        The depth change the default horizon is sized for, in [1e-9, 1e5] m; default 8.
+    robust : bool, optional
+        If True: tightened limits (`ROBUST_THRUST_MARGIN`, `ROBUST_SPEED_MARGIN`), soft speed and terminal
+        constraints, and integral action, for the mismatched plants of `rovlib.twodof.mismatched_plants`. Default
+        False: the nominal design, hard constraints, no reserve, no integral.
+    sample_time : float, optional
+        Sample time T, > 0 and at most the vehicle's speed time constant ``m / sqrt(c thrust_max)`` [s]; default
+        0.5.
+    horizon : int, optional
+        Holds planned at each sample, in [2, `MAX_HORIZON`]; default None: ``ceil(HORIZON_FACTOR T_min / T) + 2``,
+        which covers the minimum-time move (`rovlib.minimum_time`) over `distance`.
+
+    Returns
+    -------
+    ModelPredictive
+
+    Raises
+    ------
+    ValueError
+        If a number is out of range (the default horizon too: a long move with a short sample time).
+    TypeError
+        If `vehicle` is neither a Vehicle nor a name, `robust` is not a bool, or a number is not a real number
+        (`horizon`: not an integer).
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> from rovlib.mpc import mpc_design
+    >>> design = mpc_design(rl.SIRI)
+    >>> design.sample_time, design.horizon
+    (0.5, 46)
+    """
+    model = get_vehicle(vehicle)
+    distance = check_distance("distance", distance)
+    robust = boolean("robust", robust)
+    time_scale = model.mass / math.sqrt(model.drag * model.thrust_max)
+    sample_time = number("sample_time", sample_time, "s", low=0.0, high=time_scale, low_open=True)
+    if horizon is None:
+        steps = HORIZON_FACTOR * minimum_time(model, distance).duration / sample_time + 2.0
+        if not steps <= MAX_HORIZON:
+            raise ValueError(f"distance and sample_time: the default horizon, {HORIZON_FACTOR:g} T_min / "
+                             f"sample_time + 2 = {steps:.4g} samples, must be at most {MAX_HORIZON}; shorten the "
+                             f"move, raise sample_time or give a horizon")
+        horizon = int(math.ceil(steps))
+    else:
+        horizon = integer("horizon", horizon, low=2, high=MAX_HORIZON)
+    allowance = OVERSHOOT_ALLOWANCE * distance
+    if not robust:
+        return ModelPredictive(model, sample_time, horizon, False, 0.0, 0.0, overshoot_allowance=allowance)
+    return ModelPredictive(model, sample_time, horizon, True, braking_margin(model), ROBUST_SPEED_MARGIN,
+                           k_integral=INTEGRAL_GAIN * model.mass, integral_band=INTEGRAL_BAND * distance,
+                           overshoot_allowance=allowance, mass_error=1.0 / min(MASS_FACTORS) - 1.0,
+                           drag_error=(1.0 - min(DRAG_FACTORS)) / min(MASS_FACTORS))
+
+
+def braking_margin(vehicle: Vehicle | str) -> float:
+    """The thrust reserve of the robust design: the fraction of the limit its plans keep, so that every plant
+    brakes at least as hard as planned.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The model.
+
+    Returns
+    -------
+    float
+        ``mu``, in [0, 1).
+
+    Notes
+    -----
+    Braking from the speed ``w = min(speed_max, terminal_speed)`` the plan counts on the deceleration
+    ``((1 - mu) u_max + c w**2) / m``; the heaviest, least draggy plant of `rovlib.twodof.MASS_FACTORS` and
+    `rovlib.twodof.DRAG_FACTORS` gives ``(u_max + c_lo w**2) / m_hi`` at full thrust. ``mu`` makes them equal:
+    ``mu = 1 - (m / m_hi) (1 + c_lo w**2 / u_max) + c w**2 / u_max``. A vehicle whose braking leans on its drag
+    (NEROV cruises at its terminal speed, where the drag equals the thrust limit) needs the largest reserve.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> round(braking_margin(rl.SIRI), 3), round(braking_margin(rl.NEROV), 3)
+    (0.246, 0.583)
+    """
+    m = get_vehicle(vehicle)
+    w = min(m.speed_max, m.terminal_speed)
+    share = m.drag * w * w / m.thrust_max
+    mu = 1.0 - (1.0 + min(DRAG_FACTORS) * share) / max(MASS_FACTORS) + share
+    return min(max(mu, 0.0), 0.9)
