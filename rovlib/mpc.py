@@ -75,7 +75,8 @@ from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["ModelPredictive", "mpc_design", "prediction_matrices", "QuadraticProgram", "solve_qp", "ITERATIONS",
            "HORIZON_FACTOR", "MAX_HORIZON", "SLACK_WEIGHT", "braking_margin", "ROBUST_SPEED_MARGIN",
-           "TIGHTENING_SAMPLES", "INTEGRAL_SPEED", "INTEGRAL_GAIN", "INTEGRAL_BAND", "OVERSHOOT_ALLOWANCE"]
+           "TIGHTENING_SAMPLES", "INTEGRAL_SPEED", "INTEGRAL_GAIN", "INTEGRAL_BAND", "OVERSHOOT_ALLOWANCE", "PRIMAL_TOLERANCE",
+           "NOMINAL_SPEED_MARGIN"]
 
 ITERATIONS = 3
 """QP solves per sample, each linearizing the drag along the previous solve's predicted speeds."""
@@ -107,6 +108,13 @@ INTEGRAL_GAIN = 0.2
 
 INTEGRAL_BAND = 0.01
 """The conditional integral runs only within this fraction of the design's distance of the target."""
+
+NOMINAL_SPEED_MARGIN = 1e-6
+"""The nominal design's speed reserve, a fraction of the limit: the thrust's drag term is the model's at the middle
+of each hold, so the true speed at the end of a hold may differ from the plan's by rounding."""
+
+PRIMAL_TOLERANCE = 1e-10
+"""DAQP's primal feasibility tolerance (its default 1e-6 would let a plan cruise 1e-6 m/s over the speed limit)."""
 
 _INFINITY = 1e30
 
@@ -200,7 +208,7 @@ def solve_qp(problem: QuadraticProgram) -> tuple[np.ndarray, np.ndarray, np.ndar
     sense = np.zeros(len(upper), dtype=np.int32)
     sense[:q] = 5
     x, _, flag, info = daqp.solve(np.ascontiguousarray(problem.H), np.ascontiguousarray(problem.f), A, upper, lower,
-                                  sense)
+                                  sense, primal_tol=PRIMAL_TOLERANCE)
     if flag < 1:
         return None
     lam = np.asarray(info["lam"], dtype=float)
@@ -502,7 +510,8 @@ def mpc_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: bool = 
         horizon = integer("horizon", horizon, low=2, high=MAX_HORIZON)
     allowance = OVERSHOOT_ALLOWANCE * distance
     if not robust:
-        return ModelPredictive(model, sample_time, horizon, False, 0.0, 0.0, overshoot_allowance=allowance)
+        return ModelPredictive(model, sample_time, horizon, False, 0.0, NOMINAL_SPEED_MARGIN,
+                               overshoot_allowance=allowance)
     return ModelPredictive(model, sample_time, horizon, True, braking_margin(model), ROBUST_SPEED_MARGIN,
                            k_integral=INTEGRAL_GAIN * model.mass, integral_band=INTEGRAL_BAND * distance,
                            overshoot_allowance=allowance, mass_error=1.0 / min(MASS_FACTORS) - 1.0,
