@@ -26,6 +26,7 @@ from .cycles import LateSpread, MeasuredCycle, late_spread, limit_cycle
 from .designs import (FLCStepLimits, LQRDesign, ZieglerNichols, augment, bryson_weights, closed_loop_transfer,
                       error_model, flc_step_limits, lqr, pole_placement, ziegler_nichols)
 from .laws import PID, Controller, LawCoefficients, OpenLoop, StateFeedback
+from .mpc import ModelPredictive, mpc_design
 from .optimal import MinimumTimeMove, minimum_time
 from .parts import DifferenceSpeed, KalmanSpeed, Law, Sensor, Thruster
 from .prose import Prose
@@ -51,6 +52,7 @@ __all__ = [
     "Specification", "PAPER_SPECIFICATION", "Clause", "Violation",
     "Candidate", "Tuning", "fastest_feasible", "book_tunings", "book_designs",
     "MinimumTimeMove", "minimum_time",
+    "ModelPredictive", "mpc_design",
     "Prose",
     "TwoDofDesign", "fastest_design", "margin_frontier", "MarginScan", "margin_scan", "mismatched_plants",
 ]

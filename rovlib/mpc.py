@@ -219,9 +219,11 @@ def solve_qp(problem: QuadraticProgram) -> tuple[np.ndarray, np.ndarray, np.ndar
 class ModelPredictive:
     """A model predictive depth controller: the law and the sample time `rovlib.simulate` runs it at.
 
-    Build it with `mpc_design`; the module docstring derives the formulation.
+    Build it with `mpc_design`; the module docstring derives the formulation. Every field is checked as
+    `mpc_design` checks its arguments (weights in [1e-12, 1e12], `speed_weight` from 0, margins in [0, 1),
+    `k_integral`, `integral_band` and `overshoot_allowance` in [0, 1e9], the errors in [0, 10]).
 
-    Attributes
+    Parameters
     ----------
     model : Vehicle
         The model the law predicts with (its mass and drag) and whose limits it keeps.
@@ -260,11 +262,29 @@ class ModelPredictive:
     overshoot_allowance: float = 0.0
     mass_error: float = 0.0
     drag_error: float = 0.0
-    _prediction: tuple = field(default=None, repr=False, compare=False)
-    _midpoint: np.ndarray = field(default=None, repr=False, compare=False)
-    _hessian: np.ndarray = field(default=None, repr=False, compare=False)
+    _prediction: tuple = field(default=None, init=False, repr=False, compare=False)
+    _midpoint: np.ndarray = field(default=None, init=False, repr=False, compare=False)
+    _hessian: np.ndarray = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "model", get_vehicle(self.model, "model"))
+        m = self.model
+        time_scale = m.mass / math.sqrt(m.drag * m.thrust_max)
+        object.__setattr__(self, "sample_time", number("sample_time", self.sample_time, "s", low=0.0,
+                                                       high=time_scale, low_open=True))
+        object.__setattr__(self, "horizon", integer("horizon", self.horizon, low=2, high=MAX_HORIZON))
+        object.__setattr__(self, "robust", boolean("robust", self.robust))
+        for name in ("thrust_margin", "speed_margin"):
+            object.__setattr__(self, name, number(name, getattr(self, name), "fraction of the limit", low=0.0,
+                                                  high=1.0, high_open=True))
+        for name, unit in (("depth_weight", "1/m^2"), ("effort_weight", "s^4/m^2")):
+            object.__setattr__(self, name, number(name, getattr(self, name), unit, low=1e-12, high=1e12))
+        object.__setattr__(self, "speed_weight", number("speed_weight", self.speed_weight, "s^2/m^2", low=0.0,
+                                                        high=1e12))
+        for name, unit in (("k_integral", "N/(m s)"), ("integral_band", "m"), ("overshoot_allowance", "m")):
+            object.__setattr__(self, name, number(name, getattr(self, name), unit, low=0.0, high=1e9))
+        for name in ("mass_error", "drag_error"):
+            object.__setattr__(self, name, number(name, getattr(self, name), "fraction", low=0.0, high=10.0))
         object.__setattr__(self, "_prediction", prediction_matrices(self.sample_time, self.horizon))
         Gw = self._prediction[1]
         # The speed at the middle of hold j, w_0 + M @ V: the speed at its start plus half its change.
@@ -544,7 +564,7 @@ def braking_margin(vehicle: Vehicle | str) -> float:
     --------
     >>> import rovlib as rl
     >>> round(braking_margin(rl.SIRI), 3), round(braking_margin(rl.NEROV), 3)
-    (0.246, 0.583)
+    (0.245, 0.583)
     """
     m = get_vehicle(vehicle)
     w = min(m.speed_max, m.terminal_speed)

@@ -81,7 +81,7 @@ RESULTS = {
     "rovlib.cycles.MeasuredCycle", "rovlib.designs.FLCStepLimits", "rovlib.designs.LQRDesign",
     "rovlib.designs.ZieglerNichols", "rovlib.digital.LimitCycle", "rovlib.frequency.Margins",
     "rovlib.labs.settings.EstimatedRun", "rovlib.labs.settings.LabDesign", "rovlib.labs.settings.LabRun",
-    "rovlib.labs.settings.SlidingSummary", "rovlib.metrics.StepMetrics", "rovlib.optimal.MinimumTimeMove",
+    "rovlib.labs.settings.SlidingSummary", "rovlib.metrics.StepMetrics", "rovlib.mpc.QuadraticProgram", "rovlib.optimal.MinimumTimeMove",
     "rovlib.optimal.TranscribedMove", "rovlib.paper.ClosedLoop", "rovlib.paper.DesignResult",
     "rovlib.paper.PrintedDesign", "rovlib.plotting.ResponseFigure", "rovlib.simulation.Response",
     "rovlib.smc.SlidingDerivation", "rovlib.specification.Violation", "rovlib.symbolic.AugmentedDerivation",
@@ -131,6 +131,13 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.references.Staircase": f((0.0, 10.0), (1.0, 2.0)),
         "rovlib.references.Trajectory": f(np.sin, np.cos, np.sin, (), 0.0),
         "rovlib.references.step": f(2.0, 1.0),
+        # model predictive control
+        "rovlib.mpc.mpc_design": f(rl.SIRI, 2.0, robust=True, sample_time=0.5, horizon=20),
+        "rovlib.mpc.ModelPredictive": f(rl.SIRI, 0.5, 20, True, 0.2, 0.02, 1.0, 0.0, 0.01, 1.0, 0.1, 0.01, 0.25,
+                                        0.375),
+        "rovlib.mpc.prediction_matrices": f(0.5, 10),
+        "rovlib.mpc.solve_qp": lambda: ((rl.mpc_design(rl.SIRI, 2.0).problem(0.0, 0.0, 2.0),), {}),
+        "rovlib.mpc.braking_margin": f(rl.SIRI),
         "rovlib.references.staircase": f([(0.0, 1.0), (10.0, 2.0)]),
         "rovlib.references.trajectory": f(np.sin, np.cos, np.sin, breaks=(), final_depth=0.0),
         # laws
