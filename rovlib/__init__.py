@@ -6,6 +6,7 @@ The companion library of the book. Data flows one way; each arrow is an import::
     vehicles -> estimation -> parts          (the Kalman speed filter, then the sensor that runs it)
     references, laws, parts -> simulation -> metrics -> specification
     designs, simulation, metrics, specification -> tuning, paper
+    optimal, twodof -> mpc                    (model predictive control, a law with its own sample time)
     tables, prose, plotting                   (presentation: they format the results they are given)
     labs                                      (the interactive front end: designs, simulates, presents)
 

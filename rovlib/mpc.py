@@ -27,13 +27,18 @@ and a light effort weight: the plan rides the constraints, as the minimum-time m
   thruster could give ``thrust_max / m``, and while braking from a downward speed the drag helps, allowing
   ``(thrust_max + c w**2) / m``; the box throws both away and makes the move slower. Instead the drag is linearized
   along the predicted speeds ``w_hat_j``, ``w|w| ~ w_hat|w_hat| + 2 |w_hat| (w - w_hat)``, which keeps the
-  constraint linear in V (w_j is affine in V). The QP is solved `ITERATIONS` times per sample, each time linearized
-  along the previous solution's predicted speeds (the first time along the measured speed held); at j = 0 the
-  speed is the measured one, so the thrust applied is exactly within the limit.
+  constraint linear in V (w_j is affine in V). The drag of hold j is taken at the middle of the hold,
+  ``w_j + T v_j / 2``, which the thrust then also uses: over a hold the true speed, and with it the drag, changes.
+  The QP is solved `ITERATIONS` times per sample, each time linearized along the previous solution's predicted
+  speeds (the first time along the measured speed held), so the law keeps no state between samples.
 * *Speed*, ``|w_j| <= w_lim`` for j = 1..N. Under a constant thrust the speed is monotone over a hold, so the speed
   between samples stays between its values at the samples: the limit at the samples is the limit in continuous
   time.
+* *No overshoot*: the plan stays on its side of the target, ``(r - z_j) sign(r - z_0) >= -a`` with a small
+  allowance a (`OVERSHOOT_ALLOWANCE`): a quadratic cost alone would trade a little overshoot for a faster approach.
 * *Terminal*: ``z_N = r`` and ``w_N = 0``, at the target at rest.
+
+A nominal QP found infeasible (after a disturbance, say) is solved again with the soft constraints below.
 
 **Why the loop is stable** (nominal model, no disturbance). With the terminal constraint, the plan found at t_k,
 shifted by one sample and completed with ``v = 0`` (at rest at the target, which needs no thrust and meets every
@@ -46,14 +51,25 @@ the first plan to exist: by default it covers the minimum-time move `rovlib.mini
 **Robust design** (``robust=True``), for true masses and drags off the model by the factors of
 `rovlib.twodof.MASS_FACTORS` and `rovlib.twodof.DRAG_FACTORS`:
 
-* *tightening*: the plan keeps `thrust_margin` of the thrust limit and `speed_margin` of the speed limit in reserve,
-  so that the true vehicle, which accelerates and brakes differently from the model, keeps the real limits while
-  the feedback (the next sample's new plan) corrects;
+* *tightening*: the hold applied now may use the whole thrust limit, the later holds of the plan keep a reserve
+  growing to `braking_margin` of it over `TIGHTENING_SAMPLES` holds, so that the plan brakes early enough for the
+  heaviest, least draggy plant and the next samples' plans have thrust left to correct with; the speed at the next
+  sample is kept within the limit for every mass and drag of the ranges (the change ``T v_0`` off by up to
+  ``m_hat / m_min - 1``, plus the drag the model cancels and the true vehicle does not), the later speeds within
+  ``(1 - ROBUST_SPEED_MARGIN)`` of it;
 * *soft constraints*: the speed and terminal constraints get a slack variable with a large penalty
   (`SLACK_WEIGHT`), so the QP is feasible from any state (an unexpected speed, a disturbance);
 * *offset-free action*: a trim estimate ``d_hat = k_i sigma`` from the law's integral state, a conditional
-  integral ``sigma' = r - z`` that runs only within `integral_band` of the target (it cannot wind up during the
-  move). At rest off the target the integral keeps moving ``d_hat``, so a constant disturbance leaves no offset.
+  integral ``sigma' = r - z`` that runs only within `integral_band` of the target and below `INTEGRAL_SPEED` of
+  the speed limit (it cannot wind up during the move). At rest off the target the integral keeps moving
+  ``d_hat``, so a constant disturbance leaves no offset; the effort weight (1e-2, not less) keeps the
+  loop near the target from ringing on a light plant (at 1e-3 SIRI x0.8, drag x0.7, under a 5 N disturbance
+  chatters between the thrust limits).
+
+**Results** (8 m step, sample time 0.5 s, the one simulator, `rovlib.step_metrics` on the continuous response;
+tests/test_mpc.py checks them): nominal settling time 0.964, 0.974 and 0.934 T_min on SIRI, RRC and NEROV (the 2 %
+band is entered before the move ends), every limit kept; robust, on the nine mismatched plants, at most 1.077,
+1.058 and 1.061 T_min, every clause of `rovlib.PAPER_SPECIFICATION` met.
 
 The thrust applied is ``m_hat v_0 + c_hat w|w| + d_hat``, clipped to the plant's limit (the QP already keeps it
 within the limit; the clip guards against a failed solve). Each QP is dense and small (N variables, about 4 N
@@ -75,8 +91,8 @@ from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["ModelPredictive", "mpc_design", "prediction_matrices", "QuadraticProgram", "solve_qp", "ITERATIONS",
            "HORIZON_FACTOR", "MAX_HORIZON", "SLACK_WEIGHT", "braking_margin", "ROBUST_SPEED_MARGIN",
-           "TIGHTENING_SAMPLES", "INTEGRAL_SPEED", "INTEGRAL_GAIN", "INTEGRAL_BAND", "OVERSHOOT_ALLOWANCE", "PRIMAL_TOLERANCE",
-           "NOMINAL_SPEED_MARGIN"]
+           "TIGHTENING_SAMPLES", "INTEGRAL_SPEED", "INTEGRAL_GAIN", "INTEGRAL_BAND", "OVERSHOOT_ALLOWANCE",
+           "PRIMAL_TOLERANCE", "NOMINAL_SPEED_MARGIN"]
 
 ITERATIONS = 3
 """QP solves per sample, each linearizing the drag along the previous solve's predicted speeds."""
@@ -331,8 +347,9 @@ class ModelPredictive:
         trim : float, optional
             Trim estimate d_hat [N]; default 0.
         speeds : array_like (N,), optional
-            Speeds ``w_hat_0 .. w_hat_(N-1)`` to linearize the drag along [m/s]; default `w` at every step.
-            ``w_hat_0`` is replaced by `w` (the speed at the first hold is measured).
+            Speeds ``w_hat_0 .. w_hat_(N-1)`` at the middle of each hold to linearize the drag along [m/s];
+            default `w` at every hold. The thrust of hold j is ``m_hat v_j + c_hat w_mid|w_mid| + d_hat`` with
+            ``w_mid = w_j + T v_j / 2``, the model's drag at the middle of the hold.
         soft : bool, optional
             Soft constraints even in a nominal design (its fallback when the hard QP is infeasible); default
             False.
@@ -356,7 +373,8 @@ class ModelPredictive:
         u_lim, w_lim = self.thrust_limits, self.speed_limit
         side = 1.0 if r >= z else -1.0  # no overshoot: the plan stays on this side of the target
         A = [thrust, -thrust, Gw, -Gw, side * Gz]
-        b = [u_lim - offset, u_lim + offset, w_lim - w_free, w_lim + w_free, side * (r - z_free) + self.overshoot_allowance]
+        b = [u_lim - offset, u_lim + offset, w_lim - w_free, w_lim + w_free,
+             side * (r - z_free) + self.overshoot_allowance]
         if self.robust:
             # The speed the TRUE vehicle reaches at the next sample, whatever its mass and drag in the ranges: the
             # change T v_0 off by up to a fraction `mass_error`, plus the drag the model cancels and it does not.
