@@ -130,13 +130,13 @@ tex-check:
 	  echo "make pdf needs XeLaTeX and latexmk, which are not installed. On Debian or Ubuntu:"; \
 	  echo "  sudo apt-get install --no-install-recommends $(TEX_PACKAGES)"; exit 1; }
 
-## make pdf: the whole book as one PDF, _build/latex/book.pdf (XeLaTeX: checked first, the packages are above). It
-## executes the chapters itself: the LaTeX builder's extension sets numfig_secnum_depth, so Sphinx cannot reuse the
-## HTML build's environment.
+## make pdf: the whole book as one PDF, _build/latex/book.pdf (XeLaTeX: checked first, the packages are above). Like
+## the HTML book it executes nothing and shows the stored outputs; it reads every page again (the LaTeX builder's
+## extension sets numfig_secnum_depth, so Sphinx cannot reuse the HTML build's environment).
 pdf: tex-check $(STAMP)
 	$(BIN)/jupyter-book build . --builder pdflatex --all --warningiserror --keep-going
 	test -s $(PDF)
-	@# the glued values this PDF shows, for tests/browser/test_pdf.py (the next HTML build re-executes the notebooks)
+	@# the glued values this PDF shows, for tests/browser/test_pdf.py (the next HTML build writes _build/jupyter_execute again)
 	rm -rf _build/latex/glue && mkdir -p _build/latex/glue
 	cd _build/jupyter_execute && find . -name '*.glue.json' -exec cp --parents {} ../latex/glue/ \;
 # --- end of the editions block --------------------------------------------------------------------------------------

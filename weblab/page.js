@@ -623,6 +623,15 @@ export function announcement(labName, result, vehicle, config) {
   if (labName === "open_loop") {
     return result.openLoop ? openLoopVerdict(result.openLoop, result.tFinal) : `No run: ${result.message}`;
   }
+  if (result.plantMetrics && result.plantMetrics.length > 2) {
+    // three designs side by side (the comparison lab): one sentence, each design's broken clauses by name
+    const kinds = {overshoot: "overshoot", speed: "speed", saturation: "saturation", "steady-state error": "error",
+      settling: "settling"};
+    return result.labels.map((label, k) => {
+      const broken = result.plantViolations[k].map(v => kinds[violationKind(v)] || violationKind(v));
+      return broken.length ? `${label} fails on ${broken.join(", ")}` : `${label} meets the specification`;
+    }).join("; ") + ".";
+  }
   if (result.plantMetrics && result.plantMetrics.length) {
     return result.labels.map((label, k) => {
       const broken = clauses(result.plantViolations[k], result.plantMetrics[k], spec, vehicle);

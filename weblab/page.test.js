@@ -2,7 +2,7 @@
 import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
-import {alignRuns, drawnSeries, fromPosition, niceUp, toPosition, widenLimits} from "./page.js";
+import {alignRuns, announcement, drawnSeries, fromPosition, niceUp, toPosition, widenLimits} from "./page.js";
 
 const config = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8")).config;
 
@@ -60,4 +60,16 @@ test("alignRuns: a shorter grid that is a prefix pads with undefined; other grid
 
 test("drawnSeries counts the series with a finite value, not the empty or all-null ones", () => {
   assert.equal(drawnSeries([[0, 1], [1, 2], [null, null], [], [undefined, 3], [NaN, NaN]]), 2);
+});
+
+test("three designs side by side are announced in one sentence naming each design's broken clauses", () => {
+  const metrics = {overshoot_pct: 77.7, settling_time: null, peak_speed: 1.15, peak_thrust: 96, saturated_fraction: 0.04,
+    steady_state_error: 0.27};
+  const result = {labels: ["PID", "PP", "LQR"], plantMetrics: [metrics, metrics, metrics],
+    plantViolations: [[{clause: "overshoot"}, {clause: "speed"}, {clause: "saturation"}, {clause: "steady-state error"}],
+      [{clause: "overshoot"}, {clause: "settling"}], []]};
+  const line = announcement("comparison", result, config.vehicles.SIRI, config);
+  assert.equal(line, "PID fails on overshoot, speed, saturation, error; PP fails on overshoot, settling; " +
+    "LQR meets the specification.");
+  assert.ok(line.length <= 240);
 });
