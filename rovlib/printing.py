@@ -280,6 +280,10 @@ def init_printing(width: float = WIDTH) -> None:
     width : float, optional
         Widest line, in letter widths (`latex_width`), in [8, 200]; default `WIDTH`.
 
+    Returns
+    -------
+    None
+
     Raises
     ------
     ValueError

@@ -52,7 +52,8 @@ SLOW = {"rovlib.tuning.book_tunings", "rovlib.tuning.book_designs", "rovlib.tuni
         "rovlib.labs.settings.book_design", "rovlib.labs.settings.real_vehicle_designs", "rovlib.labs.web.config",
         "rovlib.atlas.plot_atlas", "rovlib.plotting.plot_margin_frontier", "rovlib.paper.compare_designs",
         *(f"rovlib.labs.{name}_lab" for name in ("flc", "pid", "pole_placement", "lqr", "two_dof", "minimum_time",
-                                                "robustness", "sliding_mode", "real_vehicle"))}
+                                                "robustness", "sliding_mode", "real_vehicle", "open_loop",
+                                                "comparison"))}
 
 
 # --- the public API, from __all__ ----------------------------------------------------------------------------------
@@ -89,7 +90,8 @@ RESULTS = {
     "rovlib.symbolic.ErrorDynamics", "rovlib.symbolic.ReferenceTransfer", "rovlib.symbolic.RestoringForces",
     "rovlib.symbolic.RiccatiSolution", "rovlib.symbolic.StateSpaceDerivation", "rovlib.tuning.Candidate",
     "rovlib.tuning.ScaleBounds", "rovlib.tuning.Tuning", "rovlib.twodof.MarginScan", "rovlib.twodof.TwoDofDesign",
-    "rovlib.exercises.PartVerdict", "rovlib.exercises.Verdict",
+    "rovlib.exercises.PartVerdict", "rovlib.exercises.Verdict", "rovlib.labs.comparison.ComparisonDesign",
+    "rovlib.labs.open_loop.HeaveFromRest", "rovlib.labs.open_loop.OpenLoopSummary",
     # Not called: a protocol, an abstract base and an enumeration.
     "rovlib.parts.Law", "rovlib.references.Reference", "rovlib.specification.Clause",
 }
@@ -112,12 +114,17 @@ def objects() -> dict:
     closed = paper.closed_loop(rl.SIRI, 0.1, pid)
     design = settings.step_design(flc, 2.0)
     sliding = smc.SlidingMode(rl.SIRI, 0.2, 0.4, 0.05)
+    open_loop = settings.LABS["open_loop"].design(**settings.LABS["open_loop"].defaults())
+    open_loop_run = rl.simulate(open_loop.plants[0], open_loop.controller, open_loop.reference, open_loop.t_final,
+                                dt=open_loop.dt, disturbance=open_loop.disturbances[0])
+    comparison = settings.LABS["comparison"].design(**settings.LABS["comparison"].defaults())
     return dict(flc=flc, pid=pid, run=run, metrics=metrics, loop=loop, zn=zn, closed=closed, design=design,
                 sliding=sliding, filter=estimation.speed_filter(rl.SIRI, 0.1, 0.01),
                 move=rl.minimum_time(rl.SIRI, 2.0), limits=rl.flc_step_limits(rl.SIRI, 0.1),
                 parameter=settings.Parameter("lam", "FLC gain", 0.1, "1/s", 0.01, 1.0, 0.01),
                 sf=rl.StateFeedback([1.0, 20.0, 0.01]), digital=digital,
-                tuning=rl.Tuning(None, (rl.Candidate(1.0, flc, None, metrics, ()),), "x"))
+                tuning=rl.Tuning(None, (rl.Candidate(1.0, flc, None, metrics, ()),), "x"),
+                open_loop=open_loop, open_loop_run=open_loop_run, comparison=comparison)
 
 
 def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
@@ -281,7 +288,20 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.labs.widget.Lab": lambda: ((rl.labs.settings.FLC_LAB, "SIRI"), {}),
         **{f"rovlib.labs.{name}_lab": f("SIRI") for name in (
             "flc", "pid", "pole_placement", "lqr", "two_dof", "minimum_time", "robustness", "sliding_mode",
-            "real_vehicle")},
+            "real_vehicle", "open_loop", "comparison")},
+        "rovlib.labs.open_loop_widget.OpenLoopLab": f("SIRI"),
+        "rovlib.labs.open_loop_widget.OpenLoopFigure": f(),
+        "rovlib.labs.open_loop.heave_from_rest": f(rl.SIRI, 50.0, 0.0),
+        "rovlib.labs.open_loop.thrust_for_speed": f(rl.SIRI, 0.3, 0.0),
+        "rovlib.labs.open_loop.run_length": f(20.0),
+        "rovlib.labs.open_loop.open_loop_summary": lambda: ((o()["open_loop"],), {}),
+        "rovlib.labs.open_loop.closed_form_response": lambda: ((o()["open_loop"], o()["open_loop_run"]), {}),
+        "rovlib.labs.open_loop.verdict_text": lambda: ((rl.labs.open_loop.open_loop_summary(o()["open_loop"]),
+                                                        60.0), {}),
+        "rovlib.labs.comparison.outer_loops": f(rl.SIRI, "printed"),
+        "rovlib.labs.comparison.unstable_designs": lambda: ((o()["comparison"],), {}),
+        "rovlib.labs.comparison.comparison_html": lambda: ((), dict(
+            design=o()["comparison"], metrics=[o()["metrics"]] * 3, violations=[[], [], []], message="")),
         "rovlib.labs.controls.control": lambda: ((o()["parameter"], 10.0), {}),
         "rovlib.labs.controls.controls": lambda: (([o()["parameter"]],), {}),
         "rovlib.labs.controls.label_width": lambda: (([o()["parameter"]],), {}),

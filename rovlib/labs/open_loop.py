@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import instance, number
+from .._validate import instance, metric, number
 from ..laws import OpenLoop
 from ..simulation import Response
 from ..vehicles import Vehicle, get_vehicle, mismatched_plant
@@ -255,7 +255,13 @@ def run_length(t95: float) -> float:
     -------
     float
         One of `RUN_LADDER` [s].
+
+    Raises
+    ------
+    ValueError
+        If `t95` is negative or infinite.
     """
+    t95 = metric("t95", t95, "s", low=0.0)
     if math.isnan(t95):
         return RUN_LADDER[0]
     return next((t for t in RUN_LADDER if t >= RUN_T95 * t95), RUN_LADDER[-1])

@@ -143,9 +143,13 @@ r => {
 """
 
 
+@pytest.mark.parametrize("mode", ["light", "dark"])
 @pytest.mark.parametrize("lab", list(CHAPTERS))
-def test_at_1280x800_a_control_the_depth_plot_and_the_verdict_show_at_once(laptop: dict[str, Page], lab: str) -> None:
+def test_at_1280x800_a_control_the_depth_plot_and_the_verdict_show_at_once(laptop: dict[str, Page], lab: str,
+                                                                          mode: str) -> None:
     page = laptop[lab].page
+    page.emulate_media(color_scheme=mode)
+    page.wait_for_function(f"() => document.documentElement.dataset.theme === '{mode}'")
     root = page.locator(f"div.rov-lab[data-lab={lab}]")
     root.evaluate("(r, v) => r.rovLab.set(v)", {p.name: p.default for p in LABS[lab].parameters})
     root.evaluate("r => { r.scrollIntoView({block: 'start'}); const h = document.querySelector('.bd-header'); "
@@ -159,12 +163,17 @@ def test_at_1280x800_a_control_the_depth_plot_and_the_verdict_show_at_once(lapto
     assert not short, f"{lab}: controls under 24 px tall: {short}"
 
 
+@pytest.mark.parametrize("mode", ["light", "dark"])
 @pytest.mark.parametrize("lab", list(CHAPTERS))
 def test_on_a_phone_a_lab_is_at_most_1_3_screens_with_the_verdict_above_the_plots(browser: Any, base_url: str,
-                                                                                 lab: str) -> None:
-    """As loaded (the controls and the readout's table folded), then with the table unfolded: it stacks."""
+                                                                                 lab: str, mode: str) -> None:
+    """As loaded (the controls and the readout's table folded), then with the table unfolded: it stacks. In the
+    book's light and dark modes (the system's colour scheme, which the book follows)."""
     page = Page(browser, f"{base_url}{CHAPTERS[lab]}.html", viewport=PHONE)
     try:
+        page.page.emulate_media(color_scheme=mode)
+        page.page.wait_for_function(f"() => document.documentElement.dataset.theme === '{mode}'")
+        page.page.evaluate(SETTLE_JS)
         root = page.page.locator(f"div.rov-lab[data-lab={lab}]")
         got = root.evaluate(_LAYOUT_JS)
         assert got["lab"]["height"] <= 1.3 * PHONE["height"], f"{lab}: {got['lab']['height']:.0f} px tall"
