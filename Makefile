@@ -60,13 +60,16 @@ $(HTML): $(STAMP) $(VENDOR_DEP) $(BOOK_SOURCES)
 
 ## make test: build the book if it is missing or stale, then unit tests, doctests, every notebook (strict nbval),
 ## the static labs' Node tests (node --test weblab/, from tests/test_labs_web.py) and the headless-Chromium tests of
-## the built book (tests/browser)
+## the built book (tests/browser); the test files shared out among TEST_WORKERS processes (pytest-xdist; one file,
+## one notebook, on one worker), by default one per core
+TEST_WORKERS ?= auto
+PYTEST_PARALLEL = -n $(TEST_WORKERS) --dist loadfile
 test: $(STAMP) $(HTML)
-	$(BIN)/pytest --nbval
+	$(BIN)/pytest $(PYTEST_PARALLEL) --nbval
 
 ## make test-browser: only the browser tests of the built book (rebuilt first if stale)
 test-browser: $(STAMP) $(HTML)
-	$(BIN)/pytest tests/browser
+	$(BIN)/pytest $(PYTEST_PARALLEL) tests/browser
 
 ## make test-install: the doors a reader uses, each in a fresh throwaway venv (a few minutes; CI runs it): every chapter
 ## with only `pip install .`, a chapter as Colab opens it, and repo2docker's dry run of binder/ (tests/test_install.py,
@@ -116,7 +119,7 @@ student: $(STAMP) $(VENDOR_DEP) $(STUDENT_CONFIG)
 
 ## make test-student: the browser tests on the student edition (build it first with make student)
 test-student: $(STAMP)
-	BOOK_HTML=$(STUDENT_HTML) $(BIN)/pytest tests/browser
+	BOOK_HTML=$(STUDENT_HTML) $(BIN)/pytest $(PYTEST_PARALLEL) tests/browser
 
 # What `make pdf` needs besides the book's environment (Debian packages; .ci/run installs them when missing)
 TEX_PACKAGES := texlive-xetex texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended fonts-freefont-otf \
