@@ -33,7 +33,8 @@ if TYPE_CHECKING:
     from .vehicles import Vehicle
 
 __all__ = ["Candidate", "Tuning", "fastest_feasible", "flc_family", "pid_family", "pole_placement_family",
-           "ScaleBounds", "pole_scale_bounds", "lqr_family", "BOOK_FAMILIES", "book_tunings", "book_designs"]
+           "ScaleBounds", "pole_scale_bounds", "lqr_family", "BOOK_FAMILIES", "BOOK_PICKS", "BOOK_LAM", "book_tunings",
+           "book_designs"]
 
 
 @dataclass(frozen=True)
@@ -161,13 +162,7 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
         except ValueError as err:
             candidates.append(Candidate(float(value), None, None, None, (), str(err)))
             continue
-        if isinstance(design, Controller):
-            controller = design
-        elif isinstance(design, (PID, StateFeedback)):
-            controller = Controller(vehicle, lam, design)
-        else:
-            raise TypeError(f"family must return a PID, a StateFeedback or a Controller; got "
-                            f"{type(design).__name__}")
+        controller = _as_controller(vehicle, lam, design)
         try:
             response = simulate(vehicle, controller, reference, t_final, dt=dt)
         except ValueError as err:                   # a design whose loop diverges: an infeasible candidate
@@ -179,6 +174,15 @@ def fastest_feasible(vehicle: Vehicle | str, lam: float, family: Callable[[float
     feasible = [c for c in candidates if c.feasible]
     best = min(feasible, key=lambda c: c.metrics.settling_time) if feasible else None
     return Tuning(best=best, candidates=tuple(candidates))
+
+
+def _as_controller(vehicle: Vehicle, lam: float, design) -> Controller:
+    """A family member as the closed loop's law: a Controller as it is, an outer loop on the FLC at `lam`."""
+    if isinstance(design, Controller):
+        return design
+    if isinstance(design, (PID, StateFeedback)):
+        return Controller(vehicle, lam, design)
+    raise TypeError(f"family must return a PID, a StateFeedback or a Controller; got {type(design).__name__}")
 
 
 def flc_family(vehicle: Vehicle | str) -> Callable[[float], Controller]:
@@ -354,6 +358,27 @@ BOOK_FAMILIES = {"PP": (0.004, 1e-3, 5e-4), "LQR": (2e-4, 2e-5)}
 ``-s [1, 1.05, q]`` and the LQR integral rates eps [1/s] of `rovlib.bryson_weights`."""
 
 
+BOOK_PICKS = {
+    "SIRI": {"FLC": (0, 63), "PID": (0, 14), "PP": (2, 31), "LQR": (1, 10)},
+    "RRC": {"FLC": (0, 23), "PID": (1, 45), "PP": (2, 11), "LQR": (3, 13)},
+    "NEROV": {"FLC": (0, 53), "PID": (0, 14), "PP": (2, 25), "LQR": (1, 15)},
+}
+"""The members `book_tunings` picks at the paper's lam = 0.1 for the book's three vehicles: per family, the index of
+its shape and of the parameter in that shape's grid. `book_designs` builds these at once rather than search again (a
+few seconds per vehicle, which a lab's first use would wait for); ``tests/test_tuning.py`` checks that the search
+still picks them."""
+
+BOOK_LAM = 0.1
+"""The FLC gain [1/s] of `BOOK_PICKS`."""
+
+
+@lru_cache(maxsize=None)
+def _picked_designs(vehicle: Vehicle) -> dict[str, Controller]:
+    shapes = _book_shapes(vehicle, BOOK_LAM)
+    return {name: _as_controller(vehicle, BOOK_LAM, shapes[name][shape][1](float(shapes[name][shape][2][index])))
+            for name, (shape, index) in BOOK_PICKS[vehicle.name].items()}
+
+
 @lru_cache(maxsize=None)
 def _book_tunings(vehicle: Vehicle, lam: float) -> dict[str, Tuning]:
     tunings = {}
@@ -414,12 +439,20 @@ def book_designs(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Controll
     ValueError
         If `lam` is not > 0, the vehicle is unknown, or a family has no feasible member.
 
+    Notes
+    -----
+    For the book's three vehicles at ``lam = BOOK_LAM`` the designs are built from `BOOK_PICKS`, the members the
+    search of `book_tunings` picks, without searching; any other vehicle or gain is tuned by that search.
+
     Examples
     --------
     >>> import rovlib as rl
     >>> sorted(rl.book_designs(rl.SIRI))
     ['FLC', 'LQR', 'PID', 'PP']
     """
+    vehicle, lam = get_vehicle(vehicle), flc_gain(lam)
+    if lam == BOOK_LAM and vehicle.name in BOOK_PICKS and vehicle == get_vehicle(vehicle.name):
+        return dict(_picked_designs(vehicle))
     tunings = book_tunings(vehicle, lam)
     missing = [name for name, tuning in tunings.items() if tuning.best is None]
     if missing:

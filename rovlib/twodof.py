@@ -37,7 +37,7 @@ from .vehicles import Vehicle, get_vehicle, mismatched_plant
 __all__ = ["LAM", "INTEGRAL_RATIO", "RUN_TIME_CONSTANTS", "MARGIN_STEP", "MAX_THRUST_MARGIN", "MAX_SPEED_MARGIN",
            "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants", "shaped_move", "two_dof_controller", "TwoDofDesign",
            "two_dof_design", "margin_frontier", "fastest_design", "MarginScan", "margin_scan", "MAX_SCAN_RUNS",
-           "MAX_SEARCH_DISTANCE"]
+           "MAX_SEARCH_DISTANCE", "FASTEST_MARGINS"]
 
 LAM = 1.0
 """Default FLC gain of the 2-DOF design [1/s]: ten times the paper's, affordable because the reference, not the
@@ -528,9 +528,32 @@ def fastest_design(vehicle: Vehicle | str, distance: float = 8.0, *, robust: boo
     return _fastest(vehicle, distance, boolean("robust", robust), lam, max_thrust)
 
 
+FASTEST_MARGINS = {
+    ("SIRI", False): (0.01, 0.01), ("SIRI", True): (0.5, 0.05),
+    ("RRC", False): (0.01, 0.01), ("RRC", True): (0.45, 0.07),
+    ("NEROV", False): (0.01, 0.0), ("NEROV", True): (0.08, 0.0),
+}
+"""The (thrust, speed) margins `fastest_design` finds for the book's vehicles, nominal and robust, at its defaults (an
+8 m move, ``lam = LAM``, thrust margins up to `MAX_THRUST_MARGIN`). The design is built from them at once rather than
+by walking the margin frontier again (seconds per vehicle); ``tests/test_twodof.py`` checks that the walk still
+finds them."""
+
+
 @lru_cache(maxsize=64)
 def _fastest(vehicle: Vehicle, distance: float, robust: bool, lam: float, max_thrust: float = _MAX_MARGIN
              ) -> TwoDofDesign:
+    stored = FASTEST_MARGINS.get((vehicle.name, robust))
+    if (stored is not None and distance == 8.0 and lam == LAM and max_thrust == _MAX_MARGIN
+            and vehicle == get_vehicle(vehicle.name)):
+        design = two_dof_design(vehicle, distance, thrust_margin=stored[0], speed_margin=stored[1], lam=lam,
+                                robust=robust)
+        if design.feasible:
+            return design
+    return _searched_fastest(vehicle, distance, robust, lam, max_thrust)
+
+
+def _searched_fastest(vehicle: Vehicle, distance: float, robust: bool, lam: float, max_thrust: float
+                      ) -> TwoDofDesign:
     frontier = sorted(_frontier(vehicle, distance, robust, lam, max_thrust),
                       key=lambda d: (d.settling_ratio, d.thrust_margin + d.speed_margin))
     for candidate in frontier:

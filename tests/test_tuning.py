@@ -93,7 +93,22 @@ def test_book_designs_meet_the_specification_in_an_independent_simulation(vehicl
         faster = [c for c in tunings[name].candidates
                   if c.metrics is not None and c.metrics.settling_time < tunings[name].best.metrics.settling_time]
         assert all(not c.feasible for c in faster), name
-    assert rl.book_designs(vehicle) is not designs and rl.book_designs(vehicle) == designs  # cached tunings
+    again = rl.book_designs(vehicle)
+    assert again is not designs and all(again[k] is designs[k] for k in designs)   # built once
+    # the stored picks are what the search picks today (book_designs builds them without searching)
+    for name, tuning in tunings.items():
+        searched = tuning.best.controller
+        assert (designs[name].lam, designs[name].law) == (searched.lam, searched.law), name
+    shapes = rl.tuning._book_shapes(vehicle, LAM)
+    for name, (shape, index) in rl.tuning.BOOK_PICKS[vehicle.name].items():
+        assert tunings[name].label == shapes[name][shape][0], name
+        assert tunings[name].best.parameter == shapes[name][shape][2][index], name
+
+
+def test_book_designs_search_for_a_vehicle_or_gain_without_stored_picks():
+    designs = rl.book_designs(rl.SIRI, 0.12)
+    assert all(designs[k].lam == 0.12 for k in ("PID", "PP", "LQR"))
+    assert all(designs[k] is t.best.controller for k, t in rl.book_tunings(rl.SIRI, 0.12).items())
 
 
 def test_book_designs_are_outer_loops_at_lam_and_the_flc_scan():

@@ -166,3 +166,14 @@ def test_the_margin_search_stops_where_it_is_told():
     assert frontier and max(d.thrust_margin for d in frontier) <= 0.2 + 1e-12
     with pytest.raises(ValueError, match="max_thrust_margin must be a finite number in \\(0, 1\\)"):
         rl.margin_frontier(rl.SIRI, max_thrust_margin=1.0)
+
+
+@pytest.mark.parametrize("key", list(twodof.FASTEST_MARGINS), ids=lambda k: f"{k[0]}-{'robust' if k[1] else 'nominal'}")
+def test_stored_fastest_margins_are_what_the_frontier_walk_finds(key):
+    """fastest_design builds the book's designs from FASTEST_MARGINS; the walk of the frontier still finds them."""
+    vehicle = rl.get_vehicle(key[0])
+    searched = twodof._searched_fastest(vehicle, 8.0, key[1], twodof.LAM, twodof.MAX_THRUST_MARGIN)
+    assert (searched.thrust_margin, searched.speed_margin) == twodof.FASTEST_MARGINS[key]
+    built = rl.fastest_design(vehicle, 8.0, robust=key[1])
+    assert (built.thrust_margin, built.speed_margin) == twodof.FASTEST_MARGINS[key]
+    assert built.settling_ratio == searched.settling_ratio and built.feasible

@@ -179,8 +179,8 @@ def robustness_lab(vehicle: str = "SIRI") -> Lab:
     -10 to 10 N, on the true plant), ``step`` and ``vehicle``. The step designs run for 300 s; the 2-DOF design
     follows its move, shaped for the nine `rovlib.mismatched_plants` with the margins of its 8 m search. Each run is
     `rovlib.simulate`; the readout sets them side by side against `rovlib.PAPER_SPECIFICATION`, and says where the
-    true plant sits on chapter 9's mismatch map. ``lab.passed`` is True when both runs meet it. The first use of a
-    vehicle tunes its designs (cached by rovlib; a few seconds).
+    true plant sits on chapter 9's mismatch map. ``lab.passed`` is True when both runs meet it. The book's designs are
+    built from the picks their searches store (`rovlib.tuning.BOOK_PICKS`, `rovlib.twodof.FASTEST_MARGINS`).
 
     Parameters
     ----------
@@ -288,8 +288,8 @@ def comparison_lab(vehicle: str = "SIRI") -> Lab:
     The three runs are `rovlib.simulate` of the step for 300 s, measured by `rovlib.step_metrics` with the
     definition's band and hold; the readout sets each design's settling time, overshoot and peak thrust beside
     Table 1's printed t_s and judges each against `rovlib.PAPER_SPECIFICATION` with that band and hold
-    (``lab.specification``). ``lab.passed`` is True when all three meet it. The first use of ``"tuned"`` on a
-    vehicle tunes its designs (cached by rovlib; a few seconds).
+    (``lab.specification``). ``lab.passed`` is True when all three meet it. ``"tuned"`` builds the
+    book's designs from the picks their search stores (`rovlib.tuning.BOOK_PICKS`).
 
     Parameters
     ----------

@@ -77,7 +77,7 @@ def outer_loops(vehicle: Vehicle | str, gains: str) -> dict:
         One of `GAIN_SETS`: ``"printed"`` (Table 1's K1, K2, Ki as `rovlib.paper.PrintedDesign.pid`),
         ``"recipes"`` (`rovlib.ziegler_nichols`' classic PID, `rovlib.pole_placement` at `RECIPE_POLES`,
         `rovlib.lqr` with `rovlib.bryson_weights` at ``speed_max / RECIPE_DEPTH``, `RECIPE_INTEGRAL_RATE` and
-        `RECIPE_RHO`), ``"tuned"`` (`rovlib.book_designs`, cached by rovlib; a few seconds on first use).
+        `RECIPE_RHO`), ``"tuned"`` (`rovlib.book_designs`).
 
     Returns
     -------

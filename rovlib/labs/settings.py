@@ -1101,7 +1101,7 @@ def real_vehicle_designs(vehicle: Vehicle | str) -> dict:
     Returns
     -------
     dict of str to Controller
-        Cached per vehicle (`rovlib.book_designs` tunes by search, several seconds per vehicle, once per process).
+        Cached per vehicle (`rovlib.book_designs` builds the book's designs from the picks of its search).
     """
     return _real_vehicle_designs(get_vehicle(vehicle).name)
 
