@@ -1004,6 +1004,8 @@ export function mountLab(root, config, uPlot) {
     pin.setAttribute("aria-pressed", String(!!compare.pinned));
     redraw();
     describe(config.vehicles[values.vehicle], result.tFinal);
+    if (announceTimer !== null) clearTimeout(announceTimer);   // the verdict pending from the last change is stale
+    announceTimer = null;
     announcer.textContent = compare.pinned ? `Pinned the run at ${compare.pinned.setting}; it stays drawn, dotted, ` +
       "until it is unpinned" : "Unpinned the run";
   });
