@@ -92,7 +92,7 @@ from .vehicles import Vehicle, get_vehicle
 __all__ = ["ModelPredictive", "mpc_design", "prediction_matrices", "QuadraticProgram", "solve_qp", "ITERATIONS",
            "HORIZON_FACTOR", "MAX_HORIZON", "SLACK_WEIGHT", "braking_margin", "ROBUST_SPEED_MARGIN",
            "TIGHTENING_SAMPLES", "INTEGRAL_SPEED", "INTEGRAL_GAIN", "INTEGRAL_BAND", "OVERSHOOT_ALLOWANCE",
-           "PRIMAL_TOLERANCE", "NOMINAL_SPEED_MARGIN"]
+           "PRIMAL_TOLERANCE", "NOMINAL_SPEED_MARGIN", "PredictedPlan", "predicted_plan"]
 
 ITERATIONS = 3
 """QP solves per sample, each linearizing the drag along the previous solve's predicted speeds."""
@@ -589,3 +589,88 @@ def braking_margin(vehicle: Vehicle | str) -> float:
     share = m.drag * w * w / m.thrust_max
     mu = 1.0 - (1.0 + min(DRAG_FACTORS) * share) / max(MASS_FACTORS) + share
     return min(max(mu, 0.0), 0.9)
+
+
+@dataclass(frozen=True)
+class PredictedPlan:
+    """What a model predictive controller plans at one sample, on its model: the holds and the states they give.
+
+    Attributes
+    ----------
+    t : ndarray (N + 1,)
+        The sample times ``t_k + j T``, j = 0..N [s].
+    z, w : ndarray (N + 1,)
+        Predicted depth [m] and speed [m/s] at those times (the first is the state the plan starts from).
+    v : ndarray (N,)
+        The planned accelerations of the holds [m/s^2].
+    u : ndarray (N,)
+        The thrust of each hold, ``m_hat v_j + c_hat w_mid|w_mid| + d_hat`` with ``w_mid = w_j + T v_j / 2`` [N].
+    cost : float
+        The plan's cost ``sum_(j=1..N) [q_z (z_j - r)**2 + q_w w_j**2] + rho sum_(j<N) v_j**2``.
+    """
+
+    t: np.ndarray
+    z: np.ndarray
+    w: np.ndarray
+    v: np.ndarray
+    u: np.ndarray
+    cost: float
+
+
+def predicted_plan(controller: ModelPredictive, z: float, w: float, r: float, *, trim: float = 0.0,
+                   start: float = 0.0) -> PredictedPlan | None:
+    """The plan `ModelPredictive.plan` makes from one state, with the trajectory it predicts on the model.
+
+    Parameters
+    ----------
+    controller : ModelPredictive
+        The controller (`mpc_design`).
+    z, w : float
+        Depth [m] and speed [m/s] the plan starts from, within 1e5 m and 1e3 m/s.
+    r : float
+        Target depth [m], within 1e5 m.
+    trim : float, optional
+        Trim estimate d_hat [N], within 1e6 N; default 0.
+    start : float, optional
+        Time of the sample [s], in [0, 1e7]; default 0.
+
+    Returns
+    -------
+    PredictedPlan or None
+        None if no plan was found (every QP infeasible).
+
+    Raises
+    ------
+    TypeError
+        If `controller` is not a ModelPredictive or a number is not a real number.
+    ValueError
+        If a number is out of range.
+
+    Examples
+    --------
+    >>> import rovlib as rl
+    >>> plan = predicted_plan(mpc_design(rl.SIRI), 0.0, 0.0, 8.0)
+    >>> round(float(plan.z[-1]), 6), round(float(plan.w[-1]), 6)
+    (8.0, 0.0)
+    """
+    if not isinstance(controller, ModelPredictive):
+        raise TypeError(f"controller must be a ModelPredictive (rl.mpc_design); got {type(controller).__name__}")
+    z = number("z", z, "m", low=-1e5, high=1e5)
+    w = number("w", w, "m/s", low=-1e3, high=1e3)
+    r = number("r", r, "m", low=-1e5, high=1e5)
+    trim = number("trim", trim, "N", low=-1e6, high=1e6)
+    start = number("start", start, "s", low=0.0, high=1e7)
+    V = controller.plan(z, w, r, trim)
+    if V is None:
+        return None
+    N, T = controller.horizon, controller.sample_time
+    Gz, Gw = prediction_matrices(T, N)
+    j = np.arange(1, N + 1)
+    zs = np.concatenate([[z], z + j * T * w + Gz @ V])
+    ws = np.concatenate([[w], w + Gw @ V])
+    mid = ws[:-1] + 0.5 * T * V
+    m = controller.model
+    u = m.mass * V + m.drag * mid * np.abs(mid) + trim
+    cost = float(controller.depth_weight * np.sum((zs[1:] - r) ** 2) + controller.speed_weight * np.sum(ws[1:] ** 2)
+                 + controller.effort_weight * np.sum(V ** 2))
+    return PredictedPlan(start + T * np.arange(N + 1), zs, ws, np.asarray(V, dtype=float), u, cost)

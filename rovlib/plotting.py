@@ -22,11 +22,12 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+    from .mpc import PredictedPlan
     from .twodof import TwoDofDesign
 
 __all__ = ["COLORS", "STYLE", "ResponseFigure", "plot_response", "plot_responses", "plot_zn_tangent",
            "plot_poles", "plot_block_diagram", "plot_open_loop", "plot_metric_sweep", "plot_tracking",
-           "plot_margin_frontier"]
+           "plot_margin_frontier", "plot_plan"]
 
 COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
 """Okabe-Ito colours, blue first."""
@@ -577,3 +578,83 @@ def plot_margin_frontier(frontier: Sequence[TwoDofDesign], *, best: TwoDofDesign
     if title:
         fig.suptitle(title, fontsize=11)
     return fig
+
+
+BAND = {"color": "#555555", "alpha": 0.12, "linewidth": 0}
+"""Shading of what a constraint forbids (beyond a limit) in `plot_plan`."""
+
+
+def plot_plan(response: Response, plan: PredictedPlan | None, *, limits: tuple | None = None,
+              previous: Response | None = None, pinned: Response | None = None, title: str | None = None,
+              tightened: tuple | None = None) -> ResponseFigure:
+    """A model predictive closed loop with the plan it made at one sample, and its constraints as bands.
+
+    The closed loop is drawn solid, the plan (`rovlib.mpc.predicted_plan`) dashed with a marker at each sample,
+    from the sample it was made at; the regions beyond the speed and thrust limits are shaded grey, and a
+    tightened design's limits (`tightened`) are drawn dotted. A previous run is drawn faint and a pinned one in
+    black, as the labs do.
+
+    Parameters
+    ----------
+    response : Response
+        The closed loop (`rovlib.simulate` of a `rovlib.ModelPredictive`).
+    plan : PredictedPlan or None
+        The plan to draw; None for none.
+    limits : tuple, optional
+        ``(xlim, zlim, wlim, ulim)`` as in `ResponseFigure.update`; default: fit the data and the limits.
+    previous, pinned : Response, optional
+        A faint earlier run and a pinned one.
+    title : str, optional
+        Figure title.
+    tightened : tuple, optional
+        ``(speed [m/s], thrust [N])``: the limits a tightened plan keeps, drawn dotted; default none.
+
+    Returns
+    -------
+    ResponseFigure
+    """
+    from .mpc import PredictedPlan
+
+    instance("response", response, Response, "a Response (from rl.simulate)")
+    if plan is not None:
+        instance("plan", plan, PredictedPlan, "a PredictedPlan (rovlib.mpc.predicted_plan) or None")
+    for name, value in (("previous", previous), ("pinned", pinned)):
+        if value is not None:
+            instance(name, value, Response, "a Response or None")
+    text("title", title, optional=True)
+    if limits is not None:
+        limits = tuple(finite_array("limits", limits, (4, 2)).tolist())
+    if tightened is not None:
+        tightened = tuple(finite_array("tightened", tightened, (2,)).tolist())
+    figure = _new_response_figure(title)
+    ax_z, ax_w, ax_u = figure.axes
+    vehicle = response.vehicle
+    ends = (0.0, float(response.t[-1]) if limits is None else limits[0][1])
+    for ax, limit in ((ax_w, vehicle.speed_max), (ax_u, vehicle.thrust_max)):
+        for sign in (1, -1):
+            ax.fill_between(ends, sign * limit, sign * 1e3 * limit, **BAND,
+                            label="beyond the limit" if sign > 0 and ax is ax_w else None)
+    if tightened is not None:
+        for ax, limit in ((ax_w, tightened[0]), (ax_u, tightened[1])):
+            for sign in (1, -1):
+                ax.plot(ends, (sign * limit,) * 2, color=COLORS[3], linestyle=":", linewidth=1.2,
+                        label="tightened limit" if sign > 0 else None)
+    for run, style, label in ((previous, {"color": COLORS[0], "alpha": 0.3}, "previous run"),
+                              (pinned, {"color": COLORS[6], "alpha": 0.8}, "pinned run")):
+        if run is not None:
+            ax_z.plot(run.t, run.z, linewidth=1.2, label=label, **style)
+            ax_w.plot(run.t, run.w, linewidth=1.0, **style)
+            ax_u.plot(run.t, run.u, linewidth=1.0, **style)
+    _fill_response(figure, response, label="closed loop", color=COLORS[0], first=True, limits=limits)
+    if plan is not None:
+        style = {"color": COLORS[1], "linestyle": "--", "marker": ".", "markersize": 4, "linewidth": 1.3}
+        ax_z.plot(plan.t, plan.z, label=f"plan made at t = {plan.t[0]:.1f} s", **style)
+        ax_w.plot(plan.t, plan.w, **style)
+        ax_u.step(plan.t, np.append(plan.u, plan.u[-1]), where="post", color=COLORS[1], linestyle="--",
+                  linewidth=1.3)
+    if limits is None:
+        _autoscale(ax_w, [response.w, [vehicle.speed_max, -vehicle.speed_max]])
+        _autoscale(ax_u, [response.u, [vehicle.thrust_max, -vehicle.thrust_max]])
+        ax_z.set_xlim(0.0, max(float(response.t[-1]), float(plan.t[-1]) if plan is not None else 0.0))
+    _legends(figure)
+    return figure

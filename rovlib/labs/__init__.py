@@ -29,13 +29,19 @@ from .widget import Lab
 from . import settings
 from .comparison import COMPARISON_LAB
 from .open_loop import OPEN_LOOP_LAB
+from .mpc import MPC_LAB
 
 # chapter 1's and chapter 6's labs; their modules build on settings, so they are added here
 settings.LABS[OPEN_LOOP_LAB.name] = OPEN_LOOP_LAB
 settings.LABS[COMPARISON_LAB.name] = COMPARISON_LAB
 
+KERNEL_LABS = {MPC_LAB.name: MPC_LAB}
+"""The labs that run in a kernel only (chapter 12's MPC lab): the static HTML book has no JavaScript for them, so
+they are not in `rovlib.labs.settings.LABS`, which the static labs' configuration (`rovlib.labs.web`) serves."""
+
 __all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab", "minimum_time_lab",
-           "robustness_lab", "real_vehicle_lab", "sliding_mode_lab", "open_loop_lab", "comparison_lab"]
+           "robustness_lab", "real_vehicle_lab", "sliding_mode_lab", "open_loop_lab", "comparison_lab",
+           "mpc_lab", "KERNEL_LABS"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:
@@ -301,3 +307,32 @@ def comparison_lab(vehicle: str = "SIRI") -> Lab:
     Lab
     """
     return Lab(COMPARISON_LAB, vehicle)
+
+
+# --- model predictive control (chapter 12), kernel only ------------------------------------------------------------
+
+def mpc_lab(vehicle: str = "SIRI") -> Lab:
+    """Model predictive control of chapter 12: the closed loop and the plan it makes at one instant.
+
+    Controls: ``horizon`` (N T, 2 to 80 s; the lab plans ``round(horizon / sample_time)`` holds, within
+    `rovlib.labs.mpc.MAX_WORK`), ``effort_weight`` (rho, 1e-3 to 10 s^4/m^2, log), ``sample_time`` (0.25 to 1 s),
+    ``robust`` (the tightened design of `rovlib.mpc_design`), ``mass_factor`` and ``drag_factor`` (the true plant
+    over the model, 0.6 to 1.4 and 0.5 to 1.5), ``noise_std`` (depth noise, 0 to 5 cm, seeded), ``plan_time``
+    (the instant whose plan is drawn) and ``vehicle``. The run is `rovlib.simulate` of an 8 m step; the figure
+    draws it with the plan (`rovlib.mpc.predicted_plan`) and the constraints as bands, the previous run faint and a
+    pinned one; the readout gives the verdict against `rovlib.PAPER_SPECIFICATION` and the plan's extremes. A
+    setting with too many holds, or one the design refuses, shows a message. The lab runs in a kernel only (no
+    static lab in the HTML book).
+
+    Parameters
+    ----------
+    vehicle : str, optional
+        Initial vehicle; default SIRI.
+
+    Returns
+    -------
+    MpcLab
+    """
+    from .mpc import MpcLab
+
+    return MpcLab(vehicle)
