@@ -26,6 +26,7 @@ parts:
       - file: notebooks/09-robustness
       - file: notebooks/10-real-vehicle
       - file: notebooks/11-sliding-mode
+      - file: notebooks/12-model-predictive-control
   - caption: Reference
     chapters:
       - file: book/api
