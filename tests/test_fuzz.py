@@ -51,8 +51,9 @@ SLOW = {"rovlib.tuning.book_tunings", "rovlib.tuning.book_designs", "rovlib.tuni
         "rovlib.twodof.fastest_design", "rovlib.twodof.margin_frontier", "rovlib.labs.widget.Lab",
         "rovlib.labs.settings.book_design", "rovlib.labs.settings.real_vehicle_designs", "rovlib.labs.web.config",
         "rovlib.atlas.plot_atlas", "rovlib.plotting.plot_margin_frontier", "rovlib.paper.compare_designs",
+        "rovlib.labs.mpc.MpcLab",
         *(f"rovlib.labs.{name}_lab" for name in ("flc", "pid", "pole_placement", "lqr", "two_dof", "minimum_time",
-                                                "robustness", "sliding_mode", "real_vehicle"))}
+                                                "robustness", "sliding_mode", "real_vehicle", "mpc"))}
 
 
 # --- the public API, from __all__ ----------------------------------------------------------------------------------
@@ -82,7 +83,8 @@ RESULTS = {
     "rovlib.cycles.MeasuredCycle", "rovlib.designs.FLCStepLimits", "rovlib.designs.LQRDesign",
     "rovlib.designs.ZieglerNichols", "rovlib.digital.LimitCycle", "rovlib.frequency.Margins",
     "rovlib.labs.settings.EstimatedRun", "rovlib.labs.settings.LabDesign", "rovlib.labs.settings.LabRun",
-    "rovlib.labs.settings.SlidingSummary", "rovlib.metrics.StepMetrics", "rovlib.mpc.QuadraticProgram", "rovlib.optimal.MinimumTimeMove",
+    "rovlib.labs.settings.SlidingSummary", "rovlib.metrics.StepMetrics", "rovlib.mpc.QuadraticProgram", "rovlib.mpc.PredictedPlan",
+    "rovlib.labs.mpc.MpcDesign", "rovlib.optimal.MinimumTimeMove",
     "rovlib.optimal.TranscribedMove", "rovlib.paper.ClosedLoop", "rovlib.paper.DesignResult",
     "rovlib.paper.PrintedDesign", "rovlib.plotting.ResponseFigure", "rovlib.simulation.Response",
     "rovlib.smc.SlidingDerivation", "rovlib.specification.Violation", "rovlib.symbolic.AugmentedDerivation",
@@ -112,12 +114,20 @@ def objects() -> dict:
     closed = paper.closed_loop(rl.SIRI, 0.1, pid)
     design = settings.step_design(flc, 2.0)
     sliding = smc.SlidingMode(rl.SIRI, 0.2, 0.4, 0.05)
+    from rovlib.labs import mpc as mpc_lab
+
+    mpc_design = mpc_lab.MPC_LAB.design(**mpc_lab.MPC_LAB.defaults())
+    mpc_lab_run = settings.simulate_runs(mpc_design)[0]
+    mpc_controller = rl.mpc_design(rl.SIRI, 2.0)
     return dict(flc=flc, pid=pid, run=run, metrics=metrics, loop=loop, zn=zn, closed=closed, design=design,
                 sliding=sliding, filter=estimation.speed_filter(rl.SIRI, 0.1, 0.01),
                 move=rl.minimum_time(rl.SIRI, 2.0), limits=rl.flc_step_limits(rl.SIRI, 0.1),
                 parameter=settings.Parameter("lam", "FLC gain", 0.1, "1/s", 0.01, 1.0, 0.01),
                 sf=rl.StateFeedback([1.0, 20.0, 0.01]), digital=digital,
-                tuning=rl.Tuning(None, (rl.Candidate(1.0, flc, None, metrics, ()),), "x"))
+                tuning=rl.Tuning(None, (rl.Candidate(1.0, flc, None, metrics, ()),), "x"),
+                mpc_design=mpc_design, mpc_lab_run=mpc_lab_run,
+                mpc_run=rl.simulate(rl.SIRI, mpc_controller, 2.0, 20.0),
+                mpc_plan=rl.mpc.predicted_plan(mpc_controller, 0.0, 0.0, 2.0))
 
 
 def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
@@ -139,6 +149,11 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.mpc.prediction_matrices": f(0.5, 10),
         "rovlib.mpc.solve_qp": lambda: ((rl.mpc_design(rl.SIRI, 2.0).problem(0.0, 0.0, 2.0),), {}),
         "rovlib.mpc.braking_margin": f(rl.SIRI),
+        "rovlib.mpc.predicted_plan": f(rl.mpc_design(rl.SIRI, 2.0), 0.0, 0.0, 2.0, trim=0.0, start=0.0),
+        "rovlib.plotting.plot_plan": lambda: ((o()["mpc_run"], o()["mpc_plan"]), dict(title=None)),
+        "rovlib.labs.mpc.run_length": f("SIRI"),
+        "rovlib.labs.mpc.plan_at": lambda: ((o()["mpc_design"], o()["mpc_lab_run"]), {}),
+        "rovlib.labs.mpc.MpcLab": f("SIRI"),
         "rovlib.references.staircase": f([(0.0, 1.0), (10.0, 2.0)]),
         "rovlib.references.trajectory": f(np.sin, np.cos, np.sin, breaks=(), final_depth=0.0),
         # laws
@@ -281,7 +296,7 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.labs.widget.Lab": lambda: ((rl.labs.settings.FLC_LAB, "SIRI"), {}),
         **{f"rovlib.labs.{name}_lab": f("SIRI") for name in (
             "flc", "pid", "pole_placement", "lqr", "two_dof", "minimum_time", "robustness", "sliding_mode",
-            "real_vehicle")},
+            "real_vehicle", "mpc")},
         "rovlib.labs.controls.control": lambda: ((o()["parameter"], 10.0), {}),
         "rovlib.labs.controls.controls": lambda: (([o()["parameter"]],), {}),
         "rovlib.labs.controls.label_width": lambda: (([o()["parameter"]],), {}),

@@ -154,7 +154,10 @@ def plan_at(design: MpcDesign, response) -> PredictedPlan | None:
         The plan from the measured depth, the speed and the trim estimate ``k_i sigma`` at that sample; None when
         no QP of that sample is feasible.
     """
+    from ..simulation import Response
+
     instance("design", design, MpcDesign, "an MpcDesign (the MPC lab's design)")
+    instance("response", response, Response, "a Response (the design's run, rovlib.simulate)")
     controller = design.controller
     T = controller.sample_time
     k = min(round(design.plan_time / T), int(math.floor(response.t[-1] / T + 1e-9)))
