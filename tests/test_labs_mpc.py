@@ -149,3 +149,10 @@ def test_prediction_matches_the_plan_states():
     j = np.arange(1, c.horizon + 1)
     np.testing.assert_allclose(plan.z[1:], 2.0 + j * c.sample_time * 0.2 + Gz @ plan.v, atol=1e-12)
     np.testing.assert_allclose(plan.t, 5.0 + c.sample_time * np.arange(c.horizon + 1))
+
+
+def test_a_horizon_shorter_than_the_move_is_said():
+    lab = labs.mpc_lab()
+    assert lab.message == ""
+    lab.controls["horizon"].value = 12.0   # T_min is 16.6 s on SIRI
+    assert "shorter than the minimum-time move" in lab.message and lab.metrics is not None

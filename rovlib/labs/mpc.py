@@ -236,9 +236,14 @@ class MpcLab(Lab):
         self.metrics = step_metrics(self.response)
         self.plant_metrics = (self.metrics,)
         self.plan = plan_at(design, self.response)
+        tmin = minimum_time(design.controller.model, design.step).duration
+        if design.controller.horizon * design.controller.sample_time < tmin:
+            self.message = (f"The horizon, {design.controller.horizon} holds of {design.controller.sample_time:g} s, "
+                            f"is shorter than the minimum-time move (T_min = {tmin:.1f} s): the first plan cannot "
+                            "reach the target, and the design falls back to soft constraints.")
         if self.plan is None:
-            self.message = (f"No plan at t = {design.plan_time:g} s: every QP of that sample is infeasible; the "
-                            "controller brakes to rest there.")
+            self.message = (f"{self.message} No plan at t = {design.plan_time:g} s: every QP of that sample is "
+                            "infeasible; the controller brakes to rest there.").strip()
         if self.limits is not None and self.limits[0][1] != design.t_final:
             self.limits = None   # another vehicle: another time axis
         self._draw()
