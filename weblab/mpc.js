@@ -1,0 +1,179 @@
+// Model predictive depth control in the browser: rovlib.mpc.ModelPredictive's law, built from the same numbers
+// (a design's parameters, as rovlib.mpc.mpc_design makes them; weblab/make_mpc_fixtures.py writes them with
+// `design_parameters`), solved with weblab/qp.js and run by engine.js's one sampled loop (simulateSampled) as the
+// sampled laws of chapters 10 and 11 are. rovlib/mpc.py derives the formulation; this file restates its code:
+// the condensed prediction of the feedback-linearized plant, the thrust constraint linearized along the predicted
+// speeds (the drag of each hold at its middle), `iterations` solves per sample, the terminal constraint, and the
+// robust design's tightening, soft constraints and conditional integral.
+import {solveQP} from "./qp.js";
+
+/** rovlib.mpc.prediction_matrices: [Gz, Gw], each N x N row-major Float64Array, Gz[j-1, i] = T^2 (j - i - 1/2)
+ *  and Gw[j-1, i] = T for i < j. */
+export function predictionMatrices(T, N) {
+  const Gz = new Float64Array(N * N), Gw = new Float64Array(N * N);
+  for (let j = 1; j <= N; j++) {
+    for (let i = 0; i < j; i++) {
+      Gz[(j - 1) * N + i] = T * T * (j - i - 0.5);
+      Gw[(j - 1) * N + i] = T;
+    }
+  }
+  return [Gz, Gw];
+}
+
+/** A model predictive controller from a design's parameters {model: {mass, drag, thrust_max, speed_max},
+ *  sample_time, horizon, robust, thrust_margin, speed_margin, depth_weight, speed_weight, effort_weight,
+ *  k_integral, integral_band, overshoot_allowance, mass_error, drag_error, iterations, slack_weight,
+ *  tightening_samples, integral_speed} (rovlib.mpc.ModelPredictive's fields and the module's constants).
+ *  Returns {design, problem(z, w, r, trim, speeds, soft), plan(z, w, r, trim), command(z, w, integral, r),
+ *  integralRate(z, w, integral, r), law, stats}; `stats` counts the QPs solved and the failed ones. */
+export function modelPredictive(design) {
+  const {model, sample_time: T, horizon: N, robust} = design;
+  const m = model.mass, c = model.drag, umax = model.thrust_max;
+  const qz = design.depth_weight, qw = design.speed_weight, rho = design.effort_weight;
+  const [Gz, Gw] = predictionMatrices(T, N);
+  // the Hessian 2 (qz Gz'Gz + qw Gw'Gw + rho I)
+  const H = new Float64Array(N * N);
+  for (let a = 0; a < N; a++) {
+    for (let b = a; b < N; b++) {
+      let sz = 0, sw = 0;
+      for (let j = 0; j < N; j++) { sz += Gz[j * N + a] * Gz[j * N + b]; sw += Gw[j * N + a] * Gw[j * N + b]; }
+      const v = 2 * (qz * sz + qw * sw + (a === b ? rho : 0));
+      H[a * N + b] = v; H[b * N + a] = v;
+    }
+  }
+  // the speed at the middle of hold j: w_0 + (Midpoint V)_j, the rows of Gw shifted down one, plus T/2 on the diagonal
+  const Mid = new Float64Array(N * N);
+  for (let j = 1; j < N; j++) for (let i = 0; i < N; i++) Mid[j * N + i] = Gw[(j - 1) * N + i];
+  for (let j = 0; j < N; j++) Mid[j * N + j] += 0.5 * T;
+  const uLim = new Float64Array(N);
+  for (let j = 0; j < N; j++) {
+    uLim[j] = umax * (1 - design.thrust_margin * Math.min(1, j / design.tightening_samples));
+  }
+  const wLim = (1 - design.speed_margin) * model.speed_max;
+  const slackWeight = design.slack_weight;
+  // the soft problem's Hessian: H, then 2 slackWeight on the two slacks
+  const n = N + 2, Hsoft = new Float64Array(n * n);
+  for (let a = 0; a < N; a++) for (let b = 0; b < N; b++) Hsoft[a * n + b] = H[a * N + b];
+  Hsoft[N * n + N] = Hsoft[(N + 1) * n + N + 1] = 2 * slackWeight;
+  const stats = {qps: 0, failed: 0};
+
+  /** rovlib.mpc.ModelPredictive.problem: the QP {H, f, A, b, E, e} of one sample (row-major Float64Arrays). */
+  function problem(z, w, r, trim = 0, speeds = null, soft = false) {
+    const f = new Float64Array(N);
+    const zFree = new Float64Array(N);
+    for (let j = 0; j < N; j++) zFree[j] = z + (j + 1) * T * w;
+    for (let i = 0; i < N; i++) {
+      let v = 0;
+      for (let j = 0; j < N; j++) v += qz * (zFree[j] - r) * Gz[j * N + i] + qw * w * Gw[j * N + i];
+      f[i] = 2 * v;
+    }
+    const rows = 5 * N + (robust ? 4 : 0);
+    const A = new Float64Array(rows * N), b = new Float64Array(rows);
+    const side = r >= z ? 1 : -1;
+    for (let j = 0; j < N; j++) {
+      const wHat = speeds ? speeds[j] : w;
+      const slope = 2 * Math.abs(wHat);
+      const offset = c * (wHat * Math.abs(wHat) + slope * (w - wHat)) + trim;
+      for (let i = 0; i < N; i++) {
+        const thrust = (i === j ? m : 0) + c * slope * Mid[j * N + i];
+        A[j * N + i] = thrust;
+        A[(N + j) * N + i] = -thrust;
+        A[(2 * N + j) * N + i] = Gw[j * N + i];
+        A[(3 * N + j) * N + i] = -Gw[j * N + i];
+        A[(4 * N + j) * N + i] = side * Gz[j * N + i];
+      }
+      b[j] = uLim[j] - offset;
+      b[N + j] = uLim[j] + offset;
+      b[2 * N + j] = wLim - w;
+      b[3 * N + j] = wLim + w;
+      b[4 * N + j] = side * (r - zFree[j]) + design.overshoot_allowance;
+    }
+    if (robust) {
+      const drift = T * design.drag_error * c * w * w / m, me = design.mass_error;
+      const o = 5 * N;
+      A[o * N] = T * (1 + me); A[(o + 1) * N] = T * (1 - me);
+      A[(o + 2) * N] = -T * (1 + me); A[(o + 3) * N] = -T * (1 - me);
+      b[o] = b[o + 1] = wLim - w - drift;
+      b[o + 2] = b[o + 3] = wLim + w - drift;
+    }
+    const E = new Float64Array(2 * N);
+    for (let i = 0; i < N; i++) { E[i] = Gz[(N - 1) * N + i]; E[N + i] = Gw[(N - 1) * N + i]; }
+    const e = [r - zFree[N - 1], -w];
+    if (!(soft || robust)) return {H, f, A, b, E, e, n: N};
+    // soft speed, overshoot and terminal constraints: slack s_w on the speed and overshoot rows (and the robust
+    // speed rows), s_t on the terminal rows
+    const softRows = rows + 6;
+    const As = new Float64Array(softRows * n), bs = new Float64Array(softRows);
+    for (let k = 0; k < rows; k++) {
+      for (let i = 0; i < N; i++) As[k * n + i] = A[k * N + i];
+      if (k >= 2 * N) As[k * n + N] = -1;
+      bs[k] = b[k];
+    }
+    for (let t = 0; t < 2; t++) {
+      for (let i = 0; i < N; i++) {
+        As[(rows + t) * n + i] = E[t * N + i];
+        As[(rows + 2 + t) * n + i] = -E[t * N + i];
+      }
+      As[(rows + t) * n + N + 1] = -1;
+      As[(rows + 2 + t) * n + N + 1] = -1;
+      bs[rows + t] = e[t];
+      bs[rows + 2 + t] = -e[t];
+    }
+    As[(rows + 4) * n + N] = -1;
+    As[(rows + 5) * n + N + 1] = -1;
+    const fs = new Float64Array(n);
+    fs.set(f);
+    fs[N] = fs[N + 1] = slackWeight;
+    return {H: Hsoft, f: fs, A: As, b: bs, E: new Float64Array(0), e: [], n};
+  }
+
+  function solve(qp) {
+    stats.qps++;
+    const result = solveQP(qp);
+    if (result.status !== "optimal") { stats.failed++; return null; }
+    return result.x;
+  }
+
+  /** rovlib.mpc.ModelPredictive.plan: the planned accelerations after `iterations` linearizations, or null. */
+  function plan(z, w, r, trim = 0) {
+    let speeds = null, V = null, soft = false;
+    for (let it = 0; it < design.iterations; it++) {
+      let x = solve(problem(z, w, r, trim, speeds, soft));
+      if (x === null && !soft) {
+        soft = true;
+        x = solve(problem(z, w, r, trim, speeds, soft));
+      }
+      if (x === null) return V;
+      V = x.slice(0, N);
+      speeds = new Float64Array(N);
+      for (let j = 0; j < N; j++) {
+        let v = w;
+        for (let i = 0; i < N; i++) v += Mid[j * N + i] * V[i];
+        speeds[j] = v;
+      }
+    }
+    return V;
+  }
+
+  /** The thrust command [N]: m v_0 + c w_mid|w_mid| + d_hat, clipped (rovlib's ModelPredictive._command). */
+  function command(z, w, integral, r) {
+    const trim = design.k_integral * integral;
+    const V = plan(z, w, r, trim);
+    let v;
+    if (V === null) v = w ? -Math.sign(w) * umax / m : 0;   // no plan: brake to rest
+    else v = V[0];
+    const mid = w + 0.5 * T * v;
+    const u = m * v + c * mid * Math.abs(mid) + trim;
+    return u > umax ? umax : (u < -umax ? -umax : u);
+  }
+
+  /** rovlib.mpc.ModelPredictive.integral_rate: r - z within the band of the target and below the speed fraction. */
+  function integralRate(z, w, integral, r) {
+    const err = r - z;
+    const near = Math.abs(err) < design.integral_band && Math.abs(w) < design.integral_speed * model.speed_max;
+    return design.k_integral && near ? err : 0;
+  }
+
+  const law = {thrustCommand: (z, w, integral, r) => command(z, w, integral, r), integralRate};
+  return {design, problem, plan, command, integralRate, law, stats};
+}
