@@ -1,0 +1,113 @@
+// Node tests of the QP solver (qp.js) and the model predictive law (mpc.js) against rovlib: the QPs rovlib.mpc
+// builds, DAQP's optima of the book's QPs, and whole closed loops of rovlib.simulate. Every expected value comes
+// from weblab/mpc-fixtures.json (weblab/make_mpc_fixtures.py, from rovlib) unless said otherwise.
+import {test} from "node:test";
+import assert from "node:assert/strict";
+import {readFileSync} from "node:fs";
+import {solveQP} from "./qp.js";
+import {modelPredictive, predictionMatrices} from "./mpc.js";
+import {simulateSampled, stepReference, stepMetrics} from "./engine.js";
+
+const fixtures = JSON.parse(readFileSync(new URL("./mpc-fixtures.json", import.meta.url), "utf8"));
+const near = (a, b, rel, abs = 0) => Math.abs(a - b) <= Math.max(rel * Math.abs(b), abs);
+const maxAbs = xs => xs.reduce((m, x) => Math.max(m, Math.abs(x)), 0);
+
+test("the prediction is the sampled double integrator (rovlib.mpc.prediction_matrices' example)", () => {
+  const [Gz, Gw] = predictionMatrices(1, 2);
+  assert.deepEqual(Array.from(Gz), [0.5, 0, 1.5, 0.5]);
+  assert.deepEqual(Array.from(Gw), [1, 0, 1, 1]);
+});
+
+test("the QP of a sample is rovlib's, entry by entry (nominal and robust, soft)", () => {
+  for (const {design, args, qp} of fixtures.problems) {
+    const js = modelPredictive(fixtures.designs[design]).problem(args.z, args.w, args.r, args.trim, args.speeds,
+      args.soft);
+    const n = qp.f.length;
+    for (const key of ["H", "A", "E"]) {
+      const rows = qp[key];
+      assert.equal(js[key].length, rows.length * n, `${design} ${key}: size`);
+      rows.forEach((row, i) => row.forEach((x, j) => {
+        assert.ok(near(js[key][i * n + j], x, 1e-12, 1e-12), `${design} ${key}[${i}, ${j}]: ${js[key][i * n + j]} vs ${x}`);
+      }));
+    }
+    for (const key of ["f", "b", "e"]) {
+      assert.equal(js[key].length, qp[key].length, `${design} ${key}: size`);
+      qp[key].forEach((x, i) => assert.ok(near(js[key][i], x, 1e-12, 1e-12), `${design} ${key}[${i}]`));
+    }
+  }
+});
+
+test("the solver meets the KKT conditions on a QP rovlib builds (its multipliers, an independent check)", () => {
+  const {design, args} = fixtures.problems[1];
+  const qp = modelPredictive(fixtures.designs[design]).problem(args.z, args.w, args.r, args.trim, args.speeds, true);
+  const result = solveQP(qp), {x, multipliers: mu} = result, n = qp.f.length, p = qp.b.length;
+  assert.equal(result.status, "optimal");
+  for (let i = 0; i < p; i++) {
+    let ax = 0;
+    for (let j = 0; j < n; j++) ax += qp.A[i * n + j] * x[j];
+    assert.ok(ax - qp.b[i] <= 1e-9, `row ${i} violated by ${ax - qp.b[i]}`);
+    assert.ok(mu[i] >= 0 && Math.abs(mu[i] * (qp.b[i] - ax)) < 1e-8, `row ${i}: complementarity`);
+  }
+  for (let j = 0; j < n; j++) {
+    let g = qp.f[j];
+    for (let k = 0; k < n; k++) g += qp.H[j * n + k] * x[k];
+    for (let i = 0; i < p; i++) g += qp.A[i * n + j] * mu[i];
+    assert.ok(Math.abs(g) < 1e-7 * Math.max(1, maxAbs(qp.f)), `stationarity ${j}: ${g}`);
+  }
+});
+
+test("infeasibility is a result, not an exception", () => {
+  // x <= -1 and x >= 1
+  const r = solveQP({H: [[2]], f: [0], A: [[1], [-1]], b: [-1, -1]});
+  assert.equal(r.status, "infeasible");
+  assert.equal(r.x, null);
+  assert.equal(solveQP({H: [[1, 0], [0, -1]], f: [0, 0]}).status, "not-convex");
+  assert.equal(solveQP({H: [[1, 0], [0, 1]], f: [0, 0], E: [[1, 1], [2, 2]], e: [1, 2]}).status, "dependent");
+  // the equalities with the inequalities: min x^2 + y^2, x + y = 1, x <= 0.2  ->  (0.2, 0.8)
+  const s = solveQP({H: [[2, 0], [0, 2]], f: [0, 0], A: [[1, 0]], b: [0.2], E: [[1, 1]], e: [1]});
+  assert.ok(near(s.x[0], 0.2, 1e-14) && near(s.x[1], 0.8, 1e-14), `${s.x}`);
+});
+
+test("the book's QPs along each design's move: the optimum is DAQP's", () => {
+  // Measured against the acceleration the thrust limit gives, u_max / m (the QP's variables are accelerations):
+  // the nominal designs' optima agree to 3e-8 of it, the robust designs' during the move to 3e-7 (108 variables
+  // on RRC); at rest at the target (plans of 1e-3 u_max/m and less, costs of 1e-8 and less, a flat optimum)
+  // to 1e-5 of it; the cost to 1e-6 of its size at the start of the move.
+  const worst = {};
+  for (const c of fixtures.qps) {
+    const design = fixtures.designs[c.design];
+    const qp = modelPredictive(design).problem(c.args.z, c.args.w, c.args.r, c.args.trim, c.args.speeds, c.args.soft);
+    const result = solveQP(qp);
+    assert.equal(result.status, c.x === null ? "infeasible" : "optimal", c.design);
+    if (c.x === null) continue;
+    const scale = design.model.thrust_max / design.model.mass;
+    const gap = maxAbs(c.x.map((x, i) => result.x[i] - x)) / scale;
+    const resting = maxAbs(c.x) < 1e-3 * scale;
+    assert.ok(gap < (resting ? 1e-5 : 1e-6), `${c.design} at z = ${c.args.z}: |x - x_DAQP| = ${gap} u_max/m`);
+    const first = fixtures.qps.find(q => q.design === c.design).objective;
+    assert.ok(Math.abs(result.objective - c.objective) < 1e-6 * Math.abs(first), `${c.design}: cost`);
+    worst[c.design] = Math.max(worst[c.design] || 0, gap);
+  }
+  assert.equal(Object.keys(worst).length, 6);
+});
+
+test("whole closed loops: the thrust at every sample and the metrics are rovlib's", () => {
+  const names = ["overshoot_pct", "settling_time", "peak_speed", "peak_thrust", "saturated_fraction",
+    "steady_state_error"];
+  for (const run of fixtures.runs) {
+    const design = fixtures.designs[run.design], controller = modelPredictive(design);
+    const js = simulateSampled(run.plant, controller.law, stepReference(run.distance), run.t_final,
+      design.sample_time, {disturbance: run.disturbance});
+    const label = `${run.design} on ${run.plant.name}${run.disturbance ? `, d = ${run.disturbance} N` : ""}`;
+    assert.equal(js.t.length, run.t.length, label);
+    run.u.forEach((u, k) => assert.ok(near(js.u[k], u, 0, 1e-4 * run.plant.thrust_max),
+      `${label}: u[${k}] = ${js.u[k]} vs ${u}`));
+    run.z.forEach((z, k) => assert.ok(near(js.z[k], z, 0, 1e-7), `${label}: z[${k}]`));
+    const metrics = stepMetrics(js, run.plant, run.band, run.hold);
+    for (const name of names) {
+      const expected = run.metrics[name];
+      if (expected === null) { assert.equal(metrics[name], null, `${label}: ${name}`); continue; }
+      assert.ok(near(metrics[name], expected, 1e-6, 1e-7), `${label}: ${name} ${metrics[name]} vs ${expected}`);
+    }
+  }
+});
