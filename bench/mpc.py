@@ -11,15 +11,23 @@ are DAQP (the library's, pinned), quadprog, OSQP and Clarabel; those not install
 clarabel==0.11.1`` and set ``QPBENCH=/tmp/qpbench``). `control.optimal.solve_ocp` (SLSQP on the shooting problem)
 is timed on the first sample's QP posed as in tests/test_mpc.py, one linearization, the horizon cut to 20 to keep it
 under a minute. Run: .venv/bin/python bench/mpc.py.
+
+``.venv/bin/python bench/mpc.py node [SIRI-robust ...]`` measures the static labs' JavaScript law instead (weblab/mpc.js with
+weblab/qp.js, in Node, by bench/mpc_node.mjs): one whole run per vehicle and design (the book's designs, an 8 m
+step, 60 s), its QPs and the time per QP, beside rovlib's run (`rl.simulate`, DAQP) and DAQP's time per QP on the
+same run's QPs.
 """
 
 from __future__ import annotations
 
 import gc
+import json
 import os
 import statistics
+import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -157,5 +165,30 @@ def main() -> None:
           f"max |v - v_DAQP| {gap:.1e} m/s^2")
 
 
+def node_main(designs=(), t_final: float = 60.0) -> None:
+    """The JavaScript law in Node against rovlib's run and DAQP, per vehicle and design (all six, or those named
+    like ``SIRI-robust``)."""
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    script = Path(__file__).with_name("mpc_node.mjs")
+    lines = subprocess.run(["node", str(script), str(t_final), *designs], check=True, capture_output=True,
+                           text=True).stdout
+    print(f"{'design':14s} {'N':>4s} {'Node run':>10s} {'QPs':>5s} {'Node/QP':>9s} {'longest sample':>15s} "
+          f"{'rovlib run':>11s} {'DAQP/QP':>8s} {'JS/DAQP':>8s}")
+    for line in lines.splitlines():
+        node = json.loads(line)
+        name, kind = node["design"].split("-")
+        design = rl.mpc_design(getattr(rl, name), robust=kind == "robust")
+        start = time.perf_counter()
+        problems = record(design, t_final)
+        python_run = time.perf_counter() - start
+        daqp = per_qp(mpc.solve_qp, problems)
+        print(f"{node['design']:14s} {design.horizon:4d} {node['run_ms'] / 1e3:9.2f}s {node['qps']:5d} "
+              f"{node['ms_per_qp']:7.2f}ms {node['longest_sample_ms']:13.0f}ms {python_run:10.2f}s "
+              f"{1e3 * daqp:6.3f}ms {node['ms_per_qp'] / (1e3 * daqp):7.0f}x")
+
+
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:2] == ["node"]:
+        node_main(sys.argv[2:])
+    else:
+        main()
