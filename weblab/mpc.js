@@ -5,7 +5,7 @@
 // the condensed prediction of the feedback-linearized plant, the thrust constraint linearized along the predicted
 // speeds (the drag of each hold at its middle), `iterations` solves per sample, the terminal constraint, and the
 // robust design's tightening, soft constraints and conditional integral.
-import {solveQP} from "./qp.js";
+import {factorize, solveQP} from "./qp.js";
 
 /** rovlib.mpc.prediction_matrices: [Gz, Gw], each N x N row-major Float64Array, Gz[j-1, i] = T^2 (j - i - 1/2)
  *  and Gw[j-1, i] = T for i < j. */
@@ -56,6 +56,8 @@ export function modelPredictive(design) {
   for (let a = 0; a < N; a++) for (let b = 0; b < N; b++) Hsoft[a * n + b] = H[a * N + b];
   Hsoft[N * n + N] = Hsoft[(N + 1) * n + N + 1] = 2 * slackWeight;
   const stats = {qps: 0, failed: 0};
+  // every QP of the design has one of these two Hessians: factorize each once
+  const factors = new Map([[H, factorize(H, N)], [Hsoft, factorize(Hsoft, n)]]);
 
   /** rovlib.mpc.ModelPredictive.problem: the QP {H, f, A, b, E, e} of one sample (row-major Float64Arrays). */
   function problem(z, w, r, trim = 0, speeds = null, soft = false) {
@@ -129,7 +131,7 @@ export function modelPredictive(design) {
 
   function solve(qp) {
     stats.qps++;
-    const result = solveQP(qp);
+    const result = solveQP(qp, {factor: factors.get(qp.H)});
     if (result.status !== "optimal") { stats.failed++; return null; }
     return result.x;
   }

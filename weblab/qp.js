@@ -39,26 +39,12 @@ function flat(rows, n, name) {
   return out;
 }
 
-/** Solve the QP {H, f, A, b, E, e}: H an n x n array of rows (or a row-major Float64Array), f length n, A p x n
- *  and b length p, E q x n and e length q (either may be empty or absent). Options: maxIterations (default
- *  10 (n + p + q)) and primalTolerance (default 1e-10, rovlib.mpc.PRIMAL_TOLERANCE, DAQP's in rovlib): an
- *  inequality is violated when a_i' x - b_i exceeds it, and the solver stops when none is.
- *
- *  Returns {status, x, multipliers, equalityMultipliers, iterations, objective}: status "optimal", "infeasible"
- *  (no x meets the constraints; x is then null), "dependent" (the equalities are linearly dependent),
- *  "not-convex" (H is not positive definite) or "iteration-limit". The multipliers are >= 0 for the
- *  inequalities, and with the equalities' they satisfy H x + f + A' mu + E' nu = 0, as rovlib.mpc.solve_qp's. */
-export function solveQP({H, f, A = [], b = [], E = [], e = []}, {maxIterations, primalTolerance = 1e-10} = {}) {
-  const tolerance = primalTolerance;
-  const n = f.length, p = b.length, q = e.length;
+/** The factors the solver starts from, {L, J}: H = L L' and J = L^-T (row-major Float64Arrays); null if H (n x n,
+ *  an array of rows or a row-major Float64Array) is not positive definite. */
+export function factorize(H, n) {
   const Hf = H instanceof Float64Array ? H : flat(H, n, "H");
-  const Af = A instanceof Float64Array ? A : flat(A, n, "A");
-  const Ef = E instanceof Float64Array ? E : flat(E, n, "E");
-  const fail = (status, iterations = 0) => ({status, x: null, multipliers: null, equalityMultipliers: null,
-    iterations, objective: NaN});
   const L = cholesky(Hf, n);
-  if (!L) return fail("not-convex");
-  // J = L^-T (upper triangular), stored row-major: J[k * n + j]
+  if (!L) return null;
   const J = new Float64Array(n * n);
   for (let j = 0; j < n; j++) {
     // column j of L^-1 solves L y = e_j by forward substitution; it is row j of J = L^-T
@@ -71,6 +57,30 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, {maxIterations, 
     }
     for (let i = 0; i < n; i++) J[j * n + i] = y[i];
   }
+  return {L, J};
+}
+
+/** Solve the QP {H, f, A, b, E, e}: H an n x n array of rows (or a row-major Float64Array), f length n, A p x n
+ *  and b length p, E q x n and e length q (either may be empty or absent). Options: maxIterations (default
+ *  10 (n + p + q)) and primalTolerance (default 1e-10, rovlib.mpc.PRIMAL_TOLERANCE, DAQP's in rovlib): an
+ *  inequality is violated when a_i' x - b_i exceeds it, and the solver stops when none is; `factor`, H's
+ *  factors from `factorize` (a sequence of QPs with one Hessian factorizes it once).
+ *
+ *  Returns {status, x, multipliers, equalityMultipliers, iterations, objective}: status "optimal", "infeasible"
+ *  (no x meets the constraints; x is then null), "dependent" (the equalities are linearly dependent),
+ *  "not-convex" (H is not positive definite) or "iteration-limit". The multipliers are >= 0 for the
+ *  inequalities, and with the equalities' they satisfy H x + f + A' mu + E' nu = 0, as rovlib.mpc.solve_qp's. */
+export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
+  const {maxIterations, primalTolerance = 1e-10} = options, tolerance = primalTolerance;
+  const n = f.length, p = b.length, q = e.length;
+  const Hf = H instanceof Float64Array ? H : flat(H, n, "H");
+  const Af = A instanceof Float64Array ? A : flat(A, n, "A");
+  const Ef = E instanceof Float64Array ? E : flat(E, n, "E");
+  const fail = (status, iterations = 0) => ({status, x: null, multipliers: null, equalityMultipliers: null,
+    iterations, objective: NaN});
+  const factor = options.factor || factorize(Hf, n);
+  if (!factor) return fail("not-convex");
+  const {L} = factor, J = Float64Array.from(factor.J);
   // the unconstrained minimum x = -H^-1 f
   const x = new Float64Array(n);
   {
