@@ -16,7 +16,11 @@ for (const key of process.argv.length > 3 ? process.argv.slice(3) : all) {
   // the longest sample: time each command
   const law = controller.law, samples = [];
   const timed = {
-    thrustCommand: (...a) => { const s = performance.now(); const u = law.thrustCommand(...a); samples.push(performance.now() - s); return u; },
+    thrustCommand: (...a) => {
+      const s = performance.now(), u = law.thrustCommand(...a);
+      samples.push(performance.now() - s);
+      return u;
+    },
     integralRate: law.integralRate,
   };
   const start = performance.now();

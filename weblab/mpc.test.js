@@ -27,7 +27,8 @@ test("the QP of a sample is rovlib's, entry by entry (nominal and robust, soft)"
       const rows = qp[key];
       assert.equal(js[key].length, rows.length * n, `${design} ${key}: size`);
       rows.forEach((row, i) => row.forEach((x, j) => {
-        assert.ok(near(js[key][i * n + j], x, 1e-12, 1e-12), `${design} ${key}[${i}, ${j}]: ${js[key][i * n + j]} vs ${x}`);
+        const got = js[key][i * n + j];
+        assert.ok(near(got, x, 1e-12, 1e-12), `${design} ${key}[${i}, ${j}]: ${got} vs ${x}`);
       }));
     }
     for (const key of ["f", "b", "e"]) {
