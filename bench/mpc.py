@@ -13,9 +13,9 @@ is timed on the first sample's QP posed as in tests/test_mpc.py, one linearizati
 under a minute. Run: .venv/bin/python bench/mpc.py.
 
 ``.venv/bin/python bench/mpc.py node [SIRI-robust ...]`` measures the static labs' JavaScript law instead
-(weblab/mpc.js with weblab/qp.js, in Node, by bench/mpc_node.mjs): one whole run per vehicle and design (the book's designs, an 8 m
-step, 60 s), its QPs and the time per QP, beside rovlib's run (`rl.simulate`, DAQP) and DAQP's time per QP on the
-same run's QPs.
+(weblab/mpc.js with weblab/qp.js, in Node, by bench/mpc_node.mjs): one whole run per vehicle and design (the
+book's designs, an 8 m step, 60 s), its QPs and the time per QP, beside rovlib's run (`rl.simulate`, DAQP) and
+DAQP's time per QP on the same run's QPs.
 """
 
 from __future__ import annotations
