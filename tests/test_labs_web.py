@@ -133,6 +133,29 @@ def test_fixtures_are_current(config: dict) -> None:
                 assert (math.isnan(now) and value is None) or metric_close(now, value), (key, now, value)
 
 
+def test_mpc_fixtures_are_current() -> None:
+    """weblab/mpc-fixtures.json holds today's rovlib.mpc designs and runs (rerun make_mpc_fixtures.py)."""
+    import importlib.util
+
+    import rovlib.mpc as mpc
+
+    spec = importlib.util.spec_from_file_location("make_mpc_fixtures", ROOT / "weblab" / "make_mpc_fixtures.py")
+    writer = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(writer)
+    fixtures = json.loads((ROOT / "weblab" / "mpc-fixtures.json").read_text(encoding="utf-8"))
+    for key, stored in fixtures["designs"].items():
+        if key.startswith("small-"):
+            continue
+        name, kind, *rest = key.split("-")
+        sample_time = float(rest[0][1:]) if rest else 0.5
+        design = mpc.mpc_design(getattr(rl, name), writer.DISTANCE, robust=kind == "robust", sample_time=sample_time)
+        assert writer.design_parameters(design) == stored, f"{key}: rerun python weblab/make_mpc_fixtures.py"
+    run = fixtures["runs"][0]
+    design = mpc.mpc_design(getattr(rl, run["plant"]["name"]), writer.DISTANCE, robust="robust" in run["design"])
+    response = rl.simulate(design.model, design, rl.step(run["distance"]), run["t_final"])
+    np.testing.assert_allclose(response.u, run["u"], rtol=1e-9, atol=1e-9)
+
+
 def test_node_tests_pass() -> None:
     """The engine's Node tests (``node --test weblab/``): ``make test`` runs them here. Without Node they skip, or
     fail when ``BROWSER_TESTS_REQUIRED`` is set (CI)."""
