@@ -71,9 +71,9 @@ test("infeasibility is a result, not an exception", () => {
 
 test("the book's QPs along each design's move: the optimum is DAQP's", () => {
   // Measured against the acceleration the thrust limit gives, u_max / m (the QP's variables are accelerations):
-  // the nominal designs' optima agree to 3e-8 of it, the robust designs' during the move to 3e-7 (108 variables
-  // on RRC); at rest at the target (plans of 1e-3 u_max/m and less, costs of 1e-8 and less, a flat optimum)
-  // to 1e-5 of it; the cost to 1e-6 of its size at the start of the move.
+  // the nominal designs' optima agree with DAQP's to 3e-8 of it, the robust designs' to 4e-7 (their Hessians, with
+  // the slack weight, are the worst conditioned: the costs still agree to 1e-10 of their size and both points are
+  // feasible to 1e-10, so what differs is a flat valley of the cost, not the solver's answer).
   const worst = {};
   for (const c of fixtures.qps) {
     const design = fixtures.designs[c.design];
@@ -83,10 +83,9 @@ test("the book's QPs along each design's move: the optimum is DAQP's", () => {
     if (c.x === null) continue;
     const scale = design.model.thrust_max / design.model.mass;
     const gap = maxAbs(c.x.map((x, i) => result.x[i] - x)) / scale;
-    const resting = maxAbs(c.x) < 1e-3 * scale;
-    assert.ok(gap < (resting ? 1e-5 : 1e-6), `${c.design} at z = ${c.args.z}: |x - x_DAQP| = ${gap} u_max/m`);
+    assert.ok(gap < (design.robust ? 1e-6 : 1e-7), `${c.design} at z = ${c.args.z}: |x - x_DAQP| = ${gap} u_max/m`);
     const first = fixtures.qps.find(q => q.design === c.design).objective;
-    assert.ok(Math.abs(result.objective - c.objective) < 1e-6 * Math.abs(first), `${c.design}: cost`);
+    assert.ok(Math.abs(result.objective - c.objective) < 1e-9 * Math.abs(first), `${c.design}: cost`);
     worst[c.design] = Math.max(worst[c.design] || 0, gap);
   }
   assert.equal(Object.keys(worst).length, 6);

@@ -212,7 +212,37 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
     if (!addConstraint()) return fail("dependent", iterations);
   }
 
+  // The optimum of the final active set, recomputed from the factors: with x = J y, J' N = [R; 0] makes the
+  // active constraints R' y_1 = -c_0 and the cost |y|^2 / 2 + (J' f)' y, so y_1 = -R^-T c_0, y_2 = -J_2' f, and
+  // R u = y_1 + J_1' f. It removes what the many steps x += t z accumulated in rounding.
+  const polish = () => {
+    const y = new Float64Array(n), g = new Float64Array(n);
+    for (let j = 0; j < n; j++) {
+      let v = 0;
+      for (let k = 0; k < n; k++) v += J[k * n + j] * f[k];
+      g[j] = v;
+    }
+    for (let k = 0; k < iq; k++) {
+      const c = active[k];
+      let v = -(c < q ? e[c] : b[c - q]);
+      for (let j = 0; j < k; j++) v -= R[j * n + k] * y[j];
+      y[k] = v / R[k * n + k];
+    }
+    for (let j = iq; j < n; j++) y[j] = -g[j];
+    for (let k = 0; k < n; k++) {
+      let v = 0;
+      for (let j = 0; j < n; j++) v += J[k * n + j] * y[j];
+      x[k] = v;
+    }
+    for (let i = iq - 1; i >= 0; i--) {
+      let v = y[i] + g[i];
+      for (let j = i + 1; j < iq; j++) v -= R[i * n + j] * u[j];
+      u[i] = v / R[i * n + i];
+    }
+  };
+
   const finish = status => {
+    if (status === "optimal" && options.polish !== false) polish();
     const multipliers = new Float64Array(p), equalityMultipliers = new Float64Array(q);
     for (let k = 0; k < iq; k++) {
       if (active[k] < q) equalityMultipliers[active[k]] = u[k]; else multipliers[active[k] - q] = u[k];
