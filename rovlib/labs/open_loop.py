@@ -3,7 +3,7 @@
 The lab sets a constant thrust ``u`` (a fraction of the vehicle's thrust limit), a constant trim disturbance ``d``
 and the true plant's mass and drag over the model's, runs `rovlib.simulate` with `rovlib.OpenLoop` on that plant,
 and draws the run against the closed-form solution of ``m z'' + c z'|z'| + d = u`` from rest (`heave_from_rest`).
-With the net force ``F = u - d`` and ``s = sign(F)``,
+With the net force ``F = u - d`` and ``s = sign(F)``::
 
     z'(t) = s v tanh(k t),   z(t) = s (m/c) log cosh(k t),   v = sqrt(|F|/c),   k = sqrt(|F| c)/m,
 

@@ -353,17 +353,19 @@ def test_sliding_mode_set_returns_rovlib_runs_at_random_settings(pages: dict[str
         return
     assert [run["label"] for run in got["plants"]] == ["sliding mode", "2-DOF"]
     # sampled beyond the layer's stability limit (T > 2 phi m / K0, true mass) the SMC chatters chaotically, and
-    # last-bit differences of the libm move its overshoot by tenths of a point (weblab/sliding_mode.test.js)
+    # last-bit differences of the libm move its overshoot by tenths of a point, its peak speed and settling time by
+    # about a per cent (weblab/sliding_mode.test.js)
     beyond = 0.1 > 2 * values["boundary_layer"] * values["mass_factor"] * rl.get_vehicle(values["vehicle"]).mass / \
         values["gain"]
     for k, (run, m) in enumerate(zip(got["plants"], expected["metrics"])):
+        chaotic = beyond and k == 0
         assert run["meets"] == (not rl.PAPER_SPECIFICATION.violations(m)), (values, run, m)
-        assert abs(run["overshoot_pct"] - m.overshoot_pct) <= (0.5 if beyond and k == 0 else 0.02), (values, run, m)
+        assert abs(run["overshoot_pct"] - m.overshoot_pct) <= (0.5 if chaotic else 0.02), (values, run, m)
         for key in ("peak_speed", "peak_thrust"):
-            assert math.isclose(run[key], getattr(m, key), rel_tol=0.005), (key, values, run, m)
+            assert math.isclose(run[key], getattr(m, key), rel_tol=0.02 if chaotic else 0.005), (key, values, run, m)
         assert (run["settling_time"] is None) == math.isnan(m.settling_time), (values, run, m)
         if run["settling_time"] is not None:
-            assert math.isclose(run["settling_time"], m.settling_time, rel_tol=0.005, abs_tol=0.05)
+            assert math.isclose(run["settling_time"], m.settling_time, rel_tol=0.02 if chaotic else 0.005, abs_tol=0.05)
     assert got["meets"] == all(run["meets"] for run in got["plants"])
     sliding = expected["sliding"]
     for k in range(2):

@@ -610,9 +610,9 @@ def test_a_lab_prints_as_its_figure_on_one_page(browser: Any, base_url: str, lab
         assert shown in got["note"] and values["vehicle"] in got["note"], got["note"]
         assert got["breakInside"] == "avoid", got
         # A4 at 96 px per inch less Chromium's default 1 cm margins: 1047 px of height. A lab taller than that
-        # (the 2-DOF, robustness, real vehicle and sliding mode labs) may break only between its figure and its
-        # readout, each of which fits a page.
-        if lab not in ("two_dof", "robustness", "sliding_mode", "real_vehicle"):
+        # (the 2-DOF, robustness, real vehicle, sliding mode and comparison labs) may break only between its figure
+        # and its readout, each of which fits a page.
+        if lab not in ("two_dof", "robustness", "sliding_mode", "real_vehicle", "comparison"):
             assert got["height"] <= 1047, f"{lab}: the printed lab is {got['height']:.0f} px high, more than a page"
         for rule, height in got["parts"]:
             assert rule == "avoid" and height <= 1047, (lab, got["parts"])
