@@ -70,7 +70,23 @@ def _assert_view_is_what_uplot_draws(view: dict, drawn: dict) -> None:
 @pytest.mark.parametrize("lab", list(CHAPTERS))
 def test_moving_the_first_control_keeps_the_axes_and_draws_the_previous_run(laptop: dict[str, Page], lab: str) -> None:
     """The lab as loaded (its defaults, no previous run yet), then its first control moved from the keyboard."""
-    page = laptop[lab].page
+    _first_control_keeps_the_axes(laptop[lab], lab)
+
+
+@pytest.mark.parametrize("lab", list(CHAPTERS))
+def test_in_dark_mode_too_the_first_control_keeps_the_axes_and_draws_the_previous_run(browser: Any, base_url: str,
+                                                                                     lab: str) -> None:
+    page = Page(browser, f"{base_url}{CHAPTERS[lab]}.html", viewport=LAPTOP)
+    try:
+        page.page.emulate_media(color_scheme="dark")
+        page.page.wait_for_function("() => document.documentElement.dataset.theme === 'dark'")
+        _first_control_keeps_the_axes(page, lab)
+    finally:
+        page.close()
+
+
+def _first_control_keeps_the_axes(loaded: Page, lab: str) -> None:
+    page = loaded.page
     root = page.locator(f"div.rov-lab[data-lab={lab}]")
     defaults = {p.name: p.default for p in LABS[lab].parameters}
     before = root.evaluate("r => r.rovLab.view()")
@@ -84,7 +100,7 @@ def test_moving_the_first_control_keeps_the_axes_and_draws_the_previous_run(lapt
             f"{lab}: moving {name} shrank the {key} axis from {before[key]} to {after[key]}"
     assert after["ghost"] and after["traces"] == before["traces"] + 1, (before, after)
     _assert_view_is_what_uplot_draws(after, root.evaluate(DRAWN_JS))
-    assert not laptop[lab].errors, laptop[lab].errors
+    assert not loaded.errors, loaded.errors
 
 
 def test_flc_lambda_keeps_the_time_axis_pins_a_run_and_refits_to_rovlibs_run_length(laptop: dict[str, Page]) -> None:
@@ -184,6 +200,11 @@ def test_on_a_phone_a_lab_is_at_most_1_3_screens_with_the_verdict_above_the_plot
         assert got["tables"] and all(t["box"] > 0 for t in got["tables"]), got["tables"]
         for t in got["tables"]:
             assert t["table"] <= t["box"] + 1 and t["scroll"] <= t["box"] + 1, f"{lab}: a readout table is wider: {t}"
+        root.evaluate("r => { r.querySelector('details.rov-lab-fold').open = true; }")   # the controls unfolded
+        page.page.evaluate(SETTLE_JS)
+        got = root.evaluate(_LAYOUT_JS)
+        short = [(name, h) for name, h in got["controls"] if h < 24]
+        assert got["controls"] and not short, f"{lab}: controls under 24 px tall on a phone: {short}"
         assert not page.errors, page.errors
     finally:
         page.close()
