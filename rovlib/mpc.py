@@ -650,8 +650,8 @@ def predicted_plan(controller: ModelPredictive, z: float, w: float, r: float, *,
     --------
     >>> import rovlib as rl
     >>> plan = predicted_plan(mpc_design(rl.SIRI), 0.0, 0.0, 8.0)
-    >>> round(float(plan.z[-1]), 6), round(float(plan.w[-1]), 6)
-    (8.0, 0.0)
+    >>> round(float(plan.z[-1]), 6), abs(float(plan.w[-1])) < 1e-9
+    (8.0, True)
     """
     if not isinstance(controller, ModelPredictive):
         raise TypeError(f"controller must be a ModelPredictive (rl.mpc_design); got {type(controller).__name__}")

@@ -47,7 +47,7 @@ def run(path: Path) -> None:
     """Execute the notebook at `path` in place and store its outputs and its inline results."""
     notebook = nbformat.read(path, as_version=4)
     client = NotebookClient(notebook, timeout=TIMEOUT, kernel_name="python3", record_timing=False,
-                            store_widget_state=False, resources={"metadata": {"path": str(path.parent)}})
+                            store_widget_state=True, resources={"metadata": {"path": str(path.parent)}})
     with client.setup_kernel():
         for index, cell in enumerate(notebook.cells):
             cell.metadata.pop("execution", None)
@@ -59,6 +59,7 @@ def run(path: Path) -> None:
                     cell.metadata["user_expressions"] = evaluate(client, expressions)
                 else:
                     cell.metadata.pop("user_expressions", None)
+        client.set_widgets_metadata()   # the labs' widget state: the PDF prints each lab's figure from it
     nbformat.write(notebook, path)
 
 

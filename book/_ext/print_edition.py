@@ -21,6 +21,7 @@ Nothing here changes the notebooks or rovlib; a notebook without widgets is left
 from __future__ import annotations
 
 import base64
+import re
 import hashlib
 import json
 import os
@@ -41,6 +42,10 @@ LAB_FIGURE_ALT = "The lab's figure at its default setting: depth, vertical speed
 LIVE_LINE = ("Static figure: the lab at its default setting. The live lab, with its sliders, is in this chapter of "
              "the HTML edition and in the notebook opened in Jupyter (make lab) or with a launch button.")
 """The line printed under each lab's static figure."""
+KERNEL_LINE = ("Static figure: the lab at its default setting. The live lab, with its sliders, runs in a Jupyter kernel: "
+               "open the notebook in Jupyter (make lab) or with a launch button of the HTML edition.")
+"""The line under the figure of a lab that only a kernel runs (the page has no static lab of the HTML edition)."""
+_LAB_DIV = re.compile(r'<div\b[^>]*\bclass="rov-lab"')
 
 _PLAYER_MARKERS = ("anim-slider", "_anim_img")
 """Strings by which the raw HTML of a scrubbable player (``Animation.to_jshtml``) is recognised."""
@@ -104,6 +109,7 @@ def add_static_lab_figures(app: Sphinx, doctree: nodes.document) -> None:
     if not state:
         return
     folder = Path(env.mystnb_config.output_folder)
+    static = any(_LAB_DIV.search(node.astext()) for node in doctree.findall(nodes.raw))
     for container in cells:
         index = container.get("cell_index")
         if not isinstance(index, int) or not 0 <= index < len(notebook["cells"]):
@@ -118,7 +124,7 @@ def add_static_lab_figures(app: Sphinx, doctree: nodes.document) -> None:
             if not path.is_file():
                 path.write_bytes(png)
             block += nodes.image(uri="/" + os.path.relpath(path.resolve(), app.srcdir), alt=LAB_FIGURE_ALT)
-        block += nodes.paragraph(text=LIVE_LINE, classes=["lab-live-line"])
+        block += nodes.paragraph(text=LIVE_LINE if static else KERNEL_LINE, classes=["lab-live-line"])
         container.parent.insert(container.parent.index(container) + 1, block)
 
 

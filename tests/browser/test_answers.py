@@ -286,7 +286,8 @@ def test_student_edition_holds_no_key(student_html: Path) -> None:  # noqa: F811
         if "rov-answers" in name and re.search(r'"key"\s*:', text):
             found.append(f"{name}: a key field")
         for match in _EXERCISE.finditer(text):
-            body = match["body"]
+            # a reference ("Table 1", "Figure 2", "Eq. 10") names a number, not the answer
+            body = re.sub(r"\b(?:Table|Figure|Eq\.|Exercise)\s+[\d.]+", "", match["body"])
             for key in keys.get(match["label"], []):
                 if re.search(rf"(?<![\w.]){re.escape(key)}(?![\w.])", body):
                     found.append(f"{name}: {match['label']} shows its key {key!r}")

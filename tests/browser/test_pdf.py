@@ -27,6 +27,7 @@ PAGE_RANGE = (60, 400)
 """A sane length: the book printed at 253 pages before the labs of chapters 7 and 9-11 were added."""
 
 LIVE_LINE = "The live lab, with its sliders, is in this chapter of the HTML edition"
+KERNEL_LINE = "The live lab, with its sliders, runs in a Jupyter kernel"
 """The start of the line book/_ext/print_edition.py prints under each lab's static figure."""
 
 
@@ -58,6 +59,18 @@ def text(pdf: Path) -> str:
     return _normal(subprocess.run(["pdftotext", str(pdf), "-"], check=True, capture_output=True, text=True).stdout)
 
 
+# A page's foot (its section's title and number, then the page number) and the next page's running head, between
+# two lines of running text: pdftotext puts them in the middle of a sentence that goes on over the page.
+_PAGE_TURN = re.compile(r"\n[^\n]*\n\n\d+\n\n\f[^\n]*\n\n")
+
+
+@pytest.fixture(scope="module")
+def running_text(pdf: Path) -> str:
+    """The PDF's text with the furniture of each page turn taken out, so that a sentence reads on over it."""
+    raw = subprocess.run(["pdftotext", str(pdf), "-"], check=True, capture_output=True, text=True).stdout
+    return _normal(_PAGE_TURN.sub("\n", raw))
+
+
 def test_page_count(pdf: Path) -> None:
     info = subprocess.run(["pdfinfo", str(pdf)], check=True, capture_output=True, text=True).stdout
     pages = int(re.search(r"^Pages:\s+(\d+)", info, re.MULTILINE).group(1))
@@ -75,30 +88,34 @@ def test_no_unresolved_references(text: str) -> None:
     assert not found, f"unresolved references (??) in the PDF: {found[:5]}"
 
 
-def test_glued_numbers_present(text: str) -> None:
+def test_glued_numbers_present(running_text: str) -> None:
     """Values from the notebooks as the PDF's build executed them (``make pdf`` keeps myst-nb's glue data beside the
     PDF, in ``glue/``): a few glued values are round-off residuals (1e-15) that change from run to run."""
     kept = BOOK_PDF.parent / "glue"
     glued = sources.glued_texts(BOOK_DIR, kept if kept.is_dir() else BOOK_PDF.parent.parent / "jupyter_execute")
     assert len(glued) >= 10
     # pdftotext cannot tell a hyphen at a line's end that TeX added from one the text has ("steady-state")
-    squashed = _squashed(text)
+    squashed = _squashed(running_text)
     missing = [f"{doc}: {key} = {value!r}" for doc, key, value in glued if _squashed(_normal(value)) not in squashed]
     assert not missing, f"{len(missing)} of {len(glued)} glued values not in the PDF: {missing[:10]}"
-    assert "{glue" not in text and "{eval}" not in text
+    assert "{glue" not in running_text and "{eval}" not in running_text
 
 
-def test_labs_printed_as_static_figures(text: str) -> None:
-    """One static figure (with its line) per lab: a code cell whose stored output is a widget view."""
-    labs = 0
+def test_labs_printed_as_static_figures(running_text: str) -> None:
+    """One static figure (with its line) per lab: a code cell whose stored output is a widget view. Its line points
+    to the HTML edition's lab where the chapter has one, else to a kernel."""
+    labs = {True: 0, False: 0}
     for docname in PAGES:
         path = sources.source_file(BOOK_DIR, docname)
         if path.suffix == ".ipynb":
             cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
-            labs += sum(any("application/vnd.jupyter.widget-view+json" in o.get("data", {})
-                            for o in c.get("outputs", [])) for c in cells)
-    assert labs >= 1
-    assert text.count(_normal(LIVE_LINE)) == labs, f"{text.count(_normal(LIVE_LINE))} static labs, {labs} labs"
+            static = any('class="rov-lab"' in "".join(c["source"]) for c in cells if c["cell_type"] == "markdown")
+            labs[static] += sum(any("application/vnd.jupyter.widget-view+json" in o.get("data", {})
+                                    for o in c.get("outputs", [])) for c in cells)
+    assert labs[True] >= 1
+    for static, line in ((True, LIVE_LINE), (False, KERNEL_LINE)):
+        found = running_text.count(_normal(line))
+        assert found == labs[static], (line, found, labs[static])
 
 
 def test_no_raw_outputs(text: str) -> None:
