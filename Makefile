@@ -61,9 +61,9 @@ $(HTML): $(STAMP) $(VENDOR_DEP) $(BOOK_SOURCES)
 ## make test: build the book if it is missing or stale, then unit tests, doctests, every notebook (strict nbval),
 ## the static labs' Node tests (node --test weblab/, from tests/test_labs_web.py) and the headless-Chromium tests of
 ## the built book (tests/browser); the test files shared out among TEST_WORKERS processes (pytest-xdist; one file,
-## one notebook, on one worker), by default one per core
+## one notebook, on one worker), by default one per core; the 25 slowest tests are listed at the end
 TEST_WORKERS ?= auto
-PYTEST_PARALLEL = -n $(TEST_WORKERS) --dist loadfile
+PYTEST_PARALLEL = -n $(TEST_WORKERS) --dist loadfile --durations=25
 test: $(STAMP) $(HTML)
 	$(BIN)/pytest $(PYTEST_PARALLEL) --nbval
 
@@ -73,11 +73,12 @@ test-browser: $(STAMP) $(HTML)
 
 ## make test-install: the doors a reader uses, each in a fresh throwaway venv (a few minutes; CI runs it): every chapter
 ## with only `pip install .`, a chapter as Colab opens it, and repo2docker's dry run of binder/ (tests/test_install.py,
-## tests/test_binder.py)
+## tests/test_binder.py), the tests shared out among TEST_WORKERS processes and the chapters run one per core
 test-install: $(STAMP)
 	@set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
 	  $(PYTHON) -m venv "$$tmp/r2d"; "$$tmp/r2d/bin/pip" install --quiet --disable-pip-version-check jupyter-repo2docker; \
-	  ROVLIB_INSTALL_TESTS=1 REPO2DOCKER="$$tmp/r2d/bin/repo2docker" $(BIN)/pytest tests/test_install.py tests/test_binder.py
+	  ROVLIB_INSTALL_TESTS=1 REPO2DOCKER="$$tmp/r2d/bin/repo2docker" $(BIN)/pytest -n $(TEST_WORKERS) --dist load \
+	    --durations=10 tests/test_install.py tests/test_binder.py
 
 ## make lab: open the notebooks live in JupyterLab (jupyterlab-myst renders their prose as the book does)
 lab: $(STAMP)
@@ -117,7 +118,8 @@ student: $(STAMP) $(VENDOR_DEP) $(STUDENT_CONFIG)
 	  --path-output _build/student
 	rm -rf $(STUDENT_HTML) && mv _build/student/_build/html $(STUDENT_HTML)
 
-## make test-student: the browser tests on the student edition (build it first with make student)
+## make test-student: the browser tests on the student edition (build it first with make student), except those
+## marked one_edition, which check what both editions share and run once, in make test
 test-student: $(STAMP)
 	BOOK_HTML=$(STUDENT_HTML) $(BIN)/pytest $(PYTEST_PARALLEL) tests/browser
 

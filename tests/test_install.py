@@ -24,6 +24,7 @@ import shutil
 import subprocess
 import sys
 import venv
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -173,11 +174,18 @@ def shown_as_its_text(plain: str) -> bool:
 @slow
 def test_every_chapter_runs_with_only_pip_install_of_the_repository(tmp_path):
     python = make_venv(tmp_path / "venv", str(ROOT), "ipykernel", "nbclient")
-    for notebook in CHAPTERS:
+
+    def run(notebook: Path) -> dict:
         workdir = tmp_path / notebook.stem
         workdir.mkdir()
         shutil.copy(notebook, workdir)
-        check_report(run_chapter(python, workdir / notebook.name, workdir), tmp_path / "venv", notebook)
+        return run_chapter(python, workdir / notebook.name, workdir)
+
+    # each chapter in its own kernel process, one per core at a time
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        reports = list(pool.map(run, CHAPTERS))
+    for notebook, report in zip(CHAPTERS, reports):
+        check_report(report, tmp_path / "venv", notebook)
 
 
 @slow

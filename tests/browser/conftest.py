@@ -8,6 +8,9 @@ missing or older than its sources). They skip with a one-line reason when the bo
 Environment variables: ``BOOK_DIR`` (the book's root, default: this repository), ``BOOK_HTML`` (the built HTML,
 default ``$BOOK_DIR/_build/html``; screenshots go beside it), ``CHROMIUM`` (the browser, default ``chromium`` on the
 PATH, else ``/usr/bin/chromium``), ``BROWSER_TESTS_REQUIRED``.
+
+A test marked ``one_edition`` checks what the editions share; with ``BOOK_HTML`` at another edition than the full
+book it is deselected (see ``ONE_EDITION``).
 """
 
 from __future__ import annotations
@@ -36,6 +39,26 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
 # What the built book is made from: the same list as BOOK_SOURCES in the Makefile.
 SOURCE_GLOBS = ["_config.yml", "_toc.yml", "book/*.*", "book/_ext/*.*", "book/_ext/static/*", "notebooks/*.ipynb", "rovlib/*.py",
                 "rovlib/labs/*.py", "weblab/*.js", "weblab/page.css", "package-lock.json"]
+
+
+FULL_HTML = (BOOK_DIR / "_build" / "html").resolve()
+ONE_EDITION = ("one_edition: checks what both HTML editions share (the labs, whose files and markup "
+               "test_editions.py finds identical in both; the PDF; JupyterLab; both editions' files), so it runs "
+               "on the full edition only, not again when BOOK_HTML is another edition")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line("markers", ONE_EDITION)
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """On another edition than the full book (``make test-student``), leave out the ``one_edition`` tests."""
+    if HTML_DIR == FULL_HTML:
+        return
+    shared = [item for item in items if item.get_closest_marker("one_edition")]
+    if shared:
+        config.hook.pytest_deselected(items=shared)
+        items[:] = [item for item in items if not item.get_closest_marker("one_edition")]
 
 
 def unavailable(reason: str) -> None:

@@ -17,6 +17,10 @@ from .audit import DESKTOP, PHONE, Audit, audit_page, axe_source
 from .conftest import BOOK_DIR, unavailable
 from .test_offline_book import PAGES
 
+# The colours and the print style sheet are the same in both editions (conftest.ONE_EDITION); the content differs,
+# so the light-mode and phone audits run on each.
+ONE_EDITION = pytest.mark.one_edition
+
 # The theme's own findings (sphinx-book-theme 1.3.0 on pydata-sphinx-theme), outside the book's content: rule id ->
 # cause. Measured with axe-core 4.14.1 on every page: see the README's accessibility note for the counts.
 THEME_KNOWN: dict[str, str] = {
@@ -53,14 +57,14 @@ def _describe(violations: list[dict[str, Any]], content: bool) -> list[str]:
             if n["content"] == content]
 
 
-@pytest.mark.parametrize("mode", ["light", "dark"])
+@pytest.mark.parametrize("mode", ["light", pytest.param("dark", marks=ONE_EDITION)])
 @pytest.mark.parametrize("docname", PAGES)
 def test_axe_content_has_no_violations(audit: Callable[..., Audit], docname: str, mode: str) -> None:
     found = _describe(audit(docname, mode).violations, content=True)
     assert not found, f"axe violations in the content of {docname} ({mode} mode): {found}"
 
 
-@pytest.mark.parametrize("mode", ["light", "dark"])
+@pytest.mark.parametrize("mode", ["light", pytest.param("dark", marks=ONE_EDITION)])
 @pytest.mark.parametrize("docname", PAGES)
 def test_axe_theme_findings_are_the_known_ones(audit: Callable[..., Audit], docname: str, mode: str) -> None:
     found = [v for v in audit(docname, mode).violations if any(not n["content"] for n in v["nodes"])]
@@ -98,6 +102,7 @@ def test_wide_tables_scroll_by_keyboard(audit: Callable[..., Audit], docname: st
     assert not unreachable, f"scrolling tables a keyboard cannot reach on {docname}: {unreachable}"
 
 
+@ONE_EDITION
 @pytest.mark.parametrize("docname", PAGES)
 def test_print_wraps_code_and_drops_toggles(audit: Callable[..., Audit], docname: str) -> None:
     printed = audit(docname, printing=True).printed

@@ -19,8 +19,12 @@ from pathlib import Path
 import pytest
 import yaml
 
+from rovlib.labs.settings import LABS
+
 from . import sources
 from .conftest import BOOK_DIR, HTML_DIR, stale_source, unavailable
+
+pytestmark = pytest.mark.one_edition  # the same in both editions: see conftest.ONE_EDITION
 
 STUDENT_HTML = Path(os.environ.get("STUDENT_HTML", BOOK_DIR / "_build" / "student" / "html")).resolve()
 BLOCKS = sources.blocks(BOOK_DIR)
@@ -196,3 +200,26 @@ def test_launch_buttons_are_the_configured_ones(request: pytest.FixtureRequest, 
             assert buttons[label].startswith(start) and buttons[label].endswith(notebook), buttons[label]
         if not launch.get("jupyterhub_url"):
             assert "git-pull" not in page.read_text(encoding="utf-8"), f"{page.name}: a hub link without a hub"
+
+
+# What a page's labs are made of: its lab boxes and the lab files it loads (the answer boxes' index differs by edition).
+_LAB_MARKUP = re.compile(r'<div\b[^>]*\bclass="rov-lab"[^>]*>|<(?:script|link)\b[^>]*_static/(?:weblab/rov-lab|uplot/)'
+                         r'[^>]*>')
+_CACHE_BUSTER = re.compile(r"\?v=[0-9a-f]+")  # Sphinx adds it to a file it finds in an earlier build's output
+LAB_FILES = ("rov-lab.js", "rov-lab.js.map", "rov-lab.src.js", "rov-lab-config.js", "rov-lab-noise.js", "page.css")
+
+
+def test_both_editions_serve_the_same_labs(full_html: Path, student_html: Path) -> None:
+    """The labs' script, configuration, noise and style are the same bytes in both editions, and every page holds
+    the same lab boxes and loads the same lab files: which is why the lab tests run on the full edition only."""
+    differ = [name for name in LAB_FILES if (full_html / "_static" / "weblab" / name).read_bytes()
+              != (student_html / "_static" / "weblab" / name).read_bytes()]
+    assert not differ, f"lab files that differ between the editions: {differ}"
+    pages = sorted(p.relative_to(full_html) for p in full_html.rglob("*.html"))
+    served: set[str] = set()
+    for page in pages:
+        full, student = ([_CACHE_BUSTER.sub("", tag) for tag in _LAB_MARKUP.findall((root / page).read_text("utf-8"))]
+                         for root in (full_html, student_html))
+        assert full == student, f"{page}: the lab markup differs between the editions"
+        served |= {m for tag in full for m in re.findall(r'data-lab="([a-z_]+)"', tag)}
+    assert served == set(LABS), f"static labs found {sorted(served)}: the pattern no longer finds them all"

@@ -31,6 +31,8 @@ import pytest
 from .conftest import BOOK_DIR, HTML_DIR, SCREENSHOTS, unavailable
 from .test_editions import page_text
 
+pytestmark = pytest.mark.one_edition  # the same in both editions: see conftest.ONE_EDITION
+
 CHAPTER = "02-feedback-linearization"
 RUN_TIMEOUT_S = 300
 START_TIMEOUT_S = 120

@@ -23,6 +23,8 @@ from rovlib.labs.settings import LABS, lab_runs
 from .conftest import CHROMIUM_ARGS  # noqa: F401 - the browser fixture launches with them
 from .visit import TIMEOUT_MS, _is_local
 
+pytestmark = pytest.mark.one_edition  # the same in both editions: see conftest.ONE_EDITION
+
 CHAPTERS = {"flc": "notebooks/02-feedback-linearization", "pid": "notebooks/03-ziegler-nichols",
             "pole_placement": "notebooks/04-pole-placement", "lqr": "notebooks/05-lqr",
             "two_dof": "notebooks/08-two-degree-of-freedom"}

@@ -16,6 +16,8 @@ from rovlib.labs.settings import LABS, lab_runs
 
 from .test_labs import CHAPTERS, PHONE, Page
 
+pytestmark = pytest.mark.one_edition  # the same in both editions: see conftest.ONE_EDITION
+
 LAPTOP = {"width": 1280, "height": 800}
 SETTLE_JS = "() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(r, 0))))"
 

@@ -22,6 +22,8 @@ from . import sources
 from .conftest import BOOK_DIR, stale_source, unavailable
 from .test_offline_book import PAGES
 
+pytestmark = pytest.mark.one_edition  # the same in both editions: see conftest.ONE_EDITION
+
 BOOK_PDF = Path(os.environ.get("BOOK_PDF", BOOK_DIR / "_build" / "latex" / "book.pdf")).resolve()
 PAGE_RANGE = (60, 400)
 """A sane length: the book printed at 253 pages before the labs of chapters 7 and 9-11 were added."""

@@ -26,6 +26,8 @@ from .test_offline_book import PAGES
 from .visit import SCROLLERS_MARKED, TIMEOUT_MS, _is_local
 
 DESKTOP = {"width": 1280, "height": 900}
+# a lab, or the theme, is the same in both editions (conftest.ONE_EDITION)
+ONE_EDITION = pytest.mark.one_edition
 WEIGHT_MAX = 800_000   # bytes on the wire, gzipped, of a chapter with a lab and everything it loads
 
 # --- helpers ----------------------------------------------------------------------------------------------------
@@ -182,6 +184,7 @@ def test_phone_wide_tables_and_formulas_scroll_with_a_cue(phone_pages: Any, docn
 # --- 2. dark mode: the book follows the system, and the plots are legible in both modes ---------------------------
 
 
+@ONE_EDITION
 @pytest.mark.parametrize("mode", ["light", "dark"])
 def test_book_follows_the_system_colour_mode(browser: Any, base_url: str, mode: str) -> None:
     page = lab_page(browser, base_url, "flc", mode=mode)
@@ -214,6 +217,7 @@ _PLOT_COLOURS_JS = r"""
 """
 
 
+@ONE_EDITION
 def test_plots_are_legible_in_light_and_dark_mode(labs: dict[str, Page]) -> None:
     """Axis labels and ticks reach 4.5:1 and the reference line 3:1 on the page's background in either mode, and
     switching the mode redraws the canvas."""
@@ -234,6 +238,7 @@ def test_plots_are_legible_in_light_and_dark_mode(labs: dict[str, Page]) -> None
 # --- 3. each plot names its run ---------------------------------------------------------------------------------
 
 
+@ONE_EDITION
 @pytest.mark.parametrize("lab", list(CHAPTERS))
 def test_plot_names_state_their_run(labs: dict[str, Page], lab: str) -> None:
     page = labs[lab].page
@@ -299,6 +304,7 @@ def _sentences(text: str) -> int:
     return len([s for s in re.split(r"(?<=[.!?])\s+(?=[A-Z\u2212])", text.strip()) if s])
 
 
+@ONE_EDITION
 @pytest.mark.parametrize("viewport", [DESKTOP, PHONE], ids=["desktop", "phone"])
 @pytest.mark.parametrize("lab", list(CHAPTERS))
 def test_fifteen_key_presses_give_a_few_short_announcements(browser: Any, base_url: str, lab: str,
@@ -332,6 +338,7 @@ _AT_LIMIT = re.compile(r"peak speed (\d\.\d{3}) m/s, at the limit (\d+(?:\.\d+)?
                        r"0\.0005 m/s\)")
 
 
+@ONE_EDITION
 def test_a_run_at_the_speed_limit_reads_at_the_limit_in_the_digits_shown(labs: dict[str, Page]) -> None:
     """FLC at lambda = 0.17 on SIRI's 8 m step: rovlib's peak speed exceeds 0.5 m/s by less than 0.0005 m/s, so the
     readout's three decimals show 0.500; the verdict says the run is at the limit and by how little it fails."""
@@ -352,6 +359,7 @@ def test_a_run_at_the_speed_limit_reads_at_the_limit_in_the_digits_shown(labs: d
     assert not re.search(r"\de[\u2212+-]?\d", verdict + text), "an exponent in the readout"
 
 
+@ONE_EDITION
 def test_two_dof_speed_marks_agree_with_the_digits_shown(labs: dict[str, Page]) -> None:
     """With a speed margin of 0 the reference runs at the limit: each plant's peak speed cell and its mark agree."""
     import random
@@ -401,6 +409,7 @@ r => ({state: r.dataset.state, overlay: r.querySelector('.rov-lab-overlay').text
 """
 
 
+@ONE_EDITION
 @pytest.mark.parametrize(("lab", "bad", "why"), [
     ("pole_placement", {"zeta": -0.2}, "negative real part"),
     ("lqr", {"q_integral": 0.0}, "no stabilizing"),
@@ -431,6 +440,7 @@ def test_infeasible_settings_clear_the_plots_and_keep_the_layout(labs: dict[str,
 # --- 7. the 2-DOF readout on a phone ------------------------------------------------------------------------------
 
 
+@ONE_EDITION
 def test_two_dof_readout_fits_or_scrolls_with_a_cue_on_a_phone(phone_pages: Any) -> None:
     page = phone_pages(CHAPTERS["two_dof"])
     got = page.evaluate(r"""() => {
@@ -461,6 +471,7 @@ def gzip_url(html_dir: Path) -> Iterator[str]:
         yield url
 
 
+@ONE_EDITION
 @pytest.mark.parametrize("lab", list(CHAPTERS))
 def test_chapter_with_a_lab_is_light_on_a_slow_line(browser: Any, gzip_url: str, lab: str) -> None:
     # The weight is a property of the pages; the time until the lab answers on a throttled line is measured in
@@ -472,6 +483,7 @@ def test_chapter_with_a_lab_is_light_on_a_slow_line(browser: Any, gzip_url: str,
     assert not [f for f in files if re.search(r"fontawesome|tex-chtml|searchindex|searchtools", f)], files
 
 
+@ONE_EDITION
 def test_only_the_sampled_labs_load_the_seeded_noise(labs: dict[str, Page]) -> None:
     # the noise is most of the labs' configuration by weight; the labs that do not read it must work without it
     for lab, page in labs.items():
@@ -484,6 +496,7 @@ def test_only_the_sampled_labs_load_the_seeded_noise(labs: dict[str, Page]) -> N
             assert got["noise"] == len(web.config()["noise"]["unit"]), (lab, got["noise"])
 
 
+@ONE_EDITION
 def test_the_labs_script_is_served_minified_with_a_map_to_its_readable_bundle(html_dir: Path) -> None:
     folder = html_dir / "_static" / "weblab"
     served, readable = (folder / "rov-lab.js").read_text(), (folder / "rov-lab.src.js").read_text()
@@ -577,6 +590,7 @@ def test_icon_fonts_are_small_and_hold_every_icon_a_page_draws(phone_pages: Any,
 # --- 9. print: the lab as its figure, one page, and where the live lab is -------------------------------------------
 
 
+@ONE_EDITION
 @pytest.mark.parametrize("lab", list(CHAPTERS))
 def test_a_lab_prints_as_its_figure_on_one_page(browser: Any, base_url: str, lab: str) -> None:
     page = lab_page(browser, base_url, lab, viewport={"width": 794, "height": 1123})
@@ -625,6 +639,7 @@ def test_a_lab_prints_as_its_figure_on_one_page(browser: Any, base_url: str, lab
 # --- 10. small things ---------------------------------------------------------------------------------------------
 
 
+@ONE_EDITION
 @pytest.mark.parametrize("lab", list(CHAPTERS))
 def test_labels_are_read_as_math_not_underscores(labs: dict[str, Page], lab: str) -> None:
     texts = labs[lab].page.evaluate(f"""() => [...document.querySelectorAll(
@@ -636,6 +651,7 @@ def test_labels_are_read_as_math_not_underscores(labs: dict[str, Page], lab: str
         assert subs >= 1
 
 
+@ONE_EDITION
 @pytest.mark.parametrize("lab", list(CHAPTERS))
 def test_vehicle_select_shows_its_whole_text_on_a_desktop(labs: dict[str, Page], lab: str) -> None:
     got = labs[lab].page.evaluate(f"""() => {{
@@ -678,6 +694,7 @@ def test_bibliography_labels_read_as_the_text_cites(browser: Any, base_url: str)
     assert len(missing) < len(labels), f"no bibliography label matches a citation of the text: {labels} / {cited}"
 
 
+@ONE_EDITION
 def test_two_dof_draws_the_nominal_run_over_the_mismatch_and_the_reference_on_top(labs: dict[str, Page]) -> None:
     labels = labs["two_dof"].page.evaluate(
         "() => document.querySelector('div.rov-lab[data-lab=two_dof]').rovLab.charts.depth.series.map(s => s.label)")
@@ -686,6 +703,7 @@ def test_two_dof_draws_the_nominal_run_over_the_mismatch_and_the_reference_on_to
     assert order == ["previous run", "pinned run", "mismatched plant", "nominal plant", "reference r"], labels
 
 
+@ONE_EDITION
 @pytest.mark.parametrize(("lab", "values"), [
     ("flc", {"lam": 0.8, "step": 15.0, "vehicle": "NEROV"}),
     ("pid", {"kp": 0.0, "ki": 12.0, "kd": 0.0, "lam": 0.05}),
