@@ -10,7 +10,8 @@ default ``$BOOK_DIR/_build/html``; screenshots go beside it), ``CHROMIUM`` (the 
 PATH, else ``/usr/bin/chromium``), ``BROWSER_TESTS_REQUIRED``.
 
 A test marked ``one_edition`` checks what the editions share; with ``BOOK_HTML`` at another edition than the full
-book it is deselected (see ``ONE_EDITION``).
+book it is deselected (see ``ONE_EDITION``), and so is a page's test where the page's article is the same as in the
+full book (``same_article``: a page without exercises).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from __future__ import annotations
 import functools
 import http.server
 import os
+import re
 import shutil
 import threading
 from collections.abc import Callable, Iterator
@@ -51,14 +53,49 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", ONE_EDITION)
 
 
+_ARTICLE = re.compile(r'<article class="bd-article".*?</article>', re.S)
+_CACHE_BUSTER = re.compile(r"\?v=[0-9a-f]+")  # Sphinx adds it to a file it finds in an earlier build's output
+
+
+def same_article(docname: str, edition: Path, full: Path = FULL_HTML) -> bool:
+    """Whether page `docname` has the same article (the book's content, cache busters aside) in `edition` as in the
+    full book: a page without exercises, such as the API reference."""
+    def article(root: Path) -> str | None:
+        path = root / f"{docname}.html"
+        found = _ARTICLE.search(path.read_text(encoding="utf-8")) if path.is_file() else None
+        return _CACHE_BUSTER.sub("", found.group()) if found else None
+
+    ours = article(edition)
+    return ours is not None and ours == article(full)
+
+
+def _page_of(item: pytest.Item) -> str | None:
+    params = getattr(getattr(item, "callspec", None), "params", {})
+    page = params.get("docname", params.get("page"))
+    return page if isinstance(page, str) else None
+
+
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """On another edition than the full book (``make test-student``), leave out the ``one_edition`` tests."""
+    """On another edition than the full book (``make test-student``), leave out the ``one_edition`` tests, and a
+    page's tests where its article is the same as in the full book (its tests there have checked it)."""
     if HTML_DIR == FULL_HTML:
         return
-    shared = [item for item in items if item.get_closest_marker("one_edition")]
-    if shared:
-        config.hook.pytest_deselected(items=shared)
-        items[:] = [item for item in items if not item.get_closest_marker("one_edition")]
+    same: dict[str, bool] = {}
+
+    def shared(item: pytest.Item) -> bool:
+        if item.get_closest_marker("one_edition"):
+            return True
+        page = _page_of(item)
+        if page is None:
+            return False
+        if page not in same:
+            same[page] = same_article(page, HTML_DIR)
+        return same[page]
+
+    left_out = [item for item in items if shared(item)]
+    if left_out:
+        config.hook.pytest_deselected(items=left_out)
+        items[:] = [item for item in items if not shared(item)]
 
 
 def unavailable(reason: str) -> None:

@@ -22,7 +22,8 @@ import yaml
 from rovlib.labs.settings import LABS
 
 from . import sources
-from .conftest import BOOK_DIR, HTML_DIR, stale_source, unavailable
+from .test_offline_book import PAGES
+from .conftest import BOOK_DIR, HTML_DIR, same_article, stale_source, unavailable
 
 pytestmark = pytest.mark.one_edition  # the same in both editions: see conftest.ONE_EDITION
 
@@ -223,3 +224,11 @@ def test_both_editions_serve_the_same_labs(full_html: Path, student_html: Path) 
         assert full == student, f"{page}: the lab markup differs between the editions"
         served |= {m for tag in full for m in re.findall(r'data-lab="([a-z_]+)"', tag)}
     assert served == set(LABS), f"static labs found {sorted(served)}: the pattern no longer finds them all"
+
+
+def test_a_page_reads_the_same_in_both_editions_exactly_when_it_has_no_exercise(full_html: Path,
+                                                                                   student_html: Path) -> None:
+    """The student edition's run leaves out a page's tests where its article is the full book's (conftest)."""
+    with_exercises = {b.docname for b in EXERCISES}
+    same = {page for page in PAGES if same_article(page, student_html, full_html)}
+    assert same == set(PAGES) - with_exercises, f"pages the same in both editions: {sorted(same)}"

@@ -679,8 +679,9 @@ def test_bibliography_labels_read_as_the_text_cites(browser: Any, base_url: str)
                                ".bd-article [role=listitem] > .label, .bd-article dt.label')]"
                                ".map(e => e.textContent.trim())")
         cited = set()
+        page.route("**/*.js*", lambda route: route.abort())  # the citations are in the HTML: no labs, no search
         for doc in [d for d in PAGES if d.startswith("notebooks/") or d.startswith("book/")]:
-            page.goto(f"{base_url}{doc}.html", wait_until="load")
+            page.goto(f"{base_url}{doc}.html", wait_until="domcontentloaded")
             cited |= set(page.evaluate("() => [...document.querySelectorAll('.bd-article a[href*=\"bibliography\"]')]"
                                        ".map(a => a.textContent.trim())"))
     finally:
