@@ -471,6 +471,12 @@ def _integrate(plants, mass, coefficients, reference, n_steps, substeps, dt, str
                          _metrics=metrics)
 
 
+_Q, _Z, _I, _W, _E, _A, _U = range(7)
+"""Rows of a stage array: w|w|, the state [z, I, w], the slopes of the state after it, [w, r - z (+ back-calculation),
+z''], and u_cmd / m. The state and its slopes overlap in w, and the gains of u_cmd act on the first four rows, so that
+each is one numpy call."""
+
+
 def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, grid, n_steps, substeps, h, dt,
                      stride, target, band, hold, break_samples, block, z_out, w_out, u_out, y_end) -> dict:
     """RK4 over the runs of one chunk, measured as it goes; fills the chunk's columns of the stored trajectories
@@ -481,7 +487,7 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
     # The loop runs in units of force per plant mass [m/s^2]: u / m is what the acceleration needs.
     inv_m = 1.0 / mass
     constant_m, m_hat_m, k_e_m, k_w_m = constant * inv_m, m_hat * inv_m, k_e * inv_m, k_w * inv_m
-    gains = np.stack([-k_e_m, -k_w_m, k_i * inv_m, c_hat * inv_m])   # u_cmd / m on [z, w, I, w|w|], less offset
+    gains = np.stack([c_hat * inv_m, -k_e_m, k_i * inv_m, -k_w_m])   # u_cmd / m on [w|w|, z, I, w], less offset
     drag_m, force_m, limit_m = drag * inv_m, force * inv_m, u_max * inv_m
     floor_m, k_aw_mass = -limit_m, k_aw * mass
     with_force, with_antiwindup = bool(np.any(force != 0)), bool(np.any(k_aw != 0))
@@ -489,13 +495,9 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
     (r0, rd0, rdd0), (r1, rd1, rdd1), (r2, rd2, rdd2), (r_end, rd_end, rdd_end) = (
         [np.asarray(x, dtype=float).tolist() for x in stage] for stage in times)
 
-    # State [z, w, I] with a fourth row for w|w|; stage states; stage slopes [w, a, dI/dt].
-    y, ys = np.zeros((4, n)), np.zeros((4, n))
-    slopes = [np.empty((3, n)) for _ in range(4)]
     products, tmp3 = np.empty((4, n)), np.empty((3, n))
-    u_cmd, u, tmp = np.empty(n), np.empty(n), np.empty(n)
+    u, tmp = np.empty(n), np.empty(n)
     cache = {}
-    clip = np.clip if not hasattr(np, "_core") else np._core.umath.clip
 
     def reference_offset(r, r_dot, r_ddot) -> np.ndarray:
         """The state-independent part of u_cmd / m: (constant + m_hat r'' + k_speed r' + k_error r) / m."""
@@ -507,42 +509,43 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
                 cache[key] = value
         return value
 
-    def rhs(state, r, r_dot, r_ddot, out) -> None:
-        """Slopes of `state`; leaves u_cmd / m and u / m in `u_cmd`, `u`."""
-        np.abs(state[1], out=state[3])
-        np.multiply(state[3], state[1], out=state[3])
-        np.multiply(gains, state, out=products)
-        np.add(products[0], products[1], out=u_cmd)
+    def rhs(stage, r, r_dot, r_ddot) -> None:
+        """Fill the rows of `stage` (a stage array, `_Q` .. `_U`) that follow from its state."""
+        q, w, u_cmd, slope = stage[_Q], stage[_W], stage[_U], stage[_A]
+        np.abs(w, out=q)
+        np.multiply(q, w, out=q)
+        np.multiply(gains, stage[_Q:_W + 1], out=products)
+        np.add(products[1], products[3], out=u_cmd)
         np.add(u_cmd, products[2], out=u_cmd)
-        np.add(u_cmd, products[3], out=u_cmd)
+        np.add(u_cmd, products[0], out=u_cmd)
         np.add(u_cmd, reference_offset(r, r_dot, r_ddot), out=u_cmd)
-        clip(u_cmd, floor_m, limit_m, out=u)
-        out[0] = state[1]
-        np.multiply(drag_m, state[3], out=out[1])
-        np.subtract(u, out[1], out=out[1])
+        np.maximum(u_cmd, floor_m, out=u)   # np.clip with array bounds takes five times as long
+        np.minimum(u, limit_m, out=u)
+        np.multiply(drag_m, q, out=slope)
+        np.subtract(u, slope, out=slope)
         if with_force:
-            np.subtract(out[1], force_m, out=out[1])
-        np.subtract(r, state[0], out=out[2])
+            np.subtract(slope, force_m, out=slope)
+        np.subtract(r, stage[_Z], out=stage[_E])
         if with_antiwindup:
             np.subtract(u, u_cmd, out=tmp)
             np.multiply(tmp, k_aw_mass, out=tmp)
-            np.add(out[2], tmp, out=out[2])
+            np.add(stage[_E], tmp, out=stage[_E])
 
-    # Blocks of the dt grid for the metrics: depth, speed, u_cmd / m and the acceleration after each sample.
-    buffer = np.empty((block + 1, 4, n))
+    # Blocks of the dt grid for the metrics: each sample's stage array is a row of the buffer, the state of the next
+    # sample written into the row after it.
+    buffer = np.empty((block + 1, 7, n))
+    buffer[0, _Z:_W + 1] = 0.0
+    first_stage = np.empty((7, n))   # stage 1 of the substeps after the first
+    stage2, stage3, stage4, at_break = (np.empty((7, n)) for _ in range(4))
     before = {}
     measure = _Measure(target, np.zeros(n), band, u_max, speed_max)
-
-    def record(j: int) -> None:
-        buffer[j, 0:2] = y[0:2]
-        buffer[j, 2] = u_cmd
-        buffer[j, 3] = slopes[0][1]
+    state, slopes = slice(_Z, _W + 1), slice(_W, _A + 1)
 
     def flush(first: int, count: int) -> None:
         """Measure samples first .. first + count - 1 of the grid (buffer rows 0 .. count - 1)."""
         rows = buffer[:count]
-        z, w, after = rows[:, 0], rows[:, 1], rows[:, 3]
-        commanded = rows[:, 2] * mass
+        z, w, after = rows[:, _Z], rows[:, _W], rows[:, _A]
+        commanded = rows[:, _U] * mass
         left = after
         inside = [k for k in before if first <= k < first + count]
         if inside:
@@ -557,37 +560,45 @@ def _integrate_chunk(mass, drag, u_max, speed_max, coefficients, force, times, g
 
     half, sixth = 0.5 * h, h / 6.0
     index, first, j = 0, 0, 0
-    k1, k2, k3, k4 = slopes
-    later_stages = ((half, k1, k2, r1, rd1, rdd1), (half, k2, k3, r1, rd1, rdd1), (h, k3, k4, r2, rd2, rdd2))
+    current = buffer[0]
     for k in range(n_steps):
         for s in range(substeps):
-            rhs(y, r0[index], rd0[index], rdd0[index], k1)
-            if s == 0:
-                record(j)  # sample k: its state, command and acceleration at its own (right-continuous) reference
-                j += 1
-            for factor, source, target_slope, r, rd, rdd in later_stages:
-                np.multiply(source, factor, out=tmp3)
-                np.add(y[:3], tmp3, out=ys[:3])
-                rhs(ys, r[index], rd[index], rdd[index], target_slope)
-            np.add(k2, k3, out=tmp3)
+            # sample k at s = 0: its state, command and acceleration at its own (right-continuous) reference
+            rhs(current, r0[index], rd0[index], rdd0[index])
+            y = current[state]
+            np.multiply(current[slopes], half, out=tmp3)
+            np.add(y, tmp3, out=stage2[state])
+            rhs(stage2, r1[index], rd1[index], rdd1[index])
+            np.multiply(stage2[slopes], half, out=tmp3)
+            np.add(y, tmp3, out=stage3[state])
+            rhs(stage3, r1[index], rd1[index], rdd1[index])
+            np.multiply(stage3[slopes], h, out=tmp3)
+            np.add(y, tmp3, out=stage4[state])
+            rhs(stage4, r2[index], rd2[index], rdd2[index])
+            np.add(stage2[slopes], stage3[slopes], out=tmp3)
             np.multiply(tmp3, 2.0, out=tmp3)
-            np.add(tmp3, k1, out=tmp3)
-            np.add(tmp3, k4, out=tmp3)
+            np.add(tmp3, current[slopes], out=tmp3)
+            np.add(tmp3, stage4[slopes], out=tmp3)
             np.multiply(tmp3, sixth, out=tmp3)
-            np.add(y[:3], tmp3, out=y[:3])
             index += 1
+            if s + 1 < substeps:
+                np.add(y, tmp3, out=first_stage[state])
+                current = first_stage
+        if j == block:   # the buffer is full: measure it, and carry its last sample over as the next block's first
+            flush(first, j + 1)
+            buffer[0] = buffer[j]
+            first, j = first + j, 0
+        j += 1
+        current = buffer[j]
+        np.add(y, tmp3, out=current[state])
         if k + 1 in break_samples:
-            rhs(y, r2[index - 1], rd2[index - 1], rdd2[index - 1], tmp3)   # the left limit at the break
-            before[k + 1] = tmp3[1].copy()
-        if j == block + 1:
-            flush(first, j)
-            buffer[0] = buffer[j - 1]
-            first, j = first + j - 1, 1
-    rhs(y, r_end[0], rd_end[0], rdd_end[0], slopes[0])
-    record(j)
+            at_break[state] = current[state]
+            rhs(at_break, r2[index - 1], rd2[index - 1], rdd2[index - 1])   # the left limit at the break
+            before[k + 1] = at_break[_A].copy()
+    rhs(current, r_end[0], rd_end[0], rdd_end[0])
     flush(first, j + 1)
-    y_end[:] = y[:2]
-    if not (np.all(np.isfinite(y[0])) and np.all(np.isfinite(y[1]))):
+    y_end[0], y_end[1] = current[_Z], current[_W]
+    if not (np.all(np.isfinite(y_end[0])) and np.all(np.isfinite(y_end[1]))):
         return None  # the caller names the run
     return measure.finish(float(grid[-1]), hold)
 
