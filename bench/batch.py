@@ -6,9 +6,9 @@ loops, those in the light, low-drag corner saturating, each with its metrics. Lo
 rl.step_metrics) over all 10 000 would take a minute, so each round loops a random subsample of the same runs and
 scales its time to 10 000; the script says so in its output. Five rounds, each timing the batch and the loop back
 to back, give five ratios, of which the median is reported with the load average. The batch is also timed on two
-threads (rovlib.batch._THREADS = 2; the library uses one), to show what the second core adds. The subsample checks
-agreement: depth within 1 mm and settling time within 0.05 s of rl.simulate on every sampled run. Run: make bench,
-or .venv/bin/python bench/batch.py.
+threads (rovlib.batch._THREADS = 2; the library uses one), to show what the second core adds. The last subsample and
+every saturating run (few, and the least accurate: RK4 loses its order at the thrust's kinks) check agreement: depth
+within 1 mm and settling time within 0.05 s of rl.simulate. Run: make bench, or .venv/bin/python bench/batch.py.
 """
 
 from __future__ import annotations
@@ -84,17 +84,25 @@ def main() -> None:
     load = os.getloadavg()[0]
     batch_time = statistics.median(batch_times)
 
-    depth_error, settling_error = 0.0, 0.0
+    # the agreement on the last subsample and on every saturating run, where the thrust's kinks cost RK4 its order
+    saturating = np.flatnonzero(metrics.saturated_fraction > 0)
+    extra, extra_metrics = loop_run(saturating)
+    depth_error, settling_error, saturated_depth_error = 0.0, 0.0, 0.0
     every = int(round(1.0 / (singles[0].t[1] - singles[0].t[0])))
-    for i, single, single_metric in zip(sample, singles, single_metrics):
-        depth_error = max(depth_error, float(np.max(np.abs(single.z[::every] - batch.z[i]))))
+    for i, single, single_metric in zip(np.concatenate([sample, saturating]), singles + extra,
+                                        single_metrics + extra_metrics):
+        error = float(np.max(np.abs(single.z[::every] - batch.z[i])))
+        if metrics.saturated_fraction[i] > 0:
+            saturated_depth_error = max(saturated_depth_error, error)
+        else:
+            depth_error = max(depth_error, error)
         expected, got = single_metric.settling_time, metrics[i].settling_time
         if np.isnan(expected) != np.isnan(got):
             settling_error = np.inf
         elif not np.isnan(expected):
             settling_error = max(settling_error, abs(expected - got))
 
-    saturated = int(np.sum(metrics.saturated_fraction > 0))
+    saturated = saturating.size
     print(f"load average {load:.1f} on {os.cpu_count()} cores (timings are only meaningful below about 1)")
     print(f"{n} closed loops (SIRI PP design, mass x0.6-1.4, drag x0.5-1.5), {DEPTH:g} m step over {T_FINAL:g} s;"
           f" {saturated} of them saturate")
@@ -107,8 +115,9 @@ def main() -> None:
           f"{ROUNDS}, each scaled from {SUBSAMPLE} random runs of the same set")
     print("speed-up in each round: " + ", ".join(f"{r:.0f}x" for r in ratios)
           + f"; median {statistics.median(ratios):.0f}x")
-    print(f"agreement on the last {SUBSAMPLE} runs: depth {1e3 * depth_error:.2g} mm (target 1 mm), settling time "
-          f"{settling_error:.4f} s (target 0.05 s)")
+    print(f"agreement with rl.simulate on the last {SUBSAMPLE} runs and the {saturated} saturating ones: depth "
+          f"{1e3 * depth_error:.2g} mm on those that do not saturate, {1e3 * saturated_depth_error:.2g} mm on those "
+          f"that do (target 1 mm), settling time {settling_error:.4f} s (target 0.05 s)")
     verdict = "meets it" if batch_time <= TARGET_SECONDS else "misses it"
     print(f"target: {n} runs in <= {TARGET_SECONDS:g} s -> {verdict} ({batch_time:.2f} s)")
 
