@@ -327,8 +327,8 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
         raise ValueError(f"reference: the step size (final reference depth minus the initial 0 m) must be of size "
                          f"[{DISTANCE_RANGE[0]:g}, {DISTANCE_RANGE[1]:g}] [m]; got {target!r}")
     mass = np.array([p.mass for p in plants])
-    coefficients = _coefficients(laws)
-    substeps = _substeps(mass, coefficients, dt, n_steps)
+    coefficients, law_index = _coefficients(laws)
+    substeps = _substeps(mass, coefficients, law_index, dt, n_steps)
     if n_runs * n_steps * substeps > MAX_BATCH_WORK:
         raise ValueError(f"plants, controllers, t_final / dt: {n_runs} runs of {n_steps * substeps:,} RK4 steps are "
                          f"more than the limit of {MAX_BATCH_WORK:,} run-steps; run fewer plants or shorter runs")
@@ -344,14 +344,18 @@ def _breaks(reference: Reference) -> tuple:
 _COEFFICIENTS = ("constant", "c_hat", "m_hat", "k_error", "k_speed", "k_integral", "k_antiwindup")
 
 
-def _coefficients(laws) -> np.ndarray:
-    """The laws' `LawCoefficients` as rows of `_COEFFICIENTS`, one column per run; a law shared by many runs is
-    read once."""
-    rows = {}
+def _coefficients(laws) -> tuple[np.ndarray, np.ndarray]:
+    """The laws' `LawCoefficients` as rows of `_COEFFICIENTS`, one column per run, and each run's law as an index
+    into the distinct laws; a law shared by many runs is read once."""
+    index, rows, which = {}, [], []
     for law in laws:
-        if id(law) not in rows:
-            rows[id(law)] = tuple(float(getattr(law, name)) for name in _COEFFICIENTS)
-    return np.array([rows[id(law)] for law in laws]).T.copy()
+        k = index.get(id(law))
+        if k is None:
+            k = index[id(law)] = len(rows)
+            rows.append(tuple(float(getattr(law, name)) for name in _COEFFICIENTS))
+        which.append(k)
+    which = np.array(which)
+    return np.array(rows).T[:, which], which
 
 
 class _ReferenceStages:
@@ -383,10 +387,13 @@ def _fastest_poles(mass, k_error, k_speed, k_integral, k_antiwindup) -> np.ndarr
     return np.maximum(poles, k_antiwindup * np.maximum(k_integral, 0.0))
 
 
-def _substeps(mass, coefficients, dt: float, n_steps: int) -> int:
-    """RK4 steps per `dt` that keep ``step |pole|`` <= `_STABLE_STEP` on every run, within `MAX_BATCH_STEPS`."""
-    columns = np.vstack([mass, coefficients[3:]])   # mass, k_error, k_speed, k_integral, k_antiwindup
-    distinct, which = np.unique(columns, axis=1, return_inverse=True)   # runs that share a loop share its poles
+def _substeps(mass, coefficients, law_index, dt: float, n_steps: int) -> int:
+    """RK4 steps per `dt` that keep ``step |pole|`` <= `_STABLE_STEP` on every run, within `MAX_BATCH_STEPS`;
+    `law_index` numbers the runs' laws (`_coefficients`)."""
+    # runs with the same law and the same mass share a loop, and its poles
+    masses, mass_index = np.unique(mass, return_inverse=True)
+    _, first, which = np.unique(law_index * masses.size + mass_index, return_index=True, return_inverse=True)
+    distinct = np.vstack([mass, coefficients[3:]])[:, first]   # mass, k_error, k_speed, k_integral, k_antiwindup
     poles = _fastest_poles(*distinct)[np.ravel(which)]
     fastest = int(np.argmax(poles))
     wanted = dt * float(poles[fastest]) / _STABLE_STEP
