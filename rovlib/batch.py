@@ -275,7 +275,10 @@ def simulate_batch(plants: Sequence[Vehicle], controllers: Sequence, reference: 
 
     The default `dt` of 0.1 s is twice the output grid of `rovlib.simulate`: on the book's designs both agree
     within micrometres in depth, and the batch runs twice as fast. The tests compare sampled runs, saturated and
-    mismatched ones included, with `rovlib.simulate` and with `scipy.integrate.solve_ivp`.
+    mismatched ones included, with `rovlib.simulate` and with `scipy.integrate.solve_ivp`. Where the thrust enters
+    or leaves saturation inside a step, z'' has a kink there and RK4 loses its order: a run that switches often
+    drifts further (up to 2.7 mm from `rovlib.simulate` on Chapter 9's 10 000-run atlas, a light, low-drag plant
+    in a limit cycle that switches 24 times); a smaller `dt` narrows it.
 
     Examples
     --------
