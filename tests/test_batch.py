@@ -96,6 +96,18 @@ def test_batch_depth_matches_tight_solve_ivp(batch, index):
     assert np.max(np.abs(sol.y[1] - batch.w[index])) < 1e-4
 
 
+@pytest.mark.parametrize("index", [1, 2, 4, 5])
+def test_saturating_run_alone_at_the_default_step_matches_tight_solve_ivp(index):
+    # In the shared batch the stiff case makes every step 0.011 s; alone, each saturating case takes the default 0.1 s
+    # step, where RK4 loses its order at every switch in or out of saturation (case 1 saturates for 79 % of its run).
+    plant, controller, force = cases()[index]
+    runs = simulate_batch([plant], [controller], rl.step(DEPTH), T_FINAL, disturbance=force)
+    assert runs.step == runs.dt == 0.1 and runs.metrics().saturated_fraction[0] > 0
+    sol = solve_ivp(closed_loop(plant, controller.law, DEPTH, force), (0.0, T_FINAL), [0.0, 0.0, 0.0],
+                    method="DOP853", rtol=1e-12, atol=1e-12, t_eval=runs.t, max_step=0.05)
+    assert np.max(np.abs(sol.y[0] - runs.z[0])) < 1e-3
+
+
 @pytest.mark.parametrize("vehicle", rl.VEHICLES.values(), ids=rl.VEHICLES)
 def test_unsaturated_flc_is_critically_damped_and_settles_analytically(vehicle):
     depth = 2.0
