@@ -49,7 +49,8 @@ SLOW_EXAMPLES = 3
 
 SLOW = {"rovlib.tuning.book_tunings", "rovlib.tuning.book_designs", "rovlib.tuning.fastest_feasible",
         "rovlib.twodof.fastest_design", "rovlib.twodof.margin_frontier", "rovlib.labs.widget.Lab",
-        "rovlib.labs.settings.book_design", "rovlib.labs.settings.real_vehicle_designs", "rovlib.labs.web.config",
+        "rovlib.labs.robustness.book_design", "rovlib.labs.real_vehicle.real_vehicle_designs",
+        "rovlib.labs.web.config",
         "rovlib.atlas.plot_atlas", "rovlib.plotting.plot_margin_frontier", "rovlib.paper.compare_designs",
         "rovlib.labs.mpc.MpcLab",
         *(f"rovlib.labs.{name}_lab" for name in ("flc", "pid", "pole_placement", "lqr", "two_dof", "minimum_time",
@@ -83,8 +84,9 @@ RESULTS = {
     "rovlib.atlas.Atlas", "rovlib.batch.BatchMetrics", "rovlib.batch.BatchResponse", "rovlib.cycles.LateSpread",
     "rovlib.cycles.MeasuredCycle", "rovlib.designs.FLCStepLimits", "rovlib.designs.LQRDesign",
     "rovlib.designs.ZieglerNichols", "rovlib.digital.LimitCycle", "rovlib.frequency.Margins",
-    "rovlib.labs.settings.EstimatedRun", "rovlib.labs.settings.LabDesign", "rovlib.labs.settings.LabRun",
-    "rovlib.labs.settings.SlidingSummary", "rovlib.metrics.StepMetrics", "rovlib.mpc.QuadraticProgram", "rovlib.mpc.PredictedPlan",
+    "rovlib.labs.real_vehicle.EstimatedRun", "rovlib.labs.core.LabDesign", "rovlib.labs.core.LabRun",
+    "rovlib.labs.sliding_mode.SlidingSummary", "rovlib.metrics.StepMetrics", "rovlib.mpc.QuadraticProgram",
+    "rovlib.mpc.PredictedPlan",
     "rovlib.labs.mpc.MpcDesign", "rovlib.optimal.MinimumTimeMove",
     "rovlib.optimal.TranscribedMove", "rovlib.paper.ClosedLoop", "rovlib.paper.DesignResult",
     "rovlib.paper.PrintedDesign", "rovlib.plotting.ResponseFigure", "rovlib.simulation.Response",
@@ -345,23 +347,23 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.labs.render.encode_png": f(np.zeros((4, 4, 4), dtype=np.uint8)),
         "rovlib.labs.render.LabFigure": lambda: ((o()["run"], "title", None), dict(top=0.875, title_size=11.0)),
         "rovlib.labs.render.Renderer": lambda: ((o()["run"], "title", None), {}),
-        "rovlib.labs.settings.Parameter": f("lam", "FLC gain", 0.1, "1/s", 0.01, 1.0, 0.01, False, ()),
-        "rovlib.labs.settings.LabSettings": lambda: (("x", "title", (o()["parameter"],), lambda **k: None), {}),
-        "rovlib.labs.settings.closed_loop_poles": lambda: ((o()["flc"],), {}),
-        "rovlib.labs.settings.run_length": lambda: ((o()["flc"], 2.0), {}),
-        "rovlib.labs.settings.step_design": lambda: ((o()["flc"], 2.0), {}),
-        "rovlib.labs.settings.pair_poles": f(0.5, 0.7, 0.05),
-        "rovlib.labs.settings.weight_stops": f(-2, 2, zero=True),
-        "rovlib.labs.settings.ziegler_nichols_pid": f("SIRI", 0.1),
-        "rovlib.labs.settings.book_design": f("SIRI", "FLC"),
-        "rovlib.labs.settings.simulate_runs": lambda: ((o()["design"],), {}),
-        "rovlib.labs.settings.smc_controller": f("SIRI", 0.2, 20.0, 0.05, 0.2, 0.3),
-        "rovlib.labs.settings.sliding_variable": lambda: ((o()["sliding"], o()["run"]), {}),
-        "rovlib.labs.settings.sliding_summary": lambda: ((o()["sliding"], [o()["run"]]), {}),
-        "rovlib.labs.settings.real_vehicle_designs": f("SIRI"),
-        "rovlib.labs.settings.estimated_run": lambda: ((rl.Sensor(), o()["run"]), {}),
+        "rovlib.labs.core.Parameter": f("lam", "FLC gain", 0.1, "1/s", 0.01, 1.0, 0.01, False, ()),
+        "rovlib.labs.core.LabSettings": lambda: (("x", "title", (o()["parameter"],), lambda **k: None), {}),
+        "rovlib.labs.core.closed_loop_poles": lambda: ((o()["flc"],), {}),
+        "rovlib.labs.core.run_length": lambda: ((o()["flc"], 2.0), {}),
+        "rovlib.labs.core.step_design": lambda: ((o()["flc"], 2.0), {}),
+        "rovlib.labs.step_labs.pair_poles": f(0.5, 0.7, 0.05),
+        "rovlib.labs.step_labs.weight_stops": f(-2, 2, zero=True),
+        "rovlib.labs.step_labs.ziegler_nichols_pid": f("SIRI", 0.1),
+        "rovlib.labs.robustness.book_design": f("SIRI", "FLC"),
+        "rovlib.labs.core.simulate_runs": lambda: ((o()["design"],), {}),
+        "rovlib.labs.sliding_mode.smc_controller": f("SIRI", 0.2, 20.0, 0.05, 0.2, 0.3),
+        "rovlib.labs.sliding_mode.sliding_variable": lambda: ((o()["sliding"], o()["run"]), {}),
+        "rovlib.labs.sliding_mode.sliding_summary": lambda: ((o()["sliding"], [o()["run"]]), {}),
+        "rovlib.labs.real_vehicle.real_vehicle_designs": f("SIRI"),
+        "rovlib.labs.real_vehicle.estimated_run": lambda: ((rl.Sensor(), o()["run"]), {}),
         "rovlib.labs.web.config": f(),
-        "rovlib.labs.settings.lab_runs": lambda: ((o()["design"],), dict(specification=None)),
+        "rovlib.labs.core.lab_runs": lambda: ((o()["design"],), dict(specification=None)),
         # checkable exercises
         "rovlib.exercises.Answers": lambda: ((_exercise_prose(), "99-fuzz"), dict(iterations=10)),
         "rovlib.exercises.check": lambda: _registered(("ex-99-fuzz", {"t": "21.3", "which": "b"})),
@@ -531,7 +533,7 @@ def test_the_public_api_is_read_from_all():
     api = public_api()
     assert api["rovlib.simulation.simulate"] is rl.simulate
     assert api["rovlib.estimation.speed_filter"] is rl.estimation.speed_filter
-    assert "rovlib.labs.settings.book_design" in api
+    assert "rovlib.labs.robustness.book_design" in api
     assert not any(part.startswith("_") for name in api for part in name.split("."))
 
 

@@ -23,17 +23,11 @@ The package's modules:
 
 from __future__ import annotations
 
-from .settings import (FLC_LAB, LQR_LAB, MINIMUM_TIME_LAB, PID_LAB, POLE_PLACEMENT_LAB, REAL_VEHICLE_LAB,
-                       ROBUSTNESS_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB)
+from .settings import (COMPARISON_LAB, FLC_LAB, LQR_LAB, MINIMUM_TIME_LAB, OPEN_LOOP_LAB, PID_LAB,
+                       POLE_PLACEMENT_LAB, REAL_VEHICLE_LAB, ROBUSTNESS_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB)
 from .widget import Lab
 from . import settings
-from .comparison import COMPARISON_LAB
-from .open_loop import OPEN_LOOP_LAB
 from .mpc import MPC_LAB
-
-# chapter 1's and chapter 6's labs; their modules build on settings, so they are added here
-settings.LABS[OPEN_LOOP_LAB.name] = OPEN_LOOP_LAB
-settings.LABS[COMPARISON_LAB.name] = COMPARISON_LAB
 
 KERNEL_LABS = {MPC_LAB.name: MPC_LAB}
 """The labs that run in a kernel only (chapter 12's MPC lab): the static HTML book has no JavaScript for them, so

@@ -27,7 +27,7 @@ from ..specification import PAPER_SPECIFICATION, Violation
 from ..tuning import book_designs
 from ..vehicles import get_vehicle
 from .readout import ERROR_COLOR, clause_text, shown_number
-from .settings import DT, LAM, STEP, VEHICLE, LabDesign, LabRun, LabSettings, Parameter, closed_loop_poles
+from .core import DT, LAM, STEP, VEHICLE, LabDesign, LabRun, LabSettings, Parameter, closed_loop_poles
 
 if TYPE_CHECKING:
     from ..vehicles import Vehicle

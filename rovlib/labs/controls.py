@@ -13,7 +13,7 @@ from typing import Sequence
 import ipywidgets as widgets
 
 from .._validate import instance, number, positive, sequence_of
-from .settings import Parameter
+from .core import Parameter
 
 __all__ = ["control", "controls", "label_width", "stop_label"]
 

@@ -29,7 +29,7 @@ from ..laws import OpenLoop
 from ..simulation import Response
 from ..vehicles import Vehicle, get_vehicle, mismatched_plant
 from .readout import shown_number
-from .settings import RUN_LADDER, VEHICLE, LabDesign, LabSettings, Parameter
+from .core import RUN_LADDER, VEHICLE, LabDesign, LabSettings, Parameter
 
 __all__ = ["OPEN_LOOP_DT", "SPEED_FRACTION", "RUN_T95", "MIN_TARGET", "HeaveFromRest", "heave_from_rest",
            "OpenLoopSummary", "open_loop_summary", "thrust_for_speed", "closed_form_response", "run_length",

@@ -23,7 +23,9 @@ from ..specification import Clause, Specification, Violation
 from ..vehicles import Vehicle
 from ..tables import format_poles
 from ..twodof import DRAG_FACTORS, MASS_FACTORS
-from .settings import EstimatedRun, LabDesign, SlidingSummary
+from .core import LabDesign
+from .real_vehicle import EstimatedRun
+from .sliding_mode import SlidingSummary
 
 if TYPE_CHECKING:
     import numpy as np
