@@ -26,7 +26,7 @@ from .metrics import step_metrics
 from .references import step
 from .simulation import simulate
 from .specification import PAPER_SPECIFICATION, Specification, Violation
-from .vehicles import get_vehicle
+from .vehicles import VEHICLES, get_vehicle
 
 if TYPE_CHECKING:
     from .metrics import StepMetrics
@@ -451,11 +451,11 @@ def book_designs(vehicle: Vehicle | str, lam: float = 0.1) -> dict[str, Controll
     ['FLC', 'LQR', 'PID', 'PP']
     """
     vehicle, lam = get_vehicle(vehicle), flc_gain(lam)
-    if lam == BOOK_LAM and vehicle.name in BOOK_PICKS and vehicle == get_vehicle(vehicle.name):
+    if lam == BOOK_LAM and vehicle.name in BOOK_PICKS and vehicle == VEHICLES.get(vehicle.name):
         return dict(_picked_designs(vehicle))
-    tunings = book_tunings(vehicle, lam)
+    tunings = _book_tunings(vehicle, lam)
     missing = [name for name, tuning in tunings.items() if tuning.best is None]
     if missing:
-        raise ValueError(f"no feasible design in the families {missing} for {get_vehicle(vehicle).name} at "
+        raise ValueError(f"no feasible design in the families {missing} for {vehicle.name} at "
                          f"lam = {lam:g}")
     return {name: tuning.best.controller for name, tuning in tunings.items()}

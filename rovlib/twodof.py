@@ -32,7 +32,7 @@ from .optimal import MinimumTimeMove, minimum_time
 from .references import Reference
 from .simulation import simulate
 from .specification import PAPER_SPECIFICATION, Clause, Violation
-from .vehicles import Vehicle, get_vehicle, mismatched_plant
+from .vehicles import VEHICLES, Vehicle, get_vehicle, mismatched_plant
 
 __all__ = ["LAM", "INTEGRAL_RATIO", "RUN_TIME_CONSTANTS", "MARGIN_STEP", "MAX_THRUST_MARGIN", "MAX_SPEED_MARGIN",
            "MASS_FACTORS", "DRAG_FACTORS", "mismatched_plants", "shaped_move", "two_dof_controller", "TwoDofDesign",
@@ -544,7 +544,7 @@ def _fastest(vehicle: Vehicle, distance: float, robust: bool, lam: float, max_th
              ) -> TwoDofDesign:
     stored = FASTEST_MARGINS.get((vehicle.name, robust))
     if (stored is not None and distance == 8.0 and lam == LAM and max_thrust == _MAX_MARGIN
-            and vehicle == get_vehicle(vehicle.name)):
+            and vehicle == VEHICLES.get(vehicle.name)):
         design = two_dof_design(vehicle, distance, thrust_margin=stored[0], speed_margin=stored[1], lam=lam,
                                 robust=robust)
         if design.feasible:

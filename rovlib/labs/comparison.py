@@ -90,8 +90,10 @@ def outer_loops(vehicle: Vehicle | str, gains: str) -> dict:
     ValueError
         If the vehicle or the gain set is unknown.
     """
-    vehicle = get_vehicle(vehicle)
-    one_of("gains", gains, GAIN_SETS)
+    return _outer_loops(get_vehicle(vehicle), one_of("gains", gains, GAIN_SETS))
+
+
+def _outer_loops(vehicle: Vehicle, gains: str) -> dict:
     if gains == "tuned":
         designs = book_designs(vehicle)
         return {d: designs[d] for d in paper.DESIGNS}
@@ -147,7 +149,7 @@ def _comparison_design(gains: str, settling: str, step: float, vehicle: str) -> 
     vehicle = get_vehicle(vehicle)
     step = distance("step", step)
     one_of("settling", settling, tuple(SETTLING_DEFINITIONS))
-    controllers = outer_loops(vehicle, gains)
+    controllers = _outer_loops(vehicle, one_of("gains", gains, GAIN_SETS))
     band, hold = SETTLING_DEFINITIONS[settling]
     reference = step_reference(step)
     runs = tuple(LabRun(c, vehicle, reference) for c in controllers.values())

@@ -145,7 +145,7 @@ def _real_vehicle_design(design: str, sample_time: float, noise_std: float, esti
     from ..references import step
 
     vehicle = get_vehicle(vehicle)
-    designs = real_vehicle_designs(vehicle)
+    designs = _real_vehicle_designs(vehicle.name)
     if design not in designs:
         raise ValueError(f"design must be one of {list(designs)}; got {design!r}")
     controller = designs[design]

@@ -46,8 +46,10 @@ def book_design(vehicle: Vehicle | str, name: str) -> Controller:
     ValueError
         If the vehicle or the name is unknown.
     """
-    vehicle = get_vehicle(vehicle)
-    one_of("name", name, ROBUSTNESS_DESIGNS)
+    return _book_design(get_vehicle(vehicle), one_of("name", name, ROBUSTNESS_DESIGNS))
+
+
+def _book_design(vehicle: Vehicle, name: str) -> Controller:
     return twodof.fastest_design(vehicle, robust=True).controller if name == "2-DOF" else book_designs(vehicle)[name]
 
 
@@ -58,7 +60,7 @@ def _robustness_design(design: str, mass_factor: float, drag_factor: float, dist
     mass_factor = number("mass_factor", mass_factor, "true/model ratio", low=0.0, low_open=True, high=1e3)
     drag_factor = number("drag_factor", drag_factor, "true/model ratio", low=0.0, low_open=True, high=1e3)
     disturbance = number("disturbance", disturbance, "N", low=-vehicle.thrust_max, high=vehicle.thrust_max)
-    controller = book_design(vehicle, one_of("design", design, ROBUSTNESS_DESIGNS))
+    controller = _book_design(vehicle, one_of("design", design, ROBUSTNESS_DESIGNS))
     plant = mismatched_plant(vehicle, mass_factor, drag_factor)
     label = f"true plant (m x{mass_factor:g}, c x{drag_factor:g}, d = {disturbance:g} N)"
     if design == "2-DOF":

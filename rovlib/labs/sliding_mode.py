@@ -70,11 +70,15 @@ def smc_controller(vehicle: Vehicle | str, lam: float, gain: float, boundary_lay
         If a value is out of range, the gain does not exceed ``eta m_max``, or the design has no room (its
         message).
     """
+    return _smc_controller(get_vehicle(vehicle), lam, gain, boundary_layer, mass_spread, drag_spread)
+
+
+def _smc_controller(vehicle: Vehicle, lam: float, gain: float, boundary_layer: float, mass_spread: float,
+                    drag_spread: float):
     import inspect
 
     from .. import smc
 
-    vehicle = get_vehicle(vehicle)
     lam = positive("lam", lam, "1/s")
     mass_spread = number("mass_spread", mass_spread, low=0.0, high=0.95)
     drag_spread = number("drag_spread", drag_spread, low=0.0, high=0.95)
@@ -181,7 +185,7 @@ def _sliding_mode_design(mass_spread: float, drag_spread: float, lam: float, gai
     from ..vehicles import mismatched_plant
 
     vehicle = get_vehicle(vehicle)
-    controller = smc_controller(vehicle, lam, gain, boundary_layer, mass_spread, drag_spread)
+    controller = _smc_controller(vehicle, lam, gain, boundary_layer, mass_spread, drag_spread)
     plant = mismatched_plant(vehicle, mass_factor, drag_factor)
     if plant.mass == vehicle.mass and plant.drag == vehicle.drag:
         plant = vehicle  # the exact model: the nominal vehicle itself

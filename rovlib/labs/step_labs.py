@@ -146,7 +146,7 @@ def _ziegler_nichols_pid(vehicle: str, lam: float) -> PID:
 
 
 def _pid_initial(vehicle: Vehicle) -> dict:
-    zn = ziegler_nichols_pid(vehicle.name, LAM)
+    zn = _ziegler_nichols_pid(vehicle.name, LAM)
     return {"kp": round(zn.kp, 1), "ki": round(zn.ki, 2), "kd": round(zn.kd, 1)}
 
 
@@ -157,7 +157,7 @@ def _pid_design(kp: float, ki: float, kd: float, lam: float, step: float, vehicl
 
 
 def _pid_classic(*, vehicle: str, lam: float, **_) -> PID:
-    return ziegler_nichols_pid(get_vehicle(vehicle).name, lam)
+    return ziegler_nichols_pid(vehicle, lam)
 
 
 _SIRI_PID = _pid_initial(VEHICLES["SIRI"])
