@@ -384,6 +384,32 @@ def test_labs_use_no_private_attribute_of_another_object():
                     f"{path.name}:{node.lineno} reads the private attribute {node.attr}"
 
 
+def test_every_lab_a_module_defines_is_registered_once_under_its_name():
+    # The oracle is the modules themselves: each LabSettings found at the top level of a labs module.
+    defined = {}
+    for info in pkgutil.iter_modules([str(LABS_DIR)]):
+        module = importlib.import_module(f"rovlib.labs.{info.name}")
+        for value in vars(module).values():
+            if isinstance(value, settings.LabSettings) and info.name != "settings":
+                defined.setdefault(value.name, set()).add(value)
+    assert all(len(found) == 1 for found in defined.values()), defined
+    served = {name: found.pop() for name, found in defined.items() if name not in labs.KERNEL_LABS}
+    assert settings.LABS == served
+    assert all(lab.name == name for name, lab in settings.LABS.items())
+
+
+def test_the_lab_modules_build_on_the_core_not_on_the_registry():
+    # settings gathers every lab, so a lab module (or the readout they share) that imported it would close a circle.
+    above = {"settings", "widget", "open_loop_widget", "mpc", "web"}
+    for info in pkgutil.iter_modules([str(LABS_DIR)]):
+        if info.name in above | {"controls", "render"}:
+            continue
+        imported = set()
+        for node in ast.walk(ast.parse((LABS_DIR / f"{info.name}.py").read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                imported |= {node.module} if node.module else {alias.name for alias in node.names}
+        assert not imported & above, f"{info.name} imports {sorted(imported & above)}"
+
 # --- the 2-DOF lab ------------------------------------------------------------------------------------------------
 
 def _two_dof_oracle(values):

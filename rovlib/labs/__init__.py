@@ -8,10 +8,14 @@ readout that checks the run against `rovlib.PAPER_SPECIFICATION` (``lab.specific
 
 The package's modules:
 
-* `rovlib.labs.comparison`: chapter 6's lab (Table 1's three designs side by side), registered in
-  `rovlib.labs.settings.LABS`;
-* `rovlib.labs.settings`: the labs as data (parameters, ranges, defaults, designs, run length), the single
-  source of the ipywidgets labs and of the static JavaScript labs;
+* `rovlib.labs.core`: what a lab is (`rovlib.labs.core.LabSettings`, its parameters, the design it runs, the run
+  length) and how it runs (`rovlib.labs.core.lab_runs`);
+* one module per lab, or per concept where labs share one, each built on the core: `rovlib.labs.step_labs` (the
+  FLC alone and its PID, pole-placement and LQR outer loops), `rovlib.labs.minimum_time`, `rovlib.labs.two_dof`,
+  `rovlib.labs.robustness`, `rovlib.labs.real_vehicle`, `rovlib.labs.sliding_mode` and
+  `rovlib.labs.comparison` (chapter 6's lab: Table 1's three designs side by side);
+* `rovlib.labs.settings`: the labs as data under one name and their registry `rovlib.labs.settings.LABS`, the
+  single source of the ipywidgets labs and of the static JavaScript labs;
 * `rovlib.labs.controls`: one ipywidgets control per parameter;
 * `rovlib.labs.render`: the figure, its axis limits and the blitting PNG renderer;
 * `rovlib.labs.readout`: the HTML readout (formatting only);
