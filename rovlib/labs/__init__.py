@@ -8,10 +8,14 @@ readout that checks the run against `rovlib.PAPER_SPECIFICATION` (``lab.specific
 
 The package's modules:
 
-* `rovlib.labs.comparison`: chapter 6's lab (Table 1's three designs side by side), registered in
-  `rovlib.labs.settings.LABS`;
-* `rovlib.labs.settings`: the labs as data (parameters, ranges, defaults, designs, run length), the single
-  source of the ipywidgets labs and of the static JavaScript labs;
+* `rovlib.labs.core`: what a lab is (`rovlib.labs.core.LabSettings`, its parameters, the design it runs, the run
+  length) and how it runs (`rovlib.labs.core.lab_runs`);
+* one module per lab, or per concept where labs share one, each built on the core: `rovlib.labs.step_labs` (the
+  FLC alone and its PID, pole-placement and LQR outer loops), `rovlib.labs.minimum_time`, `rovlib.labs.two_dof`,
+  `rovlib.labs.robustness`, `rovlib.labs.real_vehicle`, `rovlib.labs.sliding_mode` and
+  `rovlib.labs.comparison` (chapter 6's lab: Table 1's three designs side by side);
+* `rovlib.labs.settings`: the labs as data under one name and their registry `rovlib.labs.settings.LABS`, the
+  single source of the ipywidgets labs and of the static JavaScript labs;
 * `rovlib.labs.controls`: one ipywidgets control per parameter;
 * `rovlib.labs.render`: the figure, its axis limits and the blitting PNG renderer;
 * `rovlib.labs.readout`: the HTML readout (formatting only);
@@ -23,17 +27,11 @@ The package's modules:
 
 from __future__ import annotations
 
-from .settings import (FLC_LAB, LQR_LAB, MINIMUM_TIME_LAB, PID_LAB, POLE_PLACEMENT_LAB, REAL_VEHICLE_LAB,
-                       ROBUSTNESS_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB)
+from .settings import (COMPARISON_LAB, FLC_LAB, LQR_LAB, MINIMUM_TIME_LAB, OPEN_LOOP_LAB, PID_LAB,
+                       POLE_PLACEMENT_LAB, REAL_VEHICLE_LAB, ROBUSTNESS_LAB, SLIDING_MODE_LAB, TWO_DOF_LAB)
 from .widget import Lab
 from . import settings
-from .comparison import COMPARISON_LAB
-from .open_loop import OPEN_LOOP_LAB
 from .mpc import MPC_LAB
-
-# chapter 1's and chapter 6's labs; their modules build on settings, so they are added here
-settings.LABS[OPEN_LOOP_LAB.name] = OPEN_LOOP_LAB
-settings.LABS[COMPARISON_LAB.name] = COMPARISON_LAB
 
 KERNEL_LABS = {MPC_LAB.name: MPC_LAB}
 """The labs that run in a kernel only (chapter 12's MPC lab): the static HTML book has no JavaScript for them, so
