@@ -7,7 +7,7 @@ import jsep from "jsep";
 import {answerHash, bucket, checkExercise, formatG, parseNumber, useExpressionParser} from "./answers.js";
 import {markSolved, progressKey, progressText, resetProgress, solvedIn} from "./progress.js";
 import {runLab} from "./engine.js";
-import {publicMetrics} from "./page.js";
+import {publicMetrics} from "./readout.js";
 
 const read = name => JSON.parse(readFileSync(new URL(name, import.meta.url), "utf8"));
 const fixtures = read("./answers-fixtures.json");

@@ -1,11 +1,14 @@
 // The numerics of chapter 6's lab (rovlib.labs.comparison): Table 1's three designs, PID (Ziegler-Nichols), pole
 // placement and LQR, on one vehicle's step, with the gains as printed, recomputed by the paper's recipes, or the
-// book's tuned designs, measured with the chosen settling definition. No DOM. The designs are engine.js's; the data
+// book's tuned designs, measured with the chosen settling definition. No DOM. The designs are designs.js's; the data
 // (Table 1, the paper's poles, the Bryson weights, the tuned laws, the definitions) come from the configuration
 // rovlib writes (config.labs.comparison.comparison). An ES module for Node; book/_ext/weblab.py bundles it.
 
-import {closedLoopPolynomial, lawCoefficients, lqr, polePlacement, polynomialRoots, simulate, stateFeedbackGains,
-  stepMetrics, violations, zieglerNichols} from "./engine.js";
+import {lawCoefficients, stateFeedbackGains} from "./laws.js";
+import {closedLoopPolynomial, lqr, polePlacement, polynomialRoots, zieglerNichols} from "./designs.js";
+import {simulate} from "./simulation.js";
+import {stepMetrics} from "./metrics.js";
+import {violations} from "./specification.js";
 
 /** The three designs' laws of one gain set on `vehicle` ({PID, PP, LQR}, in rule.designs' order), as
  *  rovlib.labs.comparison.outer_loops: "printed" Table 1's K1, K2, Ki as kp, kd, ki; "recipes" Ziegler-Nichols'
@@ -19,7 +22,7 @@ export function comparisonLaws(config, lab, gains, vehicle) {
   }
   if (gains !== "recipes") throw new RangeError(`gains must be one of printed, recipes, tuned; got ${gains}`);
   const zn = zieglerNichols(config.ziegler_nichols.identified[name], config.ziegler_nichols.lam, lam).pid;
-  // the paper's three real poles as engine.js's pair (omega_n, zeta >= 1) and integral pole
+  // the paper's three real poles as designs.js's pair (omega_n, zeta >= 1) and integral pole
   const [p1, p2, p3] = rule.recipe_poles, omegaN = Math.sqrt(p1 * p2), zeta = -(p1 + p2) / (2 * omegaN);
   const placed = polePlacement(vehicle.mass, lam, omegaN, zeta, -p3).K;
   const w = rule.recipe_lqr[name], optimal = lqr(vehicle.mass, lam, ...w.q, w.R).K;

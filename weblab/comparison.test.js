@@ -7,7 +7,7 @@ import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import {closedLoopPolynomial, lawCoefficients, polynomialRoots, runLab, simulate, stepMetrics} from "./engine.js";
-import {readoutHtml} from "./page.js";
+import {readoutHtml} from "./readout.js";
 
 const fixtures = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8"));
 const config = fixtures.config, rows = fixtures.comparison;

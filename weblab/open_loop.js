@@ -5,7 +5,9 @@
 // gives z' = s v tanh(k t) and z = s (m/c) log cosh(k t), with v = sqrt(|F|/c) and k = sqrt(|F| c)/m; the speed
 // reaches 95 % of v at t95 = atanh(0.95)/k.
 
-import {LAB_RUNNERS, measured, simulate, stepMetrics} from "./engine.js";
+import {simulate} from "./simulation.js";
+import {stepMetrics} from "./metrics.js";
+import {LAB_RUNNERS, measured} from "./labs.js";
 
 /** The closed-form run from rest of `plant` ({mass, drag, thrust_max}) under the thrust `thrust` [N] (clipped to
  *  the limit) and the disturbance `disturbance` [N]: {thrust, disturbance, net_force, terminal_speed [m/s],

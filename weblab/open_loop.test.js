@@ -6,7 +6,7 @@ import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
 import {runLab} from "./engine.js";
-import {openLoopVerdict, publicMetrics} from "./page.js";
+import {openLoopVerdict, publicMetrics} from "./readout.js";
 
 const fixtures = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8"));
 const config = fixtures.config, rows = fixtures.open_loop.points;

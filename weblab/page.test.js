@@ -2,7 +2,9 @@
 import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
-import {alignRuns, announcement, drawnSeries, fromPosition, niceUp, toPosition, widenLimits} from "./page.js";
+import {fromPosition, toPosition} from "./controls.js";
+import {alignRuns, drawnSeries, niceUp, widenLimits} from "./plots.js";
+import {announcement} from "./readout.js";
 
 const config = JSON.parse(readFileSync(new URL("./fixtures.json", import.meta.url), "utf8")).config;
 

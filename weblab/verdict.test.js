@@ -3,7 +3,8 @@
 import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
-import {brokenClause, halfDigit, shownNumber} from "./page.js";
+import {shownNumber} from "./format.js";
+import {brokenClause, halfDigit} from "./readout.js";
 
 const table = JSON.parse(readFileSync(new URL("./verdict-cases.json", import.meta.url), "utf8"));
 const metricOf = {"overshoot": "overshoot_pct", "speed": "peak_speed", "saturation": "saturated_fraction",

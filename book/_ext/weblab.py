@@ -5,12 +5,14 @@ A lab in a chapter is a Markdown cell holding ``<div class="rov-lab" data-lab="f
 ``remove-output`` tag). In Jupyter the div is an empty line and the ipywidgets lab is live; in the HTML book the
 div becomes the live JavaScript lab. This extension
 
-- writes into ``_static/weblab/``: ``rov-lab.js``, one classic script made of ``weblab/engine.js``,
-  ``weblab/open_loop.js`` (chapter 1's lab), ``weblab/comparison.js`` (chapter 6's lab) and ``weblab/page.js`` (ES
-  modules for Node; browsers refuse module scripts on pages opened from ``file://``, so their ``export`` keywords and
-  their imports of ``./engine.js``, ``./open_loop.js`` and ``./comparison.js`` are dropped and all are wrapped in one
-  function; minified by terser, with ``rov-lab.src.js``, the readable bundle, beside it and named by its source
-  map), ``page.css``, and ``rov-lab-config.js``, the configuration from `rovlib.labs.web.config_script`
+- writes into ``_static/weblab/``: ``rov-lab.js``, one classic script made of the ES modules of `SOURCES`: the
+  numerics (``laws.js``, ``designs.js``, ... ``labs.js``, with ``open_loop.js`` and ``comparison.js``, chapters 1 and
+  6's labs), then the page (``format.js``, ``dom.js``, ``controls.js``, ``plots.js``, ``readout.js`` and
+  ``page.js``, the entry). Browsers refuse module scripts on pages opened from ``file://``, so their ``export``
+  keywords and their imports of one another (``import {...} from "./name.js"``) are dropped and all are wrapped in
+  one function, in the order of `SOURCES`, each module after those it imports; minified by terser, with
+  ``rov-lab.src.js``, the readable bundle, beside it and named by its source map), ``page.css``, and
+  ``rov-lab-config.js``, the configuration from `rovlib.labs.web.config_script`
   (vehicles, slider ranges and defaults, run-length rule, specification, palette: Python is their one source),
   and ``rov-lab-noise.js``, the seeded depth noise of the sampled labs (`rovlib.labs.web.noise_script`);
 - adds to each page that has a lab, and only to those, uPlot (vendored by ``make book`` into ``_vendor/uplot/``
@@ -37,36 +39,44 @@ logger = logging.getLogger(__name__)
 
 ROOT = Path(__file__).resolve().parents[2]
 WEBLAB = ROOT / "weblab"
-SOURCES = ("engine.js", "open_loop.js", "comparison.js", "page.js")
+# each module after the modules it imports (open_loop.js registers its lab in labs.js's LAB_RUNNERS as it loads);
+# engine.js, which only re-exports the numerics for Node, is not one of them
+SOURCES = ("laws.js", "designs.js", "optimal.js", "twodof.js", "references.js", "parts.js", "simulation.js",
+           "metrics.js", "specification.js", "cycles.js", "smc.js", "comparison.js", "labs.js", "open_loop.js",
+           "format.js", "dom.js", "controls.js", "plots.js", "readout.js", "page.js")
 STATIC = "weblab"
 UPLOT = ("uplot/uPlot.iife.min.js", "uplot/uPlot.min.css")
 TERSER = ROOT / "node_modules" / "terser" / "bin" / "terser"
 _LAB_DIV = re.compile(r'<div\b[^>]*\bclass="rov-lab"[^>]*\bdata-lab="([a-z_]+)"')
-_IMPORT = re.compile(r'^import \{[^}]*\} from "\./(?:engine|open_loop|comparison)\.js";[^\n]*\n', re.MULTILINE)
+_IMPORT = re.compile(r'^import \{[^}]*\} from "\./([\w-]+\.js)";[^\n]*\n', re.MULTILINE)
 _EXPORT = re.compile(r"^export (?=(function|const|let|class) )", re.MULTILINE)
 _WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 _WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 
 
 def bundle(sources: dict[str, str]) -> str:
-    """One classic script from the ES modules: imports of ``./engine.js`` and ``export`` keywords dropped.
+    """One classic script from the ES modules: their imports of one another and ``export`` keywords dropped.
 
     Raises
     ------
     ValueError
-        If a module uses another import or export form than these (it would not work as a classic script).
+        If a module uses another import or export form than these (it would not work as a classic script), or
+        imports a module that does not come before it in `sources` (its definitions would not be there yet).
     """
     parts = []
     for name, text in sources.items():
+        earlier = list(sources)[:list(sources).index(name)]
+        missing = [m for m in _IMPORT.findall(text) if m not in earlier]
+        if missing:
+            raise ValueError(f"weblab/{name} imports {', '.join(missing)}, which must come before it in SOURCES")
         text = _EXPORT.sub("", _IMPORT.sub("", text))
         leftover = re.search(r"^\s*(import|export)\b.*$", text, re.MULTILINE)
         if leftover:
             raise ValueError(f"weblab/{name}: {leftover.group(0).strip()!r} has no classic-script form; use "
-                             "`export function|const|class` and `import {...} from \"./engine.js\"` (or "
-                             "\"./open_loop.js\") only")
+                             "`export function|const|class` and `import {...} from \"./name.js\"` only")
         parts.append(f"// ---- weblab/{name}\n{text}")
     body = "\n".join(parts)
-    return ("// The book's static labs: weblab/engine.js and weblab/page.js in one classic script "
+    return ("// The book's static labs: the ES modules of weblab/ in one classic script "
             "(book/_ext/weblab.py).\n(function () {\n\"use strict\";\n" + body +
             "\n// the answer boxes' design checks run the lab's engine (book/_ext/answers.py)\n"
             "window.ROV_LAB_ENGINE = {runLab, publicMetrics};\n"
