@@ -303,7 +303,7 @@ def _speed(value: float) -> str:
 
 
 def verdict_text(summary: OpenLoopSummary, t_final: float) -> str:
-    """The open-loop lab's verdict in words (page.js's ``openLoopVerdict``, word for word).
+    """The open-loop lab's verdict in words (weblab/readout.js's ``openLoopVerdict``, word for word).
 
     Parameters
     ----------

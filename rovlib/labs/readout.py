@@ -73,7 +73,7 @@ def shown_number(value: float, decimals: int) -> str:
 
 def _words(name: str, value: float, limit: float, decimals: int, unit: str, *, value_unit: str | None = None,
            over: str | None = None, at: str | None = None, note: str = "", magnitude: bool = False) -> str:
-    """One broken upper limit in words, in the digits shown (page.js's ``verdictWords``, word for word)."""
+    """One broken upper limit in words, in the digits shown (weblab/readout.js's ``verdictWords``, word for word)."""
     size = abs(value) if magnitude else value
     shown = shown_number(value, decimals)
     u = f" {unit}" if unit else ""

@@ -1,7 +1,8 @@
 """The static labs' configuration: what the JavaScript labs of the HTML book read, written from rovlib's settings.
 
-The book's static labs (the ``weblab/`` folder: ``engine.js`` for the numerics, ``page.js`` for the controls and
-plots) run the heave loop in the reader's browser. They restate none of the lab's data: `config` gathers it from
+The book's static labs (the ``weblab/`` folder: ``laws.js`` to ``labs.js`` for the numerics, ``controls.js``,
+``plots.js``, ``readout.js`` and ``page.js`` for the page) run the heave loop in the reader's browser. They
+restate none of the lab's data: `config` gathers it from
 `rovlib.labs.settings` (slider names, labels, units, ranges, steps, defaults, logarithmic or stepped sliders, the
 fixed lambda of the state-feedback labs, the output grid and the run-length rule; the 2-DOF lab's feedback
 rule, run length and mismatch factors from `rovlib.twodof`), `rovlib.vehicles` (mass, drag,

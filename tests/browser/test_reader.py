@@ -504,7 +504,7 @@ def test_the_labs_script_is_served_minified_with_a_map_to_its_readable_bundle(ht
     assert served.rstrip().endswith("//# sourceMappingURL=rov-lab.js.map")
     source_map = json.loads((folder / "rov-lab.js.map").read_text())
     assert source_map["sources"] == ["rov-lab.src.js"]
-    assert "// ---- weblab/engine.js" in readable and "// ---- weblab/page.js" in readable
+    assert all(f"// ---- weblab/{name}\n" in readable for name in ("laws.js", "labs.js", "readout.js", "page.js"))
 
 
 @pytest.mark.parametrize("docname", [CHAPTERS["pole_placement"], "book/api"])
