@@ -28,6 +28,6 @@ for (const key of process.argv.length > 3 ? process.argv.slice(3) : all) {
   const ms = performance.now() - start;
   const sorted = [...samples].sort((a, b) => a - b);
   console.log(JSON.stringify({design: key, horizon: design.horizon, t_final: tFinal, run_ms: ms,
-    qps: controller.stats.qps, ms_per_qp: ms / controller.stats.qps, first_sample_ms: samples[0],
+    qps: controller.stats.qps, iterations_per_qp: controller.stats.iterations / controller.stats.qps, ms_per_qp: ms / controller.stats.qps, first_sample_ms: samples[0],
     longest_sample_ms: sorted[sorted.length - 1], median_sample_ms: sorted[sorted.length >> 1]}));
 }

@@ -25,7 +25,8 @@ export function predictionMatrices(T, N) {
  *  k_integral, integral_band, overshoot_allowance, mass_error, drag_error, iterations, slack_weight,
  *  tightening_samples, integral_speed} (rovlib.mpc.ModelPredictive's fields and the module's constants).
  *  Returns {design, problem(z, w, r, trim, speeds, soft), plan(z, w, r, trim), command(z, w, integral, r),
- *  integralRate(z, w, integral, r), law, stats}; `stats` counts the QPs solved and the failed ones. */
+ *  integralRate(z, w, integral, r), law, stats}; `stats` counts the QPs solved, the failed ones and the solver's
+ *  iterations. */
 export function modelPredictive(design) {
   const {model, sample_time: T, horizon: N, robust} = design;
   const m = model.mass, c = model.drag, umax = model.thrust_max;
@@ -55,7 +56,7 @@ export function modelPredictive(design) {
   const n = N + 2, Hsoft = new Float64Array(n * n);
   for (let a = 0; a < N; a++) for (let b = 0; b < N; b++) Hsoft[a * n + b] = H[a * N + b];
   Hsoft[N * n + N] = Hsoft[(N + 1) * n + N + 1] = 2 * slackWeight;
-  const stats = {qps: 0, failed: 0};
+  const stats = {qps: 0, failed: 0, iterations: 0};
   // every QP of the design has one of these two Hessians: factorize each once
   const factors = new Map([[H, factorize(H, N)], [Hsoft, factorize(Hsoft, n)]]);
 
@@ -129,16 +130,34 @@ export function modelPredictive(design) {
     return {H: Hsoft, f: fs, A: As, b: bs, E: new Float64Array(0), e: [], n};
   }
 
+  // The warm start: the inequalities active at the last optimum. Within a sample the next linearization starts
+  // from the previous one's; a new sample from the last sample's shifted by one hold (row j of a per-hold block
+  // becomes row j - 1, as the plan shifted by one hold is the next sample's natural guess). The rows beyond the
+  // five blocks (the robust rows of the next sample, the soft problem's) keep their indices; the hard problem's
+  // rows are the first rows of the soft one, so one index serves both.
+  let warm = null;
+  const shifted = active => {
+    const out = [];
+    for (const i of active) {
+      if (i >= 5 * N) out.push(i);
+      else if (i % N !== 0) out.push(i - 1);
+    }
+    return out;
+  };
+
   function solve(qp) {
     stats.qps++;
-    const result = solveQP(qp, {factor: factors.get(qp.H)});
+    const result = solveQP(qp, {factor: factors.get(qp.H), activeSet: warm});
+    stats.iterations += result.iterations;
     if (result.status !== "optimal") { stats.failed++; return null; }
+    warm = result.activeSet;
     return result.x;
   }
 
   /** rovlib.mpc.ModelPredictive.plan: the planned accelerations after `iterations` linearizations, or null. */
   function plan(z, w, r, trim = 0) {
     let speeds = null, V = null, soft = false;
+    if (warm) warm = shifted(warm);
     for (let it = 0; it < design.iterations; it++) {
       let x = solve(problem(z, w, r, trim, speeds, soft));
       if (x === null && !soft) {

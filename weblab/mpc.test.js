@@ -62,6 +62,9 @@ test("infeasibility is a result, not an exception", () => {
   const r = solveQP({H: [[2]], f: [0], A: [[1], [-1]], b: [-1, -1]});
   assert.equal(r.status, "infeasible");
   assert.equal(r.x, null);
+  for (const activeSet of [[0], [1], [0, 1], [1, 0, 1]]) {
+    assert.equal(solveQP({H: [[2]], f: [0], A: [[1], [-1]], b: [-1, -1]}, {activeSet}).status, "infeasible");
+  }
   assert.equal(solveQP({H: [[1, 0], [0, -1]], f: [0, 0]}).status, "not-convex");
   assert.equal(solveQP({H: [[1, 0], [0, 1]], f: [0, 0], E: [[1, 1], [2, 2]], e: [1, 2]}).status, "dependent");
   // the equalities with the inequalities: min x^2 + y^2, x + y = 1, x <= 0.2  ->  (0.2, 0.8)
@@ -89,6 +92,33 @@ test("the book's QPs along each design's move: the optimum is DAQP's", () => {
     worst[c.design] = Math.max(worst[c.design] || 0, gap);
   }
   assert.equal(Object.keys(worst).length, 6);
+});
+
+test("a warm start changes the iterations, not the optimum: DAQP's from another QP's active set or a wrong guess", () => {
+  // The guesses: the active set of the QP before it in the list (what the law passes), every thrust row of both
+  // signs (infeasible together: the start must drop them), and every row.
+  let previous = null, fewer = 0, warmCount = 0;
+  for (const c of fixtures.qps) {
+    if (c.x === null) continue;
+    const design = fixtures.designs[c.design], N = design.horizon;
+    const qp = modelPredictive(design).problem(c.args.z, c.args.w, c.args.r, c.args.trim, c.args.speeds, c.args.soft);
+    const cold = solveQP(qp), p = qp.b.length;
+    const guesses = [Array.from({length: 2 * N}, (_, i) => i), Array.from({length: p}, (_, i) => i)];
+    if (previous && previous.design === c.design) guesses.unshift(previous.activeSet);
+    const scale = design.model.thrust_max / design.model.mass;
+    for (const activeSet of guesses) {
+      const warm = solveQP(qp, {activeSet});
+      assert.equal(warm.status, "optimal", c.design);
+      const gap = maxAbs(c.x.map((x, i) => warm.x[i] - x)) / scale;
+      assert.ok(gap < (design.robust ? 1e-6 : 1e-7), `${c.design} at z = ${c.args.z}: |x - x_DAQP| = ${gap} u_max/m`);
+    }
+    if (previous && previous.design === c.design) {
+      warmCount++;
+      if (solveQP(qp, {activeSet: previous.activeSet}).iterations < cold.iterations) fewer++;
+    }
+    previous = {design: c.design, activeSet: cold.activeSet};
+  }
+  assert.ok(warmCount > 0 && fewer >= warmCount / 2, `the neighbour's active set saved iterations ${fewer}/${warmCount}`);
 });
 
 test("whole closed loops: the thrust at every sample and the metrics are rovlib's", () => {

@@ -64,12 +64,15 @@ export function factorize(H, n) {
  *  and b length p, E q x n and e length q (either may be empty or absent). Options: maxIterations (default
  *  10 (n + p + q)) and primalTolerance (default 1e-10, rovlib.mpc.PRIMAL_TOLERANCE, DAQP's in rovlib): an
  *  inequality is violated when a_i' x - b_i exceeds it, and the solver stops when none is; `factor`, H's
- *  factors from `factorize` (a sequence of QPs with one Hessian factorizes it once).
+ *  factors from `factorize` (a sequence of QPs with one Hessian factorizes it once); `activeSet`, the indices of
+ *  the inequalities guessed active at the optimum (a similar QP's `activeSet`): a warm start, which changes the
+ *  iterations it takes, not the optimum.
  *
- *  Returns {status, x, multipliers, equalityMultipliers, iterations, objective}: status "optimal", "infeasible"
- *  (no x meets the constraints; x is then null), "dependent" (the equalities are linearly dependent),
- *  "not-convex" (H is not positive definite) or "iteration-limit". The multipliers are >= 0 for the
- *  inequalities, and with the equalities' they satisfy H x + f + A' mu + E' nu = 0, as rovlib.mpc.solve_qp's. */
+ *  Returns {status, x, multipliers, equalityMultipliers, iterations, objective, activeSet}: status "optimal",
+ *  "infeasible" (no x meets the constraints; x is then null), "dependent" (the equalities are linearly
+ *  dependent), "not-convex" (H is not positive definite) or "iteration-limit". The multipliers are >= 0 for the
+ *  inequalities, and with the equalities' they satisfy H x + f + A' mu + E' nu = 0, as rovlib.mpc.solve_qp's;
+ *  activeSet lists the inequalities active at the end (Int32Array of row indices; null when x is). */
 export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
   const {maxIterations, primalTolerance = 1e-10} = options, tolerance = primalTolerance;
   const n = f.length, p = b.length, q = e.length;
@@ -77,7 +80,7 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
   const Af = A instanceof Float64Array ? A : flat(A, n, "A");
   const Ef = E instanceof Float64Array ? E : flat(E, n, "E");
   const fail = (status, iterations = 0) => ({status, x: null, multipliers: null, equalityMultipliers: null,
-    iterations, objective: NaN});
+    iterations, objective: NaN, activeSet: null});
   const factor = options.factor || factorize(Hf, n);
   if (!factor) return fail("not-convex");
   const {L} = factor, J = Float64Array.from(factor.J);
@@ -253,8 +256,38 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
       for (let j = 0; j < n; j++) hx += Hf[i * n + j] * x[j];
       objective += x[i] * (0.5 * hx + f[i]);
     }
-    return {status, x, multipliers, equalityMultipliers, iterations, objective};
+    const activeSet = new Int32Array(iq - q);
+    for (let k = q; k < iq; k++) activeSet[k - q] = active[k] - q;
+    return {status, x, multipliers, equalityMultipliers, iterations, objective, activeSet};
   };
+
+  // A warm start: the guessed inequalities made active one by one (without stepping: polish() then gives the
+  // optimum on their intersection and its multipliers), a dependent one skipped; then, while a multiplier is
+  // negative, the most negative dropped. What is left is dual feasible with x its optimum, the state the method
+  // keeps at every iteration, so it goes on from there; a wrong guess costs iterations, never the optimum.
+  const guess = options.activeSet;
+  if (guess && guess.length) {
+    const seen = new Uint8Array(p);
+    for (const i of guess) {
+      if (!(i >= 0 && i < p) || seen[i] || iq >= n) continue;
+      seen[i] = 1;
+      const c = q + i;
+      normal(c, np);
+      computeD();
+      u[iq] = 0;
+      active[iq] = c;
+      if (!addConstraint()) deleteConstraint(c);
+    }
+    if (iq > q) {
+      for (;;) {
+        polish();
+        let worst = 0, drop = -1;
+        for (let k = q; k < iq; k++) if (u[k] < worst) { worst = u[k]; drop = active[k]; }
+        if (drop < 0) break;
+        deleteConstraint(drop);
+      }
+    }
+  }
 
   for (let i = 0; i < p; i++) { inactive[i] = i; allowed[i] = 1; }
   outer: for (;;) {
