@@ -1,6 +1,7 @@
 // Benchmark: the model predictive law of the static labs (weblab/mpc.js, weblab/qp.js) in Node, one whole run per
 // vehicle and design (the book's designs at 0.5 s, from weblab/mpc-fixtures.json), an 8 m step on the nominal
-// plant. Prints one JSON line per run: the run's time, the QPs solved, the time per QP and the longest sample.
+// plant, after one untimed run of the same design. Prints one JSON line per run: the run's time, the QPs solved,
+// the solver's iterations per QP, the time per QP and the first, longest and median sample.
 // bench/mpc.py calls it (``python bench/mpc.py node``) and sets it beside DAQP's times; alone:
 // ``node bench/mpc_node.mjs [T_FINAL [DESIGN ...]]``.
 import {readFileSync} from "node:fs";
@@ -12,6 +13,8 @@ const tFinal = Number(process.argv[2] || 60);
 const all = ["SIRI-nominal", "SIRI-robust", "RRC-nominal", "RRC-robust", "NEROV-nominal", "NEROV-robust"];
 for (const key of process.argv.length > 3 ? process.argv.slice(3) : all) {
   const design = fixtures.designs[key];
+  // one untimed run first: a page runs the law at every redraw, so what it waits for is the compiled code's time
+  simulateSampled(design.model, modelPredictive(design).law, stepReference(8), tFinal, design.sample_time);
   const controller = modelPredictive(design);
   // the longest sample: time each command
   const law = controller.law, samples = [];

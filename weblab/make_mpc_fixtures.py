@@ -33,6 +33,7 @@ sys.path.insert(0, str(ROOT))
 
 import rovlib as rl  # noqa: E402
 import rovlib.mpc as mpc  # noqa: E402
+from rovlib.labs import mpc as mpc_lab, settings, web  # noqa: E402
 from rovlib.twodof import MASS_FACTORS, DRAG_FACTORS, mismatched_plants  # noqa: E402
 
 OUT = Path(__file__).with_name("mpc-fixtures.json")
@@ -46,15 +47,8 @@ def _vehicle(v) -> dict:
 
 
 def design_parameters(design: mpc.ModelPredictive) -> dict:
-    """What mpc.js's modelPredictive takes: the design's fields and rovlib.mpc's constants."""
-    return {"model": _vehicle(design.model), "sample_time": design.sample_time, "horizon": design.horizon,
-            "robust": design.robust, "thrust_margin": design.thrust_margin, "speed_margin": design.speed_margin,
-            "depth_weight": design.depth_weight, "speed_weight": design.speed_weight,
-            "effort_weight": design.effort_weight, "k_integral": design.k_integral,
-            "integral_band": design.integral_band, "overshoot_allowance": design.overshoot_allowance,
-            "mass_error": design.mass_error, "drag_error": design.drag_error, "iterations": mpc.ITERATIONS,
-            "slack_weight": mpc.SLACK_WEIGHT, "tightening_samples": mpc.TIGHTENING_SAMPLES,
-            "integral_speed": mpc.INTEGRAL_SPEED}
+    """What mpc.js's modelPredictive takes (`rovlib.labs.web.mpc_parameters`, what the static config serves)."""
+    return web.mpc_parameters(design)
 
 
 def _qp(p: mpc.QuadraticProgram) -> dict:
@@ -84,6 +78,42 @@ def record(design, plant, t_final, disturbance=0.0):
     finally:
         mpc.ModelPredictive.problem = original
     return response, calls
+
+
+# the kernel lab's settings the static lab is checked at: its defaults per vehicle (RRC at 0.75 s, as the kernel lab
+# starts it), a robust run on a mismatched noisy plant, a short horizon, and a setting over the work limit
+LAB_SETTINGS = ({}, {"vehicle": "NEROV"}, {"vehicle": "RRC"},
+                {"robust": True, "mass_factor": 1.2, "drag_factor": 0.7, "noise_std": 0.01, "plan_time": 10.0},
+                {"vehicle": "NEROV", "robust": True, "effort_weight": 0.5, "sample_time": 0.75, "plan_time": 200.0},
+                {"horizon": 12.0, "plan_time": 0.0}, {"horizon": 80.0, "sample_time": 0.25})
+LAB_NOISE = 400
+
+
+def lab_cases() -> dict:
+    """The MPC lab (`rovlib.labs.mpc`, the kernel lab's design, run and plan) at `LAB_SETTINGS`, with the
+    configuration the static lab reads (``mpc``, the seeded unit noise)."""
+    lab = mpc_lab.MPC_LAB
+    cases = []
+    for change in LAB_SETTINGS:
+        vehicle = change.get("vehicle", "SIRI")
+        values = {**lab.defaults(vehicle), **change}
+        case = {"values": values}
+        try:
+            design = lab.design(**values)
+        except ValueError as err:
+            cases.append({**case, "error": str(err)})
+            continue
+        response = settings.simulate_runs(design)[0]
+        plan = mpc_lab.plan_at(design, response)
+        case.update(t=response.t.tolist(), z=response.z.tolist(), u=response.u.tolist(),
+                    metrics=_metrics(rl.step_metrics(response)),
+                    violations=[v.clause.value for v in rl.PAPER_SPECIFICATION.violations(rl.step_metrics(response))],
+                    holds=design.controller.horizon,
+                    plan=None if plan is None else {k: getattr(plan, k).tolist() for k in ("t", "z", "w", "v", "u")}
+                    | {"cost": plan.cost})
+        cases.append(case)
+    return {"mpc": web._mpc(), "noise": rl.Sensor(1.0, mpc_lab.MPC_SEED).depth_noise(LAB_NOISE).tolist(),
+            "cases": cases}
 
 
 def main() -> None:
@@ -134,7 +164,7 @@ def main() -> None:
                     qps.append({"design": key, "args": args, "x": None if x is None else x.tolist(),
                                 "objective": None if x is None else float(0.5 * x @ p.H @ x + p.f @ x),
                                 "variables": int(p.H.shape[0]), "rows": int(p.A.shape[0] + p.E.shape[0])})
-    fixtures = {"designs": designs, "problems": problems, "qps": qps, "runs": runs}
+    fixtures = {"designs": designs, "problems": problems, "qps": qps, "runs": runs, "lab": lab_cases()}
     OUT.write_text(json.dumps(fixtures, separators=(",", ":")) + "\n", encoding="utf-8")
     print(f"wrote {OUT.relative_to(ROOT)}: {len(qps)} QPs, {len(runs)} runs, {OUT.stat().st_size / 1e3:.0f} kB")
 

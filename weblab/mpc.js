@@ -25,8 +25,8 @@ export function predictionMatrices(T, N) {
  *  k_integral, integral_band, overshoot_allowance, mass_error, drag_error, iterations, slack_weight,
  *  tightening_samples, integral_speed} (rovlib.mpc.ModelPredictive's fields and the module's constants).
  *  Returns {design, problem(z, w, r, trim, speeds, soft), plan(z, w, r, trim), command(z, w, integral, r),
- *  integralRate(z, w, integral, r), law, stats}; `stats` counts the QPs solved, the failed ones and the solver's
- *  iterations. */
+ *  integralRate(z, w, integral, r), law, stats, lastPlan}; `stats` counts the QPs solved, the failed ones and the
+ *  solver's iterations, `lastPlan()` is the plan (accelerations) behind the last command, null if none was found. */
 export function modelPredictive(design) {
   const {model, sample_time: T, horizon: N, robust} = design;
   const m = model.mass, c = model.drag, umax = model.thrust_max;
@@ -180,6 +180,7 @@ export function modelPredictive(design) {
   function command(z, w, integral, r) {
     const trim = design.k_integral * integral;
     const V = plan(z, w, r, trim);
+    last = V;
     let v;
     if (V === null) v = w ? -Math.sign(w) * umax / m : 0;   // no plan: brake to rest
     else v = V[0];
@@ -195,6 +196,30 @@ export function modelPredictive(design) {
     return design.k_integral && near ? err : 0;
   }
 
+  let last = null;
   const law = {thrustCommand: (z, w, integral, r) => command(z, w, integral, r), integralRate};
-  return {design, problem, plan, command, integralRate, law, stats};
+  return {design, problem, plan, command, integralRate, law, stats, lastPlan: () => last};
+}
+
+/** rovlib.mpc.predicted_plan from planned accelerations V (a controller's `plan`, or null): {t, z, w, v, u, cost}
+ *  of the plan made at time `start` [s] from depth z [m], speed w [m/s] with the trim `trim` [N], on the model;
+ *  null for null. t, z and w have N + 1 entries (the first the state the plan starts from), v and u N. */
+export function predictedPlan(design, V, z, w, r, trim = 0, start = 0) {
+  if (V === null) return null;
+  const N = design.horizon, T = design.sample_time, {mass, drag} = design.model;
+  const t = new Float64Array(N + 1), zs = new Float64Array(N + 1), ws = new Float64Array(N + 1);
+  const u = new Float64Array(N), v = Float64Array.from(V.slice(0, N));
+  t[0] = start; zs[0] = z; ws[0] = w;
+  let cost = 0;
+  for (let j = 0; j < N; j++) {
+    // one hold of the double integrator: exact for the held acceleration
+    t[j + 1] = start + (j + 1) * T;
+    zs[j + 1] = zs[j] + T * ws[j] + 0.5 * T * T * v[j];
+    ws[j + 1] = ws[j] + T * v[j];
+    const mid = ws[j] + 0.5 * T * v[j];
+    u[j] = mass * v[j] + drag * mid * Math.abs(mid) + trim;
+    cost += design.depth_weight * (zs[j + 1] - r) ** 2 + design.speed_weight * ws[j + 1] ** 2 +
+      design.effort_weight * v[j] ** 2;
+  }
+  return {t, z: zs, w: ws, v, u, cost};
 }

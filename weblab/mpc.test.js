@@ -94,7 +94,8 @@ test("the book's QPs along each design's move: the optimum is DAQP's", () => {
   assert.equal(Object.keys(worst).length, 6);
 });
 
-test("a warm start changes the iterations, not the optimum: DAQP's from another QP's active set or a wrong guess", () => {
+test("a warm start changes the iterations, not the optimum: DAQP's from a neighbour's active set or a wrong guess",
+  () => {
   // The guesses: the active set of the QP before it in the list (what the law passes), every thrust row of both
   // signs (infeasible together: the start must drop them), and every row.
   let previous = null, fewer = 0, warmCount = 0;
@@ -118,7 +119,8 @@ test("a warm start changes the iterations, not the optimum: DAQP's from another 
     }
     previous = {design: c.design, activeSet: cold.activeSet};
   }
-  assert.ok(warmCount > 0 && fewer >= warmCount / 2, `the neighbour's active set saved iterations ${fewer}/${warmCount}`);
+  assert.ok(warmCount > 0 && fewer >= warmCount / 2,
+    `the neighbour's active set saved iterations in ${fewer} of ${warmCount} QPs`);
 });
 
 test("whole closed loops: the thrust at every sample and the metrics are rovlib's", () => {

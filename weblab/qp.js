@@ -83,7 +83,7 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
     iterations, objective: NaN, activeSet: null});
   const factor = options.factor || factorize(Hf, n);
   if (!factor) return fail("not-convex");
-  const {L} = factor, J = Float64Array.from(factor.J);
+  const {L} = factor, J = factor.J.slice();
   // the unconstrained minimum x = -H^-1 f
   const x = new Float64Array(n);
   {

@@ -28,7 +28,7 @@ from ..specification import PAPER_SPECIFICATION, Clause
 from ..vehicles import VEHICLES
 from . import settings
 
-__all__ = ["DT", "NOISY_LABS", "SOLVER", "config", "config_script", "noise_script"]
+__all__ = ["DT", "NOISY_LABS", "SOLVER", "config", "config_script", "noise_script", "mpc_parameters"]
 
 DT = settings.DT
 """Output grid of the labs [s] (`rovlib.labs.settings.DT`)."""
@@ -174,6 +174,55 @@ def _comparison() -> dict:
     return {"run": lab.COMPARISON_RUN, "dt": settings.DT, "designs": list(paper.DESIGNS),
             "definitions": {k: list(v) for k, v in lab.SETTLING_DEFINITIONS.items()}, "printed": printed,
             "recipe_poles": list(lab.RECIPE_POLES), "recipe_lqr": weights, "tuned": tuned}
+
+
+def mpc_parameters(design) -> dict:
+    """A model predictive controller as the JavaScript law (``weblab/mpc.js``) builds it: its fields and the
+    constants of `rovlib.mpc` it uses.
+
+    Parameters
+    ----------
+    design : rovlib.mpc.ModelPredictive
+        The controller (`rovlib.mpc_design`).
+
+    Returns
+    -------
+    dict
+        ``model`` (name, mass [kg], drag [kg/m], thrust_max [N], speed_max [m/s]), the fields of
+        `rovlib.mpc.ModelPredictive` by name (SI units) and ``iterations``, ``slack_weight``,
+        ``tightening_samples`` and ``integral_speed`` (`rovlib.mpc`'s ITERATIONS, SLACK_WEIGHT, TIGHTENING_SAMPLES,
+        INTEGRAL_SPEED).
+    """
+    from .. import mpc
+
+    v = design.model
+    fields = ("sample_time", "horizon", "robust", "thrust_margin", "speed_margin", "depth_weight", "speed_weight",
+              "effort_weight", "k_integral", "integral_band", "overshoot_allowance", "mass_error", "drag_error")
+    return {"model": {"name": v.name, "mass": v.mass, "drag": v.drag, "thrust_max": v.thrust_max,
+                      "speed_max": v.speed_max},
+            **{name: getattr(design, name) for name in fields},
+            "iterations": mpc.ITERATIONS, "slack_weight": mpc.SLACK_WEIGHT,
+            "tightening_samples": mpc.TIGHTENING_SAMPLES, "integral_speed": mpc.INTEGRAL_SPEED}
+
+
+def _mpc() -> dict:
+    """What the JavaScript MPC lab (chapter 12) needs beyond its sliders: the step, the band it measures with, the
+    work limit, the true plant's factor range, and per vehicle the run length, the minimum-time move's duration
+    and the nominal and robust designs of `rovlib.mpc_design` (`mpc_parameters`; the lab replaces the sample
+    time, the horizon and the effort weight)."""
+    from ..metrics import step_metrics
+    from ..mpc import mpc_design
+    from ..optimal import minimum_time
+    from ..vehicles import FACTOR_RANGE
+    from . import mpc as lab
+
+    band = inspect.signature(step_metrics).parameters["band"].default
+    designs = {name: {kind: mpc_parameters(mpc_design(v, lab.MPC_STEP, robust=kind == "robust"))
+                      for kind in ("nominal", "robust")} for name, v in VEHICLES.items()}
+    return {"step": lab.MPC_STEP, "band": band, "max_work": lab.MAX_WORK, "factor_range": list(FACTOR_RANGE),
+            "run_length": {name: lab.run_length(v) for name, v in VEHICLES.items()},
+            "minimum_time": {name: minimum_time(v, lab.MPC_STEP).duration for name, v in VEHICLES.items()},
+            "designs": designs}
 
 
 def _parameter(parameter: settings.Parameter) -> dict:
