@@ -130,12 +130,14 @@ export function modelPredictive(design) {
     return {H: Hsoft, f: fs, A: As, b: bs, E: new Float64Array(0), e: [], n};
   }
 
-  // The warm start: the inequalities active at the last optimum. Within a sample the next linearization starts
-  // from the previous one's; a new sample from the last sample's shifted by one hold (row j of a per-hold block
-  // becomes row j - 1, as the plan shifted by one hold is the next sample's natural guess). The rows beyond the
-  // five blocks (the robust rows of the next sample, the soft problem's) keep their indices; the hard problem's
-  // rows are the first rows of the soft one, so one index serves both.
-  let warm = null;
+  // The warm start: the inequalities active at an optimum of a like QP. The first linearization of a sample (along
+  // the speed measured, held) differs from the later ones (along the predicted speeds), and so do their active
+  // sets: each linearization starts from the same linearization's of the previous sample, shifted by one hold (row
+  // j of a per-hold block becomes row j - 1: the plan shifted by one hold is the next sample's natural guess), or,
+  // where there is none, from the previous linearization's of this sample. The rows beyond the five blocks (the
+  // robust rows of the next sample, the soft problem's) keep their indices; the hard problem's rows are the first
+  // rows of the soft one, so one index serves both.
+  const previous = [], current = [];
   const shifted = active => {
     const out = [];
     for (const i of active) {
@@ -145,27 +147,27 @@ export function modelPredictive(design) {
     return out;
   };
 
-  function solve(qp) {
+  function solve(qp, guess) {
     stats.qps++;
-    const result = solveQP(qp, {factor: factors.get(qp.H), activeSet: warm});
+    const result = solveQP(qp, {factor: factors.get(qp.H), activeSet: guess});
     stats.iterations += result.iterations;
     if (result.status !== "optimal") { stats.failed++; return null; }
-    warm = result.activeSet;
-    return result.x;
+    return result;
   }
 
   /** rovlib.mpc.ModelPredictive.plan: the planned accelerations after `iterations` linearizations, or null. */
   function plan(z, w, r, trim = 0) {
     let speeds = null, V = null, soft = false;
-    if (warm) warm = shifted(warm);
     for (let it = 0; it < design.iterations; it++) {
-      let x = solve(problem(z, w, r, trim, speeds, soft));
-      if (x === null && !soft) {
+      const guess = previous[it] ? shifted(previous[it]) : (it ? current[it - 1] : null);
+      let result = solve(problem(z, w, r, trim, speeds, soft), guess);
+      if (result === null && !soft) {
         soft = true;
-        x = solve(problem(z, w, r, trim, speeds, soft));
+        result = solve(problem(z, w, r, trim, speeds, soft), guess);
       }
-      if (x === null) return V;
-      V = x.slice(0, N);
+      if (result === null) break;
+      current[it] = result.activeSet;
+      V = result.x.slice(0, N);
       speeds = new Float64Array(N);
       for (let j = 0; j < N; j++) {
         let v = w;
@@ -173,6 +175,7 @@ export function modelPredictive(design) {
         speeds[j] = v;
       }
     }
+    for (let it = 0; it < design.iterations; it++) previous[it] = current[it];
     return V;
   }
 
