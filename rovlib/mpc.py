@@ -29,8 +29,10 @@ and a light effort weight: the plan rides the constraints, as the minimum-time m
   along the predicted speeds ``w_hat_j``, ``w|w| ~ w_hat|w_hat| + 2 |w_hat| (w - w_hat)``, which keeps the
   constraint linear in V (w_j is affine in V). The drag of hold j is taken at the middle of the hold,
   ``w_j + T v_j / 2``, which the thrust then also uses: over a hold the true speed, and with it the drag, changes.
-  The QP is solved `ITERATIONS` times per sample, each time linearized along the previous solution's predicted
-  speeds (the first time along the measured speed held), so the law keeps no state between samples.
+  The QP is solved up to `ITERATIONS` times per sample, each time linearized along the previous solution's
+  predicted speeds (the first time along the measured speed held), so the law keeps no state between samples; it
+  stops early when a solution's speeds are those it was linearized along (within `LINEARIZATION_TOLERANCE`), as
+  the next QP would be the same one: at rest, after one solve.
 * *Speed*, ``|w_j| <= w_lim`` for j = 1..N. Under a constant thrust the speed is monotone over a hold, so the speed
   between samples stays between its values at the samples: the limit at the samples is the limit in continuous
   time.
@@ -90,12 +92,16 @@ from .twodof import DRAG_FACTORS, MASS_FACTORS
 from .vehicles import Vehicle, get_vehicle
 
 __all__ = ["ModelPredictive", "mpc_design", "prediction_matrices", "QuadraticProgram", "solve_qp", "ITERATIONS",
-           "HORIZON_FACTOR", "MAX_HORIZON", "SLACK_WEIGHT", "braking_margin", "ROBUST_SPEED_MARGIN",
-           "TIGHTENING_SAMPLES", "INTEGRAL_SPEED", "INTEGRAL_GAIN", "INTEGRAL_BAND", "OVERSHOOT_ALLOWANCE",
+           "LINEARIZATION_TOLERANCE", "HORIZON_FACTOR", "MAX_HORIZON", "SLACK_WEIGHT", "braking_margin",
+           "ROBUST_SPEED_MARGIN", "TIGHTENING_SAMPLES", "INTEGRAL_SPEED", "INTEGRAL_GAIN", "INTEGRAL_BAND", "OVERSHOOT_ALLOWANCE",
            "PRIMAL_TOLERANCE", "NOMINAL_SPEED_MARGIN", "PredictedPlan", "predicted_plan"]
 
 ITERATIONS = 3
-"""QP solves per sample, each linearizing the drag along the previous solve's predicted speeds."""
+"""Most QP solves per sample, each linearizing the drag along the previous solve's predicted speeds."""
+
+LINEARIZATION_TOLERANCE = 1e-10
+"""The solves of a sample stop when the predicted speeds differ from those the QP was linearized along by at most
+this fraction of the speed limit (a later QP would be the same one, to rounding)."""
 
 HORIZON_FACTOR = 1.3
 """Default horizon: this many times the minimum-time move ``T_min`` (`rovlib.minimum_time`), plus two samples."""
@@ -407,8 +413,9 @@ class ModelPredictive:
         return QuadraticProgram(H_soft, f_soft, A_soft, b_soft, np.zeros((0, n)), np.zeros(0))
 
     def plan(self, z: float, w: float, r: float, trim: float = 0.0) -> np.ndarray | None:
-        """The planned accelerations ``v_0 .. v_(N-1)`` [m/s^2] after `ITERATIONS` linearizations; None if a QP
-        failed (infeasible)."""
+        """The planned accelerations ``v_0 .. v_(N-1)`` [m/s^2] after up to `ITERATIONS` linearizations (fewer once
+        the predicted speeds are those linearized along, within `LINEARIZATION_TOLERANCE`); None if a QP failed
+        (infeasible)."""
         Gz, Gw = self._prediction
         speeds, V = None, None
         soft = False
@@ -420,7 +427,11 @@ class ModelPredictive:
             if solution is None:
                 return V
             V = solution[0][:self.horizon]
-            speeds = w + self._midpoint @ V
+            predicted = w + self._midpoint @ V
+            change = np.max(np.abs(predicted - (w if speeds is None else speeds)))
+            speeds = predicted
+            if change <= LINEARIZATION_TOLERANCE * self.model.speed_max:
+                break
         return V
 
     def _command(self, z: float, w: float, integral: float, r: float) -> float:

@@ -3,7 +3,7 @@
 // `design_parameters`), solved with weblab/qp.js and run by engine.js's one sampled loop (simulateSampled) as the
 // sampled laws of chapters 10 and 11 are. rovlib/mpc.py derives the formulation; this file restates its code:
 // the condensed prediction of the feedback-linearized plant, the thrust constraint linearized along the predicted
-// speeds (the drag of each hold at its middle), `iterations` solves per sample, the terminal constraint, and the
+// speeds (the drag of each hold at its middle), up to `iterations` solves per sample, the terminal constraint, and the
 // robust design's tightening, soft constraints and conditional integral.
 import {factorize, solveQP} from "./qp.js";
 
@@ -22,8 +22,8 @@ export function predictionMatrices(T, N) {
 
 /** A model predictive controller from a design's parameters {model: {mass, drag, thrust_max, speed_max},
  *  sample_time, horizon, robust, thrust_margin, speed_margin, depth_weight, speed_weight, effort_weight,
- *  k_integral, integral_band, overshoot_allowance, mass_error, drag_error, iterations, slack_weight,
- *  tightening_samples, integral_speed} (rovlib.mpc.ModelPredictive's fields and the module's constants).
+ *  k_integral, integral_band, overshoot_allowance, mass_error, drag_error, iterations, linearization_tolerance,
+ *  slack_weight, tightening_samples, integral_speed} (rovlib.mpc.ModelPredictive's fields and the module's constants).
  *  Returns {design, problem(z, w, r, trim, speeds, soft), plan(z, w, r, trim), command(z, w, integral, r),
  *  integralRate(z, w, integral, r), law, stats, lastPlan}; `stats` counts the QPs solved, the failed ones and the
  *  solver's iterations, `lastPlan()` is the plan (accelerations) behind the last command, null if none was found. */
@@ -155,7 +155,8 @@ export function modelPredictive(design) {
     return result;
   }
 
-  /** rovlib.mpc.ModelPredictive.plan: the planned accelerations after `iterations` linearizations, or null. */
+  /** rovlib.mpc.ModelPredictive.plan: the planned accelerations after up to `iterations` linearizations (fewer
+   *  once the predicted speeds are those linearized along, within linearization_tolerance), or null. */
   function plan(z, w, r, trim = 0) {
     let speeds = null, V = null, soft = false;
     for (let it = 0; it < design.iterations; it++) {
@@ -168,12 +169,16 @@ export function modelPredictive(design) {
       if (result === null) break;
       current[it] = result.activeSet;
       V = result.x.slice(0, N);
-      speeds = new Float64Array(N);
+      const predicted = new Float64Array(N);
+      let change = 0;
       for (let j = 0; j < N; j++) {
         let v = w;
         for (let i = 0; i < N; i++) v += Mid[j * N + i] * V[i];
-        speeds[j] = v;
+        predicted[j] = v;
+        change = Math.max(change, Math.abs(v - (speeds ? speeds[j] : w)));
       }
+      speeds = predicted;
+      if (change <= design.linearization_tolerance * model.speed_max) break;   // the next QP would be this one
     }
     for (let it = 0; it < design.iterations; it++) previous[it] = current[it];
     return V;

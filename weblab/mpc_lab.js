@@ -11,7 +11,7 @@ import {LAB_RUNNERS, depthNoise, measured, simulateSampled, stepMetrics, stepRef
 import {modelPredictive, predictedPlan} from "./mpc.js";
 
 /** x >= 10 in Python's {:.Ng} exponent form for `digits` significant digits: 2e+07, 1.5e+06. */
-function exponent(x, digits) {
+function pythonExponent(x, digits) {
   const [mantissa, power] = Number(x.toPrecision(digits)).toExponential().split("e");
   return `${mantissa}e${power[0]}${power.slice(1).padStart(2, "0")}`;
 }
@@ -39,9 +39,9 @@ export function mpcLabDesign(rule, values) {
   const T = values.sample_time, holds = Math.round(values.horizon / T), runLength = rule.run_length[values.vehicle];
   const work = holds * holds * runLength / T;
   if (work > rule.max_work) {
-    throw new RangeError(`${holds} holds over ${(runLength / T).toFixed(0)} samples is ${exponent(work, 2)} units ` +
-      `of work (holds squared times samples), more than the lab's ${exponent(rule.max_work, 1)}: a redraw ` +
-      "would be slow; shorten the horizon or lengthen the sample time");
+    throw new RangeError(`${holds} holds over ${(runLength / T).toFixed(0)} samples is ${pythonExponent(work, 2)} ` +
+      `units of work (holds squared times samples), more than the lab's ${pythonExponent(rule.max_work, 1)}: a ` +
+      "redraw would be slow; shorten the horizon or lengthen the sample time");
   }
   if (holds < 2) throw new RangeError(`horizon / sample_time must be >= 2 holds; got ${holds}`);
   const model = base.model, limit = model.mass / Math.sqrt(model.drag * model.thrust_max);

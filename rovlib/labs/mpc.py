@@ -10,7 +10,7 @@ words (`rovlib.labs.readout.clause_text`) and checks the plan's constraints.
 
 The lab runs in the kernel only: the static HTML book has no JavaScript MPC, so `MPC_LAB` is not in
 `rovlib.labs.settings.LABS` (which the static labs' configuration serves) but in `rovlib.labs.KERNEL_LABS`. A
-redraw re-runs the whole closed loop (one QP of N variables solved `rovlib.mpc.ITERATIONS` times per sample), so
+redraw re-runs the whole closed loop (one QP of N variables solved up to `rovlib.mpc.ITERATIONS` times per sample), so
 the lab refuses more than `MAX_HOLDS` holds: a longer horizon or a shorter sample time shows a message, and RRC's
 default (108 holds) stays within it.
 """

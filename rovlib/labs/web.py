@@ -189,9 +189,9 @@ def mpc_parameters(design) -> dict:
     -------
     dict
         ``model`` (name, mass [kg], drag [kg/m], thrust_max [N], speed_max [m/s]), the fields of
-        `rovlib.mpc.ModelPredictive` by name (SI units) and ``iterations``, ``slack_weight``,
-        ``tightening_samples`` and ``integral_speed`` (`rovlib.mpc`'s ITERATIONS, SLACK_WEIGHT, TIGHTENING_SAMPLES,
-        INTEGRAL_SPEED).
+        `rovlib.mpc.ModelPredictive` by name (SI units) and ``iterations``, ``linearization_tolerance``,
+        ``slack_weight``, ``tightening_samples`` and ``integral_speed`` (`rovlib.mpc`'s ITERATIONS,
+        LINEARIZATION_TOLERANCE, SLACK_WEIGHT, TIGHTENING_SAMPLES, INTEGRAL_SPEED).
     """
     from .. import mpc
 
@@ -201,7 +201,8 @@ def mpc_parameters(design) -> dict:
     return {"model": {"name": v.name, "mass": v.mass, "drag": v.drag, "thrust_max": v.thrust_max,
                       "speed_max": v.speed_max},
             **{name: getattr(design, name) for name in fields},
-            "iterations": mpc.ITERATIONS, "slack_weight": mpc.SLACK_WEIGHT,
+            "iterations": mpc.ITERATIONS, "linearization_tolerance": mpc.LINEARIZATION_TOLERANCE,
+            "slack_weight": mpc.SLACK_WEIGHT,
             "tightening_samples": mpc.TIGHTENING_SAMPLES, "integral_speed": mpc.INTEGRAL_SPEED}
 
 
