@@ -3,12 +3,34 @@
 // plant, after one untimed run of the same design. Prints one JSON line per run: the run's time, the QPs solved,
 // the solver's iterations per QP, the time per QP and the first, longest and median sample.
 // bench/mpc.py calls it (``python bench/mpc.py node``) and sets it beside DAQP's times; alone:
-// ``node bench/mpc_node.mjs [T_FINAL [DESIGN ...]]``.
+// ``node bench/mpc_node.mjs [T_FINAL [DESIGN ...]]``. ``node bench/mpc_node.mjs lab`` times the MPC lab instead
+// (weblab/mpc_lab.js's whole redraw: design, run, plan) at the kernel lab's defaults of each vehicle, the median
+// of five after one untimed redraw, with the static labs' configuration of weblab/mpc_lab.test.js.
 import {readFileSync} from "node:fs";
 import {modelPredictive} from "../weblab/mpc.js";
-import {simulateSampled, stepReference} from "../weblab/engine.js";
+import {runLab, simulateSampled, stepReference} from "../weblab/engine.js";
+import "../weblab/mpc_lab.js";
 
-const fixtures = JSON.parse(readFileSync(new URL("../weblab/mpc-fixtures.json", import.meta.url), "utf8"));
+const read = name => JSON.parse(readFileSync(new URL(name, import.meta.url), "utf8"));
+const fixtures = read("../weblab/mpc-fixtures.json");
+if (process.argv[2] === "lab") {
+  const base = read("../weblab/fixtures.json").config, lab = fixtures.lab;
+  const config = {...base, labs: {...base.labs, mpc: {design: "mpc", mpc: lab.mpc}}, noise: {unit: lab.noise}};
+  for (const c of lab.cases.slice(0, 3)) {
+    runLab(config, "mpc", c.values);
+    const times = [];
+    let qps = 0;
+    for (let i = 0; i < 5; i++) {
+      const start = performance.now();
+      qps = runLab(config, "mpc", c.values).qps;
+      times.push(performance.now() - start);
+    }
+    times.sort((a, b) => a - b);
+    console.log(JSON.stringify({lab: "mpc", vehicle: c.values.vehicle, sample_time: c.values.sample_time,
+      holds: c.holds, qps, median_ms: times[2], min_ms: times[0]}));
+  }
+  process.exit(0);
+}
 const tFinal = Number(process.argv[2] || 60);
 const all = ["SIRI-nominal", "SIRI-robust", "RRC-nominal", "RRC-robust", "NEROV-nominal", "NEROV-robust"];
 for (const key of process.argv.length > 3 ? process.argv.slice(3) : all) {
