@@ -15,7 +15,7 @@ const read = name => JSON.parse(readFileSync(new URL(name, import.meta.url), "ut
 const fixtures = read("../weblab/mpc-fixtures.json");
 if (process.argv[2] === "lab") {
   const base = read("../weblab/fixtures.json").config, lab = fixtures.lab;
-  const config = {...base, labs: {...base.labs, mpc: {design: "mpc", mpc: lab.mpc}}, noise: {unit: lab.noise}};
+  const config = base;
   for (const c of lab.cases.slice(0, 3)) {
     runLab(config, "mpc", c.values);
     const times = [];

@@ -1,6 +1,6 @@
 """Benchmark: a slider change of the static labs in headless Chromium, beside the kernel labs' in the same run.
 
-Serves the built book (``_build/html``; ``make book`` first) on 127.0.0.1, opens chapters 2-5 and 7-11 in headless
+Serves the built book (``_build/html``; ``make book`` first) on 127.0.0.1, opens chapters 2-5 and 7-12 in headless
 Chromium and moves every range slider of each lab through ``--changes`` positions (ends included), as
 `bench/labs.py` does in the kernel. A change is timed in the page with ``performance.now()`` around ``rovLab.set``: design, simulation,
 metrics, readout and the redraw of the three uPlot panels (uPlot draws in a microtask, which ``set``'s promise
@@ -15,7 +15,8 @@ against the rest of their page. Each chapter with a lab is also opened on emulat
 key press.
 
 Run: ``.venv/bin/python bench/weblab.py`` (about two minutes). Targets: median at most 16 ms per change (one
-frame); a chapter with a lab at most 800 kB gzipped, and its lab answering at most 6 s after navigation on slow 4G.
+frame; chapter 12's MPC lab, whose change solves a QP per sample, against its own 50 ms, `OWN_BUDGET_MS`); a
+chapter with a lab at most 800 kB gzipped, and its lab answering at most 6 s after navigation on slow 4G.
 """
 
 from __future__ import annotations
@@ -37,6 +38,10 @@ CHAPTERS = {"flc": "02-feedback-linearization", "pid": "03-ziegler-nichols", "po
             "lqr": "05-lqr", "two_dof": "08-two-degree-of-freedom"}
 CHAPTERS["sliding_mode"] = "11-sliding-mode"  # chapter 11's lab
 CHAPTERS.update(minimum_time="07-minimum-time", robustness="09-robustness", real_vehicle="10-real-vehicle")
+CHAPTERS["mpc"] = "12-model-predictive-control"  # chapter 12's lab, measured against its own budget
+OWN_BUDGET_MS = {"mpc": 50.0}
+"""Labs whose change re-runs far more than a simulation (chapter 12's: a QP per sample), each against a budget of
+its own: left out of the one-frame median of the others."""
 PLAIN = ["01-heave-model", "06-comparison"]
 
 WEIGHT_JS = """() => {
@@ -155,14 +160,21 @@ def main(argv=None) -> int:
           f"{args.changes} positions per slider, ends included; a change = rovLab.set: design, simulate, "
           "metrics, readout, redraw")
     print(f"{'lab':16s} {'changes':>7s} {'median ms':>9s} {'p90 ms':>7s} {'max ms':>7s}")
-    everything = []
+    everything, own = [], True
     for lab, values in times.items():
-        everything += values
         ordered = sorted(values)
-        print(f"{lab:16s} {len(values):7d} {median_ms(values):9.2f} {ordered[int(0.9 * (len(ordered) - 1))]:7.2f} "
-              f"{max(values):7.2f}")
+        line = (f"{lab:16s} {len(values):7d} {median_ms(values):9.2f} {ordered[int(0.9 * (len(ordered) - 1))]:7.2f} "
+                f"{max(values):7.2f}")
+        if lab in OWN_BUDGET_MS:
+            budget = OWN_BUDGET_MS[lab]
+            own = own and median_ms(values) <= budget
+            verdict = "meets" if median_ms(values) <= budget else "MISSES"
+            line += f"  (own budget: median <= {budget:.0f} ms -> {verdict})"
+        else:
+            everything += values
+        print(line)
     overall = median_ms(everything)
-    print(f"{'all labs':16s} {len(everything):7d} {overall:9.2f}")
+    print(f"{'all other labs':16s} {len(everything):7d} {overall:9.2f}")
     if not args.no_kernel:
         kernel = kernel_bench(args.changes)
         print(f"kernel ipywidgets labs, same run: {len(kernel)} changes, median {median_ms(kernel):.1f} ms "
@@ -172,7 +184,7 @@ def main(argv=None) -> int:
     print(agreement.stdout.strip())
     verdict = "meets" if overall <= TARGET_MS else "MISSES"
     print(f"target: median <= {TARGET_MS:.0f} ms per change -> {verdict} it ({overall:.2f} ms)")
-    return 0 if overall <= TARGET_MS and light else 1
+    return 0 if overall <= TARGET_MS and light and own else 1
 
 
 if __name__ == "__main__":

@@ -372,6 +372,7 @@ def _baselines() -> dict[str, typing.Callable[[], tuple[tuple, dict]]]:
         "rovlib.exercises.spec_of": lambda: (({"cells": []},), {}),
         "rovlib.exercises.student_spec": lambda: ((_exercise_spec(),), {}),
         "rovlib.labs.web.config_script": f(),
+        "rovlib.labs.web.mpc_parameters": lambda: ((rl.mpc_design("SIRI"),), {}),
         "rovlib.labs.web.noise_script": f(),
     }
 

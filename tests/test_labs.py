@@ -29,6 +29,7 @@ from scipy.integrate import solve_ivp
 import rovlib as rl
 from rovlib import labs, twodof
 from rovlib.labs import controls, readout, settings
+from rovlib.labs import mpc as mpc_lab
 from rovlib.labs.render import Renderer, encode_png
 
 BUILDERS = [labs.flc_lab, labs.pid_lab, labs.pole_placement_lab, labs.lqr_lab]
@@ -304,6 +305,10 @@ def test_settings_are_consistent_data(lab):
             assert isinstance(controller, rl.OpenLoop) and design.plants[0].nominal.name == vehicle
             assert t_final in settings.RUN_LADDER
             continue
+        if lab.readout == "mpc":   # the true plant is the model times the factors, the run of a fixed length
+            assert controller.model.name == vehicle and design.plants[0].nominal is controller.model
+            assert t_final == mpc_lab.run_length(vehicle)
+            continue
         assert controller.model.name == vehicle and design.plants[0] is controller.model
         if lab.readout == "step":
             assert t_final in settings.RUN_LADDER and design.reference == design.step
@@ -393,7 +398,7 @@ def test_every_lab_a_module_defines_is_registered_once_under_its_name():
             if isinstance(value, settings.LabSettings) and info.name != "settings":
                 defined.setdefault(value.name, set()).add(value)
     assert all(len(found) == 1 for found in defined.values()), defined
-    served = {name: found.pop() for name, found in defined.items() if name not in labs.KERNEL_LABS}
+    served = {name: found.pop() for name, found in defined.items()}
     assert settings.LABS == served
     assert all(lab.name == name for name, lab in settings.LABS.items())
 

@@ -11,7 +11,7 @@ import pytest
 import rovlib as rl
 from rovlib import labs
 from rovlib.labs import mpc as mpc_lab
-from rovlib.labs import settings
+from rovlib.labs import settings, web
 from rovlib.mpc import prediction_matrices
 
 
@@ -119,9 +119,15 @@ def test_a_redraw_stays_near_a_second_at_the_lab_defaults():
     assert time.perf_counter() - start < 5.0
 
 
-def test_the_lab_is_kernel_only_and_registered():
-    assert labs.KERNEL_LABS["mpc"] is mpc_lab.MPC_LAB
-    assert "mpc" not in settings.LABS
+def test_the_lab_is_registered_for_the_kernel_and_the_static_book():
+    assert settings.LABS["mpc"] is mpc_lab.MPC_LAB
+    entry = web.config()["labs"]["mpc"]
+    assert entry["design"] == "mpc" and entry["mpc"]["step"] == mpc_lab.MPC_STEP
+    assert "mpc" in web.NOISY_LABS
+    # the served designs are rovlib's: the robust one's reserve is braking_margin's, on every vehicle
+    for name, vehicle in rl.VEHICLES.items():
+        assert entry["mpc"]["designs"][name]["robust"]["thrust_margin"] == rl.mpc.braking_margin(vehicle)
+        assert entry["mpc"]["run_length"][name] == mpc_lab.run_length(vehicle)
     names = [p.name for p in mpc_lab.MPC_LAB.parameters]
     assert names == ["horizon", "effort_weight", "sample_time", "robust", "mass_factor", "drag_factor", "noise_std",
                      "plan_time", "vehicle"]

@@ -6,8 +6,11 @@
 // configuration rovlib writes (config.labs.mpc.mpc, rovlib.labs.web.mpc_parameters). An ES module for Node;
 // book/_ext/weblab.py bundles it.
 
-import {LAB_RUNNERS, depthNoise, measured, simulateSampled, stepMetrics, stepReference, violations}
-  from "./engine.js";
+import {LAB_RUNNERS, depthNoise, measured} from "./labs.js";
+import {simulateSampled} from "./simulation.js";
+import {stepMetrics} from "./metrics.js";
+import {stepReference} from "./references.js";
+import {violations} from "./specification.js";
 import {modelPredictive, predictedPlan} from "./mpc.js";
 
 /** x >= 10 in Python's {:.Ng} exponent form for `digits` significant digits: 2e+07, 1.5e+06. */
@@ -116,3 +119,30 @@ export function runMpc(config, lab, values) {
 }
 
 LAB_RUNNERS.mpc = runMpc;
+
+/** The plan of a result as a trace the plots draw beside the run ({t, z, w, u} on the plan's N + 1 sample times,
+ *  the thrust of each hold at its start and the last hold's repeated at the end); null without a plan. */
+export function planTrace(result) {
+  const p = result.plan;
+  if (!p) return null;
+  const u = new Float64Array(p.t.length);
+  u.set(p.u);
+  u[u.length - 1] = p.u[p.u.length - 1];
+  return {t: p.t, z: p.z, w: p.w, u};
+}
+
+/** The readout's design line (rovlib.labs.mpc.MpcLab's plan paragraph): the plan shown, its cost, its largest
+ *  speed and thrust against the limits it planned with, and where it ends. */
+export function mpcSummary(result) {
+  const d = result.design, p = result.plan;
+  const head = `${d.model.name} model, ${d.horizon} holds of ${d.sample_time} s` +
+    `${d.robust ? ", tightened (robust)" : ""}; T<sub>min</sub> = ${result.minimumTime.toFixed(1)} s.`;
+  if (!p) return `${head} No plan at the instant shown.`;
+  let w = 0, u = 0;
+  for (const x of p.w) w = Math.max(w, Math.abs(x));
+  for (const x of p.u) u = Math.max(u, Math.abs(x));
+  return `${head} Plan at t = ${p.t[0].toFixed(1)} s: cost ${Number(p.cost.toPrecision(3))}; its largest speed ` +
+    `${w.toFixed(3)} m/s (plan limit ${result.limits.speed.toFixed(3)}), its largest thrust ${u.toFixed(1)} N ` +
+    `(limit ${result.limits.thrust.toFixed(1)}); it ends at ${p.z[p.z.length - 1].toFixed(3)} m, ` +
+    `${p.w[p.w.length - 1].toFixed(3)} m/s.`;
+}

@@ -2,7 +2,7 @@
 // the fixtures' settings, the run's thrust and depth at every sample, its metrics and verdict, and the plan shown,
 // or the refusal of a setting over the work limit. Every expected value comes from weblab/mpc-fixtures.json
 // (weblab/make_mpc_fixtures.py: the kernel lab's design, rovlib.simulate, rovlib.step_metrics,
-// rovlib.labs.mpc.plan_at); the configuration is the static labs' (weblab/fixtures.json) with the lab's entry.
+// rovlib.labs.mpc.plan_at); the configuration is the static labs' (weblab/fixtures.json).
 import {test} from "node:test";
 import assert from "node:assert/strict";
 import {readFileSync} from "node:fs";
@@ -11,7 +11,7 @@ import "./mpc_lab.js";
 
 const read = name => JSON.parse(readFileSync(new URL(name, import.meta.url), "utf8"));
 const lab = read("./mpc-fixtures.json").lab, base = read("./fixtures.json").config;
-const config = {...base, labs: {...base.labs, mpc: {design: "mpc", mpc: lab.mpc}}, noise: {seed: 1, unit: lab.noise}};
+const config = base;
 const near = (a, b, rel, abs = 0) => Math.abs(a - b) <= Math.max(rel * Math.abs(b), abs);
 
 test("the fixtures cover every vehicle, both designs, noise, a mismatched plant, a short horizon and a refusal", () => {
@@ -20,8 +20,10 @@ test("the fixtures cover every vehicle, both designs, noise, a mismatched plant,
   assert.ok(cases.some(c => c.values.robust) && cases.some(c => !c.values.robust));
   assert.ok(cases.some(c => c.values.noise_std > 0 && c.values.mass_factor !== 1));
   assert.ok(cases.some(c => c.violations && c.violations.length > 0) && cases.some(c => c.error));
-  // the static labs' seeded noise is the kernel lab's: the same seed, the same draws
+  // the static labs' seeded noise is the kernel lab's: the same seed, the same draws; and the configuration served
+  // is the one the fixtures were made with
   assert.deepEqual(base.noise.unit.slice(0, lab.noise.length), lab.noise);
+  assert.deepEqual(base.labs.mpc.mpc, lab.mpc);
 });
 
 test("the static lab's run, verdict and plan are the kernel lab's at every setting", () => {

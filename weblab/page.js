@@ -21,8 +21,9 @@ import {alignRuns, describeComparison, describeMove, describeOpenLoop, describeR
   makeCharts, niceUp, openLoopCharts, openLoopFit, plotHeight, printable, slidingChart, terminalSpeed, watchTheme,
   widenLimits} from "./plots.js";
 import {announcement, publicMetrics, readoutHtml} from "./readout.js";
-// open_loop.js registers the open-loop lab with runLab when it loads
+// open_loop.js registers the open-loop lab with runLab when it loads, mpc_lab.js chapter 12's
 import {runOpenLoop} from "./open_loop.js";
+import {planTrace} from "./mpc_lab.js";
 
 let labCount = 0;
 
@@ -84,7 +85,7 @@ export function mountLab(root, config, uPlot) {
   const width = () => Math.max(240, Math.floor(plots.clientWidth || root.clientWidth || 600));
   const view = {limits: {x: [0, 1], z: [0, 1], w: [-1, 1], u: [-1, 1], s: [-1, 1]}, thrustMax: 1,
     noisySecond: lab.design === "sliding_mode" || lab.design === "real_vehicle",
-    plotCount: lab.design === "sliding_mode" ? 4 : 3};
+    plotCount: lab.design === "sliding_mode" ? 4 : 3, plan: lab.design === "mpc"};
   const twoRuns = lab.design === "two_dof" || lab.design === "sliding_mode" || lab.design === "robustness" ||
     lab.design === "comparison";
   const moveRun = lab.design === "minimum_time";
@@ -199,7 +200,7 @@ export function mountLab(root, config, uPlot) {
     const {t, r} = runs[0];
     // as rovlib's labs of a shaped move
     const tEnd = (twoRuns || moveRun) && result.move ? niceUp(tFinal) : tFinal;
-    const others = {ghost: compare.base, pinned: compare.pinned};
+    const others = {ghost: compare.base, pinned: compare.pinned, plan: view.plan ? planTrace(result) : null};
     const fitRuns = compare.pinned ? [...runs, compare.pinned] : runs;
     const fitted = limitsFor(fitRuns, result.openLoop ? openLoopFit(result.openLoop) : vehicle,
       Math.max(tEnd, compare.pinned ? compare.pinned.tEnd : 0));

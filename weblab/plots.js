@@ -167,14 +167,17 @@ export function makeCharts(uPlot, container, palette, width, view, labels = null
   const faint = () => (isDark() ? "rgba(206, 214, 221, 0.45)" : "rgba(34, 40, 50, 0.3)");
   const ghost = {label: "previous run", stroke: faint, width: 1.6, data: {trace: "ghost"}};
   const pinned = {label: "pinned run", stroke: palette.colors[3], dash: [2, 3], width: 1.8, data: {trace: "pinned"}};
+  // the MPC lab's plan at the instant shown (Okabe-Ito orange, dash-dotted), on its own sample times
+  const plan = view.plan ? [{label: "plan at the instant shown", stroke: palette.colors[4], dash: [8, 3, 2, 3],
+    width: 1.8, data: {trace: "plan"}}] : [];
   const depth = chart("Depth (positive down)", "depth z [m]", "z", [
-    {...ghost}, {...pinned},
+    {...ghost}, {...pinned}, ...plan,
     ...runs.map(run => ({label: runLabel("depth z", "depth z", run), ...runStyle(run), width: 2,
       data: {run}})),
     {label: "reference r", stroke: ink, dash: [2, 2], width: 1.2, data: "r"},
   ], -1);
   const speed = chart("Vertical speed", "speed z\u2032 [m/s]", "w", [
-    {...ghost}, {...pinned},
+    {...ghost}, {...pinned}, ...plan,
     ...runs.map(run => ({label: runLabel("speed", "speed z\u2032", run), ...runStyle(run), width: 1.6,
       data: {run}})),
     {label: "speed limit", stroke: limitColor, dash: limitDash, width: 1, data: "limit+"},
@@ -184,7 +187,7 @@ export function makeCharts(uPlot, container, palette, width, view, labels = null
   const thrust = chart("Thrust", "thrust u [N]", "u", [
     {label: "saturated", stroke: palette.saturation + alpha, width: 0, fill: palette.saturation + alpha,
       fillTo: () => -view.thrustMax, spanGaps: false, points: {show: false}, data: "sat"},
-    {...ghost}, {...pinned},
+    {...ghost}, {...pinned}, ...plan,
     ...runs.map(run => ({label: runLabel("thrust", "applied thrust u", run), ...runStyle(run), width: 1.6,
       data: {run}})),
     {label: "thrust limit", stroke: vermillion, dash: thrustDash, width: 1, data: "limit+"},

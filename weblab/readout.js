@@ -5,6 +5,7 @@
 
 import {formatPole} from "./designs.js";
 import {fixed, fmt, shownNumber} from "./format.js";
+import {mpcSummary} from "./mpc_lab.js";
 
 // A violation from the engine names its clause as the configuration does ("overshoot", "speed", ...).
 const violationKind = v => v.clause;
@@ -86,6 +87,7 @@ function clauses(violations, metrics, spec, vehicle) {
 function summary(labName, values, result, vehicle, config) {
   const d = result.design, law = result.law;
   if (!d) return "";
+  if (labName === "mpc") return mpcSummary(result);
   const poles = result.poles.map(formatPole).join(", ");
   if (labName === "real_vehicle") return realVehicleSummary(values, result, poles);
   const gains = `outer-loop gains k<sub>p</sub> = ${fmt(d.gains.kp)} N/m, k<sub>d</sub> = ${fmt(d.gains.kd)} N s/m, ` +
@@ -285,6 +287,7 @@ export function announcement(labName, result, vehicle, config) {
   const verdict = broken.length ? `Fails: ${broken.map(c => c.sentence).join(", ")}.`
     : "Meets the specification.";
   if (result.cycle) return `${verdict} Limit cycle, period ${result.cycle.period.toFixed(0)} s.`;
+  if (labName === "mpc") return result.message ? `${verdict} ${firstSentence(result.message)}` : verdict;
   return result.message ? `Unstable linear loop. ${verdict}` : verdict;
 }
 

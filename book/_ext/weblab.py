@@ -7,8 +7,8 @@ div becomes the live JavaScript lab. This extension
 
 - writes into ``_static/weblab/``: ``rov-lab.js``, one classic script made of the ES modules of `SOURCES`: the
   numerics (``laws.js``, ``designs.js``, ... ``labs.js``, with ``open_loop.js`` and ``comparison.js``, chapters 1 and
-  6's labs), then the page (``format.js``, ``dom.js``, ``controls.js``, ``plots.js``, ``readout.js`` and
-  ``page.js``, the entry). Browsers refuse module scripts on pages opened from ``file://``, so their ``export``
+  6's labs, and ``qp.js``, ``mpc.js`` and ``mpc_lab.js``, chapter 12's: its QP solver, law and lab), then the page
+  (``format.js``, ``dom.js``, ``controls.js``, ``plots.js``, ``readout.js`` and ``page.js``, the entry). Browsers refuse module scripts on pages opened from ``file://``, so their ``export``
   keywords and their imports of one another (``import {...} from "./name.js"``) are dropped and all are wrapped in
   one function, in the order of `SOURCES`, each module after those it imports; minified by terser, with
   ``rov-lab.src.js``, the readable bundle, beside it and named by its source map), ``page.css``, and
@@ -43,7 +43,7 @@ WEBLAB = ROOT / "weblab"
 # engine.js, which only re-exports the numerics for Node, is not one of them
 SOURCES = ("laws.js", "designs.js", "optimal.js", "twodof.js", "references.js", "parts.js", "simulation.js",
            "metrics.js", "specification.js", "cycles.js", "smc.js", "comparison.js", "labs.js", "open_loop.js",
-           "format.js", "dom.js", "controls.js", "plots.js", "readout.js", "page.js")
+           "qp.js", "mpc.js", "mpc_lab.js", "format.js", "dom.js", "controls.js", "plots.js", "readout.js", "page.js")
 STATIC = "weblab"
 UPLOT = ("uplot/uPlot.iife.min.js", "uplot/uPlot.min.css")
 TERSER = ROOT / "node_modules" / "terser" / "bin" / "terser"

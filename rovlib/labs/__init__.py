@@ -13,7 +13,8 @@ The package's modules:
 * one module per lab, or per concept where labs share one, each built on the core: `rovlib.labs.step_labs` (the
   FLC alone and its PID, pole-placement and LQR outer loops), `rovlib.labs.minimum_time`, `rovlib.labs.two_dof`,
   `rovlib.labs.robustness`, `rovlib.labs.real_vehicle`, `rovlib.labs.sliding_mode` and
-  `rovlib.labs.comparison` (chapter 6's lab: Table 1's three designs side by side);
+  `rovlib.labs.comparison` (chapter 6's lab: Table 1's three designs side by side), and `rovlib.labs.mpc`
+  (chapter 12's: model predictive control, the plan beside the closed loop; registered by this package);
 * `rovlib.labs.settings`: the labs as data under one name and their registry `rovlib.labs.settings.LABS`, the
   single source of the ipywidgets labs and of the static JavaScript labs;
 * `rovlib.labs.controls`: one ipywidgets control per parameter;
@@ -33,13 +34,12 @@ from .widget import Lab
 from . import settings
 from .mpc import MPC_LAB
 
-KERNEL_LABS = {MPC_LAB.name: MPC_LAB}
-"""The labs that run in a kernel only (chapter 12's MPC lab): the static HTML book has no JavaScript for them, so
-they are not in `rovlib.labs.settings.LABS`, which the static labs' configuration (`rovlib.labs.web`) serves."""
+# chapter 12's lab: its module's widget builds on settings, so it is registered here
+settings.LABS[MPC_LAB.name] = MPC_LAB
 
 __all__ = ["Lab", "flc_lab", "pid_lab", "pole_placement_lab", "lqr_lab", "two_dof_lab", "minimum_time_lab",
            "robustness_lab", "real_vehicle_lab", "sliding_mode_lab", "open_loop_lab", "comparison_lab",
-           "mpc_lab", "KERNEL_LABS"]
+           "mpc_lab"]
 
 
 def flc_lab(vehicle: str = "SIRI") -> Lab:

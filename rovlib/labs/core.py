@@ -214,7 +214,7 @@ class LabRun:
     actuator: object = None
 
 
-READOUTS = ("step", "plants", "sliding_mode", "real_vehicle", "open_loop", "comparison")
+READOUTS = ("step", "plants", "sliding_mode", "real_vehicle", "open_loop", "comparison", "mpc")
 """The kinds of readout a lab shows (`LabSettings.readout`)."""
 
 
@@ -243,8 +243,8 @@ class LabSettings:
         ``"step"``: one run's metrics against the specification (`rovlib.labs.readout.readout_html`);
         ``"plants"``: the runs on the design's plants side by side, with t_s / T_min
         (`rovlib.labs.readout.plants_html`); ``"sliding_mode"`` and ``"real_vehicle"``: those labs' own lines;
-        ``"comparison"``: chapter 6's designs beside Table 1 (`rovlib.labs.comparison.comparison_html`)
-        (one of `READOUTS`).
+        ``"comparison"``: chapter 6's designs beside Table 1 (`rovlib.labs.comparison.comparison_html`);
+        ``"mpc"``: chapter 12's run and plan (`rovlib.labs.mpc.MpcLab`) (one of `READOUTS`).
     legend : tuple of str
         The figure's legend names of the runs when a lab runs several plants (fixed, so the legend holds still
         while the plants change); empty for one run.

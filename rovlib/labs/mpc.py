@@ -8,11 +8,10 @@ the controller read then (`rovlib.plotting.plot_plan`): the constraints as bands
 run in black, fixed axes that only widen. The readout states the verdict against `rovlib.PAPER_SPECIFICATION` in
 words (`rovlib.labs.readout.clause_text`) and checks the plan's constraints.
 
-The lab runs in the kernel only: the static HTML book has no JavaScript MPC, so `MPC_LAB` is not in
-`rovlib.labs.settings.LABS` (which the static labs' configuration serves) but in `rovlib.labs.KERNEL_LABS`. A
-redraw re-runs the whole closed loop (one QP of N variables solved up to `rovlib.mpc.ITERATIONS` times per sample), so
-the lab refuses more than `MAX_HOLDS` holds: a longer horizon or a shorter sample time shows a message, and RRC's
-default (108 holds) stays within it.
+The static HTML book runs the same lab in the browser (``weblab/mpc_lab.js``, with the law of ``weblab/mpc.js``),
+from the configuration `rovlib.labs.web` serves: `MPC_LAB` is in `rovlib.labs.settings.LABS`. A redraw re-runs
+the whole closed loop (one QP of N variables solved up to `rovlib.mpc.ITERATIONS` times per sample), so the lab
+refuses more than `MAX_WORK`: a longer horizon or a shorter sample time shows a message, and RRC starts at 0.75 s.
 """
 
 from __future__ import annotations
@@ -133,7 +132,7 @@ MPC_LAB = LabSettings(
                 Parameter("noise_std", "depth noise σ", 0.0, "m", low=0.0, high=0.05, step=0.005),
                 Parameter("plan_time", "plan shown at t", 4.0, "s", low=0.0, high=90.0, step=0.5),
                 VEHICLE),
-    design=_mpc_design, initial=_initial, legend=("MPC",))
+    design=_mpc_design, initial=_initial, readout="mpc", legend=("MPC",))
 """Chapter 12's lab: horizon [s], effort weight, sample time, tightening, the true plant's mass and drag factors,
 depth noise, the instant whose plan is shown, and the vehicle (kernel only, see the module's docstring)."""
 

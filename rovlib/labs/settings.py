@@ -45,5 +45,5 @@ __all__ = ["Parameter", "LabDesign", "LabRun", "LabSettings", "READOUTS", "lab_r
 
 LABS = {lab.name: lab for lab in (FLC_LAB, PID_LAB, POLE_PLACEMENT_LAB, LQR_LAB, TWO_DOF_LAB, MINIMUM_TIME_LAB,
                                   ROBUSTNESS_LAB, SLIDING_MODE_LAB, REAL_VEHICLE_LAB, OPEN_LOOP_LAB, COMPARISON_LAB)}
-"""The labs by name: the static JavaScript labs' (`rovlib.labs.web`); chapter 12's MPC lab runs in a kernel only
-(`rovlib.labs.KERNEL_LABS`)."""
+"""The labs by name: the static JavaScript labs' (`rovlib.labs.web`). Chapter 12's MPC lab (`rovlib.labs.mpc`, whose
+widget builds on this module) is added to it by `rovlib.labs` as the package loads."""

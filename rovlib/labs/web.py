@@ -48,6 +48,7 @@ _DESIGNS["minimum_time"] = "minimum_time"
 _DESIGNS["robustness"] = "robustness"
 _DESIGNS["open_loop"] = "open_loop"  # chapter 1's lab
 _DESIGNS["comparison"] = "comparison"  # chapter 6's lab
+_DESIGNS["mpc"] = "mpc"  # chapter 12's lab
 
 
 def _two_dof() -> dict:
@@ -63,7 +64,11 @@ def _two_dof() -> dict:
 def _noise_samples() -> int:
     """Samples of the longest noisy sampled run of a static lab: how much of the seeded noise sequence they read."""
     noise_free = min(o for o in _parameter_of("real_vehicle", "sample_time").options)
-    runs = ((settings.SMC_T_FINAL, settings.SMC_SAMPLE_TIME), (settings.RV_T_FINAL_NOISY, noise_free))
+    from . import mpc
+
+    shortest = _parameter_of("mpc", "sample_time").low
+    runs = ((settings.SMC_T_FINAL, settings.SMC_SAMPLE_TIME), (settings.RV_T_FINAL_NOISY, noise_free),
+            *((mpc.run_length(v), shortest) for v in VEHICLES.values()))
     return max(int(math.floor(t / T * (1.0 + 1e-12))) + 1 for t, T in runs)
 
 
@@ -192,9 +197,16 @@ def mpc_parameters(design) -> dict:
         `rovlib.mpc.ModelPredictive` by name (SI units) and ``iterations``, ``linearization_tolerance``,
         ``slack_weight``, ``tightening_samples`` and ``integral_speed`` (`rovlib.mpc`'s ITERATIONS,
         LINEARIZATION_TOLERANCE, SLACK_WEIGHT, TIGHTENING_SAMPLES, INTEGRAL_SPEED).
+
+    Raises
+    ------
+    TypeError
+        If `design` is not a ModelPredictive.
     """
     from .. import mpc
+    from .._validate import instance
 
+    instance("design", design, mpc.ModelPredictive, "a ModelPredictive (rl.mpc_design)")
     v = design.model
     fields = ("sample_time", "horizon", "robust", "thrust_margin", "speed_margin", "depth_weight", "speed_weight",
               "effort_weight", "k_integral", "integral_band", "overshoot_allowance", "mass_error", "drag_error")
@@ -291,7 +303,9 @@ def config() -> dict:
         vehicle lab ``real_vehicle``; the open-loop lab ``legend`` and ``open_loop`` (dt [s], run_t95, ladder [s],
         speed_fraction, min_target [m]); the comparison lab ``legend`` and ``comparison`` (run [s], dt [s], designs,
         definitions: name to [band, hold [s]], printed: Table 1 per vehicle and design, recipe_poles [1/s],
-        recipe_lqr: per vehicle q and R, tuned: per vehicle and design lam [1/s] and law coefficients); and ``noise``
+        recipe_lqr: per vehicle q and R, tuned: per vehicle and design lam [1/s] and law coefficients); the MPC
+        lab ``legend`` and ``mpc`` (step [m], band, max_work, factor_range, and per vehicle run_length [s],
+        minimum_time [s] and the nominal and robust designs, `mpc_parameters`); and ``noise``
         (seed, unit: the seeded unit-normal depth noise the sampled labs
         scale by their noise_std).
     """
@@ -323,6 +337,8 @@ def _served() -> dict:
             entry["open_loop"] = _open_loop()
         if name == "comparison":
             entry["comparison"] = _comparison()
+        if name == "mpc":
+            entry["mpc"] = _mpc()
         labs[name] = entry
     return {
         "version": 1,

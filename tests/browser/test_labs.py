@@ -1,4 +1,4 @@
-"""The static labs of chapters 1-5 and 7-11 in headless Chromium: every control works, the numbers are rovlib's,
+"""The static labs of chapters 1-12 in headless Chromium: every control works, the numbers are rovlib's,
 and the pages fit a phone (their weight on a slow line: test_reader.py).
 
 Each chapter with a lab is loaded offline (requests to other hosts are blocked and recorded) from the built book,
@@ -34,6 +34,7 @@ CHAPTERS["sliding_mode"] = "notebooks/11-sliding-mode"  # chapter 11's lab (test
 CHAPTERS["real_vehicle"] = "notebooks/10-real-vehicle"  # chapter 10's lab (tests at the end of this file)
 CHAPTERS["open_loop"] = "notebooks/01-heave-model"  # chapter 1's lab (tests at the end of this file)
 CHAPTERS["comparison"] = "notebooks/06-comparison"  # chapter 6's lab (tests at the end of this file)
+CHAPTERS["mpc"] = "notebooks/12-model-predictive-control"  # chapter 12's lab (tests at the end of this file)
 
 PHONE = {"width": 390, "height": 844}
 WEIGHT_JS = """() => {
@@ -692,3 +693,34 @@ def test_comparison_readout_stacks_within_its_box_on_a_phone(browser: Any, base_
         assert not page.errors, page.errors
     finally:
         page.close()
+
+
+# --- chapter 12's MPC lab ------------------------------------------------------------------------------------------
+
+MPC_POINTS = [{"vehicle": "SIRI"}, {"vehicle": "NEROV", "robust": True, "mass_factor": 1.2, "drag_factor": 0.7},
+              {"vehicle": "SIRI", "noise_std": 0.01, "plan_time": 10.0, "effort_weight": 0.1}]
+
+
+@pytest.mark.parametrize("change", MPC_POINTS, ids=lambda v: "-".join(f"{k}={v[k]}" for k in v))
+def test_mpc_set_returns_the_kernel_labs_run_and_plan(pages: dict[str, Page], change: dict) -> None:
+    """rovLab.set at a setting: the run's metrics and verdict as the kernel lab measures them (rovlib.simulate,
+    rovlib.step_metrics), and the readout names the plan's instant and end as rovlib.labs.mpc.plan_at gives them."""
+    from rovlib.labs import mpc as mpc_lab
+    from rovlib.labs.settings import simulate_runs
+
+    lab = LABS["mpc"]
+    values = {**lab.defaults(change["vehicle"]), **change}
+    design = lab.design(**values)
+    response = simulate_runs(design)[0]
+    m = rl.step_metrics(response)
+    plan = mpc_lab.plan_at(design, response)
+    root = pages["mpc"].page.locator("div.rov-lab[data-lab=mpc]")
+    got = root.evaluate("(r, v) => r.rovLab.set(v)", values)
+    assert got["settling_time"] == pytest.approx(m.settling_time, rel=1e-4), values
+    assert got["overshoot_pct"] == pytest.approx(m.overshoot_pct, abs=1e-3), values
+    assert got["peak_speed"] == pytest.approx(m.peak_speed, rel=1e-5), values
+    assert got["peak_thrust"] == pytest.approx(m.peak_thrust, rel=1e-5), values
+    assert got["meets"] == (not rl.PAPER_SPECIFICATION.violations(m)), values
+    summary = root.evaluate("r => r.querySelector('.rov-lab-summary').textContent")
+    assert f"Plan at t = {plan.t[0]:.1f} s" in summary and f"it ends at {plan.z[-1]:.3f} m" in summary, summary
+    assert not pages["mpc"].errors, pages["mpc"].errors
