@@ -307,7 +307,7 @@ def comparison_lab(vehicle: str = "SIRI") -> Lab:
     return Lab(COMPARISON_LAB, vehicle)
 
 
-# --- model predictive control (chapter 12), kernel only ------------------------------------------------------------
+# --- model predictive control (chapter 12) ---------------------------------------------------------------------------
 
 def mpc_lab(vehicle: str = "SIRI") -> Lab:
     """Model predictive control of chapter 12: the closed loop and the plan it makes at one instant.
@@ -319,8 +319,8 @@ def mpc_lab(vehicle: str = "SIRI") -> Lab:
     (the instant whose plan is drawn) and ``vehicle``. The run is `rovlib.simulate` of an 8 m step; the figure
     draws it with the plan (`rovlib.mpc.predicted_plan`) and the constraints as bands, the previous run faint and a
     pinned one; the readout gives the verdict against `rovlib.PAPER_SPECIFICATION` and the plan's extremes. A
-    setting with too many holds, or one the design refuses, shows a message. The lab runs in a kernel only (no
-    static lab in the HTML book).
+    setting with too many holds, or one the design refuses, shows a message. The HTML book runs the same lab in the
+    browser (``weblab/mpc_lab.js``).
 
     Parameters
     ----------

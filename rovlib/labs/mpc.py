@@ -134,7 +134,8 @@ MPC_LAB = LabSettings(
                 VEHICLE),
     design=_mpc_design, initial=_initial, readout="mpc", legend=("MPC",))
 """Chapter 12's lab: horizon [s], effort weight, sample time, tightening, the true plant's mass and drag factors,
-depth noise, the instant whose plan is shown, and the vehicle (kernel only, see the module's docstring)."""
+depth noise, the instant whose plan is shown, and the vehicle (in the kernel and, ``weblab/mpc_lab.js``, the HTML
+book)."""
 
 
 def plan_at(design: MpcDesign, response) -> PredictedPlan | None:

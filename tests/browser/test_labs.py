@@ -133,8 +133,11 @@ def test_every_control_changes_plot_and_readout(pages: dict[str, Page], lab: str
     names = root.evaluate("r => [...r.querySelectorAll('input, select')].map(i => i.name)")
     assert set(names) == {p.name for p in LABS[lab].parameters}
     unchanged = []
+    defaults = root.evaluate("r => r.rovLab.values()")
     for name in names:
         control = root.locator(f"[name={name}]")
+        if lab == "mpc":   # its longest horizon is refused at the default sample time (MAX_WORK): each from the start
+            root.evaluate("(r, v) => r.rovLab.set(v)", defaults)
         before = root.evaluate(snapshot)
         kind = control.evaluate("e => e.type")
         if kind == "range":
