@@ -19,15 +19,15 @@ if (process.argv[2] === "lab") {
   for (const c of lab.cases.slice(0, 3)) {
     runLab(config, "mpc", c.values);
     const times = [];
-    let qps = 0;
+    let qps = 0, iterations = 0;
     for (let i = 0; i < 5; i++) {
       const start = performance.now();
-      qps = runLab(config, "mpc", c.values).qps;
+      ({qps, iterations} = runLab(config, "mpc", c.values));
       times.push(performance.now() - start);
     }
     times.sort((a, b) => a - b);
     console.log(JSON.stringify({lab: "mpc", vehicle: c.values.vehicle, sample_time: c.values.sample_time,
-      holds: c.holds, qps, median_ms: times[2], min_ms: times[0]}));
+      holds: c.holds, qps, iterations, median_ms: times[2], min_ms: times[0]}));
   }
   process.exit(0);
 }

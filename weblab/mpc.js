@@ -26,8 +26,10 @@ export function predictionMatrices(T, N) {
  *  slack_weight, tightening_samples, integral_speed} (rovlib.mpc.ModelPredictive's fields and the module's constants).
  *  Returns {design, problem(z, w, r, trim, speeds, soft), plan(z, w, r, trim), command(z, w, integral, r),
  *  integralRate(z, w, integral, r), law, stats, lastPlan}; `stats` counts the QPs solved, the failed ones and the
- *  solver's iterations, `lastPlan()` is the plan (accelerations) behind the last command, null if none was found. */
-export function modelPredictive(design) {
+ *  solver's iterations, `lastPlan()` is the plan (accelerations) behind the last command, null if none was found,
+ *  and `firstActiveSets()` what its first sample's QPs ended on, {horizon, sets}, for another controller's option
+ *  `start` (a warm start of its first sample: its QPs' iterations change, not their optima). */
+export function modelPredictive(design, {start = null} = {}) {
   const {model, sample_time: T, horizon: N, robust} = design;
   const m = model.mass, c = model.drag, umax = model.thrust_max;
   const qz = design.depth_weight, qw = design.speed_weight, rho = design.effort_weight;
@@ -137,7 +139,20 @@ export function modelPredictive(design) {
   // where there is none, from the previous linearization's of this sample. The rows beyond the five blocks (the
   // robust rows of the next sample, the soft problem's) keep their indices; the hard problem's rows are the first
   // rows of the soft one, so one index serves both.
+  // A controller can also start its first sample from another's (`start`, what its `firstActiveSets` gave): a
+  // redraw of a lab that keeps the vehicle, the design and the sample time plans the same first move; another
+  // horizon maps each per-hold block's rows onto the new blocks (the rows past the shorter horizon dropped).
   const previous = [], current = [];
+  let first = start && start.sets ? start.sets.map(set => set && resized(set, start.horizon)) : null, firstSets = null;
+  function resized(set, horizon) {
+    if (horizon === N) return set;
+    const out = [];
+    for (const i of set) {
+      if (i >= 5 * horizon) out.push(i - 5 * horizon + 5 * N);
+      else if (i % horizon < N) out.push(Math.floor(i / horizon) * N + i % horizon);
+    }
+    return out;
+  }
   const shifted = active => {
     const out = [];
     for (const i of active) {
@@ -159,8 +174,10 @@ export function modelPredictive(design) {
    *  once the predicted speeds are those linearized along, within linearization_tolerance), or null. */
   function plan(z, w, r, trim = 0) {
     let speeds = null, V = null, soft = false;
+    current.length = 0;
     for (let it = 0; it < design.iterations; it++) {
-      const guess = previous[it] ? shifted(previous[it]) : (it ? current[it - 1] : null);
+      const guess = first ? first[it] || (it ? current[it - 1] : null)
+        : previous[it] ? shifted(previous[it]) : (it ? current[it - 1] : null);
       let result = solve(problem(z, w, r, trim, speeds, soft), guess);
       if (result === null && !soft) {
         soft = true;
@@ -181,6 +198,8 @@ export function modelPredictive(design) {
       if (change <= design.linearization_tolerance * model.speed_max) break;   // the next QP would be this one
     }
     for (let it = 0; it < design.iterations; it++) previous[it] = current[it];
+    if (!firstSets) firstSets = current.slice();
+    first = null;
     return V;
   }
 
@@ -206,7 +225,8 @@ export function modelPredictive(design) {
 
   let last = null;
   const law = {thrustCommand: (z, w, integral, r) => command(z, w, integral, r), integralRate};
-  return {design, problem, plan, command, integralRate, law, stats, lastPlan: () => last};
+  return {design, problem, plan, command, integralRate, law, stats, lastPlan: () => last,
+    firstActiveSets: () => (firstSets ? {horizon: N, sets: firstSets} : null)};
 }
 
 /** rovlib.mpc.predicted_plan from planned accelerations V (a controller's `plan`, or null): {t, z, w, v, u, cost}

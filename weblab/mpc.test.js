@@ -123,6 +123,26 @@ test("a warm start changes the iterations, not the optimum: DAQP's from a neighb
     `the neighbour's active set saved iterations in ${fewer} of ${warmCount} QPs`);
 });
 
+test("a first sample started from another controller's active sets runs the same loop, with fewer iterations", () => {
+  // the fixtures' first run (SIRI's nominal design): rovlib's thrust at every sample is the oracle, as below
+  const run = fixtures.runs[0], design = fixtures.designs[run.design];
+  const first = modelPredictive(design);
+  simulateSampled(run.plant, first.law, stepReference(run.distance), run.t_final, design.sample_time);
+  // the same design, and a horizon 10 holds longer (the sets mapped onto its blocks)
+  for (const started of [modelPredictive(design, {start: first.firstActiveSets()}),
+    modelPredictive({...design, horizon: design.horizon + 10}, {start: first.firstActiveSets()})]) {
+    const js = simulateSampled(run.plant, started.law, stepReference(run.distance), run.t_final, design.sample_time);
+    if (started.design.horizon === design.horizon) {
+      run.u.forEach((u, k) => assert.ok(near(js.u[k], u, 0, 1e-4 * run.plant.thrust_max), `u[${k}]`));
+      assert.ok(started.stats.iterations < first.stats.iterations,
+        `${started.stats.iterations} iterations, not fewer than ${first.stats.iterations}`);
+    } else {
+      // a longer horizon: not rovlib's design, but a run that reaches the target
+      assert.ok(Math.abs(js.z[js.z.length - 1] - run.distance) < 0.01 * run.distance);
+    }
+  }
+});
+
 test("whole closed loops: the thrust at every sample and the metrics are rovlib's", () => {
   const names = ["overshoot_pct", "settling_time", "peak_speed", "peak_thrust", "saturated_fraction",
     "steady_state_error"];

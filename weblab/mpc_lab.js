@@ -52,15 +52,21 @@ export function mpcLabDesign(rule, values) {
   return {...base, sample_time: T, horizon: holds, effort_weight: values.effort_weight};
 }
 
+// The first sample's active sets of the last run of each vehicle, design and sample time: the next redraw's first
+// sample starts from them (mpc.js's `start`), which changes how many solver iterations it takes, not its plan.
+const starts = new Map();
+
 /** The MPC lab at `values` {horizon [s], effort_weight, sample_time [s], robust, mass_factor, drag_factor,
  *  noise_std [m], plan_time [s], vehicle}: the run on the true plant, its metrics and verdict, and the plan made at
  *  the sample nearest plan_time (rovlib.labs.mpc.plan_at) with the constraints it kept. Returns runLab's fields
  *  and {plan ({t, z, w, v, u, cost} or null), limits ({speed, thrust, tightenedThrust} of the plan [m/s, N]),
- *  plant, minimumTime [s], qps}. An infeasible setting gives response null and a message. */
+ *  plant, minimumTime [s], qps, iterations (the QPs solved and the solver's iterations)}. An infeasible setting
+ *  gives response null and a message. */
 export function runMpc(config, lab, values) {
   const rule = lab.mpc;
   const empty = message => ({design: null, law: null, poles: null, tFinal: null, response: null, metrics: null,
-    violations: [], meets: false, message, plan: null, limits: null, plant: null, minimumTime: null, qps: 0});
+    violations: [], meets: false, message, plan: null, limits: null, plant: null, minimumTime: null, qps: 0,
+    iterations: 0});
   let design;
   try {
     design = mpcLabDesign(rule, values);
@@ -72,7 +78,8 @@ export function runMpc(config, lab, values) {
   const plant = {name: `${model.name} (m x${values.mass_factor}, c x${values.drag_factor})`,
     mass: values.mass_factor * model.mass, drag: values.drag_factor * model.drag, thrust_max: model.thrust_max,
     speed_max: model.speed_max, mass_factor: values.mass_factor, drag_factor: values.drag_factor};
-  const controller = modelPredictive(design);
+  const startKey = `${values.vehicle}|${design.robust}|${T}`;
+  const controller = modelPredictive(design, {start: starts.get(startKey) || null});
   // the plan of the sample shown is the one the law made then: kept as the run passes that sample
   const last = Math.floor(tFinal / T + 1e-9), shown = Math.min(Math.round(Math.min(values.plan_time, tFinal) / T),
     last);
@@ -94,6 +101,7 @@ export function runMpc(config, lab, values) {
     return {...empty(`Simulation failed: ${err.message}`), tFinal};
   }
   // as the kernel lab measures: rovlib.step_metrics with its default band and no hold
+  starts.set(startKey, controller.firstActiveSets());
   const metrics = stepMetrics(measured(config, run), plant, rule.band, 0);
   const unmet = violations(config.specification, metrics, plant);
   const plan = planned && predictedPlan(design, planned.V, planned.z, planned.w, rule.step, planned.trim,
@@ -115,7 +123,8 @@ export function runMpc(config, lab, values) {
     tightenedThrust: design.robust ? model.thrust_max * (1 - design.thrust_margin *
       Math.min(1, (design.horizon - 1) / design.tightening_samples)) : null};
   return {design, law: controller.law, poles: null, tFinal, response: run, metrics, violations: unmet,
-    meets: unmet.length === 0, message, plan, limits, plant, minimumTime, qps: controller.stats.qps};
+    meets: unmet.length === 0, message, plan, limits, plant, minimumTime, qps: controller.stats.qps,
+    iterations: controller.stats.iterations};
 }
 
 LAB_RUNNERS.mpc = runMpc;
