@@ -43,12 +43,14 @@ def laptop(browser: Any, base_url: str) -> Iterator[dict[str, Page]]:
 
 
 def _move_first_control(page: Any, lab: str) -> str:
-    """Move the lab's first control from the keyboard (a slider to its other end, another option, the box)."""
+    """Move the lab's first control from the keyboard (a slider by a page, a tenth of its range; another option;
+    the box). Not to its end: at the defaults the end of a range may be a setting the lab refuses (the MPC lab's
+    longest horizon asks for more work than a redraw may take), and a refused setting draws no run."""
     control = page.locator(f"div.rov-lab[data-lab={lab}] .rov-lab-controls").locator("input, select").first
     kind = control.evaluate("e => e.type")
     if kind == "range":
         control.focus()
-        control.press("Home" if control.evaluate("e => +e.value >= +e.max") else "End")
+        control.press("PageDown" if control.evaluate("e => +e.value >= +e.max") else "PageUp")
     elif kind == "checkbox":
         control.focus()
         control.press("Space")
