@@ -243,7 +243,7 @@ def test_plots_are_legible_in_light_and_dark_mode(labs: dict[str, Page]) -> None
 def test_plot_names_state_their_run(labs: dict[str, Page], lab: str) -> None:
     page = labs[lab].page
     root = page.locator(f"div.rov-lab[data-lab={lab}]")
-    if lab in ("sliding_mode", "real_vehicle"):  # no step slider: the depth noise stands for the setting
+    if lab in ("sliding_mode", "real_vehicle", "mpc"):  # no step slider: the depth noise stands for the setting
         metrics = root.evaluate("r => r.rovLab.set({noise_std: 0.01})")
         setting, panels = "depth noise \u03c3 = 0.01 m", 4 if lab == "sliding_mode" else 3
     elif lab == "open_loop":  # no step slider either: the trim disturbance stands for the setting
@@ -624,9 +624,9 @@ def test_a_lab_prints_as_its_figure_on_one_page(browser: Any, base_url: str, lab
         assert shown in got["note"] and values["vehicle"] in got["note"], got["note"]
         assert got["breakInside"] == "avoid", got
         # A4 at 96 px per inch less Chromium's default 1 cm margins: 1047 px of height. A lab taller than that
-        # (the 2-DOF, robustness, real vehicle, sliding mode and comparison labs) may break only between its figure
-        # and its readout, each of which fits a page.
-        if lab not in ("two_dof", "robustness", "sliding_mode", "real_vehicle", "comparison"):
+        # (the 2-DOF, robustness, real vehicle, sliding mode, comparison and MPC labs) may break only between its
+        # figure and its readout, each of which fits a page.
+        if lab not in ("two_dof", "robustness", "sliding_mode", "real_vehicle", "comparison", "mpc"):
             assert got["height"] <= 1047, f"{lab}: the printed lab is {got['height']:.0f} px high, more than a page"
         for rule, height in got["parts"]:
             assert rule == "avoid" and height <= 1047, (lab, got["parts"])
