@@ -29,6 +29,26 @@ function cholesky(H, n) {
   return L;
 }
 
+// The solver's working arrays, one set per problem size (n variables, p inequalities), reused and cleared by each
+// solve: a sequence of QPs of one size allocates them once.
+const workspaces = new Map();
+function workspace(n, p) {
+  const key = `${n},${p}`;
+  let w = workspaces.get(key);
+  if (!w) {
+    w = {Jt: new Float64Array(n * n), R: new Float64Array(n * n), d: new Float64Array(n), z: new Float64Array(n),
+      r: new Float64Array(n + 1), u: new Float64Array(n + 1), active: new Int32Array(n + 1),
+      uOld: new Float64Array(n + 1), activeOld: new Int32Array(n + 1), xOld: new Float64Array(n),
+      s: new Float64Array(p), np: new Float64Array(n), inactive: new Int32Array(p), allowed: new Uint8Array(p),
+      y: new Float64Array(n), g: new Float64Array(n), seen: new Uint8Array(p)};
+    if (workspaces.size > 16) workspaces.clear();
+    workspaces.set(key, w);
+  }
+  for (const name of ["R", "d", "z", "r", "u", "active", "uOld", "activeOld", "xOld", "s", "np", "inactive",
+    "allowed", "seen"]) w[name].fill(0);
+  return w;
+}
+
 function flat(rows, n, name) {
   const m = rows.length, out = new Float64Array(m * n);
   for (let i = 0; i < m; i++) {
@@ -39,13 +59,14 @@ function flat(rows, n, name) {
   return out;
 }
 
-/** The factors the solver starts from, {L, J}: H = L L' and J = L^-T (row-major Float64Arrays); null if H (n x n,
- *  an array of rows or a row-major Float64Array) is not positive definite. */
+/** The factors the solver starts from, {L, J, Jt}: H = L L', J = L^-T and its transpose Jt = L^-1 (row-major
+ *  Float64Arrays; the solver works on Jt, whose rows are J's columns); null if H (n x n, an array of rows or a
+ *  row-major Float64Array) is not positive definite. */
 export function factorize(H, n) {
   const Hf = H instanceof Float64Array ? H : flat(H, n, "H");
   const L = cholesky(Hf, n);
   if (!L) return null;
-  const J = new Float64Array(n * n);
+  const J = new Float64Array(n * n), Jt = new Float64Array(n * n);
   for (let j = 0; j < n; j++) {
     // column j of L^-1 solves L y = e_j by forward substitution; it is row j of J = L^-T
     const y = new Float64Array(n);
@@ -55,9 +76,9 @@ export function factorize(H, n) {
       for (let k = j; k < i; k++) s -= L[i * n + k] * y[k];
       y[i] = s / L[i * n + i];
     }
-    for (let i = 0; i < n; i++) J[j * n + i] = y[i];
+    for (let i = 0; i < n; i++) { J[j * n + i] = y[i]; Jt[i * n + j] = y[i]; }
   }
-  return {L, J};
+  return {L, J, Jt};
 }
 
 /** Solve the QP {H, f, A, b, E, e}: H an n x n array of rows (or a row-major Float64Array), f length n, A p x n
@@ -83,7 +104,9 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
     iterations, objective: NaN, activeSet: null});
   const factor = options.factor || factorize(Hf, n);
   if (!factor) return fail("not-convex");
-  const {L} = factor, J = factor.J.slice();
+  const {L} = factor, work = workspace(n, p), Jt = work.Jt;   // row j of Jt is column j of J
+  if (factor.Jt) Jt.set(factor.Jt);
+  else for (let k = 0; k < n; k++) for (let j = 0; j < n; j++) Jt[j * n + k] = factor.J[k * n + j];
   // the unconstrained minimum x = -H^-1 f
   const x = new Float64Array(n);
   {
@@ -99,12 +122,7 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
       x[i] = s / L[i * n + i];
     }
   }
-  const R = new Float64Array(n * n);   // upper triangular, R[i * n + j]
-  const d = new Float64Array(n), z = new Float64Array(n), r = new Float64Array(n + 1);
-  const u = new Float64Array(n + 1), active = new Int32Array(n + 1);
-  const uOld = new Float64Array(n + 1), activeOld = new Int32Array(n + 1), xOld = new Float64Array(n);
-  const s = new Float64Array(p), np = new Float64Array(n);
-  const inactive = new Int32Array(p), allowed = new Uint8Array(p);
+  const {R, d, z, r, u, active, uOld, activeOld, xOld, s, np, inactive, allowed} = work;
   let iq = 0, rNorm = 1, iterations = 0;
   const limit = maxIterations ?? 10 * (n + p + q);
 
@@ -123,15 +141,15 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
   const computeD = () => {          // d = J' np
     for (let i = 0; i < n; i++) {
       let v = 0;
-      for (let k = 0; k < n; k++) v += J[k * n + i] * np[k];
+      for (let k = 0, o = i * n; k < n; k++) v += Jt[o + k] * np[k];
       d[i] = v;
     }
   };
   const updateZ = () => {           // z = J2 d2, J2 the columns iq.. of J
-    for (let k = 0; k < n; k++) {
-      let v = 0;
-      for (let j = iq; j < n; j++) v += J[k * n + j] * d[j];
-      z[k] = v;
+    z.fill(0);
+    for (let j = iq; j < n; j++) {
+      const dj = d[j];
+      for (let k = 0, o = j * n; k < n; k++) z[k] += Jt[o + k] * dj;
     }
   };
   const updateR = () => {           // r = R^-1 d1, R the leading iq x iq block
@@ -150,11 +168,11 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
       ss /= h; cc /= h;
       if (cc < 0) { cc = -cc; ss = -ss; d[j - 1] = -h; } else d[j - 1] = h;
       const xny = ss / (1 + cc);
-      for (let k = 0; k < n; k++) {
-        const t1 = J[k * n + j - 1], t2 = J[k * n + j];
+      for (let k = 0, o1 = (j - 1) * n, o2 = j * n; k < n; k++) {
+        const t1 = Jt[o1 + k], t2 = Jt[o2 + k];
         const a = t1 * cc + t2 * ss;
-        J[k * n + j - 1] = a;
-        J[k * n + j] = xny * (t1 + a) - t2;
+        Jt[o1 + k] = a;
+        Jt[o2 + k] = xny * (t1 + a) - t2;
       }
     }
     iq++;
@@ -192,11 +210,11 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
         R[j * n + k] = a;
         R[(j + 1) * n + k] = xny * (t1 + a) - t2;
       }
-      for (let k = 0; k < n; k++) {
-        const t1 = J[k * n + j], t2 = J[k * n + j + 1];
+      for (let k = 0, o1 = j * n, o2 = (j + 1) * n; k < n; k++) {
+        const t1 = Jt[o1 + k], t2 = Jt[o2 + k];
         const a = t1 * cc + t2 * ss;
-        J[k * n + j] = a;
-        J[k * n + j + 1] = xny * (a + t1) - t2;
+        Jt[o1 + k] = a;
+        Jt[o2 + k] = xny * (a + t1) - t2;
       }
     }
   };
@@ -219,10 +237,10 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
   // active constraints R' y_1 = -c_0 and the cost |y|^2 / 2 + (J' f)' y, so y_1 = -R^-T c_0, y_2 = -J_2' f, and
   // R u = y_1 + J_1' f. It removes what the many steps x += t z accumulated in rounding.
   const polish = () => {
-    const y = new Float64Array(n), g = new Float64Array(n);
+    const {y, g} = work;
     for (let j = 0; j < n; j++) {
       let v = 0;
-      for (let k = 0; k < n; k++) v += J[k * n + j] * f[k];
+      for (let k = 0, o = j * n; k < n; k++) v += Jt[o + k] * f[k];
       g[j] = v;
     }
     for (let k = 0; k < iq; k++) {
@@ -232,10 +250,10 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
       y[k] = v / R[k * n + k];
     }
     for (let j = iq; j < n; j++) y[j] = -g[j];
-    for (let k = 0; k < n; k++) {
-      let v = 0;
-      for (let j = 0; j < n; j++) v += J[k * n + j] * y[j];
-      x[k] = v;
+    x.fill(0);
+    for (let j = 0; j < n; j++) {
+      const yj = y[j];
+      for (let k = 0, o = j * n; k < n; k++) x[k] += Jt[o + k] * yj;
     }
     for (let i = iq - 1; i >= 0; i--) {
       let v = y[i] + g[i];
@@ -267,7 +285,7 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
   // keeps at every iteration, so it goes on from there; a wrong guess costs iterations, never the optimum.
   const guess = options.activeSet;
   if (guess && guess.length) {
-    const seen = new Uint8Array(p);
+    const {seen} = work;
     for (const i of guess) {
       if (!(i >= 0 && i < p) || seen[i] || iq >= n) continue;
       seen[i] = 1;
