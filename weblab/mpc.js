@@ -29,10 +29,13 @@ export function predictionMatrices(T, N) {
  *  solver's iterations, `lastPlan()` is the plan (accelerations) behind the last command, null if none was found,
  *  and `firstActiveSets()` what its first sample's QPs ended on, {horizon, sets}, for another controller's option
  *  `start` (a warm start of its first sample: its QPs' iterations change, not their optima). */
-export function modelPredictive(design, {start = null} = {}) {
-  const {model, sample_time: T, horizon: N, robust} = design;
-  const m = model.mass, c = model.drag, umax = model.thrust_max;
-  const qz = design.depth_weight, qw = design.speed_weight, rho = design.effort_weight;
+// What a design's QPs share and its linearizations do not change, by what it depends on: the prediction, the two
+// Hessians and their factors (a redraw that keeps the sample time, horizon and weights reuses them).
+const hessians = new Map();
+function designHessians(T, N, qz, qw, rho, slackWeight) {
+  const key = [T, N, qz, qw, rho, slackWeight].join("|");
+  let cached = hessians.get(key);
+  if (cached) return cached;
   const [Gz, Gw] = predictionMatrices(T, N);
   // the Hessian 2 (qz Gz'Gz + qw Gw'Gw + rho I)
   const H = new Float64Array(N * N);
@@ -44,6 +47,23 @@ export function modelPredictive(design, {start = null} = {}) {
       H[a * N + b] = v; H[b * N + a] = v;
     }
   }
+  // the soft problem's Hessian: H, then 2 slackWeight on the two slacks
+  const n = N + 2, Hsoft = new Float64Array(n * n);
+  for (let a = 0; a < N; a++) for (let b = 0; b < N; b++) Hsoft[a * n + b] = H[a * N + b];
+  Hsoft[N * n + N] = Hsoft[(N + 1) * n + N + 1] = 2 * slackWeight;
+  // every QP of the design has one of these two Hessians: factorize each once
+  cached = {Gz, Gw, H, Hsoft, factors: new Map([[H, factorize(H, N)], [Hsoft, factorize(Hsoft, n)]])};
+  if (hessians.size >= 8) hessians.delete(hessians.keys().next().value);
+  hessians.set(key, cached);
+  return cached;
+}
+
+export function modelPredictive(design, {start = null} = {}) {
+  const {model, sample_time: T, horizon: N, robust} = design;
+  const m = model.mass, c = model.drag, umax = model.thrust_max;
+  const qz = design.depth_weight, qw = design.speed_weight, rho = design.effort_weight;
+  const slackWeight = design.slack_weight;
+  const {Gz, Gw, H, Hsoft, factors} = designHessians(T, N, qz, qw, rho, slackWeight);
   // the speed at the middle of hold j: w_0 + (Midpoint V)_j, the rows of Gw shifted down one, plus T/2 on the diagonal
   const Mid = new Float64Array(N * N);
   for (let j = 1; j < N; j++) for (let i = 0; i < N; i++) Mid[j * N + i] = Gw[(j - 1) * N + i];
@@ -53,39 +73,74 @@ export function modelPredictive(design, {start = null} = {}) {
     uLim[j] = umax * (1 - design.thrust_margin * Math.min(1, j / design.tightening_samples));
   }
   const wLim = (1 - design.speed_margin) * model.speed_max;
-  const slackWeight = design.slack_weight;
-  // the soft problem's Hessian: H, then 2 slackWeight on the two slacks
-  const n = N + 2, Hsoft = new Float64Array(n * n);
-  for (let a = 0; a < N; a++) for (let b = 0; b < N; b++) Hsoft[a * n + b] = H[a * N + b];
-  Hsoft[N * n + N] = Hsoft[(N + 1) * n + N + 1] = 2 * slackWeight;
+  const n = N + 2;
   const stats = {qps: 0, failed: 0, iterations: 0};
-  // every QP of the design has one of these two Hessians: factorize each once
-  const factors = new Map([[H, factorize(H, N)], [Hsoft, factorize(Hsoft, n)]]);
 
-  /** rovlib.mpc.ModelPredictive.problem: the QP {H, f, A, b, E, e} of one sample (row-major Float64Arrays). */
-  function problem(z, w, r, trim = 0, speeds = null, soft = false) {
-    const f = new Float64Array(N);
-    const zFree = new Float64Array(N);
+  // Each sample's QPs are written into one of two QPs kept for the controller, the hard one and the soft one (the
+  // robust design's are all soft); what does not depend on the sample is written here once: the speed rows, the
+  // robust rows' coefficients, the terminal equalities and the soft problem's slack columns and terminal rows. A
+  // sample writes the linear term, the thrust rows (linearized along its speeds), the overshoot rows when the side
+  // of the target changes, and the bounds.
+  const rows = 5 * N + (robust ? 4 : 0), softRows = rows + 6;
+  const E = new Float64Array(2 * N);
+  for (let i = 0; i < N; i++) { E[i] = Gz[(N - 1) * N + i]; E[N + i] = Gw[(N - 1) * N + i]; }
+  const hard = {H, f: new Float64Array(N), A: new Float64Array(rows * N), b: new Float64Array(rows), E, e: [0, 0],
+    n: N, side: 0};
+  const softQP = {H: Hsoft, f: new Float64Array(n), A: new Float64Array(softRows * n), b: new Float64Array(softRows),
+    E: new Float64Array(0), e: [], n, side: 0};
+  for (const [qp, stride] of [[hard, N], [softQP, n]]) {
+    const A = qp.A;
+    for (let j = 0; j < N; j++) {
+      for (let i = 0; i <= j; i++) {
+        A[(2 * N + j) * stride + i] = Gw[j * N + i];
+        A[(3 * N + j) * stride + i] = -Gw[j * N + i];
+      }
+    }
+    if (robust) {
+      const me = design.mass_error, o = 5 * N;
+      A[o * stride] = T * (1 + me); A[(o + 1) * stride] = T * (1 - me);
+      A[(o + 2) * stride] = -T * (1 + me); A[(o + 3) * stride] = -T * (1 - me);
+    }
+  }
+  // soft speed, overshoot and terminal constraints: slack s_w on the speed and overshoot rows (and the robust speed
+  // rows), s_t on the terminal rows
+  for (let k = 2 * N; k < rows; k++) softQP.A[k * n + N] = -1;
+  for (let t = 0; t < 2; t++) {
+    for (let i = 0; i < N; i++) {
+      softQP.A[(rows + t) * n + i] = E[t * N + i];
+      softQP.A[(rows + 2 + t) * n + i] = -E[t * N + i];
+    }
+    softQP.A[(rows + t) * n + N + 1] = -1;
+    softQP.A[(rows + 2 + t) * n + N + 1] = -1;
+  }
+  softQP.A[(rows + 4) * n + N] = -1;
+  softQP.A[(rows + 5) * n + N + 1] = -1;
+  softQP.f[N] = softQP.f[N + 1] = slackWeight;
+  const zFree = new Float64Array(N);
+
+  // rovlib.mpc.ModelPredictive.problem, written into the hard or the soft QP kept (and returned)
+  function build(z, w, r, trim, speeds, soft) {
+    const qp = soft || robust ? softQP : hard, stride = qp.n, {f, A, b} = qp;
     for (let j = 0; j < N; j++) zFree[j] = z + (j + 1) * T * w;
     for (let i = 0; i < N; i++) {
       let v = 0;
       for (let j = 0; j < N; j++) v += qz * (zFree[j] - r) * Gz[j * N + i] + qw * w * Gw[j * N + i];
       f[i] = 2 * v;
     }
-    const rows = 5 * N + (robust ? 4 : 0);
-    const A = new Float64Array(rows * N), b = new Float64Array(rows);
     const side = r >= z ? 1 : -1;
+    if (qp.side !== side) {
+      for (let j = 0; j < N; j++) for (let i = 0; i <= j; i++) A[(4 * N + j) * stride + i] = side * Gz[j * N + i];
+      qp.side = side;
+    }
     for (let j = 0; j < N; j++) {
       const wHat = speeds ? speeds[j] : w;
       const slope = 2 * Math.abs(wHat);
       const offset = c * (wHat * Math.abs(wHat) + slope * (w - wHat)) + trim;
-      for (let i = 0; i < N; i++) {
+      // Mid is lower triangular: the thrust rows' entries past the diagonal stay zero
+      for (let i = 0, o = j * stride, o2 = (N + j) * stride; i <= j; i++) {
         const thrust = (i === j ? m : 0) + c * slope * Mid[j * N + i];
-        A[j * N + i] = thrust;
-        A[(N + j) * N + i] = -thrust;
-        A[(2 * N + j) * N + i] = Gw[j * N + i];
-        A[(3 * N + j) * N + i] = -Gw[j * N + i];
-        A[(4 * N + j) * N + i] = side * Gz[j * N + i];
+        A[o + i] = thrust;
+        A[o2 + i] = -thrust;
       }
       b[j] = uLim[j] - offset;
       b[N + j] = uLim[j] + offset;
@@ -94,42 +149,21 @@ export function modelPredictive(design, {start = null} = {}) {
       b[4 * N + j] = side * (r - zFree[j]) + design.overshoot_allowance;
     }
     if (robust) {
-      const drift = T * design.drag_error * c * w * w / m, me = design.mass_error;
-      const o = 5 * N;
-      A[o * N] = T * (1 + me); A[(o + 1) * N] = T * (1 - me);
-      A[(o + 2) * N] = -T * (1 + me); A[(o + 3) * N] = -T * (1 - me);
+      const drift = T * design.drag_error * c * w * w / m, o = 5 * N;
       b[o] = b[o + 1] = wLim - w - drift;
       b[o + 2] = b[o + 3] = wLim + w - drift;
     }
-    const E = new Float64Array(2 * N);
-    for (let i = 0; i < N; i++) { E[i] = Gz[(N - 1) * N + i]; E[N + i] = Gw[(N - 1) * N + i]; }
-    const e = [r - zFree[N - 1], -w];
-    if (!(soft || robust)) return {H, f, A, b, E, e, n: N};
-    // soft speed, overshoot and terminal constraints: slack s_w on the speed and overshoot rows (and the robust
-    // speed rows), s_t on the terminal rows
-    const softRows = rows + 6;
-    const As = new Float64Array(softRows * n), bs = new Float64Array(softRows);
-    for (let k = 0; k < rows; k++) {
-      for (let i = 0; i < N; i++) As[k * n + i] = A[k * N + i];
-      if (k >= 2 * N) As[k * n + N] = -1;
-      bs[k] = b[k];
-    }
-    for (let t = 0; t < 2; t++) {
-      for (let i = 0; i < N; i++) {
-        As[(rows + t) * n + i] = E[t * N + i];
-        As[(rows + 2 + t) * n + i] = -E[t * N + i];
-      }
-      As[(rows + t) * n + N + 1] = -1;
-      As[(rows + 2 + t) * n + N + 1] = -1;
-      bs[rows + t] = e[t];
-      bs[rows + 2 + t] = -e[t];
-    }
-    As[(rows + 4) * n + N] = -1;
-    As[(rows + 5) * n + N + 1] = -1;
-    const fs = new Float64Array(n);
-    fs.set(f);
-    fs[N] = fs[N + 1] = slackWeight;
-    return {H: Hsoft, f: fs, A: As, b: bs, E: new Float64Array(0), e: [], n};
+    const e0 = r - zFree[N - 1], e1 = -w;
+    if (qp === hard) { hard.e[0] = e0; hard.e[1] = e1; return qp; }
+    b[rows] = e0; b[rows + 1] = e1;
+    b[rows + 2] = -e0; b[rows + 3] = -e1;
+    return qp;
+  }
+
+  /** rovlib.mpc.ModelPredictive.problem: the QP {H, f, A, b, E, e} of one sample (row-major Float64Arrays). */
+  function problem(z, w, r, trim = 0, speeds = null, soft = false) {
+    const qp = build(z, w, r, trim, speeds, soft);
+    return {H: qp.H, f: qp.f.slice(), A: qp.A.slice(), b: qp.b.slice(), E: qp.E.slice(), e: qp.e.slice(), n: qp.n};
   }
 
   // The warm start: the inequalities active at an optimum of a like QP. The first linearization of a sample (along
@@ -178,10 +212,10 @@ export function modelPredictive(design, {start = null} = {}) {
     for (let it = 0; it < design.iterations; it++) {
       const guess = first ? first[it] || (it ? current[it - 1] : null)
         : previous[it] ? shifted(previous[it]) : (it ? current[it - 1] : null);
-      let result = solve(problem(z, w, r, trim, speeds, soft), guess);
+      let result = solve(build(z, w, r, trim, speeds, soft), guess);
       if (result === null && !soft) {
         soft = true;
-        result = solve(problem(z, w, r, trim, speeds, soft), guess);
+        result = solve(build(z, w, r, trim, speeds, soft), guess);
       }
       if (result === null) break;
       current[it] = result.activeSet;
@@ -190,7 +224,7 @@ export function modelPredictive(design, {start = null} = {}) {
       let change = 0;
       for (let j = 0; j < N; j++) {
         let v = w;
-        for (let i = 0; i < N; i++) v += Mid[j * N + i] * V[i];
+        for (let i = 0; i <= j; i++) v += Mid[j * N + i] * V[i];
         predicted[j] = v;
         change = Math.max(change, Math.abs(v - (speeds ? speeds[j] : w)));
       }
