@@ -40,7 +40,7 @@ function workspace(n, p) {
       r: new Float64Array(n + 1), u: new Float64Array(n + 1), active: new Int32Array(n + 1),
       uOld: new Float64Array(n + 1), activeOld: new Int32Array(n + 1), xOld: new Float64Array(n),
       s: new Float64Array(p), np: new Float64Array(n), inactive: new Int32Array(p), allowed: new Uint8Array(p),
-      y: new Float64Array(n), g: new Float64Array(n), seen: new Uint8Array(p)};
+      y: new Float64Array(n), g: new Float64Array(n), seen: new Uint8Array(p), nonzero: new Int32Array(n)};
     if (workspaces.size > 16) workspaces.clear();
     workspaces.set(key, w);
   }
@@ -122,15 +122,21 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
       x[i] = s / L[i * n + i];
     }
   }
-  const {R, d, z, r, u, active, uOld, activeOld, xOld, s, np, inactive, allowed} = work;
-  let iq = 0, rNorm = 1, iterations = 0;
+  const {R, d, z, r, u, active, uOld, activeOld, xOld, s, np, inactive, allowed, nonzero} = work;
+  let iq = 0, rNorm = 1, iterations = 0, nonzeros = 0;
   const limit = maxIterations ?? 10 * (n + p + q);
 
   // Constraint c (0..q-1 an equality, q + i the inequality i) in the form n_c' x + c0 >= 0 (= 0): the
-  // inequality a_i' x <= b_i is -a_i' x + b_i >= 0, the equality E_k x = e_k is -E_k x + e_k = 0.
+  // inequality a_i' x <= b_i is -a_i' x + b_i >= 0, the equality E_k x = e_k is -E_k x + e_k = 0. Its nonzero
+  // entries are listed (rovlib.mpc's rows are about half zeros), for J' n_c.
   const normal = (c, out) => {
-    if (c < q) for (let j = 0; j < n; j++) out[j] = -Ef[c * n + j];
-    else for (let j = 0, o = (c - q) * n; j < n; j++) out[j] = -Af[o + j];
+    const M = c < q ? Ef : Af, o = (c < q ? c : c - q) * n;
+    nonzeros = 0;
+    for (let j = 0; j < n; j++) {
+      const v = -M[o + j];
+      out[j] = v;
+      if (v !== 0) nonzero[nonzeros++] = j;
+    }
   };
   const slackOf = i => {   // b_i - a_i' x
     let v = b[i];
@@ -138,10 +144,10 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
     return v;
   };
   const dot = (a, c, m = n) => { let v = 0; for (let i = 0; i < m; i++) v += a[i] * c[i]; return v; };
-  const computeD = () => {          // d = J' np
+  const computeD = () => {          // d = J' np, over np's nonzero entries
     for (let i = 0; i < n; i++) {
       let v = 0;
-      for (let k = 0, o = i * n; k < n; k++) v += Jt[o + k] * np[k];
+      for (let t = 0, o = i * n; t < nonzeros; t++) { const k = nonzero[t]; v += Jt[o + k] * np[k]; }
       d[i] = v;
     }
   };
