@@ -49,6 +49,13 @@ function workspace(n, p) {
   return w;
 }
 
+// A factor's equality factors (solveQP), with the equalities they were made for.
+const equalityFactors = new WeakMap();
+function sameEntries(a, b, length) {
+  for (let i = 0; i < length; i++) if (a[i] !== b[i]) return false;
+  return a.length === length;
+}
+
 function flat(rows, n, name) {
   const m = rows.length, out = new Float64Array(m * n);
   for (let i = 0; i < m; i++) {
@@ -225,18 +232,40 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
     }
   };
 
-  // the equalities, one by one: a full step onto each
-  for (let c = 0; c < q; c++) {
-    normal(c, np);
-    computeD(); updateZ(); updateR();
-    let t2 = 0;
-    const zn = dot(z, np);
-    if (Math.abs(dot(z, z)) > EPS) t2 = (-dot(np, x) - e[c]) / zn;
-    for (let k = 0; k < n; k++) x[k] += t2 * z[k];
-    u[iq] = t2;
-    for (let k = 0; k < iq; k++) u[k] -= t2 * r[k];
-    active[iq] = c;
-    if (!addConstraint()) return fail("dependent", iterations);
+  // The equalities, one by one: a full step onto each. What their factors are depends on H and E only, not on the
+  // steps: kept with `factor`, they serve the next QP with the same Hessian and the same E, whose steps are then
+  // replayed from them.
+  const kept = q ? equalityFactors.get(factor) : null;
+  if (kept && sameEntries(kept.E, Ef, q * n)) {
+    for (let c = 0; c < q; c++) {
+      const {np: nc, z: zc, r: rc, zn, zz} = kept.steps[c];
+      let t2 = 0;
+      if (Math.abs(zz) > EPS) t2 = (-dot(nc, x) - e[c]) / zn;
+      for (let k = 0; k < n; k++) x[k] += t2 * zc[k];
+      u[iq] = t2;
+      for (let k = 0; k < iq; k++) u[k] -= t2 * rc[k];
+      active[iq] = c;
+      iq++;
+    }
+    Jt.set(kept.Jt); R.set(kept.R); rNorm = kept.rNorm;
+  } else {
+    const steps = [];
+    for (let c = 0; c < q; c++) {
+      normal(c, np);
+      computeD(); updateZ(); updateR();
+      let t2 = 0;
+      const zn = dot(z, np), zz = dot(z, z);
+      if (Math.abs(zz) > EPS) t2 = (-dot(np, x) - e[c]) / zn;
+      for (let k = 0; k < n; k++) x[k] += t2 * z[k];
+      u[iq] = t2;
+      for (let k = 0; k < iq; k++) u[k] -= t2 * r[k];
+      steps.push({np: np.slice(), z: z.slice(), r: r.slice(0, iq), zn, zz});
+      active[iq] = c;
+      if (!addConstraint()) return fail("dependent", iterations);
+    }
+    if (q && options.factor) {
+      equalityFactors.set(factor, {E: Ef.slice(0, q * n), steps, Jt: Jt.slice(), R: R.slice(), rNorm});
+    }
   }
 
   // The optimum of the final active set, recomputed from the factors: with x = J y, J' N = [R; 0] makes the
