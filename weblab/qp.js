@@ -145,10 +145,15 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
       if (v !== 0) nonzero[nonzeros++] = j;
     }
   };
-  const slackOf = i => {   // b_i - a_i' x
-    let v = b[i];
-    for (let j = 0, o = i * n; j < n; j++) v -= Af[o + j] * x[j];
-    return v;
+  const slackOf = i => {   // b_i - a_i' x, in four independent sums (the pass over every row is the longest loop)
+    let v0 = 0, v1 = 0, v2 = 0, v3 = 0, j = 0;
+    const o = i * n;
+    for (; j + 3 < n; j += 4) {
+      v0 += Af[o + j] * x[j]; v1 += Af[o + j + 1] * x[j + 1];
+      v2 += Af[o + j + 2] * x[j + 2]; v3 += Af[o + j + 3] * x[j + 3];
+    }
+    for (; j < n; j++) v0 += Af[o + j] * x[j];
+    return b[i] - ((v0 + v1) + (v2 + v3));
   };
   const dot = (a, c, m = n) => { let v = 0; for (let i = 0; i < m; i++) v += a[i] * c[i]; return v; };
   const computeD = () => {          // d = J' np, over np's nonzero entries
