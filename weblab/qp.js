@@ -303,7 +303,7 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
   };
 
   const finish = status => {
-    if (status === "optimal" && options.polish !== false) polish();
+    if (status === "optimal" && options.polish !== false && !polished) polish();
     const multipliers = new Float64Array(p), equalityMultipliers = new Float64Array(q);
     for (let k = 0; k < iq; k++) {
       if (active[k] < q) equalityMultipliers[active[k]] = u[k]; else multipliers[active[k] - q] = u[k];
@@ -324,6 +324,7 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
   // negative, the most negative dropped. What is left is dual feasible with x its optimum, the state the method
   // keeps at every iteration, so it goes on from there; a wrong guess costs iterations, never the optimum.
   const guess = options.activeSet;
+  let polished = false;   // x and u are polish()'s for the active set as it is
   if (guess && guess.length) {
     const {seen} = work;
     for (const i of guess) {
@@ -341,7 +342,7 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
         polish();
         let worst = 0, drop = -1;
         for (let k = q; k < iq; k++) if (u[k] < worst) { worst = u[k]; drop = active[k]; }
-        if (drop < 0) break;
+        if (drop < 0) { polished = true; break; }
         deleteConstraint(drop);
       }
     }
@@ -361,6 +362,7 @@ export function solveQP({H, f, A = [], b = [], E = [], e = []}, options = {}) {
       let worst = -tolerance, ip = -1;
       for (let i = 0; i < p; i++) if (s[i] < worst && inactive[i] !== -1 && allowed[i]) { worst = s[i]; ip = i; }
       if (ip < 0) return finish("optimal");
+      polished = false;
       const c = q + ip;
       normal(c, np);
       u[iq] = 0;
