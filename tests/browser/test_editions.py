@@ -12,9 +12,11 @@ browser checks as the full one: ``make test-student`` runs tests/browser on it (
 from __future__ import annotations
 
 import html
+import json
 import os
 import re
 from pathlib import Path
+from typing import Any
 
 import pytest
 import yaml
@@ -207,15 +209,48 @@ def test_launch_buttons_are_the_configured_ones(request: pytest.FixtureRequest, 
 _LAB_MARKUP = re.compile(r'<div\b[^>]*\bclass="rov-lab"[^>]*>|<(?:script|link)\b[^>]*_static/(?:weblab/rov-lab|uplot/)'
                          r'[^>]*>')
 _CACHE_BUSTER = re.compile(r"\?v=[0-9a-f]+")  # Sphinx adds it to a file it finds in an earlier build's output
-LAB_FILES = ("rov-lab.js", "rov-lab.js.map", "rov-lab.src.js", "rov-lab-config.js", "rov-lab-noise.js", "page.css")
+LAB_FILES = ("rov-lab.js", "rov-lab.js.map", "rov-lab.src.js", "rov-lab-noise.js", "page.css")
+LAB_CONFIG = "rov-lab-config.js"  # rovlib's numbers, computed at each build: the BLAS moves their last digits
+
+
+def config_values(path: Path) -> Any:
+    """The configuration a ``rov-lab-config.js`` assigns, as Python values."""
+    text = path.read_text(encoding="utf-8")
+    return json.loads(text[text.index("=") + 1:].strip().rstrip(";"))
+
+
+def differences(a: Any, b: Any, where: str = "", rel: float = 1e-9) -> list[str]:
+    """Where two JSON values differ, numbers compared to a relative `rel`."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if a.keys() != b.keys():
+            return [f"{where or 'top'}: keys {sorted(a.keys() ^ b.keys())}"]
+        return [d for k in a for d in differences(a[k], b[k], f"{where}.{k}" if where else k, rel)]
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [f"{where}: {len(a)} against {len(b)} items"]
+        return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{where}[{i}]", rel)]
+    numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (a, b))
+    if numbers and a == pytest.approx(b, rel=rel, abs=0.0):
+        return []
+    return [] if type(a) is type(b) and a == b else [f"{where}: {a!r} against {b!r}"]
+
+
+def test_differences_finds_what_differs() -> None:
+    assert differences({"a": [1.0, {"b": "x"}]}, {"a": [1.0 + 1e-12, {"b": "x"}]}) == []
+    assert differences({"a": [1.0]}, {"a": [1.0 + 1e-6]}) == ["a[0]: 1.0 against 1.000001"]
+    assert differences({"a": True}, {"a": 1}) == ["a: True against 1"]
+    assert differences({"a": 1, "b": 2}, {"a": 1}) == ["top: keys ['b']"]
 
 
 def test_both_editions_serve_the_same_labs(full_html: Path, student_html: Path) -> None:
-    """The labs' script, configuration, noise and style are the same bytes in both editions, and every page holds
-    the same lab boxes and loads the same lab files: which is why the lab tests run on the full edition only."""
-    differ = [name for name in LAB_FILES if (full_html / "_static" / "weblab" / name).read_bytes()
-              != (student_html / "_static" / "weblab" / name).read_bytes()]
+    """The labs' script, noise and style are the same bytes in both editions, their configuration the same values
+    (to 1e-9: each build computes it, and the BLAS moves the last digits), and every page holds the same lab boxes
+    and loads the same lab files: which is why the lab tests run on the full edition only."""
+    folders = [root / "_static" / "weblab" for root in (full_html, student_html)]
+    differ = [name for name in LAB_FILES if (folders[0] / name).read_bytes() != (folders[1] / name).read_bytes()]
     assert not differ, f"lab files that differ between the editions: {differ}"
+    config = differences(*(config_values(folder / LAB_CONFIG) for folder in folders))
+    assert not config, f"the labs' configuration differs between the editions: {config[:5]}"
     pages = sorted(p.relative_to(full_html) for p in full_html.rglob("*.html"))
     served: set[str] = set()
     for page in pages:
