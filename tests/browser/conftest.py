@@ -54,7 +54,7 @@ def pytest_configure(config: pytest.Config) -> None:
 
 
 _ARTICLE = re.compile(r'<article class="bd-article".*?</article>', re.S)
-_CACHE_BUSTER = re.compile(r"\?v=[0-9a-f]+")  # Sphinx adds it to a file it finds in an earlier build's output
+CACHE_BUSTER = re.compile(r"\?v=[0-9a-f]+")  # Sphinx adds it to a file it finds in an earlier build's output
 
 
 def same_article(docname: str, edition: Path, full: Path = FULL_HTML) -> bool:
@@ -63,7 +63,7 @@ def same_article(docname: str, edition: Path, full: Path = FULL_HTML) -> bool:
     def article(root: Path) -> str | None:
         path = root / f"{docname}.html"
         found = _ARTICLE.search(path.read_text(encoding="utf-8")) if path.is_file() else None
-        return _CACHE_BUSTER.sub("", found.group()) if found else None
+        return CACHE_BUSTER.sub("", found.group()) if found else None
 
     ours = article(edition)
     return ours is not None and ours == article(full)
@@ -92,10 +92,13 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
             same[page] = same_article(page, HTML_DIR)
         return same[page]
 
-    left_out = [item for item in items if shared(item)]
+    kept: list[pytest.Item] = []
+    left_out: list[pytest.Item] = []
+    for item in items:
+        (left_out if shared(item) else kept).append(item)
     if left_out:
         config.hook.pytest_deselected(items=left_out)
-        items[:] = [item for item in items if not shared(item)]
+        items[:] = kept
 
 
 def unavailable(reason: str) -> None:

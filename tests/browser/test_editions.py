@@ -25,7 +25,7 @@ from rovlib.labs.settings import LABS
 
 from . import sources
 from .test_offline_book import PAGES
-from .conftest import BOOK_DIR, HTML_DIR, same_article, stale_source, unavailable
+from .conftest import BOOK_DIR, CACHE_BUSTER, HTML_DIR, same_article, stale_source, unavailable
 
 pytestmark = pytest.mark.one_edition  # the same in both editions: see conftest.ONE_EDITION
 
@@ -208,7 +208,6 @@ def test_launch_buttons_are_the_configured_ones(request: pytest.FixtureRequest, 
 # What a page's labs are made of: its lab boxes and the lab files it loads (the answer boxes' index differs by edition).
 _LAB_MARKUP = re.compile(r'<div\b[^>]*\bclass="rov-lab"[^>]*>|<(?:script|link)\b[^>]*_static/(?:weblab/rov-lab|uplot/)'
                          r'[^>]*>')
-_CACHE_BUSTER = re.compile(r"\?v=[0-9a-f]+")  # Sphinx adds it to a file it finds in an earlier build's output
 LAB_FILES = ("rov-lab.js", "rov-lab.js.map", "rov-lab.src.js", "rov-lab-noise.js", "page.css")
 LAB_CONFIG = "rov-lab-config.js"  # rovlib's numbers, computed at each build: the BLAS moves their last digits
 
@@ -254,7 +253,7 @@ def test_both_editions_serve_the_same_labs(full_html: Path, student_html: Path) 
     pages = sorted(p.relative_to(full_html) for p in full_html.rglob("*.html"))
     served: set[str] = set()
     for page in pages:
-        full, student = ([_CACHE_BUSTER.sub("", tag) for tag in _LAB_MARKUP.findall((root / page).read_text("utf-8"))]
+        full, student = ([CACHE_BUSTER.sub("", tag) for tag in _LAB_MARKUP.findall((root / page).read_text("utf-8"))]
                          for root in (full_html, student_html))
         assert full == student, f"{page}: the lab markup differs between the editions"
         served |= {m for tag in full for m in re.findall(r'data-lab="([a-z_]+)"', tag)}
